@@ -1,0 +1,1 @@
+//! dmp (work in progress)

@@ -1,0 +1,1 @@
+//! grasp (work in progress)

@@ -1,0 +1,42 @@
+//! # pi2grasp
+//!
+//! A research harness that re-creates *Learning to Grasp under Uncertainty* (Stulp, Theodorou, Buchli,
+//! Schaal, ICRA 2011): a simulated Barrett WAM with a BarrettHand learns, with PI², reach-and-grasp motions
+//! that succeed although the object's position is only known up to a Gaussian.
+//!
+//! ## The pipeline, and where each piece lives
+//!
+//! ```text
+//! object (MJCF) ──planner──▶ grasp definition ──minjerk──▶ initial trajectory ──train──▶ Dmp
+//! optimizer: θ ──sample K──▶ θ+ε_k ──roll-out (parallel)──▶ outcome_k ──cost──▶ update ──▶ θ'
+//! roll-out: Dmp ─integrate─▶ end-effector + hand trajectory ─IK─▶ joint trajectory ─MuJoCo─▶ outcome
+//! ```
+//!
+//! | concern | module |
+//! |---|---|
+//! | MuJoCo 2.2.2 through FFI (the only `unsafe` code) | [`mujoco`] |
+//! | WAM and BarrettHand handles, PD control, inverse kinematics | [`robot`] |
+//! | the grasp scene: loading, placing the object, reading it relative to the palm | [`scene`] |
+//! | Dynamic Movement Primitives and minimum-jerk trajectories (no physics) | [`dmp`] |
+//! | PI², PI^BB, covariance adaptation, the optimisation loop (no physics) | [`optim`] |
+//! | the grasp-under-uncertainty task: roll-out, success criteria, uncertainty | [`grasp`] |
+//! | the grasp planner with grasp-wrench-space quality | [`planner`] |
+//! | CSV, plots and statistics | [`report`] |
+//!
+//! ## References
+//! - F. Stulp, E. Theodorou, J. Buchli, S. Schaal. *Learning to grasp under uncertainty.* ICRA 2011.
+//!   doi:10.1109/ICRA.2011.5979644
+//! - E. Theodorou, J. Buchli, S. Schaal. *A generalized path integral control approach to reinforcement
+//!   learning.* JMLR 11:3137–3181, 2010.
+//! - A. J. Ijspeert, J. Nakanishi, H. Hoffmann, P. Pastor, S. Schaal. *Dynamical movement primitives:
+//!   learning attractor models for motor behaviors.* Neural Computation 25(2), 2013. doi:10.1162/NECO_a_00393
+#![warn(missing_docs)]
+
+pub mod dmp;
+pub mod grasp;
+pub mod mujoco;
+pub mod optim;
+pub mod planner;
+pub mod report;
+pub mod robot;
+pub mod scene;

@@ -1,0 +1,2 @@
+//! MuJoCo 2.2.2 bindings (work in progress)
+pub mod sys;

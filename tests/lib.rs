@@ -1,0 +1,1 @@
+//! The integration-test suite: one crate, one module per area.
