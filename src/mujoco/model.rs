@@ -356,6 +356,12 @@ impl Model {
         })
     }
 
+    /// The reference configuration `qpos0` (the pose the model was written in).
+    pub fn qpos0(&self) -> &[f64] {
+        // SAFETY: qpos0 has nq entries.
+        unsafe { std::slice::from_raw_parts(self.ffi().qpos0, self.nq()) }
+    }
+
     /// The `qpos` stored in keyframe `key`.
     pub fn key_qpos(&self, key: usize) -> Option<&[f64]> {
         (key < self.nkey()).then(|| {

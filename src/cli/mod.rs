@@ -1,0 +1,63 @@
+//! Subcommands, one file each. Usage errors exit 2 (clap), run-time errors exit 1 (main).
+
+mod bench;
+mod grasp;
+
+use anyhow::Result;
+use clap::{Parser, Subcommand};
+
+/// Learning to grasp under uncertainty: a simulated Barrett WAM + BarrettHand learns, with PI², reach-and-grasp
+/// motions that succeed although the object's position is uncertain (Stulp et al., ICRA 2011).
+#[derive(Debug, Parser)]
+#[command(name = "pi2grasp", version, about, long_about = None)]
+pub struct Cli {
+    /// More log output on stderr (-v info, -vv debug).
+    #[arg(short, long, action = clap::ArgAction::Count, global = true)]
+    pub verbose: u8,
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Run a PI² learning session (the paper's Sec. V-A/B). Not yet available: see the README's status.
+    Learn,
+    /// Evaluate a saved policy on sampled object positions. Not yet available.
+    Eval,
+    /// Measure simulation speed: writes DIR/bench.csv.
+    Bench(bench::BenchArgs),
+    /// Plan grasps for an object with grasp-wrench-space quality. Not yet available.
+    Plan,
+    /// Reproduce the paper's figures and tables. Not yet available.
+    Reproduce,
+    /// Redraw figures from result CSVs. Not yet available.
+    Plot,
+    /// Run the scripted grasp of the cylinder (reach, close, lift 10 cm, hold 2 s) and print its result.
+    Grasp(grasp::GraspArgs),
+}
+
+/// Sets up `tracing` on stderr.
+pub fn init_logging(verbose: u8) {
+    let level = match verbose {
+        0 => "warn",
+        1 => "info",
+        _ => "debug",
+    };
+    let filter = tracing_subscriber::EnvFilter::try_from_default_env()
+        .unwrap_or_else(|_| tracing_subscriber::EnvFilter::new(level));
+    let _ = tracing_subscriber::fmt()
+        .with_env_filter(filter)
+        .with_writer(std::io::stderr)
+        .try_init();
+}
+
+/// Runs the parsed command.
+pub fn run(cli: Cli) -> Result<()> {
+    match cli.command {
+        Command::Bench(a) => bench::run(a),
+        Command::Grasp(a) => grasp::run(a),
+        Command::Learn | Command::Eval | Command::Plan | Command::Reproduce | Command::Plot => {
+            anyhow::bail!("this subcommand is not implemented yet in this version of pi2grasp (see README, Status)")
+        }
+    }
+}

@@ -1,0 +1,104 @@
+//! What a grasp is, for this crate: the hand's pose relative to the object, the preshape and grasp postures,
+//! and the object's position in the palm frame that the grasp is meant to achieve (the reference of the
+//! paper's 3 mm criterion). The planner (`crate::planner`) produces these; a hand-made power grasp of the
+//! cylinder stands in where no plan is given.
+
+use nalgebra::{Isometry3, Matrix3, Rotation3, Translation3, UnitQuaternion, Vector3};
+use serde::{Deserialize, Serialize};
+
+use crate::robot::HandPosture;
+
+/// A rigid pose as stored in files: position (m) and unit quaternion `[w, x, y, z]`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Pose {
+    /// Position, m.
+    pub position: [f64; 3],
+    /// Orientation quaternion, scalar first.
+    pub quaternion: [f64; 4],
+}
+
+impl Pose {
+    /// From an isometry.
+    pub fn from_isometry(iso: &Isometry3<f64>) -> Pose {
+        let q = iso.rotation.coords;
+        let t = iso.translation.vector;
+        Pose {
+            position: [t.x, t.y, t.z],
+            quaternion: [q.w, q.x, q.y, q.z],
+        }
+    }
+
+    /// To an isometry (the quaternion is normalised).
+    pub fn to_isometry(&self) -> Isometry3<f64> {
+        let [w, x, y, z] = self.quaternion;
+        Isometry3::from_parts(
+            Translation3::new(self.position[0], self.position[1], self.position[2]),
+            UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(w, x, y, z)),
+        )
+    }
+
+    /// Whether every number is finite and the quaternion is not zero.
+    pub fn is_valid(&self) -> bool {
+        self.position
+            .iter()
+            .chain(&self.quaternion)
+            .all(|v| v.is_finite())
+            && self.quaternion.iter().map(|v| v * v).sum::<f64>() > 1e-12
+    }
+}
+
+/// One grasp of one object.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GraspDefinition {
+    /// The object's name (e.g. `cylinder`).
+    pub object: String,
+    /// Rank among the planner's grasps (1 = best); 0 for a hand-made grasp.
+    pub rank: usize,
+    /// The palm frame (site `bh_palm`) in the object's frame at the grasp.
+    pub palm_in_object: Pose,
+    /// Hand posture while reaching.
+    pub preshape: HandPosture,
+    /// Hand posture commanded to close the grasp.
+    pub grasp: HandPosture,
+    /// The object's position in the palm frame once the grasp is closed (m): the 3 mm criterion's reference.
+    pub object_in_palm: [f64; 3],
+    /// Ferrari–Canny ε quality (0 for a hand-made grasp that was not evaluated).
+    pub epsilon: f64,
+    /// Grasp wrench space volume.
+    pub volume: f64,
+    /// Number of hand–object contacts at the closed grasp.
+    pub contacts: usize,
+}
+
+impl GraspDefinition {
+    /// A hand-made power grasp at the centre of the upright cylinder (radius 3.5 cm), approached
+    /// horizontally along the world x axis, the palm's x axis vertical, so that F1 closes above the centre
+    /// and F2 below it while F3 opposes them — the grasp GraspIt! gave the paper (Sec. V-A).
+    ///
+    /// The palm stops 5 mm short of the surface; closing pulls the cylinder onto the palm.
+    pub fn cylinder_power_grasp() -> GraspDefinition {
+        const RADIUS: f64 = 0.035;
+        const GAP: f64 = 0.005;
+        // Columns: palm x = up, palm y = −x_obj × ..., palm z = approach (+x of the object frame).
+        let rot = Rotation3::from_matrix_unchecked(Matrix3::new(
+            0.0, 0.0, 1.0, 0.0, -1.0, 0.0, 1.0, 0.0, 0.0,
+        ));
+        let palm = Isometry3::from_parts(
+            Translation3::from(Vector3::new(-(RADIUS + GAP), 0.0, 0.0)),
+            UnitQuaternion::from_rotation_matrix(&rot),
+        );
+        GraspDefinition {
+            object: "cylinder".into(),
+            rank: 0,
+            palm_in_object: Pose::from_isometry(&palm),
+            preshape: [0.0, 0.35, 0.35, 0.35],
+            grasp: [0.0, 1.9, 1.9, 1.9],
+            object_in_palm: [0.0, 0.0, RADIUS + 0.001],
+            epsilon: 0.0,
+            volume: 0.0,
+            contacts: 0,
+        }
+    }
+}

@@ -1,0 +1,188 @@
+//! A scripted grasp without learning: reach the grasp pose in a straight line, close the hand, lift, hold.
+//! It exercises the whole robot stack (IK, PD + bias control, hand servos, contacts) and is what
+//! `pi2grasp bench` times and the foundation's tests check.
+
+use nalgebra::{Isometry3, Translation3, Vector3};
+
+use super::definition::GraspDefinition;
+use crate::mujoco::Data;
+use crate::robot::{ArmController, ArmGains, HandPosture, Ik, IkError, WAM_DOF};
+use crate::scene::sim::{run_plan, JointPlan, SimFault};
+use crate::scene::Scene;
+
+/// Timing and geometry of the script.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ScriptParams {
+    /// How far behind the grasp pose (along the palm's approach axis) the reach starts, m.
+    pub approach_distance: f64,
+    /// Reach duration, s.
+    pub reach_time: f64,
+    /// Closing duration, s.
+    pub close_time: f64,
+    /// Lift height, m.
+    pub lift_height: f64,
+    /// Lift duration, s.
+    pub lift_time: f64,
+    /// Hold after the lift, s.
+    pub hold_time: f64,
+    /// Sample period of the joint plan, s.
+    pub plan_dt: f64,
+}
+
+impl Default for ScriptParams {
+    fn default() -> Self {
+        ScriptParams {
+            approach_distance: 0.12,
+            reach_time: 1.0,
+            close_time: 0.8,
+            lift_height: 0.10,
+            lift_time: 1.0,
+            hold_time: 2.0,
+            plan_dt: 0.01,
+        }
+    }
+}
+
+/// What happened.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ScriptedOutcome {
+    /// Object position in the palm frame after closing, m.
+    pub object_in_palm_closed: Vector3<f64>,
+    /// Distance of that from the grasp's planned relative position, m (the paper's criterion: < 3 mm).
+    pub relative_error: f64,
+    /// How far the object rose during lift and hold, m.
+    pub object_rise: f64,
+    /// How far the object moved relative to the palm over the hold, m.
+    pub slip_during_hold: f64,
+    /// Physics steps simulated.
+    pub steps: usize,
+}
+
+/// Errors of the script.
+#[derive(Debug, thiserror::Error)]
+pub enum ScriptError {
+    /// A pose of the script is out of the arm's reach.
+    #[error("IK failed at plan sample {index}: {source}")]
+    Ik {
+        /// Sample index.
+        index: usize,
+        /// The IK error.
+        source: IkError,
+    },
+    /// The simulation faulted.
+    #[error(transparent)]
+    Sim(#[from] SimFault),
+    /// MuJoCo failed outside the loop.
+    #[error(transparent)]
+    Mujoco(#[from] crate::mujoco::Error),
+}
+
+fn minjerk(s: f64) -> f64 {
+    let s = s.clamp(0.0, 1.0);
+    s * s * s * (10.0 - 15.0 * s + 6.0 * s * s)
+}
+
+fn cartesian_segment(
+    from: &Isometry3<f64>,
+    to: &Isometry3<f64>,
+    duration: f64,
+    dt: f64,
+) -> Vec<Isometry3<f64>> {
+    let n = (duration / dt).round().max(1.0) as usize;
+    (1..=n)
+        .map(|i| {
+            let s = minjerk(i as f64 / n as f64);
+            from.lerp_slerp(to, s)
+        })
+        .collect()
+}
+
+/// Runs the script on `data` (reset here) with the object at its nominal pose shifted by `offset` (x, y).
+pub fn scripted_grasp(
+    scene: &Scene,
+    ik: &mut Ik,
+    data: &mut Data,
+    grasp: &GraspDefinition,
+    params: &ScriptParams,
+    offset: [f64; 2],
+    mut each_step: impl FnMut(&Data),
+) -> Result<ScriptedOutcome, ScriptError> {
+    let p = params;
+    let palm_goal = scene.object_nominal * grasp.palm_in_object.to_isometry();
+    let approach = palm_goal.rotation * Vector3::z();
+    let palm_start = Translation3::from(-approach * p.approach_distance) * palm_goal;
+    let lifted = Translation3::new(0.0, 0.0, p.lift_height) * palm_goal;
+
+    let seed: [f64; WAM_DOF] = ik.posture;
+    let start_q = ik
+        .solve(&palm_start, &seed)
+        .map_err(|source| ScriptError::Ik { index: 0, source })?
+        .q;
+
+    let mut poses = vec![palm_start];
+    poses.extend(cartesian_segment(
+        &palm_start,
+        &palm_goal,
+        p.reach_time,
+        p.plan_dt,
+    ));
+    let n_reach = poses.len();
+    let n_close = (p.close_time / p.plan_dt).round() as usize;
+    poses.extend(std::iter::repeat_n(palm_goal, n_close));
+    poses.extend(cartesian_segment(
+        &palm_goal,
+        &lifted,
+        p.lift_time,
+        p.plan_dt,
+    ));
+    let arm = ik
+        .solve_trajectory(&poses, &start_q)
+        .map_err(|(index, source)| ScriptError::Ik { index, source })?;
+
+    let mut hand: Vec<HandPosture> = vec![grasp.preshape; n_reach];
+    hand.extend((1..=n_close).map(|i| {
+        let s = minjerk(i as f64 / n_close as f64);
+        std::array::from_fn(|k| grasp.preshape[k] + s * (grasp.grasp[k] - grasp.preshape[k]))
+    }));
+    hand.resize(arm.len(), grasp.grasp);
+    let plan = JointPlan {
+        dt: p.plan_dt,
+        arm,
+        hand,
+    };
+
+    scene.reset(data)?;
+    scene.wam.set_q(data, &start_q);
+    scene
+        .hand
+        .set_posture(&scene.model, data, &grasp.preshape)?;
+    scene.place_object(data, offset[0], offset[1], 0.0);
+    data.forward()?;
+    let controller = ArmController::new(ArmGains::default());
+
+    let t_closed = (n_reach + n_close) as f64 * p.plan_dt;
+    let mut steps = run_plan(scene, &controller, data, &plan, t_closed, &mut each_step)?;
+    let object_in_palm_closed = scene.object_in_palm(data);
+    let reference = Vector3::from(grasp.object_in_palm);
+    let z0 = scene.object_pose(data).translation.z;
+    // Continue the same plan (its clock restarts, so shift it) through lift and hold.
+    let rest = JointPlan {
+        dt: plan.dt,
+        arm: plan.arm[n_reach + n_close - 1..].to_vec(),
+        hand: plan.hand[n_reach + n_close - 1..].to_vec(),
+    };
+    steps += run_plan(scene, &controller, data, &rest, p.lift_time, &mut each_step)?;
+    let rel_before_hold = scene.object_in_palm(data);
+    let mut hold = rest.clone();
+    hold.arm.drain(..hold.arm.len() - 1);
+    hold.hand.drain(..hold.hand.len() - 1);
+    steps += run_plan(scene, &controller, data, &hold, p.hold_time, &mut each_step)?;
+    let rel_after_hold = scene.object_in_palm(data);
+    Ok(ScriptedOutcome {
+        object_in_palm_closed,
+        relative_error: (object_in_palm_closed - reference).norm(),
+        object_rise: scene.object_pose(data).translation.z - z0,
+        slip_during_hold: (rel_after_hold - rel_before_hold).norm(),
+        steps,
+    })
+}
