@@ -1,2 +1,3 @@
 //! The integration-test suite: one crate, one module per area.
 mod mujoco;
+mod robot;

@@ -202,7 +202,10 @@ impl Ik {
                 jac * jac.transpose() + Matrix6::identity() * (o.damping * o.damping);
             let Some(inv) = jjt.try_inverse() else { break };
             let pinv = jac.transpose() * inv;
-            let null = SMatrix::<f64, WAM_DOF, WAM_DOF>::identity() - pinv * jac;
+            // The damped inverse is not an exact null-space projector: its leak would leave a steady-state
+            // task error. Project the posture term with the exact pseudo-inverse instead.
+            let exact = jac.pseudo_inverse(1e-9).unwrap_or(pinv);
+            let null = SMatrix::<f64, WAM_DOF, WAM_DOF>::identity() - exact * jac;
             let mut dq = pinv * e + null * ((posture - q) * o.posture_gain);
             let n = dq.amax();
             if n > o.max_step {
