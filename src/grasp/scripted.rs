@@ -97,6 +97,66 @@ fn cartesian_segment(
         .collect()
 }
 
+/// The script turned into joint space: where the arm starts, and the plan it tracks.
+#[derive(Debug, Clone)]
+pub struct ScriptedPlan {
+    /// Arm joint positions at the start of the reach.
+    pub start_q: [f64; WAM_DOF],
+    /// Reach, close, lift (held after its end).
+    pub plan: JointPlan,
+    /// Plan samples up to the end of closing.
+    pub n_closed: usize,
+}
+
+/// Solves the script's end-effector path into a joint plan.
+pub fn plan_script(
+    scene: &Scene,
+    ik: &mut Ik,
+    grasp: &GraspDefinition,
+    params: &ScriptParams,
+) -> Result<ScriptedPlan, ScriptError> {
+    let p = params;
+    let palm_goal = scene.object_nominal * grasp.palm_in_object.to_isometry();
+    let approach = palm_goal.rotation * Vector3::z();
+    let palm_start = Translation3::from(-approach * p.approach_distance) * palm_goal;
+    let lifted = Translation3::new(0.0, 0.0, p.lift_height) * palm_goal;
+
+    let seed: [f64; WAM_DOF] = ik.posture;
+    let start_q = ik.solve(&palm_start, &seed).map_err(|source| ScriptError::Ik { index: 0, source })?.q;
+
+    let mut poses = vec![palm_start];
+    poses.extend(cartesian_segment(&palm_start, &palm_goal, p.reach_time, p.plan_dt));
+    let n_reach = poses.len();
+    let n_close = (p.close_time / p.plan_dt).round() as usize;
+    poses.extend(std::iter::repeat_n(palm_goal, n_close));
+    poses.extend(cartesian_segment(&palm_goal, &lifted, p.lift_time, p.plan_dt));
+    let arm = ik.solve_trajectory(&poses, &start_q).map_err(|(index, source)| ScriptError::Ik { index, source })?;
+
+    let mut hand: Vec<HandPosture> = vec![grasp.preshape; n_reach];
+    hand.extend((1..=n_close).map(|i| {
+        let s = minjerk(i as f64 / n_close as f64);
+        std::array::from_fn(|k| grasp.preshape[k] + s * (grasp.grasp[k] - grasp.preshape[k]))
+    }));
+    hand.resize(arm.len(), grasp.grasp);
+    Ok(ScriptedPlan { start_q, plan: JointPlan { dt: p.plan_dt, arm, hand }, n_closed: n_reach + n_close })
+}
+
+/// Puts `data` at the script's start: arm at `start_q`, hand in preshape, object at nominal + `offset`.
+pub fn setup_script(
+    scene: &Scene,
+    data: &mut Data,
+    grasp: &GraspDefinition,
+    plan: &ScriptedPlan,
+    offset: [f64; 2],
+) -> Result<(), ScriptError> {
+    scene.reset(data)?;
+    scene.wam.set_q(data, &plan.start_q);
+    scene.hand.set_posture(&scene.model, data, &grasp.preshape)?;
+    scene.place_object(data, offset[0], offset[1], 0.0);
+    data.forward()?;
+    Ok(())
+}
+
 /// Runs the script on `data` (reset here) with the object at its nominal pose shifted by `offset` (x, y).
 pub fn scripted_grasp(
     scene: &Scene,
@@ -105,72 +165,32 @@ pub fn scripted_grasp(
     grasp: &GraspDefinition,
     params: &ScriptParams,
     offset: [f64; 2],
+    each_step: impl FnMut(&Data),
+) -> Result<ScriptedOutcome, ScriptError> {
+    let sp = plan_script(scene, ik, grasp, params)?;
+    setup_script(scene, data, grasp, &sp, offset)?;
+    execute_script(scene, data, grasp, params, &sp, each_step)
+}
+
+/// Simulates a planned script from the state [`setup_script`] left.
+pub fn execute_script(
+    scene: &Scene,
+    data: &mut Data,
+    grasp: &GraspDefinition,
+    params: &ScriptParams,
+    sp: &ScriptedPlan,
     mut each_step: impl FnMut(&Data),
 ) -> Result<ScriptedOutcome, ScriptError> {
     let p = params;
-    let palm_goal = scene.object_nominal * grasp.palm_in_object.to_isometry();
-    let approach = palm_goal.rotation * Vector3::z();
-    let palm_start = Translation3::from(-approach * p.approach_distance) * palm_goal;
-    let lifted = Translation3::new(0.0, 0.0, p.lift_height) * palm_goal;
-
-    let seed: [f64; WAM_DOF] = ik.posture;
-    let start_q = ik
-        .solve(&palm_start, &seed)
-        .map_err(|source| ScriptError::Ik { index: 0, source })?
-        .q;
-
-    let mut poses = vec![palm_start];
-    poses.extend(cartesian_segment(
-        &palm_start,
-        &palm_goal,
-        p.reach_time,
-        p.plan_dt,
-    ));
-    let n_reach = poses.len();
-    let n_close = (p.close_time / p.plan_dt).round() as usize;
-    poses.extend(std::iter::repeat_n(palm_goal, n_close));
-    poses.extend(cartesian_segment(
-        &palm_goal,
-        &lifted,
-        p.lift_time,
-        p.plan_dt,
-    ));
-    let arm = ik
-        .solve_trajectory(&poses, &start_q)
-        .map_err(|(index, source)| ScriptError::Ik { index, source })?;
-
-    let mut hand: Vec<HandPosture> = vec![grasp.preshape; n_reach];
-    hand.extend((1..=n_close).map(|i| {
-        let s = minjerk(i as f64 / n_close as f64);
-        std::array::from_fn(|k| grasp.preshape[k] + s * (grasp.grasp[k] - grasp.preshape[k]))
-    }));
-    hand.resize(arm.len(), grasp.grasp);
-    let plan = JointPlan {
-        dt: p.plan_dt,
-        arm,
-        hand,
-    };
-
-    scene.reset(data)?;
-    scene.wam.set_q(data, &start_q);
-    scene
-        .hand
-        .set_posture(&scene.model, data, &grasp.preshape)?;
-    scene.place_object(data, offset[0], offset[1], 0.0);
-    data.forward()?;
+    let plan = &sp.plan;
     let controller = ArmController::new(ArmGains::default());
-
-    let t_closed = (n_reach + n_close) as f64 * p.plan_dt;
-    let mut steps = run_plan(scene, &controller, data, &plan, t_closed, &mut each_step)?;
+    let t_closed = sp.n_closed as f64 * p.plan_dt;
+    let mut steps = run_plan(scene, &controller, data, plan, t_closed, &mut each_step)?;
     let object_in_palm_closed = scene.object_in_palm(data);
     let reference = Vector3::from(grasp.object_in_palm);
     let z0 = scene.object_pose(data).translation.z;
     // Continue the same plan (its clock restarts, so shift it) through lift and hold.
-    let rest = JointPlan {
-        dt: plan.dt,
-        arm: plan.arm[n_reach + n_close - 1..].to_vec(),
-        hand: plan.hand[n_reach + n_close - 1..].to_vec(),
-    };
+    let rest = JointPlan { dt: plan.dt, arm: plan.arm[sp.n_closed - 1..].to_vec(), hand: plan.hand[sp.n_closed - 1..].to_vec() };
     steps += run_plan(scene, &controller, data, &rest, p.lift_time, &mut each_step)?;
     let rel_before_hold = scene.object_in_palm(data);
     let mut hold = rest.clone();

@@ -1,0 +1,19 @@
+#!/usr/bin/env bash
+# Installs what pi2grasp needs on Debian 12 when it is missing, then builds the release binary.
+# Debian packages: libmujoco-dev (MuJoCo 2.2.2, linked by build.rs), libclang1-14 and libclang-common-14-dev
+# (the qhull crate's build), libmujoco-samples (mujoco-simulate, mujoco-testspeed; optional).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+need=()
+for pkg in libmujoco-dev libclang1-14 libclang-common-14-dev libmujoco-samples; do
+  dpkg-query -W -f='${Status}' "$pkg" 2>/dev/null | grep -q "install ok installed" || need+=("$pkg")
+done
+if [ ${#need[@]} -gt 0 ]; then
+  echo "pi2grasp setup: installing ${need[*]}" >&2
+  sudo_cmd=""
+  [ "$(id -u)" -eq 0 ] || sudo_cmd="sudo"
+  $sudo_cmd apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $sudo_cmd apt-get install -y -qq --no-install-recommends "${need[@]}" >&2
+fi
+command -v cargo >/dev/null || { echo "pi2grasp setup: cargo not found; install Rust (rustup) first" >&2; exit 1; }
+cargo build --release --quiet
