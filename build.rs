@@ -21,9 +21,14 @@ fn main() {
         candidates.push(dir);
     }
     candidates.extend(
-        ["/usr/lib/x86_64-linux-gnu", "/usr/lib/aarch64-linux-gnu", "/usr/lib", "/usr/local/lib"]
-            .iter()
-            .map(PathBuf::from),
+        [
+            "/usr/lib/x86_64-linux-gnu",
+            "/usr/lib/aarch64-linux-gnu",
+            "/usr/lib",
+            "/usr/local/lib",
+        ]
+        .iter()
+        .map(PathBuf::from),
     );
 
     match candidates.iter().find(|d| has_lib(d)) {

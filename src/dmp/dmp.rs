@@ -1,0 +1,612 @@
+//! # The discrete, multi-dimensional DMP
+//!
+//! Per dimension `d`, a critically damped spring towards the goal `g_d`, pushed by a learned forcing term:
+//!
+//! ```text
+//! τ ż_d = α_z (β_z (g_d − y_d) − z_d) + f_d(x),     τ ẏ_d = z_d,     τ ẋ = −α_x x   (x(0) = 1, shared)
+//! f_d(x) = (Σ_j ψ_j(x) θ_dj / Σ_j ψ_j(x)) · x · s_d,    s_d = g_d − y0_d   (ForcingScaling::GoalOffset)
+//!                                                        s_d = 1            (ForcingScaling::Unit)
+//! ```
+//!
+//! The `(g − y0)` factor is what makes a DMP generalise to a new goal, but it vanishes when a dimension does not
+//! move (a hand joint that holds still, an orientation component that is zero): such a dimension could never
+//! be shaped. So the scaling is chosen per dimension when the DMP is built or trained: `GoalOffset` where
+//! `|g − y0| ≥ min_amplitude`, `Unit` (no scaling) otherwise. A `Unit` dimension keeps its forcing term when its
+//! goal changes. The choice is stored with the DMP and does not change when the goal is later moved.
+//!
+//! The parameter vector θ handed to optimisers is the weights, dimension-major (`θ = [θ_0,0 … θ_0,B−1, θ_1,0 …]`),
+//! optionally followed by the goal ([`ParamSelection`]).
+//!
+//! ## References
+//! - A. J. Ijspeert, J. Nakanishi, H. Hoffmann, P. Pastor, S. Schaal. *Dynamical movement primitives: learning
+//!   attractor models for motor behaviors.* Neural Computation 25(2):328–373, 2013. doi:10.1162/NECO_a_00393
+//! - E. Theodorou, J. Buchli, S. Schaal. *A generalized path integral control approach to reinforcement
+//!   learning.* JMLR 11:3137–3181, 2010 (the basis vectors `g_t` used by PI²).
+
+use nalgebra::{DMatrix, DVector};
+use serde::{Deserialize, Serialize};
+
+use super::basis::GaussianBasis;
+use super::canonical::CanonicalSystem;
+use super::error::{all_finite, positive, same_size, DmpError};
+use super::trajectory::Trajectory;
+use crate::optim::{ParamBlock, PolicyStructure};
+
+/// The tunables of a DMP, shared by all its dimensions. Defaults follow DFKI's `movement_primitives`
+/// (α_z = 25, β_z = α_z / 4, α_x = −ln 0.01 so that `x(τ) = 0.01`, 10 basis functions).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct DmpParams {
+    /// Spring damping `α_z` (> 0).
+    pub alpha_z: f64,
+    /// Spring stiffness ratio `β_z` (> 0; `α_z / 4` is critical damping).
+    pub beta_z: f64,
+    /// Phase decay `α_x` (> 0).
+    pub alpha_x: f64,
+    /// Basis functions per dimension (≥ 1).
+    pub n_basis: usize,
+    /// Below this `|g − y0|`, a dimension's forcing term is not scaled by `g − y0` (≥ 0).
+    pub min_amplitude: f64,
+    /// Ridge regularisation of the training regression, relative to the mean diagonal of the normal
+    /// equations (≥ 0).
+    pub regularisation: f64,
+}
+
+impl Default for DmpParams {
+    fn default() -> Self {
+        Self {
+            alpha_z: 25.0,
+            beta_z: 6.25,
+            alpha_x: -(0.01f64.ln()),
+            n_basis: 10,
+            min_amplitude: 1e-6,
+            regularisation: 1e-9,
+        }
+    }
+}
+
+impl DmpParams {
+    /// Checks every field, naming the first bad one and its accepted range.
+    pub fn check(&self) -> Result<(), DmpError> {
+        positive("alpha_z", self.alpha_z)?;
+        positive("beta_z", self.beta_z)?;
+        positive("alpha_x", self.alpha_x)?;
+        if self.n_basis == 0 || self.n_basis > 10_000 {
+            return Err(DmpError::InvalidParameter {
+                field: "n_basis",
+                value: self.n_basis.to_string(),
+                expected: "an integer in 1..=10000",
+            });
+        }
+        for (field, v) in [
+            ("min_amplitude", self.min_amplitude),
+            ("regularisation", self.regularisation),
+        ] {
+            if !(v.is_finite() && v >= 0.0) {
+                return Err(DmpError::InvalidParameter {
+                    field,
+                    value: v.to_string(),
+                    expected: "a finite number >= 0",
+                });
+            }
+        }
+        Ok(())
+    }
+
+    fn canonical(&self) -> CanonicalSystem {
+        CanonicalSystem {
+            alpha_x: self.alpha_x,
+        }
+    }
+}
+
+/// How a dimension's forcing term is scaled (see the module documentation).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ForcingScaling {
+    /// Scaled by `g − y0`: the movement's shape stretches with a new goal.
+    GoalOffset,
+    /// Not scaled: for dimensions that do not move between start and goal.
+    Unit,
+}
+
+/// Numerical integration scheme for the transformation systems.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Integrator {
+    /// Explicit Euler (first order).
+    Euler,
+    /// Classical fourth-order Runge–Kutta (the phase is evaluated exactly at the stages).
+    #[default]
+    Rk4,
+}
+
+/// Which parameters an optimiser sees.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ParamSelection {
+    /// The shape parameters θ only (`n_dims · n_basis`).
+    Shape,
+    /// θ followed by the goal (`n_dims · (n_basis + 1)`).
+    ShapeAndGoal,
+}
+
+/// A discrete DMP with `n_dims` transformation systems sharing one phase.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(try_from = "DmpData", into = "DmpData")]
+pub struct Dmp {
+    params: DmpParams,
+    tau: f64,
+    y0: Vec<f64>,
+    goal: Vec<f64>,
+    scaling: Vec<ForcingScaling>,
+    /// Dimension-major weights, `n_dims · n_basis`.
+    weights: Vec<f64>,
+    basis: GaussianBasis,
+}
+
+/// The serialised form of a [`Dmp`]: validated on the way in.
+#[derive(Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct DmpData {
+    params: DmpParams,
+    tau: f64,
+    y0: Vec<f64>,
+    goal: Vec<f64>,
+    scaling: Vec<ForcingScaling>,
+    weights: Vec<Vec<f64>>,
+}
+
+impl From<Dmp> for DmpData {
+    fn from(d: Dmp) -> Self {
+        let b = d.params.n_basis;
+        Self {
+            weights: d.weights.chunks(b).map(<[f64]>::to_vec).collect(),
+            params: d.params,
+            tau: d.tau,
+            y0: d.y0,
+            goal: d.goal,
+            scaling: d.scaling,
+        }
+    }
+}
+
+impl TryFrom<DmpData> for Dmp {
+    type Error = DmpError;
+    fn try_from(d: DmpData) -> Result<Self, DmpError> {
+        let mut dmp = Dmp::new(d.params, &d.y0, &d.goal, d.tau)?;
+        same_size("scaling (one per dimension)", dmp.n_dims(), d.scaling.len())?;
+        same_size(
+            "weights (one row per dimension)",
+            dmp.n_dims(),
+            d.weights.len(),
+        )?;
+        dmp.scaling = d.scaling;
+        let flat: Vec<f64> = d.weights.concat();
+        dmp.set_theta(&flat)?;
+        Ok(dmp)
+    }
+}
+
+/// The residuals of [`Dmp::train`].
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct TrainReport {
+    /// Per dimension, RMS of the forcing-term regression residual.
+    pub forcing_rms: Vec<f64>,
+    /// Per dimension, RMS position error of the trained DMP (RK4 at the demonstration's mean step) against the
+    /// demonstration.
+    pub position_rms: Vec<f64>,
+    /// `position_rms` divided by the dimension's range (`position_rms` itself where the range is zero).
+    pub position_rms_relative: Vec<f64>,
+    /// Per dimension, `|y(T) − g|` of the reproduction.
+    pub end_error: Vec<f64>,
+}
+
+impl Dmp {
+    /// A DMP from `y0` to `goal` with time constant `tau` (s) and zero weights (a pure spring). The forcing
+    /// scaling is chosen per dimension from `|goal − y0|` and `params.min_amplitude`.
+    pub fn new(params: DmpParams, y0: &[f64], goal: &[f64], tau: f64) -> Result<Self, DmpError> {
+        params.check()?;
+        positive("tau", tau)?;
+        if y0.is_empty() {
+            return Err(DmpError::InvalidParameter {
+                field: "y0",
+                value: "[]".into(),
+                expected: "at least one dimension",
+            });
+        }
+        same_size("goal", y0.len(), goal.len())?;
+        all_finite("y0", y0)?;
+        all_finite("goal", goal)?;
+        let scaling = y0
+            .iter()
+            .zip(goal)
+            .map(|(a, b)| {
+                if (b - a).abs() >= params.min_amplitude && (b - a).abs() > 0.0 {
+                    ForcingScaling::GoalOffset
+                } else {
+                    ForcingScaling::Unit
+                }
+            })
+            .collect();
+        Ok(Self {
+            basis: GaussianBasis::new(params.n_basis, &params.canonical()),
+            weights: vec![0.0; y0.len() * params.n_basis],
+            params,
+            tau,
+            y0: y0.to_vec(),
+            goal: goal.to_vec(),
+            scaling,
+        })
+    }
+
+    /// Trains a DMP on a demonstration (at least 2 samples): `τ` = its duration, `y0` / `g` = its first / last
+    /// positions, and per dimension a ridge regression of
+    /// `f_target = τ² ÿ − α_z (β_z (g − y) − τ ẏ)` on the scaled basis activations. Returns the DMP and its
+    /// training residuals.
+    pub fn train(params: DmpParams, demo: &Trajectory) -> Result<(Self, TrainReport), DmpError> {
+        let n = demo.n_steps();
+        if n < 2 {
+            return Err(DmpError::TooFewSamples {
+                required: 2,
+                found: n,
+            });
+        }
+        let mut dmp = Self::new(
+            params,
+            demo.first().as_slice(),
+            demo.last().as_slice(),
+            demo.duration(),
+        )?;
+        let (nd, nb, tau) = (dmp.n_dims(), params.n_basis, dmp.tau);
+        let (az, bz) = (params.alpha_z, params.beta_z);
+        let cs = params.canonical();
+        // Design matrix of the unscaled regressors ψ̄_j(x_t) x_t.
+        let mut a = DMatrix::zeros(n, nb);
+        let mut row = vec![0.0; nb];
+        for t in 0..n {
+            let x = cs.phase(demo.ts[t] - demo.ts[0], tau);
+            dmp.basis.normalised(x, &mut row);
+            for j in 0..nb {
+                a[(t, j)] = row[j] * x;
+            }
+        }
+        let gram = a.transpose() * &a;
+        let mut forcing_rms = Vec::with_capacity(nd);
+        for d in 0..nd {
+            let g = dmp.goal[d];
+            let f = DVector::from_fn(n, |t, _| {
+                tau * tau * demo.ydds[(t, d)]
+                    - az * (bz * (g - demo.ys[(t, d)]) - tau * demo.yds[(t, d)])
+            });
+            let s = dmp.scale(d);
+            let mut lhs = &gram * (s * s);
+            let lambda = params.regularisation * lhs.trace() / nb as f64;
+            for j in 0..nb {
+                lhs[(j, j)] += lambda.max(f64::MIN_POSITIVE);
+            }
+            let rhs = a.transpose() * &f * s;
+            let theta = lhs
+                .cholesky()
+                .ok_or(DmpError::SingularRegression { dim: d })?
+                .solve(&rhs);
+            all_finite("trained weights", theta.as_slice())
+                .map_err(|_| DmpError::SingularRegression { dim: d })?;
+            let resid = &a * &theta * s - &f;
+            forcing_rms.push((resid.norm_squared() / n as f64).sqrt());
+            dmp.weights[d * nb..(d + 1) * nb].copy_from_slice(theta.as_slice());
+        }
+        let dt = demo.duration() / (n - 1) as f64;
+        let repro = dmp.integrate(dt, n, Integrator::Rk4)?;
+        let position_rms: Vec<f64> = repro.rms_error(demo)?.iter().copied().collect();
+        let range = demo.range();
+        let position_rms_relative = position_rms
+            .iter()
+            .zip(range.iter())
+            .map(|(&e, &r)| if r > 0.0 { e / r } else { e })
+            .collect();
+        let end = repro.last();
+        let end_error = (0..nd).map(|d| (end[d] - dmp.goal[d]).abs()).collect();
+        let report = TrainReport {
+            forcing_rms,
+            position_rms,
+            position_rms_relative,
+            end_error,
+        };
+        Ok((dmp, report))
+    }
+
+    /// Number of dimensions.
+    pub fn n_dims(&self) -> usize {
+        self.y0.len()
+    }
+
+    /// Basis functions per dimension.
+    pub fn n_basis(&self) -> usize {
+        self.params.n_basis
+    }
+
+    /// Number of shape parameters, `n_dims · n_basis`.
+    pub fn n_theta(&self) -> usize {
+        self.weights.len()
+    }
+
+    /// The tunables.
+    pub fn params(&self) -> &DmpParams {
+        &self.params
+    }
+
+    /// The basis functions.
+    pub fn basis(&self) -> &GaussianBasis {
+        &self.basis
+    }
+
+    /// The phase system.
+    pub fn canonical(&self) -> CanonicalSystem {
+        self.params.canonical()
+    }
+
+    /// Time constant `τ` (s): the movement's nominal duration.
+    pub fn tau(&self) -> f64 {
+        self.tau
+    }
+
+    /// Sets `τ` (finite, > 0): `τ' = c τ` plays the same movement `c` times slower.
+    pub fn set_tau(&mut self, tau: f64) -> Result<(), DmpError> {
+        self.tau = positive("tau", tau)?;
+        Ok(())
+    }
+
+    /// Start position.
+    pub fn y0(&self) -> &[f64] {
+        &self.y0
+    }
+
+    /// Sets the start position (finite, one value per dimension).
+    pub fn set_y0(&mut self, y0: &[f64]) -> Result<(), DmpError> {
+        same_size("y0", self.n_dims(), y0.len())?;
+        all_finite("y0", y0)?;
+        self.y0.copy_from_slice(y0);
+        Ok(())
+    }
+
+    /// Goal position.
+    pub fn goal(&self) -> &[f64] {
+        &self.goal
+    }
+
+    /// Sets the goal (finite, one value per dimension). `GoalOffset` dimensions stretch their forcing term by
+    /// the new `g − y0`; `Unit` dimensions keep theirs.
+    pub fn set_goal(&mut self, goal: &[f64]) -> Result<(), DmpError> {
+        same_size("goal", self.n_dims(), goal.len())?;
+        all_finite("goal", goal)?;
+        self.goal.copy_from_slice(goal);
+        Ok(())
+    }
+
+    /// The per-dimension forcing scaling.
+    pub fn scaling(&self) -> &[ForcingScaling] {
+        &self.scaling
+    }
+
+    /// Overrides the per-dimension forcing scaling (one entry per dimension). Weights are not rescaled.
+    pub fn set_scaling(&mut self, scaling: &[ForcingScaling]) -> Result<(), DmpError> {
+        same_size("scaling", self.n_dims(), scaling.len())?;
+        self.scaling.copy_from_slice(scaling);
+        Ok(())
+    }
+
+    /// The shape parameters θ, dimension-major.
+    pub fn theta(&self) -> &[f64] {
+        &self.weights
+    }
+
+    /// Sets θ (finite, `n_theta` values, dimension-major).
+    pub fn set_theta(&mut self, theta: &[f64]) -> Result<(), DmpError> {
+        same_size("theta", self.n_theta(), theta.len())?;
+        all_finite("theta", theta)?;
+        self.weights.copy_from_slice(theta);
+        Ok(())
+    }
+
+    /// The parameters an optimiser sees under `sel`.
+    pub fn params_vector(&self, sel: ParamSelection) -> Vec<f64> {
+        let mut v = self.weights.clone();
+        if sel == ParamSelection::ShapeAndGoal {
+            v.extend_from_slice(&self.goal);
+        }
+        v
+    }
+
+    /// Number of parameters under `sel`.
+    pub fn n_params(&self, sel: ParamSelection) -> usize {
+        match sel {
+            ParamSelection::Shape => self.n_theta(),
+            ParamSelection::ShapeAndGoal => self.n_theta() + self.n_dims(),
+        }
+    }
+
+    /// Sets the parameters selected by `sel` from `v` (as laid out by [`params_vector`](Self::params_vector)).
+    pub fn set_params_vector(&mut self, sel: ParamSelection, v: &[f64]) -> Result<(), DmpError> {
+        same_size("parameter vector", self.n_params(sel), v.len())?;
+        let nt = self.n_theta();
+        self.set_theta(&v[..nt])?;
+        if sel == ParamSelection::ShapeAndGoal {
+            self.set_goal(&v[nt..])?;
+        }
+        Ok(())
+    }
+
+    /// A copy with the parameters selected by `sel` replaced: what a roll-out integrates.
+    pub fn with_params(&self, sel: ParamSelection, v: &[f64]) -> Result<Self, DmpError> {
+        let mut d = self.clone();
+        d.set_params_vector(sel, v)?;
+        Ok(d)
+    }
+
+    #[inline]
+    fn scale(&self, d: usize) -> f64 {
+        match self.scaling[d] {
+            ForcingScaling::GoalOffset => self.goal[d] - self.y0[d],
+            ForcingScaling::Unit => 1.0,
+        }
+    }
+
+    /// Forcing terms `f_d(x)` of all dimensions at phase `x`, into `out`; `psi` is scratch of length `n_basis`.
+    fn forcing_into(&self, x: f64, psi: &mut [f64], out: &mut [f64]) {
+        self.basis.normalised(x, psi);
+        let nb = self.params.n_basis;
+        for (d, o) in out.iter_mut().enumerate() {
+            let w = &self.weights[d * nb..(d + 1) * nb];
+            let dot: f64 = w.iter().zip(psi.iter()).map(|(a, b)| a * b).sum();
+            *o = dot * x * self.scale(d);
+        }
+    }
+
+    /// Integrates `n_steps ≥ 1` samples at step `dt` (finite, > 0) from rest at `y0`: sample `k` is at time
+    /// `k·dt`. Returns times, positions, velocities and accelerations (rows = time steps).
+    pub fn integrate(
+        &self,
+        dt: f64,
+        n_steps: usize,
+        integrator: Integrator,
+    ) -> Result<Trajectory, DmpError> {
+        positive("dt", dt)?;
+        if n_steps == 0 {
+            return Err(DmpError::TooFewSamples {
+                required: 1,
+                found: 0,
+            });
+        }
+        let nd = self.n_dims();
+        let (az, bz, tau) = (self.params.alpha_z, self.params.beta_z, self.tau);
+        let cs = self.canonical();
+        let mut psi = vec![0.0; self.params.n_basis];
+        let (mut f0, mut fh, mut f1) = (vec![0.0; nd], vec![0.0; nd], vec![0.0; nd]);
+        let mut y = self.y0.clone();
+        let mut z = vec![0.0; nd];
+        let mut ys = DMatrix::zeros(n_steps, nd);
+        let mut yds = DMatrix::zeros(n_steps, nd);
+        let mut ydds = DMatrix::zeros(n_steps, nd);
+        let g = &self.goal;
+        let zdot = |d: usize, y: f64, z: f64, f: f64| (az * (bz * (g[d] - y) - z) + f) / tau;
+        self.forcing_into(cs.phase(0.0, tau), &mut psi, &mut f0);
+        for k in 0..n_steps {
+            let t = k as f64 * dt;
+            for d in 0..nd {
+                ys[(k, d)] = y[d];
+                yds[(k, d)] = z[d] / tau;
+                ydds[(k, d)] = zdot(d, y[d], z[d], f0[d]) / tau;
+            }
+            if k + 1 == n_steps {
+                break;
+            }
+            self.forcing_into(cs.phase((k + 1) as f64 * dt, tau), &mut psi, &mut f1);
+            match integrator {
+                Integrator::Euler => {
+                    for d in 0..nd {
+                        let zd = zdot(d, y[d], z[d], f0[d]);
+                        y[d] += dt * z[d] / tau;
+                        z[d] += dt * zd;
+                    }
+                }
+                Integrator::Rk4 => {
+                    self.forcing_into(cs.phase(t + 0.5 * dt, tau), &mut psi, &mut fh);
+                    for d in 0..nd {
+                        let (y0, z0) = (y[d], z[d]);
+                        let (k1y, k1z) = (z0 / tau, zdot(d, y0, z0, f0[d]));
+                        let (y1, z1) = (y0 + 0.5 * dt * k1y, z0 + 0.5 * dt * k1z);
+                        let (k2y, k2z) = (z1 / tau, zdot(d, y1, z1, fh[d]));
+                        let (y2, z2) = (y0 + 0.5 * dt * k2y, z0 + 0.5 * dt * k2z);
+                        let (k3y, k3z) = (z2 / tau, zdot(d, y2, z2, fh[d]));
+                        let (y3, z3) = (y0 + dt * k3y, z0 + dt * k3z);
+                        let (k4y, k4z) = (z3 / tau, zdot(d, y3, z3, f1[d]));
+                        y[d] = y0 + dt / 6.0 * (k1y + 2.0 * k2y + 2.0 * k3y + k4y);
+                        z[d] = z0 + dt / 6.0 * (k1z + 2.0 * k2z + 2.0 * k3z + k4z);
+                    }
+                }
+            }
+            std::mem::swap(&mut f0, &mut f1);
+        }
+        let ts = DVector::from_fn(n_steps, |k, _| k as f64 * dt);
+        Ok(Trajectory { ts, ys, yds, ydds })
+    }
+
+    /// Integrates over `[0, duration]` at step `dt`: `round(duration / dt) + 1` samples.
+    pub fn integrate_for(
+        &self,
+        dt: f64,
+        duration: f64,
+        integrator: Integrator,
+    ) -> Result<Trajectory, DmpError> {
+        positive("dt", dt)?;
+        if !(duration.is_finite() && duration >= 0.0 && duration / dt < 1e8) {
+            return Err(DmpError::InvalidParameter {
+                field: "duration",
+                value: duration.to_string(),
+                expected: "a finite duration >= 0 giving at most 1e8 samples",
+            });
+        }
+        self.integrate(dt, (duration / dt).round() as usize + 1, integrator)
+    }
+
+    /// What PI² needs to know about this policy, for roll-outs sampled at `k·dt`, `k < n_steps`: one parameter
+    /// block per dimension whose time-step rows are the basis vectors
+    /// `[g_t]_j = ψ_j(x_t) x_t s_d / Σ_k ψ_k(x_t)` and the raw activations `ψ_j(x_t)`. Under
+    /// [`ParamSelection::ShapeAndGoal`] the goal parameters belong to no block (PI² then updates them from the
+    /// whole-trajectory costs).
+    pub fn policy_structure(
+        &self,
+        sel: ParamSelection,
+        dt: f64,
+        n_steps: usize,
+    ) -> Result<PolicyStructure, DmpError> {
+        positive("dt", dt)?;
+        if n_steps == 0 {
+            return Err(DmpError::TooFewSamples {
+                required: 1,
+                found: 0,
+            });
+        }
+        let nb = self.params.n_basis;
+        let cs = self.canonical();
+        let mut raw = DMatrix::zeros(n_steps, nb);
+        let mut normalised = DMatrix::zeros(n_steps, nb);
+        let mut psi = vec![0.0; nb];
+        for t in 0..n_steps {
+            let x = cs.phase(t as f64 * dt, self.tau);
+            self.basis.activations(x, &mut psi);
+            for j in 0..nb {
+                raw[(t, j)] = psi[j];
+            }
+            self.basis.normalised(x, &mut psi);
+            for j in 0..nb {
+                normalised[(t, j)] = psi[j] * x;
+            }
+        }
+        let blocks = (0..self.n_dims())
+            .map(|d| ParamBlock {
+                offset: d * nb,
+                basis_vectors: &normalised * self.scale(d),
+                activations: raw.clone(),
+            })
+            .collect();
+        PolicyStructure::new(self.n_params(sel), n_steps, blocks).map_err(|e| {
+            DmpError::InvalidParameter {
+                field: "policy structure",
+                value: e.to_string(),
+                expected: "consistent parameter blocks",
+            }
+        })
+    }
+
+    /// Serialises to JSON (weights as one array per dimension).
+    pub fn to_json(&self) -> Result<String, DmpError> {
+        Ok(serde_json::to_string_pretty(self)?)
+    }
+
+    /// Deserialises from JSON, validating every field.
+    pub fn from_json(s: &str) -> Result<Self, DmpError> {
+        Ok(serde_json::from_str(s)?)
+    }
+}

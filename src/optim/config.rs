@@ -1,0 +1,183 @@
+//! # Optimiser configuration
+//!
+//! One plain, serde-deserialisable struct holds every tunable of an update rule, so an experiment file can
+//! choose PI² or PI^BB, with or without covariance adaptation. Unknown fields are rejected, and
+//! [`OptimizerConfig::check`] names the first bad field with its accepted range.
+//!
+//! ```
+//! use pi2grasp::optim::{OptimizerConfig, UpdateRule};
+//! let c: OptimizerConfig = serde_json::from_str(
+//!     r#"{"rule": "pibb", "n_rollouts": 10, "covariance": {"kind": "decay", "factor": 0.99}}"#,
+//! ).unwrap();
+//! assert_eq!(c.rule, UpdateRule::PiBB);
+//! assert_eq!(c.eliteness, 10.0); // the default
+//! c.check().unwrap();
+//! ```
+//!
+//! ## Ties
+//!
+//! When all roll-outs of an update (or of one PI² time step) have the same cost — common with a boolean cost,
+//! when all `K` grasps succeed or all fail — `exp(−h (S − min S)/(max S − min S))` is undefined.
+//! [`TiePolicy::Uniform`] gives every roll-out the weight `1/K`, as the USC-CLMC C++ reference implementation
+//! does by clamping the denominator; the mean then moves to the mean of the samples (a random step of size
+//! ≈ σ/√K). [`TiePolicy::Skip`] leaves the mean unchanged instead (for PI², that time step contributes no
+//! update), and leaves the covariance to its decay only. Costs tie when `max − min ≤ 1e-12 · max(|min|, |max|)`.
+
+use serde::{Deserialize, Serialize};
+
+use super::error::ConfigError;
+
+/// Which parameter update.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub enum UpdateRule {
+    /// PI² (Theodorou, Buchli, Schaal 2010): per-time-step cost-to-go, projection, temporal averaging.
+    #[default]
+    #[serde(rename = "pi2")]
+    Pi2,
+    /// PI^BB (Stulp & Sigaud 2012): reward-weighted averaging of whole parameter vectors.
+    #[serde(rename = "pibb")]
+    PiBB,
+}
+
+/// What to do when all costs are equal (see the module documentation).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum TiePolicy {
+    /// Uniform weights `1/K` (the C++ reference implementation).
+    #[default]
+    Uniform,
+    /// No mean update.
+    Skip,
+}
+
+/// How the exploration covariance changes after each update.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum CovarianceUpdate {
+    /// Σ stays as it is.
+    #[default]
+    Constant,
+    /// `Σ ← factor² Σ`: `factor` multiplies the standard deviation (e.g. 0.99), in `(0, 1]`.
+    Decay {
+        /// Factor on σ per update.
+        factor: f64,
+    },
+    /// Covariance matrix adaptation from the weighted samples (PI²-CMA, PI^BB-CMA).
+    Adaptation {
+        /// Low-pass rate `λ ∈ (0, 1]` (1 = replace Σ by the estimate).
+        learning_rate: f64,
+        /// Lower bound on the variances relative to the initial ones (finite, ≥ 0).
+        lower_bound: f64,
+        /// Estimate only the diagonal.
+        #[serde(default)]
+        diagonal_only: bool,
+    },
+}
+
+/// Every tunable of an update rule. Defaults: PI², `K = 20` roll-outs (the paper), `h = 10`, uniform weights on
+/// ties, no reuse, no control cost, constant covariance.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct OptimizerConfig {
+    /// The update rule.
+    pub rule: UpdateRule,
+    /// `K`, new exploration roll-outs per update (≥ 2).
+    pub n_rollouts: usize,
+    /// `h` in `exp(−h (S − min S)/(max S − min S))` (finite, > 0).
+    pub eliteness: f64,
+    /// Weights when all costs are equal.
+    pub ties: TiePolicy,
+    /// Number of the previous update's best roll-outs re-executed (with a fresh random stream) and included in
+    /// the next update (`0..=n_rollouts`). They are re-executed, never reused with their old costs, so that a
+    /// lucky draw of the uncertainty is not kept.
+    pub n_reuse: usize,
+    /// `r` of the control cost `½ (θ + M ε)ᵀ R (θ + M ε)`, `R = r I` (finite, ≥ 0). PI² adds it at every time
+    /// step as in Theodorou et al. 2010; PI^BB adds `½ r |θ + ε|²` once per roll-out.
+    pub control_cost: f64,
+    /// Covariance after each update.
+    pub covariance: CovarianceUpdate,
+}
+
+impl Default for OptimizerConfig {
+    fn default() -> Self {
+        Self {
+            rule: UpdateRule::Pi2,
+            n_rollouts: 20,
+            eliteness: 10.0,
+            ties: TiePolicy::Uniform,
+            n_reuse: 0,
+            control_cost: 0.0,
+            covariance: CovarianceUpdate::Constant,
+        }
+    }
+}
+
+/// Upper limit on the roll-outs of one update (keeps the per-roll-out random streams distinct).
+pub const MAX_ROLLOUTS: usize = 1 << 20;
+
+impl OptimizerConfig {
+    /// Checks every field, naming the first bad one and its accepted range.
+    pub fn check(&self) -> Result<(), ConfigError> {
+        if !(2..=MAX_ROLLOUTS / 2).contains(&self.n_rollouts) {
+            return Err(ConfigError::new(
+                "n_rollouts",
+                self.n_rollouts,
+                "an integer in 2..=524288",
+            ));
+        }
+        if !(self.eliteness.is_finite() && self.eliteness > 0.0) {
+            return Err(ConfigError::new(
+                "eliteness",
+                self.eliteness,
+                "a finite number > 0",
+            ));
+        }
+        if self.n_reuse > self.n_rollouts {
+            return Err(ConfigError::new(
+                "n_reuse",
+                self.n_reuse,
+                "an integer in 0..=n_rollouts",
+            ));
+        }
+        if !(self.control_cost.is_finite() && self.control_cost >= 0.0) {
+            return Err(ConfigError::new(
+                "control_cost",
+                self.control_cost,
+                "a finite number >= 0",
+            ));
+        }
+        match self.covariance {
+            CovarianceUpdate::Constant => {}
+            CovarianceUpdate::Decay { factor } => {
+                if !(factor > 0.0 && factor <= 1.0) {
+                    return Err(ConfigError::new(
+                        "covariance.factor",
+                        factor,
+                        "a number in (0, 1]",
+                    ));
+                }
+            }
+            CovarianceUpdate::Adaptation {
+                learning_rate,
+                lower_bound,
+                ..
+            } => {
+                if !(learning_rate > 0.0 && learning_rate <= 1.0) {
+                    return Err(ConfigError::new(
+                        "covariance.learning_rate",
+                        learning_rate,
+                        "a number in (0, 1]",
+                    ));
+                }
+                if !(lower_bound.is_finite() && lower_bound >= 0.0) {
+                    return Err(ConfigError::new(
+                        "covariance.lower_bound",
+                        lower_bound,
+                        "a finite number >= 0",
+                    ));
+                }
+            }
+        }
+        Ok(())
+    }
+}

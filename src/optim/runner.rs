@@ -1,0 +1,293 @@
+//! # The learning loop
+//!
+//! A [`Runner`] owns the loop around an [`Optimizer`]: evaluate the mean (update 0 = before learning), then
+//! per update sample `K` (+ reused) parameter vectors, roll them out, update, and evaluate the new mean on the
+//! task's `E` fixed conditions. Every roll-out goes through one parallel choke point (a rayon `par_iter`), each
+//! with its own random stream, so results do not depend on the number of threads. After every evaluation the
+//! observers see an [`UpdateReport`] and the optimiser state (a complete checkpoint); the loop then stops on the
+//! maximum number of updates, a stop flag (e.g. set by Ctrl-C) or a target predicate on the report.
+//!
+//! ## References
+//! - argmin's `Executor` (a runner owns the loop, a solver does one step, observers watch).
+//! - F. Stulp, E. Theodorou, J. Buchli, S. Schaal. *Learning to grasp under uncertainty.* ICRA 2011 (noise-free
+//!   evaluation on a fixed set after each update). doi:10.1109/ICRA.2011.5979644
+
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
+
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+use super::config::UpdateRule;
+use super::error::{same_size, ConfigError, OptimError};
+use super::observer::Observer;
+use super::optimizer::Optimizer;
+use super::structure::PolicyStructure;
+use super::task::{Cost, RolloutCtx, RolloutKind, Task};
+
+/// One roll-out as reported to observers.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct RolloutRecord<O> {
+    /// Exploration, reuse or evaluation.
+    pub kind: RolloutKind,
+    /// Index within its kind.
+    pub index: usize,
+    /// The parameters rolled out (empty for evaluation roll-outs: they used the report's `mean`).
+    pub theta: Vec<f64>,
+    /// What the task returned.
+    pub outcome: O,
+    /// Its cost.
+    pub cost: Cost,
+}
+
+/// What observers see after every evaluation.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct UpdateReport<O> {
+    /// Updates applied to the mean (0 = before learning: only the evaluation has run).
+    pub update: usize,
+    /// Cumulative exploration roll-outs.
+    pub n_rollouts: usize,
+    /// The mean θ that was evaluated.
+    pub mean: Vec<f64>,
+    /// Diagonal of the exploration covariance for the next update.
+    pub covariance_diagonal: Vec<f64>,
+    /// The exploration (and re-executed) roll-outs of this update (empty for update 0).
+    pub exploration: Vec<RolloutRecord<O>>,
+    /// The `E` noise-free evaluation roll-outs of `mean`.
+    pub evaluation: Vec<RolloutRecord<O>>,
+}
+
+impl<O> UpdateReport<O> {
+    /// Mean total cost of the evaluation roll-outs (NaN if there are none).
+    pub fn mean_evaluation_cost(&self) -> f64 {
+        mean_cost(&self.evaluation)
+    }
+
+    /// Mean total cost of the exploration roll-outs (NaN if there are none).
+    pub fn mean_exploration_cost(&self) -> f64 {
+        mean_cost(&self.exploration)
+    }
+}
+
+fn mean_cost<O>(r: &[RolloutRecord<O>]) -> f64 {
+    r.iter().map(|r| r.cost.total()).sum::<f64>() / r.len() as f64
+}
+
+/// Why [`Runner::run`] returned.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum StopReason {
+    /// The maximum number of updates is reached.
+    MaxUpdates,
+    /// The stop flag was set.
+    Stopped,
+    /// The target predicate held.
+    Target,
+}
+
+type TargetFn<'a, O> = Box<dyn FnMut(&UpdateReport<O>) -> bool + 'a>;
+
+/// The loop around an [`Optimizer`] (see the module documentation).
+pub struct Runner<'a, T: Task> {
+    task: &'a T,
+    optimizer: Optimizer,
+    structure: Option<PolicyStructure>,
+    max_updates: usize,
+    stop: Option<Arc<AtomicBool>>,
+    target: Option<TargetFn<'a, T::Outcome>>,
+    observers: Vec<Box<dyn Observer<T::Outcome> + 'a>>,
+}
+
+impl<'a, T: Task> Runner<'a, T> {
+    /// A runner for `task` starting from (or resuming) `optimizer`, by default for 100 updates.
+    pub fn new(task: &'a T, optimizer: Optimizer) -> Self {
+        Self {
+            task,
+            optimizer,
+            structure: None,
+            max_updates: 100,
+            stop: None,
+            target: None,
+            observers: Vec::new(),
+        }
+    }
+
+    /// The policy structure PI² projects onto (required for [`UpdateRule::Pi2`]).
+    pub fn policy_structure(mut self, s: PolicyStructure) -> Self {
+        self.structure = Some(s);
+        self
+    }
+
+    /// Stop when the optimiser has applied `n` updates in total (counting those before a resume).
+    pub fn max_updates(mut self, n: usize) -> Self {
+        self.max_updates = n;
+        self
+    }
+
+    /// A flag checked between updates; setting it (e.g. from a Ctrl-C handler) ends the run cleanly.
+    pub fn stop_flag(mut self, flag: Arc<AtomicBool>) -> Self {
+        self.stop = Some(flag);
+        self
+    }
+
+    /// Stop as soon as `f` holds for a report (e.g. evaluation success rate 1).
+    pub fn target(mut self, f: impl FnMut(&UpdateReport<T::Outcome>) -> bool + 'a) -> Self {
+        self.target = Some(Box::new(f));
+        self
+    }
+
+    /// Adds an observer, called after every evaluation in the order added.
+    pub fn observer(mut self, o: impl Observer<T::Outcome> + 'a) -> Self {
+        self.observers.push(Box::new(o));
+        self
+    }
+
+    /// The optimiser (its state after the last completed update).
+    pub fn optimizer(&self) -> &Optimizer {
+        &self.optimizer
+    }
+
+    /// Gives the optimiser back.
+    pub fn into_optimizer(self) -> Optimizer {
+        self.optimizer
+    }
+
+    /// Runs until a stop condition; returns why it stopped. The optimiser state stays consistent after an
+    /// error (the failed update is not applied).
+    pub fn run(&mut self) -> Result<StopReason, OptimError> {
+        let n_eval = self.task.n_evaluations();
+        if n_eval >= 1 << 24 {
+            return Err(ConfigError::new("n_evaluations", n_eval, "fewer than 2^24").into());
+        }
+        if self.optimizer.config().rule == UpdateRule::Pi2 && self.structure.is_none() {
+            return Err(OptimError::MissingPolicyStructure);
+        }
+        if let Some(s) = &self.structure {
+            same_size(
+                "policy structure parameters",
+                self.optimizer.n_params(),
+                s.n_params(),
+            )?;
+        }
+        let mut exploration = Vec::new();
+        loop {
+            if !self.optimizer.is_evaluated() {
+                let report = self.evaluate(std::mem::take(&mut exploration))?;
+                self.optimizer.set_evaluated();
+                for o in &mut self.observers {
+                    o.observe(&report, &self.optimizer)
+                        .map_err(OptimError::Observer)?;
+                }
+                if let Some(t) = &mut self.target {
+                    if t(&report) {
+                        return Ok(StopReason::Target);
+                    }
+                }
+            }
+            if self.optimizer.update_index() >= self.max_updates {
+                return Ok(StopReason::MaxUpdates);
+            }
+            if self.stop.as_ref().is_some_and(|f| f.load(Ordering::SeqCst)) {
+                return Ok(StopReason::Stopped);
+            }
+            exploration = self.explore_and_update()?;
+        }
+    }
+
+    fn explore_and_update(&mut self) -> Result<Vec<RolloutRecord<T::Outcome>>, OptimError> {
+        let mut next = self.optimizer.clone();
+        let samples = next.sample();
+        let update = next.update_index() + 1;
+        let jobs: Vec<Job<'_>> = samples
+            .iter()
+            .map(|s| Job {
+                theta: &s.theta,
+                kind: s.kind,
+                index: s.index,
+            })
+            .collect();
+        let results = rollout_all(self.task, next.seed(), update, &jobs)?;
+        let thetas: Vec<Vec<f64>> = samples.iter().map(|s| s.theta.clone()).collect();
+        let costs: Vec<Cost> = results.iter().map(|(_, c)| c.clone()).collect();
+        next.update(&thetas, &costs, self.structure.as_ref())?;
+        self.optimizer = next;
+        Ok(samples
+            .into_iter()
+            .zip(results)
+            .map(|(s, (outcome, cost))| RolloutRecord {
+                kind: s.kind,
+                index: s.index,
+                theta: s.theta,
+                outcome,
+                cost,
+            })
+            .collect())
+    }
+
+    fn evaluate(
+        &self,
+        exploration: Vec<RolloutRecord<T::Outcome>>,
+    ) -> Result<UpdateReport<T::Outcome>, OptimError> {
+        let o = &self.optimizer;
+        let jobs: Vec<Job<'_>> = (0..self.task.n_evaluations())
+            .map(|e| Job {
+                theta: o.mean(),
+                kind: RolloutKind::Evaluation,
+                index: e,
+            })
+            .collect();
+        let results = rollout_all(self.task, o.seed(), o.update_index(), &jobs)?;
+        Ok(UpdateReport {
+            update: o.update_index(),
+            n_rollouts: o.n_rollouts(),
+            mean: o.mean().to_vec(),
+            covariance_diagonal: o.covariance().diagonal_entries(),
+            exploration,
+            evaluation: results
+                .into_iter()
+                .enumerate()
+                .map(|(e, (outcome, cost))| RolloutRecord {
+                    kind: RolloutKind::Evaluation,
+                    index: e,
+                    theta: Vec::new(),
+                    outcome,
+                    cost,
+                })
+                .collect(),
+        })
+    }
+}
+
+struct Job<'a> {
+    theta: &'a [f64],
+    kind: RolloutKind,
+    index: usize,
+}
+
+/// The one parallel choke point: every roll-out of a session runs here, each with its own stream.
+fn rollout_all<T: Task>(
+    task: &T,
+    seed: u64,
+    update: usize,
+    jobs: &[Job<'_>],
+) -> Result<Vec<(T::Outcome, Cost)>, OptimError> {
+    let results: Vec<(T::Outcome, Cost)> = jobs
+        .par_iter()
+        .map(|j| {
+            let ctx = RolloutCtx::new(seed, update, j.kind, j.index);
+            let outcome = task.rollout(j.theta, &ctx);
+            let cost = task.cost(&outcome);
+            (outcome, cost)
+        })
+        .collect();
+    for (j, (_, c)) in jobs.iter().zip(&results) {
+        if !c.is_finite() {
+            return Err(OptimError::NonFiniteCost {
+                update,
+                kind: j.kind.as_str(),
+                index: j.index,
+            });
+        }
+    }
+    Ok(results)
+}
