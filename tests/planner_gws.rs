@@ -163,6 +163,32 @@ fn irregular_simplex_inradius_and_volume() {
 }
 
 #[test]
+fn unmerged_and_merged_qhull_runs_agree() {
+    // ≤ 256 points go through Qhull without merging (`Q0`), larger sets with merging: the same
+    // hull given as 24 wrenches and as those 24 repeated 11 times (264 points) must agree.
+    let w = contact_wrenches(&three_on_circle(0.05, 0.5), &origin_frame(0.05), 8)
+        .unwrap()
+        .concat();
+    let repeated: Vec<_> = (0..11).flat_map(|_| w.iter().copied()).collect();
+    let (a, b) = (
+        quality_of_wrenches(&w).unwrap(),
+        quality_of_wrenches(&repeated).unwrap(),
+    );
+    assert!(
+        rel_close(a.epsilon, b.epsilon, 1e-9),
+        "{} {}",
+        a.epsilon,
+        b.epsilon
+    );
+    assert!(
+        rel_close(a.volume, b.volume, 1e-9),
+        "{} {}",
+        a.volume,
+        b.volume
+    );
+}
+
+#[test]
 fn origin_outside_or_on_the_boundary_gives_zero_epsilon_but_volume() {
     // [0.5, 2.5] × [−1, 1]^5: origin outside; [0, 2] × [−1, 1]^5: origin on a facet.
     for lo0 in [0.5, 0.0] {
@@ -404,6 +430,10 @@ fn cube_face_centres_vs_tetrahedral_friction_grasp() {
     let q = l1(&tetrahedral(0.04, 0.5), &frame);
     assert!(q.force_closure && q.epsilon > 0.0 && q.volume > 0.0);
     assert_eq!(q.n_wrenches, 32);
+    println!(
+        "tetrahedral, mu = 0.5: eps = {:.6}, volume = {:.6e}",
+        q.epsilon, q.volume
+    );
     // Frictionless, the same four cannot resist any torque.
     let q = l1(&tetrahedral(0.04, 0.0), &frame);
     assert!(!q.force_closure);
