@@ -3,5 +3,5 @@
 set -euo pipefail
 here="$(cd "$(dirname "$0")/.." && pwd)"
 bash "$here/scripts/setup.sh"
-if [ $# -eq 0 ]; then set -- grasp; fi
+if [ $# -eq 0 ]; then set -- learn; fi
 exec "$here/target/release/pi2grasp" "$@"

@@ -13,7 +13,9 @@ use std::time::Instant;
 use anyhow::{Context, Result};
 use clap::Args;
 
-use pi2grasp::grasp::scripted::{execute_script, plan_script, scripted_grasp, setup_script, ScriptParams};
+use pi2grasp::grasp::scripted::{
+    execute_script, plan_script, scripted_grasp, setup_script, ScriptParams,
+};
 use pi2grasp::grasp::GraspDefinition;
 use pi2grasp::mujoco::Data;
 use pi2grasp::robot::Ik;
@@ -40,9 +42,15 @@ fn median(mut v: Vec<f64>) -> f64 {
 
 /// Runs the benchmark.
 pub fn run(a: BenchArgs) -> Result<()> {
-    let scene = Scene::load(&a.model).with_context(|| format!("loading scene {}", a.model.display()))?;
+    let scene =
+        Scene::load(&a.model).with_context(|| format!("loading scene {}", a.model.display()))?;
     let mut data = scene.new_data()?;
-    let mut ik = Ik::new(scene.model.clone(), scene.wam.clone(), scene.hand.palm_site, scene.wam.q(&data))?;
+    let mut ik = Ik::new(
+        scene.model.clone(),
+        scene.wam.clone(),
+        scene.hand.palm_site,
+        scene.reach_posture(),
+    )?;
     let grasp = GraspDefinition::cylinder_power_grasp();
     let params = ScriptParams::default();
     let sp = plan_script(&scene, &mut ik, &grasp, &params)?;
@@ -54,7 +62,10 @@ pub fn run(a: BenchArgs) -> Result<()> {
     let start = Data::new(scene.model.clone())?;
     let mut start = start;
     start.copy_from(&data)?;
-    let steps = execute_script(&scene, &mut data, &grasp, &params, &sp, |d| controls.extend_from_slice(d.ctrl()))?.steps;
+    let steps = execute_script(&scene, &mut data, &grasp, &params, &sp, |d| {
+        controls.extend_from_slice(d.ctrl())
+    })?
+    .steps;
 
     let (mut raw, mut harness, mut rollout) = (Vec::new(), Vec::new(), Vec::new());
     for _ in 0..a.rounds {
@@ -72,7 +83,15 @@ pub fn run(a: BenchArgs) -> Result<()> {
         harness.push(n as f64 / t.elapsed().as_secs_f64());
 
         let t = Instant::now();
-        scripted_grasp(&scene, &mut ik, &mut data, &grasp, &params, [0.0, 0.0], |_| {})?;
+        scripted_grasp(
+            &scene,
+            &mut ik,
+            &mut data,
+            &grasp,
+            &params,
+            [0.0, 0.0],
+            |_| {},
+        )?;
         rollout.push(t.elapsed().as_secs_f64() * 1e3);
     }
     let raw = median(raw);
@@ -89,7 +108,8 @@ pub fn run(a: BenchArgs) -> Result<()> {
     let path = a.out.join("bench.csv");
     let tmp = a.out.join(".bench.csv.tmp");
     {
-        let mut f = std::fs::File::create(&tmp).with_context(|| format!("writing {}", tmp.display()))?;
+        let mut f =
+            std::fs::File::create(&tmp).with_context(|| format!("writing {}", tmp.display()))?;
         writeln!(f, "metric,value")?;
         for (k, v) in rows {
             writeln!(f, "{k},{v}")?;

@@ -35,12 +35,11 @@ pub fn run(a: GraspArgs) -> Result<()> {
     let scene =
         Scene::load(&a.model).with_context(|| format!("loading scene {}", a.model.display()))?;
     let mut data = scene.new_data()?;
-    let posture = scene.wam.q(&data);
     let mut ik = Ik::new(
         scene.model.clone(),
         scene.wam.clone(),
         scene.hand.palm_site,
-        posture,
+        scene.reach_posture(),
     )?;
     let grasp = GraspDefinition::cylinder_power_grasp();
     let out = scripted_grasp(

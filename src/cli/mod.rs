@@ -1,7 +1,9 @@
 //! Subcommands, one file each. Usage errors exit 2 (clap), run-time errors exit 1 (main).
 
 mod bench;
+mod eval;
 mod grasp;
+mod learn;
 
 use anyhow::Result;
 use clap::{Parser, Subcommand};
@@ -20,10 +22,10 @@ pub struct Cli {
 
 #[derive(Debug, Subcommand)]
 enum Command {
-    /// Run a PI² learning session (the paper's Sec. V-A/B). Not yet available: see the README's status.
-    Learn,
-    /// Evaluate a saved policy on sampled object positions. Not yet available.
-    Eval,
+    /// Run a PI² learning session (the paper's Sec. V-A/B): writes DIR/learning_curve.csv, policies, checkpoint.
+    Learn(learn::LearnArgs),
+    /// Evaluate a saved policy on sampled object positions: writes DIR/eval.csv.
+    Eval(eval::EvalArgs),
     /// Measure simulation speed: writes DIR/bench.csv.
     Bench(bench::BenchArgs),
     /// Plan grasps for an object with grasp-wrench-space quality. Not yet available.
@@ -56,7 +58,9 @@ pub fn run(cli: Cli) -> Result<()> {
     match cli.command {
         Command::Bench(a) => bench::run(a),
         Command::Grasp(a) => grasp::run(a),
-        Command::Learn | Command::Eval | Command::Plan | Command::Reproduce | Command::Plot => {
+        Command::Learn(a) => learn::run(a),
+        Command::Eval(a) => eval::run(a),
+        Command::Plan | Command::Reproduce | Command::Plot => {
             anyhow::bail!("this subcommand is not implemented yet in this version of pi2grasp (see README, Status)")
         }
     }

@@ -74,16 +74,16 @@ pub struct GraspDefinition {
 
 impl GraspDefinition {
     /// A hand-made power grasp at the centre of the upright cylinder (radius 3.5 cm), approached
-    /// horizontally along the world x axis, the palm's x axis vertical, so that F1 closes above the centre
+    /// horizontally along the world x axis, the palm x axis pointing down, so that F1 closes above the centre
     /// and F2 below it while F3 opposes them — the grasp GraspIt! gave the paper (Sec. V-A).
     ///
     /// The palm stops 5 mm short of the surface; closing pulls the cylinder onto the palm.
     pub fn cylinder_power_grasp() -> GraspDefinition {
         const RADIUS: f64 = 0.035;
         const GAP: f64 = 0.005;
-        // Columns: palm x = up, palm y = −x_obj × ..., palm z = approach (+x of the object frame).
+        // Columns: palm x = down (so F1, at palm −x, is the upper finger), palm y = +y, palm z = approach (+x).
         let rot = Rotation3::from_matrix_unchecked(Matrix3::new(
-            0.0, 0.0, 1.0, 0.0, -1.0, 0.0, 1.0, 0.0, 0.0,
+            0.0, 0.0, 1.0, 0.0, 1.0, 0.0, -1.0, 0.0, 0.0,
         ));
         let palm = Isometry3::from_parts(
             Translation3::from(Vector3::new(-(RADIUS + GAP), 0.0, 0.0)),
@@ -93,7 +93,7 @@ impl GraspDefinition {
             object: "cylinder".into(),
             rank: 0,
             palm_in_object: Pose::from_isometry(&palm),
-            preshape: [0.0, 0.35, 0.35, 0.35],
+            preshape: [0.0, 0.0, 0.0, 0.0],
             grasp: [0.0, 1.9, 1.9, 1.9],
             object_in_palm: [0.0, 0.0, RADIUS + 0.001],
             epsilon: 0.0,

@@ -1,13 +1,25 @@
 //! # The grasp-under-uncertainty task
 //!
-//! Where physics meets learning (Stulp et al. 2011, Sec. IV): grasp definitions, the scripted grasp of
-//! the foundation, and (with the learning issue) the roll-out that turns a DMP into an outcome.
+//! Where physics meets learning (Stulp et al. 2011, Sec. IV–V): grasp definitions, the policy (a 10-D DMP
+//! and its paper-style initialisation), the uncertainty in the object's position, the calibrated exploration
+//! noise, and the roll-out that turns shape parameters into an outcome and a boolean cost. The scripted
+//! grasp of the foundation lives here too.
 //!
 //! ## References
 //! - F. Stulp, E. Theodorou, J. Buchli, S. Schaal. *Learning to grasp under uncertainty.* ICRA 2011.
 //!   doi:10.1109/ICRA.2011.5979644
+//! - V. N. Christopoulos, P. R. Schrater. *Grasping objects with environmentally induced position
+//!   uncertainty.* PLoS Computational Biology 5(10), 2009 (the rotated-Gaussian protocol the paper follows).
 
 pub mod definition;
+pub mod exploration;
+pub mod policy;
 pub mod scripted;
+pub mod session;
+pub mod task;
+pub mod uncertainty;
 
 pub use definition::{GraspDefinition, Pose};
+pub use policy::GraspPolicy;
+pub use task::{closed_grasp_reference, GraspOutcome, GraspTask, SUCCESS_TOLERANCE};
+pub use uncertainty::{ObjectOffset, PositionDistribution, RotatedGaussian};

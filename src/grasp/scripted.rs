@@ -122,15 +122,30 @@ pub fn plan_script(
     let lifted = Translation3::new(0.0, 0.0, p.lift_height) * palm_goal;
 
     let seed: [f64; WAM_DOF] = ik.posture;
-    let start_q = ik.solve(&palm_start, &seed).map_err(|source| ScriptError::Ik { index: 0, source })?.q;
+    let start_q = ik
+        .solve(&palm_start, &seed)
+        .map_err(|source| ScriptError::Ik { index: 0, source })?
+        .q;
 
     let mut poses = vec![palm_start];
-    poses.extend(cartesian_segment(&palm_start, &palm_goal, p.reach_time, p.plan_dt));
+    poses.extend(cartesian_segment(
+        &palm_start,
+        &palm_goal,
+        p.reach_time,
+        p.plan_dt,
+    ));
     let n_reach = poses.len();
     let n_close = (p.close_time / p.plan_dt).round() as usize;
     poses.extend(std::iter::repeat_n(palm_goal, n_close));
-    poses.extend(cartesian_segment(&palm_goal, &lifted, p.lift_time, p.plan_dt));
-    let arm = ik.solve_trajectory(&poses, &start_q).map_err(|(index, source)| ScriptError::Ik { index, source })?;
+    poses.extend(cartesian_segment(
+        &palm_goal,
+        &lifted,
+        p.lift_time,
+        p.plan_dt,
+    ));
+    let arm = ik
+        .solve_trajectory(&poses, &start_q)
+        .map_err(|(index, source)| ScriptError::Ik { index, source })?;
 
     let mut hand: Vec<HandPosture> = vec![grasp.preshape; n_reach];
     hand.extend((1..=n_close).map(|i| {
@@ -138,7 +153,15 @@ pub fn plan_script(
         std::array::from_fn(|k| grasp.preshape[k] + s * (grasp.grasp[k] - grasp.preshape[k]))
     }));
     hand.resize(arm.len(), grasp.grasp);
-    Ok(ScriptedPlan { start_q, plan: JointPlan { dt: p.plan_dt, arm, hand }, n_closed: n_reach + n_close })
+    Ok(ScriptedPlan {
+        start_q,
+        plan: JointPlan {
+            dt: p.plan_dt,
+            arm,
+            hand,
+        },
+        n_closed: n_reach + n_close,
+    })
 }
 
 /// Puts `data` at the script's start: arm at `start_q`, hand in preshape, object at nominal + `offset`.
@@ -151,7 +174,9 @@ pub fn setup_script(
 ) -> Result<(), ScriptError> {
     scene.reset(data)?;
     scene.wam.set_q(data, &plan.start_q);
-    scene.hand.set_posture(&scene.model, data, &grasp.preshape)?;
+    scene
+        .hand
+        .set_posture(&scene.model, data, &grasp.preshape)?;
     scene.place_object(data, offset[0], offset[1], 0.0);
     data.forward()?;
     Ok(())
@@ -190,7 +215,11 @@ pub fn execute_script(
     let reference = Vector3::from(grasp.object_in_palm);
     let z0 = scene.object_pose(data).translation.z;
     // Continue the same plan (its clock restarts, so shift it) through lift and hold.
-    let rest = JointPlan { dt: plan.dt, arm: plan.arm[sp.n_closed - 1..].to_vec(), hand: plan.hand[sp.n_closed - 1..].to_vec() };
+    let rest = JointPlan {
+        dt: plan.dt,
+        arm: plan.arm[sp.n_closed - 1..].to_vec(),
+        hand: plan.hand[sp.n_closed - 1..].to_vec(),
+    };
     steps += run_plan(scene, &controller, data, &rest, p.lift_time, &mut each_step)?;
     let rel_before_hold = scene.object_in_palm(data);
     let mut hold = rest.clone();

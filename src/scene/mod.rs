@@ -87,6 +87,16 @@ impl Scene {
         })
     }
 
+    /// A natural arm posture for reaching the table: the arm joints of keyframe `pregrasp` if the model has
+    /// one, else those of the start state. IK seeds from it and its null-space term pulls towards it.
+    pub fn reach_posture(&self) -> [f64; crate::robot::WAM_DOF] {
+        let key = self.model.id(ObjType::Key, "pregrasp").ok();
+        match key.and_then(|k| self.model.key_qpos(k)) {
+            Some(q) => std::array::from_fn(|i| q[self.wam.joints[i].qpos_adr]),
+            None => std::array::from_fn(|i| self.model.qpos0()[self.wam.joints[i].qpos_adr]),
+        }
+    }
+
     /// A fresh state: keyframe `home` if there is one, else the model's reference configuration.
     pub fn new_data(&self) -> Result<Data> {
         let mut d = Data::new(self.model.clone())?;

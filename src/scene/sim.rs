@@ -36,6 +36,17 @@ impl JointPlan {
         self.hand.extend(std::iter::repeat_n(h, n));
     }
 
+    /// The plan from sample `from` on (its clock restarting at 0 there).
+    pub fn tail(&self, from: usize) -> JointPlan {
+        let a = from.min(self.arm.len().saturating_sub(1));
+        let h = from.min(self.hand.len().saturating_sub(1));
+        JointPlan {
+            dt: self.dt,
+            arm: self.arm[a..].to_vec(),
+            hand: self.hand[h..].to_vec(),
+        }
+    }
+
     /// The interpolated arm target, its velocity, and the hand target at time `t`.
     #[inline]
     pub fn sample(&self, t: f64) -> ([f64; WAM_DOF], [f64; WAM_DOF], HandPosture) {

@@ -1,0 +1,181 @@
+//! `pi2grasp learn`: a PI² learning session (the paper's Sec. IV–V), or `--resume DIR` to continue one.
+
+use std::path::PathBuf;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
+
+use anyhow::{bail, Context, Result};
+use clap::Args;
+use indicatif::{ProgressBar, ProgressStyle};
+
+use pi2grasp::grasp::session::{check_output_dir, run_session, LearnConfig};
+use pi2grasp::optim::StopReason;
+
+/// Options of `pi2grasp learn`; each overrides the config file, which overrides the paper's defaults.
+#[derive(Debug, Args)]
+pub struct LearnArgs {
+    /// A TOML configuration (see README; unknown keys are errors).
+    #[arg(long)]
+    pub config: Option<PathBuf>,
+    /// Scene MJCF file.
+    #[arg(long)]
+    pub model: Option<PathBuf>,
+    /// Object name: `cylinder` (the scene's object).
+    #[arg(long)]
+    pub object: Option<String>,
+    /// A grasp definition JSON (default: the hand-made power grasp of the cylinder).
+    #[arg(long)]
+    pub grasp: Option<PathBuf>,
+    /// Orientation α of the uncertainty's major axis, degrees (default 45).
+    #[arg(long, allow_negative_numbers = true)]
+    pub alpha_deg: Option<f64>,
+    /// σ along the major axis, cm (default 5).
+    #[arg(long, allow_negative_numbers = true)]
+    pub sigma_major_cm: Option<f64>,
+    /// σ along the minor axis, cm (default 0.5).
+    #[arg(long, allow_negative_numbers = true)]
+    pub sigma_minor_cm: Option<f64>,
+    /// PI² updates (default 30).
+    #[arg(long)]
+    pub updates: Option<usize>,
+    /// Exploration roll-outs per update, K (default 20).
+    #[arg(long)]
+    pub rollouts: Option<usize>,
+    /// Evaluation positions, E (default 20).
+    #[arg(long)]
+    pub eval_positions: Option<usize>,
+    /// Master seed (default 1).
+    #[arg(long)]
+    pub seed: Option<u64>,
+    /// Worker threads (default: all cores). Results do not depend on it.
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// Output folder (default results/learn).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Continue the session in this folder from its last checkpoint.
+    #[arg(long, conflicts_with_all = ["config", "model", "object", "grasp", "alpha_deg", "sigma_major_cm", "sigma_minor_cm", "updates", "rollouts", "eval_positions", "seed", "out"])]
+    pub resume: Option<PathBuf>,
+    /// Start over in an output folder that already holds a session or other files.
+    #[arg(long)]
+    pub force: bool,
+}
+
+fn resolve(a: &LearnArgs) -> Result<LearnConfig> {
+    let mut c = match &a.config {
+        Some(p) => LearnConfig::from_toml_file(p).map_err(anyhow::Error::msg)?,
+        None => LearnConfig::default(),
+    };
+    if let Some(v) = &a.model {
+        c.model = v.clone();
+    }
+    if let Some(v) = &a.object {
+        if v != "cylinder" {
+            bail!("unknown object '{v}': this version knows `cylinder` (the planner issue adds others)");
+        }
+        c.object = v.clone();
+    }
+    if let Some(v) = &a.grasp {
+        c.grasp = Some(v.clone());
+    }
+    macro_rules! set {
+        ($($f:ident),*) => { $( if let Some(v) = a.$f { c.$f = v; } )* };
+    }
+    set!(
+        alpha_deg,
+        sigma_major_cm,
+        sigma_minor_cm,
+        updates,
+        rollouts,
+        eval_positions,
+        seed
+    );
+    c.check().map_err(anyhow::Error::msg)?;
+    Ok(c)
+}
+
+/// Runs it.
+pub fn run(a: LearnArgs) -> Result<()> {
+    let threads = match a.threads {
+        Some(0) => bail!("--threads must be at least 1"),
+        Some(t) if t > 1024 => bail!("--threads = {t}: expected at most 1024"),
+        Some(t) => t,
+        None => std::thread::available_parallelism()
+            .map(|n| n.get())
+            .unwrap_or(1),
+    };
+    let (config, dir, resume) = match &a.resume {
+        Some(dir) => {
+            let path = dir.join("config.resolved.toml");
+            let c = LearnConfig::from_toml_file(&path).map_err(anyhow::Error::msg)?;
+            (c, dir.clone(), true)
+        }
+        None => {
+            let c = resolve(&a)?;
+            let dir = a
+                .out
+                .clone()
+                .unwrap_or_else(|| PathBuf::from("results/learn"));
+            check_output_dir(&dir, a.force).map_err(anyhow::Error::msg)?;
+            (c, dir, false)
+        }
+    };
+    eprintln!(
+        "pi2grasp learn: alpha {} deg, sigma {} x {} cm, K = {}, E = {}, {} updates, seed {}, {} threads -> {}",
+        config.alpha_deg,
+        config.sigma_major_cm,
+        config.sigma_minor_cm,
+        config.rollouts,
+        config.eval_positions,
+        config.updates,
+        config.seed,
+        threads,
+        dir.display()
+    );
+    let stop = Arc::new(AtomicBool::new(false));
+    {
+        let stop = stop.clone();
+        // A second Ctrl-C while stopping falls back to the default (immediate exit): nothing is lost, the
+        // last checkpoint is on disk.
+        let _ = ctrlc::set_handler(move || {
+            if stop.swap(true, Ordering::SeqCst) {
+                std::process::exit(130);
+            }
+            eprintln!("\nstopping after the current update (Ctrl-C again to quit now)...");
+        });
+    }
+    let bar = ProgressBar::new(config.updates as u64 + 1);
+    bar.set_style(
+        ProgressStyle::with_template("{bar:30} update {pos}/{len} {msg} [{elapsed} < {eta}]")
+            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    );
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .context("starting worker threads")?;
+    let summary = pool
+        .install(|| {
+            run_session(&config, &dir, resume, stop.clone(), |row| {
+                bar.set_position(row.update as u64 + 1);
+                bar.set_message(format!("success {:.2}", row.success_rate));
+            })
+        })
+        .map_err(anyhow::Error::msg)?;
+    bar.finish_and_clear();
+    for r in &summary.rows {
+        let faulted = if r.faulted_rollouts > 0 {
+            format!(" ({} faulted roll-outs)", r.faulted_rollouts)
+        } else {
+            String::new()
+        };
+        println!(
+            "update {:>3}  roll-outs {:>4}  success {:.2}  lift {:.2}{}",
+            r.update, r.rollouts, r.success_rate, r.lift_success_rate, faulted
+        );
+    }
+    if summary.stop == StopReason::Stopped {
+        bail!("interrupted; the last checkpoint is in {0}: continue with `pi2grasp learn --resume {0}`", dir.display());
+    }
+    println!("wrote {}/{{learning_curve.csv,learning_curve.png,policy_initial.json,policy_final.json,config.resolved.toml,checkpoint.json}}", dir.display());
+    Ok(())
+}

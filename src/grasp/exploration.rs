@@ -1,0 +1,99 @@
+//! Calibrating the exploration noise as the paper did (Sec. V-A): per dimension group, the standard deviation
+//! of the shape-parameter noise such that the average (over roll-outs and the group's dimensions) of the
+//! maximum absolute deviation from the noise-free trajectory is a given size: 1.4 cm for the end-effector
+//! position, 0.5° for its orientation, 6.4° for the hand joints.
+//!
+//! A DMP's trajectory is linear in θ, so the deviation scales exactly with σ: one batch of unit-σ samples
+//! per group gives the factor.
+
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use rand_distr::{Distribution, StandardNormal};
+use serde::{Deserialize, Serialize};
+
+use super::policy::{GraspPolicy, GROUPS};
+
+/// Target mean maximum deviation per group: position (m), orientation (rad), hand (rad).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct NoiseTargets {
+    /// End-effector position, m.
+    pub position: f64,
+    /// End-effector orientation, rad.
+    pub orientation: f64,
+    /// Hand joints, rad.
+    pub hand: f64,
+}
+
+impl Default for NoiseTargets {
+    /// The paper's: 1.4 cm, 0.5°, 6.4°.
+    fn default() -> Self {
+        NoiseTargets {
+            position: 0.014,
+            orientation: 0.5_f64.to_radians(),
+            hand: 6.4_f64.to_radians(),
+        }
+    }
+}
+
+/// The mean maximum absolute deviation per group for unit-σ noise on that group's parameters.
+pub fn unit_deviation(
+    policy: &GraspPolicy,
+    n_samples: usize,
+    seed: u64,
+) -> Result<[f64; 3], String> {
+    let theta0 = policy.dmp.theta().to_vec();
+    let base = policy.trajectory(&theta0)?;
+    let nb = policy.dmp.n_basis();
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let mut out = [0.0; 3];
+    for (g, dims) in GROUPS.iter().enumerate() {
+        let mut total = 0.0;
+        for _ in 0..n_samples {
+            let mut theta = theta0.clone();
+            for d in dims.clone() {
+                for j in 0..nb {
+                    let e: f64 = StandardNormal.sample(&mut rng);
+                    theta[d * nb + j] += e;
+                }
+            }
+            let traj = policy.trajectory(&theta)?;
+            for d in dims.clone() {
+                let dev = (0..traj.ys.nrows())
+                    .map(|k| (traj.ys[(k, d)] - base.ys[(k, d)]).abs())
+                    .fold(0.0, f64::max);
+                total += dev;
+            }
+        }
+        out[g] = total / (n_samples * dims.len()) as f64;
+    }
+    Ok(out)
+}
+
+/// The per-group σ of the parameter noise that meets `targets`, and the per-parameter standard deviations.
+pub fn calibrate(
+    policy: &GraspPolicy,
+    targets: &NoiseTargets,
+    n_samples: usize,
+    seed: u64,
+) -> Result<([f64; 3], Vec<f64>), String> {
+    let unit = unit_deviation(policy, n_samples, seed)?;
+    let want = [targets.position, targets.orientation, targets.hand];
+    let mut sigma = [0.0; 3];
+    for g in 0..3 {
+        if !(unit[g].is_finite() && unit[g] > 0.0) {
+            return Err(format!(
+                "exploration calibration: group {g} does not respond to its parameters"
+            ));
+        }
+        sigma[g] = want[g] / unit[g];
+    }
+    let nb = policy.dmp.n_basis();
+    let mut per_param = vec![0.0; policy.dmp.n_theta()];
+    for (g, dims) in GROUPS.iter().enumerate() {
+        for d in dims.clone() {
+            per_param[d * nb..(d + 1) * nb].fill(sigma[g]);
+        }
+    }
+    Ok((sigma, per_param))
+}

@@ -1,0 +1,223 @@
+//! The grasp policy: a 10-D DMP over the palm's pose and the hand's posture, and how the paper initialises
+//! it (Stulp et al. 2011, Sec. IV): a two-phase minimum-jerk trajectory — reach the grasp pose with the hand
+//! in its preshape until T/2, then close the hand to the grasp posture while the palm holds still.
+//!
+//! DMP dimensions: 0–2 palm position (world, m); 3–5 palm orientation as a rotation vector relative to the
+//! grasp orientation (`crate::dmp::orientation`; the start orientation equals it, so these dimensions are
+//! unscaled by g − y0); 6–9 hand `[spread, f1, f2, f3]` (rad).
+
+use nalgebra::{DVector, Isometry3, Translation3, Vector3};
+use serde::{Deserialize, Serialize};
+
+use super::definition::GraspDefinition;
+use crate::dmp::{Dmp, DmpParams, Integrator, PiecewiseMinJerk, RelativeOrientation, Trajectory};
+use crate::robot::HandPosture;
+
+/// Number of DMP dimensions: 3 position + 3 orientation + 4 hand.
+pub const N_DIMS: usize = 10;
+/// Dimension groups for exploration noise: position, orientation, hand.
+pub const GROUPS: [std::ops::Range<usize>; 3] = [0..3, 3..6, 6..10];
+
+/// Timing and geometry of a grasp movement.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Timing {
+    /// Movement duration T, s (reach until T/2, close until T).
+    pub duration: f64,
+    /// The reach starts this far behind the grasp pose along the approach axis, m.
+    pub approach_distance: f64,
+    /// ... and this far above it, m.
+    pub approach_height: f64,
+    /// DMP integration and IK sample period, s.
+    pub plan_dt: f64,
+    /// Lift after the grasp, m.
+    pub lift_height: f64,
+    /// Lift duration, s.
+    pub lift_time: f64,
+    /// Hold after the lift, s.
+    pub hold_time: f64,
+}
+
+impl Default for Timing {
+    /// T = 1.6 s: 0.8 s is enough for a 21 cm reach of the WAM with its libbarrett gains to track within a
+    /// few mm, and 0.8 s of closing lets the fingers (1.2 N·m servos) settle on the object. The reach starts
+    /// 20 cm behind and 4 cm above the grasp pose, so the hand arrives on a path that the object's position
+    /// spread along and across it can interfere with (the paper's situation).
+    fn default() -> Self {
+        Timing {
+            duration: 1.6,
+            approach_distance: 0.15,
+            approach_height: 0.03,
+            plan_dt: 0.01,
+            lift_height: 0.10,
+            lift_time: 0.5,
+            hold_time: 0.3,
+        }
+    }
+}
+
+impl Timing {
+    /// Checks every field.
+    pub fn check(&self) -> Result<(), String> {
+        let pos = |name: &str, v: f64, hi: f64| {
+            if v.is_finite() && v > 0.0 && v <= hi {
+                Ok(())
+            } else {
+                Err(format!(
+                    "timing.{name} = {v}: expected a number in (0, {hi}]"
+                ))
+            }
+        };
+        pos("duration", self.duration, 20.0)?;
+        pos("plan_dt", self.plan_dt, self.duration / 10.0)?;
+        pos("lift_time", self.lift_time, 10.0)?;
+        for (name, v, lo, hi) in [
+            ("approach_distance", self.approach_distance, 0.0, 1.0),
+            ("approach_height", self.approach_height, -0.5, 0.5),
+            ("lift_height", self.lift_height, 0.0, 0.5),
+            ("hold_time", self.hold_time, 0.0, 10.0),
+        ] {
+            if !(v.is_finite() && (lo..=hi).contains(&v)) {
+                return Err(format!(
+                    "timing.{name} = {v}: expected a number in [{lo}, {hi}]"
+                ));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// A learned or initial grasp movement, as saved in `policy_*.json`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GraspPolicy {
+    /// File format tag.
+    pub format: String,
+    /// The DMP (10 dimensions, see the module docs).
+    pub dmp: Dmp,
+    /// Orientation dimensions are relative to this (the grasp orientation, world frame).
+    pub orientation_reference: RelativeOrientation,
+    /// The grasp this policy was initialised from.
+    pub grasp: GraspDefinition,
+    /// Timing of the movement.
+    pub timing: Timing,
+}
+
+/// The `format` tag of policy files.
+pub const POLICY_FORMAT: &str = "pi2grasp-policy-v1";
+
+/// A sampled movement: palm poses and hand targets every `plan_dt`.
+#[derive(Debug, Clone)]
+pub struct Movement {
+    /// Palm poses, world frame.
+    pub palm: Vec<Isometry3<f64>>,
+    /// Hand targets.
+    pub hand: Vec<HandPosture>,
+}
+
+impl GraspPolicy {
+    /// The paper's initial policy for `grasp` on an object whose nominal pose is `object_pose`.
+    pub fn initial(
+        grasp: &GraspDefinition,
+        object_pose: &Isometry3<f64>,
+        timing: Timing,
+    ) -> Result<GraspPolicy, String> {
+        timing.check()?;
+        let goal = object_pose * grasp.palm_in_object.to_isometry();
+        let approach = goal.rotation * Vector3::z();
+        let start = Translation3::from(
+            -approach * timing.approach_distance + Vector3::z() * timing.approach_height,
+        ) * goal;
+        let frame = RelativeOrientation::new(goal.rotation);
+        let point = |pose: &Isometry3<f64>, hand: &HandPosture| -> DVector<f64> {
+            let r = frame.to_rotation_vector(&pose.rotation);
+            let t = pose.translation.vector;
+            DVector::from_iterator(
+                N_DIMS,
+                [t.x, t.y, t.z, r.x, r.y, r.z]
+                    .into_iter()
+                    .chain(hand.iter().copied()),
+            )
+        };
+        let half = timing.duration / 2.0;
+        let via = vec![
+            point(&start, &grasp.preshape),
+            point(&goal, &grasp.preshape),
+            point(&goal, &grasp.grasp),
+        ];
+        let demo = PiecewiseMinJerk::new(via, vec![half, half])
+            .and_then(|m| m.sample(timing.plan_dt))
+            .map_err(|e| format!("initial trajectory: {e}"))?;
+        let (dmp, _report) = Dmp::train(DmpParams::default(), &demo)
+            .map_err(|e| format!("training the DMP: {e}"))?;
+        Ok(GraspPolicy {
+            format: POLICY_FORMAT.into(),
+            dmp,
+            orientation_reference: frame,
+            grasp: grasp.clone(),
+            timing,
+        })
+    }
+
+    /// Integrates the DMP with shape parameters `theta` over [0, T].
+    pub fn trajectory(&self, theta: &[f64]) -> Result<Trajectory, String> {
+        let dmp = self
+            .dmp
+            .with_params(crate::dmp::ParamSelection::Shape, theta)
+            .map_err(|e| e.to_string())?;
+        dmp.integrate_for(self.timing.plan_dt, self.timing.duration, Integrator::Rk4)
+            .map_err(|e| e.to_string())
+    }
+
+    /// The movement the DMP with `theta` produces.
+    pub fn movement(&self, theta: &[f64]) -> Result<Movement, String> {
+        let traj = self.trajectory(theta)?;
+        Ok(self.movement_of(&traj))
+    }
+
+    /// Palm poses and hand targets of a sampled DMP trajectory.
+    pub fn movement_of(&self, traj: &Trajectory) -> Movement {
+        let ys = &traj.ys;
+        let n = ys.nrows();
+        let mut palm = Vec::with_capacity(n);
+        let mut hand = Vec::with_capacity(n);
+        for k in 0..n {
+            let r = Vector3::new(ys[(k, 3)], ys[(k, 4)], ys[(k, 5)]);
+            let rot = self.orientation_reference.to_quaternion(&r);
+            palm.push(Isometry3::from_parts(
+                Translation3::new(ys[(k, 0)], ys[(k, 1)], ys[(k, 2)]),
+                rot,
+            ));
+            hand.push([ys[(k, 6)], ys[(k, 7)], ys[(k, 8)], ys[(k, 9)]]);
+        }
+        Movement { palm, hand }
+    }
+
+    /// Saves as pretty JSON.
+    pub fn to_json(&self) -> Result<String, String> {
+        serde_json::to_string_pretty(self).map_err(|e| e.to_string())
+    }
+
+    /// Loads from JSON, checking the format tag and the dimensions.
+    pub fn from_json(text: &str) -> Result<GraspPolicy, String> {
+        let p: GraspPolicy =
+            serde_json::from_str(text).map_err(|e| format!("not a pi2grasp policy: {e}"))?;
+        if p.format != POLICY_FORMAT {
+            return Err(format!(
+                "unknown policy format '{}' (expected {POLICY_FORMAT})",
+                p.format
+            ));
+        }
+        if p.dmp.n_dims() != N_DIMS {
+            return Err(format!(
+                "policy DMP has {} dimensions, expected {N_DIMS}",
+                p.dmp.n_dims()
+            ));
+        }
+        p.timing.check()?;
+        if !p.grasp.palm_in_object.is_valid() {
+            return Err("policy grasp pose is not finite".into());
+        }
+        Ok(p)
+    }
+}
