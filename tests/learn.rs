@@ -1,0 +1,169 @@
+//! The learning task end to end on the real simulation: determinism across thread counts and resume, a
+//! regression against a committed baseline curve, and the command line's handling of bad input.
+
+use std::path::Path;
+use std::process::Command;
+use std::sync::atomic::AtomicBool;
+use std::sync::Arc;
+
+use pi2grasp::grasp::session::{run_session, LearnConfig};
+
+fn small(seed: u64, updates: usize) -> LearnConfig {
+    LearnConfig {
+        updates,
+        rollouts: 6,
+        eval_positions: 6,
+        seed,
+        ..LearnConfig::default()
+    }
+}
+
+fn run_in_pool(c: &LearnConfig, dir: &Path, resume: bool, threads: usize) -> String {
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .unwrap();
+    pool.install(|| run_session(c, dir, resume, Arc::new(AtomicBool::new(false)), |_| {}))
+        .unwrap();
+    std::fs::read_to_string(dir.join("learning_curve.csv")).unwrap()
+}
+
+#[test]
+fn same_seed_same_curve_with_1_or_2_threads_and_after_resume() {
+    let tmp = tempfile::tempdir().unwrap();
+    let c = small(3, 3);
+    let one = run_in_pool(&c, &tmp.path().join("t1"), false, 1);
+    let two = run_in_pool(&c, &tmp.path().join("t2"), false, 2);
+    assert_eq!(one, two, "thread count changed the learning curve");
+    // Interrupted after 1 update (as a kill after that checkpoint leaves it), then resumed to 3.
+    let dir = tmp.path().join("resumed");
+    run_in_pool(&small(3, 1), &dir, false, 2);
+    // The resumed run reads its configuration from the folder; give it the full number of updates.
+    let text = std::fs::read_to_string(dir.join("config.resolved.toml"))
+        .unwrap()
+        .replace("updates = 1", "updates = 3");
+    std::fs::write(dir.join("config.resolved.toml"), text).unwrap();
+    let resumed = run_in_pool(&c, &dir, true, 2);
+    assert_eq!(one, resumed, "resume changed the learning curve");
+    assert_eq!(one.lines().count(), 1 + 4, "header + updates 0..=3");
+}
+
+/// The committed baseline (tests/baselines/learn_seed7.csv) was produced by this configuration with this
+/// code; success rates are multiples of 1/E, so a tolerance of one evaluation position (1/8) absorbs a
+/// floating-point difference that flips one borderline grasp on another CPU, not a regression.
+#[test]
+fn short_session_matches_committed_baseline() {
+    let tmp = tempfile::tempdir().unwrap();
+    let c = LearnConfig {
+        updates: 4,
+        rollouts: 8,
+        eval_positions: 8,
+        seed: 7,
+        ..LearnConfig::default()
+    };
+    let got = run_in_pool(&c, tmp.path(), false, 2);
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/baselines/learn_seed7.csv");
+    if std::env::var_os("PI2GRASP_BLESS").is_some() {
+        std::fs::write(&path, &got).unwrap();
+    }
+    let want =
+        std::fs::read_to_string(&path).expect("baseline exists (PI2GRASP_BLESS=1 writes it)");
+    let rates = |s: &str| -> Vec<f64> {
+        s.lines()
+            .skip(1)
+            .map(|l| l.split(',').nth(2).unwrap().parse::<f64>().unwrap())
+            .collect()
+    };
+    let (g, w) = (rates(&got), rates(&want));
+    assert_eq!(g.len(), w.len(), "number of updates");
+    for (i, (a, b)) in g.iter().zip(&w).enumerate() {
+        assert!(
+            (a - b).abs() <= 0.125 + 1e-9,
+            "update {i}: success {a} vs baseline {b}"
+        );
+    }
+}
+
+fn pi2grasp(args: &[&str]) -> (i32, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_pi2grasp"))
+        .args(args)
+        .output()
+        .unwrap();
+    let text =
+        String::from_utf8_lossy(&out.stderr).into_owned() + &String::from_utf8_lossy(&out.stdout);
+    (out.status.code().unwrap_or(-1), text)
+}
+
+#[test]
+fn bad_learn_options_are_named_errors() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("o");
+    let o = out.to_str().unwrap();
+    for (args, needle) in [
+        (vec!["--rollouts", "1"], "rollouts"),
+        (vec!["--updates", "0"], "updates"),
+        (vec!["--eval-positions", "0"], "eval-positions"),
+        (vec!["--sigma-major-cm", "NaN"], "sigma-major-cm"),
+        (vec!["--sigma-minor-cm", "-1"], "sigma-minor-cm"),
+        (vec!["--alpha-deg", "inf"], "alpha-deg"),
+        (vec!["--threads", "0"], "threads"),
+        (vec!["--object", "teapot"], "teapot"),
+        (vec!["--model", "/no/such/scene.xml"], "/no/such/scene.xml"),
+    ] {
+        let mut all = vec!["learn", "--out", o];
+        all.extend(args.iter());
+        let (code, text) = pi2grasp(&all);
+        assert_eq!(code, 1, "{args:?}: {text}");
+        assert!(
+            text.contains(needle),
+            "{args:?} should name {needle}: {text}"
+        );
+        assert!(!text.contains("panicked"), "{text}");
+    }
+    let (code, _) = pi2grasp(&["learn", "--rollouts", "many"]);
+    assert_eq!(code, 2, "clap usage errors exit 2");
+    let cfg = tmp.path().join("bad.toml");
+    std::fs::write(&cfg, "updates = 3\nno_such_key = 1\n").unwrap();
+    let (code, text) = pi2grasp(&["learn", "--config", cfg.to_str().unwrap(), "--out", o]);
+    assert_eq!(code, 1);
+    assert!(text.contains("no_such_key"), "{text}");
+    let junk = tmp.path().join("junk.json");
+    std::fs::write(&junk, [0u8, 159, 146, 150, 1, 2]).unwrap();
+    let (code, text) = pi2grasp(&["eval", "--policy", junk.to_str().unwrap(), "--out", o]);
+    assert_eq!(code, 1);
+    assert!(text.contains("junk.json"), "{text}");
+    // A folder with someone else's files is refused without --force.
+    let foreign = tmp.path().join("foreign");
+    std::fs::create_dir_all(&foreign).unwrap();
+    std::fs::write(foreign.join("thesis.tex"), "mine").unwrap();
+    let (code, text) = pi2grasp(&[
+        "learn",
+        "--updates",
+        "1",
+        "--out",
+        foreign.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 1);
+    assert!(text.contains("--force"), "{text}");
+}
+
+#[test]
+fn corrupted_checkpoint_is_refused() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("s");
+    run_in_pool(&small(5, 1), &dir, false, 2);
+    let ck = dir.join("checkpoint.json");
+    let text = std::fs::read_to_string(&ck).unwrap();
+    std::fs::write(&ck, &text[..text.len() / 2]).unwrap();
+    let (code, msg) = pi2grasp(&["learn", "--resume", dir.to_str().unwrap()]);
+    assert_eq!(code, 1, "{msg}");
+    assert!(msg.contains("checkpoint"), "{msg}");
+    // Tampered payload: the checksum catches it.
+    std::fs::write(
+        &ck,
+        text.replacen("\\\"update\\\":1", "\\\"update\\\":0", 1),
+    )
+    .unwrap();
+    let (code, msg) = pi2grasp(&["learn", "--resume", dir.to_str().unwrap()]);
+    assert_eq!(code, 1, "{msg}");
+}
