@@ -3,8 +3,8 @@
 use approx::assert_relative_eq;
 use nalgebra::{DVector, UnitQuaternion, Vector3};
 use pi2grasp::dmp::{
-    min_jerk_1d, unwrap_rotation_vectors, Dmp, DmpError, DmpParams, ForcingScaling, Integrator, ParamSelection,
-    PiecewiseMinJerk, RelativeOrientation, Trajectory,
+    min_jerk_1d, unwrap_rotation_vectors, Dmp, DmpError, DmpParams, ForcingScaling, Integrator,
+    ParamSelection, PiecewiseMinJerk, RelativeOrientation, Trajectory,
 };
 
 fn v(x: &[f64]) -> DVector<f64> {
@@ -64,11 +64,22 @@ fn trained_dmp_reproduces_min_jerk_and_ends_at_goal() {
         .sample(0.001)
         .unwrap();
     let (dmp, report) = Dmp::train(DmpParams::default(), &demo).unwrap();
-    println!("single min-jerk: relative RMS {:?}, end error {:?}", report.position_rms_relative, report.end_error);
+    println!(
+        "single min-jerk: relative RMS {:?}, end error {:?}",
+        report.position_rms_relative, report.end_error
+    );
     let range = demo.range();
     for d in 0..3 {
-        assert!(report.position_rms_relative[d] < 0.01, "dim {d}: {}", report.position_rms_relative[d]);
-        assert!(report.end_error[d] < 0.01 * range[d], "dim {d}: {}", report.end_error[d]);
+        assert!(
+            report.position_rms_relative[d] < 0.01,
+            "dim {d}: {}",
+            report.position_rms_relative[d]
+        );
+        assert!(
+            report.end_error[d] < 0.01 * range[d],
+            "dim {d}: {}",
+            report.end_error[d]
+        );
     }
     // Integrated well past τ, the DMP converges to the goal.
     let long = dmp.integrate_for(0.001, 3.0, Integrator::Rk4).unwrap();
@@ -81,13 +92,20 @@ fn trained_dmp_reproduces_min_jerk_and_ends_at_goal() {
 fn trained_dmp_reproduces_the_two_phase_grasp_trajectory() {
     let demo = two_phase(0.002);
     let (dmp, report) = Dmp::train(DmpParams::default(), &demo).unwrap();
-    println!("two-phase 10-D: relative RMS {:?}", report.position_rms_relative);
+    println!(
+        "two-phase 10-D: relative RMS {:?}",
+        report.position_rms_relative
+    );
     println!("two-phase 10-D: end error {:?}", report.end_error);
     // Dimension 6 (spread) never moves: unit scaling, zero weights, exactly still.
     assert_eq!(dmp.scaling()[6], ForcingScaling::Unit);
     assert!(report.position_rms[6] < 1e-12);
     for d in 0..10 {
-        assert!(report.position_rms_relative[d] < 0.01, "dim {d}: {}", report.position_rms_relative[d]);
+        assert!(
+            report.position_rms_relative[d] < 0.01,
+            "dim {d}: {}",
+            report.position_rms_relative[d]
+        );
     }
 }
 
@@ -100,7 +118,10 @@ fn dimension_with_equal_start_and_goal_is_still_shaped() {
         .unwrap();
     let (dmp, report) = Dmp::train(DmpParams::default(), &demo).unwrap();
     assert_eq!(dmp.scaling()[0], ForcingScaling::Unit);
-    println!("out-and-back: relative RMS {:?}", report.position_rms_relative);
+    println!(
+        "out-and-back: relative RMS {:?}",
+        report.position_rms_relative
+    );
     assert!(report.position_rms_relative[0] < 0.02);
 }
 
@@ -115,20 +136,27 @@ fn new_goal_moves_the_end_point_and_keeps_the_shape() {
     let new_goal = [2.5, 0.0];
     dmp.set_goal(&new_goal).unwrap();
     let after = dmp.integrate_for(0.005, 1.5, Integrator::Rk4).unwrap();
-    for d in 0..2 {
+    for (d, &g) in new_goal.iter().enumerate() {
         let y0 = dmp.y0()[d];
         // With (g − y0) scaling the system is linear in (g − y0): the shape scales exactly.
-        let ratio = (new_goal[d] - y0) / (demo.last()[d] - y0);
+        let ratio = (g - y0) / (demo.last()[d] - y0);
         for k in 0..before.n_steps() {
-            assert_relative_eq!(after.ys[(k, d)] - y0, ratio * (before.ys[(k, d)] - y0), epsilon = 1e-9);
+            assert_relative_eq!(
+                after.ys[(k, d)] - y0,
+                ratio * (before.ys[(k, d)] - y0),
+                epsilon = 1e-9
+            );
         }
-        assert!((after.last()[d] - new_goal[d]).abs() < 0.01 * (new_goal[d] - y0).abs());
+        assert!((after.last()[d] - g).abs() < 0.01 * (g - y0).abs());
     }
 }
 
 #[test]
 fn tau_scales_the_duration() {
-    let demo = PiecewiseMinJerk::single(v(&[0.0]), v(&[1.0]), 1.0).unwrap().sample(0.002).unwrap();
+    let demo = PiecewiseMinJerk::single(v(&[0.0]), v(&[1.0]), 1.0)
+        .unwrap()
+        .sample(0.002)
+        .unwrap();
     let (mut dmp, _) = Dmp::train(DmpParams::default(), &demo).unwrap();
     let fast = dmp.integrate(0.002, 501, Integrator::Rk4).unwrap();
     dmp.set_tau(2.0).unwrap();
@@ -144,13 +172,18 @@ fn tau_scales_the_duration() {
 
 #[test]
 fn euler_converges_to_rk4() {
-    let demo = PiecewiseMinJerk::single(v(&[0.0]), v(&[1.0]), 1.0).unwrap().sample(0.01).unwrap();
+    let demo = PiecewiseMinJerk::single(v(&[0.0]), v(&[1.0]), 1.0)
+        .unwrap()
+        .sample(0.01)
+        .unwrap();
     let (dmp, _) = Dmp::train(DmpParams::default(), &demo).unwrap();
     let rk = dmp.integrate(0.0001, 10_001, Integrator::Rk4).unwrap();
     let err = |dt: f64| {
         let n = (1.0 / dt).round() as usize + 1;
         let e = dmp.integrate(dt, n, Integrator::Euler).unwrap();
-        (e.last()[0] - rk.last()[0]).abs().max((e.ys[(n / 2, 0)] - rk.ys[(5000, 0)]).abs())
+        (e.last()[0] - rk.last()[0])
+            .abs()
+            .max((e.ys[(n / 2, 0)] - rk.ys[(5000, 0)]).abs())
     };
     let (e1, e2) = (err(0.01), err(0.001));
     // First order: ten times smaller step, about ten times smaller error.
@@ -169,19 +202,29 @@ fn theta_access_and_policy_structure() {
     assert_eq!(d2.theta()[15], dmp.theta()[15] + 1.0);
     let p = dmp.params_vector(ParamSelection::ShapeAndGoal);
     assert_eq!(&p[100..], dmp.goal());
-    assert!(matches!(dmp.with_params(ParamSelection::Shape, &theta[..99]), Err(DmpError::SizeMismatch { .. })));
+    assert!(matches!(
+        dmp.with_params(ParamSelection::Shape, &theta[..99]),
+        Err(DmpError::SizeMismatch { .. })
+    ));
     let mut bad = theta.clone();
     bad[0] = f64::NAN;
     assert!(dmp.with_params(ParamSelection::Shape, &bad).is_err());
 
-    let s = dmp.policy_structure(ParamSelection::Shape, 0.01, 151).unwrap();
-    assert_eq!((s.n_params(), s.n_steps(), s.blocks().len()), (100, 151, 10));
+    let s = dmp
+        .policy_structure(ParamSelection::Shape, 0.01, 151)
+        .unwrap();
+    assert_eq!(
+        (s.n_params(), s.n_steps(), s.blocks().len()),
+        (100, 151, 10)
+    );
     // [g_t]_j = ψ_j x (g − y0) / Σψ: sums to x (g − y0) over j.
     let b = &s.blocks()[0];
     let x = dmp.canonical().phase(0.5, dmp.tau());
     let sum: f64 = b.basis_vectors.row(50).iter().sum();
     assert_relative_eq!(sum, x * (dmp.goal()[0] - dmp.y0()[0]), epsilon = 1e-12);
-    let sg = dmp.policy_structure(ParamSelection::ShapeAndGoal, 0.01, 151).unwrap();
+    let sg = dmp
+        .policy_structure(ParamSelection::ShapeAndGoal, 0.01, 151)
+        .unwrap();
     assert_eq!(sg.uncovered(), (100..110).collect::<Vec<_>>());
 }
 
@@ -202,12 +245,24 @@ fn json_round_trip_is_exact_and_validated() {
 
 #[test]
 fn invalid_parameters_are_errors() {
-    let p = DmpParams { alpha_z: -1.0, ..DmpParams::default() };
+    let p = DmpParams {
+        alpha_z: -1.0,
+        ..DmpParams::default()
+    };
     match Dmp::new(p, &[0.0], &[1.0], 1.0) {
         Err(DmpError::InvalidParameter { field, .. }) => assert_eq!(field, "alpha_z"),
         other => panic!("{other:?}"),
     }
-    assert!(Dmp::new(DmpParams { n_basis: 0, ..DmpParams::default() }, &[0.0], &[1.0], 1.0).is_err());
+    assert!(Dmp::new(
+        DmpParams {
+            n_basis: 0,
+            ..DmpParams::default()
+        },
+        &[0.0],
+        &[1.0],
+        1.0
+    )
+    .is_err());
     assert!(Dmp::new(DmpParams::default(), &[0.0], &[1.0, 2.0], 1.0).is_err());
     assert!(Dmp::new(DmpParams::default(), &[], &[], 1.0).is_err());
     let d = Dmp::new(DmpParams::default(), &[0.0], &[1.0], 1.0).unwrap();
@@ -219,7 +274,11 @@ fn invalid_parameters_are_errors() {
 fn rotation_vectors_round_trip_relative_to_a_reference() {
     let reference = UnitQuaternion::from_euler_angles(0.3, -1.0, 2.0);
     let frame = RelativeOrientation::new(reference);
-    assert_relative_eq!(frame.to_rotation_vector(&reference), Vector3::zeros(), epsilon = 1e-12);
+    assert_relative_eq!(
+        frame.to_rotation_vector(&reference),
+        Vector3::zeros(),
+        epsilon = 1e-12
+    );
     let r = Vector3::new(0.2, -0.4, 0.1);
     let q = frame.to_quaternion(&r);
     assert_relative_eq!(frame.to_rotation_vector(&q), r, epsilon = 1e-12);
