@@ -232,6 +232,7 @@ impl Optimizer {
                 });
             }
         }
+        let totals: Vec<f64> = costs.iter().map(Cost::total).collect();
         let eps: Vec<Vec<f64>> = thetas
             .iter()
             .map(|t| t.iter().zip(&self.mean).map(|(t, m)| t - m).collect())
@@ -242,7 +243,7 @@ impl Optimizer {
                 same_size("policy structure parameters", self.mean.len(), s.n_params())?;
                 pi2_update(&self.mean, &eps, costs, s, &self.config)?
             }
-            UpdateRule::PiBB => pibb_update(&self.mean, &eps, costs, &self.config),
+            UpdateRule::PiBB => pibb_update(&self.mean, &eps, &totals, &self.config),
         };
         for (m, d) in self.mean.iter_mut().zip(&out.delta) {
             *m += d;

@@ -55,17 +55,26 @@ pub(crate) fn pi2_update(
             });
         }
     }
-    // coef[b][i * kk + k] = g_iᵀ ε_k / g_iᵀ g_i for block b (M_i ε_k = coef · g_i).
+    // Time-step-major copies: gt[b][i * w..(i + 1) * w] = g_i, pt[b][…] = ψ(t_i), for contiguous access.
     let blocks = structure.blocks();
+    let gt: Vec<Vec<f64>> = blocks
+        .iter()
+        .map(|b| b.basis_vectors.transpose().as_slice().to_vec())
+        .collect();
+    let pt: Vec<Vec<f64>> = blocks
+        .iter()
+        .map(|b| b.activations.transpose().as_slice().to_vec())
+        .collect();
+    // coef[b][i * kk + k] = g_iᵀ ε_k / g_iᵀ g_i for block b (M_i ε_k = coef · g_i).
     let mut coef: Vec<Vec<f64>> = Vec::with_capacity(blocks.len());
     let mut gg: Vec<Vec<f64>> = Vec::with_capacity(blocks.len());
-    for b in blocks {
+    for (bi, b) in blocks.iter().enumerate() {
         let w = b.basis_vectors.ncols();
         let mut c = vec![0.0; n * kk];
         let mut norms = vec![0.0; n];
         for i in 0..n {
-            let g = b.basis_vectors.row(i);
-            let g2 = g.norm_squared();
+            let g = &gt[bi][i * w..(i + 1) * w];
+            let g2: f64 = g.iter().map(|x| x * x).sum();
             norms[i] = g2;
             if g2 <= f64::MIN_POSITIVE {
                 continue;
@@ -88,7 +97,8 @@ pub(crate) fn pi2_update(
         let mut sum = 0.0;
         for (bi, b) in blocks.iter().enumerate() {
             let c = coef[bi][i * kk + k];
-            for (j, &g) in b.basis_vectors.row(i).iter().enumerate() {
+            let w = b.basis_vectors.ncols();
+            for (j, &g) in gt[bi][i * w..(i + 1) * w].iter().enumerate() {
                 let v = mean[b.offset + j] + c * g;
                 sum += v * v;
             }
@@ -129,16 +139,18 @@ pub(crate) fn pi2_update(
         let mut den = vec![0.0; w];
         for i in 0..n {
             let time_weight = (n - i) as f64;
-            for (d, &psi) in den.iter_mut().zip(b.activations.row(i).iter()) {
-                *d += time_weight * psi;
+            let psi = &pt[bi][i * w..(i + 1) * w];
+            for (d, &a) in den.iter_mut().zip(psi) {
+                *d += time_weight * a;
             }
             if !active[i] || gg[bi][i] <= f64::MIN_POSITIVE {
                 continue;
             }
             // δθ_i = g_i Σ_k P_{i,k} coef_{i,k}.
             let a: f64 = (0..kk).map(|k| p[i * kk + k] * coef[bi][i * kk + k]).sum();
-            for (j, &g) in b.basis_vectors.row(i).iter().enumerate() {
-                num[j] += time_weight * b.activations[(i, j)] * a * g;
+            let g = &gt[bi][i * w..(i + 1) * w];
+            for ((nj, &gj), &pj) in num.iter_mut().zip(g).zip(psi) {
+                *nj += time_weight * pj * a * gj;
             }
         }
         for j in 0..w {

@@ -12,21 +12,20 @@
 
 use super::config::OptimizerConfig;
 use super::pi2::RuleOutput;
-use super::task::Cost;
 use super::weights::exp_weights;
 
-/// One PI^BB update. `eps[k]` has one entry per parameter.
+/// One PI^BB update. `eps[k]` has one entry per parameter; `totals[k]` is roll-out `k`'s total cost.
 pub(crate) fn pibb_update(
     mean: &[f64],
     eps: &[Vec<f64>],
-    costs: &[Cost],
+    totals: &[f64],
     cfg: &OptimizerConfig,
 ) -> RuleOutput {
     let r = cfg.control_cost;
     let s: Vec<f64> = eps
         .iter()
-        .zip(costs)
-        .map(|(e, c)| {
+        .zip(totals)
+        .map(|(e, &total)| {
             let ctrl = if r > 0.0 {
                 0.5 * r
                     * mean
@@ -37,7 +36,7 @@ pub(crate) fn pibb_update(
             } else {
                 0.0
             };
-            c.total() + ctrl
+            total + ctrl
         })
         .collect();
     let mut w = vec![0.0; eps.len()];
