@@ -1,5 +1,7 @@
 //! The integration-test suite: one crate, one module per area.
+mod dmp;
 mod learn;
 mod mujoco;
+mod optim;
 mod planner_gws;
 mod robot;
