@@ -297,3 +297,16 @@ fn rotation_vectors_round_trip_relative_to_a_reference() {
         assert_relative_eq!(r.z, 2.8 + 0.1 * k as f64, epsilon = 1e-9);
     }
 }
+
+#[test]
+fn changing_the_scaling_keeps_the_trajectory() {
+    let (mut dmp, _) = Dmp::train(DmpParams::default(), &two_phase(0.01)).unwrap();
+    let before = dmp.integrate(0.01, 151, Integrator::Rk4).unwrap();
+    dmp.set_scaling(&[ForcingScaling::Unit; 10]).unwrap();
+    let after = dmp.integrate(0.01, 151, Integrator::Rk4).unwrap();
+    assert!((before.ys.clone() - after.ys).amax() < 1e-12);
+    // Back to goal-offset scaling is refused for the dimension that does not move (6), and nothing changes.
+    let theta = dmp.theta().to_vec();
+    assert!(dmp.set_scaling(&[ForcingScaling::GoalOffset; 10]).is_err());
+    assert_eq!(dmp.theta(), &theta[..]);
+}

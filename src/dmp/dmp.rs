@@ -12,7 +12,9 @@
 //! move (a hand joint that holds still, an orientation component that is zero): such a dimension could never
 //! be shaped. So the scaling is chosen per dimension when the DMP is built or trained: `GoalOffset` where
 //! `|g − y0| ≥ min_amplitude`, `Unit` (no scaling) otherwise. A `Unit` dimension keeps its forcing term when its
-//! goal changes. The choice is stored with the DMP and does not change when the goal is later moved.
+//! goal changes. The choice is stored with the DMP and does not change when the goal is later moved;
+//! [`Dmp::set_scaling`] changes it explicitly while keeping the trajectory (e.g. all `Unit`, so that θ is in
+//! acceleration units in every dimension and one exploration σ means the same across a dimension group).
 //!
 //! The parameter vector θ handed to optimisers is the weights, dimension-major (`θ = [θ_0,0 … θ_0,B−1, θ_1,0 …]`),
 //! optionally followed by the goal ([`ParamSelection`]).
@@ -389,10 +391,33 @@ impl Dmp {
         &self.scaling
     }
 
-    /// Overrides the per-dimension forcing scaling (one entry per dimension). Weights are not rescaled.
+    /// Changes the per-dimension forcing scaling (one entry per dimension), rescaling each changed dimension's
+    /// weights so that the trajectory stays the same (`θ' = θ s / s'`). Use it, for instance, to switch every
+    /// dimension to [`ForcingScaling::Unit`] so that θ is in acceleration units everywhere and one exploration σ
+    /// means the same in every dimension of a group. Switching a dimension with `g = y0` to `GoalOffset` is an
+    /// error (its forcing term would vanish); nothing is changed then.
     pub fn set_scaling(&mut self, scaling: &[ForcingScaling]) -> Result<(), DmpError> {
         same_size("scaling", self.n_dims(), scaling.len())?;
-        self.scaling.copy_from_slice(scaling);
+        for (d, &new) in scaling.iter().enumerate() {
+            if new == ForcingScaling::GoalOffset
+                && (self.goal[d] - self.y0[d]).abs() <= f64::MIN_POSITIVE
+            {
+                return Err(DmpError::InvalidParameter {
+                    field: "scaling",
+                    value: format!("goal_offset for dimension {d} with g = y0"),
+                    expected: "unit scaling for dimensions whose goal equals their start",
+                });
+            }
+        }
+        let nb = self.params.n_basis;
+        for (d, &new) in scaling.iter().enumerate() {
+            let old_scale = self.scale(d);
+            self.scaling[d] = new;
+            let ratio = old_scale / self.scale(d);
+            self.weights[d * nb..(d + 1) * nb]
+                .iter_mut()
+                .for_each(|w| *w *= ratio);
+        }
         Ok(())
     }
 

@@ -27,6 +27,33 @@
 //! gets the stream of its (update, kind, index), so a seed gives the same learning curve with 1 or N threads
 //! and after a checkpoint/resume.
 //!
+//! ```
+//! use pi2grasp::optim::*;
+//! use rand::Rng;
+//!
+//! /// Minimise |θ − 3|² observed with noise: a terminal cost only, so PI^BB needs no policy structure.
+//! struct Quadratic;
+//! impl Task for Quadratic {
+//!     type Outcome = f64;
+//!     fn rollout(&self, theta: &[f64], ctx: &RolloutCtx) -> f64 {
+//!         let noise = if ctx.is_exploration() { ctx.rng().random_range(-0.01..0.01) } else { 0.0 };
+//!         theta.iter().map(|t| (t - 3.0).powi(2)).sum::<f64>() + noise
+//!     }
+//!     fn cost(&self, o: &f64) -> Cost { Cost::terminal(*o) }
+//!     fn n_evaluations(&self) -> usize { 1 }
+//! }
+//!
+//! let config = OptimizerConfig { rule: UpdateRule::PiBB, n_rollouts: 10, ..OptimizerConfig::default() };
+//! let opt = Optimizer::new(config, vec![0.0; 2], Covariance::from_std_devs(&[1.0, 1.0])?, 42)?;
+//! let mut checkpoint = String::new();
+//! let mut runner = Runner::new(&Quadratic, opt)
+//!     .max_updates(30)
+//!     .observer(|_r: &UpdateReport<f64>, o: &Optimizer| { checkpoint = o.to_json()?; Ok(()) });
+//! assert_eq!(runner.run()?, StopReason::MaxUpdates);
+//! assert!(runner.optimizer().mean().iter().all(|t| (t - 3.0).abs() < 0.1));
+//! # Ok::<(), OptimError>(())
+//! ```
+//!
 //! ## References
 //! - E. Theodorou, J. Buchli, S. Schaal. *A generalized path integral control approach to reinforcement
 //!   learning.* JMLR 11:3137–3181, 2010.
