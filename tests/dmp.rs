@@ -310,3 +310,20 @@ fn changing_the_scaling_keeps_the_trajectory() {
     assert!(dmp.set_scaling(&[ForcingScaling::GoalOffset; 10]).is_err());
     assert_eq!(dmp.theta(), &theta[..]);
 }
+
+#[test]
+fn trajectories_and_min_jerk_specs_are_validated_on_load() {
+    let t = two_phase(0.05);
+    let json = serde_json::to_string(&t).unwrap();
+    assert_eq!(serde_json::from_str::<Trajectory>(&json).unwrap(), t);
+    let mut bad = t.clone();
+    bad.ts[3] = bad.ts[2]; // non-increasing times
+    assert!(serde_json::from_str::<Trajectory>(&serde_json::to_string(&bad).unwrap()).is_err());
+    let spec = PiecewiseMinJerk::single(v(&[0.0]), v(&[1.0]), 1.0).unwrap();
+    let json = serde_json::to_string(&spec).unwrap();
+    assert_eq!(
+        serde_json::from_str::<PiecewiseMinJerk>(&json).unwrap(),
+        spec
+    );
+    assert!(serde_json::from_str::<PiecewiseMinJerk>(&json.replace("[1.0]", "[-1.0]")).is_err());
+}

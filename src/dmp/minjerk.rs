@@ -49,9 +49,25 @@ pub fn min_jerk_1d(y0: f64, g: f64, t_end: f64, t: f64) -> (f64, f64, f64) {
 
 /// A multi-dimensional minimum-jerk trajectory through via-points, at rest at every via-point.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(try_from = "PiecewiseData")]
 pub struct PiecewiseMinJerk {
     via_points: Vec<DVector<f64>>,
     durations: Vec<f64>,
+}
+
+/// The serialised form, validated on the way in.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct PiecewiseData {
+    via_points: Vec<DVector<f64>>,
+    durations: Vec<f64>,
+}
+
+impl TryFrom<PiecewiseData> for PiecewiseMinJerk {
+    type Error = DmpError;
+    fn try_from(d: PiecewiseData) -> Result<Self, DmpError> {
+        Self::new(d.via_points, d.durations)
+    }
 }
 
 impl PiecewiseMinJerk {

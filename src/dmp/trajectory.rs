@@ -10,7 +10,10 @@ use serde::{Deserialize, Serialize};
 use super::error::{all_finite, same_size, DmpError};
 
 /// Positions, velocities and accelerations sampled at the times `ts` (rows = time steps, columns = dimensions).
+/// The fields are public for reading and for building matrices in place; [`Trajectory::new`] and
+/// deserialisation check the invariants (matching sizes, finite values, increasing times).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(try_from = "TrajectoryData")]
 pub struct Trajectory {
     /// Sample times, strictly increasing (s).
     pub ts: DVector<f64>,
@@ -20,6 +23,23 @@ pub struct Trajectory {
     pub yds: DMatrix<f64>,
     /// Accelerations, `n_steps × n_dims`.
     pub ydds: DMatrix<f64>,
+}
+
+/// The serialised form, validated on the way in.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct TrajectoryData {
+    ts: DVector<f64>,
+    ys: DMatrix<f64>,
+    yds: DMatrix<f64>,
+    ydds: DMatrix<f64>,
+}
+
+impl TryFrom<TrajectoryData> for Trajectory {
+    type Error = DmpError;
+    fn try_from(d: TrajectoryData) -> Result<Self, DmpError> {
+        Self::new(d.ts, d.ys, d.yds, d.ydds)
+    }
 }
 
 impl Trajectory {

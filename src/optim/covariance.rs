@@ -7,7 +7,8 @@
 //! `Σ ← (1 − λ) Σ + λ Σ_k P_k ε_k ε_kᵀ`, with a lower bound so exploration cannot collapse. The bound is
 //! relative to the initial variances: with `D = diag(Σ₀)`, the eigenvalues of `D^{-1/2} Σ D^{-1/2}` are kept
 //! `≥ lower_bound` (for a diagonal Σ: `Σ_pp ≥ lower_bound · Σ₀_pp`). Parameters with zero initial variance
-//! never explore.
+//! never explore. The weights `P_k` are PI^BB's, or for PI² those of time step 0 (the whole-trajectory
+//! cost-to-go); an update skipped on a tie leaves Σ unchanged.
 //!
 //! ## References
 //! - F. Stulp, O. Sigaud. *Path integral policy improvement with covariance matrix adaptation.* ICML 2012.
