@@ -297,3 +297,33 @@ fn rotation_vectors_round_trip_relative_to_a_reference() {
         assert_relative_eq!(r.z, 2.8 + 0.1 * k as f64, epsilon = 1e-9);
     }
 }
+
+#[test]
+fn changing_the_scaling_keeps_the_trajectory() {
+    let (mut dmp, _) = Dmp::train(DmpParams::default(), &two_phase(0.01)).unwrap();
+    let before = dmp.integrate(0.01, 151, Integrator::Rk4).unwrap();
+    dmp.set_scaling(&[ForcingScaling::Unit; 10]).unwrap();
+    let after = dmp.integrate(0.01, 151, Integrator::Rk4).unwrap();
+    assert!((before.ys.clone() - after.ys).amax() < 1e-12);
+    // Back to goal-offset scaling is refused for the dimension that does not move (6), and nothing changes.
+    let theta = dmp.theta().to_vec();
+    assert!(dmp.set_scaling(&[ForcingScaling::GoalOffset; 10]).is_err());
+    assert_eq!(dmp.theta(), &theta[..]);
+}
+
+#[test]
+fn trajectories_and_min_jerk_specs_are_validated_on_load() {
+    let t = two_phase(0.05);
+    let json = serde_json::to_string(&t).unwrap();
+    assert_eq!(serde_json::from_str::<Trajectory>(&json).unwrap(), t);
+    let mut bad = t.clone();
+    bad.ts[3] = bad.ts[2]; // non-increasing times
+    assert!(serde_json::from_str::<Trajectory>(&serde_json::to_string(&bad).unwrap()).is_err());
+    let spec = PiecewiseMinJerk::single(v(&[0.0]), v(&[1.0]), 1.0).unwrap();
+    let json = serde_json::to_string(&spec).unwrap();
+    assert_eq!(
+        serde_json::from_str::<PiecewiseMinJerk>(&json).unwrap(),
+        spec
+    );
+    assert!(serde_json::from_str::<PiecewiseMinJerk>(&json.replace("[1.0]", "[-1.0]")).is_err());
+}
