@@ -25,10 +25,10 @@
   <body name="bhand_palm" pos="0 0 0.06" childclass="bhand">
     <!-- [UW] palm mass and COM; inertia approximated by a solid cylinder r 0.045, h 0.08 -->
     <inertial pos="0 0.0045 0.0373" mass="0.609" diaginertia="0.00063 0.00063 0.00062"/>
-    <geom name="bh_wrist_col" type="cylinder" size="0.045 0.021" pos="0 0 0.0203"/>
-    <geom name="bh_spine_col" type="box" size="0.012 0.054 0.0165" pos="0 0.011 0.0577"/>
+    <geom name="bh_wrist_col" friction="0.3 0.005 0.0001" type="cylinder" size="0.045 0.021" pos="0 0 0.0203"/>
+    <geom name="bh_spine_col" friction="0.3 0.005 0.0001" type="box" size="0.012 0.054 0.0165" pos="0 0.011 0.0577"/>
     <!-- [JHU] plate 0.076 x 0.046 x 0.012 at z 0.0724; half-thickness raised to 0.0076 so the surface is z 0.08 -->
-    <geom name="bh_palm_col" type="box" size="0.038 0.023 0.0076" pos="0 0 0.0724"/>
+    <geom name="bh_palm_col" friction="0.3 0.005 0.0001" type="box" size="0.038 0.023 0.0076" pos="0 0 0.0724"/>
     <site name="bh_palm" pos="0 0 0.08" size="0.006" rgba="0 0.8 0 1"/>
 
     <!-- F1: spread knuckle at (-0.025, 0, 0.0415), rpy (0,0,-pi/2), spread axis -z -->

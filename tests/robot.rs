@@ -202,7 +202,10 @@ fn scripted_grasp_lifts_the_cylinder() {
     let scene = scene();
     let mut data = scene.new_data().unwrap();
     let mut ik = ik_for(&scene, &data);
-    let grasp = GraspDefinition::cylinder_power_grasp();
+    let mut grasp = GraspDefinition::cylinder_power_grasp();
+    // The 3 mm reference: the hand closed at the planned pose on the object at its nominal pose.
+    let (reference, _) = pi2grasp::grasp::closed_grasp_reference(&scene, &grasp, 0.8).unwrap();
+    grasp.object_in_palm = reference.into();
     let out = scripted_grasp(
         &scene,
         &mut ik,

@@ -19,14 +19,14 @@
     the hand's wrist cylinder (r 0.045), the arm's wrist and the lower finger >= 3 cm clear of the table when the
     grasp is at the object's centre (0.08 m above the table), as in the paper. 0.3 kg matches the slip test in
     barrett.md.
-  CONTACT: condim 3, friction 0.5. MuJoCo 2.2.2 combines geom pairs by max(), so finger-object contacts get the
-    fingers' condim 4 / friction 1, object-table contacts get 0.5 (the table support plane also uses 0.5).
+  CONTACT: condim 3, friction 0.3 (painted can). MuJoCo 2.2.2 combines geom pairs by max(), so finger-object contacts get the
+    fingers' condim 4 / friction 1 (rubber pads), palm-object 0.3 (smooth palm, see bhand_body.xml), object-table 0.5 (table).
     contype 8 / conaffinity 16: the object touches the arm and hand (their conaffinity has bit 8) and the
     table's support plane (contype 16), but not the table box (a cylinder on a box is a single MPR contact in
     2.2.2 and rocks; on a plane it gets 3 contacts and rests still).
 -->
 <mujoco>
-  <geom name="object_geom" type="cylinder" size="0.035 0.08" mass="0.3" condim="3" friction="0.5 0.005 0.0001"
+  <geom name="object_geom" type="cylinder" size="0.035 0.08" mass="0.3" condim="3" friction="0.3 0.005 0.0001"
         solref="0.01 1" solimp="0.95 0.99 0.001" contype="8" conaffinity="16" rgba="0.85 0.2 0.15 1"/>
   <site name="object_centre" pos="0 0 0" size="0.005" rgba="1 1 0 1"/>
 </mujoco>

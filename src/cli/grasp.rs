@@ -41,7 +41,11 @@ pub fn run(a: GraspArgs) -> Result<()> {
         scene.hand.palm_site,
         scene.reach_posture(),
     )?;
-    let grasp = GraspDefinition::cylinder_power_grasp();
+    let mut grasp = GraspDefinition::cylinder_power_grasp();
+    // The 3 mm reference: the hand closed at the planned pose on the object at its nominal pose.
+    let (reference, _) =
+        pi2grasp::grasp::closed_grasp_reference(&scene, &grasp, 0.8).map_err(anyhow::Error::msg)?;
+    grasp.object_in_palm = reference.into();
     let out = scripted_grasp(
         &scene,
         &mut ik,

@@ -94,7 +94,7 @@ impl GraspDefinition {
             rank: 0,
             palm_in_object: Pose::from_isometry(&palm),
             preshape: [0.0, 0.0, 0.0, 0.0],
-            grasp: [0.0, 1.9, 1.9, 1.9],
+            grasp: [0.0, 2.4, 2.4, 2.4],
             object_in_palm: [0.0, 0.0, RADIUS + 0.001],
             epsilon: 0.0,
             volume: 0.0,
