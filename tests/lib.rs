@@ -4,4 +4,5 @@ mod learn;
 mod mujoco;
 mod optim;
 mod planner_gws;
+mod reliability;
 mod robot;

@@ -4,7 +4,10 @@
 //! - `harness_steps_per_s`: the project's loop (`mj_step1` → PD + bias and hand servos → `mj_step2`) on the
 //!   same grasp; `harness_efficiency` is their ratio, measured in alternating rounds so that machine load
 //!   hits both alike;
-//! - `rollout_ms`: one scripted grasp end to end (IK of the whole path + simulation).
+//! - `rollout_ms`: one roll-out of the learning task end to end (DMP, IK of the whole path, reach + grasp +
+//!   lift simulated); `scripted_rollout_ms`: the scripted grasp with its 2 s hold;
+//! - `session_s_1thread`, `session_s_2threads`: a paper-default learning session (30 updates of 20 + 20
+//!   roll-outs) with 1 and 2 worker threads, and their ratio `session_speedup`.
 
 use std::io::Write;
 use std::path::PathBuf;
@@ -16,7 +19,11 @@ use clap::Args;
 use pi2grasp::grasp::scripted::{
     execute_script, plan_script, scripted_grasp, setup_script, ScriptParams,
 };
-use pi2grasp::grasp::GraspDefinition;
+use std::sync::atomic::AtomicBool;
+use std::sync::Arc;
+
+use pi2grasp::grasp::session::{initial_policy, run_session, LearnConfig};
+use pi2grasp::grasp::{GraspDefinition, GraspTask, ObjectOffset};
 use pi2grasp::mujoco::Data;
 use pi2grasp::robot::Ik;
 use pi2grasp::scene::{models_dir, Scene};
@@ -30,6 +37,9 @@ pub struct BenchArgs {
     /// Scene MJCF file.
     #[arg(long, default_value_os_t = models_dir().join("scene_cylinder.xml"))]
     pub model: PathBuf,
+    /// Updates of the timed learning sessions (paper scale: 30; 0 skips the session rows).
+    #[arg(long, default_value_t = 30, value_parser = clap::value_parser!(u32).range(0..=1000))]
+    pub session_updates: u32,
     /// Alternating measurement rounds.
     #[arg(long, default_value_t = 7, value_parser = clap::value_parser!(u32).range(1..=1000))]
     pub rounds: u32,
@@ -67,7 +77,19 @@ pub fn run(a: BenchArgs) -> Result<()> {
     })?
     .steps;
 
-    let (mut raw, mut harness, mut rollout) = (Vec::new(), Vec::new(), Vec::new());
+    // The learning task's roll-out: reach + grasp + lift of the paper-default initial policy.
+    let config = LearnConfig::default();
+    let policy = initial_policy(&config, &scene).map_err(anyhow::Error::msg)?;
+    let theta = policy.dmp.theta().to_vec();
+    let task = GraspTask::with_eval_offsets(
+        Scene::load(&a.model)?,
+        policy,
+        Box::new(config.distribution().map_err(anyhow::Error::msg)?),
+        vec![],
+    )?;
+
+    let (mut raw, mut harness, mut rollout, mut scripted) =
+        (Vec::new(), Vec::new(), Vec::new(), Vec::new());
     for _ in 0..a.rounds {
         data.copy_from(&start)?;
         let t = Instant::now();
@@ -96,14 +118,38 @@ pub fn run(a: BenchArgs) -> Result<()> {
     }
     let raw = median(raw);
     let harness = median(harness);
-    let rows = [
+    let mut rows = vec![
         ("raw_steps_per_s", raw),
         ("harness_steps_per_s", harness),
         ("harness_efficiency", harness / raw),
         ("rollout_ms", median(rollout)),
-        ("rollout_steps", steps as f64),
+        ("scripted_rollout_ms", median(scripted)),
+        ("scripted_rollout_steps", steps as f64),
         ("timestep_s", scene.model.timestep()),
     ];
+    if a.session_updates > 0 {
+        let tmp = std::env::temp_dir().join(format!("pi2grasp-bench-{}", std::process::id()));
+        let mut times = Vec::new();
+        for threads in [1, 2] {
+            let dir = tmp.join(format!("t{threads}"));
+            let c = LearnConfig {
+                updates: a.session_updates as usize,
+                ..LearnConfig::default()
+            };
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()?;
+            let t = Instant::now();
+            pool.install(|| run_session(&c, &dir, false, Arc::new(AtomicBool::new(false)), |_| {}))
+                .map_err(anyhow::Error::msg)?;
+            times.push(t.elapsed().as_secs_f64());
+        }
+        let _ = std::fs::remove_dir_all(&tmp);
+        rows.push(("session_updates", a.session_updates as f64));
+        rows.push(("session_s_1thread", times[0]));
+        rows.push(("session_s_2threads", times[1]));
+        rows.push(("session_speedup", times[0] / times[1]));
+    }
     std::fs::create_dir_all(&a.out).with_context(|| format!("creating {}", a.out.display()))?;
     let path = a.out.join("bench.csv");
     let tmp = a.out.join(".bench.csv.tmp");
@@ -111,13 +157,13 @@ pub fn run(a: BenchArgs) -> Result<()> {
         let mut f =
             std::fs::File::create(&tmp).with_context(|| format!("writing {}", tmp.display()))?;
         writeln!(f, "metric,value")?;
-        for (k, v) in rows {
+        for &(k, v) in &rows {
             writeln!(f, "{k},{v}")?;
         }
         f.sync_all()?;
     }
     std::fs::rename(&tmp, &path).with_context(|| format!("writing {}", path.display()))?;
-    for (k, v) in rows {
+    for &(k, v) in &rows {
         println!("{k:<22} {v:.4}");
     }
     println!("wrote {}", path.display());

@@ -10,7 +10,9 @@ use nalgebra::{DVector, Isometry3, Translation3, Vector3};
 use serde::{Deserialize, Serialize};
 
 use super::definition::GraspDefinition;
-use crate::dmp::{Dmp, DmpParams, Integrator, PiecewiseMinJerk, RelativeOrientation, Trajectory};
+use crate::dmp::{
+    Dmp, DmpParams, ForcingScaling, Integrator, PiecewiseMinJerk, RelativeOrientation, Trajectory,
+};
 use crate::robot::HandPosture;
 
 /// Number of DMP dimensions: 3 position + 3 orientation + 4 hand.
@@ -148,8 +150,13 @@ impl GraspPolicy {
         let demo = PiecewiseMinJerk::new(via, vec![half, half])
             .and_then(|m| m.sample(timing.plan_dt))
             .map_err(|e| format!("initial trajectory: {e}"))?;
-        let (dmp, _report) = Dmp::train(DmpParams::default(), &demo)
+        let (mut dmp, _report) = Dmp::train(DmpParams::default(), &demo)
             .map_err(|e| format!("training the DMP: {e}"))?;
+        // Unscaled forcing terms everywhere: θ is then in the same units across a dimension group, so one
+        // calibrated σ per group explores every dimension alike (with g − y0 scaling, the approach axis would
+        // get 5× the noise of the vertical one, and the lateral axis, whose g = y0, is unscaled anyway).
+        dmp.set_scaling(&[ForcingScaling::Unit; N_DIMS])
+            .map_err(|e| format!("DMP scaling: {e}"))?;
         Ok(GraspPolicy {
             format: POLICY_FORMAT.into(),
             dmp,

@@ -376,6 +376,8 @@ pub fn run_session(
 ) -> Result<SessionSummary, String> {
     config.check()?;
     let scene = Scene::load(&config.model).map_err(|e| e.to_string())?;
+    // A session killed before its first checkpoint resumes by starting again (from the same folder's config).
+    let resume = resume && dir.join("checkpoint.json").exists();
     let (policy, optimizer, mut rows) = if resume {
         let text = std::fs::read_to_string(dir.join("policy_initial.json")).map_err(|e| {
             format!(
