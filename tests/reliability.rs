@@ -186,7 +186,7 @@ fn sigkill_and_ctrl_c_then_resume_give_the_uninterrupted_curve() {
 
     for (signal, name) in [("-KILL", "killed"), ("-INT", "interrupted")] {
         let dir = tmp.path().join(name);
-        let mut child = Command::new(BIN)
+        let child = Command::new(BIN)
             .args(["learn", "--config", cfg, "--out", dir.to_str().unwrap()])
             .stdin(Stdio::null())
             .stdout(Stdio::null())

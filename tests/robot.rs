@@ -89,14 +89,8 @@ fn forward_kinematics_matches_dh_product() {
     assert!(worst_r < 1e-6, "rotation error {worst_r:e}");
 }
 
-fn ik_for(scene: &Scene, data: &Data) -> Ik {
-    Ik::new(
-        scene.model.clone(),
-        scene.wam.clone(),
-        scene.hand.palm_site,
-        scene.wam.q(data),
-    )
-    .unwrap()
+fn ik_for(scene: &Scene, _data: &Data) -> Ik {
+    scene.palm_ik().unwrap()
 }
 
 #[test]
@@ -202,10 +196,13 @@ fn scripted_grasp_lifts_the_cylinder() {
     let scene = scene();
     let mut data = scene.new_data().unwrap();
     let mut ik = ik_for(&scene, &data);
-    let mut grasp = GraspDefinition::cylinder_power_grasp();
     // The 3 mm reference: the hand closed at the planned pose on the object at its nominal pose.
-    let (reference, _) = pi2grasp::grasp::closed_grasp_reference(&scene, &grasp, 0.8).unwrap();
-    grasp.object_in_palm = reference.into();
+    let grasp = pi2grasp::grasp::with_measured_reference(
+        &scene,
+        &GraspDefinition::cylinder_power_grasp(),
+        0.8,
+    )
+    .unwrap();
     let out = scripted_grasp(
         &scene,
         &mut ik,

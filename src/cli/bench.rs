@@ -25,7 +25,6 @@ use std::sync::Arc;
 use pi2grasp::grasp::session::{initial_policy, run_session, LearnConfig};
 use pi2grasp::grasp::{GraspDefinition, GraspTask, ObjectOffset};
 use pi2grasp::mujoco::Data;
-use pi2grasp::robot::Ik;
 use pi2grasp::scene::{models_dir, Scene};
 
 /// Options of `pi2grasp bench`.
@@ -55,12 +54,7 @@ pub fn run(a: BenchArgs) -> Result<()> {
     let scene =
         Scene::load(&a.model).with_context(|| format!("loading scene {}", a.model.display()))?;
     let mut data = scene.new_data()?;
-    let mut ik = Ik::new(
-        scene.model.clone(),
-        scene.wam.clone(),
-        scene.hand.palm_site,
-        scene.reach_posture(),
-    )?;
+    let mut ik = scene.palm_ik()?;
     let grasp = GraspDefinition::cylinder_power_grasp();
     let params = ScriptParams::default();
     let sp = plan_script(&scene, &mut ik, &grasp, &params)?;
@@ -114,7 +108,23 @@ pub fn run(a: BenchArgs) -> Result<()> {
             [0.0, 0.0],
             |_| {},
         )?;
+        scripted.push(t.elapsed().as_secs_f64() * 1e3);
+
+        let t = Instant::now();
+        let out = task.run(
+            &theta,
+            &ObjectOffset {
+                dx: 0.0,
+                dy: 0.0,
+                yaw: 0.0,
+            },
+        );
         rollout.push(t.elapsed().as_secs_f64() * 1e3);
+        anyhow::ensure!(
+            out.fault.is_none(),
+            "benchmark roll-out faulted: {:?}",
+            out.fault
+        );
     }
     let raw = median(raw);
     let harness = median(harness);

@@ -7,7 +7,6 @@ use clap::Args;
 
 use pi2grasp::grasp::scripted::{scripted_grasp, ScriptParams};
 use pi2grasp::grasp::GraspDefinition;
-use pi2grasp::robot::Ik;
 use pi2grasp::scene::{models_dir, Scene};
 
 /// Options of `pi2grasp grasp`.
@@ -35,17 +34,14 @@ pub fn run(a: GraspArgs) -> Result<()> {
     let scene =
         Scene::load(&a.model).with_context(|| format!("loading scene {}", a.model.display()))?;
     let mut data = scene.new_data()?;
-    let mut ik = Ik::new(
-        scene.model.clone(),
-        scene.wam.clone(),
-        scene.hand.palm_site,
-        scene.reach_posture(),
-    )?;
-    let mut grasp = GraspDefinition::cylinder_power_grasp();
+    let mut ik = scene.palm_ik()?;
     // The 3 mm reference: the hand closed at the planned pose on the object at its nominal pose.
-    let (reference, _) =
-        pi2grasp::grasp::closed_grasp_reference(&scene, &grasp, 0.8).map_err(anyhow::Error::msg)?;
-    grasp.object_in_palm = reference.into();
+    let grasp = pi2grasp::grasp::with_measured_reference(
+        &scene,
+        &GraspDefinition::cylinder_power_grasp(),
+        0.8,
+    )
+    .map_err(anyhow::Error::msg)?;
     let out = scripted_grasp(
         &scene,
         &mut ik,

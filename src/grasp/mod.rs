@@ -21,5 +21,7 @@ pub mod uncertainty;
 
 pub use definition::{GraspDefinition, Pose};
 pub use policy::GraspPolicy;
-pub use task::{closed_grasp_reference, GraspOutcome, GraspTask, SUCCESS_TOLERANCE};
+pub use task::{
+    closed_grasp_reference, with_measured_reference, GraspOutcome, GraspTask, SUCCESS_TOLERANCE,
+};
 pub use uncertainty::{ObjectOffset, PositionDistribution, RotatedGaussian};

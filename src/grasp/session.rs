@@ -22,7 +22,7 @@ use serde::{Deserialize, Serialize};
 use super::definition::GraspDefinition;
 use super::exploration::{calibrate, NoiseTargets};
 use super::policy::{GraspPolicy, Timing};
-use super::task::{closed_grasp_reference, GraspOutcome, GraspTask};
+use super::task::{with_measured_reference, GraspOutcome, GraspTask};
 use super::uncertainty::RotatedGaussian;
 use crate::dmp::ParamSelection;
 use crate::optim::{
@@ -347,7 +347,7 @@ pub fn check_output_dir(dir: &Path, force: bool) -> Result<(), String> {
 /// Builds the initial policy of a configuration: the grasp (file or hand-made, its reference measured by
 /// closing the hand at the planned pose), the two-phase minimum-jerk DMP.
 pub fn initial_policy(config: &LearnConfig, scene: &Scene) -> Result<GraspPolicy, String> {
-    let mut grasp = match &config.grasp {
+    let grasp = match &config.grasp {
         Some(path) => {
             let text = std::fs::read_to_string(path)
                 .map_err(|e| format!("cannot read grasp {}: {e}", path.display()))?;
@@ -359,10 +359,7 @@ pub fn initial_policy(config: &LearnConfig, scene: &Scene) -> Result<GraspPolicy
     if !grasp.palm_in_object.is_valid() {
         return Err("grasp pose is not finite".into());
     }
-    let (reference, contacts) =
-        closed_grasp_reference(scene, &grasp, config.timing.duration / 2.0)?;
-    grasp.object_in_palm = [reference.x, reference.y, reference.z];
-    grasp.contacts = contacts;
+    let grasp = with_measured_reference(scene, &grasp, config.timing.duration / 2.0)?;
     GraspPolicy::initial(&grasp, &scene.object_nominal, config.timing)
 }
 

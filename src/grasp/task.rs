@@ -127,12 +127,7 @@ impl GraspTask {
             return Ok(w);
         }
         let data = self.scene.new_data()?;
-        let ik = Ik::new(
-            self.scene.model.clone(),
-            self.scene.wam.clone(),
-            self.scene.hand.palm_site,
-            self.posture,
-        )?;
+        let ik = self.scene.palm_ik()?;
         Ok(Workspace { data, ik })
     }
 
@@ -255,6 +250,20 @@ impl Task for GraspTask {
     }
 }
 
+/// `grasp` with its 3 mm reference (`object_in_palm`) and contact count measured by
+/// [`closed_grasp_reference`].
+pub fn with_measured_reference(
+    scene: &Scene,
+    grasp: &super::GraspDefinition,
+    close_time: f64,
+) -> Result<super::GraspDefinition, String> {
+    let (reference, contacts) = closed_grasp_reference(scene, grasp, close_time)?;
+    let mut g = grasp.clone();
+    g.object_in_palm = reference.into();
+    g.contacts = contacts;
+    Ok(g)
+}
+
 /// The object's place in the palm when the grasp is executed as planned: the arm holds the grasp pose, the
 /// object stands at its nominal pose, the hand closes from preshape to grasp posture and settles. This is the
 /// reference of the 3 mm criterion ("the actual grasp that GraspIt! computed is achieved", Sec. IV).
@@ -265,13 +274,7 @@ pub fn closed_grasp_reference(
 ) -> Result<(Vector3<f64>, usize), String> {
     let mut data = scene.new_data().map_err(|e| e.to_string())?;
     let posture = scene.reach_posture();
-    let mut ik = Ik::new(
-        scene.model.clone(),
-        scene.wam.clone(),
-        scene.hand.palm_site,
-        posture,
-    )
-    .map_err(|e| e.to_string())?;
+    let mut ik = scene.palm_ik().map_err(|e| e.to_string())?;
     let goal = scene.object_nominal * grasp.palm_in_object.to_isometry();
     let q = ik
         .solve(&goal, &posture)

@@ -97,6 +97,17 @@ impl Scene {
         }
     }
 
+    /// An IK solver for the palm frame (site `bh_palm`) on its own `Data`, seeded from and pulled towards
+    /// [`Scene::reach_posture`].
+    pub fn palm_ik(&self) -> Result<crate::robot::Ik> {
+        crate::robot::Ik::new(
+            self.model.clone(),
+            self.wam.clone(),
+            self.hand.palm_site,
+            self.reach_posture(),
+        )
+    }
+
     /// A fresh state: keyframe `home` if there is one, else the model's reference configuration.
     pub fn new_data(&self) -> Result<Data> {
         let mut d = Data::new(self.model.clone())?;
