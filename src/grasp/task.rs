@@ -20,6 +20,10 @@ use crate::scene::Scene;
 /// The paper's success threshold: the object within 3 mm of its planned place in the palm.
 pub const SUCCESS_TOLERANCE: f64 = 0.003;
 
+/// After the hand has closed, both the roll-out and the reference hold still this long (s) before the
+/// object's place in the palm is read, so that both are read in the same settled state.
+pub const SETTLE_TIME: f64 = 0.3;
+
 /// What one roll-out produced.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct GraspOutcome {
@@ -146,15 +150,18 @@ impl GraspTask {
         out
     }
 
-    /// The joint plan for `theta`: the DMP's movement, then a lift, solved by IK from the arm's posture.
+    /// The joint plan for `theta`: the DMP's movement, a settle of [`SETTLE_TIME`], then a lift, solved by IK
+    /// from the arm's posture. Also returns the number of samples before the lift.
     pub fn plan(&self, ik: &mut Ik, theta: &[f64]) -> Result<(JointPlan, usize), String> {
         let t = &self.policy.timing;
         let mv = self.policy.movement(theta)?;
-        let n_move = mv.palm.len();
         let last_palm = *mv.palm.last().ok_or("empty movement")?;
         let last_hand: HandPosture = *mv.hand.last().ok_or("empty movement")?;
         let n_lift = (t.lift_time / t.plan_dt).round().max(1.0) as usize;
+        let n_settle = (SETTLE_TIME / t.plan_dt).round() as usize;
         let mut palm: Vec<Isometry3<f64>> = mv.palm;
+        palm.extend(std::iter::repeat_n(last_palm, n_settle));
+        let n_move = palm.len();
         palm.extend((1..=n_lift).map(|i| {
             let s = i as f64 / n_lift as f64;
             let m = s * s * s * (10.0 - 15.0 * s + 6.0 * s * s);
@@ -198,7 +205,15 @@ impl GraspTask {
             .map_err(|e| e.to_string())?;
         scene.place_object(data, offset.dx, offset.dy, offset.yaw);
         data.forward().map_err(|e| e.to_string())?;
-        run_plan(scene, &self.controller, data, &plan, t.duration, |_| {}).map_err(sim)?;
+        run_plan(
+            scene,
+            &self.controller,
+            data,
+            &plan,
+            t.duration + SETTLE_TIME,
+            |_| {},
+        )
+        .map_err(sim)?;
         let closed = scene.object_in_palm(data);
         let error = (closed - self.reference).norm();
         let z0 = scene.object_pose(data).translation.z;
@@ -307,7 +322,7 @@ pub fn closed_grasp_reference(
         &controller,
         &mut data,
         &plan,
-        close_time + 0.3,
+        close_time + SETTLE_TIME,
         |_| {},
     )
     .map_err(|e| e.to_string())?;
