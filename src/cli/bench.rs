@@ -74,7 +74,7 @@ pub fn run(a: BenchArgs) -> Result<()> {
     // The learning task's roll-out: reach + grasp + lift of the paper-default initial policy.
     let config = LearnConfig::default();
     let policy = initial_policy(&config, &scene).map_err(anyhow::Error::msg)?;
-    let theta = policy.dmp.theta().to_vec();
+    let theta = policy.params();
     let task = GraspTask::with_eval_offsets(
         Scene::load(&a.model)?,
         policy,

@@ -91,7 +91,7 @@ pub fn run(a: EvalArgs) -> Result<()> {
     let nominal = scene.object_nominal.translation.vector;
     let task =
         GraspTask::with_eval_offsets(scene, policy.clone(), Box::new(dist), offsets.clone())?;
-    let theta = policy.dmp.theta().to_vec();
+    let theta = policy.params();
     let outcomes: Vec<_> = offsets.par_iter().map(|o| task.run(&theta, o)).collect();
     let mut w = csv::Writer::from_writer(Vec::new());
     for (i, o) in outcomes.iter().enumerate() {

@@ -173,6 +173,10 @@ pub fn run(a: LearnArgs) -> Result<()> {
             r.update, r.rollouts, r.success_rate, r.lift_success_rate, faulted
         );
     }
+    let faulted: usize = summary.rows.iter().map(|r| r.faulted_rollouts).sum();
+    println!(
+        "{faulted} roll-out(s) faulted (IK failure, MuJoCo error or unstable simulation; counted as failed grasps)"
+    );
     if summary.stop == StopReason::Stopped {
         bail!("interrupted; the last checkpoint is in {0}: continue with `pi2grasp learn --resume {0}`", dir.display());
     }

@@ -42,7 +42,7 @@ pub fn unit_deviation(
     n_samples: usize,
     seed: u64,
 ) -> Result<[f64; 3], String> {
-    let theta0 = policy.dmp.theta().to_vec();
+    let theta0 = policy.params();
     let base = policy.trajectory(&theta0)?;
     let nb = policy.dmp.n_basis();
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
@@ -89,10 +89,15 @@ pub fn calibrate(
         sigma[g] = want[g] / unit[g];
     }
     let nb = policy.dmp.n_basis();
-    let mut per_param = vec![0.0; policy.dmp.n_theta()];
+    let mut per_param = vec![0.0; policy.params().len()];
+    let n_theta = policy.dmp.n_theta();
     for (g, dims) in GROUPS.iter().enumerate() {
         for d in dims.clone() {
             per_param[d * nb..(d + 1) * nb].fill(sigma[g]);
+            // A goal parameter moves the end point one for one: its σ is the target itself.
+            if let Some(p) = per_param.get_mut(n_theta + d) {
+                *p = want[g];
+            }
         }
     }
     Ok((sigma, per_param))

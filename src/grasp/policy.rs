@@ -11,7 +11,8 @@ use serde::{Deserialize, Serialize};
 
 use super::definition::GraspDefinition;
 use crate::dmp::{
-    Dmp, DmpParams, ForcingScaling, Integrator, PiecewiseMinJerk, RelativeOrientation, Trajectory,
+    Dmp, DmpParams, ForcingScaling, Integrator, ParamSelection, PiecewiseMinJerk,
+    RelativeOrientation, Trajectory,
 };
 use crate::robot::HandPosture;
 
@@ -103,6 +104,13 @@ pub struct GraspPolicy {
     pub grasp: GraspDefinition,
     /// Timing of the movement.
     pub timing: Timing,
+    /// Which DMP parameters the optimiser varies: the shape θ (the paper) or θ and the goal.
+    #[serde(default = "shape_only")]
+    pub parameters: ParamSelection,
+}
+
+fn shape_only() -> ParamSelection {
+    ParamSelection::Shape
 }
 
 /// The `format` tag of policy files.
@@ -123,6 +131,16 @@ impl GraspPolicy {
         grasp: &GraspDefinition,
         object_pose: &Isometry3<f64>,
         timing: Timing,
+    ) -> Result<GraspPolicy, String> {
+        Self::initial_with(grasp, object_pose, timing, DmpParams::default())
+    }
+
+    /// [`GraspPolicy::initial`] with given DMP parameters.
+    pub fn initial_with(
+        grasp: &GraspDefinition,
+        object_pose: &Isometry3<f64>,
+        timing: Timing,
+        dmp_params: DmpParams,
     ) -> Result<GraspPolicy, String> {
         timing.check()?;
         let goal = object_pose * grasp.palm_in_object.to_isometry();
@@ -150,8 +168,8 @@ impl GraspPolicy {
         let demo = PiecewiseMinJerk::new(via, vec![half, half])
             .and_then(|m| m.sample(timing.plan_dt))
             .map_err(|e| format!("initial trajectory: {e}"))?;
-        let (mut dmp, _report) = Dmp::train(DmpParams::default(), &demo)
-            .map_err(|e| format!("training the DMP: {e}"))?;
+        let (mut dmp, _report) =
+            Dmp::train(dmp_params, &demo).map_err(|e| format!("training the DMP: {e}"))?;
         // Unscaled forcing terms everywhere: θ is then in the same units across a dimension group, so one
         // calibrated σ per group explores every dimension alike (with g − y0 scaling, the approach axis would
         // get 5× the noise of the vertical one, and the lateral axis, whose g = y0, is unscaled anyway).
@@ -163,14 +181,27 @@ impl GraspPolicy {
             orientation_reference: frame,
             grasp: grasp.clone(),
             timing,
+            parameters: ParamSelection::Shape,
         })
     }
 
-    /// Integrates the DMP with shape parameters `theta` over [0, T].
+    /// The optimised parameters (see [`GraspPolicy::parameters`]).
+    pub fn params(&self) -> Vec<f64> {
+        self.dmp.params_vector(self.parameters)
+    }
+
+    /// Sets the optimised parameters.
+    pub fn set_params(&mut self, v: &[f64]) -> Result<(), String> {
+        self.dmp
+            .set_params_vector(self.parameters, v)
+            .map_err(|e| e.to_string())
+    }
+
+    /// Integrates the DMP with parameters `theta` (shape, or shape then goal) over [0, T].
     pub fn trajectory(&self, theta: &[f64]) -> Result<Trajectory, String> {
         let dmp = self
             .dmp
-            .with_params(crate::dmp::ParamSelection::Shape, theta)
+            .with_params(self.parameters, theta)
             .map_err(|e| e.to_string())?;
         dmp.integrate_for(self.timing.plan_dt, self.timing.duration, Integrator::Rk4)
             .map_err(|e| e.to_string())

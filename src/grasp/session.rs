@@ -24,7 +24,7 @@ use super::exploration::{calibrate, NoiseTargets};
 use super::policy::{GraspPolicy, Timing};
 use super::task::{with_measured_reference, GraspOutcome, GraspTask};
 use super::uncertainty::RotatedGaussian;
-use crate::dmp::ParamSelection;
+use crate::dmp::{DmpParams, ParamSelection};
 use crate::optim::{
     Covariance, Optimizer, OptimizerConfig, Runner, StopReason, TiePolicy, UpdateReport,
 };
@@ -57,6 +57,10 @@ pub struct LearnConfig {
     pub seed: u64,
     /// Movement timing.
     pub timing: Timing,
+    /// DMP constants (α_z, β_z, α_x, basis functions per dimension, ...).
+    pub dmp: DmpParams,
+    /// The parameters PI² varies: `shape` (θ, the paper) or `shape_and_goal`.
+    pub parameters: ParamSelection,
     /// Exploration noise targets (mean maximum deviation per group).
     pub noise: NoiseTargets,
     /// The update rule and its settings (`n_rollouts` is taken from `rollouts`).
@@ -80,6 +84,8 @@ impl Default for LearnConfig {
             eval_positions: 20,
             seed: 1,
             timing: Timing::default(),
+            dmp: DmpParams::default(),
+            parameters: ParamSelection::Shape,
             noise: NoiseTargets::default(),
             optimizer: OptimizerConfig {
                 ties: TiePolicy::Skip,
@@ -136,6 +142,7 @@ impl LearnConfig {
             }
         }
         self.timing.check()?;
+        self.dmp.check().map_err(|e| format!("dmp.{e}"))?;
         let mut o = self.optimizer;
         o.n_rollouts = self.rollouts;
         o.check().map_err(|e| format!("optimizer.{e}"))?;
@@ -360,7 +367,10 @@ pub fn initial_policy(config: &LearnConfig, scene: &Scene) -> Result<GraspPolicy
         return Err("grasp pose is not finite".into());
     }
     let grasp = with_measured_reference(scene, &grasp, config.timing.duration / 2.0)?;
-    GraspPolicy::initial(&grasp, &scene.object_nominal, config.timing)
+    let mut policy =
+        GraspPolicy::initial_with(&grasp, &scene.object_nominal, config.timing, config.dmp)?;
+    policy.parameters = config.parameters;
+    Ok(policy)
 }
 
 /// Runs (or, with `resume`, continues) a session in `dir`, calling `progress` after every update.
@@ -393,8 +403,8 @@ pub fn run_session(
         let mut oc = config.optimizer;
         oc.n_rollouts = config.rollouts;
         let cov = Covariance::from_std_devs(&sigmas).map_err(|e| e.to_string())?;
-        let optimizer = Optimizer::new(oc, policy.dmp.theta().to_vec(), cov, config.seed)
-            .map_err(|e| e.to_string())?;
+        let optimizer =
+            Optimizer::new(oc, policy.params(), cov, config.seed).map_err(|e| e.to_string())?;
         let toml = toml::to_string_pretty(config).map_err(|e| e.to_string())?;
         write_atomic(&dir.join("config.resolved.toml"), toml.as_bytes())
             .map_err(|e| e.to_string())?;
@@ -405,10 +415,10 @@ pub fn run_session(
         .map_err(|e| e.to_string())?;
         (policy, optimizer, Vec::new())
     };
-    let n_steps = policy.trajectory(policy.dmp.theta())?.ys.nrows();
+    let n_steps = policy.trajectory(&policy.params())?.ys.nrows();
     let structure = policy
         .dmp
-        .policy_structure(ParamSelection::Shape, policy.timing.plan_dt, n_steps)
+        .policy_structure(policy.parameters, policy.timing.plan_dt, n_steps)
         .map_err(|e| e.to_string())?;
     let task = GraspTask::new(
         scene,
@@ -455,10 +465,7 @@ pub fn run_session(
     }
     if stop_reason != StopReason::Stopped {
         let mut final_policy = policy.clone();
-        final_policy
-            .dmp
-            .set_theta(&final_mean)
-            .map_err(|e| e.to_string())?;
+        final_policy.set_params(&final_mean)?;
         write_atomic(
             &dir.join("policy_final.json"),
             final_policy.to_json()?.as_bytes(),
