@@ -3,5 +3,6 @@ mod dmp;
 mod learn;
 mod mujoco;
 mod optim;
+mod planner;
 mod planner_gws;
 mod robot;

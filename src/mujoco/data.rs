@@ -191,6 +191,14 @@ impl Data {
         self.run(sys::mj_comPos)
     }
 
+    /// Forward kinematics and collision detection only (`mj_kinematics`, `mj_collision`): fills
+    /// [`Data::contacts`] for the current positions without computing any force. The cheap query for
+    /// "does this configuration touch or penetrate" (contacts are reported down to each pair's margin).
+    pub fn collision(&mut self) -> Result<()> {
+        self.run(sys::mj_kinematics)?;
+        self.run(sys::mj_collision)
+    }
+
     /// Resets to the model's default state (`mj_resetData`); clears the warning counters.
     pub fn reset(&mut self) {
         // SAFETY: valid pointers.

@@ -21,4 +21,4 @@ mod vfs;
 
 pub use data::{Contact, Data, Warnings, WARNING_NAMES};
 pub use error::{init, version_string, Error, Result};
-pub use model::{JointInfo, JointKind, Model, ObjType};
+pub use model::{GeomKind, JointInfo, JointKind, Model, ObjType};

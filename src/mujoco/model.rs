@@ -89,6 +89,29 @@ pub struct JointInfo {
     pub range: Option<[f64; 2]>,
 }
 
+/// The shape of a geom (MuJoCo's `mjtGeom`), with the meaning of its `size` entries.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum GeomKind {
+    /// Infinite plane (size: half-extents of the rendered rectangle, grid spacing).
+    Plane,
+    /// Height field.
+    HeightField,
+    /// Sphere (size\[0\] radius).
+    Sphere,
+    /// Capsule along local z (size\[0\] radius, size\[1\] half-length of the cylinder part).
+    Capsule,
+    /// Ellipsoid (size: semi-axes).
+    Ellipsoid,
+    /// Cylinder along local z (size\[0\] radius, size\[1\] half-height).
+    Cylinder,
+    /// Box (size: half-extents).
+    Box,
+    /// Mesh.
+    Mesh,
+    /// Anything else (decor types).
+    Other,
+}
+
 /// An owned, compiled MuJoCo model.
 pub struct Model {
     ptr: NonNull<sys::mjModel>,
@@ -354,6 +377,99 @@ impl Model {
                 [*p, *p.add(1), *p.add(2)]
             }
         })
+    }
+
+    /// A geom's shape kind.
+    pub fn geom_kind(&self, geom: usize) -> Option<GeomKind> {
+        (geom < self.ngeom()).then(|| {
+            // SAFETY: geom < ngeom.
+            let t = unsafe { *self.ffi().geom_type.add(geom) } as u32;
+            match t {
+                x if x == sys::mjtGeom__mjGEOM_PLANE => GeomKind::Plane,
+                x if x == sys::mjtGeom__mjGEOM_HFIELD => GeomKind::HeightField,
+                x if x == sys::mjtGeom__mjGEOM_SPHERE => GeomKind::Sphere,
+                x if x == sys::mjtGeom__mjGEOM_CAPSULE => GeomKind::Capsule,
+                x if x == sys::mjtGeom__mjGEOM_ELLIPSOID => GeomKind::Ellipsoid,
+                x if x == sys::mjtGeom__mjGEOM_CYLINDER => GeomKind::Cylinder,
+                x if x == sys::mjtGeom__mjGEOM_BOX => GeomKind::Box,
+                x if x == sys::mjtGeom__mjGEOM_MESH => GeomKind::Mesh,
+                _ => GeomKind::Other,
+            }
+        })
+    }
+
+    /// A geom's `size` (meaning per [`GeomKind`]).
+    pub fn geom_size(&self, geom: usize) -> Option<[f64; 3]> {
+        (geom < self.ngeom()).then(|| {
+            // SAFETY: geom < ngeom, 3 entries per geom.
+            unsafe {
+                let p = self.ffi().geom_size.add(3 * geom);
+                [*p, *p.add(1), *p.add(2)]
+            }
+        })
+    }
+
+    /// A geom's pose in its body's frame: position and quaternion `[w, x, y, z]`.
+    pub fn geom_local_pose(&self, geom: usize) -> Option<([f64; 3], [f64; 4])> {
+        (geom < self.ngeom()).then(|| {
+            // SAFETY: geom < ngeom; 3 position and 4 quaternion entries per geom.
+            unsafe {
+                let p = self.ffi().geom_pos.add(3 * geom);
+                let q = self.ffi().geom_quat.add(4 * geom);
+                (
+                    [*p, *p.add(1), *p.add(2)],
+                    [*q, *q.add(1), *q.add(2), *q.add(3)],
+                )
+            }
+        })
+    }
+
+    /// A geom's collision bits `(contype, conaffinity)`: two geoms collide when either's contype shares a bit
+    /// with the other's conaffinity.
+    pub fn geom_contype_conaffinity(&self, geom: usize) -> Option<(i32, i32)> {
+        (geom < self.ngeom()).then(|| {
+            // SAFETY: geom < ngeom.
+            unsafe {
+                (
+                    *self.ffi().geom_contype.add(geom),
+                    *self.ffi().geom_conaffinity.add(geom),
+                )
+            }
+        })
+    }
+
+    /// A geom's collision margin (contacts are reported while the surfaces are closer than the larger margin
+    /// of the pair).
+    pub fn geom_margin(&self, geom: usize) -> Option<f64> {
+        (geom < self.ngeom()).then(|| {
+            // SAFETY: geom < ngeom.
+            unsafe { *self.ffi().geom_margin.add(geom) }
+        })
+    }
+
+    /// Sets a geom's collision margin (m, finite and ≥ 0).
+    pub fn set_geom_margin(&mut self, geom: usize, margin: f64) -> Result<()> {
+        if geom >= self.ngeom() {
+            return Err(Error::Invalid(format!(
+                "geom {geom} out of range (model has {})",
+                self.ngeom()
+            )));
+        }
+        if !(margin.is_finite() && margin >= 0.0) {
+            return Err(Error::Invalid(format!(
+                "geom margin must be finite and >= 0, got {margin}"
+            )));
+        }
+        // SAFETY: geom < ngeom; we hold the only reference (&mut self).
+        unsafe { *self.ffi_mut().geom_margin.add(geom) = margin };
+        Ok(())
+    }
+
+    /// The geoms of a body, in id order.
+    pub fn body_geoms(&self, body: usize) -> Vec<usize> {
+        (0..self.ngeom())
+            .filter(|&g| self.geom_body(g) == Some(body))
+            .collect()
     }
 
     /// The reference configuration `qpos0` (the pose the model was written in).

@@ -1,15 +1,109 @@
 //! # The grasp planner
 //!
-//! Chooses a grasp for the object before learning starts, as GraspIt! does in Stulp et al.
-//! (ICRA 2011): candidate hand poses are scored by the quality of the contacts they make.
+//! Chooses grasps for an object before learning starts, as GraspIt! does in Stulp et al. (ICRA 2011,
+//! Sec. IV and V-E): candidate hand poses around the object are brought into contact, the fingers closed,
+//! and the grasps ranked by the quality of the contacts they make.
 //!
+//! - [`objects`]: object files (`models/objects/*.xml` or any path) and the scenes built around them.
+//! - [`contacts`]: the kinematic probe that approaches the fixed object and closes the fingers on it.
 //! - [`gws`]: the grasp wrench space of a set of frictional point contacts and its
 //!   Ferrari–Canny ε and volume qualities (the mathematics, no physics).
+//! - [`search`]: the search over approach directions, rolls, spreads and standoffs, the filters (table,
+//!   reach, collisions, execution) and the ranking; [`plan_object`] is the one-call entry point.
+//! - [`figure`]: the drawing of the ranked grasps.
 //!
 //! ## References
 //! - F. Stulp, E. Theodorou, J. Buchli, S. Schaal. *Learning to grasp under uncertainty.* ICRA 2011.
 //!   doi:10.1109/ICRA.2011.5979644
 //! - A. T. Miller, P. K. Allen. *GraspIt! A versatile simulator for robotic grasping.* IEEE Robotics
 //!   & Automation Magazine 11(4):110–122, 2004. doi:10.1109/MRA.2004.1371616
+//! - C. Ferrari, J. Canny. *Planning optimal grasps.* ICRA 1992, pp. 2290–2295.
+//!   doi:10.1109/ROBOT.1992.219918
 
+pub mod contacts;
+pub mod figure;
 pub mod gws;
+pub mod objects;
+pub mod search;
+
+pub use objects::{load_object_file, load_object_scene, ObjectScene, ObjectShape};
+pub use search::{
+    load_grasps, plan_grasps, plan_object, save_grasps, select_rank, PlannedGrasp, PlannerConfig,
+    RankBy,
+};
+
+/// Why planning failed.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum PlanError {
+    /// Neither an existing file nor a known object name.
+    #[error("unknown object '{object}': not a file, and not one of the shipped objects ({known})")]
+    UnknownObject {
+        /// What was asked for.
+        object: String,
+        /// The shipped objects.
+        known: String,
+    },
+    /// A file could not be read or written.
+    #[error("{path}: {message}")]
+    Io {
+        /// The file.
+        path: String,
+        /// The operating system's message.
+        message: String,
+    },
+    /// The scene with this object does not compile.
+    #[error("object file {path} does not load: {message}")]
+    ObjectLoad {
+        /// The object file.
+        path: String,
+        /// MuJoCo's message.
+        message: String,
+    },
+    /// The object loads but breaks the object convention.
+    #[error("object file {path} is not a pi2grasp object: {reason}")]
+    InvalidObject {
+        /// The object file.
+        path: String,
+        /// What is wrong.
+        reason: String,
+    },
+    /// The template scene is not as this module expects.
+    #[error("scene template: {0}")]
+    Template(String),
+    /// A planner setting is out of range.
+    #[error("invalid planner setting: {0}")]
+    InvalidConfig(String),
+    /// No candidate passed every filter.
+    #[error("no graspable pose found for object '{object}' ({summary})")]
+    NoGraspablePose {
+        /// The object.
+        object: String,
+        /// How many candidates each filter rejected.
+        summary: String,
+    },
+    /// A requested rank is not among the planned grasps.
+    #[error("rank {rank} requested, but there are {available} planned grasps (ranks start at 1)")]
+    NoSuchRank {
+        /// The requested rank.
+        rank: usize,
+        /// How many grasps there are.
+        available: usize,
+    },
+    /// A grasp file is not a list of grasp definitions.
+    #[error("{path} is not a grasp list: {message}")]
+    BadGraspFile {
+        /// The file.
+        path: String,
+        /// The parser's message.
+        message: String,
+    },
+    /// MuJoCo failed while probing.
+    #[error("mujoco: {0}")]
+    Mujoco(String),
+}
+
+impl From<crate::mujoco::Error> for PlanError {
+    fn from(e: crate::mujoco::Error) -> Self {
+        PlanError::Mujoco(e.to_string())
+    }
+}

@@ -29,6 +29,7 @@ pub fn models_dir() -> PathBuf {
 }
 
 /// A loaded scene with its handles resolved.
+#[derive(Clone)]
 pub struct Scene {
     /// The compiled model, shared by every `Data` of this scene.
     pub model: Arc<Model>,

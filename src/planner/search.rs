@@ -1,0 +1,876 @@
+//! # The grasp search
+//!
+//! GraspIt!-style planning for the BarrettHand on the WAM (Miller & Allen 2004; Stulp et al. 2011, Sec. IV
+//! and V-E): enumerate hand poses around the object, bring each into contact, close the fingers, score
+//! the contacts with the grasp wrench space, and keep the best grasps that the robot can actually execute.
+//!
+//! ## The candidates
+//!
+//! A candidate is a target point on the object (its centre of mass and the centre of each geom), an
+//! approach direction `a` (the palm's +z) given by an azimuth about world z (0 = world +x, away from the
+//! robot) and a downward elevation (0 = horizontal, 90° = from above, where only azimuth 0 is used), a roll
+//! of the palm about `a`, a finger spread, and a standoff. At roll 0 the palm's x axis is "down" projected
+//! perpendicular to `a` (for a horizontal approach along +x this is the cylinder's hand-made power grasp:
+//! palm x down, F3 on the +y side); for the vertical approach it is world −x.
+//!
+//! ## The pipeline, per candidate
+//!
+//! 1. *Approach to contact* ([`HandProbe::approach`]): the open hand (spread set, flexions 0) moves along
+//!    `a` from outside the object's bounding sphere until it touches; the standoff is that pose backed off
+//!    by each of [`PlannerConfig::backoffs`].
+//! 2. *Table*: a hand that would reach below the table top (open or closed) is rejected.
+//! 3. *Auto-grasp* ([`HandProbe::close`]): each finger closes until it touches the object.
+//! 4. *Quality* ([`gws::grasp_quality`]): contacts closer than the touch tolerance, with the model's
+//!    friction, 8-edge cones, torques about the centre of mass divided by the object's largest radius
+//!    (GraspIt!'s convention). Grasps without force closure (ε = 0) are dropped (the paper's grasps "must
+//!    have form-closure").
+//! 5. In rank order, until [`PlannerConfig::top`] grasps are accepted: near-duplicates of an accepted
+//!    grasp are skipped; the WAM must reach the pose by IK from the scene's reach posture within its joint
+//!    limits; neither arm nor hand may penetrate the table or the object at the preshape, nor the table
+//!    (or, for the arm, the object) at the closed posture; the preshape is computed (below); the object's
+//!    place in the palm is measured by closing the hand in simulation
+//!    ([`closed_grasp_reference`]); and, if [`PlannerConfig::validate`], the learning task's initial policy
+//!    for this grasp is rolled out with the object at its nominal pose and must succeed by the paper's
+//!    3 mm criterion.
+//!
+//! The **preshape** is the grasp opened until each finger clears the object by
+//! [`PlannerConfig::preshape_margin`] at the grasp pose and along the straight reach that the initial
+//! policy makes (from `approach_distance` behind and `approach_height` above the grasp pose), or fully
+//! open when that is not enough. The **grasp posture** commanded to close is the contact posture plus
+//! [`PlannerConfig::squeeze`] (so the servos press), capped at the flexion limit.
+//!
+//! Ranking is by ε (to 1e-3), ties broken by volume (to 1e-4), then by the most direct approach, the
+//! smallest roll and the candidate order; [`RankBy::Volume`] swaps the two qualities. Everything is
+//! deterministic: candidates are evaluated in parallel but collected in order.
+//!
+//! ## References
+//! - A. T. Miller, P. K. Allen. *GraspIt! A versatile simulator for robotic grasping.* IEEE Robotics
+//!   & Automation Magazine 11(4):110–122, 2004. doi:10.1109/MRA.2004.1371616
+//! - C. Ferrari, J. Canny. *Planning optimal grasps.* ICRA 1992, pp. 2290–2295.
+//!   doi:10.1109/ROBOT.1992.219918
+//! - F. Stulp, E. Theodorou, J. Buchli, S. Schaal. *Learning to grasp under uncertainty.* ICRA 2011.
+//!   doi:10.1109/ICRA.2011.5979644
+
+use std::collections::BTreeMap;
+use std::path::Path;
+use std::sync::Arc;
+
+use nalgebra::{Isometry3, Matrix3, Point3, Rotation3, Translation3, UnitQuaternion, Vector3};
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+use super::contacts::{HandLink, HandProbe, ProbeConfig, ProbeContact, ProbeModel, MAX_FLEX};
+use super::gws::{self, GwsConfig, WrenchFrame};
+use super::objects::{load_object_scene, ObjectScene};
+use super::PlanError;
+use crate::grasp::policy::Timing;
+use crate::grasp::{closed_grasp_reference, GraspDefinition, GraspPolicy, GraspTask, Pose};
+use crate::grasp::{ObjectOffset, RotatedGaussian};
+use crate::mujoco::{Data, ObjType};
+use crate::robot::{HandPosture, Ik, WAM_DOF};
+use crate::scene::Scene;
+
+/// Which quality orders the grasps.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum RankBy {
+    /// Ferrari–Canny ε first, volume breaks ties (GraspIt!'s default).
+    #[default]
+    Epsilon,
+    /// GWS volume first, ε breaks ties (the measure of the paper's Fig. 7).
+    Volume,
+}
+
+/// All tunables of the planner.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlannerConfig {
+    /// Azimuths of the approach direction about world z, degrees (0 = world +x, away from the robot).
+    pub azimuths_deg: Vec<f64>,
+    /// Downward elevations of the approach direction, degrees (0 horizontal, 90 from above).
+    pub elevations_deg: Vec<f64>,
+    /// Rolls of the palm about the approach direction, degrees.
+    pub rolls_deg: Vec<f64>,
+    /// Finger spreads, rad (0 … π).
+    pub spreads: Vec<f64>,
+    /// Standoffs added to the approach-to-contact pose, m (0 = touching).
+    pub backoffs: Vec<f64>,
+    /// How many grasps to return (≥ 1).
+    pub top: usize,
+    /// Clearance of the preshape's fingers from the object, m.
+    pub preshape_margin: f64,
+    /// Flexion added to the contact posture in the commanded grasp posture, rad.
+    pub squeeze: f64,
+    /// Two grasps with the same spread closer than this (m) and [`Self::min_separation_deg`] are duplicates.
+    pub min_separation: f64,
+    /// See [`Self::min_separation`], degrees.
+    pub min_separation_deg: f64,
+    /// Contacts needed at the closed grasp.
+    pub min_contacts: usize,
+    /// The ordering quality.
+    pub rank_by: RankBy,
+    /// Roll out the initial policy of each accepted grasp (object at its nominal pose) and require success.
+    pub validate: bool,
+    /// Timing of the initial policy (reach start, closing time) used for the preshape sweep, the reference
+    /// and the validation.
+    pub timing: Timing,
+    /// The contact probe's tolerances.
+    pub probe: ProbeConfig,
+    /// The wrench-space settings.
+    pub gws: GwsConfig,
+}
+
+impl Default for PlannerConfig {
+    /// Horizontal and tilted approaches from the robot's side within ±60° of world +x (every 20°), plus from
+    /// above; rolls every 90°; spreads 0 and π/2; standoffs 0, 1 and 2 cm; top 5; preshape margin 1 cm.
+    fn default() -> Self {
+        PlannerConfig {
+            azimuths_deg: vec![-60.0, -40.0, -20.0, 0.0, 20.0, 40.0, 60.0],
+            elevations_deg: vec![0.0, 30.0, 60.0, 90.0],
+            rolls_deg: vec![0.0, 90.0, 180.0, 270.0],
+            spreads: vec![0.0, std::f64::consts::FRAC_PI_2],
+            backoffs: vec![0.0, 0.01, 0.02],
+            top: 5,
+            preshape_margin: 0.01,
+            squeeze: 0.6,
+            min_separation: 0.01,
+            min_separation_deg: 15.0,
+            min_contacts: 3,
+            rank_by: RankBy::Epsilon,
+            validate: true,
+            timing: Timing::default(),
+            probe: ProbeConfig::default(),
+            gws: GwsConfig::default(),
+        }
+    }
+}
+
+impl PlannerConfig {
+    /// Checks every field.
+    pub fn check(&self) -> Result<(), PlanError> {
+        let bad = |m: String| Err(PlanError::InvalidConfig(m));
+        if self.top == 0 {
+            return bad("top must be at least 1 (how many grasps to return)".into());
+        }
+        for (name, list) in [
+            ("azimuths_deg", &self.azimuths_deg),
+            ("elevations_deg", &self.elevations_deg),
+            ("rolls_deg", &self.rolls_deg),
+            ("spreads", &self.spreads),
+            ("backoffs", &self.backoffs),
+        ] {
+            if list.is_empty() {
+                return bad(format!("{name} is empty"));
+            }
+            if list.iter().any(|v| !v.is_finite()) {
+                return bad(format!("{name} holds a non-finite value"));
+            }
+        }
+        if self
+            .elevations_deg
+            .iter()
+            .any(|e| !(-30.0..=90.0).contains(e))
+        {
+            return bad("elevations_deg must lie in [-30, 90]".into());
+        }
+        if self
+            .spreads
+            .iter()
+            .any(|s| !(0.0..=std::f64::consts::PI).contains(s))
+        {
+            return bad("spreads must lie in [0, π]".into());
+        }
+        if self.backoffs.iter().any(|b| !(0.0..=0.1).contains(b)) {
+            return bad("backoffs must lie in [0, 0.1] m".into());
+        }
+        for (name, v, hi) in [
+            ("preshape_margin", self.preshape_margin, 0.05),
+            ("squeeze", self.squeeze, MAX_FLEX),
+            ("min_separation", self.min_separation, 1.0),
+            ("min_separation_deg", self.min_separation_deg, 180.0),
+        ] {
+            if !(v.is_finite() && (0.0..=hi).contains(&v)) {
+                return bad(format!("{name} = {v}: expected a number in [0, {hi}]"));
+            }
+        }
+        let p = &self.probe;
+        for (name, v) in [
+            ("probe.touch_tolerance", p.touch_tolerance),
+            ("probe.sensing_range", p.sensing_range),
+            ("probe.approach_step", p.approach_step),
+            ("probe.flex_step", p.flex_step),
+        ] {
+            if !(v.is_finite() && v > 0.0 && v < 0.5) {
+                return bad(format!(
+                    "{name} = {v}: expected a positive number below 0.5"
+                ));
+            }
+        }
+        if !(p.table_clearance.is_finite() && p.table_clearance >= 0.0) {
+            return bad("probe.table_clearance must be >= 0".into());
+        }
+        if p.sensing_range < self.preshape_margin {
+            return bad("probe.sensing_range must be at least preshape_margin".into());
+        }
+        self.timing.check().map_err(PlanError::InvalidConfig)
+    }
+}
+
+/// How a candidate was generated.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Approach {
+    /// The target point on the approach line, object frame (m).
+    pub target: [f64; 3],
+    /// Azimuth of the approach direction, degrees.
+    pub azimuth_deg: f64,
+    /// Downward elevation of the approach direction, degrees.
+    pub elevation_deg: f64,
+    /// Roll of the palm about it, degrees.
+    pub roll_deg: f64,
+    /// Finger spread, rad.
+    pub spread: f64,
+    /// Standoff added to the touching pose, m.
+    pub backoff: f64,
+}
+
+/// One planned grasp with everything the planner knows about it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct PlannedGrasp {
+    /// What `pi2grasp learn` consumes.
+    pub definition: GraspDefinition,
+    /// How the candidate was generated.
+    pub approach: Approach,
+    /// The posture where every finger touches (or is at its limit), from the kinematic probe.
+    pub contact_posture: HandPosture,
+    /// The contacts the quality was computed from, object frame.
+    pub contacts: Vec<ProbeContact>,
+    /// Finger capsule axes at the contact posture (link, end a, end b), object frame, for drawings.
+    pub finger_segments: Vec<(HandLink, [f64; 3], [f64; 3])>,
+    /// Whether each finger's preshape clears the object by the margin along the reach.
+    pub preshape_clear: [bool; 3],
+    /// Hand–object contacts once the hand has closed in simulation.
+    pub simulated_contacts: usize,
+    /// The arm's joint positions at the grasp pose.
+    pub arm_q: [f64; WAM_DOF],
+    /// Relative error (mm) of the nominal roll-out of the initial policy, when validated.
+    pub validation_error_mm: Option<f64>,
+    /// Whether that roll-out also lifted the object.
+    pub validation_lift: Option<bool>,
+}
+
+impl PlannedGrasp {
+    /// The hand links that touch the object.
+    pub fn touching_links(&self) -> Vec<HandLink> {
+        let mut l: Vec<HandLink> = self.contacts.iter().map(|c| c.link).collect();
+        l.sort();
+        l.dedup();
+        l
+    }
+}
+
+/// A candidate after the probe: quality known, not yet checked against the robot.
+#[derive(Debug, Clone)]
+struct Scored {
+    index: usize,
+    approach: Approach,
+    palm_in_object: Isometry3<f64>,
+    closed: HandPosture,
+    contacts: Vec<ProbeContact>,
+    segments: Vec<(HandLink, [f64; 3], [f64; 3])>,
+    epsilon: f64,
+    volume: f64,
+}
+
+/// One standoff of an approach line after the probe.
+struct Probed {
+    approach: Approach,
+    palm: Isometry3<f64>,
+    closed: HandPosture,
+    contacts: Vec<ProbeContact>,
+    quality: gws::GraspQuality,
+}
+
+/// Why candidates were dropped, for the error message and the log.
+#[derive(Debug, Default, Clone)]
+struct Rejections(BTreeMap<&'static str, usize>);
+
+impl Rejections {
+    fn add(&mut self, why: &'static str) {
+        *self.0.entry(why).or_insert(0) += 1;
+    }
+    fn merge(&mut self, other: &Rejections) {
+        for (k, v) in &other.0 {
+            *self.0.entry(k).or_insert(0) += v;
+        }
+    }
+    fn summary(&self, total: usize) -> String {
+        let parts: Vec<String> = self.0.iter().map(|(k, v)| format!("{k}: {v}")).collect();
+        format!("{total} candidates; rejected: {}", parts.join(", "))
+    }
+}
+
+/// The palm orientation (world) of an approach: z = approach direction, x = rolled reference.
+pub fn palm_rotation(azimuth_deg: f64, elevation_deg: f64, roll_deg: f64) -> UnitQuaternion<f64> {
+    let (az, el) = (azimuth_deg.to_radians(), elevation_deg.to_radians());
+    let a = Vector3::new(el.cos() * az.cos(), el.cos() * az.sin(), -el.sin());
+    let down = -Vector3::z();
+    let proj = down - a * down.dot(&a);
+    let x0 = if proj.norm() > 1e-6 {
+        proj.normalize()
+    } else {
+        Vector3::new(-az.cos(), -az.sin(), 0.0)
+    };
+    let x =
+        UnitQuaternion::from_axis_angle(&nalgebra::Unit::new_normalize(a), roll_deg.to_radians())
+            * x0;
+    let y = a.cross(&x);
+    let m = Matrix3::from_columns(&[x, y, a]);
+    UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(m))
+}
+
+/// Target points: the centre of mass and every geom's centre, without near-duplicates (1 cm).
+fn targets(object: &ObjectScene) -> Vec<Point3<f64>> {
+    let mut out = vec![object.shape.centre];
+    for g in &object.shape.geoms {
+        let c = Point3::from(g.pose.translation.vector);
+        if out.iter().all(|p| (p - c).norm() > 0.01) {
+            out.push(c);
+        }
+    }
+    out
+}
+
+fn candidates(object: &ObjectScene, config: &PlannerConfig) -> Vec<Approach> {
+    let mut out = Vec::new();
+    for t in targets(object) {
+        for &el in &config.elevations_deg {
+            let azimuths: &[f64] = if el >= 89.999 {
+                &[0.0]
+            } else {
+                &config.azimuths_deg
+            };
+            for &az in azimuths {
+                for &roll in &config.rolls_deg {
+                    for &spread in &config.spreads {
+                        out.push(Approach {
+                            target: [t.x, t.y, t.z],
+                            azimuth_deg: az,
+                            elevation_deg: el,
+                            roll_deg: roll,
+                            spread,
+                            backoff: 0.0,
+                        });
+                    }
+                }
+            }
+        }
+    }
+    out
+}
+
+/// Phase 1 of one approach line: approach, back off, close, score. One entry per backoff that survives.
+fn probe_candidate(
+    probe: &mut HandProbe,
+    object: &ObjectScene,
+    frame: &WrenchFrame,
+    config: &PlannerConfig,
+    approach: &Approach,
+    rejections: &mut Rejections,
+) -> Result<Vec<Probed>, PlanError> {
+    let target = Point3::from(approach.target);
+    let rot_world = palm_rotation(
+        approach.azimuth_deg,
+        approach.elevation_deg,
+        approach.roll_deg,
+    );
+    let rot = object.scene.object_nominal.rotation.inverse() * rot_world;
+    let a = rot * Vector3::z();
+    let radius = object.shape.radius_about(&target) + 0.02;
+    let far = Isometry3::from_parts(Translation3::from(target.coords - a * radius), rot);
+    let open: HandPosture = [approach.spread, 0.0, 0.0, 0.0];
+    let Some(travel) = probe.approach(&far, &open, 2.0 * radius)? else {
+        rejections.add("approach misses the object");
+        return Ok(Vec::new());
+    };
+    let mut out = Vec::new();
+    for &backoff in &config.backoffs {
+        let palm = Translation3::from(a * (travel - backoff)) * far;
+        probe.set(&palm, &open)?;
+        if !probe.clears_table() {
+            rejections.add("open hand below the table");
+            continue;
+        }
+        let closed = probe.close(&palm, &open)?;
+        if !probe.clears_table() {
+            rejections.add("closed hand below the table");
+            continue;
+        }
+        let contacts = probe.touching();
+        if contacts.len() < config.min_contacts {
+            rejections.add("too few contacts");
+            continue;
+        }
+        let gws_contacts: Result<Vec<_>, _> = contacts.iter().map(|c| c.to_gws()).collect();
+        let quality = match gws_contacts.and_then(|c| gws::grasp_quality(&c, frame, &config.gws)) {
+            Ok(q) => q,
+            Err(_) => {
+                rejections.add("wrench space failed");
+                continue;
+            }
+        };
+        if !quality.force_closure {
+            rejections.add("no force closure");
+            continue;
+        }
+        out.push(Probed {
+            approach: Approach {
+                backoff,
+                ..*approach
+            },
+            palm,
+            closed,
+            contacts,
+            quality,
+        });
+    }
+    Ok(out)
+}
+
+/// Whether the robot (arm + hand) penetrates the table or the object in `data`'s current collision state;
+/// `hand_object` says whether hand–object penetration counts.
+fn robot_collides(
+    data: &Data,
+    robot_geom: &[bool],
+    hand_geom: &[bool],
+    obstacle: &[bool],
+    object_geom: &[bool],
+    hand_object: bool,
+) -> bool {
+    data.contacts().any(|c| {
+        let [g0, g1] = c.geom;
+        let pair = |r: usize, o: usize| {
+            robot_geom[r] && obstacle[o] && (hand_object || !(hand_geom[r] && object_geom[o]))
+        };
+        c.dist < -1e-4 && (pair(g0, g1) || pair(g1, g0))
+    })
+}
+
+struct RobotCheck {
+    data: Data,
+    robot_geom: Vec<bool>,
+    hand_geom: Vec<bool>,
+    obstacle: Vec<bool>,
+    object_geom: Vec<bool>,
+}
+
+impl RobotCheck {
+    fn new(model: Arc<crate::mujoco::Model>, scene: &Scene) -> Result<RobotCheck, PlanError> {
+        let n = model.ngeom();
+        let base = model.id(ObjType::Body, "wam_base")?;
+        let below = |mut b: usize, root: usize| loop {
+            if b == root {
+                return true;
+            }
+            match model.body_parent(b) {
+                Some(p) if p != b => b = p,
+                _ => return false,
+            }
+        };
+        let mut robot_geom = vec![false; n];
+        let mut hand_geom = vec![false; n];
+        let mut obstacle = vec![false; n];
+        let mut object_geom = vec![false; n];
+        let table = model.id(ObjType::Geom, "table_top").ok();
+        for g in 0..n {
+            let b = model.geom_body(g).unwrap_or(0);
+            if b == scene.object_body {
+                object_geom[g] = true;
+                obstacle[g] = true;
+            } else if Some(g) == table {
+                obstacle[g] = true;
+            } else if b != base && below(b, base) {
+                robot_geom[g] = true;
+                hand_geom[g] = below(b, scene.hand.palm_body);
+            }
+        }
+        Ok(RobotCheck {
+            data: Data::new(model)?,
+            robot_geom,
+            hand_geom,
+            obstacle,
+            object_geom,
+        })
+    }
+
+    fn collides(
+        &mut self,
+        scene: &Scene,
+        q: &[f64; WAM_DOF],
+        posture: &HandPosture,
+        hand_object: bool,
+    ) -> Result<bool, PlanError> {
+        scene.wam.set_q(&mut self.data, q);
+        scene
+            .hand
+            .set_posture(&scene.model, &mut self.data, posture)?;
+        scene.place_object(&mut self.data, 0.0, 0.0, 0.0);
+        self.data.collision()?;
+        Ok(robot_collides(
+            &self.data,
+            &self.robot_geom,
+            &self.hand_geom,
+            &self.obstacle,
+            &self.object_geom,
+            hand_object,
+        ))
+    }
+}
+
+/// The preshape: each finger opened from `closed` until it clears the object by `margin` at the grasp pose
+/// and along the reach; `None` if the palm hits the object on the way.
+fn preshape(
+    probe: &mut HandProbe,
+    object: &ObjectScene,
+    config: &PlannerConfig,
+    palm: &Isometry3<f64>,
+    closed: &HandPosture,
+) -> Result<Option<(HandPosture, [bool; 3])>, PlanError> {
+    let t = &config.timing;
+    let a_world = object.scene.object_nominal.rotation * (palm.rotation * Vector3::z());
+    let offset_world = -a_world * t.approach_distance + Vector3::z() * t.approach_height;
+    let offset = object.scene.object_nominal.rotation.inverse() * offset_world;
+    let n = (offset.norm() / 0.01).ceil().max(1.0) as usize;
+    let path: Vec<Isometry3<f64>> = (0..=n)
+        .map(|k| Translation3::from(offset * (k as f64 / n as f64)) * palm)
+        .collect();
+    let margin = config.preshape_margin;
+    let tol = config.probe.touch_tolerance;
+    // The palm (with the fingers fully open) must not hit the object on the way in.
+    let open = [closed[0], 0.0, 0.0, 0.0];
+    for p in &path[1..] {
+        probe.set(p, &open)?;
+        if probe.min_distance(|l| l == HandLink::Palm) < 0.0 {
+            return Ok(None);
+        }
+    }
+    let mut pre = open;
+    let mut clear = [false; 3];
+    for k in 1..=3usize {
+        let finger = HandLink::Finger(k as u8);
+        let mut flex = closed[k];
+        loop {
+            let mut posture = open;
+            posture[k] = flex;
+            let mut ok = true;
+            for p in &path {
+                probe.set(p, &posture)?;
+                if probe.min_distance(|l| l == finger) < margin {
+                    ok = false;
+                    break;
+                }
+            }
+            if ok {
+                pre[k] = flex;
+                clear[k - 1] = true;
+                break;
+            }
+            if flex <= 0.0 {
+                // Not even the open finger clears by the margin: keep it open if it does not touch.
+                for p in &path[1..] {
+                    probe.set(p, &open)?;
+                    if probe.min_distance(|l| l == finger) < tol.min(0.0) {
+                        return Ok(None);
+                    }
+                }
+                pre[k] = 0.0;
+                break;
+            }
+            flex = (flex - 0.1).max(0.0);
+        }
+    }
+    Ok(Some((pre, clear)))
+}
+
+fn rotation_angle_deg(a: &Isometry3<f64>, b: &Isometry3<f64>) -> f64 {
+    a.rotation.angle_to(&b.rotation).to_degrees()
+}
+
+/// The ordering of scored candidates, a total order: the ranking quality to 1e-3 (ε is ~0.1 for good grasps,
+/// so this is ~1 %: differences below it are numerical noise of symmetric poses), the other quality to 1e-4,
+/// then the most direct approach (smallest |azimuth| + elevation, the reach straight ahead of the robot),
+/// then the smallest roll, then the candidate order.
+fn rank_key(s: &Scored, rank_by: RankBy) -> (i64, i64, i64, i64, usize) {
+    let q = |x: f64, res: f64| -> i64 { -((x / res).round() as i64) };
+    let (first, second) = match rank_by {
+        RankBy::Epsilon => (q(s.epsilon, 1e-3), q(s.volume, 1e-4)),
+        RankBy::Volume => (q(s.volume, 1e-4), q(s.epsilon, 1e-3)),
+    };
+    let a = &s.approach;
+    let directness = ((a.azimuth_deg.abs() + a.elevation_deg.abs()) * 10.0).round() as i64;
+    let roll = (a.roll_deg.rem_euclid(360.0) * 10.0).round() as i64;
+    (first, second, directness, roll, s.index)
+}
+
+/// Plans grasps for a loaded object scene: the ranked, validated top [`PlannerConfig::top`] grasps (fewer if
+/// fewer pass), or [`PlanError::NoGraspablePose`].
+pub fn plan_grasps(
+    object: &ObjectScene,
+    config: &PlannerConfig,
+) -> Result<Vec<PlannedGrasp>, PlanError> {
+    config.check()?;
+    let scene = &object.scene;
+    let object_geoms: Vec<usize> = object.shape.geoms.iter().map(|g| g.id).collect();
+    let probe_model = Arc::new(ProbeModel::new(
+        object.compile_model()?,
+        scene,
+        &object_geoms,
+        config.probe,
+    )?);
+    let frame =
+        WrenchFrame::from_surface_points(object.shape.centre, &object.shape.surface_points())
+            .map_err(|e| PlanError::InvalidObject {
+                path: object.path.display().to_string(),
+                reason: format!("no torque length: {e}"),
+            })?;
+    let cands = candidates(object, config);
+    let total = cands.len() * config.backoffs.len();
+    // Phase 1, in parallel, collected in candidate order.
+    let results: Vec<Result<(Vec<Scored>, Rejections), PlanError>> = cands
+        .par_iter()
+        .enumerate()
+        .map_init(
+            || HandProbe::new(probe_model.clone()),
+            |probe, (i, cand)| {
+                let probe = probe
+                    .as_mut()
+                    .map_err(|e| PlanError::Mujoco(e.to_string()))?;
+                let mut rej = Rejections::default();
+                let found = probe_candidate(probe, object, &frame, config, cand, &mut rej)?;
+                let mut scored = Vec::new();
+                for (j, p) in found.into_iter().enumerate() {
+                    let Probed {
+                        approach,
+                        palm,
+                        closed,
+                        contacts,
+                        quality: q,
+                    } = p;
+                    probe.set(&palm, &closed)?;
+                    scored.push(Scored {
+                        index: i * config.backoffs.len() + j,
+                        approach,
+                        palm_in_object: palm,
+                        closed,
+                        contacts,
+                        segments: probe.finger_segments(),
+                        epsilon: q.epsilon,
+                        volume: q.volume,
+                    });
+                }
+                Ok((scored, rej))
+            },
+        )
+        .collect();
+    let mut rejections = Rejections::default();
+    let mut scored = Vec::new();
+    for r in results {
+        let (s, rej) = r?;
+        scored.extend(s);
+        rejections.merge(&rej);
+    }
+    scored.sort_by_key(|s| rank_key(s, config.rank_by));
+    tracing::info!(
+        object = %object.name,
+        candidates = total,
+        force_closure = scored.len(),
+        "planner: probe phase done"
+    );
+
+    // Phase 2, sequential in rank order.
+    let posture = scene.reach_posture();
+    let mut ik = Ik::new(
+        scene.model.clone(),
+        scene.wam.clone(),
+        scene.hand.palm_site,
+        posture,
+    )?;
+    let mut check = RobotCheck::new(probe_model.model(), scene)?;
+    let mut probe = HandProbe::new(probe_model.clone())?;
+    let mut accepted: Vec<PlannedGrasp> = Vec::new();
+    let mut accepted_poses: Vec<(Isometry3<f64>, f64)> = Vec::new();
+    for s in &scored {
+        if accepted.len() >= config.top {
+            break;
+        }
+        if accepted_poses.iter().any(|(p, spread)| {
+            (spread - s.approach.spread).abs() < 0.1
+                && (p.translation.vector - s.palm_in_object.translation.vector).norm()
+                    < config.min_separation
+                && rotation_angle_deg(p, &s.palm_in_object) < config.min_separation_deg
+        }) {
+            rejections.add("duplicate");
+            continue;
+        }
+        let goal = scene.object_nominal * s.palm_in_object;
+        let Ok(sol) = ik.solve(&goal, &posture) else {
+            rejections.add("out of the arm's reach");
+            continue;
+        };
+        let Some((pre, clear)) =
+            preshape(&mut probe, object, config, &s.palm_in_object, &s.closed)?
+        else {
+            rejections.add("reach path hits the object");
+            continue;
+        };
+        if check.collides(scene, &sol.q, &pre, true)? {
+            rejections.add("robot collides at the preshape");
+            continue;
+        }
+        if check.collides(scene, &sol.q, &s.closed, false)? {
+            rejections.add("robot collides at the closed grasp");
+            continue;
+        }
+        let grasp: HandPosture = [
+            s.closed[0],
+            (s.closed[1] + config.squeeze).min(MAX_FLEX),
+            (s.closed[2] + config.squeeze).min(MAX_FLEX),
+            (s.closed[3] + config.squeeze).min(MAX_FLEX),
+        ];
+        let mut definition = GraspDefinition {
+            object: object.name.clone(),
+            rank: accepted.len() + 1,
+            palm_in_object: Pose::from_isometry(&s.palm_in_object),
+            preshape: pre,
+            grasp,
+            object_in_palm: [0.0; 3],
+            epsilon: s.epsilon,
+            volume: s.volume,
+            contacts: s.contacts.len(),
+        };
+        let (reference, simulated) =
+            match closed_grasp_reference(scene, &definition, config.timing.duration / 2.0) {
+                Ok(r) => r,
+                Err(_) => {
+                    rejections.add("closing in simulation failed");
+                    continue;
+                }
+            };
+        definition.object_in_palm = [reference.x, reference.y, reference.z];
+        let (mut err_mm, mut lift) = (None, None);
+        if config.validate {
+            let outcome = validate(scene, &definition, config.timing)?;
+            if !outcome.success {
+                rejections.add("nominal roll-out fails");
+                continue;
+            }
+            err_mm = Some(outcome.relative_error_mm);
+            lift = Some(outcome.lift);
+        }
+        accepted_poses.push((s.palm_in_object, s.approach.spread));
+        accepted.push(PlannedGrasp {
+            definition,
+            approach: s.approach,
+            contact_posture: s.closed,
+            contacts: s.contacts.clone(),
+            finger_segments: s.segments.clone(),
+            preshape_clear: clear,
+            simulated_contacts: simulated,
+            arm_q: sol.q,
+            validation_error_mm: err_mm,
+            validation_lift: lift,
+        });
+    }
+    tracing::info!(object = %object.name, rejections = %rejections.summary(total), "planner done");
+    if accepted.is_empty() {
+        return Err(PlanError::NoGraspablePose {
+            object: object.name.clone(),
+            summary: rejections.summary(total),
+        });
+    }
+    Ok(accepted)
+}
+
+/// The nominal roll-out of the initial policy for a grasp.
+fn validate(
+    scene: &Scene,
+    grasp: &GraspDefinition,
+    timing: Timing,
+) -> Result<crate::grasp::GraspOutcome, PlanError> {
+    let policy = GraspPolicy::initial(grasp, &scene.object_nominal, timing)
+        .map_err(PlanError::InvalidConfig)?;
+    let theta = policy.dmp.theta().to_vec();
+    let none =
+        RotatedGaussian::new(0.0, 0.0, 0.0).map_err(|e| PlanError::InvalidConfig(e.to_string()))?;
+    let offset = ObjectOffset {
+        dx: 0.0,
+        dy: 0.0,
+        yaw: 0.0,
+    };
+    let task = GraspTask::with_eval_offsets(scene.clone(), policy, Box::new(none), vec![offset])?;
+    Ok(task.run(&theta, &offset))
+}
+
+/// Plans grasps for an object given by name (`cylinder`, `h-shape`, `t-shape`) or MJCF path: returns its
+/// scene and the ranked grasp definitions (rank 1 = best) that `pi2grasp learn` consumes.
+pub fn plan_object(
+    object: &str,
+    config: &PlannerConfig,
+) -> Result<(Scene, Vec<GraspDefinition>), PlanError> {
+    config.check()?;
+    let loaded = load_object_scene(object)?;
+    let planned = plan_grasps(&loaded, config)?;
+    Ok((
+        loaded.scene,
+        planned.into_iter().map(|p| p.definition).collect(),
+    ))
+}
+
+/// Writes ranked grasp definitions as a JSON array (atomically).
+pub fn save_grasps(path: &Path, grasps: &[GraspDefinition]) -> Result<(), PlanError> {
+    let text = serde_json::to_string_pretty(grasps).map_err(|e| PlanError::Io {
+        path: path.display().to_string(),
+        message: e.to_string(),
+    })?;
+    crate::report::write_atomic(path, text.as_bytes()).map_err(|e| PlanError::Io {
+        path: path.display().to_string(),
+        message: e.to_string(),
+    })
+}
+
+/// Reads grasp definitions: a JSON array as written by [`save_grasps`], or a single definition.
+pub fn load_grasps(path: &Path) -> Result<Vec<GraspDefinition>, PlanError> {
+    let text = std::fs::read_to_string(path).map_err(|e| PlanError::Io {
+        path: path.display().to_string(),
+        message: e.to_string(),
+    })?;
+    let bad = |e: serde_json::Error| PlanError::BadGraspFile {
+        path: path.display().to_string(),
+        message: e.to_string(),
+    };
+    let grasps: Vec<GraspDefinition> = match serde_json::from_str::<Vec<GraspDefinition>>(&text) {
+        Ok(v) => v,
+        Err(e) => match serde_json::from_str::<GraspDefinition>(&text) {
+            Ok(g) => vec![g],
+            Err(_) => return Err(bad(e)),
+        },
+    };
+    if let Some(g) = grasps.iter().find(|g| !g.palm_in_object.is_valid()) {
+        return Err(PlanError::BadGraspFile {
+            path: path.display().to_string(),
+            message: format!("grasp of rank {} has a non-finite pose", g.rank),
+        });
+    }
+    Ok(grasps)
+}
+
+/// The grasp of rank `rank` (1 = best) from a ranked list.
+pub fn select_rank(grasps: &[GraspDefinition], rank: usize) -> Result<&GraspDefinition, PlanError> {
+    grasps
+        .iter()
+        .find(|g| g.rank == rank)
+        .or_else(|| (rank >= 1).then(|| grasps.get(rank - 1)).flatten())
+        .filter(|_| rank >= 1)
+        .ok_or(PlanError::NoSuchRank {
+            rank,
+            available: grasps.len(),
+        })
+}
