@@ -4,6 +4,7 @@ mod bench;
 mod eval;
 mod grasp;
 mod learn;
+mod plan;
 
 use anyhow::Result;
 use clap::{Parser, Subcommand};
@@ -28,8 +29,8 @@ enum Command {
     Eval(eval::EvalArgs),
     /// Measure simulation speed: writes DIR/bench.csv.
     Bench(bench::BenchArgs),
-    /// Plan grasps for an object with grasp-wrench-space quality. Not yet available.
-    Plan,
+    /// Plan grasps for an object with grasp-wrench-space quality: writes DIR/grasps.csv, grasps.json, grasps.png.
+    Plan(plan::PlanArgs),
     /// Reproduce the paper's figures and tables. Not yet available.
     Reproduce,
     /// Redraw figures from result CSVs. Not yet available.
@@ -60,7 +61,8 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Grasp(a) => grasp::run(a),
         Command::Learn(a) => learn::run(a),
         Command::Eval(a) => eval::run(a),
-        Command::Plan | Command::Reproduce | Command::Plot => {
+        Command::Plan(a) => plan::run(a),
+        Command::Reproduce | Command::Plot => {
             anyhow::bail!("this subcommand is not implemented yet in this version of pi2grasp (see README, Status)")
         }
     }

@@ -1,0 +1,193 @@
+//! `pi2grasp plan`: plan grasps for an object with grasp-wrench-space quality (the paper's use of GraspIt!,
+//! Sec. IV and V-E): writes DIR/grasps.csv, DIR/grasps.json (ranked grasp definitions), DIR/grasp_<rank>.json
+//! (one definition each, for `learn --grasp`) and DIR/grasps.png.
+
+use std::path::PathBuf;
+use std::time::Instant;
+
+use anyhow::{Context, Result};
+use clap::{Args, ValueEnum};
+
+use pi2grasp::planner::figure::draw_grasps;
+use pi2grasp::planner::{load_object_scene, plan_grasps, save_grasps, PlannerConfig, RankBy};
+use pi2grasp::report::write_atomic;
+
+/// The quality that orders the grasps.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum RankArg {
+    /// Ferrari–Canny ε, then volume.
+    Epsilon,
+    /// GWS volume, then ε.
+    Volume,
+}
+
+/// Options of `pi2grasp plan`.
+#[derive(Debug, Args)]
+pub struct PlanArgs {
+    /// Object: a shipped name (cylinder, h-shape, t-shape) or the path of an object MJCF fragment.
+    #[arg(long)]
+    pub object: String,
+    /// How many ranked grasps to write.
+    #[arg(long, default_value_t = 5)]
+    pub top: usize,
+    /// Output folder (default results/plan/<object>).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// The ordering quality.
+    #[arg(long, value_enum, default_value_t = RankArg::Epsilon)]
+    pub rank_by: RankArg,
+    /// Fingertip clearance of the preshape from the object, cm.
+    #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
+    pub preshape_margin_cm: f64,
+    /// Skip the nominal roll-out of each grasp's initial policy (faster; grasps are then not checked in
+    /// execution).
+    #[arg(long)]
+    pub no_validate: bool,
+}
+
+/// Runs the planner and writes its files.
+pub fn run(a: PlanArgs) -> Result<()> {
+    let config = PlannerConfig {
+        top: a.top,
+        rank_by: match a.rank_by {
+            RankArg::Epsilon => RankBy::Epsilon,
+            RankArg::Volume => RankBy::Volume,
+        },
+        preshape_margin: a.preshape_margin_cm / 100.0,
+        validate: !a.no_validate,
+        ..PlannerConfig::default()
+    };
+    config.check()?;
+    let t0 = Instant::now();
+    let object = load_object_scene(&a.object)?;
+    let planned = plan_grasps(&object, &config)?;
+    let seconds = t0.elapsed().as_secs_f64();
+    let out = a
+        .out
+        .clone()
+        .unwrap_or_else(|| PathBuf::from("results/plan").join(&object.name));
+    std::fs::create_dir_all(&out).with_context(|| format!("creating {}", out.display()))?;
+
+    let defs: Vec<_> = planned.iter().map(|p| p.definition.clone()).collect();
+    save_grasps(&out.join("grasps.json"), &defs)?;
+    for d in &defs {
+        let path = out.join(format!("grasp_{}.json", d.rank));
+        let text = serde_json::to_string_pretty(d)?;
+        write_atomic(&path, text.as_bytes())
+            .with_context(|| format!("writing {}", path.display()))?;
+    }
+
+    let mut w = csv::Writer::from_writer(Vec::new());
+    w.write_record([
+        "rank",
+        "epsilon",
+        "volume",
+        "contacts",
+        "links",
+        "simulated_contacts",
+        "px",
+        "py",
+        "pz",
+        "qw",
+        "qx",
+        "qy",
+        "qz",
+        "spread",
+        "pre_f1",
+        "pre_f2",
+        "pre_f3",
+        "grasp_f1",
+        "grasp_f2",
+        "grasp_f3",
+        "object_in_palm_x",
+        "object_in_palm_y",
+        "object_in_palm_z",
+        "azimuth_deg",
+        "elevation_deg",
+        "roll_deg",
+        "backoff",
+        "validation_error_mm",
+        "validation_lift",
+    ])?;
+    for p in &planned {
+        let d = &p.definition;
+        let links: Vec<String> = p.touching_links().iter().map(|l| l.label()).collect();
+        let opt = |v: Option<String>| v.unwrap_or_default();
+        let mut row: Vec<String> = vec![
+            d.rank.to_string(),
+            format!("{:.6}", d.epsilon),
+            format!("{:.6}", d.volume),
+            d.contacts.to_string(),
+            links.join("+"),
+            p.simulated_contacts.to_string(),
+        ];
+        row.extend(d.palm_in_object.position.iter().map(|v| format!("{v:.6}")));
+        row.extend(
+            d.palm_in_object
+                .quaternion
+                .iter()
+                .map(|v| format!("{v:.6}")),
+        );
+        row.push(format!("{:.6}", d.grasp[0]));
+        row.extend(d.preshape[1..].iter().map(|v| format!("{v:.6}")));
+        row.extend(d.grasp[1..].iter().map(|v| format!("{v:.6}")));
+        row.extend(d.object_in_palm.iter().map(|v| format!("{v:.6}")));
+        row.push(format!("{:.1}", p.approach.azimuth_deg));
+        row.push(format!("{:.1}", p.approach.elevation_deg));
+        row.push(format!("{:.1}", p.approach.roll_deg));
+        row.push(format!("{:.4}", p.approach.backoff));
+        row.push(opt(p.validation_error_mm.map(|e| format!("{e:.3}"))));
+        row.push(opt(p.validation_lift.map(|l| l.to_string())));
+        w.write_record(&row)?;
+    }
+    let csv_path = out.join("grasps.csv");
+    write_atomic(&csv_path, &w.into_inner()?)
+        .with_context(|| format!("writing {}", csv_path.display()))?;
+
+    let png = out.join("grasps.png");
+    let title = format!(
+        "{}: top {} grasps by {}",
+        object.name,
+        planned.len(),
+        match config.rank_by {
+            RankBy::Epsilon => "epsilon",
+            RankBy::Volume => "volume",
+        }
+    );
+    draw_grasps(&png, &title, &object.shape, &planned)
+        .map_err(anyhow::Error::msg)
+        .with_context(|| format!("drawing {}", png.display()))?;
+
+    println!(
+        "{}: {} grasps planned in {seconds:.1} s -> {}",
+        object.name,
+        planned.len(),
+        out.display()
+    );
+    println!("rank  epsilon   volume  contacts  links            approach (az/el/roll, spread, standoff)");
+    for p in &planned {
+        let d = &p.definition;
+        let links: Vec<String> = p.touching_links().iter().map(|l| l.label()).collect();
+        println!(
+            "{:>4}  {:>7.4}  {:>7.4}  {:>8}  {:<15}  {:>4.0}/{:>2.0}/{:>3.0}, {:.2} rad, {:.1} cm",
+            d.rank,
+            d.epsilon,
+            d.volume,
+            d.contacts,
+            links.join("+"),
+            p.approach.azimuth_deg,
+            p.approach.elevation_deg,
+            p.approach.roll_deg,
+            p.approach.spread,
+            p.approach.backoff * 100.0
+        );
+    }
+    if planned.len() < a.top {
+        eprintln!(
+            "note: only {} of the {} requested grasps passed every filter",
+            planned.len(),
+            a.top
+        );
+    }
+    Ok(())
+}
