@@ -1,33 +1,304 @@
-//! The grasp planner (`pi2grasp::planner`): objects and scenes, the planned grasps of the cylinder and the
-//! box objects, execution of every planned grasp, and bad input.
+//! The grasp planner (`pi2grasp::planner`): object scenes, the cylinder's top grasp (the power grasp at the
+//! centre that GraspIt! gave Stulp et al. 2011, Sec. V-A), execution of every planned grasp of the three
+//! objects with the learning task's initial policy, files, speed, and bad input.
 
+use std::path::Path;
+use std::process::Command;
+use std::sync::OnceLock;
 use std::time::Instant;
 
-use pi2grasp::planner::{load_object_scene, plan_grasps, PlannerConfig};
+use nalgebra::Vector3;
+use pi2grasp::grasp::policy::Timing;
+use pi2grasp::grasp::{GraspPolicy, GraspTask, ObjectOffset, RotatedGaussian};
+use pi2grasp::planner::contacts::HandLink;
+use pi2grasp::planner::{
+    load_grasps, load_object_file, load_object_scene, plan_grasps, plan_object, save_grasps,
+    select_rank, PlanError, PlannedGrasp, PlannerConfig,
+};
+
+/// Planning one object must take less than this on the 2-core test machine (release build).
+const PLAN_TIME_LIMIT_S: f64 = 60.0;
+
+fn plan_timed(name: &str) -> (Vec<PlannedGrasp>, f64) {
+    let t0 = Instant::now();
+    let object = load_object_scene(name).unwrap();
+    let planned = plan_grasps(&object, &PlannerConfig::default()).unwrap();
+    (planned, t0.elapsed().as_secs_f64())
+}
+
+/// Each object is planned once per test process (default settings: top 5, validated).
+fn planned(name: &str) -> &'static (Vec<PlannedGrasp>, f64) {
+    static CYLINDER: OnceLock<(Vec<PlannedGrasp>, f64)> = OnceLock::new();
+    static H: OnceLock<(Vec<PlannedGrasp>, f64)> = OnceLock::new();
+    static T: OnceLock<(Vec<PlannedGrasp>, f64)> = OnceLock::new();
+    let cell = match name {
+        "cylinder" => &CYLINDER,
+        "h-shape" => &H,
+        "t-shape" => &T,
+        _ => panic!("no cache for {name}"),
+    };
+    cell.get_or_init(|| plan_timed(name))
+}
 
 #[test]
-fn planner_debug_cylinder() {
-    for name in ["cylinder", "h-shape", "t-shape"] {
-        let t0 = Instant::now();
-        let obj = load_object_scene(name).unwrap();
-        eprintln!(
-            "{name}: nominal {:?}",
-            obj.scene.object_nominal.translation.vector
+fn planner_object_scenes_rest_on_the_table() {
+    // Lowest points at the support plane z = 0.70: cylinder half-height 8 cm, H posts 8 cm, the T's
+    // bounding-box centre 7.5 cm up.
+    for (name, z) in [("cylinder", 0.78), ("h-shape", 0.78), ("t-shape", 0.775)] {
+        let o = load_object_scene(name).unwrap();
+        let p = o.scene.object_nominal.translation.vector;
+        assert!(
+            (p - Vector3::new(0.70, 0.0, z)).norm() < 1e-9,
+            "{name}: {p:?}"
         );
-        let planned = plan_grasps(&obj, &PlannerConfig::default());
-        eprintln!("{name}: {:.2} s", t0.elapsed().as_secs_f64());
-        match planned {
-            Ok(p) => {
-                for g in &p {
-                    eprintln!(
-                        "  rank {} eps {:.4} vol {:.3e} n {} links {:?} approach {:?} pre {:?} grasp {:?} err {:?} lift {:?} sim {}",
-                        g.definition.rank, g.definition.epsilon, g.definition.volume, g.definition.contacts,
-                        g.touching_links(), g.approach, g.definition.preshape, g.definition.grasp,
-                        g.validation_error_mm, g.validation_lift, g.simulated_contacts
-                    );
-                }
-            }
-            Err(e) => eprintln!("  error: {e}"),
+        // The keyframes carry the same nominal pose: the object starts at rest on the table.
+        let mut d = o.scene.new_data().unwrap();
+        d.kinematics().unwrap();
+        let at = o.scene.object_pose(&d).translation.vector;
+        assert!(
+            (at - p).norm() < 1e-9,
+            "{name}: home keyframe puts it at {at:?}"
+        );
+    }
+}
+
+#[test]
+fn planner_cylinder_top_grasp_is_the_power_grasp_at_the_centre() {
+    let (grasps, seconds) = planned("cylinder");
+    eprintln!("cylinder planned in {seconds:.1} s");
+    let top = &grasps[0];
+    let d = &top.definition;
+    assert_eq!(d.rank, 1);
+    let palm = d.palm_in_object.to_isometry();
+    let approach = palm.rotation * Vector3::z();
+    let p = palm.translation.vector;
+    // Horizontal approach, at mid-height, palm facing the axis (the object frame is the cylinder's centre,
+    // its axis the z axis).
+    assert!(approach.z.abs() < 0.05, "approach {approach:?}");
+    assert!(p.z.abs() < 0.005, "palm height {} m from the centre", p.z);
+    let towards_axis = Vector3::new(-p.x, -p.y, 0.0).normalize();
+    assert!(
+        towards_axis.dot(&approach) > 0.999,
+        "palm does not face the axis"
+    );
+    let radial = (p.x * p.x + p.y * p.y).sqrt();
+    assert!(
+        (0.035..0.042).contains(&radial),
+        "palm {radial} m from the axis"
+    );
+    // Palm and all three fingers touch.
+    let links = top.touching_links();
+    for l in [
+        HandLink::Palm,
+        HandLink::Finger(1),
+        HandLink::Finger(2),
+        HandLink::Finger(3),
+    ] {
+        assert!(links.contains(&l), "{l:?} does not touch: {links:?}");
+    }
+    assert!(d.contacts >= 4);
+    assert!(d.epsilon > 0.1, "epsilon {}", d.epsilon);
+    assert!(d.volume > 0.0);
+    // F1/F2 side by side opposite F3 (spread 0), as the hand-made grasp.
+    assert!(d.grasp[0].abs() < 1e-9);
+    // Ranked: qualities do not increase down the list (to the ranking's resolution).
+    for w in grasps.windows(2) {
+        assert!(w[1].definition.epsilon <= w[0].definition.epsilon + 1e-3);
+    }
+}
+
+/// Every planned grasp, executed from its definition alone (after a JSON round trip) with the learning
+/// task's initial policy and the object exactly at its nominal pose, succeeds by the 3 mm criterion.
+#[test]
+fn planner_every_planned_grasp_succeeds_at_the_nominal_pose() {
+    let tmp = tempfile::tempdir().unwrap();
+    for name in ["cylinder", "h-shape", "t-shape"] {
+        let (grasps, seconds) = planned(name);
+        assert!(
+            *seconds < PLAN_TIME_LIMIT_S,
+            "{name} took {seconds:.1} s to plan"
+        );
+        assert_eq!(grasps.len(), 5, "{name}: fewer than 5 grasps");
+        let file = tmp.path().join(format!("{name}.json"));
+        let defs: Vec<_> = grasps.iter().map(|g| g.definition.clone()).collect();
+        save_grasps(&file, &defs).unwrap();
+        let loaded = load_grasps(&file).unwrap();
+        assert_eq!(loaded, defs);
+        let scene = load_object_scene(name).unwrap().scene;
+        for g in &loaded {
+            let policy = GraspPolicy::initial(g, &scene.object_nominal, Timing::default()).unwrap();
+            let offset = ObjectOffset {
+                dx: 0.0,
+                dy: 0.0,
+                yaw: 0.0,
+            };
+            let task = GraspTask::with_eval_offsets(
+                scene.clone(),
+                policy.clone(),
+                Box::new(RotatedGaussian::new(0.0, 0.0, 0.0).unwrap()),
+                vec![offset],
+            )
+            .unwrap();
+            let out = task.run(policy.dmp.theta(), &offset);
+            eprintln!(
+                "{name} #{}: eps {:.4} vol {:.4} contacts {} error {:.2} mm lift {} ({seconds:.1} s)",
+                g.rank, g.epsilon, g.volume, g.contacts, out.relative_error_mm, out.lift
+            );
+            assert!(
+                out.success,
+                "{name} grasp {} fails at the nominal pose: {out:?}",
+                g.rank
+            );
         }
     }
+}
+
+#[test]
+fn planner_grasps_are_chosen_by_rank() {
+    let (grasps, _) = planned("h-shape");
+    let defs: Vec<_> = grasps.iter().map(|g| g.definition.clone()).collect();
+    for (i, d) in defs.iter().enumerate() {
+        assert_eq!(d.rank, i + 1);
+        assert_eq!(d.object, "h-shape");
+        assert_eq!(select_rank(&defs, i + 1).unwrap(), d);
+    }
+    assert!(matches!(
+        select_rank(&defs, 0),
+        Err(PlanError::NoSuchRank { rank: 0, .. })
+    ));
+    assert!(matches!(
+        select_rank(&defs, 6),
+        Err(PlanError::NoSuchRank { rank: 6, .. })
+    ));
+}
+
+#[test]
+fn planner_loads_an_object_file_from_anywhere() {
+    // A 5 x 5 x 12 cm box written to a temporary folder (outside models/): the scene is built in memory.
+    let tmp = tempfile::tempdir().unwrap();
+    let path = tmp.path().join("small_box.xml");
+    std::fs::write(
+        &path,
+        r#"<mujoco>
+  <geom name="object_geom" type="box" size="0.025 0.025 0.06" mass="0.2" condim="3" friction="0.4 0.005 0.0001"
+        contype="8" conaffinity="16"/>
+  <site name="object_centre" pos="0 0 0" size="0.005"/>
+</mujoco>"#,
+    )
+    .unwrap();
+    let config = PlannerConfig {
+        top: 2,
+        ..PlannerConfig::default()
+    };
+    let (scene, grasps) = plan_object(path.to_str().unwrap(), &config).unwrap();
+    assert!((scene.object_nominal.translation.z - 0.76).abs() < 1e-9);
+    assert_eq!(grasps.len(), 2);
+    assert_eq!(grasps[0].object, "small_box");
+    assert!(grasps[0].epsilon > 0.0);
+}
+
+fn write(dir: &Path, name: &str, text: &str) -> String {
+    let p = dir.join(name);
+    std::fs::write(&p, text).unwrap();
+    p.to_str().unwrap().to_owned()
+}
+
+#[test]
+fn planner_bad_input_is_a_clear_error() {
+    let tmp = tempfile::tempdir().unwrap();
+    let config = PlannerConfig::default();
+    // Unknown name.
+    let e = plan_object("no-such-object", &config).err().unwrap();
+    assert!(matches!(e, PlanError::UnknownObject { .. }), "{e}");
+    assert!(e.to_string().contains("no-such-object"));
+    // A file that does not load.
+    let broken = write(
+        tmp.path(),
+        "broken.xml",
+        "<mujoco><geom type=\"box\" size=\"0.1\"",
+    );
+    let e = plan_object(&broken, &config).err().unwrap();
+    assert!(matches!(e, PlanError::ObjectLoad { .. }), "{e}");
+    assert!(e.to_string().contains("broken.xml"), "{e}");
+    // No object_centre site.
+    let no_site = write(
+        tmp.path(),
+        "no_site.xml",
+        r#"<mujoco><geom type="box" size="0.02 0.02 0.05" contype="8" conaffinity="16"/></mujoco>"#,
+    );
+    let e = load_object_file(Path::new(&no_site)).err().unwrap();
+    assert!(matches!(e, PlanError::InvalidObject { .. }), "{e}");
+    assert!(e.to_string().contains("object_centre"), "{e}");
+    // A 1 m cube: nothing to wrap the fingers around.
+    let cube = write(
+        tmp.path(),
+        "cube.xml",
+        r#"<mujoco><geom type="box" size="0.5 0.5 0.5" mass="5" contype="8" conaffinity="16"/>
+           <site name="object_centre" pos="0 0 0"/></mujoco>"#,
+    );
+    let e = plan_object(&cube, &config).err().unwrap();
+    assert!(matches!(e, PlanError::NoGraspablePose { .. }), "{e}");
+    assert!(e.to_string().contains("cube"), "{e}");
+    // Top 0.
+    let e = plan_object(
+        "cylinder",
+        &PlannerConfig {
+            top: 0,
+            ..PlannerConfig::default()
+        },
+    )
+    .err()
+    .unwrap();
+    assert!(matches!(e, PlanError::InvalidConfig(_)), "{e}");
+    // A grasp file that is not one.
+    let junk = write(tmp.path(), "junk.json", "{\"hello\": 1}");
+    let e = load_grasps(Path::new(&junk)).unwrap_err();
+    assert!(matches!(e, PlanError::BadGraspFile { .. }), "{e}");
+}
+
+fn pi2grasp(args: &[&str]) -> (i32, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_pi2grasp"))
+        .args(args)
+        .output()
+        .unwrap();
+    let text =
+        String::from_utf8_lossy(&out.stderr).into_owned() + &String::from_utf8_lossy(&out.stdout);
+    (out.status.code().unwrap_or(-1), text)
+}
+
+#[test]
+fn planner_cli_writes_files_and_names_errors() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("cyl");
+    let out_s = out.to_str().unwrap();
+    let (code, text) = pi2grasp(&["plan", "--object", "cylinder", "--top", "2", "--out", out_s]);
+    assert_eq!(code, 0, "{text}");
+    let csv = std::fs::read_to_string(out.join("grasps.csv")).unwrap();
+    let header = csv.lines().next().unwrap();
+    for col in [
+        "rank", "epsilon", "volume", "contacts", "px", "py", "pz", "qw", "qx", "qy", "qz", "spread",
+    ] {
+        assert!(header.split(',').any(|c| c == col), "no column {col}");
+    }
+    assert_eq!(csv.lines().count(), 3);
+    let grasps = load_grasps(&out.join("grasps.json")).unwrap();
+    assert_eq!(grasps.len(), 2);
+    assert_eq!(
+        load_grasps(&out.join("grasp_1.json")).unwrap()[0],
+        grasps[0]
+    );
+    let png = std::fs::read(out.join("grasps.png")).unwrap();
+    assert_eq!(&png[1..4], b"PNG");
+
+    let (code, text) = pi2grasp(&["plan", "--object", "no-such-object", "--out", out_s]);
+    assert_eq!(code, 1, "{text}");
+    assert!(text.contains("no-such-object"), "{text}");
+    let (code, text) = pi2grasp(&["plan", "--object", "cylinder", "--top", "0", "--out", out_s]);
+    assert_eq!(code, 1, "{text}");
+    assert!(text.contains("top"), "{text}");
+    let (code, text) = pi2grasp(&["plan", "--top", "3"]);
+    assert_eq!(code, 2, "{text}");
+    assert!(text.contains("--object"), "{text}");
+    let (code, text) = pi2grasp(&["plan", "--object", "cylinder", "--top", "-1"]);
+    assert_eq!(code, 2, "{text}");
 }
