@@ -43,6 +43,9 @@ pub struct PlanArgs {
     /// execution).
     #[arg(long)]
     pub no_validate: bool,
+    /// The finer search grid (azimuths every 15°, rolls every 45°, three spreads; ~4× slower).
+    #[arg(long)]
+    pub fine: bool,
 }
 
 /// Runs the planner and writes its files.
@@ -55,7 +58,11 @@ pub fn run(a: PlanArgs) -> Result<()> {
         },
         preshape_margin: a.preshape_margin_cm / 100.0,
         validate: !a.no_validate,
-        ..PlannerConfig::default()
+        ..if a.fine {
+            PlannerConfig::fine()
+        } else {
+            PlannerConfig::default()
+        }
     };
     config.check()?;
     let t0 = Instant::now();
