@@ -3,6 +3,7 @@ mod dmp;
 mod learn;
 mod mujoco;
 mod optim;
+mod planner;
 mod planner_gws;
 mod reliability;
 mod robot;
