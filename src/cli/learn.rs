@@ -20,12 +20,15 @@ pub struct LearnArgs {
     /// Scene MJCF file.
     #[arg(long)]
     pub model: Option<PathBuf>,
-    /// Object name: `cylinder` (the scene's object).
+    /// Object: `cylinder`, `h-shape`, `t-shape`, or the path of an object MJCF file (default cylinder).
     #[arg(long)]
     pub object: Option<String>,
-    /// A grasp definition JSON (default: the hand-made power grasp of the cylinder).
+    /// A grasp definition JSON, or a planner's grasps.json (then --grasp-rank picks one).
     #[arg(long)]
     pub grasp: Option<PathBuf>,
+    /// Learn from the planner's grasp of this rank (1 = best; default for objects other than the cylinder).
+    #[arg(long)]
+    pub grasp_rank: Option<usize>,
     /// Orientation α of the uncertainty's major axis, degrees (default 45).
     #[arg(long, allow_negative_numbers = true)]
     pub alpha_deg: Option<f64>,
@@ -54,7 +57,7 @@ pub struct LearnArgs {
     #[arg(long)]
     pub out: Option<PathBuf>,
     /// Continue the session in this folder from its last checkpoint.
-    #[arg(long, conflicts_with_all = ["config", "model", "object", "grasp", "alpha_deg", "sigma_major_cm", "sigma_minor_cm", "updates", "rollouts", "eval_positions", "seed", "out"])]
+    #[arg(long, conflicts_with_all = ["config", "model", "object", "grasp", "grasp_rank", "alpha_deg", "sigma_major_cm", "sigma_minor_cm", "updates", "rollouts", "eval_positions", "seed", "out"])]
     pub resume: Option<PathBuf>,
     /// Start over in an output folder that already holds a session or other files.
     #[arg(long)]
@@ -70,10 +73,11 @@ fn resolve(a: &LearnArgs) -> Result<LearnConfig> {
         c.model = v.clone();
     }
     if let Some(v) = &a.object {
-        if v != "cylinder" {
-            bail!("unknown object '{v}': this version knows `cylinder` (the planner issue adds others)");
-        }
+        pi2grasp::planner::objects::resolve_object(v)?;
         c.object = v.clone();
+    }
+    if a.grasp_rank.is_some() {
+        c.grasp_rank = a.grasp_rank;
     }
     if let Some(v) = &a.grasp {
         c.grasp = Some(v.clone());

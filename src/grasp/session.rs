@@ -37,10 +37,14 @@ use crate::scene::{models_dir, Scene};
 pub struct LearnConfig {
     /// Scene MJCF file.
     pub model: PathBuf,
-    /// Object name (for the record; the scene holds the object).
+    /// Object: `cylinder` (the scene `model`), or a name (`h-shape`, `t-shape`) or MJCF path of an object
+    /// file, whose scene is generated around it (`model` is then not used).
     pub object: String,
-    /// A grasp definition JSON file; none = the hand-made power grasp of the cylinder.
+    /// A grasp definition JSON file (one definition, or the planner's ranked list: see `grasp_rank`).
     pub grasp: Option<PathBuf>,
+    /// Which of the planner's grasps to learn from (1 = best). Default: the planner's best for objects other
+    /// than the cylinder; for the cylinder, the hand-made power grasp unless a rank is given.
+    pub grasp_rank: Option<usize>,
     /// Orientation of the uncertainty's major axis about z, degrees.
     pub alpha_deg: f64,
     /// Standard deviation along the major axis, cm.
@@ -76,6 +80,7 @@ impl Default for LearnConfig {
             model: models_dir().join("scene_cylinder.xml"),
             object: "cylinder".into(),
             grasp: None,
+            grasp_rank: None,
             alpha_deg: 45.0,
             sigma_major_cm: 5.0,
             sigma_minor_cm: 0.5,
@@ -140,6 +145,9 @@ impl LearnConfig {
             if !(v.is_finite() && (0.0..=1.0).contains(&v)) {
                 return Err(format!("{name} = {v}: expected a finite number in [0, 1]"));
             }
+        }
+        if self.grasp_rank == Some(0) {
+            return Err("grasp-rank = 0: expected a rank of 1 or more (1 = best)".into());
         }
         self.timing.check()?;
         self.dmp.check().map_err(|e| format!("dmp.{e}"))?;
@@ -351,17 +359,45 @@ pub fn check_output_dir(dir: &Path, force: bool) -> Result<(), String> {
     Ok(())
 }
 
+fn uses_scene_file(config: &LearnConfig) -> bool {
+    config.object == "cylinder" && config.grasp_rank.is_none()
+}
+
+/// The scene of a configuration: the `model` file for the cylinder, else a scene generated around the
+/// object file (see [`crate::planner::objects`]).
+pub fn load_scene(config: &LearnConfig) -> Result<Scene, String> {
+    if uses_scene_file(config) {
+        Scene::load(&config.model).map_err(|e| e.to_string())
+    } else {
+        crate::planner::load_object_scene(&config.object).map(|o| o.scene).map_err(|e| e.to_string())
+    }
+}
+
 /// Builds the initial policy of a configuration: the grasp (file or hand-made, its reference measured by
 /// closing the hand at the planned pose), the two-phase minimum-jerk DMP.
 pub fn initial_policy(config: &LearnConfig, scene: &Scene) -> Result<GraspPolicy, String> {
+    let rank = config.grasp_rank.unwrap_or(1);
     let grasp = match &config.grasp {
         Some(path) => {
             let text = std::fs::read_to_string(path)
                 .map_err(|e| format!("cannot read grasp {}: {e}", path.display()))?;
-            serde_json::from_str::<GraspDefinition>(&text)
-                .map_err(|e| format!("grasp {} is not a grasp definition: {e}", path.display()))?
+            match serde_json::from_str::<GraspDefinition>(&text) {
+                Ok(g) => g,
+                Err(_) => {
+                    let list = crate::planner::search::load_grasps(path).map_err(|e| e.to_string())?;
+                    crate::planner::search::select_rank(&list, rank).map_err(|e| e.to_string())?.clone()
+                }
+            }
         }
-        None => GraspDefinition::cylinder_power_grasp(),
+        None if uses_scene_file(config) => GraspDefinition::cylinder_power_grasp(),
+        None => {
+            let (_, list) = crate::planner::search::plan_object(
+                &config.object,
+                &crate::planner::search::PlannerConfig::default(),
+            )
+            .map_err(|e| e.to_string())?;
+            crate::planner::search::select_rank(&list, rank).map_err(|e| e.to_string())?.clone()
+        }
     };
     if !grasp.palm_in_object.is_valid() {
         return Err("grasp pose is not finite".into());
@@ -382,7 +418,7 @@ pub fn run_session(
     mut progress: impl FnMut(&CurveRow),
 ) -> Result<SessionSummary, String> {
     config.check()?;
-    let scene = Scene::load(&config.model).map_err(|e| e.to_string())?;
+    let scene = load_scene(config)?;
     // A session killed before its first checkpoint resumes by starting again (from the same folder's config).
     let resume = resume && dir.join("checkpoint.json").exists();
     let (policy, optimizer, mut rows) = if resume {
