@@ -9,8 +9,9 @@ use std::time::Instant;
 
 use nalgebra::Vector3;
 use pi2grasp::grasp::policy::Timing;
-use pi2grasp::grasp::{GraspPolicy, GraspTask, ObjectOffset, RotatedGaussian};
+use pi2grasp::grasp::{GraspDefinition, GraspPolicy, GraspTask, ObjectOffset, RotatedGaussian};
 use pi2grasp::planner::contacts::HandLink;
+use pi2grasp::planner::search::palm_rotation;
 use pi2grasp::planner::{
     load_grasps, load_object_file, load_object_scene, plan_grasps, plan_object, save_grasps,
     select_rank, PlanError, PlannedGrasp, PlannerConfig,
@@ -60,6 +61,26 @@ fn planner_object_scenes_rest_on_the_table() {
             "{name}: home keyframe puts it at {at:?}"
         );
     }
+}
+
+#[test]
+fn planner_palm_rotation_at_roll_zero_is_the_hand_made_power_grasp() {
+    // Azimuth 0, elevation 0, roll 0: approach along world +x, palm x down, F3 on +y.
+    let hand_made = GraspDefinition::cylinder_power_grasp()
+        .palm_in_object
+        .to_isometry()
+        .rotation;
+    let r = palm_rotation(0.0, 0.0, 0.0);
+    assert!(r.angle_to(&hand_made) < 1e-9);
+    // From above (elevation 90): approach straight down, palm x towards the robot (world -x).
+    let top = palm_rotation(0.0, 90.0, 0.0);
+    assert!((top * Vector3::z() + Vector3::z()).norm() < 1e-9);
+    assert!((top * Vector3::x() + Vector3::x()).norm() < 1e-9);
+    // Roll turns the palm about the approach axis.
+    let rolled = palm_rotation(30.0, 45.0, 90.0);
+    let base = palm_rotation(30.0, 45.0, 0.0);
+    assert!((rolled * Vector3::z() - base * Vector3::z()).norm() < 1e-9);
+    assert!(((rolled * Vector3::x()).dot(&(base * Vector3::y())) - 1.0).abs() < 1e-9);
 }
 
 #[test]

@@ -43,6 +43,9 @@ pub struct PlanArgs {
     /// execution).
     #[arg(long)]
     pub no_validate: bool,
+    /// Also require that each grasp's nominal roll-out lifts the object 10 cm.
+    #[arg(long, conflicts_with = "no_validate")]
+    pub require_lift: bool,
     /// The finer search grid (azimuths every 15°, rolls every 45°, three spreads; ~4× slower).
     #[arg(long)]
     pub fine: bool,
@@ -58,6 +61,7 @@ pub fn run(a: PlanArgs) -> Result<()> {
         },
         preshape_margin: a.preshape_margin_cm / 100.0,
         validate: !a.no_validate,
+        require_lift: a.require_lift,
         ..if a.fine {
             PlannerConfig::fine()
         } else {

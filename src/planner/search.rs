@@ -112,6 +112,9 @@ pub struct PlannerConfig {
     pub rank_by: RankBy,
     /// Roll out the initial policy of each accepted grasp (object at its nominal pose) and require success.
     pub validate: bool,
+    /// With [`Self::validate`], also require that the roll-out lifts the object (the paper's criterion is the
+    /// 3 mm one only, so this is off by default).
+    pub require_lift: bool,
     /// Timing of the initial policy (reach start, closing time) used for the preshape sweep, the reference
     /// and the validation.
     pub timing: Timing,
@@ -140,6 +143,7 @@ impl Default for PlannerConfig {
             min_contacts: 3,
             rank_by: RankBy::Epsilon,
             validate: true,
+            require_lift: false,
             timing: Timing::default(),
             probe: ProbeConfig::default(),
             gws: GwsConfig::default(),
@@ -809,6 +813,10 @@ pub fn plan_grasps(
             let outcome = validate(scene, &definition, config.timing)?;
             if !outcome.success {
                 rejections.add("nominal roll-out fails");
+                continue;
+            }
+            if config.require_lift && !outcome.lift {
+                rejections.add("nominal roll-out drops the object in the lift");
                 continue;
             }
             err_mm = Some(outcome.relative_error_mm);
