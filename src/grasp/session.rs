@@ -369,7 +369,9 @@ pub fn load_scene(config: &LearnConfig) -> Result<Scene, String> {
     if uses_scene_file(config) {
         Scene::load(&config.model).map_err(|e| e.to_string())
     } else {
-        crate::planner::load_object_scene(&config.object).map(|o| o.scene).map_err(|e| e.to_string())
+        crate::planner::load_object_scene(&config.object)
+            .map(|o| o.scene)
+            .map_err(|e| e.to_string())
     }
 }
 
@@ -384,8 +386,11 @@ pub fn initial_policy(config: &LearnConfig, scene: &Scene) -> Result<GraspPolicy
             match serde_json::from_str::<GraspDefinition>(&text) {
                 Ok(g) => g,
                 Err(_) => {
-                    let list = crate::planner::search::load_grasps(path).map_err(|e| e.to_string())?;
-                    crate::planner::search::select_rank(&list, rank).map_err(|e| e.to_string())?.clone()
+                    let list =
+                        crate::planner::search::load_grasps(path).map_err(|e| e.to_string())?;
+                    crate::planner::search::select_rank(&list, rank)
+                        .map_err(|e| e.to_string())?
+                        .clone()
                 }
             }
         }
@@ -396,7 +401,9 @@ pub fn initial_policy(config: &LearnConfig, scene: &Scene) -> Result<GraspPolicy
                 &crate::planner::search::PlannerConfig::default(),
             )
             .map_err(|e| e.to_string())?;
-            crate::planner::search::select_rank(&list, rank).map_err(|e| e.to_string())?.clone()
+            crate::planner::search::select_rank(&list, rank)
+                .map_err(|e| e.to_string())?
+                .clone()
         }
     };
     if !grasp.palm_in_object.is_valid() {
