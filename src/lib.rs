@@ -22,6 +22,7 @@
 //! | the grasp-under-uncertainty task: roll-out, success criteria, uncertainty | [`grasp`] |
 //! | the grasp planner with grasp-wrench-space quality | [`planner`] |
 //! | CSV, plots and statistics | [`report`] |
+//! | the paper's figures and tables, one module each (composes the rest) | [`experiments`] |
 //!
 //! ## References
 //! - F. Stulp, E. Theodorou, J. Buchli, S. Schaal. *Learning to grasp under uncertainty.* ICRA 2011.
@@ -33,6 +34,7 @@
 #![warn(missing_docs)]
 
 pub mod dmp;
+pub mod experiments;
 pub mod grasp;
 pub mod mujoco;
 pub mod optim;

@@ -4,6 +4,8 @@ mod bench;
 mod eval;
 mod grasp;
 mod learn;
+mod plot;
+mod reproduce;
 
 use anyhow::Result;
 use clap::{Parser, Subcommand};
@@ -30,10 +32,10 @@ enum Command {
     Bench(bench::BenchArgs),
     /// Plan grasps for an object with grasp-wrench-space quality. Not yet available.
     Plan,
-    /// Reproduce the paper's figures and tables. Not yet available.
-    Reproduce,
-    /// Redraw figures from result CSVs. Not yet available.
-    Plot,
+    /// Reproduce the paper's figures and tables: writes OUT/NAME/ (config, CSV, PNG, summary.md) per experiment.
+    Reproduce(reproduce::ReproduceArgs),
+    /// Redraw every figure from the CSVs of the experiment folders under DIR.
+    Plot(plot::PlotArgs),
     /// Run the scripted grasp of the cylinder (reach, close, lift 10 cm, hold 2 s) and print its result.
     Grasp(grasp::GraspArgs),
 }
@@ -60,7 +62,9 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Grasp(a) => grasp::run(a),
         Command::Learn(a) => learn::run(a),
         Command::Eval(a) => eval::run(a),
-        Command::Plan | Command::Reproduce | Command::Plot => {
+        Command::Reproduce(a) => reproduce::run(a),
+        Command::Plot(a) => plot::run(a),
+        Command::Plan => {
             anyhow::bail!("this subcommand is not implemented yet in this version of pi2grasp (see README, Status)")
         }
     }

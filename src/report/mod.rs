@@ -2,9 +2,12 @@
 //!
 //! Atomic file writes (temporary file + rename, so nothing half-written is ever presented as a result) and
 //! PNG figures drawn with plotters and an embedded font (DejaVu Sans, vendored in `assets/`), so that figures
-//! render on a headless machine without fontconfig.
+//! render on a headless machine without fontconfig; the paper's statistics ([`stats`]) and its figure types
+//! ([`charts`]).
 
+pub mod charts;
 pub mod plot;
+pub mod stats;
 
 use std::io::Write;
 use std::path::Path;

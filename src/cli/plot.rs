@@ -1,0 +1,46 @@
+//! `pi2grasp plot DIR`: redraws every figure from the CSVs of the experiment folders under DIR.
+
+use std::path::PathBuf;
+
+use anyhow::{bail, Context, Result};
+use clap::Args;
+
+use pi2grasp::experiments::{plot, NAMES};
+
+/// Options of `pi2grasp plot`.
+#[derive(Debug, Args)]
+pub struct PlotArgs {
+    /// A `reproduce` output root (holding fig3/, fig4/, …) or one experiment folder.
+    #[arg(value_name = "DIR")]
+    pub dir: PathBuf,
+}
+
+/// Runs it.
+pub fn run(a: PlotArgs) -> Result<()> {
+    if !a.dir.is_dir() {
+        bail!("{} is not a folder", a.dir.display());
+    }
+    let mut targets: Vec<(&str, PathBuf)> = NAMES
+        .iter()
+        .map(|n| (*n, a.dir.join(n)))
+        .filter(|(_, d)| d.is_dir())
+        .collect();
+    if targets.is_empty() {
+        let own = a.dir.file_name().and_then(|n| n.to_str()).unwrap_or("");
+        if let Some(n) = NAMES.iter().find(|n| **n == own) {
+            targets.push((n, a.dir.clone()));
+        }
+    }
+    if targets.is_empty() {
+        bail!(
+            "{} holds no experiment folder ({})",
+            a.dir.display(),
+            NAMES.join(", ")
+        );
+    }
+    for (name, dir) in targets {
+        plot(name, &dir).with_context(|| format!("redrawing {name} in {}", dir.display()))?;
+        println!("redrew {}", dir.display());
+    }
+    Ok(())
+}

@@ -1,0 +1,122 @@
+//! `pi2grasp reproduce`: the paper's figures and tables (Stulp et al. 2011, Sec. V), one folder each.
+
+use std::path::PathBuf;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
+
+use anyhow::{bail, Context, Result};
+use clap::Args;
+use indicatif::{ProgressBar, ProgressStyle};
+
+use pi2grasp::experiments::{experiments_dir, prepare, Progress, RunOptions};
+
+/// Options of `pi2grasp reproduce`.
+#[derive(Debug, Args)]
+pub struct ReproduceArgs {
+    /// Experiments to run (fig3, fig4, fig5, finger_swap, fig6, table1), or `all`.
+    #[arg(value_name = "NAME", required = true)]
+    pub names: Vec<String>,
+    /// Smoke-test scale (each experiment file's [quick] values): minutes for `all`, not the paper's numbers.
+    #[arg(long)]
+    pub quick: bool,
+    /// Master seeds, comma-separated; every session runs once per seed (curves get 95 % bands).
+    #[arg(long, value_delimiter = ',', default_value = "1")]
+    pub seeds: Vec<u64>,
+    /// Worker threads (default: all cores). Results do not depend on it.
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// Output root: each experiment writes OUT/NAME/.
+    #[arg(long, default_value = "results")]
+    pub out: PathBuf,
+    /// Folder of the experiment files NAME.toml.
+    #[arg(long, default_value_os_t = experiments_dir())]
+    pub experiments: PathBuf,
+    /// Write into experiment folders that hold files `reproduce` did not write.
+    #[arg(long)]
+    pub force: bool,
+}
+
+struct Bar(ProgressBar);
+
+impl Progress for Bar {
+    fn set_total(&self, total: u64) {
+        self.0.set_length(total);
+    }
+    fn advance(&self, n: u64) {
+        self.0.inc(n);
+    }
+    fn note(&self, message: &str) {
+        self.0.set_message(message.to_string());
+    }
+}
+
+/// Runs it.
+pub fn run(a: ReproduceArgs) -> Result<()> {
+    let threads = match a.threads {
+        Some(0) => bail!("--threads must be at least 1"),
+        Some(t) if t > 1024 => bail!("--threads = {t}: expected at most 1024"),
+        Some(t) => t,
+        None => std::thread::available_parallelism()
+            .map(|n| n.get())
+            .unwrap_or(1),
+    };
+    let mut seeds = a.seeds.clone();
+    seeds.sort_unstable();
+    seeds.dedup();
+    if seeds.len() != a.seeds.len() {
+        bail!("--seeds {:?}: a seed is given twice", a.seeds);
+    }
+    if seeds.len() > 100 {
+        bail!("--seeds: at most 100 seeds");
+    }
+    let stop = Arc::new(AtomicBool::new(false));
+    let opts = RunOptions {
+        out: a.out.clone(),
+        experiments_dir: a.experiments.clone(),
+        quick: a.quick,
+        seeds: a.seeds.clone(),
+        force: a.force,
+        stop: stop.clone(),
+    };
+    // Everything is checked before anything runs: names, experiment files, output folders.
+    let plan = prepare(&a.names, &opts)?;
+    {
+        let stop = stop.clone();
+        let _ = ctrlc::set_handler(move || {
+            if stop.swap(true, Ordering::SeqCst) {
+                std::process::exit(130);
+            }
+            eprintln!("\nstopping after the current update (Ctrl-C again to quit now)...");
+        });
+    }
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .context("starting worker threads")?;
+    eprintln!(
+        "pi2grasp reproduce: {} ({} scale), seeds {:?}, {threads} threads -> {}",
+        plan.iter().map(|p| p.name).collect::<Vec<_>>().join(", "),
+        if a.quick { "quick" } else { "paper" },
+        a.seeds,
+        a.out.display()
+    );
+    let style = ProgressStyle::with_template(
+        "{prefix:>12} {bar:30} {pos}/{len} roll-outs {msg} [{elapsed} < {eta}]",
+    )
+    .unwrap_or_else(|_| ProgressStyle::default_bar());
+    for p in &plan {
+        let bar = ProgressBar::new(0).with_style(style.clone());
+        bar.set_prefix(p.name);
+        let start = std::time::Instant::now();
+        let result = pool.install(|| p.run(&opts, &Bar(bar.clone())));
+        bar.finish_and_clear();
+        result.with_context(|| format!("experiment {}", p.name))?;
+        println!(
+            "{:>12}: done in {:.1} s -> {}/summary.md",
+            p.name,
+            start.elapsed().as_secs_f64(),
+            p.dir.display()
+        );
+    }
+    Ok(())
+}

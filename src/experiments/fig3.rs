@@ -1,0 +1,334 @@
+//! # Fig. 3: learning curves for four orientations of the uncertainty
+//!
+//! Stulp et al. 2011, Sec. V-A/B, Fig. 3: one PI² session per α ∈ {0, 45, 90, 135}° with σ 5 × 0.5 cm,
+//! K = 20, E = 20, 30 updates; the noise-free evaluation success rate after every update, and its average
+//! over α (the thick dashed line). Paper: initially 0.75–0.85, 1.0 for every α within 25 updates. With
+//! several seeds each curve is the mean over seeds with a 95 % t-interval band.
+//!
+//! Writes `learning_curves.csv` (`alpha_deg,seed,update,rollouts,success_rate,…`) and
+//! `learning_curves.png`; the sessions live in `sessions/alpha_<α>_seed_<seed>/`.
+
+use std::path::Path;
+
+use serde::{Deserialize, Serialize};
+
+use super::{
+    ci, obtain_session, plot_err, read_csv, write_csv, Ctx, ExperimentConfig, Result, Scale,
+    SessionResult,
+};
+use crate::grasp::session::LearnConfig;
+use crate::report::charts::{line_chart, Line, LinePanel};
+
+/// The files Fig. 3 writes.
+pub const FILES: &[&str] = &["learning_curves.csv", "learning_curves.png"];
+
+/// `experiments/fig3.toml`: the learning protocol of Sec. V-A, shared by Fig. 4–6 and the finger swap.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Config {
+    /// Orientations of the major axis, degrees.
+    pub alphas_deg: Vec<f64>,
+    /// σ along the major axis, cm.
+    pub sigma_major_cm: f64,
+    /// σ along the minor axis, cm.
+    pub sigma_minor_cm: f64,
+    /// The paper's scale.
+    pub scale: Scale,
+    /// The `--quick` scale.
+    pub quick: Scale,
+}
+
+impl ExperimentConfig for Config {
+    fn check(&self) -> std::result::Result<(), String> {
+        if self.alphas_deg.is_empty() || self.alphas_deg.len() > 64 {
+            return Err("alphas_deg: expected 1 to 64 angles".into());
+        }
+        if let Some(a) = self
+            .alphas_deg
+            .iter()
+            .find(|a| !(a.is_finite() && a.abs() <= 360.0))
+        {
+            return Err(format!("alphas_deg: {a} is not an angle in [-360, 360]"));
+        }
+        for (k, v) in [
+            ("sigma_major_cm", self.sigma_major_cm),
+            ("sigma_minor_cm", self.sigma_minor_cm),
+        ] {
+            if !(v.is_finite() && (0.0..=50.0).contains(&v)) {
+                return Err(format!(
+                    "{k} = {v}: expected a standard deviation in [0, 50] cm"
+                ));
+            }
+        }
+        self.scale.check().map_err(|e| format!("scale.{e}"))?;
+        self.quick.check().map_err(|e| format!("quick.{e}"))
+    }
+
+    fn quick(mut self) -> Self {
+        self.scale = self.quick;
+        self
+    }
+}
+
+impl Config {
+    /// The session configuration for `alpha_deg` and `seed` (everything else the paper's defaults).
+    pub fn learn_config(&self, alpha_deg: f64, seed: u64) -> LearnConfig {
+        LearnConfig {
+            alpha_deg,
+            sigma_major_cm: self.sigma_major_cm,
+            sigma_minor_cm: self.sigma_minor_cm,
+            updates: self.scale.updates,
+            rollouts: self.scale.rollouts,
+            eval_positions: self.scale.eval_positions,
+            seed,
+            ..LearnConfig::default()
+        }
+    }
+
+    /// Roll-outs of all sessions for `n_seeds` seeds.
+    pub fn cost(&self, n_seeds: usize) -> u64 {
+        self.scale.rollouts_per_session() * (self.alphas_deg.len() * n_seeds) as u64
+    }
+}
+
+/// A session's folder name.
+pub fn key(alpha_deg: f64, seed: u64) -> String {
+    format!("alpha_{alpha_deg}_seed_{seed}")
+}
+
+/// One session of the protocol.
+pub struct AlphaSession {
+    /// α, degrees.
+    pub alpha_deg: f64,
+    /// Seed.
+    pub seed: u64,
+    /// The session.
+    pub session: SessionResult,
+}
+
+/// Every (α, seed) session, reused from `<out>/fig3/sessions/` when complete there (see the module docs of
+/// [`super`]). `only_alpha` restricts to one α.
+pub fn sessions(ctx: &Ctx, config: &Config, only_alpha: Option<f64>) -> Result<Vec<AlphaSession>> {
+    let shared = ctx.opts.out.join("fig3").join("sessions");
+    let shared = (ctx.dir.join("sessions") != shared).then_some(shared.as_path());
+    let mut out = Vec::new();
+    for &alpha in &config.alphas_deg {
+        if only_alpha.is_some_and(|a| a != alpha) {
+            continue;
+        }
+        for &seed in &ctx.opts.seeds {
+            let c = config.learn_config(alpha, seed);
+            let session = obtain_session(ctx, &key(alpha, seed), &c, shared)?;
+            out.push(AlphaSession {
+                alpha_deg: alpha,
+                seed,
+                session,
+            });
+        }
+    }
+    Ok(out)
+}
+
+/// One row of `learning_curves.csv`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CurveCsvRow {
+    /// α, degrees.
+    pub alpha_deg: f64,
+    /// Seed.
+    pub seed: u64,
+    /// Updates applied.
+    pub update: usize,
+    /// Cumulative exploration roll-outs.
+    pub rollouts: usize,
+    /// Noise-free evaluation success rate.
+    pub success_rate: f64,
+    /// Evaluation: object held through the lift.
+    pub lift_success_rate: f64,
+    /// Exploration success rate of the update.
+    pub exploration_success_rate: Option<f64>,
+    /// Faulted roll-outs of the update.
+    pub faulted_rollouts: usize,
+}
+
+pub(crate) fn run(ctx: &Ctx, config: &Config) -> Result<Vec<String>> {
+    ctx.progress.set_total(config.cost(ctx.opts.seeds.len()));
+    let sessions = sessions(ctx, config, None)?;
+    let rows: Vec<CurveCsvRow> = sessions
+        .iter()
+        .flat_map(|s| {
+            s.session.rows.iter().map(move |r| CurveCsvRow {
+                alpha_deg: s.alpha_deg,
+                seed: s.seed,
+                update: r.update,
+                rollouts: r.rollouts,
+                success_rate: r.success_rate,
+                lift_success_rate: r.lift_success_rate,
+                exploration_success_rate: r.exploration_success_rate,
+                faulted_rollouts: r.faulted_rollouts,
+            })
+        })
+        .collect();
+    write_csv(&ctx.dir.join("learning_curves.csv"), &rows)?;
+    let mut lines = vec![
+        "# Fig. 3: learning curves, σ 5 × 0.5 cm".to_string(),
+        String::new(),
+        "| α (°) | initial success | final success | first update at 1.0 |".into(),
+        "|---|---|---|---|".into(),
+    ];
+    for &alpha in &config.alphas_deg {
+        let curve = mean_curve(&rows, |r| r.alpha_deg == alpha);
+        let first = curve
+            .iter()
+            .find(|c| c.1 >= 1.0)
+            .map_or("never".to_string(), |c| format!("{}", c.0));
+        lines.push(format!(
+            "| {alpha} | {:.2} | {:.2} | {first} |",
+            curve.first().map_or(f64::NAN, |c| c.1),
+            curve.last().map_or(f64::NAN, |c| c.1)
+        ));
+    }
+    let avg = mean_curve(&rows, |_| true);
+    lines.push(format!(
+        "| average | {:.2} | {:.2} | {} |",
+        avg.first().map_or(f64::NAN, |c| c.1),
+        avg.last().map_or(f64::NAN, |c| c.1),
+        avg.iter()
+            .find(|c| c.1 >= 1.0)
+            .map_or("never".to_string(), |c| format!("{}", c.0))
+    ));
+    lines.push(String::new());
+    lines.push(
+        "Paper: initial success 0.75–0.85; 1.0 for all four α within 25 updates (500 roll-outs)."
+            .into(),
+    );
+    Ok(lines)
+}
+
+/// (update, mean over selected rows at that update).
+fn mean_curve(rows: &[CurveCsvRow], pick: impl Fn(&CurveCsvRow) -> bool) -> Vec<(usize, f64)> {
+    let max = rows.iter().map(|r| r.update).max().unwrap_or(0);
+    (0..=max)
+        .filter_map(|u| {
+            let v: Vec<f64> = rows
+                .iter()
+                .filter(|r| r.update == u && pick(r))
+                .map(|r| r.success_rate)
+                .collect();
+            (!v.is_empty()).then(|| (u, v.iter().sum::<f64>() / v.len() as f64))
+        })
+        .collect()
+}
+
+/// Learning-curve lines from `(group, seed, update, success)` rows: one line per group (mean over seeds,
+/// 95 % band when there are several) and their average (per seed averaged over groups, then over seeds).
+pub(crate) fn curve_lines(rows: &[(String, u64, usize, f64)], average: bool) -> Vec<Line> {
+    let mut groups: Vec<String> = Vec::new();
+    for r in rows {
+        if !groups.contains(&r.0) {
+            groups.push(r.0.clone());
+        }
+    }
+    let mut seeds: Vec<u64> = rows.iter().map(|r| r.1).collect();
+    seeds.sort_unstable();
+    seeds.dedup();
+    let max = rows.iter().map(|r| r.2).max().unwrap_or(0);
+    let line_of = |values_at: &dyn Fn(usize) -> Vec<f64>| {
+        let mut points = Vec::new();
+        let mut band = Vec::new();
+        for u in 0..=max {
+            let v = values_at(u);
+            if v.is_empty() {
+                continue;
+            }
+            let (m, lo, hi) = ci(&v);
+            points.push((u as f64, m));
+            if v.len() > 1 {
+                band.push((u as f64, lo.max(0.0), hi.min(1.0)));
+            }
+        }
+        (points, band)
+    };
+    let mut lines = Vec::new();
+    for (i, g) in groups.iter().enumerate() {
+        let (points, band) = line_of(&|u| {
+            rows.iter()
+                .filter(|r| &r.0 == g && r.2 == u)
+                .map(|r| r.3)
+                .collect()
+        });
+        lines.push(Line {
+            label: g.clone(),
+            points,
+            band,
+            color: Some(i),
+            width: 2,
+            dashed: false,
+        });
+    }
+    if average && groups.len() > 1 {
+        let (points, band) = line_of(&|u| {
+            seeds
+                .iter()
+                .filter_map(|s| {
+                    let v: Vec<f64> = rows
+                        .iter()
+                        .filter(|r| r.1 == *s && r.2 == u)
+                        .map(|r| r.3)
+                        .collect();
+                    (v.len() == groups.len()).then(|| v.iter().sum::<f64>() / v.len() as f64)
+                })
+                .collect()
+        });
+        lines.push(Line {
+            label: "average".into(),
+            points,
+            band,
+            color: None,
+            width: 4,
+            dashed: true,
+        });
+    }
+    lines
+}
+
+/// Redraws `learning_curves.png` from `learning_curves.csv`.
+pub fn plot(dir: &Path) -> Result<()> {
+    let rows: Vec<CurveCsvRow> = read_csv(&dir.join("learning_curves.csv"))?;
+    let data: Vec<(String, u64, usize, f64)> = rows
+        .iter()
+        .map(|r| {
+            (
+                format!("alpha = {} deg", r.alpha_deg),
+                r.seed,
+                r.update,
+                r.success_rate,
+            )
+        })
+        .collect();
+    let path = dir.join("learning_curves.png");
+    let n_seeds = {
+        let mut s: Vec<u64> = rows.iter().map(|r| r.seed).collect();
+        s.sort_unstable();
+        s.dedup();
+        s.len()
+    };
+    line_chart(
+        &path,
+        &LinePanel {
+            title: format!(
+                "Fig. 3: learning curves, sigma 5 x 0.5 cm ({n_seeds} seed{})",
+                if n_seeds == 1 {
+                    ""
+                } else {
+                    "s, mean and 95% CI"
+                }
+            ),
+            x_label: "PI2 update".into(),
+            y_label: "success rate (20 evaluation positions)".into(),
+            x_range: None,
+            y_range: Some((0.0, 1.02)),
+            lines: curve_lines(&data, true),
+        },
+    )
+    .map_err(plot_err(&path))
+}

@@ -1,0 +1,381 @@
+//! # Fig. 5: how the hand posture adapts
+//!
+//! Stulp et al. 2011, Sec. V-B, Fig. 5, on the policies of Fig. 3's sessions:
+//! - above, the finger span over time, initial vs learned for each α (paper: the maximum span grows for every
+//!   α, by 31 % on average);
+//! - below, the three flex joints over time averaged over the sessions, with a Welch t-test per time step
+//!   between the two spread fingers F1 and F2 (time steps with p < 0.05 drawn thicker; paper: significant
+//!   around t = 2.0 s of its movement).
+//!
+//! Finger span: the largest distance from the thumb's (F3's) fingertip site to either spread finger's
+//! fingertip site (`bh_f3_tip` to `bh_f1_tip` / `bh_f2_tip`), computed kinematically in the hand model from
+//! the commanded hand posture `[spread, f1, f2, f3]` of the DMP at each time step (the arm does not affect
+//! it). F1 is the upper spread finger (the palm's x axis points down), F2 the lower one; a smaller flex angle
+//! is a more open finger.
+//!
+//! Writes `span.csv`, `span_summary.csv`, `flex.csv` and `fig5.png`.
+
+use std::path::Path;
+
+use serde::{Deserialize, Serialize};
+
+use super::{fig3, plot_err, read_csv, write_csv, Ctx, ExperimentConfig, ExperimentError, Result};
+use crate::grasp::GraspPolicy;
+use crate::report::charts::{stacked_line_charts, Line, LinePanel};
+use crate::report::stats::{mean, welch_t_test};
+use crate::robot::HandPosture;
+use crate::scene::Scene;
+
+/// The files Fig. 5 writes.
+pub const FILES: &[&str] = &["span.csv", "span_summary.csv", "flex.csv", "fig5.png"];
+
+/// `experiments/fig5.toml`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Config {
+    /// Significance level of the per-time-step Welch t-test.
+    pub significance: f64,
+}
+
+impl ExperimentConfig for Config {
+    fn check(&self) -> std::result::Result<(), String> {
+        if !(self.significance > 0.0 && self.significance < 1.0) {
+            return Err(format!(
+                "significance = {}: expected a level in (0, 1)",
+                self.significance
+            ));
+        }
+        Ok(())
+    }
+
+    fn quick(self) -> Self {
+        self
+    }
+}
+
+/// One row of `span.csv`.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct SpanRow {
+    /// α, degrees.
+    pub alpha_deg: f64,
+    /// Seed.
+    pub seed: u64,
+    /// `initial` or `learned`.
+    pub policy: String,
+    /// Time, s.
+    pub t: f64,
+    /// Finger span, mm.
+    pub span_mm: f64,
+}
+
+/// One row of `span_summary.csv`.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct SpanSummaryRow {
+    /// α, degrees.
+    pub alpha_deg: f64,
+    /// Seed.
+    pub seed: u64,
+    /// Largest span of the initial policy, mm.
+    pub max_span_initial_mm: f64,
+    /// Largest span of the learned policy, mm.
+    pub max_span_learned_mm: f64,
+    /// Relative increase, %.
+    pub increase_pct: f64,
+}
+
+/// One row of `flex.csv`: flex angles (rad) at one time, initial and mean learned, and the F1–F2 test.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct FlexRow {
+    /// Time, s.
+    pub t: f64,
+    /// Initial F1 flex.
+    pub f1_initial: f64,
+    /// Initial F2 flex.
+    pub f2_initial: f64,
+    /// Initial F3 flex.
+    pub f3_initial: f64,
+    /// Learned F1 flex, mean over sessions.
+    pub f1_mean: f64,
+    /// Learned F2 flex, mean over sessions.
+    pub f2_mean: f64,
+    /// Learned F3 flex, mean over sessions.
+    pub f3_mean: f64,
+    /// Welch's t of F1 vs F2 over the sessions.
+    pub welch_t: f64,
+    /// Its degrees of freedom.
+    pub welch_df: f64,
+    /// Its two-sided p-value (NaN when both samples are constant).
+    pub p: f64,
+    /// p below the significance level.
+    pub significant: bool,
+}
+
+/// Fingertip distances of the hand in one posture: thumb to the farther spread finger, m.
+struct SpanMeter {
+    scene: Scene,
+    data: crate::mujoco::Data,
+}
+
+impl SpanMeter {
+    fn new(scene: Scene) -> Result<Self> {
+        let data = scene
+            .new_data()
+            .map_err(|e| ExperimentError::Setup(format!("scene state: {e}")))?;
+        Ok(SpanMeter { scene, data })
+    }
+
+    fn span(&mut self, posture: &HandPosture) -> Result<f64> {
+        let s = &self.scene;
+        s.hand
+            .set_posture(&s.model, &mut self.data, posture)
+            .map_err(|e| ExperimentError::Setup(e.to_string()))?;
+        self.data
+            .kinematics()
+            .map_err(|e| ExperimentError::Setup(e.to_string()))?;
+        let tip = |i: usize| self.data.site_xpos(s.hand.tip_sites[i]);
+        let thumb = tip(2);
+        Ok((thumb - tip(0)).norm().max((thumb - tip(1)).norm()))
+    }
+}
+
+fn hand_of(policy: &GraspPolicy) -> Result<Vec<HandPosture>> {
+    Ok(policy
+        .movement(policy.dmp.theta())
+        .map_err(ExperimentError::Setup)?
+        .hand)
+}
+
+pub(crate) fn run(ctx: &Ctx, config: &Config, learning: &fig3::Config) -> Result<Vec<String>> {
+    ctx.progress.set_total(learning.cost(ctx.opts.seeds.len()));
+    let sessions = fig3::sessions(ctx, learning, None)?;
+    let first = sessions
+        .first()
+        .ok_or_else(|| ExperimentError::Setup("no sessions".into()))?;
+    let scene = Scene::load(&first.session.config.model)
+        .map_err(|e| ExperimentError::Setup(format!("loading the scene: {e}")))?;
+    let mut meter = SpanMeter::new(scene)?;
+    let dt = first.session.initial.timing.plan_dt;
+    let initial = hand_of(&first.session.initial)?;
+    let initial_span: Vec<f64> = initial
+        .iter()
+        .map(|h| meter.span(h))
+        .collect::<Result<_>>()?;
+    let mut spans = Vec::new();
+    let mut summary = Vec::new();
+    let mut learned_hands = Vec::new();
+    for s in &sessions {
+        let hand = hand_of(&s.session.learned)?;
+        let span: Vec<f64> = hand.iter().map(|h| meter.span(h)).collect::<Result<_>>()?;
+        for (policy, v) in [("initial", &initial_span), ("learned", &span)] {
+            spans.extend(v.iter().enumerate().map(|(k, x)| SpanRow {
+                alpha_deg: s.alpha_deg,
+                seed: s.seed,
+                policy: policy.into(),
+                t: k as f64 * dt,
+                span_mm: x * 1e3,
+            }));
+        }
+        let (mi, ml) = (
+            initial_span.iter().copied().fold(f64::NAN, f64::max),
+            span.iter().copied().fold(f64::NAN, f64::max),
+        );
+        summary.push(SpanSummaryRow {
+            alpha_deg: s.alpha_deg,
+            seed: s.seed,
+            max_span_initial_mm: mi * 1e3,
+            max_span_learned_mm: ml * 1e3,
+            increase_pct: (ml / mi - 1.0) * 100.0,
+        });
+        learned_hands.push(hand);
+    }
+    let n = learned_hands.iter().map(Vec::len).min().unwrap_or(0);
+    let flex: Vec<FlexRow> = (0..n.min(initial.len()))
+        .map(|k| {
+            let col = |j: usize| -> Vec<f64> { learned_hands.iter().map(|h| h[k][j]).collect() };
+            let (f1, f2, f3) = (col(1), col(2), col(3));
+            let t = welch_t_test(&f1, &f2);
+            FlexRow {
+                t: k as f64 * dt,
+                f1_initial: initial[k][1],
+                f2_initial: initial[k][2],
+                f3_initial: initial[k][3],
+                f1_mean: mean(&f1),
+                f2_mean: mean(&f2),
+                f3_mean: mean(&f3),
+                welch_t: t.t,
+                welch_df: t.df,
+                p: t.p,
+                significant: t.p < config.significance,
+            }
+        })
+        .collect();
+    write_csv(&ctx.dir.join("span.csv"), &spans)?;
+    write_csv(&ctx.dir.join("span_summary.csv"), &summary)?;
+    write_csv(&ctx.dir.join("flex.csv"), &flex)?;
+    let inc: Vec<f64> = summary.iter().map(|r| r.increase_pct).collect();
+    let sig: Vec<&FlexRow> = flex.iter().filter(|r| r.significant).collect();
+    let sig_text = match (sig.first(), sig.last()) {
+        (Some(a), Some(b)) => format!(
+            "{} of {} time steps, between t = {:.2} and {:.2} s",
+            sig.len(),
+            flex.len(),
+            a.t,
+            b.t
+        ),
+        _ => format!("none of {} time steps", flex.len()),
+    };
+    let open: Vec<f64> = flex.iter().map(|r| r.f2_mean - r.f1_mean).collect();
+    let more_open = if mean(&open) > 0.0 {
+        "F1 (upper) is on average more open than F2 (lower)"
+    } else {
+        "F2 (lower) is on average more open than F1 (upper)"
+    };
+    let mut lines = vec![
+        "# Fig. 5: hand posture".to_string(),
+        String::new(),
+        "| α (°) | seed | max span initial (mm) | max span learned (mm) | change |".into(),
+        "|---|---|---|---|---|".into(),
+    ];
+    for r in &summary {
+        lines.push(format!(
+            "| {} | {} | {:.1} | {:.1} | {:+.1} % |",
+            r.alpha_deg, r.seed, r.max_span_initial_mm, r.max_span_learned_mm, r.increase_pct
+        ));
+    }
+    lines.extend([
+        String::new(),
+        format!(
+            "Mean change of the maximum finger span: {:+.1} % (paper: +31 %, larger for every α).",
+            mean(&inc)
+        ),
+        format!(
+            "Welch t-test F1 vs F2 over {} sessions, p < {}: {sig_text} (paper: significant around t = 2.0 s).",
+            learned_hands.len(),
+            config.significance
+        ),
+        format!("{more_open} (mean F2 − F1 flex {:+.3} rad; paper: the fingers differ, the one grasping lower opening more in its discussion).", mean(&open)),
+        "Span: thumb (F3) tip to the farther of the F1/F2 tips, from the commanded posture.".into(),
+    ]);
+    Ok(lines)
+}
+
+fn runs(rows: &[FlexRow], value: impl Fn(&FlexRow) -> f64) -> Vec<Vec<(f64, f64)>> {
+    let mut out: Vec<Vec<(f64, f64)>> = Vec::new();
+    let mut cur: Vec<(f64, f64)> = Vec::new();
+    for r in rows {
+        if r.significant {
+            cur.push((r.t, value(r)));
+        } else if !cur.is_empty() {
+            out.push(std::mem::take(&mut cur));
+        }
+    }
+    if !cur.is_empty() {
+        out.push(cur);
+    }
+    out
+}
+
+/// Redraws `fig5.png` from the CSVs.
+pub fn plot(dir: &Path) -> Result<()> {
+    let spans: Vec<SpanRow> = read_csv(&dir.join("span.csv"))?;
+    let flex: Vec<FlexRow> = read_csv(&dir.join("flex.csv"))?;
+    let mut alphas: Vec<f64> = Vec::new();
+    let mut keys: Vec<(f64, u64)> = Vec::new();
+    for s in &spans {
+        if !alphas.contains(&s.alpha_deg) {
+            alphas.push(s.alpha_deg);
+        }
+        if !keys.contains(&(s.alpha_deg, s.seed)) {
+            keys.push((s.alpha_deg, s.seed));
+        }
+    }
+    let mut top = Vec::new();
+    if let Some(&(a, s)) = keys.first() {
+        top.push(Line {
+            label: "initial".into(),
+            points: spans
+                .iter()
+                .filter(|r| r.policy == "initial" && r.alpha_deg == a && r.seed == s)
+                .map(|r| (r.t, r.span_mm))
+                .collect(),
+            width: 3,
+            ..Line::default()
+        });
+    }
+    for &(a, s) in &keys {
+        let ci = alphas.iter().position(|x| *x == a).unwrap_or(0);
+        top.push(Line {
+            label: if keys.iter().position(|k| k.0 == a) == keys.iter().position(|k| *k == (a, s)) {
+                format!("learned, alpha = {a} deg")
+            } else {
+                String::new()
+            },
+            points: spans
+                .iter()
+                .filter(|r| r.policy == "learned" && r.alpha_deg == a && r.seed == s)
+                .map(|r| (r.t, r.span_mm))
+                .collect(),
+            color: Some(ci),
+            width: 2,
+            ..Line::default()
+        });
+    }
+    let mut bottom = Vec::new();
+    let fingers: [(&str, fn(&FlexRow) -> f64, fn(&FlexRow) -> f64); 3] = [
+        ("F1 (upper)", |r| r.f1_mean, |r| r.f1_initial),
+        ("F2 (lower)", |r| r.f2_mean, |r| r.f2_initial),
+        ("F3 (thumb)", |r| r.f3_mean, |r| r.f3_initial),
+    ];
+    for (i, (name, learned, initial)) in fingers.iter().enumerate() {
+        bottom.push(Line {
+            label: if i == 0 {
+                "initial".into()
+            } else {
+                String::new()
+            },
+            points: flex.iter().map(|r| (r.t, initial(r))).collect(),
+            width: 1,
+            dashed: true,
+            ..Line::default()
+        });
+        bottom.push(Line {
+            label: format!("{name}, learned mean"),
+            points: flex.iter().map(|r| (r.t, learned(r))).collect(),
+            color: Some(i),
+            width: 2,
+            ..Line::default()
+        });
+        if i < 2 {
+            for seg in runs(&flex, learned) {
+                bottom.push(Line {
+                    points: seg,
+                    color: Some(i),
+                    width: 6,
+                    ..Line::default()
+                });
+            }
+        }
+    }
+    let path = dir.join("fig5.png");
+    stacked_line_charts(
+        &path,
+        &[
+            LinePanel {
+                title: "Fig. 5 (above): finger span, thumb to farther spread finger".into(),
+                x_label: "t (s)".into(),
+                y_label: "span (mm)".into(),
+                lines: top,
+                ..LinePanel::default()
+            },
+            LinePanel {
+                title: "Fig. 5 (below): flex joints, mean over sessions (thick: F1 vs F2 p < 0.05)"
+                    .into(),
+                x_label: "t (s)".into(),
+                y_label: "flex (rad)".into(),
+                lines: bottom,
+                ..LinePanel::default()
+            },
+        ],
+    )
+    .map_err(plot_err(&path))
+}

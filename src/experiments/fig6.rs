@@ -1,0 +1,313 @@
+//! # Fig. 6: generalisation to new object positions
+//!
+//! Stulp et al. 2011, Sec. V-C, Fig. 6: the policy learned for α = 0 (and, for comparison, the initial one)
+//! is run for objects at other places on the table by changing only the x and y of the DMP's goal g
+//! (dimensions 0 and 1, shifted by the cell's offset; every other dimension, and the start, unchanged). The
+//! object's nominal position is shifted by the same offset and each trial's position is drawn from the α = 0
+//! distribution around it. Per cell: failures out of `trials`; cells with success ≥ 0.95 are shaded (paper:
+//! 3 failures in 260 trials in a good area of about 0.4 × 0.3 m; the initial policy above 0.9 at one
+//! position). Cells whose roll-outs fault (IK out of reach, simulation) count those as failures and are
+//! outlined in red.
+//!
+//! Writes `cells.csv` and `fig6.png`.
+
+use std::path::Path;
+
+use serde::{Deserialize, Serialize};
+
+use super::{
+    evaluate, fig3, plot_err, positions, read_csv, task_for, write_csv, Ctx, ExperimentConfig,
+    ExperimentError, Result,
+};
+use crate::grasp::{GraspPolicy, ObjectOffset};
+use crate::report::charts::{grid_charts, GridCell, GridPanel};
+
+/// The files Fig. 6 writes.
+pub const FILES: &[&str] = &["cells.csv", "fig6.png"];
+
+/// Streams of the cells' trial positions start here (one stream per cell).
+const CELL_STREAM: u64 = 1 << 41;
+
+/// The size of the grid.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Grid {
+    /// Cells along x.
+    pub nx: usize,
+    /// Cells along y.
+    pub ny: usize,
+    /// Trials per cell.
+    pub trials: usize,
+}
+
+/// `experiments/fig6.toml`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Config {
+    /// The distribution (one of Fig. 3's α), degrees.
+    pub alpha_deg: f64,
+    /// Cell-centre offsets along x from the trained position span this range, m.
+    pub x_range_m: [f64; 2],
+    /// ... and along y, m.
+    pub y_range_m: [f64; 2],
+    /// A cell is good at this success rate or above.
+    pub good_rate: f64,
+    /// The paper's scale.
+    pub grid: Grid,
+    /// The `--quick` scale.
+    pub quick: Grid,
+}
+
+impl ExperimentConfig for Config {
+    fn check(&self) -> std::result::Result<(), String> {
+        for (k, r) in [("x_range_m", self.x_range_m), ("y_range_m", self.y_range_m)] {
+            if !(r.iter().all(|v| v.is_finite() && v.abs() <= 1.0) && r[0] <= r[1]) {
+                return Err(format!("{k} = {r:?}: expected [low, high] within ±1 m"));
+            }
+        }
+        if !(self.good_rate > 0.0 && self.good_rate <= 1.0) {
+            return Err(format!("good_rate = {}: expected (0, 1]", self.good_rate));
+        }
+        for (k, g) in [("grid", self.grid), ("quick", self.quick)] {
+            if !(1..=100).contains(&g.nx) || !(1..=100).contains(&g.ny) {
+                return Err(format!(
+                    "{k}: nx, ny = {}, {}: expected 1..=100",
+                    g.nx, g.ny
+                ));
+            }
+            if !(1..=10_000).contains(&g.trials) {
+                return Err(format!("{k}.trials = {}: expected 1..=10000", g.trials));
+            }
+        }
+        Ok(())
+    }
+
+    fn quick(mut self) -> Self {
+        self.grid = self.quick;
+        self
+    }
+}
+
+impl Config {
+    /// Checks that α is one of the learning protocol's.
+    pub fn check_against(&self, learning: &fig3::Config) -> std::result::Result<(), String> {
+        if !learning.alphas_deg.contains(&self.alpha_deg) {
+            return Err(format!(
+                "alpha_deg = {}: expected one of fig3.toml's alphas_deg {:?}",
+                self.alpha_deg, learning.alphas_deg
+            ));
+        }
+        Ok(())
+    }
+
+    /// The cell-centre offsets, x-major.
+    pub fn cells(&self) -> Vec<(f64, f64)> {
+        let at = |r: [f64; 2], n: usize, i: usize| {
+            if n == 1 {
+                0.5 * (r[0] + r[1])
+            } else {
+                r[0] + (r[1] - r[0]) * i as f64 / (n - 1) as f64
+            }
+        };
+        (0..self.grid.nx)
+            .flat_map(|i| {
+                (0..self.grid.ny).map(move |j| {
+                    (
+                        at(self.x_range_m, self.grid.nx, i),
+                        at(self.y_range_m, self.grid.ny, j),
+                    )
+                })
+            })
+            .collect()
+    }
+}
+
+/// `policy` with the x and y of its goal shifted by `(dx, dy)`.
+pub fn shifted(policy: &GraspPolicy, dx: f64, dy: f64) -> Result<GraspPolicy> {
+    let mut p = policy.clone();
+    let mut g = p.dmp.goal().to_vec();
+    g[0] += dx;
+    g[1] += dy;
+    p.dmp
+        .set_goal(&g)
+        .map_err(|e| ExperimentError::Setup(e.to_string()))?;
+    Ok(p)
+}
+
+/// One row of `cells.csv`.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct CellRow {
+    /// Seed of the session (and of the trial positions).
+    pub seed: u64,
+    /// `learned` or `initial`.
+    pub policy: String,
+    /// Offset of the cell from the trained object position, x, m.
+    pub cell_dx_m: f64,
+    /// ... y, m.
+    pub cell_dy_m: f64,
+    /// The cell's object position, world x, m.
+    pub object_x: f64,
+    /// ... world y, m.
+    pub object_y: f64,
+    /// Trials.
+    pub trials: usize,
+    /// Failed grasps, faults included.
+    pub failures: usize,
+    /// Faulted roll-outs (IK out of reach, simulation).
+    pub faults: usize,
+    /// Success rate.
+    pub success_rate: f64,
+}
+
+pub(crate) fn run(ctx: &Ctx, config: &Config, learning: &fig3::Config) -> Result<Vec<String>> {
+    let n_seeds = ctx.opts.seeds.len();
+    let cells = config.cells();
+    ctx.progress.set_total(
+        learning.scale.rollouts_per_session() * n_seeds as u64
+            + (2 * cells.len() * config.grid.trials * n_seeds) as u64,
+    );
+    let sessions = fig3::sessions(ctx, learning, Some(config.alpha_deg))?;
+    let mut rows = Vec::new();
+    for s in &sessions {
+        let c = &s.session.config;
+        let dist = c.distribution().map_err(ExperimentError::Setup)?;
+        let scene = crate::scene::Scene::load(&c.model)
+            .map_err(|e| ExperimentError::Setup(format!("loading the scene: {e}")))?;
+        let center = scene.object_nominal.translation.vector;
+        for (name, policy) in [
+            ("learned", &s.session.learned),
+            ("initial", &s.session.initial),
+        ] {
+            ctx.progress
+                .note(&format!("{name} policy, seed {}", s.seed));
+            for (i, &(cx, cy)) in cells.iter().enumerate() {
+                let offsets: Vec<ObjectOffset> =
+                    positions(&dist, config.grid.trials, s.seed, CELL_STREAM + i as u64)
+                        .into_iter()
+                        .map(|o| ObjectOffset {
+                            dx: o.dx + cx,
+                            dy: o.dy + cy,
+                            yaw: o.yaw,
+                        })
+                        .collect();
+                let task = task_for(&c.model, &shifted(policy, cx, cy)?, dist, offsets)?;
+                let out = evaluate(ctx, &task)?;
+                let failures = out.iter().filter(|o| !o.success).count();
+                rows.push(CellRow {
+                    seed: s.seed,
+                    policy: name.into(),
+                    cell_dx_m: cx,
+                    cell_dy_m: cy,
+                    object_x: center.x + cx,
+                    object_y: center.y + cy,
+                    trials: out.len(),
+                    failures,
+                    faults: out.iter().filter(|o| o.fault.is_some()).count(),
+                    success_rate: 1.0 - failures as f64 / out.len().max(1) as f64,
+                });
+            }
+        }
+    }
+    write_csv(&ctx.dir.join("cells.csv"), &rows)?;
+    let mut lines = vec![
+        format!(
+            "# Fig. 6: generalisation to new positions (α = {}°, {} × {} cells over {:.2} × {:.2} m, {} trials each)",
+            config.alpha_deg,
+            config.grid.nx,
+            config.grid.ny,
+            config.x_range_m[1] - config.x_range_m[0],
+            config.y_range_m[1] - config.y_range_m[0],
+            config.grid.trials
+        ),
+        String::new(),
+        "| seed | policy | good cells (≥ 0.95) | failures in good cells | cells ≥ 0.9 | cells with faults |".into(),
+        "|---|---|---|---|---|---|".into(),
+    ];
+    for s in &ctx.opts.seeds {
+        for name in ["learned", "initial"] {
+            let of: Vec<&CellRow> = rows
+                .iter()
+                .filter(|r| r.seed == *s && r.policy == name)
+                .collect();
+            let good: Vec<&&CellRow> = of
+                .iter()
+                .filter(|r| r.success_rate >= config.good_rate)
+                .collect();
+            lines.push(format!(
+                "| {s} | {name} | {} of {} | {} of {} | {} | {} |",
+                good.len(),
+                of.len(),
+                good.iter().map(|r| r.failures).sum::<usize>(),
+                good.iter().map(|r| r.trials).sum::<usize>(),
+                of.iter().filter(|r| r.success_rate >= 0.9).count(),
+                of.iter().filter(|r| r.faults > 0).count()
+            ));
+        }
+    }
+    lines.push(String::new());
+    lines.push("Paper: learned policy 3 failures in 260 trials (13 positions) inside a good area of ≈ 0.4 × 0.3 m; the initial policy above 0.9 at one position only.".into());
+    Ok(lines)
+}
+
+/// Redraws `fig6.png` from `cells.csv` (cells summed over seeds).
+pub fn plot(dir: &Path) -> Result<()> {
+    let rows: Vec<CellRow> = read_csv(&dir.join("cells.csv"))?;
+    let spacing = |v: Vec<f64>| {
+        let mut v = v;
+        v.sort_by(f64::total_cmp);
+        v.dedup();
+        v.windows(2)
+            .map(|w| w[1] - w[0])
+            .fold(f64::INFINITY, f64::min)
+    };
+    let sx = spacing(rows.iter().map(|r| r.object_x).collect());
+    let sy = spacing(rows.iter().map(|r| r.object_y).collect());
+    let cell = (
+        if sx.is_finite() { sx } else { 0.1 },
+        if sy.is_finite() { sy } else { 0.1 },
+    );
+    let panels: Vec<GridPanel> = ["learned", "initial"]
+        .iter()
+        .map(|name| {
+            let mut cells: Vec<GridCell> = Vec::new();
+            let mut seen: Vec<(f64, f64)> = Vec::new();
+            for r in rows.iter().filter(|r| r.policy == *name) {
+                if seen.contains(&(r.object_x, r.object_y)) {
+                    continue;
+                }
+                seen.push((r.object_x, r.object_y));
+                let same: Vec<&CellRow> = rows
+                    .iter()
+                    .filter(|q| {
+                        q.policy == *name && q.object_x == r.object_x && q.object_y == r.object_y
+                    })
+                    .collect();
+                let trials: usize = same.iter().map(|q| q.trials).sum();
+                let failures: usize = same.iter().map(|q| q.failures).sum();
+                let faults: usize = same.iter().map(|q| q.faults).sum();
+                let rate = 1.0 - failures as f64 / trials.max(1) as f64;
+                cells.push(GridCell {
+                    x: r.object_x,
+                    y: r.object_y,
+                    label: if faults > 0 {
+                        format!("{failures}/{trials} ({faults} IK/fault)")
+                    } else {
+                        format!("{failures}/{trials}")
+                    },
+                    fill: failures as f64 / trials.max(1) as f64,
+                    shaded: rate >= 0.95,
+                    marked: faults > 0,
+                });
+            }
+            GridPanel {
+                title: format!("Fig. 6: {name} policy, failures per position"),
+                x_label: "object x (m)".into(),
+                y_label: "object y (m)".into(),
+                cell,
+                cells,
+            }
+        })
+        .collect();
+    let path = dir.join("fig6.png");
+    grid_charts(&path, &panels).map_err(plot_err(&path))
+}

@@ -1,0 +1,246 @@
+//! # The finger swap: is the difference between the spread fingers adaptive?
+//!
+//! Stulp et al. 2011, Sec. V-B (after Fig. 5): 100 object positions drawn from the α = 45° distribution,
+//! grasped with the learned policy (paper: 3 failures), with both spread fingers following the left finger's
+//! learned trajectory (10 failures) and with both following the right finger's (7 failures). Here a finger's
+//! trajectory is its DMP dimension (F1 = dimension 7, the upper finger; F2 = dimension 8, the lower one):
+//! weights, goal and start are copied from one onto the other.
+//!
+//! Writes `failures.csv` (`seed,variant,trials,failures,faults`), `trials.csv` and `finger_swap.png`.
+
+use std::path::Path;
+
+use serde::{Deserialize, Serialize};
+
+use super::{
+    evaluate, fig3, plot_err, positions, read_csv, task_for, write_csv, Ctx, ExperimentConfig,
+    ExperimentError, Result,
+};
+use crate::grasp::GraspPolicy;
+use crate::report::charts::table_chart;
+
+/// The files the finger swap writes.
+pub const FILES: &[&str] = &["failures.csv", "trials.csv", "finger_swap.png"];
+
+/// DMP dimension of F1's flex (the upper spread finger).
+pub const F1_DIM: usize = 7;
+/// DMP dimension of F2's flex (the lower spread finger).
+pub const F2_DIM: usize = 8;
+
+/// The stream of the test positions (the sessions' streams never reach it).
+const POSITION_STREAM: u64 = 1 << 40;
+
+/// `experiments/finger_swap.toml`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Config {
+    /// The distribution (one of Fig. 3's α), degrees.
+    pub alpha_deg: f64,
+    /// Test positions at the paper's scale.
+    pub positions: usize,
+    /// Test positions with `--quick`.
+    pub quick_positions: usize,
+}
+
+impl ExperimentConfig for Config {
+    fn check(&self) -> std::result::Result<(), String> {
+        for (k, v) in [
+            ("positions", self.positions),
+            ("quick_positions", self.quick_positions),
+        ] {
+            if !(1..=100_000).contains(&v) {
+                return Err(format!("{k} = {v}: expected 1..=100000"));
+            }
+        }
+        Ok(())
+    }
+
+    fn quick(mut self) -> Self {
+        self.positions = self.quick_positions;
+        self
+    }
+}
+
+impl Config {
+    /// Checks that α is one of the learning protocol's.
+    pub fn check_against(&self, learning: &fig3::Config) -> std::result::Result<(), String> {
+        if !learning.alphas_deg.contains(&self.alpha_deg) {
+            return Err(format!(
+                "alpha_deg = {}: expected one of fig3.toml's alphas_deg {:?}",
+                self.alpha_deg, learning.alphas_deg
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// `policy` with DMP dimension `from`'s weights, goal and start copied onto dimension `to`.
+pub fn copy_dimension(policy: &GraspPolicy, from: usize, to: usize) -> Result<GraspPolicy> {
+    let mut p = policy.clone();
+    let d = &mut p.dmp;
+    let (n, nb) = (d.n_dims(), d.n_basis());
+    if from >= n || to >= n {
+        return Err(ExperimentError::Setup(format!(
+            "dimensions {from}, {to}: the DMP has {n}"
+        )));
+    }
+    if d.scaling()[from] != d.scaling()[to] {
+        return Err(ExperimentError::Setup(format!(
+            "dimensions {from} and {to} scale their forcing terms differently"
+        )));
+    }
+    let mut theta = d.theta().to_vec();
+    theta.copy_within(from * nb..(from + 1) * nb, to * nb);
+    let mut goal = d.goal().to_vec();
+    goal[to] = goal[from];
+    let mut y0 = d.y0().to_vec();
+    y0[to] = y0[from];
+    let e = |e: crate::dmp::DmpError| ExperimentError::Setup(e.to_string());
+    d.set_theta(&theta).map_err(e)?;
+    d.set_goal(&goal).map_err(e)?;
+    d.set_y0(&y0).map_err(e)?;
+    Ok(p)
+}
+
+/// One row of `failures.csv`.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct FailureRow {
+    /// Seed of the session (and of the test positions).
+    pub seed: u64,
+    /// `learned`, `both_f1` or `both_f2`.
+    pub variant: String,
+    /// Test positions.
+    pub trials: usize,
+    /// Failed grasps (3 mm criterion), faults included.
+    pub failures: usize,
+    /// Roll-outs that faulted (IK, simulation).
+    pub faults: usize,
+}
+
+/// One row of `trials.csv`.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct TrialRow {
+    /// Seed.
+    pub seed: u64,
+    /// Variant.
+    pub variant: String,
+    /// Trial index.
+    pub trial: usize,
+    /// Object offset x, m.
+    pub dx_m: f64,
+    /// Object offset y, m.
+    pub dy_m: f64,
+    /// Success (3 mm).
+    pub success: bool,
+    /// Distance from the planned place in the palm, mm.
+    pub relative_error_mm: f64,
+    /// Fault, if any.
+    pub fault: String,
+}
+
+/// The variants and the paper's failure counts out of 100.
+pub const VARIANTS: [(&str, &str, usize); 3] = [
+    ("learned", "learned policy", 3),
+    ("both_f1", "both spread fingers follow F1 (upper)", 10),
+    ("both_f2", "both spread fingers follow F2 (lower)", 7),
+];
+
+pub(crate) fn run(ctx: &Ctx, config: &Config, learning: &fig3::Config) -> Result<Vec<String>> {
+    let n_seeds = ctx.opts.seeds.len();
+    ctx.progress.set_total(
+        learning.scale.rollouts_per_session() * n_seeds as u64
+            + (3 * config.positions * n_seeds) as u64,
+    );
+    let sessions = fig3::sessions(ctx, learning, Some(config.alpha_deg))?;
+    let mut failures = Vec::new();
+    let mut trials = Vec::new();
+    for s in &sessions {
+        let c = &s.session.config;
+        let dist = c.distribution().map_err(ExperimentError::Setup)?;
+        let offsets = positions(&dist, config.positions, s.seed, POSITION_STREAM);
+        for (variant, _, _) in VARIANTS {
+            let policy = match variant {
+                "learned" => s.session.learned.clone(),
+                "both_f1" => copy_dimension(&s.session.learned, F1_DIM, F2_DIM)?,
+                _ => copy_dimension(&s.session.learned, F2_DIM, F1_DIM)?,
+            };
+            ctx.progress.note(&format!("{variant}, seed {}", s.seed));
+            let task = task_for(&c.model, &policy, dist, offsets.clone())?;
+            let out = evaluate(ctx, &task)?;
+            failures.push(FailureRow {
+                seed: s.seed,
+                variant: variant.into(),
+                trials: out.len(),
+                failures: out.iter().filter(|o| !o.success).count(),
+                faults: out.iter().filter(|o| o.fault.is_some()).count(),
+            });
+            trials.extend(out.iter().enumerate().map(|(i, o)| TrialRow {
+                seed: s.seed,
+                variant: variant.into(),
+                trial: i,
+                dx_m: o.object_dx,
+                dy_m: o.object_dy,
+                success: o.success,
+                relative_error_mm: o.relative_error_mm,
+                fault: o.fault.clone().unwrap_or_default(),
+            }));
+        }
+    }
+    write_csv(&ctx.dir.join("failures.csv"), &failures)?;
+    write_csv(&ctx.dir.join("trials.csv"), &trials)?;
+    let mut lines = vec![
+        format!(
+            "# Finger swap: {} positions from α = {}°",
+            config.positions, config.alpha_deg
+        ),
+        String::new(),
+        "| variant | failures (ours, per seed) | paper (of 100) |".into(),
+        "|---|---|---|".into(),
+    ];
+    for (variant, label, paper) in VARIANTS {
+        let per: Vec<String> = failures
+            .iter()
+            .filter(|f| f.variant == variant)
+            .map(|f| format!("{}/{}", f.failures, f.trials))
+            .collect();
+        lines.push(format!("| {label} | {} | {paper} |", per.join(", ")));
+    }
+    Ok(lines)
+}
+
+/// Redraws `finger_swap.png` (a table) from `failures.csv`.
+pub fn plot(dir: &Path) -> Result<()> {
+    let rows: Vec<FailureRow> = read_csv(&dir.join("failures.csv"))?;
+    let mut seeds: Vec<u64> = rows.iter().map(|r| r.seed).collect();
+    seeds.sort_unstable();
+    seeds.dedup();
+    let mut columns: Vec<String> = seeds.iter().map(|s| format!("seed {s}")).collect();
+    columns.push("paper (of 100)".into());
+    let names: Vec<String> = VARIANTS.iter().map(|v| v.0.to_string()).collect();
+    let cells: Vec<Vec<String>> = VARIANTS
+        .iter()
+        .map(|(v, _, paper)| {
+            let mut row: Vec<String> = seeds
+                .iter()
+                .map(|s| {
+                    rows.iter()
+                        .find(|r| r.seed == *s && r.variant == *v)
+                        .map_or("-".into(), |r| format!("{} / {}", r.failures, r.trials))
+                })
+                .collect();
+            row.push(paper.to_string());
+            row
+        })
+        .collect();
+    let path = dir.join("finger_swap.png");
+    table_chart(
+        &path,
+        "Finger swap: failed grasps",
+        "variant",
+        &columns,
+        &names,
+        &cells,
+        false,
+    )
+    .map_err(plot_err(&path))
+}

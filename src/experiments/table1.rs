@@ -1,0 +1,330 @@
+//! # Table I: generalisation to other uncertainty distributions
+//!
+//! Stulp et al. 2011, Sec. V-D, Table I: circular Gaussians with σ ∈ {0.5, 1, 5} cm; one session of 30
+//! updates per σ (the diagonal), each learned policy then evaluated on the other two distributions (the
+//! off-diagonal). A policy is tested on the E evaluation positions that a session of the test distribution
+//! with the same seed evaluates on, so the diagonal equals the final point of that session's learning curve.
+//! Paper (rows σ_train, columns σ_test):
+//!
+//! | | 0.5 | 1.0 | 5.0 |
+//! |---|---|---|---|
+//! | 0.5 | 1.00 | 0.95 | 0.40 |
+//! | 1.0 | 1.00 | 1.00 | 0.60 |
+//! | 5.0 | 1.00 | 1.00 | 0.80 |
+//!
+//! Writes `table1.csv` (`sigma_train_cm,sigma_test_cm,success_rate,…`, means over seeds),
+//! `table1_per_seed.csv`, `learning_curves.csv`, `table1.png` and `learning_curves.png`.
+
+use std::path::Path;
+
+use serde::{Deserialize, Serialize};
+
+use super::{
+    ci, evaluate, fig3, obtain_session, plot_err, read_csv, write_csv, Ctx, ExperimentConfig,
+    ExperimentError, Result, Scale,
+};
+use crate::grasp::session::LearnConfig;
+use crate::grasp::GraspTask;
+use crate::report::charts::{line_chart, table_chart, LinePanel};
+use crate::scene::Scene;
+
+/// The files Table I writes.
+pub const FILES: &[&str] = &[
+    "table1.csv",
+    "table1_per_seed.csv",
+    "learning_curves.csv",
+    "table1.png",
+    "learning_curves.png",
+];
+
+/// The paper's Table I: (σ_train, σ_test, success rate).
+pub const PAPER: [(f64, f64, f64); 9] = [
+    (0.5, 0.5, 1.00),
+    (0.5, 1.0, 0.95),
+    (0.5, 5.0, 0.40),
+    (1.0, 0.5, 1.00),
+    (1.0, 1.0, 1.00),
+    (1.0, 5.0, 0.60),
+    (5.0, 0.5, 1.00),
+    (5.0, 1.0, 1.00),
+    (5.0, 5.0, 0.80),
+];
+
+/// `experiments/table1.toml`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Config {
+    /// Circular standard deviations, cm.
+    pub sigmas_cm: Vec<f64>,
+    /// The orientation of the (circular) distribution, degrees (irrelevant but recorded).
+    pub alpha_deg: f64,
+    /// The paper's scale.
+    pub scale: Scale,
+    /// The `--quick` scale.
+    pub quick: Scale,
+}
+
+impl ExperimentConfig for Config {
+    fn check(&self) -> std::result::Result<(), String> {
+        if self.sigmas_cm.is_empty() || self.sigmas_cm.len() > 16 {
+            return Err("sigmas_cm: expected 1 to 16 values".into());
+        }
+        if let Some(s) = self
+            .sigmas_cm
+            .iter()
+            .find(|s| !(s.is_finite() && (0.0..=50.0).contains(*s)))
+        {
+            return Err(format!(
+                "sigmas_cm: {s} is not a standard deviation in [0, 50] cm"
+            ));
+        }
+        if !(self.alpha_deg.is_finite() && self.alpha_deg.abs() <= 360.0) {
+            return Err(format!(
+                "alpha_deg = {}: expected [-360, 360]",
+                self.alpha_deg
+            ));
+        }
+        self.scale.check().map_err(|e| format!("scale.{e}"))?;
+        self.quick.check().map_err(|e| format!("quick.{e}"))
+    }
+
+    fn quick(mut self) -> Self {
+        self.scale = self.quick;
+        self
+    }
+}
+
+impl Config {
+    fn learn_config(&self, sigma_cm: f64, seed: u64) -> LearnConfig {
+        LearnConfig {
+            alpha_deg: self.alpha_deg,
+            sigma_major_cm: sigma_cm,
+            sigma_minor_cm: sigma_cm,
+            updates: self.scale.updates,
+            rollouts: self.scale.rollouts,
+            eval_positions: self.scale.eval_positions,
+            seed,
+            ..LearnConfig::default()
+        }
+    }
+}
+
+/// One row of `table1.csv`.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct TableRow {
+    /// σ the policy was trained with, cm.
+    pub sigma_train_cm: f64,
+    /// σ it was tested on, cm.
+    pub sigma_test_cm: f64,
+    /// Success rate, mean over seeds.
+    pub success_rate: f64,
+    /// Seeds.
+    pub n_seeds: usize,
+    /// 95 % t-interval, low.
+    pub ci95_low: f64,
+    /// 95 % t-interval, high.
+    pub ci95_high: f64,
+    /// The paper's value (NaN if the cell is not in the paper).
+    pub paper: f64,
+}
+
+/// One row of `table1_per_seed.csv`.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct SeedRow {
+    /// σ_train, cm.
+    pub sigma_train_cm: f64,
+    /// σ_test, cm.
+    pub sigma_test_cm: f64,
+    /// Seed.
+    pub seed: u64,
+    /// Test positions.
+    pub trials: usize,
+    /// Success rate.
+    pub success_rate: f64,
+    /// Faulted roll-outs.
+    pub faults: usize,
+}
+
+/// One row of `learning_curves.csv`.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct CurveRow {
+    /// σ, cm.
+    pub sigma_cm: f64,
+    /// Seed.
+    pub seed: u64,
+    /// Updates applied.
+    pub update: usize,
+    /// Evaluation success rate.
+    pub success_rate: f64,
+}
+
+fn paper_value(train: f64, test: f64) -> f64 {
+    PAPER
+        .iter()
+        .find(|p| p.0 == train && p.1 == test)
+        .map_or(f64::NAN, |p| p.2)
+}
+
+pub(crate) fn run(ctx: &Ctx, config: &Config) -> Result<Vec<String>> {
+    let n = config.sigmas_cm.len();
+    let seeds = &ctx.opts.seeds;
+    ctx.progress.set_total(
+        (config.scale.rollouts_per_session() as usize * n * seeds.len()
+            + n * n * seeds.len() * config.scale.eval_positions) as u64,
+    );
+    let mut curves = Vec::new();
+    let mut per_seed = Vec::new();
+    for &train in &config.sigmas_cm {
+        for &seed in seeds {
+            let lc = config.learn_config(train, seed);
+            let s = obtain_session(ctx, &format!("sigma_{train}_seed_{seed}"), &lc, None)?;
+            curves.extend(s.rows.iter().map(|r| CurveRow {
+                sigma_cm: train,
+                seed,
+                update: r.update,
+                success_rate: r.success_rate,
+            }));
+            for &test in &config.sigmas_cm {
+                let tc = config.learn_config(test, seed);
+                let scene = Scene::load(&tc.model)
+                    .map_err(|e| ExperimentError::Setup(format!("loading the scene: {e}")))?;
+                let dist = tc.distribution().map_err(ExperimentError::Setup)?;
+                let task = GraspTask::new(
+                    scene,
+                    s.learned.clone(),
+                    Box::new(dist),
+                    tc.eval_positions,
+                    seed,
+                )
+                .map_err(|e| ExperimentError::Setup(e.to_string()))?;
+                let out = evaluate(ctx, &task)?;
+                per_seed.push(SeedRow {
+                    sigma_train_cm: train,
+                    sigma_test_cm: test,
+                    seed,
+                    trials: out.len(),
+                    success_rate: out.iter().filter(|o| o.success).count() as f64
+                        / out.len().max(1) as f64,
+                    faults: out.iter().filter(|o| o.fault.is_some()).count(),
+                });
+            }
+        }
+    }
+    let mut table = Vec::new();
+    for &train in &config.sigmas_cm {
+        for &test in &config.sigmas_cm {
+            let v: Vec<f64> = per_seed
+                .iter()
+                .filter(|r| r.sigma_train_cm == train && r.sigma_test_cm == test)
+                .map(|r| r.success_rate)
+                .collect();
+            let (m, lo, hi) = ci(&v);
+            table.push(TableRow {
+                sigma_train_cm: train,
+                sigma_test_cm: test,
+                success_rate: m,
+                n_seeds: v.len(),
+                ci95_low: lo,
+                ci95_high: hi,
+                paper: paper_value(train, test),
+            });
+        }
+    }
+    write_csv(&ctx.dir.join("table1_per_seed.csv"), &per_seed)?;
+    write_csv(&ctx.dir.join("learning_curves.csv"), &curves)?;
+    write_csv(&ctx.dir.join("table1.csv"), &table)?;
+    let mut lines = vec![
+        "# Table I: success rates, trained with σ_train (rows), tested with σ_test (columns); ours (paper)"
+            .to_string(),
+        String::new(),
+    ];
+    let header: Vec<String> = config.sigmas_cm.iter().map(|s| format!("{s} cm")).collect();
+    lines.push(format!("| σ_train \\ σ_test | {} |", header.join(" | ")));
+    lines.push(format!("|---|{}", "---|".repeat(n)));
+    for &train in &config.sigmas_cm {
+        let cells: Vec<String> = table
+            .iter()
+            .filter(|r| r.sigma_train_cm == train)
+            .map(|r| {
+                let p = if r.paper.is_nan() {
+                    "—".into()
+                } else {
+                    format!("{:.2}", r.paper)
+                };
+                format!("{:.2} ({p})", r.success_rate)
+            })
+            .collect();
+        lines.push(format!("| {train} cm | {} |", cells.join(" | ")));
+    }
+    lines.push(String::new());
+    lines.push("Paper: training with high variance generalises to low variance, not vice versa; σ = 5 cm does not exceed 0.8.".into());
+    Ok(lines)
+}
+
+/// Redraws `table1.png` and `learning_curves.png` from the CSVs.
+pub fn plot(dir: &Path) -> Result<()> {
+    let table: Vec<TableRow> = read_csv(&dir.join("table1.csv"))?;
+    let mut sigmas: Vec<f64> = Vec::new();
+    for r in &table {
+        if !sigmas.contains(&r.sigma_train_cm) {
+            sigmas.push(r.sigma_train_cm);
+        }
+    }
+    let names: Vec<String> = sigmas.iter().map(|s| format!("{s} cm")).collect();
+    let cells: Vec<Vec<String>> = sigmas
+        .iter()
+        .map(|&train| {
+            sigmas
+                .iter()
+                .map(|&test| {
+                    table
+                        .iter()
+                        .find(|r| r.sigma_train_cm == train && r.sigma_test_cm == test)
+                        .map_or("-".into(), |r| {
+                            if r.paper.is_nan() {
+                                format!("{:.2}", r.success_rate)
+                            } else {
+                                format!("{:.2} ({:.2})", r.success_rate, r.paper)
+                            }
+                        })
+                })
+                .collect()
+        })
+        .collect();
+    let path = dir.join("table1.png");
+    table_chart(
+        &path,
+        "Table I: success rate, ours (paper); rows train, columns test",
+        "train \\ test",
+        &names,
+        &names,
+        &cells,
+        true,
+    )
+    .map_err(plot_err(&path))?;
+    let curves: Vec<CurveRow> = read_csv(&dir.join("learning_curves.csv"))?;
+    let data: Vec<(String, u64, usize, f64)> = curves
+        .iter()
+        .map(|r| {
+            (
+                format!("sigma = {} cm", r.sigma_cm),
+                r.seed,
+                r.update,
+                r.success_rate,
+            )
+        })
+        .collect();
+    let path = dir.join("learning_curves.png");
+    line_chart(
+        &path,
+        &LinePanel {
+            title: "Table I sessions: learning curves, circular sigma".into(),
+            x_label: "PI2 update".into(),
+            y_label: "success rate".into(),
+            y_range: Some((0.0, 1.02)),
+            lines: fig3::curve_lines(&data, false),
+            ..LinePanel::default()
+        },
+    )
+    .map_err(plot_err(&path))
+}
