@@ -5,4 +5,5 @@ mod mujoco;
 mod optim;
 mod planner_gws;
 mod reliability;
+mod reproduce;
 mod robot;

@@ -9,8 +9,8 @@
 //!
 //! Finger span: the largest distance from the thumb's (F3's) fingertip site to either spread finger's
 //! fingertip site (`bh_f3_tip` to `bh_f1_tip` / `bh_f2_tip`), computed kinematically in the hand model from
-//! the commanded hand posture `[spread, f1, f2, f3]` of the DMP at each time step (the arm does not affect
-//! it). F1 is the upper spread finger (the palm's x axis points down), F2 the lower one; a smaller flex angle
+//! the commanded hand posture `[spread, f1, f2, f3]` of the DMP at each time step, clamped to the servos'
+//! ranges (the arm does not affect it). F1 is the upper spread finger (the palm's x axis points down), F2 the lower one; a smaller flex angle
 //! is a more open finger.
 //!
 //! Writes `span.csv`, `span_summary.csv`, `flex.csv` and `fig5.png`.
@@ -126,8 +126,11 @@ impl SpanMeter {
 
     fn span(&mut self, posture: &HandPosture) -> Result<f64> {
         let s = &self.scene;
+        // What the servos are really commanded to: the DMP's output clamped to their ranges.
+        let clamped: HandPosture =
+            std::array::from_fn(|i| posture[i].clamp(s.hand.ranges[i][0], s.hand.ranges[i][1]));
         s.hand
-            .set_posture(&s.model, &mut self.data, posture)
+            .set_posture(&s.model, &mut self.data, &clamped)
             .map_err(|e| ExperimentError::Setup(e.to_string()))?;
         self.data
             .kinematics()
@@ -321,7 +324,8 @@ pub fn plot(dir: &Path) -> Result<()> {
         });
     }
     let mut bottom = Vec::new();
-    let fingers: [(&str, fn(&FlexRow) -> f64, fn(&FlexRow) -> f64); 3] = [
+    type Of = fn(&FlexRow) -> f64;
+    let fingers: [(&str, Of, Of); 3] = [
         ("F1 (upper)", |r| r.f1_mean, |r| r.f1_initial),
         ("F2 (lower)", |r| r.f2_mean, |r| r.f2_initial),
         ("F3 (thumb)", |r| r.f3_mean, |r| r.f3_initial),

@@ -408,7 +408,7 @@ fn draw_scatter_panel(area: &Area, p: &ScatterPanel) -> Result<(), String> {
     let (w, _) = area.dim_in_pixel();
     area.draw(&Text::new(
         p.note.clone(),
-        ((w as i32) / 2 - 120, 40),
+        ((w as i32) / 2 - 110, 62),
         ("sans-serif", 16),
     ))
     .map_err(err)?;

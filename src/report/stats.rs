@@ -104,13 +104,13 @@ pub fn incomplete_beta(a: f64, b: f64, x: f64) -> f64 {
 
 /// The CDF of Student's t distribution with `df` > 0 degrees of freedom (NaN for bad input).
 pub fn student_t_cdf(t: f64, df: f64) -> f64 {
-    if !(df > 0.0) || t.is_nan() {
+    if df.is_nan() || df <= 0.0 || t.is_nan() {
         return f64::NAN;
     }
     if t.is_infinite() {
         return if t > 0.0 { 1.0 } else { 0.0 };
     }
-    let tail = 0.5 * incomplete_beta(df / 2.0, 0.5, df / (df + t * t));
+    let tail = 0.5 * two_sided_p(t, df);
     if t > 0.0 {
         1.0 - tail
     } else {
@@ -120,10 +120,18 @@ pub fn student_t_cdf(t: f64, df: f64) -> f64 {
 
 /// The two-sided p-value of a t statistic: P(|T| ≥ |t|).
 pub fn two_sided_p(t: f64, df: f64) -> f64 {
-    if !(df > 0.0) || t.is_nan() {
+    if df.is_nan() || df <= 0.0 || t.is_nan() {
         return f64::NAN;
     }
-    incomplete_beta(df / 2.0, 0.5, df / (df + t * t)).clamp(0.0, 1.0)
+    let t2 = t * t;
+    // P(|T| ≥ |t|) = I_{df/(df+t²)}(df/2, 1/2) = 1 − I_{t²/(df+t²)}(1/2, df/2); the second form keeps its
+    // precision for small |t|, where df/(df+t²) rounds to 1.
+    let p = if t2 < df {
+        1.0 - incomplete_beta(0.5, df / 2.0, t2 / (df + t2))
+    } else {
+        incomplete_beta(df / 2.0, 0.5, df / (df + t2))
+    };
+    p.clamp(0.0, 1.0)
 }
 
 /// The `q`-quantile of Student's t with `df` degrees of freedom, q in (0, 1) (bisection to 1e-12).
@@ -232,7 +240,7 @@ pub fn welch_t_test(a: &[f64], b: &[f64]) -> TTest {
     }
     let (va, vb) = (variance(a) / a.len() as f64, variance(b) / b.len() as f64);
     let se2 = va + vb;
-    if !(se2 > 0.0) {
+    if se2.is_nan() || se2 <= 0.0 {
         return nan;
     }
     let t = (mean(a) - mean(b)) / se2.sqrt();
