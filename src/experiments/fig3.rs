@@ -109,8 +109,12 @@ pub struct AlphaSession {
 /// Every (α, seed) session, reused from `<out>/fig3/sessions/` when complete there (see the module docs of
 /// [`super`]). `only_alpha` restricts to one α.
 pub fn sessions(ctx: &Ctx, config: &Config, only_alpha: Option<f64>) -> Result<Vec<AlphaSession>> {
-    let shared = ctx.opts.out.join("fig3").join("sessions");
-    let shared = (ctx.dir.join("sessions") != shared).then_some(shared.as_path());
+    let own = ctx.dir.join("sessions");
+    let shared: Vec<std::path::PathBuf> = ["fig3", "fig4", "fig5", "finger_swap", "fig6"]
+        .iter()
+        .map(|n| ctx.opts.out.join(n).join("sessions"))
+        .filter(|d| *d != own)
+        .collect();
     let mut out = Vec::new();
     for &alpha in &config.alphas_deg {
         if only_alpha.is_some_and(|a| a != alpha) {
@@ -118,7 +122,7 @@ pub fn sessions(ctx: &Ctx, config: &Config, only_alpha: Option<f64>) -> Result<V
         }
         for &seed in &ctx.opts.seeds {
             let c = config.learn_config(alpha, seed);
-            let session = obtain_session(ctx, &key(alpha, seed), &c, shared)?;
+            let session = obtain_session(ctx, &key(alpha, seed), &c, &shared)?;
             out.push(AlphaSession {
                 alpha_deg: alpha,
                 seed,

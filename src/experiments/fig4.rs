@@ -246,6 +246,8 @@ pub(crate) fn run(ctx: &Ctx, config: &Config, learning: &fig3::Config) -> Result
             "| (C) R, p (direction vs α) | R = {:.3}, p = {:.3} | R = 0.992, p = 0.008 |",
             cd.r, cd.p
         ),
+        String::new(),
+        "Yaw is the palm's approach axis in this scene's world frame (the approach runs along +x, so the initial yaw is 0); the paper's 1.64 rad is in its own frame: compare the spread and the correlation, not the offset.".into(),
     ])
 }
 

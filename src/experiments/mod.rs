@@ -17,8 +17,8 @@
 //! | [`table1`] | Table I | training and testing with circular σ ∈ {0.5, 1, 5} cm |
 //!
 //! Fig. 4, Fig. 5, the finger swap and Fig. 6 analyse the policies of Fig. 3's sessions: they read them from
-//! `<out>/fig3/sessions/` when a session there was run with the same configuration, and otherwise run it in
-//! their own `sessions/` folder. A session folder that is complete is reused; one with a checkpoint resumes.
+//! `<out>/fig3/sessions/` (or from another of these four's `sessions/`) when a session there was run with the
+//! same configuration, and otherwise run it in their own `sessions/` folder. A session folder that is complete is reused; one with a checkpoint resumes.
 //!
 //! ## References
 //! - F. Stulp, E. Theodorou, J. Buchli, S. Schaal. *Learning to grasp under uncertainty.* ICRA 2011.
@@ -565,18 +565,19 @@ fn complete_session(dir: &Path, config: &LearnConfig) -> Option<SessionResult> {
     })
 }
 
-/// A session with `config`: taken from `shared/<key>` or `<own>/sessions/<key>` if complete there, else
-/// run (or resumed) in `<own>/sessions/<key>`.
+/// A session with `config`: taken from the first of `shared/<key>…` and `<own>/sessions/<key>` where it is
+/// complete, else run (or resumed) in `<own>/sessions/<key>`.
 pub fn obtain_session(
     ctx: &Ctx,
     key: &str,
     config: &LearnConfig,
-    shared: Option<&Path>,
+    shared: &[PathBuf],
 ) -> Result<SessionResult> {
     ctx.check_stop()?;
     let own = ctx.dir.join("sessions").join(key);
     let cost = (config.updates + 1) * config.eval_positions + config.updates * config.rollouts;
-    for dir in shared.map(|s| s.join(key)).iter().chain([&own]) {
+    let candidates: Vec<PathBuf> = shared.iter().map(|s| s.join(key)).collect();
+    for dir in candidates.iter().chain([&own]) {
         if let Some(s) = complete_session(dir, config) {
             ctx.progress.advance(cost as u64);
             return Ok(s);

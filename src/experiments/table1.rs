@@ -177,7 +177,7 @@ pub(crate) fn run(ctx: &Ctx, config: &Config) -> Result<Vec<String>> {
     for &train in &config.sigmas_cm {
         for &seed in seeds {
             let lc = config.learn_config(train, seed);
-            let s = obtain_session(ctx, &format!("sigma_{train}_seed_{seed}"), &lc, None)?;
+            let s = obtain_session(ctx, &format!("sigma_{train}_seed_{seed}"), &lc, &[])?;
             curves.extend(s.rows.iter().map(|r| CurveRow {
                 sigma_cm: train,
                 seed,
