@@ -328,7 +328,7 @@ pub fn plot(dir: &Path) -> Result<()> {
                 }
             ),
             x_label: "PI2 update".into(),
-            y_label: "success rate (20 evaluation positions)".into(),
+            y_label: "success rate (noise-free evaluation)".into(),
             x_range: None,
             y_range: Some((0.0, 1.02)),
             lines: curve_lines(&data, true),

@@ -157,6 +157,8 @@ pub struct CellRow {
     pub faults: usize,
     /// Success rate.
     pub success_rate: f64,
+    /// The threshold of a good cell (shaded in the figure).
+    pub good_rate: f64,
 }
 
 pub(crate) fn run(ctx: &Ctx, config: &Config, learning: &fig3::Config) -> Result<Vec<String>> {
@@ -204,6 +206,7 @@ pub(crate) fn run(ctx: &Ctx, config: &Config, learning: &fig3::Config) -> Result
                     failures,
                     faults: out.iter().filter(|o| o.fault.is_some()).count(),
                     success_rate: 1.0 - failures as f64 / out.len().max(1) as f64,
+                    good_rate: config.good_rate,
                 });
             }
         }
@@ -295,7 +298,7 @@ pub fn plot(dir: &Path) -> Result<()> {
                         format!("{failures}/{trials}")
                     },
                     fill: failures as f64 / trials.max(1) as f64,
-                    shaded: rate >= 0.95,
+                    shaded: rate >= r.good_rate,
                     marked: faults > 0,
                 });
             }

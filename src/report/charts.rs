@@ -226,7 +226,7 @@ fn draw_line_panel(area: &Area, p: &LinePanel) -> Result<(), String> {
         .map_err(err)?;
     for l in &p.lines {
         if l.band.len() >= 2 {
-            let c = color(l.color).mix(0.18);
+            let c = color(l.color).mix(0.10);
             let mut poly: Vec<(f64, f64)> = l.band.iter().map(|b| (b.0, b.2)).collect();
             poly.extend(l.band.iter().rev().map(|b| (b.0, b.1)));
             chart
