@@ -6,4 +6,5 @@ mod optim;
 mod planner;
 mod planner_gws;
 mod reliability;
+mod reproduce;
 mod robot;

@@ -5,6 +5,8 @@ mod eval;
 mod grasp;
 mod learn;
 mod plan;
+mod plot;
+mod reproduce;
 
 use anyhow::Result;
 use clap::{Parser, Subcommand};
@@ -31,10 +33,10 @@ enum Command {
     Bench(bench::BenchArgs),
     /// Plan grasps for an object with grasp-wrench-space quality: writes DIR/grasps.csv, grasps.json, grasps.png.
     Plan(plan::PlanArgs),
-    /// Reproduce the paper's figures and tables. Not yet available.
-    Reproduce,
-    /// Redraw figures from result CSVs. Not yet available.
-    Plot,
+    /// Reproduce the paper's figures and tables: writes OUT/NAME/ (config, CSV, PNG, summary.md) per experiment.
+    Reproduce(reproduce::ReproduceArgs),
+    /// Redraw every figure from the CSVs of the experiment folders under DIR.
+    Plot(plot::PlotArgs),
     /// Run the scripted grasp of the cylinder (reach, close, lift 10 cm, hold 2 s) and print its result.
     Grasp(grasp::GraspArgs),
 }
@@ -62,8 +64,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Learn(a) => learn::run(a),
         Command::Eval(a) => eval::run(a),
         Command::Plan(a) => plan::run(a),
-        Command::Reproduce | Command::Plot => {
-            anyhow::bail!("this subcommand is not implemented yet in this version of pi2grasp (see README, Status)")
-        }
+        Command::Reproduce(a) => reproduce::run(a),
+        Command::Plot(a) => plot::run(a),
     }
 }
