@@ -15,6 +15,7 @@
 //! | [`finger_swap`] | Sec. V-B | failures when both spread fingers follow one finger's trajectory |
 //! | [`fig6`] | Fig. 6 | generalisation to new object positions by changing the DMP goal |
 //! | [`table1`] | Table I | training and testing with circular σ ∈ {0.5, 1, 5} cm |
+//! | [`fig7`] | Fig. 7 | planner grasps of the H- and T-shapes, learned at α = 45° |
 //!
 //! Fig. 4, Fig. 5, the finger swap and Fig. 6 analyse the policies of Fig. 3's sessions: they read them from
 //! `<out>/fig3/sessions/` (or from another of these four's `sessions/`) when a session there was run with the
@@ -28,6 +29,7 @@ pub mod fig3;
 pub mod fig4;
 pub mod fig5;
 pub mod fig6;
+pub mod fig7;
 pub mod finger_swap;
 pub mod table1;
 
@@ -44,7 +46,15 @@ use crate::optim::StopReason;
 use crate::report::write_atomic;
 
 /// The experiments, in the order `all` runs them (later ones reuse Fig. 3's sessions).
-pub const NAMES: [&str; 6] = ["fig3", "fig4", "fig5", "finger_swap", "fig6", "table1"];
+pub const NAMES: [&str; 7] = [
+    "fig3",
+    "fig4",
+    "fig5",
+    "finger_swap",
+    "fig6",
+    "table1",
+    "fig7",
+];
 
 /// The crate's `experiments/` directory (compiled in, like the models).
 pub fn experiments_dir() -> PathBuf {
@@ -163,6 +173,7 @@ enum Plan {
     FingerSwap(finger_swap::Config, fig3::Config),
     Fig6(fig6::Config, fig3::Config),
     Table1(table1::Config),
+    Fig7(fig7::Config),
 }
 
 /// Checks names, reads and checks every experiment file and every output folder, before anything runs.
@@ -192,6 +203,7 @@ pub fn prepare(names: &[String], opts: &RunOptions) -> Result<Vec<Prepared>> {
             "fig5" => Plan::Fig5(load_config(opts, name)?, learning()?),
             "finger_swap" => Plan::FingerSwap(load_config(opts, name)?, learning()?),
             "fig6" => Plan::Fig6(load_config(opts, name)?, learning()?),
+            "fig7" => Plan::Fig7(load_config(opts, name)?),
             _ => Plan::Table1(load_config(opts, name)?),
         };
         if let Plan::FingerSwap(c, l) = &plan {
@@ -258,6 +270,10 @@ impl Prepared {
                 write_resolved(&ctx, "table1", c, None)?;
                 table1::run(&ctx, c)?
             }
+            Plan::Fig7(c) => {
+                write_resolved(&ctx, "fig7", c, None)?;
+                fig7::run(&ctx, c)?
+            }
         };
         plot(self.name, &self.dir)?;
         lines.push(String::new());
@@ -285,6 +301,7 @@ pub fn plot(name: &str, dir: &Path) -> Result<()> {
         "finger_swap" => finger_swap::plot(dir),
         "fig6" => fig6::plot(dir),
         "table1" => table1::plot(dir),
+        "fig7" => fig7::plot(dir),
         other => Err(ExperimentError::UnknownName {
             name: other.to_string(),
         }),
@@ -301,6 +318,7 @@ pub fn files_of(name: &str) -> &'static [&'static str] {
         "finger_swap" => finger_swap::FILES,
         "fig6" => fig6::FILES,
         "table1" => table1::FILES,
+        "fig7" => fig7::FILES,
         _ => &[],
     }
 }
@@ -649,7 +667,7 @@ pub(crate) fn evaluate(
 ) -> Result<Vec<crate::grasp::GraspOutcome>> {
     use rayon::prelude::*;
     ctx.check_stop()?;
-    let theta = task.policy().dmp.theta().to_vec();
+    let theta = task.policy().params();
     let out = task
         .eval_offsets()
         .par_iter()

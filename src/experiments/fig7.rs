@@ -1,0 +1,260 @@
+//! # Fig. 7: grasping non-convex objects
+//!
+//! Stulp et al. 2011, Sec. V-E, Fig. 7: for the H- and T-shaped objects (made of boxes), several grasps from
+//! the grasp planner (here `crate::planner`, in the paper GraspIt!), each learned with PI² at α = 45°, σ 5 ×
+//! 0.5 cm; the grasps' wrench-space volume is shown beside their learning curves. Paper: initial success
+//! 0.40–0.75; after learning three grasps ≈ 0.95 and two ≈ 0.6, the volume quality predicting both.
+//!
+//! Writes `learning_curves.csv` (`object,grasp,rank,volume,epsilon,seed,update,success_rate`), `grasps.csv`
+//! (one row per grasp: quality, initial and final success, mean over seeds) and `learning_curves.png`; the
+//! sessions live in `sessions/<object>_rank<r>_seed<s>/`.
+
+use std::path::Path;
+
+use serde::{Deserialize, Serialize};
+
+use super::{obtain_session, plot_err, read_csv, write_csv, Ctx, ExperimentConfig, Result, Scale};
+use crate::experiments::fig3::curve_lines;
+use crate::grasp::session::LearnConfig;
+use crate::report::charts::{line_chart, LinePanel};
+
+/// The files Fig. 7 writes.
+pub const FILES: &[&str] = &["learning_curves.csv", "grasps.csv", "learning_curves.png"];
+
+/// The planner grasps of one object to learn from.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ObjectGrasps {
+    /// Object name (`h-shape`, `t-shape`) or MJCF path.
+    pub object: String,
+    /// Planner ranks (1 = best).
+    pub ranks: Vec<usize>,
+}
+
+/// `experiments/fig7.toml`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Config {
+    /// Orientation of the major axis, degrees.
+    pub alpha_deg: f64,
+    /// σ along the major axis, cm.
+    pub sigma_major_cm: f64,
+    /// σ along the minor axis, cm.
+    pub sigma_minor_cm: f64,
+    /// Objects and their grasps.
+    pub grasps: Vec<ObjectGrasps>,
+    /// The paper's scale.
+    pub scale: Scale,
+    /// The `--quick` scale.
+    pub quick: Scale,
+}
+
+impl ExperimentConfig for Config {
+    fn check(&self) -> std::result::Result<(), String> {
+        if !(self.alpha_deg.is_finite() && self.alpha_deg.abs() <= 360.0) {
+            return Err(format!(
+                "alpha_deg = {}: expected an angle in [-360, 360]",
+                self.alpha_deg
+            ));
+        }
+        for (k, v) in [
+            ("sigma_major_cm", self.sigma_major_cm),
+            ("sigma_minor_cm", self.sigma_minor_cm),
+        ] {
+            if !(v.is_finite() && (0.0..=50.0).contains(&v)) {
+                return Err(format!(
+                    "{k} = {v}: expected a standard deviation in [0, 50] cm"
+                ));
+            }
+        }
+        if self.grasps.is_empty() || self.grasps.len() > 16 {
+            return Err("grasps: expected 1 to 16 objects".into());
+        }
+        for g in &self.grasps {
+            crate::planner::objects::resolve_object(&g.object)
+                .map_err(|e| format!("grasps.object: {e}"))?;
+            if g.ranks.is_empty() || g.ranks.iter().any(|&r| !(1..=100).contains(&r)) {
+                return Err(format!(
+                    "grasps.ranks of {}: expected 1 to 100 ranks in 1..=100",
+                    g.object
+                ));
+            }
+        }
+        self.scale.check().map_err(|e| format!("scale.{e}"))?;
+        self.quick.check().map_err(|e| format!("quick.{e}"))
+    }
+
+    fn quick(mut self) -> Self {
+        self.scale = self.quick;
+        self
+    }
+}
+
+impl Config {
+    fn learn_config(&self, object: &str, rank: usize, seed: u64) -> LearnConfig {
+        LearnConfig {
+            object: object.to_owned(),
+            grasp_rank: Some(rank),
+            alpha_deg: self.alpha_deg,
+            sigma_major_cm: self.sigma_major_cm,
+            sigma_minor_cm: self.sigma_minor_cm,
+            updates: self.scale.updates,
+            rollouts: self.scale.rollouts,
+            eval_positions: self.scale.eval_positions,
+            seed,
+            ..LearnConfig::default()
+        }
+    }
+}
+
+/// The paper's label of a grasp: the object's initial letter and the rank (`H1`, `T2`, ...).
+pub fn label(object: &str, rank: usize) -> String {
+    let name = crate::planner::objects::object_name(Path::new(object));
+    let letter = name
+        .chars()
+        .next()
+        .map(|c| c.to_ascii_uppercase())
+        .unwrap_or('?');
+    format!("{letter}{rank}")
+}
+
+/// One row of `learning_curves.csv`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CurveRow {
+    /// Object.
+    pub object: String,
+    /// Grasp label (`H1`, ...).
+    pub grasp: String,
+    /// Planner rank.
+    pub rank: usize,
+    /// Grasp wrench space volume.
+    pub volume: f64,
+    /// Ferrari–Canny ε.
+    pub epsilon: f64,
+    /// Seed.
+    pub seed: u64,
+    /// Updates applied.
+    pub update: usize,
+    /// Noise-free evaluation success rate.
+    pub success_rate: f64,
+}
+
+/// One row of `grasps.csv`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct GraspRow {
+    /// Object.
+    pub object: String,
+    /// Grasp label.
+    pub grasp: String,
+    /// Planner rank.
+    pub rank: usize,
+    /// Grasp wrench space volume.
+    pub volume: f64,
+    /// Ferrari–Canny ε.
+    pub epsilon: f64,
+    /// Success before learning, mean over seeds.
+    pub initial_success: f64,
+    /// Success after the last update, mean over seeds.
+    pub final_success: f64,
+}
+
+pub(crate) fn run(ctx: &Ctx, config: &Config) -> Result<Vec<String>> {
+    let n_sessions: usize =
+        config.grasps.iter().map(|g| g.ranks.len()).sum::<usize>() * ctx.opts.seeds.len();
+    ctx.progress
+        .set_total(config.scale.rollouts_per_session() * n_sessions as u64);
+    let mut rows = Vec::new();
+    let mut grasps = Vec::new();
+    for g in &config.grasps {
+        for &rank in &g.ranks {
+            let name = label(&g.object, rank);
+            let (mut first, mut last, mut quality) = (Vec::new(), Vec::new(), (f64::NAN, f64::NAN));
+            for &seed in &ctx.opts.seeds {
+                let key = format!(
+                    "{}_rank{rank}_seed{seed}",
+                    crate::planner::objects::object_name(Path::new(&g.object))
+                );
+                let s =
+                    obtain_session(ctx, &key, &config.learn_config(&g.object, rank, seed), &[])?;
+                quality = (s.initial.grasp.volume, s.initial.grasp.epsilon);
+                first.push(s.rows.first().map_or(f64::NAN, |r| r.success_rate));
+                last.push(s.rows.last().map_or(f64::NAN, |r| r.success_rate));
+                rows.extend(s.rows.iter().map(|r| CurveRow {
+                    object: g.object.clone(),
+                    grasp: name.clone(),
+                    rank,
+                    volume: quality.0,
+                    epsilon: quality.1,
+                    seed,
+                    update: r.update,
+                    success_rate: r.success_rate,
+                }));
+            }
+            let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len().max(1) as f64;
+            grasps.push(GraspRow {
+                object: g.object.clone(),
+                grasp: name,
+                rank,
+                volume: quality.0,
+                epsilon: quality.1,
+                initial_success: mean(&first),
+                final_success: mean(&last),
+            });
+        }
+    }
+    write_csv(&ctx.dir.join("learning_curves.csv"), &rows)?;
+    write_csv(&ctx.dir.join("grasps.csv"), &grasps)?;
+    let mut lines = vec![
+        format!(
+            "# Fig. 7: non-convex objects, α = {}°, σ {} × {} cm",
+            config.alpha_deg, config.sigma_major_cm, config.sigma_minor_cm
+        ),
+        String::new(),
+        "| grasp | volume | ε | initial success | final success |".to_string(),
+        "|---|---|---|---|---|".to_string(),
+    ];
+    for g in &grasps {
+        lines.push(format!(
+            "| {} | {:.3} | {:.3} | {:.2} | {:.2} |",
+            g.grasp, g.volume, g.epsilon, g.initial_success, g.final_success
+        ));
+    }
+    lines.push(String::new());
+    lines.push(
+        "Paper: initial success 0.40–0.75; after learning three grasps ≈ 0.95 and two ≈ 0.6 (not improving in \
+         100 updates); the volume quality predicts initial and final success."
+            .into(),
+    );
+    Ok(lines)
+}
+
+/// Redraws `learning_curves.png` from `learning_curves.csv`.
+pub fn plot(dir: &Path) -> Result<()> {
+    let rows: Vec<CurveRow> = read_csv(&dir.join("learning_curves.csv"))?;
+    let data: Vec<(String, u64, usize, f64)> = rows
+        .iter()
+        .map(|r| {
+            (
+                format!("{} (volume {:.3})", r.grasp, r.volume),
+                r.seed,
+                r.update,
+                r.success_rate,
+            )
+        })
+        .collect();
+    let path = dir.join("learning_curves.png");
+    line_chart(
+        &path,
+        &LinePanel {
+            title:
+                "Fig. 7: learning curves of planner grasps on the H- and T-shapes, alpha = 45 deg"
+                    .into(),
+            x_label: "PI2 update".into(),
+            y_label: "success rate (noise-free evaluation)".into(),
+            x_range: None,
+            y_range: Some((0.0, 1.02)),
+            lines: curve_lines(&data, false),
+        },
+    )
+    .map_err(plot_err(&path))
+}
