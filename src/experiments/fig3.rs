@@ -50,18 +50,11 @@ impl ExperimentConfig for Config {
         {
             return Err(format!("alphas_deg: {a} is not an angle in [-360, 360]"));
         }
-        for (k, v) in [
+        super::check_sigmas_cm(&[
             ("sigma_major_cm", self.sigma_major_cm),
             ("sigma_minor_cm", self.sigma_minor_cm),
-        ] {
-            if !(v.is_finite() && (0.0..=50.0).contains(&v)) {
-                return Err(format!(
-                    "{k} = {v}: expected a standard deviation in [0, 50] cm"
-                ));
-            }
-        }
-        self.scale.check().map_err(|e| format!("scale.{e}"))?;
-        self.quick.check().map_err(|e| format!("quick.{e}"))
+        ])?;
+        super::check_scales(&self.scale, &self.quick)
     }
 
     fn quick(mut self) -> Self {

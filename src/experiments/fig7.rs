@@ -57,16 +57,10 @@ impl ExperimentConfig for Config {
                 self.alpha_deg
             ));
         }
-        for (k, v) in [
+        super::check_sigmas_cm(&[
             ("sigma_major_cm", self.sigma_major_cm),
             ("sigma_minor_cm", self.sigma_minor_cm),
-        ] {
-            if !(v.is_finite() && (0.0..=50.0).contains(&v)) {
-                return Err(format!(
-                    "{k} = {v}: expected a standard deviation in [0, 50] cm"
-                ));
-            }
-        }
+        ])?;
         if self.grasps.is_empty() || self.grasps.len() > 16 {
             return Err("grasps: expected 1 to 16 objects".into());
         }
@@ -80,8 +74,7 @@ impl ExperimentConfig for Config {
                 ));
             }
         }
-        self.scale.check().map_err(|e| format!("scale.{e}"))?;
-        self.quick.check().map_err(|e| format!("quick.{e}"))
+        super::check_scales(&self.scale, &self.quick)
     }
 
     fn quick(mut self) -> Self {

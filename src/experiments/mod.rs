@@ -364,6 +364,25 @@ pub struct Scale {
     pub eval_positions: usize,
 }
 
+/// Checks standard deviations given in cm (finite, in [0, 50]), naming the key of the first bad one.
+pub(crate) fn check_sigmas_cm(keys: &[(&str, f64)]) -> std::result::Result<(), String> {
+    match keys
+        .iter()
+        .find(|(_, v)| !(v.is_finite() && (0.0..=50.0).contains(v)))
+    {
+        Some((k, v)) => Err(format!(
+            "{k} = {v}: expected a standard deviation in [0, 50] cm"
+        )),
+        None => Ok(()),
+    }
+}
+
+/// Checks an experiment's `scale` and `[quick]` tables.
+pub(crate) fn check_scales(scale: &Scale, quick: &Scale) -> std::result::Result<(), String> {
+    scale.check().map_err(|e| format!("scale.{e}"))?;
+    quick.check().map_err(|e| format!("quick.{e}"))
+}
+
 impl Scale {
     fn check(&self) -> std::result::Result<(), String> {
         if !(1..=10_000).contains(&self.updates) {

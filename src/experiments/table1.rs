@@ -84,8 +84,7 @@ impl ExperimentConfig for Config {
                 self.alpha_deg
             ));
         }
-        self.scale.check().map_err(|e| format!("scale.{e}"))?;
-        self.quick.check().map_err(|e| format!("quick.{e}"))
+        super::check_scales(&self.scale, &self.quick)
     }
 
     fn quick(mut self) -> Self {
