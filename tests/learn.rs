@@ -2,10 +2,10 @@
 //! regression against a committed baseline curve, and the command line's handling of bad input.
 
 use std::path::Path;
-use std::process::Command;
 use std::sync::atomic::AtomicBool;
 use std::sync::Arc;
 
+use crate::common::pi2grasp;
 use pi2grasp::grasp::session::{run_session, LearnConfig};
 
 fn small(seed: u64, updates: usize) -> LearnConfig {
@@ -82,16 +82,6 @@ fn short_session_matches_committed_baseline() {
             "update {i}: success {a} vs baseline {b}"
         );
     }
-}
-
-fn pi2grasp(args: &[&str]) -> (i32, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_pi2grasp"))
-        .args(args)
-        .output()
-        .unwrap();
-    let text =
-        String::from_utf8_lossy(&out.stderr).into_owned() + &String::from_utf8_lossy(&out.stdout);
-    (out.status.code().unwrap_or(-1), text)
 }
 
 #[test]

@@ -3,10 +3,10 @@
 //! objects with the learning task's initial policy, files, speed, and bad input.
 
 use std::path::Path;
-use std::process::Command;
 use std::sync::OnceLock;
 use std::time::Instant;
 
+use crate::common::pi2grasp;
 use nalgebra::Vector3;
 use pi2grasp::grasp::policy::Timing;
 use pi2grasp::grasp::{GraspDefinition, GraspPolicy, GraspTask, ObjectOffset, RotatedGaussian};
@@ -275,16 +275,6 @@ fn planner_bad_input_is_a_clear_error() {
     let junk = write(tmp.path(), "junk.json", "{\"hello\": 1}");
     let e = load_grasps(Path::new(&junk)).unwrap_err();
     assert!(matches!(e, PlanError::BadGraspFile { .. }), "{e}");
-}
-
-fn pi2grasp(args: &[&str]) -> (i32, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_pi2grasp"))
-        .args(args)
-        .output()
-        .unwrap();
-    let text =
-        String::from_utf8_lossy(&out.stderr).into_owned() + &String::from_utf8_lossy(&out.stdout);
-    (out.status.code().unwrap_or(-1), text)
 }
 
 #[test]

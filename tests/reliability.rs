@@ -10,16 +10,7 @@ use pi2grasp::scene::{models_dir, Scene};
 
 const BIN: &str = env!("CARGO_BIN_EXE_pi2grasp");
 
-fn run(args: &[&str]) -> (i32, String) {
-    let out = Command::new(BIN)
-        .args(args)
-        .stdin(Stdio::null())
-        .output()
-        .unwrap();
-    let text =
-        String::from_utf8_lossy(&out.stderr).into_owned() + &String::from_utf8_lossy(&out.stdout);
-    (out.status.code().unwrap_or(-1), text)
-}
+use crate::common::pi2grasp as run;
 
 #[test]
 fn hostile_values_give_named_errors_never_panics() {

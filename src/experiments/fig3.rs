@@ -64,6 +64,18 @@ impl ExperimentConfig for Config {
 }
 
 impl Config {
+    /// Checks that `alpha_deg` is one of this protocol's α (for the experiments that reuse its sessions).
+    pub fn check_alpha(&self, alpha_deg: f64) -> std::result::Result<(), String> {
+        if self.alphas_deg.contains(&alpha_deg) {
+            Ok(())
+        } else {
+            Err(format!(
+                "alpha_deg = {alpha_deg}: expected one of fig3.toml's alphas_deg {:?}",
+                self.alphas_deg
+            ))
+        }
+    }
+
     /// The session configuration for `alpha_deg` and `seed` (everything else the paper's defaults).
     pub fn learn_config(&self, alpha_deg: f64, seed: u64) -> LearnConfig {
         LearnConfig {

@@ -91,13 +91,7 @@ impl ExperimentConfig for Config {
 impl Config {
     /// Checks that α is one of the learning protocol's.
     pub fn check_against(&self, learning: &fig3::Config) -> std::result::Result<(), String> {
-        if !learning.alphas_deg.contains(&self.alpha_deg) {
-            return Err(format!(
-                "alpha_deg = {}: expected one of fig3.toml's alphas_deg {:?}",
-                self.alpha_deg, learning.alphas_deg
-            ));
-        }
-        Ok(())
+        learning.check_alpha(self.alpha_deg)
     }
 
     /// The cell-centre offsets, x-major.

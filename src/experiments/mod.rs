@@ -206,20 +206,15 @@ pub fn prepare(names: &[String], opts: &RunOptions) -> Result<Vec<Prepared>> {
             "fig7" => Plan::Fig7(load_config(opts, name)?),
             _ => Plan::Table1(load_config(opts, name)?),
         };
-        if let Plan::FingerSwap(c, l) = &plan {
-            c.check_against(l)
-                .map_err(|message| ExperimentError::Config {
-                    path: opts.experiments_dir.join("finger_swap.toml"),
-                    message,
-                })?;
-        }
-        if let Plan::Fig6(c, l) = &plan {
-            c.check_against(l)
-                .map_err(|message| ExperimentError::Config {
-                    path: opts.experiments_dir.join("fig6.toml"),
-                    message,
-                })?;
-        }
+        let against_protocol = match &plan {
+            Plan::FingerSwap(c, l) => c.check_against(l),
+            Plan::Fig6(c, l) => c.check_against(l),
+            _ => Ok(()),
+        };
+        against_protocol.map_err(|message| ExperimentError::Config {
+            path: opts.experiments_dir.join(format!("{name}.toml")),
+            message,
+        })?;
         check_ours(&dir(name), files_of(name), opts.force)?;
         out.push(Prepared {
             name,
