@@ -39,15 +39,18 @@
   A scripted approach-close-lift grasp (PD + gravity compensation outside, 7 contacts) with mj_step1 / PD /
   mj_step2 ran 34k steps/s (CPU time) with Euler at 0.002; results at 0.001 (Euler or implicit) and 0.002
   agree (object drawn 5.5 mm into the palm by the closing fingers, slip in the hand 0.28-0.34 mm), and 0.004 still works
-  (slip 0.63 mm). Euler at 0.002 s is used: joint damping is integrated implicitly even with Euler; the arm
-  PD (explicit, [LB] gains) and the hand servos stay far inside the explicit stability limit at this step.
+  (slip 0.63 mm). Euler at 0.003 s is used: joint damping is integrated implicitly even with Euler; the arm
+  PD (explicit, [LB] gains) and the hand servos stay inside the explicit stability limit at this step. With
+  the smooth palm (friction 0.3) contact solving dominates a roll-out, so the step sets the speed: the initial
+  policy's outcomes on 120 sampled object positions (alpha 0/45/90, 5 x 0.5 cm) were identical at 0.002 and
+  0.003 s (success 0.62/0.70/0.78), at 0.004 s three of them changed; 0.003 s runs a roll-out ~1.4x faster.
   SIZE: worst case ~75 contacts (cylinder on plane 3, six finger capsules + three palm geoms on the object,
   fingers/palm on the table box incl. box-box up to 8 per pair, arm links on the table and object), each up to
   4 rows (condim 4, elliptic) plus 4 equalities and joint limits: nconmax 150, njmax 800.
 -->
 <mujoco model="pi2grasp_scene_cylinder">
   <compiler autolimits="true" angle="radian"/>
-  <option timestep="0.002" integrator="Euler" cone="elliptic" impratio="10"/>
+  <option timestep="0.003" integrator="Euler" cone="elliptic" impratio="10"/>
   <size nconmax="150" njmax="800"/>
 
   <visual>

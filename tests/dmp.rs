@@ -3,8 +3,8 @@
 use approx::assert_relative_eq;
 use nalgebra::{DVector, UnitQuaternion, Vector3};
 use pi2grasp::dmp::{
-    min_jerk_1d, unwrap_rotation_vectors, Dmp, DmpError, DmpParams, ForcingScaling, Integrator,
-    ParamSelection, PiecewiseMinJerk, RelativeOrientation, Trajectory,
+    min_jerk_1d, unwrap_rotation_vectors, DimSet, Dmp, DmpError, DmpParams, ForcingScaling, Gating,
+    Integrator, ParamSelection, PiecewiseMinJerk, RelativeOrientation, Trajectory,
 };
 
 fn v(x: &[f64]) -> DVector<f64> {
@@ -226,6 +226,83 @@ fn theta_access_and_policy_structure() {
         .policy_structure(ParamSelection::ShapeAndGoal, 0.01, 151)
         .unwrap();
     assert_eq!(sg.uncovered(), (100..110).collect::<Vec<_>>());
+}
+
+#[test]
+fn a_goal_subset_is_laid_out_after_theta_in_dimension_order() {
+    let (dmp, _) = Dmp::train(DmpParams::default(), &two_phase(0.01)).unwrap();
+    let sel = ParamSelection::ShapeAndGoals(DimSet::new(&[4, 0, 1]).unwrap());
+    assert_eq!(sel.goal_dims(10), vec![0, 1, 4]);
+    assert_eq!(dmp.n_params(sel), 103);
+    let mut p = dmp.params_vector(sel);
+    assert_eq!(&p[100..], &[dmp.goal()[0], dmp.goal()[1], dmp.goal()[4]]);
+    p[101] += 0.05;
+    let moved = dmp.with_params(sel, &p).unwrap();
+    let mut want = dmp.goal().to_vec();
+    want[1] += 0.05;
+    assert_eq!(moved.goal(), want.as_slice());
+    assert_eq!(moved.theta(), dmp.theta());
+    // The goal entries are not covered by any time-step block: PI² updates them from the total cost.
+    let s = dmp.policy_structure(sel, 0.01, 151).unwrap();
+    assert_eq!(s.uncovered(), vec![100, 101, 102]);
+    // Serialised as a list of indices; bad lists are errors that say why.
+    let json = serde_json::to_string(&sel).unwrap();
+    assert_eq!(json, r#"{"shape_and_goals":[0,1,4]}"#);
+    assert_eq!(serde_json::from_str::<ParamSelection>(&json).unwrap(), sel);
+    let twice = serde_json::from_str::<ParamSelection>(r#"{"shape_and_goals":[1,1]}"#);
+    assert!(twice.unwrap_err().to_string().contains("listed twice"));
+    let big = ParamSelection::ShapeAndGoals(DimSet::new(&[12]).unwrap());
+    assert!(big.check(10).unwrap_err().contains("dimension 12"));
+    assert!(DimSet::new(&[64]).is_err());
+}
+
+#[test]
+fn sigmoid_gating_keeps_the_forcing_terms_authority_late_in_the_movement() {
+    let demo = two_phase(0.01);
+    let sigmoid = DmpParams {
+        gating: Gating::Sigmoid {
+            centre: 1.0,
+            steepness: 20.0,
+        },
+        ..DmpParams::default()
+    };
+    let (phase_dmp, _) = Dmp::train(DmpParams::default(), &demo).unwrap();
+    let (sig_dmp, report) = Dmp::train(sigmoid, &demo).unwrap();
+    // Still reproduces the demonstration.
+    for r in &report.position_rms_relative {
+        assert!(*r < 0.01, "{r}");
+    }
+    // The same unit change of the last basis function's weight moves the end of the movement far more under
+    // the sigmoid gate than under the phase gate (x(τ) = 0.01).
+    let end_shift = |dmp: &Dmp| {
+        let base = dmp.integrate(0.01, 151, Integrator::Rk4).unwrap();
+        let mut theta = dmp.theta().to_vec();
+        theta[9] += 1.0;
+        let moved = dmp
+            .with_params(ParamSelection::Shape, &theta)
+            .unwrap()
+            .integrate(0.01, 151, Integrator::Rk4)
+            .unwrap();
+        (moved.ys[(150, 0)] - base.ys[(150, 0)]).abs()
+    };
+    let (a, b) = (end_shift(&phase_dmp), end_shift(&sig_dmp));
+    assert!(b > 20.0 * a, "phase gate {a}, sigmoid gate {b}");
+    assert_relative_eq!(
+        Gating::Sigmoid {
+            centre: 1.0,
+            steepness: 20.0
+        }
+        .value(1.5, 1.5, 0.0),
+        0.5
+    );
+    let bad = DmpParams {
+        gating: Gating::Sigmoid {
+            centre: 1.0,
+            steepness: f64::NAN,
+        },
+        ..DmpParams::default()
+    };
+    assert!(Dmp::train(bad, &demo).is_err());
 }
 
 #[test]

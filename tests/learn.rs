@@ -48,21 +48,24 @@ fn same_seed_same_curve_with_1_or_2_threads_and_after_resume() {
     assert_eq!(one.lines().count(), 1 + 4, "header + updates 0..=3");
 }
 
-/// The committed baseline (tests/baselines/learn_seed7.csv) was produced by this configuration with this
-/// code; success rates are multiples of 1/E, so a tolerance of one evaluation position (1/8) absorbs a
-/// floating-point difference that flips one borderline grasp on another CPU, not a regression.
+/// The committed baseline (tests/baselines/learn_alpha0_seed3.csv) was produced by this configuration with
+/// this code: the first 6 updates of the paper-scale α = 0° session of seed 3 (results/fig3), in which the
+/// success rate climbs. Success rates are multiples of 1/E, so a tolerance of one evaluation position (1/20)
+/// per update absorbs a floating-point difference that flips one borderline grasp on another CPU, not a
+/// regression; and the baseline itself must show learning, so re-blessing a broken learner fails too.
 #[test]
 fn short_session_matches_committed_baseline() {
     let tmp = tempfile::tempdir().unwrap();
     let c = LearnConfig {
-        updates: 4,
-        rollouts: 8,
-        eval_positions: 8,
-        seed: 7,
+        alpha_deg: 0.0,
+        updates: 6,
+        rollouts: 20,
+        eval_positions: 20,
+        seed: 3,
         ..LearnConfig::default()
     };
     let got = run_in_pool(&c, tmp.path(), false, 2);
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/baselines/learn_seed7.csv");
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/baselines/learn_alpha0_seed3.csv");
     if std::env::var_os("PI2GRASP_BLESS").is_some() {
         std::fs::write(&path, &got).unwrap();
     }
@@ -78,10 +81,16 @@ fn short_session_matches_committed_baseline() {
     assert_eq!(g.len(), w.len(), "number of updates");
     for (i, (a, b)) in g.iter().zip(&w).enumerate() {
         assert!(
-            (a - b).abs() <= 0.125 + 1e-9,
+            (a - b).abs() <= 0.05 + 1e-9,
             "update {i}: success {a} vs baseline {b}"
         );
     }
+    assert!(
+        g[g.len() - 1] >= g[0] + 0.2,
+        "the session should learn: success {} -> {}",
+        g[0],
+        g[g.len() - 1]
+    );
 }
 
 #[test]

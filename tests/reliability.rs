@@ -131,13 +131,13 @@ fn an_unstable_rollout_is_a_marked_failure_not_a_crash() {
         yaw: 0.0,
     };
     for wild in [1e9, f64::NAN, -1e12] {
-        let theta = vec![wild; policy.dmp.n_theta()];
+        let theta = vec![wild; policy.params().len()];
         let out = task.run(&theta, &at);
         assert!(!out.success);
         assert!(out.fault.is_some(), "θ = {wild}: {out:?}");
     }
     // The task is not poisoned: a sane roll-out afterwards still works.
-    let out = task.run(policy.dmp.theta(), &at);
+    let out = task.run(&policy.params(), &at);
     assert!(out.fault.is_none() && out.success, "{out:?}");
 }
 

@@ -3,10 +3,12 @@
 //! Per dimension `d`, a critically damped spring towards the goal `g_d`, pushed by a learned forcing term:
 //!
 //! ```text
-//! τ ż_d = α_z (β_z (g_d − y_d) − z_d) + f_d(x),     τ ẏ_d = z_d,     τ ẋ = −α_x x   (x(0) = 1, shared)
-//! f_d(x) = (Σ_j ψ_j(x) θ_dj / Σ_j ψ_j(x)) · x · s_d,    s_d = g_d − y0_d   (ForcingScaling::GoalOffset)
-//!                                                        s_d = 1            (ForcingScaling::Unit)
+//! τ ż_d = α_z (β_z (g_d − y_d) − z_d) + f_d(t),     τ ẏ_d = z_d,     τ ẋ = −α_x x   (x(0) = 1, shared)
+//! f_d(t) = (Σ_j ψ_j(x) θ_dj / Σ_j ψ_j(x)) · v(t) · s_d,  s_d = g_d − y0_d   (ForcingScaling::GoalOffset)
+//!                                                         s_d = 1            (ForcingScaling::Unit)
 //! ```
+//!
+//! The gate `v` is the phase `x` itself (the classic DMP) or a sigmoid in time ([`Gating`]).
 //!
 //! The `(g − y0)` factor is what makes a DMP generalise to a new goal, but it vanishes when a dimension does not
 //! move (a hand joint that holds still, an orientation component that is zero): such a dimension could never
@@ -29,7 +31,7 @@ use nalgebra::{DMatrix, DVector};
 use serde::{Deserialize, Serialize};
 
 use super::basis::GaussianBasis;
-use super::canonical::CanonicalSystem;
+use super::canonical::{CanonicalSystem, Gating};
 use super::error::{all_finite, positive, same_size, DmpError};
 use super::trajectory::Trajectory;
 use crate::optim::{ParamBlock, PolicyStructure};
@@ -52,6 +54,8 @@ pub struct DmpParams {
     /// Ridge regularisation of the training regression, relative to the mean diagonal of the normal
     /// equations (≥ 0).
     pub regularisation: f64,
+    /// What gates the forcing term: the phase (default) or a sigmoid in time.
+    pub gating: Gating,
 }
 
 impl Default for DmpParams {
@@ -63,6 +67,7 @@ impl Default for DmpParams {
             n_basis: 10,
             min_amplitude: 1e-6,
             regularisation: 1e-9,
+            gating: Gating::Phase,
         }
     }
 }
@@ -73,6 +78,13 @@ impl DmpParams {
         positive("alpha_z", self.alpha_z)?;
         positive("beta_z", self.beta_z)?;
         positive("alpha_x", self.alpha_x)?;
+        if let Err(why) = self.gating.check() {
+            return Err(DmpError::InvalidParameter {
+                field: "gating",
+                value: why,
+                expected: "a sigmoid with centre in (0, 10] and steepness in (0, 1000]",
+            });
+        }
         if self.n_basis == 0 || self.n_basis > 10_000 {
             return Err(DmpError::InvalidParameter {
                 field: "n_basis",
@@ -131,6 +143,91 @@ pub enum ParamSelection {
     Shape,
     /// θ followed by the goal (`n_dims · (n_basis + 1)`).
     ShapeAndGoal,
+    /// θ followed by the goal entries of the listed dimensions, in increasing order (e.g. every goal but a
+    /// palm DMP's height, for an object on a table of known height).
+    ShapeAndGoals(DimSet),
+}
+
+/// A set of DMP dimensions (indices below 64), serialised as a sorted list of indices.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub struct DimSet(u64);
+
+impl DimSet {
+    /// The set of `dims` (each < 64).
+    pub fn new(dims: &[usize]) -> Result<DimSet, String> {
+        let mut bits = 0u64;
+        for &d in dims {
+            if d >= 64 {
+                return Err(format!("dimension {d}: expected an index below 64"));
+            }
+            if bits & (1 << d) != 0 {
+                return Err(format!("dimension {d} is listed twice"));
+            }
+            bits |= 1 << d;
+        }
+        Ok(DimSet(bits))
+    }
+
+    /// The set whose bit `d` of `mask` is set for every member `d`.
+    pub const fn from_mask(mask: u64) -> DimSet {
+        DimSet(mask)
+    }
+
+    /// Whether `d` is in the set.
+    pub fn contains(&self, d: usize) -> bool {
+        d < 64 && self.0 & (1 << d) != 0
+    }
+
+    /// The indices, increasing.
+    pub fn indices(&self) -> impl Iterator<Item = usize> + '_ {
+        (0..64).filter(|&d| self.contains(d))
+    }
+
+    /// Number of dimensions in the set.
+    pub fn len(&self) -> usize {
+        self.0.count_ones() as usize
+    }
+
+    /// Whether the set is empty.
+    pub fn is_empty(&self) -> bool {
+        self.0 == 0
+    }
+}
+
+impl Serialize for DimSet {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.collect_seq(self.indices())
+    }
+}
+
+impl<'de> Deserialize<'de> for DimSet {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        let v = Vec::<usize>::deserialize(d)?;
+        DimSet::new(&v).map_err(serde::de::Error::custom)
+    }
+}
+
+impl ParamSelection {
+    /// The dimensions whose goal entry the selection includes, for a DMP of `n_dims` dimensions.
+    pub fn goal_dims(&self, n_dims: usize) -> Vec<usize> {
+        match *self {
+            ParamSelection::Shape => Vec::new(),
+            ParamSelection::ShapeAndGoal => (0..n_dims).collect(),
+            ParamSelection::ShapeAndGoals(set) => set.indices().filter(|&d| d < n_dims).collect(),
+        }
+    }
+
+    /// Checks the selection against a DMP of `n_dims` dimensions.
+    pub fn check(&self, n_dims: usize) -> Result<(), String> {
+        if let ParamSelection::ShapeAndGoals(set) = *self {
+            if let Some(d) = set.indices().find(|&d| d >= n_dims) {
+                return Err(format!(
+                    "shape_and_goals lists dimension {d}, but the DMP has {n_dims} dimensions (0..{n_dims})"
+                ));
+            }
+        }
+        Ok(())
+    }
 }
 
 /// A discrete DMP with `n_dims` transformation systems sharing one phase.
@@ -262,15 +359,14 @@ impl Dmp {
         )?;
         let (nd, nb, tau) = (dmp.n_dims(), params.n_basis, dmp.tau);
         let (az, bz) = (params.alpha_z, params.beta_z);
-        let cs = params.canonical();
-        // Design matrix of the unscaled regressors ψ̄_j(x_t) x_t.
+        // Design matrix of the unscaled regressors ψ̄_j(x_t) v_t.
         let mut a = DMatrix::zeros(n, nb);
         let mut row = vec![0.0; nb];
         for t in 0..n {
-            let x = cs.phase(demo.ts[t] - demo.ts[0], tau);
+            let (x, v) = dmp.phase_and_gate(demo.ts[t] - demo.ts[0]);
             dmp.basis.normalised(x, &mut row);
             for j in 0..nb {
-                a[(t, j)] = row[j] * x;
+                a[(t, j)] = row[j] * v;
             }
         }
         let gram = a.transpose() * &a;
@@ -437,18 +533,17 @@ impl Dmp {
     /// The parameters an optimiser sees under `sel`.
     pub fn params_vector(&self, sel: ParamSelection) -> Vec<f64> {
         let mut v = self.weights.clone();
-        if sel == ParamSelection::ShapeAndGoal {
-            v.extend_from_slice(&self.goal);
-        }
+        v.extend(
+            sel.goal_dims(self.n_dims())
+                .into_iter()
+                .map(|d| self.goal[d]),
+        );
         v
     }
 
     /// Number of parameters under `sel`.
     pub fn n_params(&self, sel: ParamSelection) -> usize {
-        match sel {
-            ParamSelection::Shape => self.n_theta(),
-            ParamSelection::ShapeAndGoal => self.n_theta() + self.n_dims(),
-        }
+        self.n_theta() + sel.goal_dims(self.n_dims()).len()
     }
 
     /// Sets the parameters selected by `sel` from `v` (as laid out by [`params_vector`](Self::params_vector)).
@@ -456,8 +551,9 @@ impl Dmp {
         same_size("parameter vector", self.n_params(sel), v.len())?;
         let nt = self.n_theta();
         self.set_theta(&v[..nt])?;
-        if sel == ParamSelection::ShapeAndGoal {
-            self.set_goal(&v[nt..])?;
+        all_finite("goal", &v[nt..])?;
+        for (d, &g) in sel.goal_dims(self.n_dims()).into_iter().zip(&v[nt..]) {
+            self.goal[d] = g;
         }
         Ok(())
     }
@@ -477,14 +573,22 @@ impl Dmp {
         }
     }
 
-    /// Forcing terms `f_d(x)` of all dimensions at phase `x`, into `out`; `psi` is scratch of length `n_basis`.
-    fn forcing_into(&self, x: f64, psi: &mut [f64], out: &mut [f64]) {
+    /// The phase `x` and the gate `v` at time `t`.
+    #[inline]
+    fn phase_and_gate(&self, t: f64) -> (f64, f64) {
+        let x = self.params.canonical().phase(t, self.tau);
+        (x, self.params.gating.value(t, self.tau, x))
+    }
+
+    /// Forcing terms `f_d(t)` of all dimensions at time `t`, into `out`; `psi` is scratch of length `n_basis`.
+    fn forcing_into(&self, t: f64, psi: &mut [f64], out: &mut [f64]) {
+        let (x, v) = self.phase_and_gate(t);
         self.basis.normalised(x, psi);
         let nb = self.params.n_basis;
         for (d, o) in out.iter_mut().enumerate() {
             let w = &self.weights[d * nb..(d + 1) * nb];
             let dot: f64 = w.iter().zip(psi.iter()).map(|(a, b)| a * b).sum();
-            *o = dot * x * self.scale(d);
+            *o = dot * v * self.scale(d);
         }
     }
 
@@ -505,7 +609,6 @@ impl Dmp {
         }
         let nd = self.n_dims();
         let (az, bz, tau) = (self.params.alpha_z, self.params.beta_z, self.tau);
-        let cs = self.canonical();
         let mut psi = vec![0.0; self.params.n_basis];
         let (mut f0, mut fh, mut f1) = (vec![0.0; nd], vec![0.0; nd], vec![0.0; nd]);
         let mut y = self.y0.clone();
@@ -515,7 +618,7 @@ impl Dmp {
         let mut ydds = DMatrix::zeros(n_steps, nd);
         let g = &self.goal;
         let zdot = |d: usize, y: f64, z: f64, f: f64| (az * (bz * (g[d] - y) - z) + f) / tau;
-        self.forcing_into(cs.phase(0.0, tau), &mut psi, &mut f0);
+        self.forcing_into(0.0, &mut psi, &mut f0);
         for k in 0..n_steps {
             let t = k as f64 * dt;
             for d in 0..nd {
@@ -526,7 +629,7 @@ impl Dmp {
             if k + 1 == n_steps {
                 break;
             }
-            self.forcing_into(cs.phase((k + 1) as f64 * dt, tau), &mut psi, &mut f1);
+            self.forcing_into((k + 1) as f64 * dt, &mut psi, &mut f1);
             match integrator {
                 Integrator::Euler => {
                     for d in 0..nd {
@@ -536,7 +639,7 @@ impl Dmp {
                     }
                 }
                 Integrator::Rk4 => {
-                    self.forcing_into(cs.phase(t + 0.5 * dt, tau), &mut psi, &mut fh);
+                    self.forcing_into(t + 0.5 * dt, &mut psi, &mut fh);
                     for d in 0..nd {
                         let (y0, z0) = (y[d], z[d]);
                         let (k1y, k1z) = (z0 / tau, zdot(d, y0, z0, f0[d]));
@@ -577,8 +680,8 @@ impl Dmp {
 
     /// What PI² needs to know about this policy, for roll-outs sampled at `k·dt`, `k < n_steps`: one parameter
     /// block per dimension whose time-step rows are the basis vectors
-    /// `[g_t]_j = ψ_j(x_t) x_t s_d / Σ_k ψ_k(x_t)` and the raw activations `ψ_j(x_t)`. Under
-    /// [`ParamSelection::ShapeAndGoal`] the goal parameters belong to no block (PI² then updates them from the
+    /// `[g_t]_j = ψ_j(x_t) v_t s_d / Σ_k ψ_k(x_t)` and the raw activations `ψ_j(x_t)`. Under
+    /// [`ParamSelection::ShapeAndGoal`] (or `ShapeAndGoals`) the goal parameters belong to no block (PI² then updates them from the
     /// whole-trajectory costs).
     pub fn policy_structure(
         &self,
@@ -594,19 +697,18 @@ impl Dmp {
             });
         }
         let nb = self.params.n_basis;
-        let cs = self.canonical();
         let mut raw = DMatrix::zeros(n_steps, nb);
         let mut normalised = DMatrix::zeros(n_steps, nb);
         let mut psi = vec![0.0; nb];
         for t in 0..n_steps {
-            let x = cs.phase(t as f64 * dt, self.tau);
+            let (x, v) = self.phase_and_gate(t as f64 * dt);
             self.basis.activations(x, &mut psi);
             for j in 0..nb {
                 raw[(t, j)] = psi[j];
             }
             self.basis.normalised(x, &mut psi);
             for j in 0..nb {
-                normalised[(t, j)] = psi[j] * x;
+                normalised[(t, j)] = psi[j] * v;
             }
         }
         let blocks = (0..self.n_dims())

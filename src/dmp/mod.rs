@@ -14,7 +14,7 @@
 //!                 Dmp::integrate(dt, n, Euler|Rk4) ─▶ Trajectory;  set_goal, set_tau (generalisation)
 //!                 θ access (ParamSelection), policy_structure() ─▶ optim::PolicyStructure (g_t for PI²)
 //!                 serde / JSON (validated on load)
-//! canonical.rs    the shared phase x(t) = exp(−α_x t / τ), closed form
+//! canonical.rs    the shared phase x(t) = exp(−α_x t / τ), closed form, and the forcing gate
 //! basis.rs        Gaussian kernels over the phase
 //! orientation.rs  orientation ↔ rotation vector relative to a reference (3 DMP dimensions)
 //! error.rs        DmpError
@@ -56,8 +56,8 @@ mod orientation;
 mod trajectory;
 
 pub use basis::GaussianBasis;
-pub use canonical::CanonicalSystem;
-pub use dmp::{Dmp, DmpParams, ForcingScaling, Integrator, ParamSelection, TrainReport};
+pub use canonical::{CanonicalSystem, Gating};
+pub use dmp::{DimSet, Dmp, DmpParams, ForcingScaling, Integrator, ParamSelection, TrainReport};
 pub use error::DmpError;
 pub use minjerk::{min_jerk_1d, PiecewiseMinJerk};
 pub use orientation::{unwrap_rotation_vectors, RelativeOrientation};

@@ -135,7 +135,7 @@ struct AtHalf {
 
 fn at_half(policy: &GraspPolicy, until: f64) -> Result<AtHalf> {
     let mv = policy
-        .movement(policy.dmp.theta())
+        .movement(&policy.params())
         .map_err(super::ExperimentError::Setup)?;
     let dt = policy.timing.plan_dt;
     let k_end = ((until * policy.timing.duration / dt).round() as usize).min(mv.palm.len() - 1);

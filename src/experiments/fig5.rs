@@ -143,7 +143,7 @@ impl SpanMeter {
 
 fn hand_of(policy: &GraspPolicy) -> Result<Vec<HandPosture>> {
     Ok(policy
-        .movement(policy.dmp.theta())
+        .movement(&policy.params())
         .map_err(ExperimentError::Setup)?
         .hand)
 }

@@ -91,14 +91,15 @@ pub fn calibrate(
     let nb = policy.dmp.n_basis();
     let mut per_param = vec![0.0; policy.params().len()];
     let n_theta = policy.dmp.n_theta();
-    for (g, dims) in GROUPS.iter().enumerate() {
-        for d in dims.clone() {
-            per_param[d * nb..(d + 1) * nb].fill(sigma[g]);
-            // A goal parameter moves the end point one for one: its σ is the target itself.
-            if let Some(p) = per_param.get_mut(n_theta + d) {
-                *p = want[g];
-            }
-        }
+    let group_of = |d: usize| GROUPS.iter().position(|r| r.contains(&d)).unwrap_or(0);
+    for d in 0..policy.dmp.n_dims() {
+        per_param[d * nb..(d + 1) * nb].fill(sigma[group_of(d)]);
+    }
+    // A goal parameter moves the end point one for one, so its maximum deviation is |ε|, whose mean is
+    // σ √(2/π) for ε ~ N(0, σ²): σ = target · √(π/2) meets the same target.
+    let goals = policy.parameters.goal_dims(policy.dmp.n_dims());
+    for (i, d) in goals.into_iter().enumerate() {
+        per_param[n_theta + i] = want[group_of(d)] * std::f64::consts::FRAC_PI_2.sqrt();
     }
     Ok((sigma, per_param))
 }

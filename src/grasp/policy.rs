@@ -11,13 +11,15 @@ use serde::{Deserialize, Serialize};
 
 use super::definition::GraspDefinition;
 use crate::dmp::{
-    Dmp, DmpParams, ForcingScaling, Integrator, ParamSelection, PiecewiseMinJerk,
+    DimSet, Dmp, DmpParams, ForcingScaling, Integrator, ParamSelection, PiecewiseMinJerk,
     RelativeOrientation, Trajectory,
 };
 use crate::robot::HandPosture;
 
 /// Number of DMP dimensions: 3 position + 3 orientation + 4 hand.
 pub const N_DIMS: usize = 10;
+/// The palm goal's x and y: the goal entries on the table plane.
+pub const PALM_GOAL_XY: DimSet = DimSet::from_mask(0b11);
 /// Dimension groups for exploration noise: position, orientation, hand.
 pub const GROUPS: [std::ops::Range<usize>; 3] = [0..3, 3..6, 6..10];
 

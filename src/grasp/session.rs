@@ -21,12 +21,13 @@ use serde::{Deserialize, Serialize};
 
 use super::definition::GraspDefinition;
 use super::exploration::{calibrate, NoiseTargets};
-use super::policy::{GraspPolicy, Timing};
+use super::policy::{GraspPolicy, Timing, PALM_GOAL_XY};
 use super::task::{with_measured_reference, GraspOutcome, GraspTask};
 use super::uncertainty::RotatedGaussian;
 use crate::dmp::{DmpParams, ParamSelection};
 use crate::optim::{
-    Covariance, Optimizer, OptimizerConfig, Runner, StopReason, TiePolicy, UpdateReport,
+    Covariance, CovarianceUpdate, Optimizer, OptimizerConfig, Runner, StopReason, TiePolicy,
+    UpdateReport,
 };
 use crate::report::write_atomic;
 use crate::scene::{models_dir, Scene};
@@ -63,7 +64,8 @@ pub struct LearnConfig {
     pub timing: Timing,
     /// DMP constants (α_z, β_z, α_x, basis functions per dimension, ...).
     pub dmp: DmpParams,
-    /// The parameters PI² varies: `shape` (θ, the paper) or `shape_and_goal`.
+    /// The parameters PI² varies: `shape` (θ only, as the paper states), `shape_and_goal`, or
+    /// `{ shape_and_goals = [dims] }` (θ and the listed goal entries). Default: θ and the palm's goal x, y.
     pub parameters: ParamSelection,
     /// Exploration noise targets (mean maximum deviation per group).
     pub noise: NoiseTargets,
@@ -72,9 +74,18 @@ pub struct LearnConfig {
 }
 
 impl Default for LearnConfig {
-    /// The paper's protocol: α = 45°, σ 5 × 0.5 cm, K = 20, E = 20, 30 updates, PI² with h = 10. Ties (all K
-    /// roll-outs succeed, or all fail) skip the update rather than take the reference implementation's
-    /// uniform average, which with a boolean cost is a random step of size σ/√K (algorithms.md).
+    /// The paper's protocol: α = 45°, σ 5 × 0.5 cm, K = 20, E = 20, 30 updates, PI² with h = 10, noise
+    /// calibrated to 1.4 cm / 0.5° / 6.4°. Ties (all K roll-outs succeed, or all fail) skip the update rather
+    /// than take the reference implementation's uniform average, which with a boolean cost is a random step of
+    /// size σ/√K (algorithms.md).
+    ///
+    /// Two choices go beyond the paper, because with θ alone learning does not move the success rate here
+    /// (results/README.md): PI² also varies the palm's goal x, y — the table plane, since the object's height
+    /// is known (Sec. IV; Fig. 6 moves the same two goal entries) — so that the pose in which the hand closes
+    /// can move by centimetres (with the phase-gated forcing term, θ noise moves it 3–4 mm); and the
+    /// exploration covariance adapts (PI²-CMA, Stulp & Sigaud 2012: diagonal, rate 0.5, never below half the
+    /// calibrated variances). `parameters = "shape"` with `[optimizer.covariance] kind = "constant"` is the
+    /// paper's literal set-up.
     fn default() -> Self {
         LearnConfig {
             model: models_dir().join("scene_cylinder.xml"),
@@ -90,10 +101,15 @@ impl Default for LearnConfig {
             seed: 1,
             timing: Timing::default(),
             dmp: DmpParams::default(),
-            parameters: ParamSelection::Shape,
+            parameters: ParamSelection::ShapeAndGoals(PALM_GOAL_XY),
             noise: NoiseTargets::default(),
             optimizer: OptimizerConfig {
                 ties: TiePolicy::Skip,
+                covariance: CovarianceUpdate::Adaptation {
+                    learning_rate: 0.5,
+                    lower_bound: 0.5,
+                    diagonal_only: true,
+                },
                 ..OptimizerConfig::default()
             },
         }
@@ -119,6 +135,9 @@ impl LearnConfig {
                 ));
             }
         }
+        self.parameters
+            .check(super::policy::N_DIMS)
+            .map_err(|e| format!("parameters: {e}"))?;
         if !(1..=10_000).contains(&self.updates) {
             return Err(format!(
                 "updates = {}: expected an integer in 1..=10000",
