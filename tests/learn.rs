@@ -7,6 +7,7 @@ use std::sync::Arc;
 
 use crate::common::pi2grasp;
 use pi2grasp::grasp::session::{run_session, LearnConfig};
+use pi2grasp::grasp::GraspPolicy;
 
 fn small(seed: u64, updates: usize) -> LearnConfig {
     LearnConfig {
@@ -91,6 +92,19 @@ fn short_session_matches_committed_baseline() {
         g[0],
         g[g.len() - 1]
     );
+    // Only the palm goal's x, y are learned: its height, orientation and the hand's goal stay as planned.
+    let load = |f: &str| {
+        GraspPolicy::from_json(&std::fs::read_to_string(tmp.path().join(f)).unwrap()).unwrap()
+    };
+    let (initial, last) = (load("policy_initial.json"), load("policy_final.json"));
+    let (g0, g1) = (initial.dmp.goal(), last.dmp.goal());
+    assert!(
+        (g1[0] - g0[0]).abs() > 1e-3,
+        "goal x moved {}",
+        g1[0] - g0[0]
+    );
+    assert_eq!(&g1[2..], &g0[2..], "only goal x, y are learned");
+    assert_ne!(initial.dmp.theta(), last.dmp.theta());
 }
 
 #[test]

@@ -239,6 +239,7 @@ impl Prepared {
             opts,
             progress,
             dir: self.dir.clone(),
+            reused_sessions: Default::default(),
         };
         let mut lines = match &self.plan {
             Plan::Fig3(c) => {
@@ -273,14 +274,18 @@ impl Prepared {
         plot(self.name, &self.dir)?;
         lines.push(String::new());
         lines.push(format!(
-            "Scale: {}; seeds {:?}; wall time {:.1} s.",
+            "Scale: {}; seeds {:?}; wall time of this run {:.1} s{}.",
             if opts.quick {
                 "`--quick` (smoke test, not the paper's scale)"
             } else {
                 "the paper's"
             },
             opts.seeds,
-            start.elapsed().as_secs_f64()
+            start.elapsed().as_secs_f64(),
+            match ctx.reused_sessions.load(Ordering::Relaxed) {
+                0 => String::new(),
+                n => format!(" ({n} learning sessions were already complete and reused)"),
+            }
         ));
         let text = lines.join("\n") + "\n";
         write_file(&summary, text.as_bytes())
@@ -326,6 +331,8 @@ pub struct Ctx<'a> {
     pub progress: &'a dyn Progress,
     /// The experiment's folder.
     pub dir: PathBuf,
+    /// Learning sessions found complete (here or in a shared folder) and reused rather than run.
+    pub reused_sessions: std::sync::atomic::AtomicUsize,
 }
 
 impl Ctx<'_> {
@@ -611,6 +618,7 @@ pub fn obtain_session(
     let candidates: Vec<PathBuf> = shared.iter().map(|s| s.join(key)).collect();
     for dir in candidates.iter().chain([&own]) {
         if let Some(s) = complete_session(dir, config) {
+            ctx.reused_sessions.fetch_add(1, Ordering::Relaxed);
             ctx.progress.advance(cost as u64);
             return Ok(s);
         }

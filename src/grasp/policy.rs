@@ -44,10 +44,11 @@ pub struct Timing {
 }
 
 impl Default for Timing {
-    /// T = 1.6 s: 0.8 s is enough for a 21 cm reach of the WAM with its libbarrett gains to track within a
+    /// T = 1.6 s: 0.8 s is enough for the 15 cm reach of the WAM with its libbarrett gains to track within a
     /// few mm, and 0.8 s of closing lets the fingers (1.2 N·m servos) settle on the object. The reach starts
-    /// 20 cm behind and 4 cm above the grasp pose, so the hand arrives on a path that the object's position
-    /// spread along and across it can interfere with (the paper's situation).
+    /// 15 cm behind and 3 cm above the grasp pose, so the hand arrives on a path that the object's position
+    /// spread along and across it can interfere with (the paper's situation). The lift (10 cm in 0.4 s, then
+    /// 0.2 s still) only decides the lift success reported beside the paper's criterion.
     fn default() -> Self {
         Timing {
             duration: 1.6,
@@ -55,8 +56,8 @@ impl Default for Timing {
             approach_height: 0.03,
             plan_dt: 0.01,
             lift_height: 0.10,
-            lift_time: 0.5,
-            hold_time: 0.3,
+            lift_time: 0.4,
+            hold_time: 0.2,
         }
     }
 }

@@ -3,7 +3,8 @@
 //! A [`Runner`] owns the loop around an [`Optimizer`]: evaluate the mean (update 0 = before learning), then
 //! per update sample `K` (+ reused) parameter vectors, roll them out, update, and evaluate the new mean on the
 //! task's `E` fixed conditions. Every roll-out goes through one parallel choke point (a rayon `par_iter`), each
-//! with its own random stream, so results do not depend on the number of threads. After every evaluation the
+//! with its own random stream, so results do not depend on the number of threads; the evaluation of a mean and
+//! the exploration of the next update share one batch. After every evaluation the
 //! observers see an [`UpdateReport`] and the optimiser state (a complete checkpoint); the loop then stops on the
 //! maximum number of updates, a stop flag (e.g. set by Ctrl-C) or a target predicate on the report.
 //!
@@ -170,9 +171,17 @@ impl<'a, T: Task> Runner<'a, T> {
             )?;
         }
         let mut exploration = Vec::new();
+        let mut pending = None;
         loop {
             if !self.optimizer.is_evaluated() {
-                let report = self.evaluate(std::mem::take(&mut exploration))?;
+                // The mean's evaluation and the next update's exploration both start from this mean, so they
+                // run as one batch: one parallel tail per update instead of two (the streams are those of
+                // separate batches, so the results are the same).
+                let explore_next = self.optimizer.update_index() < self.max_updates
+                    && !self.stop.as_ref().is_some_and(|f| f.load(Ordering::SeqCst));
+                let (report, next) =
+                    self.evaluate_and_explore(std::mem::take(&mut exploration), explore_next)?;
+                pending = next;
                 self.optimizer.set_evaluated();
                 for o in &mut self.observers {
                     o.observe(&report, &self.optimizer)
@@ -190,11 +199,16 @@ impl<'a, T: Task> Runner<'a, T> {
             if self.stop.as_ref().is_some_and(|f| f.load(Ordering::SeqCst)) {
                 return Ok(StopReason::Stopped);
             }
-            exploration = self.explore_and_update()?;
+            let explored = match pending.take() {
+                Some(p) => p,
+                None => self.explore()?,
+            };
+            exploration = self.update(explored)?;
         }
     }
 
-    fn explore_and_update(&mut self) -> Result<Vec<RolloutRecord<T::Outcome>>, OptimError> {
+    /// The next update's samples and their roll-outs (without the evaluation batch).
+    fn explore(&self) -> Result<Explored<T::Outcome>, OptimError> {
         let mut next = self.optimizer.clone();
         let samples = next.sample();
         let update = next.update_index() + 1;
@@ -202,11 +216,29 @@ impl<'a, T: Task> Runner<'a, T> {
             .iter()
             .map(|s| Job {
                 theta: &s.theta,
+                update,
                 kind: s.kind,
                 index: s.index,
             })
             .collect();
-        let results = rollout_all(self.task, next.seed(), update, &jobs)?;
+        let results = rollout_all(self.task, next.seed(), &jobs)?;
+        Ok(Explored {
+            next,
+            samples,
+            results,
+        })
+    }
+
+    /// Applies the update from explored roll-outs; returns their records for the next report.
+    fn update(
+        &mut self,
+        explored: Explored<T::Outcome>,
+    ) -> Result<Vec<RolloutRecord<T::Outcome>>, OptimError> {
+        let Explored {
+            mut next,
+            samples,
+            results,
+        } = explored;
         let thetas: Vec<Vec<f64>> = samples.iter().map(|s| s.theta.clone()).collect();
         let costs: Vec<Cost> = results.iter().map(|(_, c)| c.clone()).collect();
         next.update(&thetas, &costs, self.structure.as_ref())?;
@@ -224,20 +256,40 @@ impl<'a, T: Task> Runner<'a, T> {
             .collect())
     }
 
-    fn evaluate(
+    /// Evaluates the mean on the task's fixed conditions and, with `explore_next`, rolls out the next update's
+    /// samples in the same parallel batch.
+    #[allow(clippy::type_complexity)]
+    fn evaluate_and_explore(
         &self,
         exploration: Vec<RolloutRecord<T::Outcome>>,
-    ) -> Result<UpdateReport<T::Outcome>, OptimError> {
+        explore_next: bool,
+    ) -> Result<(UpdateReport<T::Outcome>, Option<Explored<T::Outcome>>), OptimError> {
         let o = &self.optimizer;
-        let jobs: Vec<Job<'_>> = (0..self.task.n_evaluations())
+        let n_eval = self.task.n_evaluations();
+        let mut jobs: Vec<Job<'_>> = (0..n_eval)
             .map(|e| Job {
                 theta: o.mean(),
+                update: o.update_index(),
                 kind: RolloutKind::Evaluation,
                 index: e,
             })
             .collect();
-        let results = rollout_all(self.task, o.seed(), o.update_index(), &jobs)?;
-        Ok(UpdateReport {
+        let (next, samples) = if explore_next {
+            let mut next = o.clone();
+            let samples = next.sample();
+            (Some(next), samples)
+        } else {
+            (None, Vec::new())
+        };
+        jobs.extend(samples.iter().map(|s| Job {
+            theta: &s.theta,
+            update: o.update_index() + 1,
+            kind: s.kind,
+            index: s.index,
+        }));
+        let mut results = rollout_all(self.task, o.seed(), &jobs)?;
+        let explored_results = results.split_off(n_eval);
+        let report = UpdateReport {
             update: o.update_index(),
             n_rollouts: o.n_rollouts(),
             mean: o.mean().to_vec(),
@@ -254,12 +306,26 @@ impl<'a, T: Task> Runner<'a, T> {
                     cost,
                 })
                 .collect(),
-        })
+        };
+        let explored = next.map(|next| Explored {
+            next,
+            samples,
+            results: explored_results,
+        });
+        Ok((report, explored))
     }
+}
+
+/// An update's samples, rolled out but not yet applied, with the optimiser state that drew them.
+struct Explored<O> {
+    next: Optimizer,
+    samples: Vec<super::optimizer::Sample>,
+    results: Vec<(O, Cost)>,
 }
 
 struct Job<'a> {
     theta: &'a [f64],
+    update: usize,
     kind: RolloutKind,
     index: usize,
 }
@@ -268,13 +334,12 @@ struct Job<'a> {
 fn rollout_all<T: Task>(
     task: &T,
     seed: u64,
-    update: usize,
     jobs: &[Job<'_>],
 ) -> Result<Vec<(T::Outcome, Cost)>, OptimError> {
     let results: Vec<(T::Outcome, Cost)> = jobs
         .par_iter()
         .map(|j| {
-            let ctx = RolloutCtx::new(seed, update, j.kind, j.index);
+            let ctx = RolloutCtx::new(seed, j.update, j.kind, j.index);
             let outcome = task.rollout(j.theta, &ctx);
             let cost = task.cost(&outcome);
             (outcome, cost)
@@ -283,7 +348,7 @@ fn rollout_all<T: Task>(
     for (j, (_, c)) in jobs.iter().zip(&results) {
         if !c.is_finite() {
             return Err(OptimError::NonFiniteCost {
-                update,
+                update: j.update,
                 kind: j.kind.as_str(),
                 index: j.index,
             });
