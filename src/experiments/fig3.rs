@@ -6,21 +6,28 @@
 //! several seeds each curve is the mean over seeds with a 95 % t-interval band.
 //!
 //! Writes `learning_curves.csv` (`alpha_deg,seed,update,rollouts,success_rate,…`) and
-//! `learning_curves.png`; the sessions live in `sessions/alpha_<α>_seed_<seed>/`.
+//! `learning_curves.png`; the sessions live in `sessions/alpha_<α>_seed_<seed>/`. Each session's success is
+//! measured on its E evaluation positions, drawn once (the paper's protocol), so it also depends on how hard
+//! those 20 draws happen to be; `fresh.csv` (`alpha_deg,seed,policy,trials,success_rate,lift_success_rate`)
+//! therefore also evaluates the initial and the learned policy on `fresh_positions` new draws from the same
+//! distribution, an estimate of the success rate over the distribution itself.
 
 use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
 use super::{
-    ci, obtain_session, plot_err, read_csv, write_csv, Ctx, ExperimentConfig, Result, Scale,
-    SessionResult,
+    ci, evaluate, obtain_session, plot_err, positions, read_csv, task_for, write_csv, Ctx,
+    ExperimentConfig, ExperimentError, Result, Scale, SessionResult,
 };
 use crate::grasp::session::LearnConfig;
 use crate::report::charts::{line_chart, Line, LinePanel};
 
 /// The files Fig. 3 writes.
-pub const FILES: &[&str] = &["learning_curves.csv", "learning_curves.png"];
+pub const FILES: &[&str] = &["learning_curves.csv", "learning_curves.png", "fresh.csv"];
+
+/// The stream of the fresh evaluation positions (session streams never reach it).
+const FRESH_STREAM: u64 = 1 << 42;
 
 /// `experiments/fig3.toml`: the learning protocol of Sec. V-A, shared by Fig. 4–6 and the finger swap.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -36,6 +43,10 @@ pub struct Config {
     pub scale: Scale,
     /// The `--quick` scale.
     pub quick: Scale,
+    /// New positions on which the initial and learned policies are also evaluated (see the module docs).
+    pub fresh_positions: usize,
+    /// `fresh_positions` under `--quick`.
+    pub quick_fresh_positions: usize,
 }
 
 impl ExperimentConfig for Config {
@@ -54,11 +65,20 @@ impl ExperimentConfig for Config {
             ("sigma_major_cm", self.sigma_major_cm),
             ("sigma_minor_cm", self.sigma_minor_cm),
         ])?;
+        for (name, n) in [
+            ("fresh_positions", self.fresh_positions),
+            ("quick_fresh_positions", self.quick_fresh_positions),
+        ] {
+            if !(1..=100_000).contains(&n) {
+                return Err(format!("{name} = {n}: expected an integer in 1..=100000"));
+            }
+        }
         super::check_scales(&self.scale, &self.quick)
     }
 
     fn quick(mut self) -> Self {
         self.scale = self.quick;
+        self.fresh_positions = self.quick_fresh_positions;
         self
     }
 }
@@ -159,9 +179,63 @@ pub struct CurveCsvRow {
     pub faulted_rollouts: usize,
 }
 
+/// One row of `fresh.csv`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct FreshRow {
+    /// α, degrees.
+    pub alpha_deg: f64,
+    /// Seed.
+    pub seed: u64,
+    /// `initial` or `learned`.
+    pub policy: String,
+    /// Positions.
+    pub trials: usize,
+    /// Success rate (3 mm criterion).
+    pub success_rate: f64,
+    /// Lift success rate.
+    pub lift_success_rate: f64,
+}
+
+/// The initial and learned policy of every session on `n` fresh positions.
+fn fresh(ctx: &Ctx, sessions: &[AlphaSession], n: usize) -> Result<Vec<FreshRow>> {
+    let mut rows = Vec::new();
+    for s in sessions {
+        let c = &s.session.config;
+        let dist = c.distribution().map_err(ExperimentError::Setup)?;
+        let offsets = positions(&dist, n, s.seed, FRESH_STREAM);
+        for (name, policy) in [
+            ("initial", &s.session.initial),
+            ("learned", &s.session.learned),
+        ] {
+            ctx.progress.note(&format!(
+                "fresh positions, α {} seed {} {name}",
+                s.alpha_deg, s.seed
+            ));
+            let out = evaluate(ctx, &task_for(&c.model, policy, dist, offsets.clone())?)?;
+            let rate = |f: &dyn Fn(&crate::grasp::GraspOutcome) -> bool| {
+                out.iter().filter(|o| f(o)).count() as f64 / out.len().max(1) as f64
+            };
+            rows.push(FreshRow {
+                alpha_deg: s.alpha_deg,
+                seed: s.seed,
+                policy: name.into(),
+                trials: out.len(),
+                success_rate: rate(&|o| o.success),
+                lift_success_rate: rate(&|o| o.lift),
+            });
+        }
+    }
+    Ok(rows)
+}
+
 pub(crate) fn run(ctx: &Ctx, config: &Config) -> Result<Vec<String>> {
-    ctx.progress.set_total(config.cost(ctx.opts.seeds.len()));
+    let n_sessions = config.alphas_deg.len() * ctx.opts.seeds.len();
+    ctx.progress.set_total(
+        config.cost(ctx.opts.seeds.len()) + (2 * config.fresh_positions * n_sessions) as u64,
+    );
     let sessions = sessions(ctx, config, None)?;
+    let fresh_rows = fresh(ctx, &sessions, config.fresh_positions)?;
+    write_csv(&ctx.dir.join("fresh.csv"), &fresh_rows)?;
     let rows: Vec<CurveCsvRow> = sessions
         .iter()
         .flat_map(|s| {
@@ -181,24 +255,51 @@ pub(crate) fn run(ctx: &Ctx, config: &Config) -> Result<Vec<String>> {
     let mut lines = vec![
         "# Fig. 3: learning curves, σ 5 × 0.5 cm".to_string(),
         String::new(),
-        "| α (°) | initial success | final success | first update at 1.0 |".into(),
-        "|---|---|---|---|".into(),
+        format!(
+            "| α (°) | initial success | final success | first update at 1.0 | per seed, initial → final | \
+             on {} fresh positions, initial → learned |",
+            config.fresh_positions
+        ),
+        "|---|---|---|---|---|---|".into(),
     ];
+    let fresh_mean = |alpha: f64, policy: &str| {
+        let v: Vec<f64> = fresh_rows
+            .iter()
+            .filter(|r| r.alpha_deg == alpha && r.policy == policy)
+            .map(|r| r.success_rate)
+            .collect();
+        v.iter().sum::<f64>() / v.len().max(1) as f64
+    };
     for &alpha in &config.alphas_deg {
         let curve = mean_curve(&rows, |r| r.alpha_deg == alpha);
         let first = curve
             .iter()
             .find(|c| c.1 >= 1.0)
             .map_or("never".to_string(), |c| format!("{}", c.0));
+        let per_seed: Vec<String> = sessions
+            .iter()
+            .filter(|s| s.alpha_deg == alpha)
+            .map(|s| {
+                let r = &s.session.rows;
+                format!(
+                    "{:.2} → {:.2}",
+                    r.first().map_or(f64::NAN, |x| x.success_rate),
+                    r.last().map_or(f64::NAN, |x| x.success_rate)
+                )
+            })
+            .collect();
         lines.push(format!(
-            "| {alpha} | {:.2} | {:.2} | {first} |",
+            "| {alpha} | {:.2} | {:.2} | {first} | {} | {:.2} → {:.2} |",
             curve.first().map_or(f64::NAN, |c| c.1),
-            curve.last().map_or(f64::NAN, |c| c.1)
+            curve.last().map_or(f64::NAN, |c| c.1),
+            per_seed.join(", "),
+            fresh_mean(alpha, "initial"),
+            fresh_mean(alpha, "learned"),
         ));
     }
     let avg = mean_curve(&rows, |_| true);
     lines.push(format!(
-        "| average | {:.2} | {:.2} | {} |",
+        "| average | {:.2} | {:.2} | {} | | |",
         avg.first().map_or(f64::NAN, |c| c.1),
         avg.last().map_or(f64::NAN, |c| c.1),
         avg.iter()

@@ -238,13 +238,15 @@ pub(crate) fn run(ctx: &Ctx, config: &Config, learning: &fig3::Config) -> Result
             adapt.first().map_or(f64::NAN, |r| r.yaw_initial_rad)
         ),
         format!(
-            "| (B) R, p (yaw vs α) | R = {:.3}, p = {:.3} | R = 0.998, p = 0.002 |",
-            cy.r, cy.p
+            "| (B) R, p (yaw vs α) | R = {:.3}, {} | R = 0.998, p = 0.002 |",
+            cy.r,
+            p_text(cy.p)
         ),
         format!("| (C) preshape displacement | {d0:.1}–{d1:.1} mm | — |"),
         format!(
-            "| (C) R, p (direction vs α) | R = {:.3}, p = {:.3} | R = 0.992, p = 0.008 |",
-            cd.r, cd.p
+            "| (C) R, p (direction vs α) | R = {:.3}, {} | R = 0.992, p = 0.008 |",
+            cd.r,
+            p_text(cd.p)
         ),
         String::new(),
         "Yaw is the palm's approach axis in this scene's world frame (the approach runs along +x, so the initial yaw is 0); the paper's 1.64 rad is in its own frame: compare the spread and the correlation, not the offset.".into(),
@@ -314,7 +316,7 @@ pub fn plot(dir: &Path) -> Result<()> {
                     .iter()
                     .map(|r| (r.alpha_deg, r.yaw_rad, color_of(r.alpha_deg)))
                     .collect(),
-                note: format!("R = {:.3}, p = {:.3}", cy.r, cy.p),
+                note: format!("R = {:.3}, {}", cy.r, p_text(cy.p)),
             },
             ScatterPanel {
                 title: "C: direction of preshape displacement".into(),
@@ -324,11 +326,20 @@ pub fn plot(dir: &Path) -> Result<()> {
                     .iter()
                     .map(|r| (r.alpha_deg, r.direction_deg, color_of(r.alpha_deg)))
                     .collect(),
-                note: format!("R = {:.3}, p = {:.3}", cd.r, cd.p),
+                note: format!("R = {:.3}, {}", cd.r, p_text(cd.p)),
             },
         ],
     )
     .map_err(plot_err(&path))
+}
+
+/// `p = 0.012`, or `p < 0.001` below what three decimals show.
+fn p_text(p: f64) -> String {
+    if p < 0.001 {
+        "p < 0.001".into()
+    } else {
+        format!("p = {p:.3}")
+    }
 }
 
 #[cfg(test)]
