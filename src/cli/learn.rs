@@ -100,14 +100,7 @@ fn resolve(a: &LearnArgs) -> Result<LearnConfig> {
 
 /// Runs it.
 pub fn run(a: LearnArgs) -> Result<()> {
-    let threads = match a.threads {
-        Some(0) => bail!("--threads must be at least 1"),
-        Some(t) if t > 1024 => bail!("--threads = {t}: expected at most 1024"),
-        Some(t) => t,
-        None => std::thread::available_parallelism()
-            .map(|n| n.get())
-            .unwrap_or(1),
-    };
+    let threads = super::worker_threads(a.threads)?;
     let (config, dir, resume) = match &a.resume {
         Some(dir) => {
             let path = dir.join("config.resolved.toml");

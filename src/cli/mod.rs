@@ -8,8 +8,20 @@ mod plan;
 mod plot;
 mod reproduce;
 
-use anyhow::Result;
+use anyhow::{bail, Result};
 use clap::{Parser, Subcommand};
+
+/// The `--threads` option: 1..=1024 worker threads, or all available cores when not given.
+fn worker_threads(requested: Option<usize>) -> Result<usize> {
+    match requested {
+        Some(0) => bail!("--threads must be at least 1"),
+        Some(t) if t > 1024 => bail!("--threads = {t}: expected at most 1024"),
+        Some(t) => Ok(t),
+        None => Ok(std::thread::available_parallelism()
+            .map(|n| n.get())
+            .unwrap_or(1)),
+    }
+}
 
 /// Learning to grasp under uncertainty: a simulated Barrett WAM + BarrettHand learns, with PI², reach-and-grasp
 /// motions that succeed although the object's position is uncertain (Stulp et al., ICRA 2011).

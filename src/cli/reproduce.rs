@@ -52,14 +52,7 @@ impl Progress for Bar {
 
 /// Runs it.
 pub fn run(a: ReproduceArgs) -> Result<()> {
-    let threads = match a.threads {
-        Some(0) => bail!("--threads must be at least 1"),
-        Some(t) if t > 1024 => bail!("--threads = {t}: expected at most 1024"),
-        Some(t) => t,
-        None => std::thread::available_parallelism()
-            .map(|n| n.get())
-            .unwrap_or(1),
-    };
+    let threads = super::worker_threads(a.threads)?;
     let mut seeds = a.seeds.clone();
     seeds.sort_unstable();
     seeds.dedup();

@@ -17,8 +17,8 @@ use std::path::Path;
 use serde::{Deserialize, Serialize};
 
 use super::{
-    ci, evaluate, obtain_session, plot_err, positions, read_csv, task_for, write_csv, Ctx,
-    ExperimentConfig, ExperimentError, Result, Scale, SessionResult,
+    ci, evaluate, obtain_session, plot_err, positions, read_csv, session_scene, task_for,
+    write_csv, Ctx, ExperimentConfig, ExperimentError, Result, Scale, SessionResult,
 };
 use crate::grasp::session::LearnConfig;
 use crate::report::charts::{line_chart, Line, LinePanel};
@@ -102,11 +102,7 @@ impl Config {
             alpha_deg,
             sigma_major_cm: self.sigma_major_cm,
             sigma_minor_cm: self.sigma_minor_cm,
-            updates: self.scale.updates,
-            rollouts: self.scale.rollouts,
-            eval_positions: self.scale.eval_positions,
-            seed,
-            ..LearnConfig::default()
+            ..self.scale.learn_config(seed)
         }
     }
 
@@ -203,6 +199,7 @@ fn fresh(ctx: &Ctx, sessions: &[AlphaSession], n: usize) -> Result<Vec<FreshRow>
         let c = &s.session.config;
         let dist = c.distribution().map_err(ExperimentError::Setup)?;
         let offsets = positions(&dist, n, s.seed, FRESH_STREAM);
+        let scene = session_scene(c)?;
         for (name, policy) in [
             ("initial", &s.session.initial),
             ("learned", &s.session.learned),
@@ -211,7 +208,7 @@ fn fresh(ctx: &Ctx, sessions: &[AlphaSession], n: usize) -> Result<Vec<FreshRow>
                 "fresh positions, α {} seed {} {name}",
                 s.alpha_deg, s.seed
             ));
-            let out = evaluate(ctx, &task_for(&c.model, policy, dist, offsets.clone())?)?;
+            let out = evaluate(ctx, &task_for(&scene, policy, dist, offsets.clone())?)?;
             let rate = |f: &dyn Fn(&crate::grasp::GraspOutcome) -> bool| {
                 out.iter().filter(|o| f(o)).count() as f64 / out.len().max(1) as f64
             };
@@ -422,23 +419,38 @@ pub fn plot(dir: &Path) -> Result<()> {
         s.dedup();
         s.len()
     };
-    line_chart(
+    learning_curve_chart(
         &path,
+        format!(
+            "Fig. 3: learning curves, sigma 5 x 0.5 cm ({n_seeds} seed{})",
+            if n_seeds == 1 {
+                ""
+            } else {
+                "s, mean and 95% CI"
+            }
+        ),
+        "success rate (noise-free evaluation)",
+        curve_lines(&data, true),
+    )
+}
+
+/// Draws success-rate learning curves over PI² updates (Fig. 3, Fig. 7, Table I's sessions).
+pub(crate) fn learning_curve_chart(
+    path: &Path,
+    title: String,
+    y_label: &str,
+    lines: Vec<Line>,
+) -> Result<()> {
+    line_chart(
+        path,
         &LinePanel {
-            title: format!(
-                "Fig. 3: learning curves, sigma 5 x 0.5 cm ({n_seeds} seed{})",
-                if n_seeds == 1 {
-                    ""
-                } else {
-                    "s, mean and 95% CI"
-                }
-            ),
+            title,
             x_label: "PI2 update".into(),
-            y_label: "success rate (noise-free evaluation)".into(),
+            y_label: y_label.into(),
             x_range: None,
             y_range: Some((0.0, 1.02)),
-            lines: curve_lines(&data, true),
+            lines,
         },
     )
-    .map_err(plot_err(&path))
+    .map_err(plot_err(path))
 }

@@ -16,8 +16,8 @@ use std::path::Path;
 use serde::{Deserialize, Serialize};
 
 use super::{
-    evaluate, fig3, plot_err, positions, read_csv, task_for, write_csv, Ctx, ExperimentConfig,
-    ExperimentError, Result,
+    evaluate, fig3, plot_err, positions, read_csv, session_scene, task_for, write_csv, Ctx,
+    ExperimentConfig, ExperimentError, Result,
 };
 use crate::grasp::{GraspPolicy, ObjectOffset};
 use crate::report::charts::{grid_charts, GridCell, GridPanel};
@@ -167,8 +167,7 @@ pub(crate) fn run(ctx: &Ctx, config: &Config, learning: &fig3::Config) -> Result
     for s in &sessions {
         let c = &s.session.config;
         let dist = c.distribution().map_err(ExperimentError::Setup)?;
-        let scene = crate::scene::Scene::load(&c.model)
-            .map_err(|e| ExperimentError::Setup(format!("loading the scene: {e}")))?;
+        let scene = session_scene(c)?;
         let center = scene.object_nominal.translation.vector;
         for (name, policy) in [
             ("learned", &s.session.learned),
@@ -186,7 +185,7 @@ pub(crate) fn run(ctx: &Ctx, config: &Config, learning: &fig3::Config) -> Result
                             yaw: o.yaw,
                         })
                         .collect();
-                let task = task_for(&c.model, &shifted(policy, cx, cy)?, dist, offsets)?;
+                let task = task_for(&scene, &shifted(policy, cx, cy)?, dist, offsets)?;
                 let out = evaluate(ctx, &task)?;
                 let failures = out.iter().filter(|o| !o.success).count();
                 rows.push(CellRow {

@@ -13,10 +13,9 @@ use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
-use super::{obtain_session, plot_err, read_csv, write_csv, Ctx, ExperimentConfig, Result, Scale};
-use crate::experiments::fig3::curve_lines;
+use super::{obtain_session, read_csv, write_csv, Ctx, ExperimentConfig, Result, Scale};
+use crate::experiments::fig3::{curve_lines, learning_curve_chart};
 use crate::grasp::session::LearnConfig;
-use crate::report::charts::{line_chart, LinePanel};
 
 /// The files Fig. 7 writes.
 pub const FILES: &[&str] = &["learning_curves.csv", "grasps.csv", "learning_curves.png"];
@@ -91,11 +90,7 @@ impl Config {
             alpha_deg: self.alpha_deg,
             sigma_major_cm: self.sigma_major_cm,
             sigma_minor_cm: self.sigma_minor_cm,
-            updates: self.scale.updates,
-            rollouts: self.scale.rollouts,
-            eval_positions: self.scale.eval_positions,
-            seed,
-            ..LearnConfig::default()
+            ..self.scale.learn_config(seed)
         }
     }
 }
@@ -236,18 +231,10 @@ pub fn plot(dir: &Path) -> Result<()> {
         })
         .collect();
     let path = dir.join("learning_curves.png");
-    line_chart(
+    learning_curve_chart(
         &path,
-        &LinePanel {
-            title:
-                "Fig. 7: learning curves of planner grasps on the H- and T-shapes, alpha = 45 deg"
-                    .into(),
-            x_label: "PI2 update".into(),
-            y_label: "success rate (noise-free evaluation)".into(),
-            x_range: None,
-            y_range: Some((0.0, 1.02)),
-            lines: curve_lines(&data, false),
-        },
+        "Fig. 7: learning curves of planner grasps on the H- and T-shapes, alpha = 45 deg".into(),
+        "success rate (noise-free evaluation)",
+        curve_lines(&data, false),
     )
-    .map_err(plot_err(&path))
 }

@@ -13,8 +13,8 @@ use std::path::Path;
 use serde::{Deserialize, Serialize};
 
 use super::{
-    evaluate, fig3, plot_err, positions, read_csv, task_for, write_csv, Ctx, ExperimentConfig,
-    ExperimentError, Result,
+    evaluate, fig3, plot_err, positions, read_csv, session_scene, task_for, write_csv, Ctx,
+    ExperimentConfig, ExperimentError, Result,
 };
 use crate::grasp::GraspPolicy;
 use crate::report::charts::table_chart;
@@ -152,6 +152,7 @@ pub(crate) fn run(ctx: &Ctx, config: &Config, learning: &fig3::Config) -> Result
         let c = &s.session.config;
         let dist = c.distribution().map_err(ExperimentError::Setup)?;
         let offsets = positions(&dist, config.positions, s.seed, POSITION_STREAM);
+        let scene = session_scene(c)?;
         for (variant, _, _) in VARIANTS {
             let policy = match variant {
                 "learned" => s.session.learned.clone(),
@@ -159,7 +160,7 @@ pub(crate) fn run(ctx: &Ctx, config: &Config, learning: &fig3::Config) -> Result
                 _ => copy_dimension(&s.session.learned, F2_DIM, F1_DIM)?,
             };
             ctx.progress.note(&format!("{variant}, seed {}", s.seed));
-            let task = task_for(&c.model, &policy, dist, offsets.clone())?;
+            let task = task_for(&scene, &policy, dist, offsets.clone())?;
             let out = evaluate(ctx, &task)?;
             failures.push(FailureRow {
                 seed: s.seed,

@@ -366,6 +366,19 @@ pub struct Scale {
     pub eval_positions: usize,
 }
 
+impl Scale {
+    /// The paper-default session at this scale with `seed` (callers set the rest).
+    pub fn learn_config(&self, seed: u64) -> LearnConfig {
+        LearnConfig {
+            updates: self.updates,
+            rollouts: self.rollouts,
+            eval_positions: self.eval_positions,
+            seed,
+            ..LearnConfig::default()
+        }
+    }
+}
+
 /// Checks standard deviations given in cm (finite, in [0, 50]), naming the key of the first bad one.
 pub(crate) fn check_sigmas_cm(keys: &[(&str, f64)]) -> std::result::Result<(), String> {
     match keys
@@ -664,17 +677,22 @@ pub(crate) fn ci(xs: &[f64]) -> (f64, f64, f64) {
     (m.mean, m.low, m.high)
 }
 
-/// A roll-out task for `policy` on `model` whose evaluation positions are `offsets`.
+/// The scene a session learned in (loaded once per session, shared by its evaluation tasks).
+pub(crate) fn session_scene(config: &LearnConfig) -> Result<crate::scene::Scene> {
+    crate::grasp::session::load_scene(config)
+        .map_err(|e| ExperimentError::Setup(format!("loading the scene: {e}")))
+}
+
+/// A roll-out task for `policy` in `scene` (shared: the model is reference-counted) whose evaluation
+/// positions are `offsets`.
 pub(crate) fn task_for(
-    model: &Path,
+    scene: &crate::scene::Scene,
     policy: &GraspPolicy,
     distribution: crate::grasp::RotatedGaussian,
     offsets: Vec<crate::grasp::ObjectOffset>,
 ) -> Result<crate::grasp::GraspTask> {
-    let scene = crate::scene::Scene::load(model)
-        .map_err(|e| ExperimentError::Setup(format!("loading the scene: {e}")))?;
     crate::grasp::GraspTask::with_eval_offsets(
-        scene,
+        scene.clone(),
         policy.clone(),
         Box::new(distribution),
         offsets,

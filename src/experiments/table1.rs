@@ -25,7 +25,7 @@ use super::{
 };
 use crate::grasp::session::LearnConfig;
 use crate::grasp::GraspTask;
-use crate::report::charts::{line_chart, table_chart, LinePanel};
+use crate::report::charts::table_chart;
 use crate::scene::Scene;
 
 /// The files Table I writes.
@@ -99,11 +99,7 @@ impl Config {
             alpha_deg: self.alpha_deg,
             sigma_major_cm: sigma_cm,
             sigma_minor_cm: sigma_cm,
-            updates: self.scale.updates,
-            rollouts: self.scale.rollouts,
-            eval_positions: self.scale.eval_positions,
-            seed,
-            ..LearnConfig::default()
+            ..self.scale.learn_config(seed)
         }
     }
 }
@@ -314,16 +310,10 @@ pub fn plot(dir: &Path) -> Result<()> {
         })
         .collect();
     let path = dir.join("learning_curves.png");
-    line_chart(
+    fig3::learning_curve_chart(
         &path,
-        &LinePanel {
-            title: "Table I sessions: learning curves, circular sigma".into(),
-            x_label: "PI2 update".into(),
-            y_label: "success rate".into(),
-            y_range: Some((0.0, 1.02)),
-            lines: fig3::curve_lines(&data, false),
-            ..LinePanel::default()
-        },
+        "Table I sessions: learning curves, circular sigma".into(),
+        "success rate",
+        fig3::curve_lines(&data, false),
     )
-    .map_err(plot_err(&path))
 }

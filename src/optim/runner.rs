@@ -22,7 +22,7 @@ use serde::{Deserialize, Serialize};
 use super::config::UpdateRule;
 use super::error::{same_size, ConfigError, OptimError};
 use super::observer::Observer;
-use super::optimizer::Optimizer;
+use super::optimizer::{Optimizer, Sample};
 use super::structure::PolicyStructure;
 use super::task::{Cost, RolloutCtx, RolloutKind, Task};
 
@@ -209,24 +209,21 @@ impl<'a, T: Task> Runner<'a, T> {
 
     /// The next update's samples and their roll-outs (without the evaluation batch).
     fn explore(&self) -> Result<Explored<T::Outcome>, OptimError> {
-        let mut next = self.optimizer.clone();
-        let samples = next.sample();
-        let update = next.update_index() + 1;
-        let jobs: Vec<Job<'_>> = samples
-            .iter()
-            .map(|s| Job {
-                theta: &s.theta,
-                update,
-                kind: s.kind,
-                index: s.index,
-            })
-            .collect();
+        let (next, samples) = self.draw();
+        let jobs = exploration_jobs(&samples, next.update_index() + 1);
         let results = rollout_all(self.task, next.seed(), &jobs)?;
         Ok(Explored {
             next,
             samples,
             results,
         })
+    }
+
+    /// The optimiser state after drawing the next update's samples, and the samples.
+    fn draw(&self) -> (Optimizer, Vec<Sample>) {
+        let mut next = self.optimizer.clone();
+        let samples = next.sample();
+        (next, samples)
     }
 
     /// Applies the update from explored roll-outs; returns their records for the next report.
@@ -275,18 +272,12 @@ impl<'a, T: Task> Runner<'a, T> {
             })
             .collect();
         let (next, samples) = if explore_next {
-            let mut next = o.clone();
-            let samples = next.sample();
+            let (next, samples) = self.draw();
             (Some(next), samples)
         } else {
             (None, Vec::new())
         };
-        jobs.extend(samples.iter().map(|s| Job {
-            theta: &s.theta,
-            update: o.update_index() + 1,
-            kind: s.kind,
-            index: s.index,
-        }));
+        jobs.extend(exploration_jobs(&samples, o.update_index() + 1));
         let mut results = rollout_all(self.task, o.seed(), &jobs)?;
         let explored_results = results.split_off(n_eval);
         let report = UpdateReport {
@@ -319,8 +310,21 @@ impl<'a, T: Task> Runner<'a, T> {
 /// An update's samples, rolled out but not yet applied, with the optimiser state that drew them.
 struct Explored<O> {
     next: Optimizer,
-    samples: Vec<super::optimizer::Sample>,
+    samples: Vec<Sample>,
     results: Vec<(O, Cost)>,
+}
+
+/// The roll-out jobs of update `update`'s samples.
+fn exploration_jobs(samples: &[Sample], update: usize) -> Vec<Job<'_>> {
+    samples
+        .iter()
+        .map(|s| Job {
+            theta: &s.theta,
+            update,
+            kind: s.kind,
+            index: s.index,
+        })
+        .collect()
 }
 
 struct Job<'a> {

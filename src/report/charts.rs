@@ -146,6 +146,75 @@ fn err<E: std::fmt::Display>(e: E) -> String {
     e.to_string()
 }
 
+/// A panel's chart type: plain f64 axes on a bitmap area.
+type Chart<'a, 'b> = ChartContext<
+    'a,
+    BitMapBackend<'b>,
+    Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
+>;
+
+/// Font sizes and label-area width of a panel's frame.
+#[derive(Clone, Copy)]
+struct Frame {
+    caption: u32,
+    labels: u32,
+    y_area: u32,
+    grid: bool,
+}
+
+/// Frames of the panel kinds: line charts, scatter plots, x–y maps, cell grids (no mesh lines).
+const LINE_FRAME: Frame = Frame {
+    caption: 22,
+    labels: 15,
+    y_area: 65,
+    grid: true,
+};
+const SCATTER_FRAME: Frame = Frame {
+    caption: 20,
+    labels: 13,
+    y_area: 65,
+    grid: true,
+};
+const MAP_FRAME: Frame = Frame {
+    caption: 20,
+    labels: 13,
+    y_area: 60,
+    grid: true,
+};
+const GRID_FRAME: Frame = Frame {
+    caption: 20,
+    labels: 13,
+    y_area: 60,
+    grid: false,
+};
+
+/// A panel's frame: caption, labelled axes over `x` × `y`, and the mesh (or only its labels).
+fn framed<'a, 'b>(
+    area: &'a Area<'b>,
+    title: &str,
+    (x, y): (std::ops::Range<f64>, std::ops::Range<f64>),
+    (x_label, y_label): (&str, &str),
+    f: Frame,
+) -> Result<Chart<'a, 'b>, String> {
+    let mut chart = ChartBuilder::on(area)
+        .caption(title, ("sans-serif", f.caption))
+        .margin(12)
+        .x_label_area_size(40)
+        .y_label_area_size(f.y_area)
+        .build_cartesian_2d(x, y)
+        .map_err(err)?;
+    let mut mesh = chart.configure_mesh();
+    if !f.grid {
+        mesh.disable_mesh();
+    }
+    mesh.x_desc(x_label)
+        .y_desc(y_label)
+        .label_style(("sans-serif", f.labels))
+        .draw()
+        .map_err(err)?;
+    Ok(chart)
+}
+
 fn tmp_path(path: &Path) -> PathBuf {
     let name = path
         .file_name()
@@ -210,20 +279,13 @@ fn draw_line_panel(area: &Area, p: &LinePanel) -> Result<(), String> {
     };
     let (x0, x1) = p.x_range.unwrap_or_else(|| data_range(xs()));
     let (y0, y1) = p.y_range.unwrap_or_else(|| data_range(ys()));
-    let mut chart = ChartBuilder::on(area)
-        .caption(&p.title, ("sans-serif", 22))
-        .margin(12)
-        .x_label_area_size(40)
-        .y_label_area_size(65)
-        .build_cartesian_2d(x0..x1, y0..y1)
-        .map_err(err)?;
-    chart
-        .configure_mesh()
-        .x_desc(&p.x_label)
-        .y_desc(&p.y_label)
-        .label_style(("sans-serif", 15))
-        .draw()
-        .map_err(err)?;
+    let mut chart = framed(
+        area,
+        &p.title,
+        (x0..x1, y0..y1),
+        (&p.x_label, &p.y_label),
+        LINE_FRAME,
+    )?;
     for l in &p.lines {
         if l.band.len() >= 2 {
             let c = color(l.color).mix(0.10);
@@ -303,20 +365,13 @@ fn draw_path_panel(area: &Area, p: &PathPanel) -> Result<(), String> {
     // Equal scales: widen the narrower range (the area is square).
     let half = 0.5 * (x1 - x0).max(y1 - y0);
     let (cx, cy) = (0.5 * (x0 + x1), 0.5 * (y0 + y1));
-    let mut chart = ChartBuilder::on(area)
-        .caption(&p.title, ("sans-serif", 20))
-        .margin(12)
-        .x_label_area_size(40)
-        .y_label_area_size(60)
-        .build_cartesian_2d(cx - half..cx + half, cy - half..cy + half)
-        .map_err(err)?;
-    chart
-        .configure_mesh()
-        .x_desc("x (m)")
-        .y_desc("y (m)")
-        .label_style(("sans-serif", 13))
-        .draw()
-        .map_err(err)?;
+    let mut chart = framed(
+        area,
+        &p.title,
+        (cx - half..cx + half, cy - half..cy + half),
+        ("x (m)", "y (m)"),
+        MAP_FRAME,
+    )?;
     if let Some(((ox, oy), r)) = p.object {
         let circle: Vec<(f64, f64)> = (0..=60)
             .map(|i| {
@@ -367,20 +422,13 @@ fn draw_path_panel(area: &Area, p: &PathPanel) -> Result<(), String> {
 fn draw_scatter_panel(area: &Area, p: &ScatterPanel) -> Result<(), String> {
     let (x0, x1) = data_range(p.points.iter().map(|q| q.0));
     let (y0, y1) = data_range(p.points.iter().map(|q| q.1));
-    let mut chart = ChartBuilder::on(area)
-        .caption(&p.title, ("sans-serif", 20))
-        .margin(12)
-        .x_label_area_size(40)
-        .y_label_area_size(65)
-        .build_cartesian_2d(x0..x1, y0..y1)
-        .map_err(err)?;
-    chart
-        .configure_mesh()
-        .x_desc(&p.x_label)
-        .y_desc(&p.y_label)
-        .label_style(("sans-serif", 13))
-        .draw()
-        .map_err(err)?;
+    let mut chart = framed(
+        area,
+        &p.title,
+        (x0..x1, y0..y1),
+        (&p.x_label, &p.y_label),
+        SCATTER_FRAME,
+    )?;
     let n = p.points.len() as f64;
     if p.points.len() >= 2 {
         let mx = p.points.iter().map(|q| q.0).sum::<f64>() / n;
@@ -436,21 +484,13 @@ fn draw_grid_panel(area: &Area, p: &GridPanel) -> Result<(), String> {
     let (w, h) = (p.cell.0 / 2.0, p.cell.1 / 2.0);
     let (x0, x1) = data_range(p.cells.iter().flat_map(|c| [c.x - w, c.x + w]));
     let (y0, y1) = data_range(p.cells.iter().flat_map(|c| [c.y - h, c.y + h]));
-    let mut chart = ChartBuilder::on(area)
-        .caption(&p.title, ("sans-serif", 20))
-        .margin(12)
-        .x_label_area_size(40)
-        .y_label_area_size(60)
-        .build_cartesian_2d(x0..x1, y0..y1)
-        .map_err(err)?;
-    chart
-        .configure_mesh()
-        .disable_mesh()
-        .x_desc(&p.x_label)
-        .y_desc(&p.y_label)
-        .label_style(("sans-serif", 13))
-        .draw()
-        .map_err(err)?;
+    let mut chart = framed(
+        area,
+        &p.title,
+        (x0..x1, y0..y1),
+        (&p.x_label, &p.y_label),
+        GRID_FRAME,
+    )?;
     for c in &p.cells {
         let bg = if c.shaded {
             RGBColor(200, 200, 200).filled()
