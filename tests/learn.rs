@@ -180,3 +180,35 @@ fn corrupted_checkpoint_is_refused() {
     let (code, msg) = pi2grasp(&["learn", "--resume", dir.to_str().unwrap()]);
     assert_eq!(code, 1, "{msg}");
 }
+
+#[test]
+fn calibrated_exploration_meets_the_papers_deviations_and_the_goal_target() {
+    use pi2grasp::grasp::exploration::{calibrate, unit_deviation};
+    let config = LearnConfig::default();
+    let scene = pi2grasp::scene::Scene::load(&config.model).unwrap();
+    let policy = pi2grasp::grasp::session::initial_policy(&config, &scene).unwrap();
+    let (sigma, per_param) = calibrate(&policy, &config.noise, 200, 7).unwrap();
+    // Fresh samples (another seed): the calibrated σ gives the paper's mean maximum deviations.
+    let unit = unit_deviation(&policy, 200, 1234).unwrap();
+    let targets = [
+        config.noise.position,
+        config.noise.orientation,
+        config.noise.hand,
+    ];
+    for g in 0..3 {
+        let got = unit[g] * sigma[g];
+        assert!(
+            (got / targets[g] - 1.0).abs() < 0.1,
+            "group {g}: mean maximum deviation {got}, target {}",
+            targets[g]
+        );
+    }
+    // The palm goal x, y follow the goal target: E|ε| = σ √(2/π).
+    let n_theta = policy.dmp.n_theta();
+    assert_eq!(per_param.len(), n_theta + 2);
+    for s in &per_param[n_theta..] {
+        let mean_abs = s * (2.0 / std::f64::consts::PI).sqrt();
+        assert!((mean_abs - config.noise.goal).abs() < 1e-12);
+    }
+    assert!(config.noise.goal > config.noise.position);
+}

@@ -20,7 +20,8 @@
     grasp is at the object's centre (0.08 m above the table), as in the paper. 0.3 kg matches the slip test in
     barrett.md.
   CONTACT: condim 3, friction 0.3 (painted can). MuJoCo 2.2.2 combines geom pairs by max(), so finger-object contacts get the
-    fingers' condim 4 / friction 1 (rubber pads), palm-object 0.3 (smooth palm, see bhand_body.xml), object-table 0.5 (table).
+    fingers' condim 4 / friction 1 (rubber pads), palm-object 0.3 (smooth palm, see bhand_body.xml), object-table 0.4 (the support plane; scene_cylinder.xml
+    says why it must stay below 0.44).
     contype 8 / conaffinity 16: the object touches the arm and hand (their conaffinity has bit 8) and the
     table's support plane (contype 16), but not the table box (a cylinder on a box is a single MPR contact in
     2.2.2 and rocks; on a plane it gets 3 contacts and rests still).

@@ -23,15 +23,33 @@ pub struct NoiseTargets {
     pub orientation: f64,
     /// Hand joints, rad.
     pub hand: f64,
+    /// Learned end-effector position goal entries (when `parameters` selects any): the mean absolute shift, m.
+    /// Goal entries of the other groups use that group's target. Not a paper setting (the paper explores θ
+    /// only), so it is ours: 2.8 cm, see [`NoiseTargets::default`].
+    #[serde(default = "default_goal")]
+    pub goal: f64,
+}
+
+fn default_goal() -> f64 {
+    NoiseTargets::default().goal
 }
 
 impl Default for NoiseTargets {
-    /// The paper's: 1.4 cm, 0.5°, 6.4°.
+    /// The paper's 1.4 cm, 0.5°, 6.4° for θ, and 2.8 cm for a learned palm goal.
+    ///
+    /// Why twice the position target for the goal: with a boolean cost a PI² update is the mean goal noise of
+    /// the successful roll-outs. Each roll-out also draws the object (σ_o = 5 cm along the major axis), and
+    /// success depends on the object's place relative to the explored goal, so the mean shift per update is
+    /// the object-driven selection scaled by σ_g² / (σ_g² + σ_o²): 0.11 at σ_g = 1.75 cm (target 1.4 cm),
+    /// 0.33 at 3.5 cm (target 2.8 cm). Measured over α = 0/45/90/135° × seeds 1–3 (results/README.md), 1.4 cm
+    /// moved the palm 1–2 mm per update and ended at a mean success of 0.87/0.93/0.78/0.75; 2.8 cm ended at
+    /// 0.95/0.90/0.82/0.77 with the same scene.
     fn default() -> Self {
         NoiseTargets {
             position: 0.014,
             orientation: 0.5_f64.to_radians(),
             hand: 6.4_f64.to_radians(),
+            goal: 0.028,
         }
     }
 }
@@ -96,10 +114,14 @@ pub fn calibrate(
         per_param[d * nb..(d + 1) * nb].fill(sigma[group_of(d)]);
     }
     // A goal parameter moves the end point one for one, so its maximum deviation is |ε|, whose mean is
-    // σ √(2/π) for ε ~ N(0, σ²): σ = target · √(π/2) meets the same target.
+    // σ √(2/π) for ε ~ N(0, σ²): σ = target · √(π/2) meets the target.
     let goals = policy.parameters.goal_dims(policy.dmp.n_dims());
     for (i, d) in goals.into_iter().enumerate() {
-        per_param[n_theta + i] = want[group_of(d)] * std::f64::consts::FRAC_PI_2.sqrt();
+        let target = match group_of(d) {
+            0 => targets.goal,
+            g => want[g],
+        };
+        per_param[n_theta + i] = target * std::f64::consts::FRAC_PI_2.sqrt();
     }
     Ok((sigma, per_param))
 }

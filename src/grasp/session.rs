@@ -160,6 +160,7 @@ impl LearnConfig {
             ("noise.position", self.noise.position),
             ("noise.orientation", self.noise.orientation),
             ("noise.hand", self.noise.hand),
+            ("noise.goal", self.noise.goal),
         ] {
             if !(v.is_finite() && (0.0..=1.0).contains(&v)) {
                 return Err(format!("{name} = {v}: expected a finite number in [0, 1]"));
