@@ -88,9 +88,9 @@
           contype="1" conaffinity="0" friction="0.5 0.005 0.0001"/>
     <!-- object-table friction 0.4 (MuJoCo 2.2.2 takes the max of the pair, the object's is 0.3): a cylinder
          pushed at its centre height h/2 = 0.08 m slides when mu h/2 < r = 0.035, i.e. mu < 0.44, and tips over
-         above it. The palm pushes near objects into the hand (the paper's learned strategy); at 0.5 they fell.
-         Measured with the policy learned at alpha 0 (palm goal 6 cm on): objects captured from 10.8 cm short of
-         the nominal centre at 0.5, from 16.1 cm at 0.4; the initial policy's rate unchanged (0.53 on 80). -->
+         above it. The learned policies push near objects into the hand (the paper's strategy). Measured on 100
+         fresh positions per alpha 0/45/90/135 (seeds 1-3): the 12 policies learned here succeed 0.90 on average
+         at 0.4 and 0.83 at 0.5; the 12 learned with 0.5 succeed 0.88 at 0.4 and 0.86 at 0.5. -->
     <geom name="table_support" type="plane" size="0.35 0.6 0.01" pos="0.75 0 0.70" contype="16" conaffinity="0"
           friction="0.4 0.005 0.0001" group="3" rgba="0 0 0 0"/>
     <geom name="table_leg1" type="box" size="0.025 0.025 0.33" pos="0.43 0.57 0.33" material="table_mat"

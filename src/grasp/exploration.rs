@@ -41,9 +41,12 @@ impl Default for NoiseTargets {
     /// the successful roll-outs. Each roll-out also draws the object (σ_o = 5 cm along the major axis), and
     /// success depends on the object's place relative to the explored goal, so the mean shift per update is
     /// the object-driven selection scaled by σ_g² / (σ_g² + σ_o²): 0.11 at σ_g = 1.75 cm (target 1.4 cm),
-    /// 0.33 at 3.5 cm (target 2.8 cm). Measured over α = 0/45/90/135° × seeds 1–3 (results/README.md), 1.4 cm
-    /// moved the palm 1–2 mm per update and ended at a mean success of 0.87/0.93/0.78/0.75; 2.8 cm ended at
-    /// 0.95/0.90/0.82/0.77 with the same scene.
+    /// 0.33 at 3.5 cm (target 2.8 cm). Measured over α = 0/45/90/135° × seeds 1–3 (mean success after 30
+    /// updates; results/README.md): with the earlier table friction 0.5, target 1.4 cm moved the palm 1–2 mm
+    /// per update and ended at 0.87/0.93/0.78/0.75, 2.8 cm at 0.95/0.90/0.82/0.77. With the scene's 0.4,
+    /// 2.8 cm ended at 0.95/0.92/0.82/0.92; 4.2 cm wandered more (0.90/0.90/0.83/0.85), and 4.2 cm with σ
+    /// decaying × 0.93 per update froze short (0.95/0.93/0.80/0.88; on 100 fresh positions 0.89/0.92/0.81/0.91
+    /// against 2.8 cm's 0.92/0.93/0.84/0.92).
     fn default() -> Self {
         NoiseTargets {
             position: 0.014,

@@ -82,8 +82,9 @@ impl Default for LearnConfig {
     /// Two choices go beyond the paper, because with θ alone learning does not move the success rate here
     /// (results/README.md): PI² also varies the palm's goal x, y — the table plane, since the object's height
     /// is known (Sec. IV; Fig. 6 moves the same two goal entries) — so that the pose in which the hand closes
-    /// can move by centimetres (with the phase-gated forcing term, θ noise moves it 3–4 mm); and the
-    /// exploration covariance adapts (PI²-CMA, Stulp & Sigaud 2012: diagonal, rate 0.5, never below half the
+    /// can move by centimetres (with the phase-gated forcing term, θ noise moves it 3–4 mm), explored at a
+    /// mean shift of 2.8 cm (`noise.goal`, see [`NoiseTargets::default`]); and the exploration covariance
+    /// adapts (PI²-CMA, Stulp & Sigaud 2012: diagonal, rate 0.5, never below half the
     /// calibrated variances). `parameters = "shape"` with `[optimizer.covariance] kind = "constant"` is the
     /// paper's literal set-up.
     fn default() -> Self {

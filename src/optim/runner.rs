@@ -340,8 +340,11 @@ fn rollout_all<T: Task>(
     seed: u64,
     jobs: &[Job<'_>],
 ) -> Result<Vec<(T::Outcome, Cost)>, OptimError> {
+    // One job per task (`with_max_len(1)`): roll-outs differ in length (contacts), and a batch ends with its
+    // slowest thread, so let idle threads steal single roll-outs rather than halves of what is left.
     let results: Vec<(T::Outcome, Cost)> = jobs
         .par_iter()
+        .with_max_len(1)
         .map(|j| {
             let ctx = RolloutCtx::new(seed, j.update, j.kind, j.index);
             let outcome = task.rollout(j.theta, &ctx);
