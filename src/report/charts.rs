@@ -176,16 +176,12 @@ const SCATTER_FRAME: Frame = Frame {
     grid: true,
 };
 const MAP_FRAME: Frame = Frame {
-    caption: 20,
-    labels: 13,
     y_area: 60,
-    grid: true,
+    ..SCATTER_FRAME
 };
 const GRID_FRAME: Frame = Frame {
-    caption: 20,
-    labels: 13,
-    y_area: 60,
     grid: false,
+    ..MAP_FRAME
 };
 
 /// A panel's frame: caption, labelled axes over `x` × `y`, and the mesh (or only its labels).
