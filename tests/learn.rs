@@ -29,6 +29,10 @@ fn run_in_pool(c: &LearnConfig, dir: &Path, resume: bool, threads: usize) -> Str
     std::fs::read_to_string(dir.join("learning_curve.csv")).unwrap()
 }
 
+fn evaluation_csv(dir: &Path) -> String {
+    std::fs::read_to_string(dir.join("evaluation.csv")).unwrap()
+}
+
 #[test]
 fn same_seed_same_curve_with_1_or_2_threads_and_after_resume() {
     let tmp = tempfile::tempdir().unwrap();
@@ -47,6 +51,28 @@ fn same_seed_same_curve_with_1_or_2_threads_and_after_resume() {
     let resumed = run_in_pool(&c, &dir, true, 2);
     assert_eq!(one, resumed, "resume changed the learning curve");
     assert_eq!(one.lines().count(), 1 + 4, "header + updates 0..=3");
+    // evaluation.csv: the same bytes too, one row per update and position, agreeing with the curve.
+    let evals = evaluation_csv(&tmp.path().join("t1"));
+    assert_eq!(evals, evaluation_csv(&tmp.path().join("t2")));
+    assert_eq!(evals, evaluation_csv(&dir), "resume changed evaluation.csv");
+    let mut lines = evals.lines();
+    assert_eq!(
+        lines.next().unwrap(),
+        "update,position,object_x,object_y,success,relative_error_mm,lift,fault"
+    );
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    assert_eq!(rows.len(), 4 * 6, "4 evaluations of 6 positions");
+    for (update, curve_row) in one.lines().skip(1).enumerate() {
+        let these: Vec<&Vec<&str>> = rows.iter().filter(|r| r[0] == update.to_string()).collect();
+        assert_eq!(these.len(), 6);
+        let rate = these.iter().filter(|r| r[4] == "true").count() as f64 / 6.0;
+        let curve: f64 = curve_row.split(',').nth(2).unwrap().parse().unwrap();
+        assert!((rate - curve).abs() < 1e-9, "update {update}: {rate} vs {curve}");
+        // The same E positions in every update.
+        for (a, b) in these.iter().zip(rows.iter().filter(|r| r[0] == "0")) {
+            assert_eq!(a[1..4], b[1..4]);
+        }
+    }
 }
 
 /// The committed baseline (tests/baselines/learn_alpha0_seed3.csv) was produced by this configuration with

@@ -626,6 +626,73 @@ fn exploration_noise_has_the_requested_covariance() {
 }
 
 #[test]
+fn mirrored_sampling_pairs_opposite_noise_and_keeps_the_covariance() {
+    // Roll-out 2j + 1 explores θ − ε of roll-out 2j's θ + ε, so an even K has a noise sample mean of exactly
+    // zero; the sample covariance of 40 000 draws still matches Σ within 3 %, and an odd K leaves the last draw
+    // unpaired.
+    let cov = Covariance::from_std_devs(&[2.0, 0.5]).unwrap();
+    let target = cov.to_matrix();
+    let config = OptimizerConfig {
+        n_rollouts: 40_000,
+        rule: UpdateRule::PiBB,
+        mirrored: true,
+        ..OptimizerConfig::default()
+    };
+    let mean = [1.0, -1.0];
+    let mut o = Optimizer::new(config, mean.to_vec(), cov.clone(), 11).unwrap();
+    let s = o.sample();
+    let eps: Vec<DVector<f64>> = s
+        .iter()
+        .map(|x| DVector::from_iterator(2, x.theta.iter().zip(&mean).map(|(t, m)| t - m)))
+        .collect();
+    for pair in eps.chunks(2) {
+        assert!((&pair[0] + &pair[1]).amax() < 1e-12, "{} vs {}", pair[0], pair[1]);
+        assert!(pair[0].amax() > 0.0);
+    }
+    let sum: DVector<f64> = eps.iter().sum();
+    assert!(sum.amax() < 1e-9, "{sum}");
+    let c = eps.iter().map(|e| e * e.transpose()).sum::<DMatrix<f64>>() / eps.len() as f64;
+    for (a, b) in c.iter().zip(target.iter()) {
+        assert!((a - b).abs() < 0.03 * target.amax(), "{c} vs {target}");
+    }
+    let odd = OptimizerConfig {
+        n_rollouts: 3,
+        ..config
+    };
+    let s = Optimizer::new(odd, mean.to_vec(), cov, 11).unwrap().sample();
+    assert_eq!(s.len(), 3);
+    assert!((s[0].theta[0] - 1.0 + s[1].theta[0] - 1.0).abs() < 1e-12);
+    assert!((s[2].theta[0] - 1.0 + s[1].theta[0] - 1.0).abs() > 1e-9);
+}
+
+#[test]
+fn mirrored_sampling_does_not_move_the_mean_when_all_roll_outs_tie() {
+    // With independent draws and uniform weights on a tie, PI^BB steps to the sample mean (a random step);
+    // mirrored pairs cancel, so the mean stays where it is.
+    for mirrored in [false, true] {
+        let config = OptimizerConfig {
+            n_rollouts: 10,
+            rule: UpdateRule::PiBB,
+            ties: TiePolicy::Uniform,
+            mirrored,
+            ..OptimizerConfig::default()
+        };
+        let cov = Covariance::from_std_devs(&[1.0, 1.0, 1.0]).unwrap();
+        let mut o = Optimizer::new(config, vec![0.5; 3], cov, 5).unwrap();
+        let s = o.sample();
+        let thetas: Vec<Vec<f64>> = s.into_iter().map(|x| x.theta).collect();
+        let costs = vec![Cost::terminal(0.0); thetas.len()];
+        let info = o.update(&thetas, &costs, None).unwrap();
+        if mirrored {
+            assert!(info.step_norm < 1e-12, "{}", info.step_norm);
+            assert!(o.mean().iter().all(|m| (m - 0.5).abs() < 1e-12));
+        } else {
+            assert!(info.step_norm > 1e-3, "{}", info.step_norm);
+        }
+    }
+}
+
+#[test]
 fn covariance_adaptation_respects_its_lower_bound() {
     // A task where every sample succeeds except the one closest to θ: adaptation would shrink Σ; the bound holds.
     let task = ViaPoint::new();

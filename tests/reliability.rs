@@ -174,6 +174,7 @@ fn sigkill_and_ctrl_c_then_resume_give_the_uninterrupted_curve() {
     ]);
     assert_eq!(code, 0, "{text}");
     let want = std::fs::read(straight.join("learning_curve.csv")).unwrap();
+    let want_evals = std::fs::read(straight.join("evaluation.csv")).unwrap();
 
     for (signal, name) in [("-KILL", "killed"), ("-INT", "interrupted")] {
         let dir = tmp.path().join(name);
@@ -203,6 +204,8 @@ fn sigkill_and_ctrl_c_then_resume_give_the_uninterrupted_curve() {
         assert_eq!(code, 0, "{name}: {text}");
         let got = std::fs::read(dir.join("learning_curve.csv")).unwrap();
         assert_eq!(got, want, "{name} + resume changed the learning curve");
+        let got = std::fs::read(dir.join("evaluation.csv")).unwrap();
+        assert_eq!(got, want_evals, "{name} + resume changed evaluation.csv");
         assert!(dir.join("policy_final.json").exists());
     }
 }

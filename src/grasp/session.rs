@@ -8,6 +8,7 @@
 //! | `policy_initial.json`, `policy_final.json` | the DMP before and after learning (loadable by `eval`) |
 //! | `learning_curve.csv` | one row per update: a pure function of the configuration and seed |
 //! | `learning_curve.png` | the same, drawn |
+//! | `evaluation.csv` | every evaluation roll-out of every update: which of the E positions succeed |
 //! | `checkpoint.json` | the whole optimiser state and the curve so far; `--resume` continues from it |
 //!
 //! Every file is written atomically; the checkpoint carries a format tag and a checksum of its payload, so a
@@ -247,8 +248,47 @@ impl CurveRow {
     }
 }
 
+/// One row of `evaluation.csv`: one noise-free evaluation roll-out.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct EvaluationRow {
+    /// Updates applied to the evaluated mean (0 = before learning).
+    pub update: usize,
+    /// Index of the evaluation position (the same E positions in every update).
+    pub position: usize,
+    /// Object position on the table (world x), m.
+    pub object_x: f64,
+    /// Object position on the table (world y), m.
+    pub object_y: f64,
+    /// The paper's 3 mm criterion.
+    pub success: bool,
+    /// Distance from the planned place in the palm after closing, mm (NaN if the roll-out faulted).
+    pub relative_error_mm: f64,
+    /// The object stayed in the hand through the lift.
+    pub lift: bool,
+    /// Why the roll-out faulted (empty if it did not).
+    pub fault: String,
+}
+
+impl EvaluationRow {
+    fn from_report(r: &UpdateReport<GraspOutcome>, nominal: [f64; 2]) -> Vec<EvaluationRow> {
+        r.evaluation
+            .iter()
+            .map(|e| EvaluationRow {
+                update: r.update,
+                position: e.index,
+                object_x: nominal[0] + e.outcome.object_dx,
+                object_y: nominal[1] + e.outcome.object_dy,
+                success: e.outcome.success,
+                relative_error_mm: e.outcome.relative_error_mm,
+                lift: e.outcome.lift,
+                fault: e.outcome.fault.clone().unwrap_or_default(),
+            })
+            .collect()
+    }
+}
+
 /// The `format` tag of checkpoints.
-pub const CHECKPOINT_FORMAT: &str = "pi2grasp-checkpoint-v1";
+pub const CHECKPOINT_FORMAT: &str = "pi2grasp-checkpoint-v2";
 
 #[derive(Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -265,6 +305,7 @@ struct Checkpoint {
 struct CheckpointPayload {
     optimizer: Optimizer,
     rows: Vec<CurveRow>,
+    evaluations: Vec<EvaluationRow>,
 }
 
 fn fnv1a(bytes: &[u8]) -> String {
@@ -277,12 +318,13 @@ fn fnv1a(bytes: &[u8]) -> String {
 }
 
 /// The files a session writes (anything else in its folder is someone else's).
-pub const SESSION_FILES: [&str; 6] = [
+pub const SESSION_FILES: [&str; 7] = [
     "config.resolved.toml",
     "policy_initial.json",
     "policy_final.json",
     "learning_curve.csv",
     "learning_curve.png",
+    "evaluation.csv",
     "checkpoint.json",
 ];
 
@@ -297,7 +339,7 @@ pub struct SessionSummary {
     pub dir: PathBuf,
 }
 
-fn csv_of(rows: &[CurveRow]) -> Result<Vec<u8>, String> {
+fn csv_of<R: Serialize>(rows: &[R]) -> Result<Vec<u8>, String> {
     let mut w = csv::Writer::from_writer(Vec::new());
     for r in rows {
         w.serialize(r).map_err(|e| e.to_string())?;
@@ -305,10 +347,16 @@ fn csv_of(rows: &[CurveRow]) -> Result<Vec<u8>, String> {
     w.into_inner().map_err(|e| e.to_string())
 }
 
-fn save_checkpoint(dir: &Path, optimizer: &Optimizer, rows: &[CurveRow]) -> Result<(), String> {
+fn save_checkpoint(
+    dir: &Path,
+    optimizer: &Optimizer,
+    rows: &[CurveRow],
+    evaluations: &[EvaluationRow],
+) -> Result<(), String> {
     let payload = serde_json::to_string(&CheckpointPayload {
         optimizer: optimizer.clone(),
         rows: rows.to_vec(),
+        evaluations: evaluations.to_vec(),
     })
     .map_err(|e| e.to_string())?;
     let ck = Checkpoint {
@@ -321,7 +369,9 @@ fn save_checkpoint(dir: &Path, optimizer: &Optimizer, rows: &[CurveRow]) -> Resu
         .map_err(|e| format!("writing checkpoint: {e}"))
 }
 
-fn load_checkpoint(dir: &Path) -> Result<(Optimizer, Vec<CurveRow>), String> {
+type Restored = (Optimizer, Vec<CurveRow>, Vec<EvaluationRow>);
+
+fn load_checkpoint(dir: &Path) -> Result<Restored, String> {
     let path = dir.join("checkpoint.json");
     let text = std::fs::read_to_string(&path)
         .map_err(|e| format!("cannot read {}: {e}", path.display()))?;
@@ -342,7 +392,7 @@ fn load_checkpoint(dir: &Path) -> Result<(Optimizer, Vec<CurveRow>), String> {
     }
     let p: CheckpointPayload = serde_json::from_str(&ck.payload)
         .map_err(|e| format!("{}: bad checkpoint payload: {e}", path.display()))?;
-    Ok((p.optimizer, p.rows))
+    Ok((p.optimizer, p.rows, p.evaluations))
 }
 
 /// Refuses an output folder holding files that are not a session's, unless `force`.
@@ -449,7 +499,7 @@ pub fn run_session(
     let scene = load_scene(config)?;
     // A session killed before its first checkpoint resumes by starting again (from the same folder's config).
     let resume = resume && dir.join("checkpoint.json").exists();
-    let (policy, optimizer, mut rows) = if resume {
+    let (policy, optimizer, mut rows, mut evaluations) = if resume {
         let text = std::fs::read_to_string(dir.join("policy_initial.json")).map_err(|e| {
             format!(
                 "cannot read {}: {e}",
@@ -457,8 +507,8 @@ pub fn run_session(
             )
         })?;
         let policy = GraspPolicy::from_json(&text)?;
-        let (optimizer, rows) = load_checkpoint(dir)?;
-        (policy, optimizer, rows)
+        let (optimizer, rows, evaluations) = load_checkpoint(dir)?;
+        (policy, optimizer, rows, evaluations)
     } else {
         std::fs::create_dir_all(dir)
             .map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
@@ -477,8 +527,10 @@ pub fn run_session(
             policy.to_json()?.as_bytes(),
         )
         .map_err(|e| e.to_string())?;
-        (policy, optimizer, Vec::new())
+        (policy, optimizer, Vec::new(), Vec::new())
     };
+    let nominal = scene.object_nominal.translation.vector;
+    let nominal = [nominal.x, nominal.y];
     let n_steps = policy.trajectory(&policy.params())?.ys.nrows();
     let structure = policy
         .dmp
@@ -498,6 +550,7 @@ pub fn run_session(
     let final_mean;
     {
         let rows_ref = &mut rows;
+        let evals_ref = &mut evaluations;
         let io_ref = &mut io_error;
         let observer = |r: &UpdateReport<GraspOutcome>,
                         o: &Optimizer|
@@ -505,11 +558,16 @@ pub fn run_session(
             let row = CurveRow::from_report(r);
             rows_ref.retain(|x| x.update < row.update);
             rows_ref.push(row.clone());
+            evals_ref.retain(|x| x.update < row.update);
+            evals_ref.extend(EvaluationRow::from_report(r, nominal));
+            let write = |name: &str, bytes: Vec<u8>| {
+                write_atomic(&dir.join(name), &bytes).map_err(|e| e.to_string())
+            };
             let result = csv_of(rows_ref)
-                .and_then(|bytes| {
-                    write_atomic(&dir.join("learning_curve.csv"), &bytes).map_err(|e| e.to_string())
-                })
-                .and_then(|_| save_checkpoint(dir, o, rows_ref));
+                .and_then(|bytes| write("learning_curve.csv", bytes))
+                .and_then(|_| csv_of(evals_ref))
+                .and_then(|bytes| write("evaluation.csv", bytes))
+                .and_then(|_| save_checkpoint(dir, o, rows_ref, evals_ref));
             if let Err(e) = result {
                 *io_ref = Some(e.clone());
                 return Err(e.into());

@@ -22,6 +22,19 @@
 //! does by clamping the denominator; the mean then moves to the mean of the samples (a random step of size
 //! ≈ σ/√K). [`TiePolicy::Skip`] leaves the mean unchanged instead (for PI², that time step contributes no
 //! update), and leaves the covariance to its decay only. Costs tie when `max − min ≤ 1e-12 · max(|min|, |max|)`.
+//!
+//! ## Mirrored sampling
+//!
+//! With `mirrored = true`, exploration roll-outs come in pairs: roll-out `2j + 1` explores `θ − ε` for the
+//! `θ + ε` of roll-out `2j` (mirrored sampling, Brockhoff, Auger, Hansen, Arnold, Hohm, PPSN 2010). The
+//! expected update is unchanged, but for an even `K` the noise has a sample mean of exactly zero. That matters
+//! with a boolean cost. The update is the mean noise of the `n_s` successes (see above). With independent draws,
+//! that mean scatters with variance `σ²/n_s` however few roll-outs fail, so a mean that already succeeds nearly
+//! everywhere takes a random walk. With mirrored pairs, the successes' noise sum is minus the failures'.
+//! The step becomes `−(n_f/n_s)` times the failures' mean noise, i.e. a step away from what failed. Its
+//! variance is about `n_f/K` of the independent one: a tenth when 2 of 20 fail, and zero when none do.
+//! The covariance estimate uses the same outer products `ε εᵀ` and stays unbiased. With an odd `K` the last
+//! roll-out is unpaired.
 
 use serde::{Deserialize, Serialize};
 
@@ -75,7 +88,7 @@ pub enum CovarianceUpdate {
 }
 
 /// Every tunable of an update rule. Defaults: PI², `K = 20` roll-outs (the paper), `h = 10`, uniform weights on
-/// ties, no reuse, no control cost, constant covariance.
+/// ties, no reuse, no control cost, constant covariance, independent (not mirrored) draws.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct OptimizerConfig {
@@ -96,6 +109,10 @@ pub struct OptimizerConfig {
     pub control_cost: f64,
     /// Covariance after each update.
     pub covariance: CovarianceUpdate,
+    /// Mirrored sampling: exploration roll-out `2j + 1` uses `−ε` of roll-out `2j` (see the module
+    /// documentation). Off by default (independent draws, as in the paper).
+    #[serde(default)]
+    pub mirrored: bool,
 }
 
 impl Default for OptimizerConfig {
@@ -108,6 +125,7 @@ impl Default for OptimizerConfig {
             n_reuse: 0,
             control_cost: 0.0,
             covariance: CovarianceUpdate::Constant,
+            mirrored: false,
         }
     }
 }

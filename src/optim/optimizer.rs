@@ -192,9 +192,18 @@ impl Optimizer {
     /// Draws the next update's samples: `K` new `θ + ε_k` from the noise stream, then the re-executed reuses.
     pub fn sample(&mut self) -> Vec<Sample> {
         let sampler = self.covariance.sampler();
+        let mirrored = self.config.mirrored;
+        let mut previous: Vec<f64> = Vec::new();
         let mut out: Vec<Sample> = (0..self.config.n_rollouts)
             .map(|k| {
-                let e = sampler.sample(&mut self.rng);
+                let e = if mirrored && k % 2 == 1 {
+                    previous.iter().map(|e| -e).collect()
+                } else {
+                    sampler.sample(&mut self.rng)
+                };
+                if mirrored {
+                    previous.clone_from(&e);
+                }
                 Sample {
                     kind: RolloutKind::Exploration,
                     index: k,
