@@ -67,7 +67,10 @@ fn same_seed_same_curve_with_1_or_2_threads_and_after_resume() {
         assert_eq!(these.len(), 6);
         let rate = these.iter().filter(|r| r[4] == "true").count() as f64 / 6.0;
         let curve: f64 = curve_row.split(',').nth(2).unwrap().parse().unwrap();
-        assert!((rate - curve).abs() < 1e-9, "update {update}: {rate} vs {curve}");
+        assert!(
+            (rate - curve).abs() < 1e-9,
+            "update {update}: {rate} vs {curve}"
+        );
         // The same E positions in every update.
         for (a, b) in these.iter().zip(rows.iter().filter(|r| r[0] == "0")) {
             assert_eq!(a[1..4], b[1..4]);

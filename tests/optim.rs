@@ -646,7 +646,12 @@ fn mirrored_sampling_pairs_opposite_noise_and_keeps_the_covariance() {
         .map(|x| DVector::from_iterator(2, x.theta.iter().zip(&mean).map(|(t, m)| t - m)))
         .collect();
     for pair in eps.chunks(2) {
-        assert!((&pair[0] + &pair[1]).amax() < 1e-12, "{} vs {}", pair[0], pair[1]);
+        assert!(
+            (&pair[0] + &pair[1]).amax() < 1e-12,
+            "{} vs {}",
+            pair[0],
+            pair[1]
+        );
         assert!(pair[0].amax() > 0.0);
     }
     let sum: DVector<f64> = eps.iter().sum();
@@ -659,7 +664,9 @@ fn mirrored_sampling_pairs_opposite_noise_and_keeps_the_covariance() {
         n_rollouts: 3,
         ..config
     };
-    let s = Optimizer::new(odd, mean.to_vec(), cov, 11).unwrap().sample();
+    let s = Optimizer::new(odd, mean.to_vec(), cov, 11)
+        .unwrap()
+        .sample();
     assert_eq!(s.len(), 3);
     assert!((s[0].theta[0] - 1.0 + s[1].theta[0] - 1.0).abs() < 1e-12);
     assert!((s[2].theta[0] - 1.0 + s[1].theta[0] - 1.0).abs() > 1e-9);

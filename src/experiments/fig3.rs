@@ -10,7 +10,9 @@
 //! measured on its E evaluation positions, drawn once (the paper's protocol), so it also depends on how hard
 //! those 20 draws happen to be; `fresh.csv` (`alpha_deg,seed,policy,trials,success_rate,lift_success_rate`)
 //! therefore also evaluates the initial and the learned policy on `fresh_positions` new draws from the same
-//! distribution, an estimate of the success rate over the distribution itself.
+//! distribution, an estimate of the success rate over the distribution itself. `summary.md` also lists, per
+//! session, where the learned policy misses on its evaluation positions (from the session's `evaluation.csv`),
+//! in σ along and across the major axis.
 
 use std::path::Path;
 
@@ -20,7 +22,7 @@ use super::{
     ci, evaluate, obtain_session, plot_err, positions, read_csv, session_scene, task_for,
     write_csv, Ctx, ExperimentConfig, ExperimentError, Result, Scale, SessionResult,
 };
-use crate::grasp::session::LearnConfig;
+use crate::grasp::session::{EvaluationRow, LearnConfig};
 use crate::report::charts::{line_chart, Line, LinePanel};
 
 /// The files Fig. 3 writes.
@@ -308,6 +310,66 @@ pub(crate) fn run(ctx: &Ctx, config: &Config) -> Result<Vec<String>> {
         "Paper: initial success 0.75–0.85; 1.0 for all four α within 25 updates (500 roll-outs)."
             .into(),
     );
+    lines.extend(misses(&sessions)?);
+    Ok(lines)
+}
+
+/// Where each learned policy misses on its session's evaluation positions (from the session's
+/// `evaluation.csv`), in standard deviations along (u) and across (v) the distribution's major axis, beside
+/// the second-largest |u| of the 20 positions: the half-length a capture window along the major axis needs
+/// for 19 of 20.
+fn misses(sessions: &[AlphaSession]) -> Result<Vec<String>> {
+    let mut lines = vec![
+        String::new(),
+        "Misses of the learned policy on the session's evaluation positions (u, v: offset along / across \
+         the major axis in σ; 19 of 20 needs a capture window reaching the second-largest |u|):"
+            .to_string(),
+        String::new(),
+        "| α (°) | seed | final success | misses at (u, v) | second-largest \\|u\\| |".into(),
+        "|---|---|---|---|---|".into(),
+    ];
+    for s in sessions {
+        let path = s.session.dir.join("evaluation.csv");
+        if !path.exists() {
+            continue;
+        }
+        let rows: Vec<EvaluationRow> = read_csv(&path)?;
+        let last = rows.iter().map(|r| r.update).max().unwrap_or(0);
+        let c = &s.session.config;
+        let nominal = session_scene(c)?.object_nominal.translation.vector;
+        let (sin, cos) = c.alpha_deg.to_radians().sin_cos();
+        let uv = |r: &EvaluationRow| {
+            let (dx, dy) = (r.object_x - nominal.x, r.object_y - nominal.y);
+            (
+                (dx * cos + dy * sin) / (c.sigma_major_cm / 100.0),
+                (-dx * sin + dy * cos) / (c.sigma_minor_cm / 100.0),
+            )
+        };
+        let final_rows: Vec<&EvaluationRow> = rows.iter().filter(|r| r.update == last).collect();
+        let missed: Vec<String> = final_rows
+            .iter()
+            .filter(|r| !r.success)
+            .map(|r| {
+                let (u, v) = uv(r);
+                format!("({u:+.2}, {v:+.2})")
+            })
+            .collect();
+        let mut abs_u: Vec<f64> = final_rows.iter().map(|r| uv(r).0.abs()).collect();
+        abs_u.sort_by(f64::total_cmp);
+        let second = abs_u.iter().rev().nth(1).copied().unwrap_or(f64::NAN);
+        let success =
+            final_rows.iter().filter(|r| r.success).count() as f64 / final_rows.len().max(1) as f64;
+        lines.push(format!(
+            "| {} | {} | {success:.2} | {} | {second:.2} |",
+            s.alpha_deg,
+            s.seed,
+            if missed.is_empty() {
+                "none".to_string()
+            } else {
+                missed.join(" ")
+            }
+        ));
+    }
     Ok(lines)
 }
 
