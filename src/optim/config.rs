@@ -26,15 +26,15 @@
 //! ## Mirrored sampling
 //!
 //! With `mirrored = true`, exploration roll-outs come in pairs: roll-out `2j + 1` explores `θ − ε` for the
-//! `θ + ε` of roll-out `2j` (mirrored sampling, Brockhoff, Auger, Hansen, Arnold, Hohm, PPSN 2010). The
-//! expected update is unchanged, but for an even `K` the noise has a sample mean of exactly zero. That matters
-//! with a boolean cost. The update is the mean noise of the `n_s` successes (see above). With independent draws,
-//! that mean scatters with variance `σ²/n_s` however few roll-outs fail, so a mean that already succeeds nearly
-//! everywhere takes a random walk. With mirrored pairs, the successes' noise sum is minus the failures'.
-//! The step becomes `−(n_f/n_s)` times the failures' mean noise, i.e. a step away from what failed. Its
-//! variance is about `n_f/K` of the independent one: a tenth when 2 of 20 fail, and zero when none do.
-//! The covariance estimate uses the same outer products `ε εᵀ` and stays unbiased. With an odd `K` the last
-//! roll-out is unpaired.
+//! `θ + ε` of roll-out `2j` (D. Brockhoff, A. Auger, N. Hansen, D. Arnold, T. Hohm, *Mirrored sampling and
+//! sequential selection for evolution strategies*, PPSN XI, 2010). The expected update is unchanged, but for
+//! an even `K` the noise has a sample mean of exactly zero. That matters with a boolean cost. The update is
+//! the mean noise of the `n_s` successes (see above). With independent draws, that mean scatters with variance
+//! `σ²/n_s` however few roll-outs fail, so a mean that already succeeds nearly everywhere takes a random walk.
+//! With mirrored pairs, the successes' noise sum is minus the failures'. The step becomes `−(n_f/n_s)` times
+//! the failures' mean noise, i.e. a step away from what failed. Its variance is about `n_f/K` of the
+//! independent one: a tenth when 2 of 20 fail, and zero when none do. The covariance estimate uses the same
+//! outer products `ε εᵀ` and stays unbiased. With an odd `K` the last roll-out is unpaired.
 
 use serde::{Deserialize, Serialize};
 

@@ -189,7 +189,8 @@ impl Optimizer {
         &self.reused
     }
 
-    /// Draws the next update's samples: `K` new `θ + ε_k` from the noise stream, then the re-executed reuses.
+    /// Draws the next update's samples: `K` new `θ + ε_k` from the noise stream (with `mirrored`, `ε_{2j+1} =
+    /// −ε_{2j}`), then the re-executed reuses.
     pub fn sample(&mut self) -> Vec<Sample> {
         let sampler = self.covariance.sampler();
         let mirrored = self.config.mirrored;
@@ -199,11 +200,12 @@ impl Optimizer {
                 let e = if mirrored && k % 2 == 1 {
                     previous.iter().map(|e| -e).collect()
                 } else {
-                    sampler.sample(&mut self.rng)
+                    let e = sampler.sample(&mut self.rng);
+                    if mirrored {
+                        previous.clone_from(&e);
+                    }
+                    e
                 };
-                if mirrored {
-                    previous.clone_from(&e);
-                }
                 Sample {
                     kind: RolloutKind::Exploration,
                     index: k,
