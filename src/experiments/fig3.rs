@@ -345,20 +345,24 @@ fn misses(sessions: &[AlphaSession]) -> Result<Vec<String>> {
                 (-dx * sin + dy * cos) / (c.sigma_minor_cm / 100.0),
             )
         };
-        let final_rows: Vec<&EvaluationRow> = rows.iter().filter(|r| r.update == last).collect();
-        let missed: Vec<String> = final_rows
+        // (u, v, success) of the final evaluation, each position once.
+        let finals: Vec<(f64, f64, bool)> = rows
             .iter()
-            .filter(|r| !r.success)
+            .filter(|r| r.update == last)
             .map(|r| {
                 let (u, v) = uv(r);
-                format!("({u:+.2}, {v:+.2})")
+                (u, v, r.success)
             })
             .collect();
-        let mut abs_u: Vec<f64> = final_rows.iter().map(|r| uv(r).0.abs()).collect();
+        let missed: Vec<String> = finals
+            .iter()
+            .filter(|f| !f.2)
+            .map(|(u, v, _)| format!("({u:+.2}, {v:+.2})"))
+            .collect();
+        let mut abs_u: Vec<f64> = finals.iter().map(|f| f.0.abs()).collect();
         abs_u.sort_by(f64::total_cmp);
         let second = abs_u.iter().rev().nth(1).copied().unwrap_or(f64::NAN);
-        let success =
-            final_rows.iter().filter(|r| r.success).count() as f64 / final_rows.len().max(1) as f64;
+        let success = finals.iter().filter(|f| f.2).count() as f64 / finals.len().max(1) as f64;
         lines.push(format!(
             "| {} | {} | {success:.2} | {} | {second:.2} |",
             s.alpha_deg,
