@@ -196,11 +196,13 @@ fn scripted_grasp_lifts_the_cylinder() {
     let scene = scene();
     let mut data = scene.new_data().unwrap();
     let mut ik = ik_for(&scene, &data);
-    // The 3 mm reference: the hand closed at the planned pose on the object at its nominal pose.
+    // The 3 mm reference: the hand closed at the planned pose on the object at its nominal pose, in the
+    // script's (the learning task's) closing time.
+    let params = ScriptParams::default();
     let grasp = pi2grasp::grasp::with_measured_reference(
         &scene,
         &GraspDefinition::cylinder_power_grasp(),
-        0.8,
+        params.close_time,
     )
     .unwrap();
     let out = scripted_grasp(
@@ -208,7 +210,7 @@ fn scripted_grasp_lifts_the_cylinder() {
         &mut ik,
         &mut data,
         &grasp,
-        &ScriptParams::default(),
+        &params,
         [0.0, 0.0],
         |_| {},
     )

@@ -35,11 +35,13 @@ pub fn run(a: GraspArgs) -> Result<()> {
         Scene::load(&a.model).with_context(|| format!("loading scene {}", a.model.display()))?;
     let mut data = scene.new_data()?;
     let mut ik = scene.palm_ik()?;
-    // The 3 mm reference: the hand closed at the planned pose on the object at its nominal pose.
+    // The learning task's timing; the 3 mm reference: the hand closed at the planned pose on the object at
+    // its nominal pose, in the same closing time.
+    let params = ScriptParams::default();
     let grasp = pi2grasp::grasp::with_measured_reference(
         &scene,
         &GraspDefinition::cylinder_power_grasp(),
-        0.8,
+        params.close_time,
     )
     .map_err(anyhow::Error::msg)?;
     let out = scripted_grasp(
@@ -47,7 +49,7 @@ pub fn run(a: GraspArgs) -> Result<()> {
         &mut ik,
         &mut data,
         &grasp,
-        &ScriptParams::default(),
+        &params,
         [a.dx_cm / 100.0, a.dy_cm / 100.0],
         |_| {},
     )?;

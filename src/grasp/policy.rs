@@ -44,14 +44,17 @@ pub struct Timing {
 }
 
 impl Default for Timing {
-    /// T = 1.6 s: 0.8 s is enough for the 15 cm reach of the WAM with its libbarrett gains to track within a
-    /// few mm, and 0.8 s of closing lets the fingers (1.2 N·m servos) settle on the object. The reach starts
-    /// 15 cm behind and 3 cm above the grasp pose, so the hand arrives on a path that the object's position
-    /// spread along and across it can interfere with (the paper's situation). The lift (10 cm in 0.4 s, then
-    /// 0.2 s still) only decides the lift success reported beside the paper's criterion.
+    /// T = 3 s, the paper's timing: its fingers differ "around t = 2.0 s" while closing (Fig. 5), and closing
+    /// runs from T/2 to T, so 2 s < T < 4 s. With T = 3 s the minimum-jerk closing over 1.5 s peaks at
+    /// 1.875 × Δ / 1.5 s, under the real hand's 2.44 rad/s for every posture change of the task (the servo
+    /// caps it there anyway: [`crate::robot::FLEX_SPEED_LIMIT`]); the 15 cm reach in 1.5 s is well within
+    /// the WAM's speed. The reach starts 15 cm behind and 3 cm above the grasp pose, so the hand arrives on a
+    /// path that the object's position spread along and across it can interfere with (the paper's
+    /// situation). The lift (10 cm in 0.4 s, then 0.2 s still) only decides the lift success reported beside
+    /// the paper's criterion.
     fn default() -> Self {
         Timing {
-            duration: 1.6,
+            duration: 3.0,
             approach_distance: 0.15,
             approach_height: 0.03,
             plan_dt: 0.01,

@@ -5,6 +5,7 @@
 use nalgebra::{Isometry3, Translation3, Vector3};
 
 use super::definition::GraspDefinition;
+use super::policy::Timing;
 use crate::mujoco::Data;
 use crate::robot::{ArmController, ArmGains, HandPosture, Ik, IkError, WAM_DOF};
 use crate::scene::sim::{run_plan, JointPlan, SimFault};
@@ -29,17 +30,26 @@ pub struct ScriptParams {
     pub plan_dt: f64,
 }
 
-impl Default for ScriptParams {
-    fn default() -> Self {
+impl ScriptParams {
+    /// The learning task's timing (`timing`): reach in T/2 from the same approach distance, close in T/2,
+    /// the same lift; then a 2 s hold, which measures slip in the held grasp.
+    pub fn from_timing(timing: &Timing) -> Self {
         ScriptParams {
-            approach_distance: 0.12,
-            reach_time: 1.0,
-            close_time: 0.8,
-            lift_height: 0.10,
-            lift_time: 1.0,
+            approach_distance: timing.approach_distance,
+            reach_time: timing.duration / 2.0,
+            close_time: timing.duration / 2.0,
+            lift_height: timing.lift_height,
+            lift_time: timing.lift_time,
             hold_time: 2.0,
-            plan_dt: 0.01,
+            plan_dt: timing.plan_dt,
         }
+    }
+}
+
+impl Default for ScriptParams {
+    /// [`ScriptParams::from_timing`] of the task's default [`Timing`].
+    fn default() -> Self {
+        ScriptParams::from_timing(&Timing::default())
     }
 }
 

@@ -1,9 +1,29 @@
-//! Handles into the BarrettHand of a loaded model.
+//! Handles into the BarrettHand of a loaded model, and its servo: position targets whose rate is capped
+//! at the real hand's joint speeds.
+//!
+//! ## References
+//! - Barrett Technology, *BarrettHand BH8-Series User Manual* and BH8-280 specification sheet: each finger
+//!   closes its full 140° (2.44 rad) in about 1.0 s, the spread turns its full 180° in about 0.5 s.
 
 use crate::mujoco::{Data, JointInfo, Model, ObjType, Result};
 
 /// Number of actuated hand degrees of freedom: spread, F1, F2, F3 flexion.
 pub const HAND_DOF: usize = 4;
+
+/// The real BH8-280's fastest flexion: 140° (the inner joint's range, 2.4435 rad) in 1.0 s, open to
+/// closed (Barrett's BH8-280 specification; see the module doc). rad/s.
+pub const FLEX_SPEED_LIMIT: f64 = 2.4435;
+
+/// The real hand's fastest spread: 180° in 0.5 s (same source). rad/s.
+pub const SPREAD_SPEED_LIMIT: f64 = std::f64::consts::PI / 0.5;
+
+/// Speed limits per servo `[spread, f1, f2, f3]`, rad/s.
+pub const SPEED_LIMITS: [f64; HAND_DOF] = [
+    SPREAD_SPEED_LIMIT,
+    FLEX_SPEED_LIMIT,
+    FLEX_SPEED_LIMIT,
+    FLEX_SPEED_LIMIT,
+];
 
 /// A hand posture in actuator space: `[spread, f1, f2, f3]` (radians; flex = inner joint angle).
 pub type HandPosture = [f64; HAND_DOF];
@@ -59,8 +79,25 @@ impl Hand {
         })
     }
 
-    /// Commands the position servos (targets clamped to their ranges).
-    pub fn command(&self, data: &mut Data, target: &HandPosture) {
+    /// Commands the position servos one physics step of `dt` seconds: each servo's set-point moves towards
+    /// `target` (clamped to its range) by at most [`SPEED_LIMITS`] × `dt`, as the real hand's motor
+    /// controllers limit a move's velocity. So no plan, however fast, closes a finger faster than the
+    /// BarrettHand can; the previous set-point is the actuator's current `ctrl`, which
+    /// [`Hand::set_posture`] initialises.
+    #[inline]
+    pub fn command(&self, data: &mut Data, target: &HandPosture, dt: f64) {
+        let ctrl = data.ctrl_mut();
+        for i in 0..HAND_DOF {
+            let [lo, hi] = self.ranges[i];
+            let step = SPEED_LIMITS[i] * dt;
+            let previous = ctrl[self.servos[i]];
+            let wanted = target[i].clamp(lo, hi);
+            ctrl[self.servos[i]] = previous + (wanted - previous).clamp(-step, step);
+        }
+    }
+
+    /// Sets the servos' set-points at once (no rate limit), clamped to their ranges.
+    pub fn set_command(&self, data: &mut Data, target: &HandPosture) {
         let ctrl = data.ctrl_mut();
         for i in 0..HAND_DOF {
             let [lo, hi] = self.ranges[i];
@@ -74,8 +111,9 @@ impl Hand {
         std::array::from_fn(|i| qpos[self.joints[i].qpos_adr])
     }
 
-    /// Sets the hand's joints (and the coupled ones) to a posture, velocities zero. Distal joints follow
-    /// inner/3, F2's spread mirrors F1's, as the model's equality constraints require.
+    /// Sets the hand's joints (and the coupled ones) to a posture, velocities zero, and the servos'
+    /// set-points to it. Distal joints follow inner/3, F2's spread mirrors F1's, as the model's equality
+    /// constraints require.
     pub fn set_posture(&self, model: &Model, data: &mut Data, posture: &HandPosture) -> Result<()> {
         let set = |data: &mut Data, name: &str, v: f64| -> Result<()> {
             let j = model.joint(name)?;
@@ -89,6 +127,7 @@ impl Hand {
             set(data, &format!("bh_f{}_inner", f + 1), flex)?;
             set(data, &format!("bh_f{}_distal", f + 1), flex / 3.0)?;
         }
+        self.set_command(data, posture);
         Ok(())
     }
 }

@@ -19,6 +19,6 @@ mod ik;
 mod wam;
 
 pub use control::{ArmController, ArmGains};
-pub use hand::{Hand, HandPosture, HAND_DOF};
+pub use hand::{Hand, HandPosture, FLEX_SPEED_LIMIT, HAND_DOF, SPEED_LIMITS, SPREAD_SPEED_LIMIT};
 pub use ik::{Ik, IkError, IkOptions, IkSolution};
 pub use wam::{Wam, WAM_DOF};

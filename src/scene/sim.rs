@@ -125,7 +125,7 @@ pub fn run_plan(
         data.step1().map_err(|e| fault(data, e))?;
         let (q, qd, h) = plan.sample(data.time() - t0);
         arm.apply(&scene.wam, data, &q, &qd);
-        scene.hand.command(data, &h);
+        scene.hand.command(data, &h, dt);
         data.step2().map_err(|e| fault(data, e))?;
         each_step(data);
         if k % CHECK_EVERY == 0 {
