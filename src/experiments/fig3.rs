@@ -49,6 +49,11 @@ pub struct Config {
     pub fresh_positions: usize,
     /// `fresh_positions` under `--quick`.
     pub quick_fresh_positions: usize,
+    /// Session settings that differ from the task's defaults (a partial learn configuration: the keys of
+    /// `pi2grasp learn --config`), e.g. the paper-literal preset of `fig3_literal.toml`. α, σ, the scale
+    /// and the seed are this experiment's.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub learn: Option<LearnConfig>,
 }
 
 impl ExperimentConfig for Config {
@@ -75,6 +80,9 @@ impl ExperimentConfig for Config {
                 return Err(format!("{name} = {n}: expected an integer in 1..=100000"));
             }
         }
+        if let Some(learn) = &self.learn {
+            learn.check().map_err(|e| format!("[learn]: {e}"))?;
+        }
         super::check_scales(&self.scale, &self.quick)
     }
 
@@ -98,13 +106,15 @@ impl Config {
         }
     }
 
-    /// The session configuration for `alpha_deg` and `seed` (everything else the paper's defaults).
+    /// The session configuration for `alpha_deg` and `seed` (everything else the task's defaults, or the
+    /// `[learn]` table's).
     pub fn learn_config(&self, alpha_deg: f64, seed: u64) -> LearnConfig {
+        let base = self.learn.clone().unwrap_or_default();
         LearnConfig {
             alpha_deg,
             sigma_major_cm: self.sigma_major_cm,
             sigma_minor_cm: self.sigma_minor_cm,
-            ..self.scale.learn_config(seed)
+            ..self.scale.learn_config_from(base, seed)
         }
     }
 

@@ -9,6 +9,11 @@
 //! position). Cells whose roll-outs fault (IK out of reach, simulation) count those as failures and are
 //! outlined in red.
 //!
+//! The grid rule: cells 0.1 m apart (the paper's spacing) on the lattice through the trained position, which
+//! is one of them, and every cell inside the arm's workspace — the initial policy, shifted there, has an IK
+//! solution along its whole plan (reach, close, settle, lift). The paper leaves out positions outside the
+//! workspace; here a grid with such a cell is refused before anything runs, naming the cells.
+//!
 //! Writes `cells.csv` and `fig6.png`.
 
 use std::path::Path;
@@ -155,9 +160,53 @@ pub struct CellRow {
     pub good_rate: f64,
 }
 
+/// The cells (offsets) where `policy`, shifted there, has no IK solution along its plan.
+pub fn unreachable_cells(
+    scene: &crate::scene::Scene,
+    policy: &GraspPolicy,
+    cells: &[(f64, f64)],
+) -> Result<Vec<(f64, f64)>> {
+    let mut ik = scene
+        .palm_ik()
+        .map_err(|e| ExperimentError::Setup(e.to_string()))?;
+    let dist = crate::grasp::RotatedGaussian::new(0.0, 0.0, 0.0)
+        .map_err(|e| ExperimentError::Setup(e.to_string()))?;
+    let mut out = Vec::new();
+    for &(cx, cy) in cells {
+        let task = task_for(scene, &shifted(policy, cx, cy)?, dist, Vec::new())?;
+        if task.plan(&mut ik, &task.policy().params()).is_err() {
+            out.push((cx, cy));
+        }
+    }
+    Ok(out)
+}
+
 pub(crate) fn run(ctx: &Ctx, config: &Config, learning: &fig3::Config) -> Result<Vec<String>> {
     let n_seeds = ctx.opts.seeds.len();
     let cells = config.cells();
+    {
+        // The grid rule (module docs): every cell reachable by the initial policy (seed-independent).
+        let c = learning.learn_config(config.alpha_deg, 1);
+        let scene = session_scene(&c)?;
+        let initial = crate::grasp::session::initial_policy(&c, &scene)
+            .map_err(|e| ExperimentError::Setup(format!("the initial policy: {e}")))?;
+        let bad = unreachable_cells(&scene, &initial, &cells)?;
+        if !bad.is_empty() {
+            let list: Vec<String> = bad
+                .iter()
+                .map(|(x, y)| format!("({x:+.2}, {y:+.2}) m"))
+                .collect();
+            return Err(ExperimentError::Config {
+                path: ctx.opts.experiments_dir.join("fig6.toml"),
+                message: format!(
+                    "{} of {} cells lie outside the arm's workspace (the initial policy shifted there has no IK solution): {}; place the grid inside it",
+                    bad.len(),
+                    cells.len(),
+                    list.join(", ")
+                ),
+            });
+        }
+    }
     ctx.progress.set_total(
         learning.scale.rollouts_per_session() * n_seeds as u64
             + (2 * cells.len() * config.grid.trials * n_seeds) as u64,

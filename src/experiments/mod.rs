@@ -16,6 +16,7 @@
 //! | [`fig6`] | Fig. 6 | generalisation to new object positions by changing the DMP goal |
 //! | [`table1`] | Table I | training and testing with circular σ ∈ {0.5, 1, 5} cm |
 //! | [`fig7`] | Fig. 7 | planner grasps of the H- and T-shapes, learned at α = 45° |
+//! | `fig3_literal` | Fig. 3 | Fig. 3's protocol with the paper's literal parameterisation (the [`fig3`] module, `fig3_literal.toml`'s `[learn]` preset) |
 //!
 //! Fig. 4, Fig. 5, the finger swap and Fig. 6 analyse the policies of Fig. 3's sessions: they read them from
 //! `<out>/fig3/sessions/` (or from another of these four's `sessions/`) when a session there was run with the
@@ -46,13 +47,14 @@ use crate::optim::StopReason;
 use crate::report::write_atomic;
 
 /// The experiments, in the order `all` runs them (later ones reuse Fig. 3's sessions).
-pub const NAMES: [&str; 7] = [
+pub const NAMES: [&str; 8] = [
     "fig3",
     "fig4",
     "fig5",
     "finger_swap",
     "fig6",
     "table1",
+    "fig3_literal",
     "fig7",
 ];
 
@@ -198,7 +200,7 @@ pub fn prepare(names: &[String], opts: &RunOptions) -> Result<Vec<Prepared>> {
     let mut out = Vec::new();
     for name in chosen {
         let plan = match name {
-            "fig3" => Plan::Fig3(load_config(opts, name)?),
+            "fig3" | "fig3_literal" => Plan::Fig3(load_config(opts, name)?),
             "fig4" => Plan::Fig4(load_config(opts, name)?, learning()?),
             "fig5" => Plan::Fig5(load_config(opts, name)?, learning()?),
             "finger_swap" => Plan::FingerSwap(load_config(opts, name)?, learning()?),
@@ -243,7 +245,7 @@ impl Prepared {
         };
         let mut lines = match &self.plan {
             Plan::Fig3(c) => {
-                write_resolved(&ctx, "fig3", c, None)?;
+                write_resolved(&ctx, self.name, c, None)?;
                 fig3::run(&ctx, c)?
             }
             Plan::Fig4(c, l) => {
@@ -295,7 +297,7 @@ impl Prepared {
 /// Redraws the figures of experiment `name` from the CSVs in its folder `dir`.
 pub fn plot(name: &str, dir: &Path) -> Result<()> {
     match name {
-        "fig3" => fig3::plot(dir),
+        "fig3" | "fig3_literal" => fig3::plot(dir),
         "fig4" => fig4::plot(dir),
         "fig5" => fig5::plot(dir),
         "finger_swap" => finger_swap::plot(dir),
@@ -312,7 +314,7 @@ pub fn plot(name: &str, dir: &Path) -> Result<()> {
 /// `sessions/`).
 pub fn files_of(name: &str) -> &'static [&'static str] {
     match name {
-        "fig3" => fig3::FILES,
+        "fig3" | "fig3_literal" => fig3::FILES,
         "fig4" => fig4::FILES,
         "fig5" => fig5::FILES,
         "finger_swap" => finger_swap::FILES,
@@ -369,12 +371,17 @@ pub struct Scale {
 impl Scale {
     /// The paper-default session at this scale with `seed` (callers set the rest).
     pub fn learn_config(&self, seed: u64) -> LearnConfig {
+        self.learn_config_from(LearnConfig::default(), seed)
+    }
+
+    /// `base` at this scale with `seed`.
+    pub fn learn_config_from(&self, base: LearnConfig, seed: u64) -> LearnConfig {
         LearnConfig {
             updates: self.updates,
             rollouts: self.rollouts,
             eval_positions: self.eval_positions,
             seed,
-            ..LearnConfig::default()
+            ..base
         }
     }
 }

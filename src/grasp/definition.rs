@@ -77,7 +77,13 @@ impl GraspDefinition {
     /// horizontally along the world x axis, the palm x axis pointing down, so that F1 closes above the centre
     /// and F2 below it while F3 opposes them — the grasp GraspIt! gave the paper (Sec. V-A).
     ///
-    /// The palm stops 5 mm short of the surface; closing pulls the cylinder onto the palm.
+    /// The palm stops 5 mm short of the surface; closing pulls the cylinder onto the palm. The preshape holds
+    /// the fingers 0.3 rad (17°) closed, as a GraspIt! preshape is partly closed: off the joint limit, so
+    /// that learning can open the hand as well as close it (the paper's Fig. 5 opens it 31 % wider). Measured
+    /// at T = 3 s, initial policy, 100 positions per α ∈ {0, 45, 90, 135}°: flex 0 / 0.3 / 0.5 / 0.7 rad
+    /// succeed 0.64/0.70/0.91/0.83, 0.64/0.72/0.93/0.82, 0.64/0.72/0.88/0.83, 0.64/0.70/0.81/0.79; the
+    /// planner's own preshape for this grasp (each finger 1 cm clear of the cylinder, flex 1.07 rad)
+    /// 0.65/0.51/0.35/0.46, since fingers that close that early catch little across the approach.
     pub fn cylinder_power_grasp() -> GraspDefinition {
         const RADIUS: f64 = 0.035;
         const GAP: f64 = 0.005;
@@ -93,7 +99,7 @@ impl GraspDefinition {
             object: "cylinder".into(),
             rank: 0,
             palm_in_object: Pose::from_isometry(&palm),
-            preshape: [0.0, 0.0, 0.0, 0.0],
+            preshape: [0.0, 0.3, 0.3, 0.3],
             grasp: [0.0, 2.4, 2.4, 2.4],
             object_in_palm: [0.0, 0.0, RADIUS + 0.001],
             epsilon: 0.0,
