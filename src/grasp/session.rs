@@ -84,10 +84,14 @@ impl Default for LearnConfig {
     /// (results/README.md): PI² also varies the palm's goal x, y — the table plane, since the object's height
     /// is known (Sec. IV; Fig. 6 moves the same two goal entries) — so that the pose in which the hand closes
     /// can move by centimetres (with the phase-gated forcing term, θ noise moves it 3–4 mm), explored at a
-    /// mean shift of 2.8 cm (`noise.goal`, see [`NoiseTargets::default`]); and the exploration covariance
+    /// mean shift of 2.8 cm (`noise.goal`, see [`NoiseTargets::default`]), as the authors' own follow-ups
+    /// on this task learn goals beside shapes (Stulp, Theodorou, Kalakrishnan, Pastor, Righetti, Schaal,
+    /// *Learning motion primitive goals for robust manipulation*, IROS 2011; Stulp, Theodorou, Schaal,
+    /// *Reinforcement learning with sequences of motion primitives for robust manipulation*, IEEE T-RO
+    /// 28(6), 2012); and the exploration covariance
     /// adapts (PI²-CMA, Stulp & Sigaud 2012: diagonal, rate 0.5, never below half the
-    /// calibrated variances). `parameters = "shape"` with `[optimizer.covariance] kind = "constant"` is the
-    /// paper's literal set-up.
+    /// calibrated variances). The paper's literal set-up (θ only, constant covariance, the spring of the
+    /// PI² release the paper links) is the `[learn]` table of `experiments/fig3_literal.toml`.
     fn default() -> Self {
         LearnConfig {
             model: models_dir().join("scene_cylinder.xml"),
