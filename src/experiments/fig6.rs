@@ -10,9 +10,10 @@
 //! outlined in red.
 //!
 //! The grid rule: cells 0.1 m apart (the paper's spacing) on the lattice through the trained position, which
-//! is one of them, and every cell inside the arm's workspace — the initial policy, shifted there, has an IK
-//! solution along its whole plan (reach, close, settle, lift). The paper leaves out positions outside the
-//! workspace; here a grid with such a cell is refused before anything runs, naming the cells.
+//! is one of them, and every cell inside the arm's workspace for every policy evaluated — the initial and
+//! each learned policy, shifted there, has an IK solution along its whole plan (reach, close, settle, lift).
+//! The paper leaves out positions outside the workspace; here a grid with such a cell is refused before any
+//! cell is evaluated (for the initial policy before anything is learned), naming the cells.
 //!
 //! Writes `cells.csv` and `fig6.png`.
 
@@ -181,37 +182,55 @@ pub fn unreachable_cells(
     Ok(out)
 }
 
+/// Refuses the grid if `policy` (named `what`) cannot reach every cell (the grid rule of the module docs).
+fn check_reachable(
+    ctx: &Ctx,
+    scene: &crate::scene::Scene,
+    policy: &GraspPolicy,
+    what: &str,
+    cells: &[(f64, f64)],
+) -> Result<()> {
+    let bad = unreachable_cells(scene, policy, cells)?;
+    if bad.is_empty() {
+        return Ok(());
+    }
+    let list: Vec<String> = bad
+        .iter()
+        .map(|(x, y)| format!("({x:+.2}, {y:+.2}) m"))
+        .collect();
+    Err(ExperimentError::Config {
+        path: ctx.opts.experiments_dir.join("fig6.toml"),
+        message: format!(
+            "{} of {} cells lie outside the arm's workspace for the {what} (shifted there it has no IK solution): {}; place the grid inside it",
+            bad.len(),
+            cells.len(),
+            list.join(", ")
+        ),
+    })
+}
+
 pub(crate) fn run(ctx: &Ctx, config: &Config, learning: &fig3::Config) -> Result<Vec<String>> {
     let n_seeds = ctx.opts.seeds.len();
     let cells = config.cells();
-    {
-        // The grid rule (module docs): every cell reachable by the initial policy (seed-independent).
-        let c = learning.learn_config(config.alpha_deg, 1);
-        let scene = session_scene(&c)?;
-        let initial = crate::grasp::session::initial_policy(&c, &scene)
-            .map_err(|e| ExperimentError::Setup(format!("the initial policy: {e}")))?;
-        let bad = unreachable_cells(&scene, &initial, &cells)?;
-        if !bad.is_empty() {
-            let list: Vec<String> = bad
-                .iter()
-                .map(|(x, y)| format!("({x:+.2}, {y:+.2}) m"))
-                .collect();
-            return Err(ExperimentError::Config {
-                path: ctx.opts.experiments_dir.join("fig6.toml"),
-                message: format!(
-                    "{} of {} cells lie outside the arm's workspace (the initial policy shifted there has no IK solution): {}; place the grid inside it",
-                    bad.len(),
-                    cells.len(),
-                    list.join(", ")
-                ),
-            });
-        }
-    }
     ctx.progress.set_total(
         learning.scale.rollouts_per_session() * n_seeds as u64
             + (2 * cells.len() * config.grid.trials * n_seeds) as u64,
     );
+    {
+        // The grid rule (module docs), for the initial policy before anything is learned.
+        let c = learning.learn_config(config.alpha_deg, 1);
+        let scene = session_scene(&c)?;
+        let initial = crate::grasp::session::initial_policy(&c, &scene)
+            .map_err(|e| ExperimentError::Setup(format!("the initial policy: {e}")))?;
+        check_reachable(ctx, &scene, &initial, "initial policy", &cells)?;
+    }
     let sessions = fig3::sessions(ctx, learning, Some(config.alpha_deg))?;
+    for s in &sessions {
+        // ... and for every learned policy, before any cell is evaluated.
+        let scene = session_scene(&s.session.config)?;
+        let what = format!("learned policy of seed {}", s.seed);
+        check_reachable(ctx, &scene, &s.session.learned, &what, &cells)?;
+    }
     let mut rows = Vec::new();
     for s in &sessions {
         let c = &s.session.config;
