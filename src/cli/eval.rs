@@ -10,7 +10,8 @@ use rayon::prelude::*;
 use serde::Serialize;
 
 use pi2grasp::grasp::{GraspPolicy, GraspTask, PositionDistribution, RotatedGaussian};
-use pi2grasp::report::write_atomic;
+use pi2grasp::report::lock::OutputLock;
+use pi2grasp::report::{read_text_limited, write_atomic, TEXT_LIMIT};
 use pi2grasp::scene::{models_dir, Scene};
 
 /// Options of `pi2grasp eval`.
@@ -40,6 +41,43 @@ pub struct EvalArgs {
     /// Output folder for eval.csv.
     #[arg(long, default_value = "results/eval")]
     pub out: PathBuf,
+    /// Replace an existing eval.csv, or write into a folder that holds other files.
+    #[arg(long)]
+    pub force: bool,
+}
+
+/// The folder rule of `learn`, for eval.csv: an existing eval.csv or other files are refused without
+/// `--force`; with it, the old eval.csv is removed before anything runs.
+fn check_out(out: &std::path::Path, force: bool) -> Result<()> {
+    let entries = std::fs::read_dir(out).with_context(|| format!("reading {}", out.display()))?;
+    let foreign: Vec<String> = entries
+        .filter_map(|e| e.ok())
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .filter(|n| n != "eval.csv" && !n.starts_with('.'))
+        .collect();
+    if !foreign.is_empty() && !force {
+        let mut shown: Vec<String> = foreign.iter().take(5).cloned().collect();
+        if foreign.len() > 5 {
+            shown.push(format!("and {} more", foreign.len() - 5));
+        }
+        bail!(
+            "output folder {} holds files that are not eval's ({}); choose another --out or pass --force",
+            out.display(),
+            shown.join(", ")
+        );
+    }
+    let old = out.join("eval.csv");
+    if old.exists() {
+        if !force {
+            bail!(
+                "{} exists; choose another --out or pass --force to replace it",
+                old.display()
+            );
+        }
+        std::fs::remove_file(&old)
+            .with_context(|| format!("removing the old {} (--force)", old.display()))?;
+    }
+    Ok(())
 }
 
 #[derive(Serialize)]
@@ -75,12 +113,18 @@ pub fn run(a: EvalArgs) -> Result<()> {
             a.alpha_deg
         );
     }
-    let text = std::fs::read_to_string(&a.policy)
-        .with_context(|| format!("reading policy {}", a.policy.display()))?;
+    if a.out.exists() && !a.out.is_dir() {
+        bail!("--out {}: exists and is not a folder", a.out.display());
+    }
+    let text = read_text_limited(&a.policy, TEXT_LIMIT).context("reading the policy")?;
     let policy = GraspPolicy::from_json(&text)
         .map_err(|e| anyhow::anyhow!("policy {}: {e}", a.policy.display()))?;
     let scene =
         Scene::load(&a.model).with_context(|| format!("loading scene {}", a.model.display()))?;
+    // Locked for the whole run, checked before any trial runs.
+    let lock = OutputLock::acquire(&a.out, 0)?;
+    super::note_swept(&lock);
+    check_out(&a.out, a.force)?;
     let dist = RotatedGaussian::new(
         a.sigma_major_cm / 100.0,
         a.sigma_minor_cm / 100.0,
@@ -105,9 +149,12 @@ pub fn run(a: EvalArgs) -> Result<()> {
             fault: o.fault.clone().unwrap_or_default(),
         })?;
     }
-    std::fs::create_dir_all(&a.out).with_context(|| format!("creating {}", a.out.display()))?;
     let path = a.out.join("eval.csv");
-    write_atomic(&path, &w.into_inner()?).with_context(|| format!("writing {}", path.display()))?;
+    let bytes = w
+        .into_inner()
+        .with_context(|| format!("writing {}", path.display()))?;
+    write_atomic(&path, &bytes)?;
+    drop(lock);
     let n = outcomes.len() as f64;
     let s = outcomes.iter().filter(|o| o.success).count() as f64 / n;
     let l = outcomes.iter().filter(|o| o.lift).count() as f64 / n;

@@ -8,8 +8,9 @@ use anyhow::{bail, Context, Result};
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 
-use pi2grasp::grasp::session::{check_output_dir, run_session, LearnConfig};
+use pi2grasp::grasp::session::{check_output_dir, remove_session_files, run_session, LearnConfig};
 use pi2grasp::optim::StopReason;
+use pi2grasp::report::lock::OutputLock;
 
 /// Options of `pi2grasp learn`; each overrides the config file, which overrides the paper's defaults.
 #[derive(Debug, Args)]
@@ -59,7 +60,8 @@ pub struct LearnArgs {
     /// Continue the session in this folder from its last checkpoint.
     #[arg(long, conflicts_with_all = ["config", "model", "object", "grasp", "grasp_rank", "alpha_deg", "sigma_major_cm", "sigma_minor_cm", "updates", "rollouts", "eval_positions", "seed", "out"])]
     pub resume: Option<PathBuf>,
-    /// Start over in an output folder that already holds a session or other files.
+    /// Start over in an output folder that already holds a session or other files: the old session's files
+    /// are removed before the new run writes anything (other files are left alone).
     #[arg(long)]
     pub force: bool,
 }
@@ -101,11 +103,20 @@ fn resolve(a: &LearnArgs) -> Result<LearnConfig> {
 /// Runs it.
 pub fn run(a: LearnArgs) -> Result<()> {
     let threads = super::worker_threads(a.threads)?;
-    let (config, dir, resume) = match &a.resume {
+    // The folder is locked for the whole run (a second writer is refused at once), before its contents are
+    // checked, so that two runs cannot both pass the checks.
+    let (config, dir, resume, _lock) = match &a.resume {
         Some(dir) => {
+            if !dir.is_dir() {
+                bail!("--resume {}: no such session folder", dir.display());
+            }
+            let lock = OutputLock::acquire(dir, 0)?;
+            super::note_swept(&lock);
             let path = dir.join("config.resolved.toml");
             let c = LearnConfig::from_toml_file(&path).map_err(anyhow::Error::msg)?;
-            (c, dir.clone(), true)
+            c.check()
+                .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
+            (c, dir.clone(), true, lock)
         }
         None => {
             let c = resolve(&a)?;
@@ -113,8 +124,18 @@ pub fn run(a: LearnArgs) -> Result<()> {
                 .out
                 .clone()
                 .unwrap_or_else(|| PathBuf::from("results/learn"));
+            if dir.exists() && !dir.is_dir() {
+                bail!("--out {}: exists and is not a folder", dir.display());
+            }
+            let lock = OutputLock::acquire(&dir, 0)?;
+            super::note_swept(&lock);
             check_output_dir(&dir, a.force).map_err(anyhow::Error::msg)?;
-            (c, dir, false)
+            if a.force {
+                for p in remove_session_files(&dir).map_err(anyhow::Error::msg)? {
+                    eprintln!("--force: removed the old session's {}", p.display());
+                }
+            }
+            (c, dir, false, lock)
         }
     };
     eprintln!(

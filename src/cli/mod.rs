@@ -23,6 +23,16 @@ fn worker_threads(requested: Option<usize>) -> Result<usize> {
     }
 }
 
+/// Notes on stderr the leftover temporary files removed when an output folder was locked.
+fn note_swept(lock: &pi2grasp::report::lock::OutputLock) {
+    for p in lock.swept() {
+        eprintln!(
+            "note: removed {}, a temporary file left by an interrupted run",
+            p.display()
+        );
+    }
+}
+
 /// Learning to grasp under uncertainty: a simulated Barrett WAM + BarrettHand learns, with PI², reach-and-grasp
 /// motions that succeed although the object's position is uncertain (Stulp et al., ICRA 2011).
 #[derive(Debug, Parser)]

@@ -10,6 +10,7 @@ use clap::{Args, ValueEnum};
 
 use pi2grasp::planner::figure::draw_grasps;
 use pi2grasp::planner::{load_object_scene, plan_grasps, save_grasps, PlannerConfig, RankBy};
+use pi2grasp::report::lock::OutputLock;
 use pi2grasp::report::write_atomic;
 
 /// The quality that orders the grasps.
@@ -51,6 +52,24 @@ pub struct PlanArgs {
     pub fine: bool,
 }
 
+/// Removes the files an earlier `plan` wrote in `out` (grasps.*, grasp_<rank>.json).
+fn remove_plan_files(out: &std::path::Path) -> Result<()> {
+    let entries = std::fs::read_dir(out).with_context(|| format!("reading {}", out.display()))?;
+    for e in entries.filter_map(|e| e.ok()) {
+        let name = e.file_name().to_string_lossy().into_owned();
+        let ours = ["grasps.csv", "grasps.json", "grasps.png"].contains(&name.as_str())
+            || name
+                .strip_prefix("grasp_")
+                .and_then(|r| r.strip_suffix(".json"))
+                .is_some_and(|r| !r.is_empty() && r.bytes().all(|b| b.is_ascii_digit()));
+        if ours && e.path().is_file() {
+            std::fs::remove_file(e.path())
+                .with_context(|| format!("removing the old {}", e.path().display()))?;
+        }
+    }
+    Ok(())
+}
+
 /// Runs the planner and writes its files.
 pub fn run(a: PlanArgs) -> Result<()> {
     let config = PlannerConfig {
@@ -69,23 +88,40 @@ pub fn run(a: PlanArgs) -> Result<()> {
         }
     };
     config.check()?;
+    if !(1..=1000).contains(&a.top) {
+        anyhow::bail!("--top = {}: expected an integer in 1..=1000", a.top);
+    }
+    if std::path::Path::new(&a.object).is_file() {
+        pi2grasp::report::check_file_size(
+            std::path::Path::new(&a.object),
+            pi2grasp::report::MODEL_LIMIT,
+        )
+        .context("--object")?;
+    }
     let t0 = Instant::now();
     let object = load_object_scene(&a.object)?;
-    let planned = plan_grasps(&object, &config)?;
-    let seconds = t0.elapsed().as_secs_f64();
     let out = a
         .out
         .clone()
         .unwrap_or_else(|| PathBuf::from("results/plan").join(&object.name));
-    std::fs::create_dir_all(&out).with_context(|| format!("creating {}", out.display()))?;
+    if out.exists() && !out.is_dir() {
+        anyhow::bail!("--out {}: exists and is not a folder", out.display());
+    }
+    // Locked for the whole run: a second planner into the same folder is refused before it plans.
+    let _lock = OutputLock::acquire(&out, 0)?;
+    super::note_swept(&_lock);
+    let planned = plan_grasps(&object, &config)?;
+    let seconds = t0.elapsed().as_secs_f64();
+    // The old run's files go first, so that fewer grasps than before leave no stale grasp_<rank>.json.
+    remove_plan_files(&out)?;
 
     let defs: Vec<_> = planned.iter().map(|p| p.definition.clone()).collect();
     save_grasps(&out.join("grasps.json"), &defs)?;
     for d in &defs {
         let path = out.join(format!("grasp_{}.json", d.rank));
-        let text = serde_json::to_string_pretty(d)?;
-        write_atomic(&path, text.as_bytes())
+        let text = serde_json::to_string_pretty(d)
             .with_context(|| format!("writing {}", path.display()))?;
+        write_atomic(&path, text.as_bytes())?;
     }
 
     let mut w = csv::Writer::from_writer(Vec::new());
@@ -152,8 +188,10 @@ pub fn run(a: PlanArgs) -> Result<()> {
         w.write_record(&row)?;
     }
     let csv_path = out.join("grasps.csv");
-    write_atomic(&csv_path, &w.into_inner()?)
+    let bytes = w
+        .into_inner()
         .with_context(|| format!("writing {}", csv_path.display()))?;
+    write_atomic(&csv_path, &bytes)?;
 
     let png = out.join("grasps.png");
     let title = format!(

@@ -1,11 +1,17 @@
 //! `pi2grasp plot DIR`: redraws every figure from the CSVs of the experiment folders under DIR.
+//!
+//! Every CSV of every experiment folder found is checked first (columns, values: see
+//! `pi2grasp::experiments::inputs`); if anything is wrong, nothing is drawn and every existing PNG stays as
+//! it was. Each folder is locked while it is checked and redrawn.
 
 use std::path::PathBuf;
 
 use anyhow::{bail, Context, Result};
 use clap::Args;
 
+use pi2grasp::experiments::inputs::check_inputs;
 use pi2grasp::experiments::{plot, NAMES};
+use pi2grasp::report::lock::OutputLock;
 
 /// Options of `pi2grasp plot`.
 #[derive(Debug, Args)]
@@ -38,9 +44,20 @@ pub fn run(a: PlotArgs) -> Result<()> {
             NAMES.join(", ")
         );
     }
-    for (name, dir) in targets {
-        plot(name, &dir).with_context(|| format!("redrawing {name} in {}", dir.display()))?;
+    let mut locks = Vec::new();
+    for (_, dir) in &targets {
+        let lock = OutputLock::acquire(dir, 2)?;
+        super::note_swept(&lock);
+        locks.push(lock);
+    }
+    for (name, dir) in &targets {
+        check_inputs(name, dir)
+            .with_context(|| format!("{name} in {}: nothing was redrawn", dir.display()))?;
+    }
+    for (name, dir) in &targets {
+        plot(name, dir).with_context(|| format!("redrawing {name} in {}", dir.display()))?;
         println!("redrew {}", dir.display());
     }
+    drop(locks);
     Ok(())
 }

@@ -8,7 +8,8 @@ use anyhow::{bail, Context, Result};
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 
-use pi2grasp::experiments::{experiments_dir, prepare, Progress, RunOptions};
+use pi2grasp::experiments::{experiments_dir, prepare, Progress, RunOptions, NAMES};
+use pi2grasp::report::lock::OutputLock;
 
 /// Options of `pi2grasp reproduce`.
 #[derive(Debug, Args)]
@@ -71,6 +72,21 @@ pub fn run(a: ReproduceArgs) -> Result<()> {
         force: a.force,
         stop: stop.clone(),
     };
+    if a.out.exists() && !a.out.is_dir() {
+        bail!("--out {}: exists and is not a folder", a.out.display());
+    }
+    // Every experiment folder this run writes is locked for the whole run, before it is checked (a second
+    // writer is refused at once; unknown names are refused by `prepare`, and folders created only for the
+    // lock are removed again when it fails).
+    let mut locks = Vec::new();
+    for name in NAMES
+        .iter()
+        .filter(|n| a.names.iter().any(|x| x == "all" || x == *n))
+    {
+        let lock = OutputLock::acquire(&a.out.join(name), 3)?;
+        super::note_swept(&lock);
+        locks.push(lock);
+    }
     // Everything is checked before anything runs: names, experiment files, output folders.
     let plan = prepare(&a.names, &opts)?;
     {
@@ -111,5 +127,6 @@ pub fn run(a: ReproduceArgs) -> Result<()> {
             p.dir.display()
         );
     }
+    drop(locks);
     Ok(())
 }

@@ -31,6 +31,7 @@ pub mod fig5;
 pub mod fig6;
 pub mod fig7;
 pub mod finger_swap;
+pub mod inputs;
 pub mod table1;
 
 use std::path::{Path, PathBuf};
@@ -113,6 +114,9 @@ pub enum ExperimentError {
     /// Something else an experiment needs failed (scene, policy, roll-out set-up).
     #[error("{0}")]
     Setup(String),
+    /// A CSV file a figure is drawn from does not hold what it should.
+    #[error("{0}")]
+    Input(crate::report::validate::CsvProblem),
     /// Stopped by Ctrl-C before the experiment finished.
     #[error("interrupted before the experiment finished (its summary.md is not written)")]
     Interrupted,
@@ -423,9 +427,11 @@ impl Scale {
 
 fn load_config<T: ExperimentConfig>(opts: &RunOptions, name: &str) -> Result<T> {
     let path = opts.experiments_dir.join(format!("{name}.toml"));
-    let text = std::fs::read_to_string(&path).map_err(|e| ExperimentError::Config {
-        path: path.clone(),
-        message: format!("cannot read it: {e}"),
+    let text = crate::report::read_text_limited(&path, crate::report::TEXT_LIMIT).map_err(|e| {
+        ExperimentError::Config {
+            path: path.clone(),
+            message: e.to_string(),
+        }
     })?;
     let c: T = toml::from_str(&text).map_err(|e| ExperimentError::Config {
         path: path.clone(),
@@ -471,7 +477,7 @@ fn write_resolved<T: Serialize>(
 }
 
 fn is_temporary(name: &str) -> bool {
-    name.starts_with('.') || name.ends_with(".tmp.png")
+    name.starts_with('.') || crate::report::is_temporary(name)
 }
 
 /// Refuses `dir` if it holds anything but `files`, the common files and session folders (unless `force`).
@@ -591,7 +597,8 @@ pub struct SessionResult {
 }
 
 fn read_policy(path: &Path) -> Result<GraspPolicy> {
-    let text = std::fs::read_to_string(path).map_err(|e| io(path, format!("cannot read: {e}")))?;
+    let text = crate::report::read_text_limited(path, crate::report::TEXT_LIMIT)
+        .map_err(|e| ExperimentError::Setup(e.to_string()))?;
     GraspPolicy::from_json(&text).map_err(|message| ExperimentError::BadResult {
         path: path.to_path_buf(),
         message,

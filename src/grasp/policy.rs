@@ -236,13 +236,13 @@ impl GraspPolicy {
 
     /// Saves as pretty JSON.
     pub fn to_json(&self) -> Result<String, String> {
-        serde_json::to_string_pretty(self).map_err(|e| e.to_string())
+        crate::report::json::to_string_pretty(self).map_err(|e| e.to_string())
     }
 
     /// Loads from JSON, checking the format tag and the dimensions.
     pub fn from_json(text: &str) -> Result<GraspPolicy, String> {
-        let p: GraspPolicy =
-            serde_json::from_str(text).map_err(|e| format!("not a pi2grasp policy: {e}"))?;
+        let p: GraspPolicy = crate::report::json::from_str(text)
+            .map_err(|e| format!("not a pi2grasp policy: {e}"))?;
         if p.format != POLICY_FORMAT {
             return Err(format!(
                 "unknown policy format '{}' (expected {POLICY_FORMAT})",

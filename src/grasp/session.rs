@@ -12,7 +12,15 @@
 //! | `checkpoint.json` | the whole optimiser state and the curve so far; `--resume` continues from it |
 //!
 //! Every file is written atomically; the checkpoint carries a format tag and a checksum of its payload, so a
-//! truncated or edited one is refused rather than half-loaded.
+//! truncated or edited one is refused rather than half-loaded. It is bound to its session: it holds the
+//! digest of the resolved configuration (FNV-1a 64 of `config.resolved.toml`'s text, so every setting,
+//! including ones added later, is covered) and of `policy_initial.json`, and `--resume` refuses it, naming
+//! both sides, when the folder's files disagree. On loading it is also checked for internal consistency
+//! (update numbers, roll-out counts, rows per update, parameter dimension), since a hand-edited checkpoint
+//! can carry a recomputed checksum. Non-finite numbers (the NaN error of a faulted roll-out) are written as
+//! the JSON strings `"NaN"`, `"inf"`, `"-inf"` ([`crate::report::json`]) and read back exactly; the CSV files
+//! write them as `NaN`, `inf`, `-inf`. Input files are read with a size limit
+//! ([`crate::report::TEXT_LIMIT`]).
 
 use std::path::{Path, PathBuf};
 use std::sync::atomic::AtomicBool;
@@ -181,9 +189,19 @@ impl LearnConfig {
 
     /// Reads a TOML configuration (unknown keys are errors).
     pub fn from_toml_file(path: &Path) -> Result<LearnConfig, String> {
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| format!("cannot read config {}: {e}", path.display()))?;
+        let text = crate::report::read_text_limited(path, crate::report::TEXT_LIMIT)
+            .map_err(|e| format!("config: {e}"))?;
         toml::from_str(&text).map_err(|e| format!("config {}: {e}", path.display()))
+    }
+
+    /// The resolved configuration as `config.resolved.toml` holds it.
+    pub fn to_toml(&self) -> Result<String, String> {
+        toml::to_string_pretty(self).map_err(|e| format!("serialising the configuration: {e}"))
+    }
+
+    /// The digest that binds a checkpoint to this configuration: FNV-1a 64 of [`LearnConfig::to_toml`].
+    pub fn digest(&self) -> Result<String, String> {
+        Ok(fnv1a(self.to_toml()?.as_bytes()))
     }
 
     /// The uncertainty distribution.
@@ -288,7 +306,7 @@ impl EvaluationRow {
 }
 
 /// The `format` tag of checkpoints.
-pub const CHECKPOINT_FORMAT: &str = "pi2grasp-checkpoint-v2";
+pub const CHECKPOINT_FORMAT: &str = "pi2grasp-checkpoint-v3";
 
 #[derive(Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -303,6 +321,12 @@ struct Checkpoint {
 #[derive(Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct CheckpointPayload {
+    /// [`LearnConfig::digest`] of the session's configuration.
+    config_digest: String,
+    /// The configuration's TOML text (to name what differs when the digests disagree).
+    config: String,
+    /// FNV-1a 64 of `policy_initial.json`.
+    policy_digest: String,
     optimizer: Optimizer,
     rows: Vec<CurveRow>,
     evaluations: Vec<EvaluationRow>,
@@ -339,7 +363,7 @@ pub struct SessionSummary {
     pub dir: PathBuf,
 }
 
-fn csv_of<R: Serialize>(rows: &[R]) -> Result<Vec<u8>, String> {
+fn csv_bytes<R: Serialize>(rows: &[R]) -> Result<Vec<u8>, String> {
     let mut w = csv::Writer::from_writer(Vec::new());
     for r in rows {
         w.serialize(r).map_err(|e| e.to_string())?;
@@ -347,18 +371,40 @@ fn csv_of<R: Serialize>(rows: &[R]) -> Result<Vec<u8>, String> {
     w.into_inner().map_err(|e| e.to_string())
 }
 
+/// What binds a checkpoint to its session folder.
+struct Binding {
+    config_digest: String,
+    config: String,
+    policy_digest: String,
+}
+
+impl Binding {
+    fn new(config: &LearnConfig, policy_json: &str) -> Result<Binding, String> {
+        let text = config.to_toml()?;
+        Ok(Binding {
+            config_digest: fnv1a(text.as_bytes()),
+            config: text,
+            policy_digest: fnv1a(policy_json.as_bytes()),
+        })
+    }
+}
+
 fn save_checkpoint(
     dir: &Path,
+    binding: &Binding,
     optimizer: &Optimizer,
     rows: &[CurveRow],
     evaluations: &[EvaluationRow],
 ) -> Result<(), String> {
-    let payload = serde_json::to_string(&CheckpointPayload {
+    let payload = crate::report::json::to_string(&CheckpointPayload {
+        config_digest: binding.config_digest.clone(),
+        config: binding.config.clone(),
+        policy_digest: binding.policy_digest.clone(),
         optimizer: optimizer.clone(),
         rows: rows.to_vec(),
         evaluations: evaluations.to_vec(),
     })
-    .map_err(|e| e.to_string())?;
+    .map_err(|e| format!("serialising the checkpoint: {e}"))?;
     let ck = Checkpoint {
         format: CHECKPOINT_FORMAT.into(),
         checksum: fnv1a(payload.as_bytes()),
@@ -366,22 +412,223 @@ fn save_checkpoint(
     };
     let text = serde_json::to_string(&ck).map_err(|e| e.to_string())?;
     write_atomic(&dir.join("checkpoint.json"), text.as_bytes())
-        .map_err(|e| format!("writing checkpoint: {e}"))
+        .map_err(|e| format!("checkpoint: {e}"))
+}
+
+/// The dotted keys whose values differ between two TOML texts (at most 6, for a message).
+fn toml_differences(a: &str, b: &str) -> String {
+    fn flat(prefix: &str, v: &toml::Value, out: &mut Vec<(String, String)>) {
+        match v {
+            toml::Value::Table(t) => {
+                for (k, x) in t {
+                    let key = if prefix.is_empty() {
+                        k.clone()
+                    } else {
+                        format!("{prefix}.{k}")
+                    };
+                    flat(&key, x, out);
+                }
+            }
+            other => {
+                let mut text = other.to_string();
+                if text.chars().count() > 40 {
+                    text = text.chars().take(40).collect::<String>() + "…";
+                }
+                out.push((prefix.to_string(), text));
+            }
+        }
+    }
+    let parse = |t: &str| {
+        let mut out = Vec::new();
+        if let Ok(v) = t.parse::<toml::Table>() {
+            flat("", &toml::Value::Table(v), &mut out);
+        }
+        out
+    };
+    let (fa, fb) = (parse(a), parse(b));
+    let get = |f: &[(String, String)], k: &str| {
+        f.iter()
+            .find(|(x, _)| x == k)
+            .map(|(_, v)| v.clone())
+            .unwrap_or_else(|| "(absent)".into())
+    };
+    let mut keys: Vec<&String> = fa.iter().chain(&fb).map(|(k, _)| k).collect();
+    keys.sort();
+    keys.dedup();
+    let diffs: Vec<String> = keys
+        .into_iter()
+        .filter(|k| get(&fa, k) != get(&fb, k))
+        .map(|k| {
+            format!(
+                "{k} = {} in the checkpoint, {} in the folder",
+                get(&fa, k),
+                get(&fb, k)
+            )
+        })
+        .collect();
+    let n = diffs.len();
+    let mut shown: Vec<String> = diffs.into_iter().take(6).collect();
+    if n > 6 {
+        shown.push(format!("and {} more", n - 6));
+    }
+    shown.join("; ")
+}
+
+/// Checks that a loaded checkpoint belongs to `config` and `policy` and is consistent in itself.
+fn check_checkpoint(
+    path: &Path,
+    p: &CheckpointPayload,
+    config: &LearnConfig,
+    binding: &Binding,
+    n_params: usize,
+) -> Result<(), String> {
+    let dir = path.parent().unwrap_or(Path::new("."));
+    if p.config_digest != binding.config_digest {
+        return Err(format!(
+            "{} belongs to another configuration (digest {}) than {} (digest {}): {}; refusing to mix \
+             two sessions (start over with --force, or resume the session the checkpoint came from)",
+            path.display(),
+            p.config_digest,
+            dir.join("config.resolved.toml").display(),
+            binding.config_digest,
+            toml_differences(&p.config, &binding.config)
+        ));
+    }
+    if p.policy_digest != binding.policy_digest {
+        return Err(format!(
+            "{} belongs to another initial policy (digest {}) than {} (digest {}); refusing to mix two sessions",
+            path.display(),
+            p.policy_digest,
+            dir.join("policy_initial.json").display(),
+            binding.policy_digest
+        ));
+    }
+    let bad = |what: String| {
+        Err(format!(
+            "{}: inconsistent checkpoint: {what}",
+            path.display()
+        ))
+    };
+    let (k, e) = (config.rollouts, config.eval_positions);
+    let o = &p.optimizer;
+    if o.config().n_rollouts != k {
+        return bad(format!(
+            "its optimiser draws {} roll-outs per update, the configuration {k}",
+            o.config().n_rollouts
+        ));
+    }
+    if o.seed() != config.seed {
+        return bad(format!(
+            "its optimiser's seed is {}, the configuration's {}",
+            o.seed(),
+            config.seed
+        ));
+    }
+    if o.n_params() != n_params || o.mean().len() != n_params {
+        return bad(format!(
+            "{} parameters, the initial policy has {n_params}",
+            o.mean().len()
+        ));
+    }
+    if p.rows.is_empty() {
+        return bad("no learning-curve rows".into());
+    }
+    if p.rows.len() > config.updates + 1 {
+        return bad(format!(
+            "{} learning-curve rows, more than the {} updates + 1 of the configuration",
+            p.rows.len(),
+            config.updates
+        ));
+    }
+    let last = p.rows.len() - 1;
+    if o.update_index() != last {
+        return bad(format!(
+            "its optimiser has applied {} updates, its learning curve has {} rows",
+            o.update_index(),
+            p.rows.len()
+        ));
+    }
+    let rate_ok = |x: f64| (0.0..=1.0).contains(&x);
+    for (i, r) in p.rows.iter().enumerate() {
+        if r.update != i {
+            return bad(format!(
+                "learning-curve row {i} is numbered update {}",
+                r.update
+            ));
+        }
+        if r.rollouts != i * k {
+            return bad(format!(
+                "update {i} counts {} roll-outs, expected {i} × {k}",
+                r.rollouts
+            ));
+        }
+        let expl_ok = match r.exploration_success_rate {
+            None => i == 0,
+            Some(x) => i > 0 && rate_ok(x),
+        };
+        if !(rate_ok(r.success_rate) && rate_ok(r.lift_success_rate) && expl_ok) {
+            return bad(format!(
+                "update {i} has a success rate outside [0, 1] or misplaced"
+            ));
+        }
+        if r.faulted_rollouts > e + k {
+            return bad(format!(
+                "update {i} has {} faulted roll-outs, more than E + K = {}",
+                r.faulted_rollouts,
+                e + k
+            ));
+        }
+    }
+    if o.n_rollouts() != p.rows[last].rollouts {
+        return bad(format!(
+            "its optimiser used {} roll-outs, its learning curve {}",
+            o.n_rollouts(),
+            p.rows[last].rollouts
+        ));
+    }
+    if p.evaluations.len() != p.rows.len() * e {
+        return bad(format!(
+            "{} evaluation rows, expected {} updates × E = {e}",
+            p.evaluations.len(),
+            p.rows.len()
+        ));
+    }
+    for (j, ev) in p.evaluations.iter().enumerate() {
+        if ev.update != j / e || ev.position != j % e {
+            return bad(format!(
+                "evaluation row {j} is (update {}, position {}), expected ({}, {})",
+                ev.update,
+                ev.position,
+                j / e,
+                j % e
+            ));
+        }
+    }
+    Ok(())
 }
 
 type Restored = (Optimizer, Vec<CurveRow>, Vec<EvaluationRow>);
 
-fn load_checkpoint(dir: &Path) -> Result<Restored, String> {
+fn load_checkpoint(
+    dir: &Path,
+    config: &LearnConfig,
+    binding: &Binding,
+    n_params: usize,
+) -> Result<Restored, String> {
     let path = dir.join("checkpoint.json");
-    let text = std::fs::read_to_string(&path)
-        .map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+    let text = crate::report::read_text_limited(&path, crate::report::TEXT_LIMIT)
+        .map_err(|e| format!("checkpoint: {e}"))?;
     let ck: Checkpoint = serde_json::from_str(&text)
         .map_err(|e| format!("{} is not a valid checkpoint: {e}", path.display()))?;
     if ck.format != CHECKPOINT_FORMAT {
+        let mut shown: String = ck.format.chars().take(40).collect();
+        if shown.len() < ck.format.len() {
+            shown.push('…');
+        }
         return Err(format!(
-            "{}: unknown checkpoint format '{}'",
+            "{}: checkpoint format '{shown}', expected '{CHECKPOINT_FORMAT}' (a checkpoint of another \
+             pi2grasp version cannot be resumed; start over with --force)",
             path.display(),
-            ck.format
         ));
     }
     if fnv1a(ck.payload.as_bytes()) != ck.checksum {
@@ -390,9 +637,41 @@ fn load_checkpoint(dir: &Path) -> Result<Restored, String> {
             path.display()
         ));
     }
-    let p: CheckpointPayload = serde_json::from_str(&ck.payload)
+    let p: CheckpointPayload = crate::report::json::from_str(&ck.payload)
         .map_err(|e| format!("{}: bad checkpoint payload: {e}", path.display()))?;
+    check_checkpoint(&path, &p, config, binding, n_params)?;
     Ok((p.optimizer, p.rows, p.evaluations))
+}
+
+/// Removes the files of a session in `dir` (for `--force`), the finished results first, so that a run
+/// killed while removing leaves either the old session (unfinished, resumable) or nothing of it, never a
+/// mix with the new run's files. Returns the files removed.
+pub fn remove_session_files(dir: &Path) -> Result<Vec<PathBuf>, String> {
+    let order = [
+        "policy_final.json",
+        "learning_curve.png",
+        "checkpoint.json",
+        "evaluation.csv",
+        "learning_curve.csv",
+        "policy_initial.json",
+        "config.resolved.toml",
+    ];
+    debug_assert!(SESSION_FILES.iter().all(|f| order.contains(f)));
+    let mut removed = Vec::new();
+    for f in order {
+        let p = dir.join(f);
+        match std::fs::remove_file(&p) {
+            Ok(()) => removed.push(p),
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
+            Err(e) => {
+                return Err(format!(
+                    "removing the old session's {} (--force): {e}",
+                    p.display()
+                ))
+            }
+        }
+    }
+    Ok(removed)
 }
 
 /// Refuses an output folder holding files that are not a session's, unless `force`.
@@ -440,6 +719,11 @@ pub fn load_scene(config: &LearnConfig) -> Result<Scene, String> {
     if uses_scene_file(config) {
         Scene::load(&config.model).map_err(|e| e.to_string())
     } else {
+        let as_path = Path::new(&config.object);
+        if as_path.is_file() {
+            crate::report::check_file_size(as_path, crate::report::MODEL_LIMIT)
+                .map_err(|e| format!("object: {e}"))?;
+        }
         crate::planner::load_object_scene(&config.object)
             .map(|o| o.scene)
             .map_err(|e| e.to_string())
@@ -452,8 +736,8 @@ pub fn initial_policy(config: &LearnConfig, scene: &Scene) -> Result<GraspPolicy
     let rank = config.grasp_rank.unwrap_or(1);
     let grasp = match &config.grasp {
         Some(path) => {
-            let text = std::fs::read_to_string(path)
-                .map_err(|e| format!("cannot read grasp {}: {e}", path.display()))?;
+            let text = crate::report::read_text_limited(path, crate::report::TEXT_LIMIT)
+                .map_err(|e| format!("grasp: {e}"))?;
             match serde_json::from_str::<GraspDefinition>(&text) {
                 Ok(g) => g,
                 Err(_) => {
@@ -499,16 +783,16 @@ pub fn run_session(
     let scene = load_scene(config)?;
     // A session killed before its first checkpoint resumes by starting again (from the same folder's config).
     let resume = resume && dir.join("checkpoint.json").exists();
-    let (policy, optimizer, mut rows, mut evaluations) = if resume {
-        let text = std::fs::read_to_string(dir.join("policy_initial.json")).map_err(|e| {
-            format!(
-                "cannot read {}: {e}",
-                dir.join("policy_initial.json").display()
-            )
-        })?;
-        let policy = GraspPolicy::from_json(&text)?;
-        let (optimizer, rows, evaluations) = load_checkpoint(dir)?;
-        (policy, optimizer, rows, evaluations)
+    let (policy, binding, optimizer, mut rows, mut evaluations) = if resume {
+        let path = dir.join("policy_initial.json");
+        let text = crate::report::read_text_limited(&path, crate::report::TEXT_LIMIT)
+            .map_err(|e| format!("initial policy: {e}"))?;
+        let policy =
+            GraspPolicy::from_json(&text).map_err(|e| format!("{}: {e}", path.display()))?;
+        let binding = Binding::new(config, &text)?;
+        let (optimizer, rows, evaluations) =
+            load_checkpoint(dir, config, &binding, policy.params().len())?;
+        (policy, binding, optimizer, rows, evaluations)
     } else {
         std::fs::create_dir_all(dir)
             .map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
@@ -519,15 +803,14 @@ pub fn run_session(
         let cov = Covariance::from_std_devs(&sigmas).map_err(|e| e.to_string())?;
         let optimizer =
             Optimizer::new(oc, policy.params(), cov, config.seed).map_err(|e| e.to_string())?;
-        let toml = toml::to_string_pretty(config).map_err(|e| e.to_string())?;
+        let toml = config.to_toml()?;
         write_atomic(&dir.join("config.resolved.toml"), toml.as_bytes())
             .map_err(|e| e.to_string())?;
-        write_atomic(
-            &dir.join("policy_initial.json"),
-            policy.to_json()?.as_bytes(),
-        )
-        .map_err(|e| e.to_string())?;
-        (policy, optimizer, Vec::new(), Vec::new())
+        let policy_json = policy.to_json()?;
+        write_atomic(&dir.join("policy_initial.json"), policy_json.as_bytes())
+            .map_err(|e| e.to_string())?;
+        let binding = Binding::new(config, &policy_json)?;
+        (policy, binding, optimizer, Vec::new(), Vec::new())
     };
     let nominal = scene.object_nominal.translation.vector;
     let nominal = [nominal.x, nominal.y];
@@ -563,11 +846,14 @@ pub fn run_session(
             let write = |name: &str, bytes: Vec<u8>| {
                 write_atomic(&dir.join(name), &bytes).map_err(|e| e.to_string())
             };
-            let result = csv_of(rows_ref)
+            let csv_of = |name: &str, bytes: Result<Vec<u8>, String>| {
+                bytes.map_err(|e| format!("writing {}: {e}", dir.join(name).display()))
+            };
+            let result = csv_of("learning_curve.csv", csv_bytes(rows_ref))
                 .and_then(|bytes| write("learning_curve.csv", bytes))
-                .and_then(|_| csv_of(evals_ref))
+                .and_then(|_| csv_of("evaluation.csv", csv_bytes(evals_ref)))
                 .and_then(|bytes| write("evaluation.csv", bytes))
-                .and_then(|_| save_checkpoint(dir, o, rows_ref, evals_ref));
+                .and_then(|_| save_checkpoint(dir, &binding, o, rows_ref, evals_ref));
             if let Err(e) = result {
                 *io_ref = Some(e.clone());
                 return Err(e.into());

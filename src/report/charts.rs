@@ -6,7 +6,7 @@
 //! of labelled cells (Fig. 6) and a table (Table I). Every PNG is written to a hidden temporary file first and
 //! renamed, so a figure is either complete or absent.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -211,14 +211,6 @@ fn framed<'a, 'b>(
     Ok(chart)
 }
 
-fn tmp_path(path: &Path) -> PathBuf {
-    let name = path
-        .file_name()
-        .and_then(|n| n.to_str())
-        .unwrap_or("figure.png");
-    path.with_file_name(format!(".{name}.tmp.png"))
-}
-
 /// Draws into a `size` PNG at `path` with `draw`, atomically.
 fn render(
     path: &Path,
@@ -226,14 +218,14 @@ fn render(
     draw: impl FnOnce(&Area) -> Result<(), String>,
 ) -> Result<(), String> {
     register_font();
-    let tmp = tmp_path(path);
-    {
+    let tmp = super::temp_path(path);
+    let drawn = (|| {
         let root = BitMapBackend::new(&tmp, size).into_drawing_area();
         root.fill(&WHITE).map_err(err)?;
         draw(&root)?;
-        root.present().map_err(err)?;
-    }
-    std::fs::rename(&tmp, path).map_err(|e| format!("writing {}: {e}", path.display()))
+        root.present().map_err(err)
+    })();
+    super::finish_temporary(&tmp, path, drawn)
 }
 
 fn padded(lo: f64, hi: f64) -> (f64, f64) {

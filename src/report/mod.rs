@@ -1,29 +1,176 @@
 //! # Reports: files and figures
 //!
-//! Atomic file writes (temporary file + rename, so nothing half-written is ever presented as a result) and
-//! PNG figures drawn with plotters and an embedded font (DejaVu Sans, vendored in `assets/`), so that figures
-//! render on a headless machine without fontconfig; the paper's statistics ([`stats`]) and its figure types
-//! ([`charts`]).
+//! Atomic file writes (a hidden temporary file beside the target, synced, then renamed, so nothing
+//! half-written is ever presented as a result; the temporary is removed on every error path, and
+//! [`sweep_temporaries`] removes those a killed run left behind), bounded reads of input files
+//! ([`read_text_limited`]), JSON that keeps NaN and infinity ([`json`]), the output-folder lock ([`lock`]),
+//! and PNG figures drawn with plotters and an embedded font (DejaVu Sans, vendored in `assets/`), so that
+//! figures render on a headless machine without fontconfig; the paper's statistics ([`stats`]), its figure
+//! types ([`charts`]) and the checks `plot` applies to the CSVs it reads ([`validate`]).
+//!
+//! Every error of these functions names the file and what was being done with it.
 
 pub mod charts;
+pub mod json;
+pub mod lock;
 pub mod plot;
 pub mod stats;
+pub mod validate;
 
-use std::io::Write;
-use std::path::Path;
+use std::io::{Read, Write};
+use std::path::{Path, PathBuf};
 
-/// Writes `contents` to `path` atomically: a temporary file in the same directory, synced, then renamed.
+/// The size limit of a TOML or JSON input file (configurations, policies, grasps, checkpoints): 16 MiB.
+pub const TEXT_LIMIT: u64 = 16 << 20;
+/// The size limit of a CSV file read by `plot`: 64 MiB.
+pub const CSV_LIMIT: u64 = 64 << 20;
+/// The size limit of an MJCF model file: 64 MiB.
+pub const MODEL_LIMIT: u64 = 64 << 20;
+
+/// The hidden temporary file beside `path` that [`write_atomic`] and the figure writers use:
+/// `.NAME.tmp`, or `.NAME.tmp.png` for a PNG (the image encoder goes by the extension).
+pub fn temp_path(path: &Path) -> PathBuf {
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "out".into());
+    let tmp = if name.ends_with(".png") {
+        format!(".{name}.tmp.png")
+    } else {
+        format!(".{name}.tmp")
+    };
+    match path.parent().filter(|p| !p.as_os_str().is_empty()) {
+        Some(dir) => dir.join(tmp),
+        None => PathBuf::from(tmp),
+    }
+}
+
+/// Whether a file name is one of the temporary files of [`temp_path`] (or the visible `NAME.tmp.png` that
+/// earlier versions used for figures).
+pub fn is_temporary(name: &str) -> bool {
+    (name.starts_with('.') && name.ends_with(".tmp")) || name.ends_with(".tmp.png")
+}
+
+fn named(path: &Path, what: &str, e: std::io::Error) -> std::io::Error {
+    std::io::Error::new(e.kind(), format!("{what} {}: {e}", path.display()))
+}
+
+/// Writes `contents` to `path` atomically: a hidden temporary file in the same directory, synced, then
+/// renamed over `path`. On any error the temporary file is removed and the error names `path`.
 pub fn write_atomic(path: &Path, contents: &[u8]) -> std::io::Result<()> {
-    let dir = path
-        .parent()
-        .filter(|p| !p.as_os_str().is_empty())
-        .unwrap_or(Path::new("."));
-    let name = path.file_name().and_then(|n| n.to_str()).unwrap_or("out");
-    let tmp = dir.join(format!(".{name}.tmp"));
-    {
+    let tmp = temp_path(path);
+    let result = (|| {
         let mut f = std::fs::File::create(&tmp)?;
         f.write_all(contents)?;
         f.sync_all()?;
+        drop(f);
+        std::fs::rename(&tmp, path)
+    })();
+    if let Err(e) = result {
+        let _ = std::fs::remove_file(&tmp);
+        return Err(named(path, "writing", e));
     }
-    std::fs::rename(&tmp, path)
+    // Make the rename itself durable (best effort: not every file system can sync a directory).
+    if let Some(dir) = path.parent().filter(|p| !p.as_os_str().is_empty()) {
+        if let Ok(d) = std::fs::File::open(dir) {
+            let _ = d.sync_all();
+        }
+    }
+    Ok(())
+}
+
+/// Finishes a file that a writer (an image encoder) produced at `tmp`, the [`temp_path`] of `path`: renames
+/// it over `path` if `result` is `Ok`, and removes it otherwise (or when the rename fails). Errors name
+/// `path`.
+pub fn finish_temporary(tmp: &Path, path: &Path, result: Result<(), String>) -> Result<(), String> {
+    let result = result
+        .map_err(|e| format!("drawing {}: {e}", path.display()))
+        .and_then(|_| {
+            std::fs::rename(tmp, path).map_err(|e| format!("writing {}: {e}", path.display()))
+        });
+    if result.is_err() {
+        let _ = std::fs::remove_file(tmp);
+    }
+    result
+}
+
+/// Reads a text file of at most `limit` bytes, refusing (naming the file and the limit) a larger one, one
+/// that never ends (`/dev/zero`), or one that is not UTF-8.
+pub fn read_text_limited(path: &Path, limit: u64) -> std::io::Result<String> {
+    let f = std::fs::File::open(path).map_err(|e| named(path, "cannot read", e))?;
+    let mut bytes = Vec::new();
+    f.take(limit + 1)
+        .read_to_end(&mut bytes)
+        .map_err(|e| named(path, "cannot read", e))?;
+    if bytes.len() as u64 > limit {
+        return Err(std::io::Error::new(
+            std::io::ErrorKind::InvalidData,
+            format!(
+                "{} is larger than the {} MiB limit for this kind of input",
+                path.display(),
+                limit >> 20
+            ),
+        ));
+    }
+    String::from_utf8(bytes).map_err(|e| {
+        std::io::Error::new(
+            std::io::ErrorKind::InvalidData,
+            format!(
+                "{} is not UTF-8 text (byte {})",
+                path.display(),
+                e.utf8_error().valid_up_to()
+            ),
+        )
+    })
+}
+
+/// Checks that `path` is a regular file of at most `limit` bytes (for files handed to a C parser, such as
+/// MuJoCo's, which would read a device or a huge file without end).
+pub fn check_file_size(path: &Path, limit: u64) -> std::io::Result<()> {
+    let m = std::fs::metadata(path).map_err(|e| named(path, "cannot read", e))?;
+    if !m.is_file() {
+        return Err(std::io::Error::new(
+            std::io::ErrorKind::InvalidInput,
+            format!("{} is not a regular file", path.display()),
+        ));
+    }
+    if m.len() > limit {
+        return Err(std::io::Error::new(
+            std::io::ErrorKind::InvalidData,
+            format!(
+                "{} is {} MiB, larger than the {} MiB limit",
+                path.display(),
+                m.len() >> 20,
+                limit >> 20
+            ),
+        ));
+    }
+    Ok(())
+}
+
+/// Removes the temporary files ([`is_temporary`]) in `dir` and its subfolders down to `depth` levels: the
+/// leftovers of a run that was killed while writing. Call it only while holding the folder's
+/// [`lock`](lock::OutputLock), when no other writer can be in the middle of a write. Returns what it
+/// removed.
+pub fn sweep_temporaries(dir: &Path, depth: usize) -> Vec<PathBuf> {
+    let mut removed = Vec::new();
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return removed;
+    };
+    let mut entries: Vec<_> = entries.filter_map(|e| e.ok()).collect();
+    entries.sort_by_key(|e| e.file_name());
+    for e in entries {
+        let path = e.path();
+        let Ok(kind) = e.file_type() else { continue };
+        if kind.is_dir() {
+            if depth > 0 {
+                removed.extend(sweep_temporaries(&path, depth - 1));
+            }
+        } else if is_temporary(&e.file_name().to_string_lossy())
+            && std::fs::remove_file(&path).is_ok()
+        {
+            removed.push(path);
+        }
+    }
+    removed
 }

@@ -26,7 +26,8 @@ pub struct Series {
     pub emphasis: bool,
 }
 
-/// Draws `series` into a PNG at `path` (written atomically), y from `y_range`.
+/// Draws `series` into a PNG at `path` (written atomically: a hidden temporary file, removed on error),
+/// y from `y_range`. Errors name `path`.
 pub fn line_plot(
     path: &Path,
     title: &str,
@@ -36,8 +37,8 @@ pub fn line_plot(
     series: &[Series],
 ) -> Result<(), String> {
     register_font();
-    let tmp = path.with_extension("tmp.png");
-    {
+    let tmp = super::temp_path(path);
+    let drawn = (|| {
         let root = BitMapBackend::new(&tmp, (900, 600)).into_drawing_area();
         root.fill(&WHITE).map_err(|e| e.to_string())?;
         let x_max = series
@@ -84,7 +85,7 @@ pub fn line_plot(
             .position(SeriesLabelPosition::LowerRight)
             .draw()
             .map_err(|e| e.to_string())?;
-        root.present().map_err(|e| e.to_string())?;
-    }
-    std::fs::rename(&tmp, path).map_err(|e| e.to_string())
+        root.present().map_err(|e| e.to_string())
+    })();
+    super::finish_temporary(&tmp, path, drawn)
 }

@@ -50,6 +50,9 @@ pub struct Scene {
 impl Scene {
     /// Loads a scene MJCF file.
     pub fn load(path: impl AsRef<Path>) -> Result<Scene> {
+        // MuJoCo would read a device or a huge file without end: refuse past the model size limit.
+        crate::report::check_file_size(path.as_ref(), crate::report::MODEL_LIMIT)
+            .map_err(|e| crate::mujoco::Error::Invalid(format!("model: {e}")))?;
         Self::from_model(Model::from_xml_file(path)?)
     }
 

@@ -1,0 +1,166 @@
+//! # The output-folder lock
+//!
+//! Every command that writes results (`learn`, `learn --resume`, `eval`, `plan`, `reproduce`, `plot`) holds
+//! an exclusive lock on its output folder for the whole run, so that two writers can never mix their files
+//! in one folder: the second is refused at once, with the holder's process id. The lock is an advisory
+//! `flock(2)` (std's `File::try_lock`, Rust ≥ 1.89) on the hidden file `.pi2grasp.lock` in the folder, which holds the holder's pid; the kernel
+//! releases it when the holder exits in any way (a `SIGKILL` included), so a stale lock never blocks a
+//! folder. While the lock is held nobody else can be in the middle of a write, so acquiring it also sweeps
+//! the temporary files a killed run left behind ([`crate::report::sweep_temporaries`]).
+//!
+//! The guard also removes what it created when the run leaves nothing: a folder that it had to create and
+//! that holds nothing but the lock file when the guard is dropped is removed, with the parents it created,
+//! so a failed run leaves no empty output folder behind.
+//!
+//! ## References
+//! - `flock(2)`, Linux man-pages: locks belong to the open file description and are released on close.
+
+use std::fs::File;
+use std::io::{Read, Seek, Write};
+use std::os::unix::fs::MetadataExt;
+use std::path::{Path, PathBuf};
+
+/// The lock file's name inside a locked folder.
+pub const LOCK_FILE: &str = ".pi2grasp.lock";
+
+/// Why an output folder could not be locked.
+#[derive(Debug, thiserror::Error)]
+pub enum LockError {
+    /// Another process holds the lock.
+    #[error("output folder {} is in use by another pi2grasp run (pid {pid}); wait for it to finish or choose another output folder", dir.display())]
+    Busy {
+        /// The folder.
+        dir: PathBuf,
+        /// The holder's pid as written in the lock file (`unknown` if unreadable).
+        pid: String,
+    },
+    /// The folder or its lock file could not be created or locked.
+    #[error("cannot lock output folder {}: {message}", dir.display())]
+    Io {
+        /// The folder.
+        dir: PathBuf,
+        /// What happened.
+        message: String,
+    },
+}
+
+/// An exclusive lock on an output folder, held until dropped.
+#[derive(Debug)]
+pub struct OutputLock {
+    dir: PathBuf,
+    file: Option<File>,
+    created: Vec<PathBuf>,
+    swept: Vec<PathBuf>,
+}
+
+impl OutputLock {
+    /// Locks `dir`, creating it (and its missing parents) if needed; refuses at once if another process
+    /// holds the lock. Sweeps leftover temporary files in `dir` down to `sweep_depth` folder levels.
+    pub fn acquire(dir: &Path, sweep_depth: usize) -> Result<OutputLock, LockError> {
+        let io = |message: String| LockError::Io {
+            dir: dir.to_path_buf(),
+            message,
+        };
+        if dir.exists() && !dir.is_dir() {
+            return Err(io("it exists and is not a folder".into()));
+        }
+        let mut created = Vec::new();
+        let mut p = dir.to_path_buf();
+        while !p.as_os_str().is_empty() && !p.exists() {
+            created.push(p.clone());
+            match p.parent() {
+                Some(q) => p = q.to_path_buf(),
+                None => break,
+            }
+        }
+        std::fs::create_dir_all(dir).map_err(|e| io(format!("cannot create it: {e}")))?;
+        let mut guard = OutputLock {
+            dir: dir.to_path_buf(),
+            file: None,
+            created,
+            swept: Vec::new(),
+        };
+        let path = dir.join(LOCK_FILE);
+        // The holder removes the lock file when it is done; retry if the file we locked was removed (or
+        // replaced) in between, so that two processes can never hold locks on two different files.
+        for _ in 0..100 {
+            let mut f = std::fs::OpenOptions::new()
+                .read(true)
+                .write(true)
+                .create(true)
+                .truncate(false)
+                .open(&path)
+                .map_err(|e| io(format!("cannot open {}: {e}", path.display())))?;
+            match f.try_lock() {
+                Ok(()) => {}
+                Err(std::fs::TryLockError::WouldBlock) => {
+                    let mut pid = String::new();
+                    let _ = f.read_to_string(&mut pid);
+                    let pid = pid.trim();
+                    let pid = if pid.is_empty() || pid.len() > 20 {
+                        "unknown".to_string()
+                    } else {
+                        pid.to_string()
+                    };
+                    // Nothing was created by us if the folder is locked by someone else.
+                    guard.created.clear();
+                    return Err(LockError::Busy {
+                        dir: dir.to_path_buf(),
+                        pid,
+                    });
+                }
+                Err(std::fs::TryLockError::Error(e)) => {
+                    return Err(io(format!("cannot lock {}: {e}", path.display())));
+                }
+            }
+            let same = match (f.metadata(), std::fs::metadata(&path)) {
+                (Ok(a), Ok(b)) => a.dev() == b.dev() && a.ino() == b.ino(),
+                _ => false,
+            };
+            if !same {
+                continue;
+            }
+            f.set_len(0)
+                .and_then(|_| f.rewind())
+                .and_then(|_| write!(f, "{}", std::process::id()))
+                .and_then(|_| f.flush())
+                .map_err(|e| io(format!("cannot write {}: {e}", path.display())))?;
+            guard.file = Some(f);
+            guard.swept = crate::report::sweep_temporaries(dir, sweep_depth);
+            return Ok(guard);
+        }
+        Err(io(format!(
+            "{} keeps being replaced by another process",
+            path.display()
+        )))
+    }
+
+    /// The locked folder.
+    pub fn dir(&self) -> &Path {
+        &self.dir
+    }
+
+    /// The leftover temporary files removed when the lock was taken.
+    pub fn swept(&self) -> &[PathBuf] {
+        &self.swept
+    }
+}
+
+impl Drop for OutputLock {
+    fn drop(&mut self) {
+        let Some(file) = self.file.take() else {
+            return;
+        };
+        // Remove the lock file while still holding the lock (a waiter that opened it re-checks the inode).
+        let _ = std::fs::remove_file(self.dir.join(LOCK_FILE));
+        drop(file);
+        for d in &self.created {
+            let empty = std::fs::read_dir(d)
+                .map(|mut e| e.next().is_none())
+                .unwrap_or(false);
+            if !empty || std::fs::remove_dir(d).is_err() {
+                break;
+            }
+        }
+    }
+}
