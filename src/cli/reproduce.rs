@@ -63,6 +63,12 @@ pub fn run(a: ReproduceArgs) -> Result<()> {
     if seeds.len() > 100 {
         bail!("--seeds: at most 100 seeds");
     }
+    if let Some(s) = seeds.iter().find(|s| **s > i64::MAX as u64) {
+        bail!(
+            "--seeds: {s} is out of range: expected integers in 0..={} (TOML's integer range: config.resolved.toml must hold them)",
+            i64::MAX
+        );
+    }
     let stop = Arc::new(AtomicBool::new(false));
     let opts = RunOptions {
         out: a.out.clone(),

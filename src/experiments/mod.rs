@@ -437,6 +437,10 @@ fn load_config<T: ExperimentConfig>(opts: &RunOptions, name: &str) -> Result<T> 
         path: path.clone(),
         message: e.to_string(),
     })?;
+    check_lists(&text, &c).map_err(|message| ExperimentError::Config {
+        path: path.clone(),
+        message,
+    })?;
     c.check().map_err(|message| ExperimentError::Config {
         path: path.clone(),
         message,
@@ -447,6 +451,76 @@ fn load_config<T: ExperimentConfig>(opts: &RunOptions, name: &str) -> Result<T> 
         message: format!("[quick]: {message}"),
     })?;
     Ok(c)
+}
+
+/// Refuses lists in an experiment file that would otherwise be silently truncated or repeated: a list
+/// with more entries than its setting takes (a range `[low, high]` with a third value: the typed value,
+/// written back, is shorter than what the file says), a list of values holding one twice, and a list of
+/// tables (`[[grasps]]`) holding the same table, or the same `object` or `name`, twice.
+fn check_lists<T: Serialize>(text: &str, typed: &T) -> std::result::Result<(), String> {
+    use toml::Value;
+    let original: toml::Table = text.parse().map_err(|e| format!("{e}"))?;
+    let round = Value::try_from(typed).map_err(|e| format!("{e}"))?;
+    fn show(v: &Value) -> String {
+        let t = v.to_string();
+        if t.chars().count() > 40 {
+            t.chars().take(40).collect::<String>() + "…"
+        } else {
+            t
+        }
+    }
+    fn walk(key: &str, v: &Value, round: Option<&Value>) -> std::result::Result<(), String> {
+        match v {
+            Value::Table(t) => {
+                for (k, x) in t {
+                    let path = if key.is_empty() {
+                        k.clone()
+                    } else {
+                        format!("{key}.{k}")
+                    };
+                    walk(&path, x, round.and_then(|r| r.get(k)))?;
+                }
+                Ok(())
+            }
+            Value::Array(items) => {
+                if let Some(Value::Array(r)) = round {
+                    if r.len() < items.len() {
+                        return Err(format!(
+                            "{key} has {} entries, but the setting takes {}",
+                            items.len(),
+                            r.len()
+                        ));
+                    }
+                }
+                for (i, a) in items.iter().enumerate() {
+                    if items[..i].contains(a) {
+                        return Err(format!("{key}: {} is listed twice", show(a)));
+                    }
+                    if let Value::Table(t) = a {
+                        for id in ["object", "name"] {
+                            if let Some(x) = t.get(id) {
+                                let twice = items[..i].iter().any(|b| b.get(id) == Some(x));
+                                if twice {
+                                    return Err(format!(
+                                        "{key}: two entries with {id} = {}",
+                                        show(x)
+                                    ));
+                                }
+                            }
+                        }
+                    }
+                    let r = match round {
+                        Some(Value::Array(r)) => r.get(i),
+                        _ => None,
+                    };
+                    walk(&format!("{key}[{i}]"), a, r)?;
+                }
+                Ok(())
+            }
+            _ => Ok(()),
+        }
+    }
+    walk("", &Value::Table(original), Some(&round))
 }
 
 #[derive(Serialize)]

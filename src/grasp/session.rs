@@ -176,6 +176,13 @@ impl LearnConfig {
                 return Err(format!("{name} = {v}: expected a finite number in [0, 1]"));
             }
         }
+        if self.seed > i64::MAX as u64 {
+            return Err(format!(
+                "seed = {}: expected an integer in 0..={} (TOML's integer range: config.resolved.toml must hold it)",
+                self.seed,
+                i64::MAX
+            ));
+        }
         if self.grasp_rank == Some(0) {
             return Err("grasp-rank = 0: expected a rank of 1 or more (1 = best)".into());
         }
@@ -325,7 +332,7 @@ struct CheckpointPayload {
     config_digest: String,
     /// The configuration's TOML text (to name what differs when the digests disagree).
     config: String,
-    /// FNV-1a 64 of `policy_initial.json`.
+    /// FNV-1a 64 of `policy_initial.json` (as [`GraspPolicy::to_json`] writes it).
     policy_digest: String,
     optimizer: Optimizer,
     rows: Vec<CurveRow>,
@@ -789,7 +796,8 @@ pub fn run_session(
             .map_err(|e| format!("initial policy: {e}"))?;
         let policy =
             GraspPolicy::from_json(&text).map_err(|e| format!("{}: {e}", path.display()))?;
-        let binding = Binding::new(config, &text)?;
+        // The digest is of the policy as this version writes it, so a re-indented file still matches.
+        let binding = Binding::new(config, &policy.to_json()?)?;
         let (optimizer, rows, evaluations) =
             load_checkpoint(dir, config, &binding, policy.params().len())?;
         (policy, binding, optimizer, rows, evaluations)
