@@ -913,7 +913,8 @@ fn options_lists_limits_checkpoints_and_folders_are_checked() {
     std::fs::write(&cfg, "updates = 2\nrollouts = 2\neval_positions = 2\n").unwrap();
     learn_ok(&cfg, &s);
     let good = std::fs::read(s.join("checkpoint.json")).unwrap();
-    let edits: Vec<(&str, Box<dyn Fn(&mut serde_json::Value)>)> = vec![
+    type Edit = Box<dyn Fn(&mut serde_json::Value)>;
+    let edits: Vec<(&str, Edit)> = vec![
         (
             "one row fewer",
             Box::new(|p| {
