@@ -7,5 +7,6 @@ mod optim;
 mod planner;
 mod planner_gws;
 mod reliability;
+mod reliability_io;
 mod reproduce;
 mod robot;

@@ -13,9 +13,9 @@
 //!
 //! Every file is written atomically; the checkpoint carries a format tag and a checksum of its payload, so a
 //! truncated or edited one is refused rather than half-loaded. It is bound to its session: it holds the
-//! digest of the resolved configuration (FNV-1a 64 of `config.resolved.toml`'s text, so every setting,
-//! including ones added later, is covered) and of `policy_initial.json`, and `--resume` refuses it, naming
-//! both sides, when the folder's files disagree. On loading it is also checked for internal consistency
+//! digest of the resolved configuration (FNV-1a 64 of its TOML text, so every setting, including ones added
+//! later, is covered; all but `updates`, which may be raised to extend a session) and of
+//! `policy_initial.json`, and `--resume` refuses it, naming both sides, when the folder's files disagree. On loading it is also checked for internal consistency
 //! (update numbers, roll-out counts, rows per update, parameter dimension), since a hand-edited checkpoint
 //! can carry a recomputed checksum. Non-finite numbers (the NaN error of a faulted roll-out) are written as
 //! the JSON strings `"NaN"`, `"inf"`, `"-inf"` ([`crate::report::json`]) and read back exactly; the CSV files
@@ -206,9 +206,21 @@ impl LearnConfig {
         toml::to_string_pretty(self).map_err(|e| format!("serialising the configuration: {e}"))
     }
 
-    /// The digest that binds a checkpoint to this configuration: FNV-1a 64 of [`LearnConfig::to_toml`].
+    /// The configuration's identity as a checkpoint records it: [`LearnConfig::to_toml`] of every setting
+    /// but `updates`, which only says when to stop (a session may be extended by raising it, and the first
+    /// N updates do not depend on it).
+    fn identity_toml(&self) -> Result<String, String> {
+        LearnConfig {
+            updates: 0,
+            ..self.clone()
+        }
+        .to_toml()
+    }
+
+    /// The digest that binds a checkpoint to this configuration: FNV-1a 64 of the TOML text of every
+    /// setting but `updates` (new settings are covered as soon as they are serialised).
     pub fn digest(&self) -> Result<String, String> {
-        Ok(fnv1a(self.to_toml()?.as_bytes()))
+        Ok(fnv1a(self.identity_toml()?.as_bytes()))
     }
 
     /// The uncertainty distribution.
@@ -330,7 +342,7 @@ struct Checkpoint {
 struct CheckpointPayload {
     /// [`LearnConfig::digest`] of the session's configuration.
     config_digest: String,
-    /// The configuration's TOML text (to name what differs when the digests disagree).
+    /// The configuration's TOML text, `updates` left out (to name what differs when the digests disagree).
     config: String,
     /// FNV-1a 64 of `policy_initial.json` (as [`GraspPolicy::to_json`] writes it).
     policy_digest: String,
@@ -387,7 +399,7 @@ struct Binding {
 
 impl Binding {
     fn new(config: &LearnConfig, policy_json: &str) -> Result<Binding, String> {
-        let text = config.to_toml()?;
+        let text = config.identity_toml()?;
         Ok(Binding {
             config_digest: fnv1a(text.as_bytes()),
             config: text,

@@ -148,12 +148,12 @@ impl OutputLock {
 
 impl Drop for OutputLock {
     fn drop(&mut self) {
-        let Some(file) = self.file.take() else {
-            return;
-        };
-        // Remove the lock file while still holding the lock (a waiter that opened it re-checks the inode).
-        let _ = std::fs::remove_file(self.dir.join(LOCK_FILE));
-        drop(file);
+        if let Some(file) = self.file.take() {
+            // Remove the lock file while still holding the lock (a waiter that opened it re-checks the
+            // inode, so it never locks a removed file).
+            let _ = std::fs::remove_file(self.dir.join(LOCK_FILE));
+            drop(file);
+        }
         for d in &self.created {
             let empty = std::fs::read_dir(d)
                 .map(|mut e| e.next().is_none())
