@@ -92,7 +92,7 @@ fn json_keeps_nan_and_infinities_everywhere_and_finite_numbers_unchanged() {
 
 #[test]
 fn session_csv_rows_round_trip_non_finite_values() {
-    let rows = vec![CurveRow {
+    let rows = [CurveRow {
         update: 0,
         rollouts: 0,
         success_rate: 0.0,
