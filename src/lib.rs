@@ -21,7 +21,7 @@
 //! | PI², PI^BB, covariance adaptation, the optimisation loop (no physics) | [`optim`] |
 //! | the grasp-under-uncertainty task: roll-out, success criteria, uncertainty | [`grasp`] |
 //! | the grasp planner with grasp-wrench-space quality | [`planner`] |
-//! | CSV, plots and statistics | [`report`] |
+//! | CSV, plots and statistics; atomic writes, NaN-safe JSON, the output-folder lock, input checks | [`report`] |
 //! | the paper's figures and tables, one module each (composes the rest) | [`experiments`] |
 //!
 //! ## References

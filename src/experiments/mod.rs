@@ -717,6 +717,13 @@ pub fn obtain_session(
             return Ok(s);
         }
     }
+    // The session folder is locked while it is run, so a `learn --resume` on it meanwhile is refused.
+    let _lock = crate::report::lock::OutputLock::acquire(&own, 0).map_err(|e| {
+        ExperimentError::Session {
+            dir: own.clone(),
+            message: e.to_string(),
+        }
+    })?;
     let resumable = LearnConfig::from_toml_file(&own.join("config.resolved.toml"))
         .map(|c| &c == config)
         .unwrap_or(false)
