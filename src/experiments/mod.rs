@@ -32,6 +32,7 @@ pub mod fig5;
 pub mod fig6;
 pub mod fig7;
 pub mod finger_swap;
+pub mod inputs;
 pub mod table1;
 
 use std::path::{Path, PathBuf};
@@ -115,6 +116,9 @@ pub enum ExperimentError {
     /// Something else an experiment needs failed (scene, policy, roll-out set-up).
     #[error("{0}")]
     Setup(String),
+    /// A CSV file a figure is drawn from does not hold what it should.
+    #[error("{0}")]
+    Input(crate::report::validate::CsvProblem),
     /// Stopped by Ctrl-C before the experiment finished.
     #[error("interrupted before the experiment finished (its summary.md is not written)")]
     Interrupted,
@@ -430,13 +434,19 @@ impl Scale {
 
 fn load_config<T: ExperimentConfig>(opts: &RunOptions, name: &str) -> Result<T> {
     let path = opts.experiments_dir.join(format!("{name}.toml"));
-    let text = std::fs::read_to_string(&path).map_err(|e| ExperimentError::Config {
-        path: path.clone(),
-        message: format!("cannot read it: {e}"),
+    let text = crate::report::read_text_limited(&path, crate::report::TEXT_LIMIT).map_err(|e| {
+        ExperimentError::Config {
+            path: path.clone(),
+            message: e.to_string(),
+        }
     })?;
     let c: T = toml::from_str(&text).map_err(|e| ExperimentError::Config {
         path: path.clone(),
         message: e.to_string(),
+    })?;
+    check_lists(&text, &c).map_err(|message| ExperimentError::Config {
+        path: path.clone(),
+        message,
     })?;
     c.check().map_err(|message| ExperimentError::Config {
         path: path.clone(),
@@ -448,6 +458,76 @@ fn load_config<T: ExperimentConfig>(opts: &RunOptions, name: &str) -> Result<T> 
         message: format!("[quick]: {message}"),
     })?;
     Ok(c)
+}
+
+/// Refuses lists in an experiment file that would otherwise be silently truncated or repeated: a list
+/// with more entries than its setting takes (a range `[low, high]` with a third value: the typed value,
+/// written back, is shorter than what the file says), a list of values holding one twice, and a list of
+/// tables (`[[grasps]]`) holding the same table, or the same `object` or `name`, twice.
+fn check_lists<T: Serialize>(text: &str, typed: &T) -> std::result::Result<(), String> {
+    use toml::Value;
+    let original: toml::Table = text.parse().map_err(|e| format!("{e}"))?;
+    let round = Value::try_from(typed).map_err(|e| format!("{e}"))?;
+    fn show(v: &Value) -> String {
+        let t = v.to_string();
+        if t.chars().count() > 40 {
+            t.chars().take(40).collect::<String>() + "…"
+        } else {
+            t
+        }
+    }
+    fn walk(key: &str, v: &Value, round: Option<&Value>) -> std::result::Result<(), String> {
+        match v {
+            Value::Table(t) => {
+                for (k, x) in t {
+                    let path = if key.is_empty() {
+                        k.clone()
+                    } else {
+                        format!("{key}.{k}")
+                    };
+                    walk(&path, x, round.and_then(|r| r.get(k)))?;
+                }
+                Ok(())
+            }
+            Value::Array(items) => {
+                if let Some(Value::Array(r)) = round {
+                    if r.len() < items.len() {
+                        return Err(format!(
+                            "{key} has {} entries, but the setting takes {}",
+                            items.len(),
+                            r.len()
+                        ));
+                    }
+                }
+                for (i, a) in items.iter().enumerate() {
+                    if items[..i].contains(a) {
+                        return Err(format!("{key}: {} is listed twice", show(a)));
+                    }
+                    if let Value::Table(t) = a {
+                        for id in ["object", "name"] {
+                            if let Some(x) = t.get(id) {
+                                let twice = items[..i].iter().any(|b| b.get(id) == Some(x));
+                                if twice {
+                                    return Err(format!(
+                                        "{key}: two entries with {id} = {}",
+                                        show(x)
+                                    ));
+                                }
+                            }
+                        }
+                    }
+                    let r = match round {
+                        Some(Value::Array(r)) => r.get(i),
+                        _ => None,
+                    };
+                    walk(&format!("{key}[{i}]"), a, r)?;
+                }
+                Ok(())
+            }
+            _ => Ok(()),
+        }
+    }
+    walk("", &Value::Table(original), Some(&round))
 }
 
 #[derive(Serialize)]
@@ -478,7 +558,7 @@ fn write_resolved<T: Serialize>(
 }
 
 fn is_temporary(name: &str) -> bool {
-    name.starts_with('.') || name.ends_with(".tmp.png")
+    name.starts_with('.') || crate::report::is_temporary(name)
 }
 
 /// Refuses `dir` if it holds anything but `files`, the common files and session folders (unless `force`).
@@ -598,7 +678,8 @@ pub struct SessionResult {
 }
 
 fn read_policy(path: &Path) -> Result<GraspPolicy> {
-    let text = std::fs::read_to_string(path).map_err(|e| io(path, format!("cannot read: {e}")))?;
+    let text = crate::report::read_text_limited(path, crate::report::TEXT_LIMIT)
+        .map_err(|e| ExperimentError::Setup(e.to_string()))?;
     GraspPolicy::from_json(&text).map_err(|message| ExperimentError::BadResult {
         path: path.to_path_buf(),
         message,
@@ -643,6 +724,13 @@ pub fn obtain_session(
             return Ok(s);
         }
     }
+    // The session folder is locked while it is run, so a `learn --resume` on it meanwhile is refused.
+    let _lock = crate::report::lock::OutputLock::acquire(&own, 0).map_err(|e| {
+        ExperimentError::Session {
+            dir: own.clone(),
+            message: e.to_string(),
+        }
+    })?;
     let resumable = LearnConfig::from_toml_file(&own.join("config.resolved.toml"))
         .map(|c| &c == config)
         .unwrap_or(false)
