@@ -56,9 +56,10 @@ pub const NAMES: [&str; 7] = [
     "fig7",
 ];
 
-/// The crate's `experiments/` directory (compiled in, like the models).
+/// The shipped experiment files, `pi2grasp:experiments` (embedded in the binary like the models; see
+/// [`crate::scene::shipped`]); `--experiments DIR` reads a folder on disk instead.
 pub fn experiments_dir() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("experiments")
+    crate::scene::shipped::experiments_dir()
 }
 
 /// Why an experiment could not be run or drawn.
@@ -423,10 +424,11 @@ impl Scale {
 
 fn load_config<T: ExperimentConfig>(opts: &RunOptions, name: &str) -> Result<T> {
     let path = opts.experiments_dir.join(format!("{name}.toml"));
-    let text = std::fs::read_to_string(&path).map_err(|e| ExperimentError::Config {
-        path: path.clone(),
-        message: format!("cannot read it: {e}"),
-    })?;
+    let text =
+        crate::scene::shipped::read_to_string(&path).map_err(|e| ExperimentError::Config {
+            path: path.clone(),
+            message: format!("cannot read it: {e}"),
+        })?;
     let c: T = toml::from_str(&text).map_err(|e| ExperimentError::Config {
         path: path.clone(),
         message: e.to_string(),

@@ -186,14 +186,25 @@ impl Model {
     ///
     /// `extra_files` are further in-memory files (name, contents) the document may `<include>`.
     pub fn from_xml_str(xml: &str, extra_files: &[(&str, &[u8])]) -> Result<Model> {
-        init()?;
         const NAME: &str = "pi2grasp_model.xml";
+        let mut files: Vec<(&str, &[u8])> = vec![(NAME, xml.as_bytes())];
+        files.extend_from_slice(extra_files);
+        Self::from_vfs(NAME, &files, "<string>")
+    }
+
+    /// Compiles the MJCF file `main` of a set of in-memory files (name, contents), all put into one MuJoCo
+    /// virtual file system; `source` names the model in messages and in [`Model::source`].
+    ///
+    /// MuJoCo 2.2.2 looks files up in the VFS by their bare names (it strips directories, from the names
+    /// given here and from `<include file=…>` alike), so two files must not share a bare name.
+    pub fn from_vfs(main: &str, files: &[(&str, &[u8])], source: &str) -> Result<Model> {
+        init()?;
         let mut vfs = Vfs::new();
-        vfs.add(NAME, xml.as_bytes())?;
-        for (name, contents) in extra_files {
+        for (name, contents) in files {
             vfs.add(name, contents)?;
         }
-        let cname = CString::new(NAME).map_err(|_| Error::Invalid("bad VFS name".into()))?;
+        let cname = CString::new(main)
+            .map_err(|_| Error::Invalid(format!("VFS file name {main:?} contains NUL")))?;
         let mut err = [0 as c_char; ERR_LEN];
         let vptr = vfs.as_ptr();
         // SAFETY: as in from_xml_file; vfs outlives the call.
@@ -201,16 +212,16 @@ impl Model {
             sys::mj_loadXML(cname.as_ptr(), vptr, err.as_mut_ptr(), ERR_LEN as c_int)
         })
         .map_err(|e| Error::Load {
-            path: "<string>".into(),
+            path: source.into(),
             message: e.to_string(),
         })?;
         NonNull::new(raw)
             .map(|ptr| Model {
                 ptr,
-                source: "<string>".into(),
+                source: source.into(),
             })
             .ok_or_else(|| Error::Load {
-                path: "<string>".into(),
+                path: source.into(),
                 message: error_text(&err),
             })
     }

@@ -248,11 +248,14 @@ impl ObjectScene {
 /// A string that names an existing file is that file; otherwise it must be a known object's name.
 pub fn resolve_object(object: &str) -> Result<PathBuf, PlanError> {
     let as_path = Path::new(object);
-    if as_path.is_file() {
+    if crate::scene::shipped::is_file(as_path) {
         return Ok(as_path.to_path_buf());
     }
     let shipped = models_dir().join("objects").join(format!("{object}.xml"));
-    if !object.contains(['/', '\\']) && !object.ends_with(".xml") && shipped.is_file() {
+    if !object.contains(['/', '\\'])
+        && !object.ends_with(".xml")
+        && crate::scene::shipped::is_file(&shipped)
+    {
         return Ok(shipped);
     }
     Err(PlanError::UnknownObject {
@@ -270,7 +273,7 @@ pub fn object_name(path: &Path) -> String {
 }
 
 fn read(path: &Path) -> Result<String, PlanError> {
-    std::fs::read_to_string(path).map_err(|e| PlanError::Io {
+    crate::scene::shipped::read_to_string(path).map_err(|e| PlanError::Io {
         path: path.display().to_string(),
         message: e.to_string(),
     })

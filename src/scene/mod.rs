@@ -4,12 +4,14 @@
 //! joint named `object_free` whose body is `object`. It places the object at a sampled position on the table
 //! and reads the object's position relative to the palm frame, which is what the paper's success criterion
 //! compares (Stulp et al. 2011, Sec. IV: "within 3 mm of the relative position determined by GraspIt!").
-//! [`sim`] holds the controlled simulation loop.
+//! [`sim`] holds the controlled simulation loop; [`shipped`] the models and experiment files embedded in
+//! the binary.
 //!
 //! ## References
 //! - F. Stulp, E. Theodorou, J. Buchli, S. Schaal. *Learning to grasp under uncertainty.* ICRA 2011.
 //!   doi:10.1109/ICRA.2011.5979644
 
+pub mod shipped;
 pub mod sim;
 
 use std::path::{Path, PathBuf};
@@ -23,9 +25,10 @@ use crate::robot::{Hand, Wam};
 /// The scene file of the paper's cylinder experiments, relative to the crate root.
 pub const DEFAULT_SCENE: &str = "models/scene_cylinder.xml";
 
-/// The crate's `models/` directory (compiled in, so the binary finds its models from any working directory).
+/// The shipped `models/` folder, `pi2grasp:models` (embedded in the binary, so it finds its models from any
+/// working directory and without the source tree; see [`shipped`]).
 pub fn models_dir() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("models")
+    shipped::models_dir()
 }
 
 /// A loaded scene with its handles resolved.
@@ -48,9 +51,14 @@ pub struct Scene {
 }
 
 impl Scene {
-    /// Loads a scene MJCF file.
+    /// Loads a scene MJCF file: a shipped one (`pi2grasp:models/…`, compiled from memory) or one on disk.
     pub fn load(path: impl AsRef<Path>) -> Result<Scene> {
-        Self::from_model(Model::from_xml_file(path)?)
+        let path = path.as_ref();
+        if shipped::is_shipped(path) {
+            Self::from_model(shipped::compile_model(path)?)
+        } else {
+            Self::from_model(Model::from_xml_file(path)?)
+        }
     }
 
     /// Resolves the handles of a compiled scene.
