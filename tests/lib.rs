@@ -1,6 +1,7 @@
 //! The integration-test suite: one crate, one module per area.
 mod common;
 mod dmp;
+mod export;
 mod install;
 mod learn;
 mod mujoco;

@@ -2,6 +2,7 @@
 
 mod bench;
 mod eval;
+mod export;
 mod grasp;
 mod learn;
 mod plan;
@@ -41,6 +42,8 @@ enum Command {
     Learn(learn::LearnArgs),
     /// Evaluate a saved policy on sampled object positions: writes DIR/eval.csv.
     Eval(eval::EvalArgs),
+    /// Export a policy's joint trajectory at the WAM's 500 Hz, checked against its joint limits.
+    Export(export::ExportArgs),
     /// Measure simulation speed: writes DIR/bench.csv.
     Bench(bench::BenchArgs),
     /// Plan grasps for an object with grasp-wrench-space quality: writes DIR/grasps.csv, grasps.json, grasps.png.
@@ -75,6 +78,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Grasp(a) => grasp::run(a),
         Command::Learn(a) => learn::run(a),
         Command::Eval(a) => eval::run(a),
+        Command::Export(a) => export::run(a),
         Command::Plan(a) => plan::run(a),
         Command::Reproduce(a) => reproduce::run(a),
         Command::Plot(a) => plot::run(a),

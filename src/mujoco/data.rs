@@ -180,6 +180,12 @@ impl Data {
         self.run(sys::mj_step2)
     }
 
+    /// Inverse dynamics (`mj_inverse`): from `qpos`, `qvel` and `qacc`, the joint forces `qfrc_inverse`
+    /// that produce `qacc` (gravity, Coriolis, passive and constraint forces included).
+    pub fn inverse(&mut self) -> Result<()> {
+        self.run(sys::mj_inverse)
+    }
+
     /// Full forward dynamics without integration (`mj_forward`).
     pub fn forward(&mut self) -> Result<()> {
         self.run(sys::mj_forward)
@@ -239,6 +245,8 @@ impl Data {
         qfrc_bias, qfrc_bias_mut, qfrc_bias, Model::nv;
         /// Warm-start accelerations of the constraint solver (`nv`).
         qacc_warmstart, qacc_warmstart_mut, qacc_warmstart, Model::nv;
+        /// The joint forces that give `qacc` at the current `qpos`, `qvel` ([`Data::inverse`]) (`nv`).
+        qfrc_inverse, qfrc_inverse_mut, qfrc_inverse, Model::nv;
     }
 
     /// Copies `src` into `qpos` (length-checked).

@@ -226,6 +226,12 @@ impl Model {
             })
     }
 
+    /// Switches off every constraint (contacts, equalities, joint limits): the free-space dynamics of the
+    /// mechanism, e.g. for the inverse dynamics of a planned motion.
+    pub fn disable_constraints(&mut self) {
+        self.ffi_mut().opt.disableflags |= sys::mjtDisableBit__mjDSBL_CONSTRAINT as c_int;
+    }
+
     /// Where the model came from (a path, or `<string>`).
     pub fn source(&self) -> &str {
         &self.source
