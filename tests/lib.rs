@@ -3,6 +3,7 @@ mod common;
 mod dmp;
 mod export;
 mod install;
+mod jobs;
 mod learn;
 mod mujoco;
 mod optim;

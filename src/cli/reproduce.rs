@@ -34,6 +34,10 @@ pub struct ReproduceArgs {
     /// Write into experiment folders that hold files `reproduce` did not write.
     #[arg(long)]
     pub force: bool,
+    /// Run nothing: write the learning sessions still to run, one `pi2grasp learn …` command a line, to
+    /// FILE (each with `--threads` as given here, default 1); a later `reproduce` reuses them.
+    #[arg(long, value_name = "FILE")]
+    pub emit_jobs: Option<PathBuf>,
 }
 
 struct Bar(ProgressBar);
@@ -73,6 +77,9 @@ pub fn run(a: ReproduceArgs) -> Result<()> {
     };
     // Everything is checked before anything runs: names, experiment files, output folders.
     let plan = prepare(&a.names, &opts)?;
+    if let Some(file) = &a.emit_jobs {
+        return emit_jobs(file, &plan, &opts, a.threads.unwrap_or(1));
+    }
     {
         let stop = stop.clone();
         let _ = ctrlc::set_handler(move || {
@@ -111,5 +118,28 @@ pub fn run(a: ReproduceArgs) -> Result<()> {
             p.dir.display()
         );
     }
+    Ok(())
+}
+
+/// `--emit-jobs FILE`: the sessions as command lines.
+fn emit_jobs(
+    file: &std::path::Path,
+    plan: &[pi2grasp::experiments::Prepared],
+    opts: &RunOptions,
+    threads: usize,
+) -> Result<()> {
+    use pi2grasp::experiments::jobs::{session_jobs, write_job_lines};
+    let bin = std::env::current_exe().context("finding the pi2grasp binary's path")?;
+    let jobs = session_jobs(plan, opts);
+    let lines = write_job_lines(&jobs, &bin, threads)?;
+    let text: String = lines.iter().map(|l| format!("{l}\n")).collect();
+    pi2grasp::report::write_atomic(file, text.as_bytes())
+        .with_context(|| format!("writing {}", file.display()))?;
+    println!(
+        "{} learning session(s) to run -> {} (one `pi2grasp learn` a line, {threads} thread(s) each); \
+         run them, then the same `pi2grasp reproduce` without --emit-jobs analyses and draws",
+        lines.len(),
+        file.display()
+    );
     Ok(())
 }

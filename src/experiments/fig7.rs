@@ -83,7 +83,7 @@ impl ExperimentConfig for Config {
 }
 
 impl Config {
-    fn learn_config(&self, object: &str, rank: usize, seed: u64) -> LearnConfig {
+    pub(crate) fn learn_config(&self, object: &str, rank: usize, seed: u64) -> LearnConfig {
         LearnConfig {
             object: object.to_owned(),
             grasp_rank: Some(rank),

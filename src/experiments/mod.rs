@@ -31,6 +31,7 @@ pub mod fig5;
 pub mod fig6;
 pub mod fig7;
 pub mod finger_swap;
+pub mod jobs;
 pub mod table1;
 
 use std::path::{Path, PathBuf};

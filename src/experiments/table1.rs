@@ -94,7 +94,7 @@ impl ExperimentConfig for Config {
 }
 
 impl Config {
-    fn learn_config(&self, sigma_cm: f64, seed: u64) -> LearnConfig {
+    pub(crate) fn learn_config(&self, sigma_cm: f64, seed: u64) -> LearnConfig {
         LearnConfig {
             alpha_deg: self.alpha_deg,
             sigma_major_cm: sigma_cm,

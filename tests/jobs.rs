@@ -1,0 +1,147 @@
+//! `reproduce --emit-jobs`: the learning sessions as independent `pi2grasp learn` commands, run here through
+//! `xargs -P 2` (as a cluster would run them), then `reproduce` analyses: every CSV and TOML file is
+//! byte-identical to a plain `reproduce` of the same experiments.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output, Stdio};
+
+const BIN: &str = env!("CARGO_BIN_EXE_pi2grasp");
+
+fn run(cwd: &Path, args: &[&str]) -> Output {
+    let o = Command::new(BIN)
+        .args(args)
+        .current_dir(cwd)
+        .stdin(Stdio::null())
+        .output()
+        .expect("the binary starts");
+    assert!(
+        o.status.success(),
+        "pi2grasp {args:?}:\n{}{}",
+        String::from_utf8_lossy(&o.stderr),
+        String::from_utf8_lossy(&o.stdout)
+    );
+    o
+}
+
+/// The CSV and TOML files under `root`, relative to it, sorted.
+fn data_files(root: &Path) -> Vec<PathBuf> {
+    let mut out = Vec::new();
+    let mut todo = vec![root.to_path_buf()];
+    while let Some(d) = todo.pop() {
+        for e in std::fs::read_dir(&d).unwrap() {
+            let p = e.unwrap().path();
+            if p.is_dir() {
+                todo.push(p);
+            } else if p.extension().is_some_and(|x| x == "csv" || x == "toml") {
+                out.push(p.strip_prefix(root).unwrap().to_path_buf());
+            }
+        }
+    }
+    out.sort();
+    out
+}
+
+#[test]
+fn emitted_jobs_run_through_xargs_give_the_files_of_a_plain_reproduce() {
+    let tmp = tempfile::tempdir().unwrap();
+    let w = tmp.path();
+    let o = run(
+        w,
+        &[
+            "reproduce",
+            "all",
+            "--quick",
+            "--out",
+            "jobs",
+            "--emit-jobs",
+            "jobs.txt",
+        ],
+    );
+    let lines: Vec<String> = std::fs::read_to_string(w.join("jobs.txt"))
+        .unwrap()
+        .lines()
+        .map(str::to_owned)
+        .collect();
+    // --quick, one seed: Fig. 3's four α (shared by Fig. 4–6 and the swap), Table I's three σ, Fig. 7's
+    // five grasps.
+    assert_eq!(lines.len(), 12, "{}", String::from_utf8_lossy(&o.stdout));
+    assert!(
+        lines.iter().all(|l| l.contains(" learn --config ")),
+        "{lines:?}"
+    );
+    assert_eq!(
+        lines
+            .iter()
+            .filter(|l| l.contains("/jobs/fig3/sessions/"))
+            .count(),
+        4
+    );
+    let status = Command::new("xargs")
+        .args(["-d", "\n", "-P", "2", "-n", "1", "sh", "-c"])
+        .current_dir(w)
+        .stdin(std::fs::File::open(w.join("jobs.txt")).unwrap())
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .status()
+        .unwrap();
+    assert!(status.success(), "a job failed");
+    // Everything is done: nothing more to emit.
+    run(
+        w,
+        &[
+            "reproduce",
+            "all",
+            "--quick",
+            "--out",
+            "jobs",
+            "--emit-jobs",
+            "again.txt",
+        ],
+    );
+    assert_eq!(std::fs::read_to_string(w.join("again.txt")).unwrap(), "");
+    run(
+        w,
+        &[
+            "reproduce",
+            "all",
+            "--quick",
+            "--out",
+            "jobs",
+            "--threads",
+            "2",
+        ],
+    );
+    // Every session-running experiment found its sessions complete.
+    for (name, n) in [("fig3", 4), ("table1", 3), ("fig7", 5)] {
+        let s = std::fs::read_to_string(w.join("jobs").join(name).join("summary.md")).unwrap();
+        assert!(
+            s.contains(&format!(
+                "({n} learning sessions were already complete and reused)"
+            )),
+            "{name}: {s}"
+        );
+    }
+    run(
+        w,
+        &[
+            "reproduce",
+            "all",
+            "--quick",
+            "--out",
+            "plain",
+            "--threads",
+            "2",
+        ],
+    );
+    let files = data_files(&w.join("jobs"));
+    assert_eq!(files, data_files(&w.join("plain")));
+    assert!(files.len() > 40, "{files:?}");
+    for f in &files {
+        assert!(
+            std::fs::read(w.join("jobs").join(f)).unwrap()
+                == std::fs::read(w.join("plain").join(f)).unwrap(),
+            "{} differs",
+            f.display()
+        );
+    }
+}
