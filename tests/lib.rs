@@ -1,6 +1,9 @@
 //! The integration-test suite: one crate, one module per area.
 mod common;
 mod dmp;
+mod export;
+mod install;
+mod jobs;
 mod learn;
 mod mujoco;
 mod optim;

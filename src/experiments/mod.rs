@@ -33,6 +33,7 @@ pub mod fig6;
 pub mod fig7;
 pub mod finger_swap;
 pub mod inputs;
+pub mod jobs;
 pub mod table1;
 
 use std::path::{Path, PathBuf};
@@ -59,9 +60,10 @@ pub const NAMES: [&str; 8] = [
     "fig7",
 ];
 
-/// The crate's `experiments/` directory (compiled in, like the models).
+/// The shipped experiment files, `pi2grasp:experiments` (embedded in the binary like the models; see
+/// [`crate::scene::shipped`]); `--experiments DIR` reads a folder on disk instead.
 pub fn experiments_dir() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("experiments")
+    crate::scene::shipped::experiments_dir()
 }
 
 /// Why an experiment could not be run or drawn.
@@ -434,11 +436,15 @@ impl Scale {
 
 fn load_config<T: ExperimentConfig>(opts: &RunOptions, name: &str) -> Result<T> {
     let path = opts.experiments_dir.join(format!("{name}.toml"));
-    let text = crate::report::read_text_limited(&path, crate::report::TEXT_LIMIT).map_err(|e| {
-        ExperimentError::Config {
-            path: path.clone(),
-            message: e.to_string(),
-        }
+    // A shipped file comes from the binary; one on disk is read up to the text size limit.
+    let text = if crate::scene::shipped::is_shipped(&path) {
+        crate::scene::shipped::read_to_string(&path).map_err(|e| e.to_string())
+    } else {
+        crate::report::read_text_limited(&path, crate::report::TEXT_LIMIT).map_err(|e| e.to_string())
+    }
+    .map_err(|message| ExperimentError::Config {
+        path: path.clone(),
+        message,
     })?;
     let c: T = toml::from_str(&text).map_err(|e| ExperimentError::Config {
         path: path.clone(),
