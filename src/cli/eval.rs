@@ -11,7 +11,6 @@ use serde::Serialize;
 
 use pi2grasp::grasp::{GraspPolicy, GraspTask, PositionDistribution, RotatedGaussian};
 use pi2grasp::report::write_atomic;
-use pi2grasp::scene::{models_dir, Scene};
 
 /// Options of `pi2grasp eval`.
 #[derive(Debug, Args)]
@@ -19,9 +18,10 @@ pub struct EvalArgs {
     /// A policy file (policy_initial.json or policy_final.json of a session).
     #[arg(long)]
     pub policy: PathBuf,
-    /// Scene MJCF file.
-    #[arg(long, default_value_os_t = models_dir().join("scene_cylinder.xml"))]
-    pub model: PathBuf,
+    /// Scene MJCF file (default: the scene of the policy's own object, as `learn` built it); it must hold
+    /// the policy's object.
+    #[arg(long)]
+    pub model: Option<PathBuf>,
     /// Orientation α of the major axis, degrees.
     #[arg(long, default_value_t = 45.0, allow_negative_numbers = true)]
     pub alpha_deg: f64,
@@ -79,8 +79,8 @@ pub fn run(a: EvalArgs) -> Result<()> {
         .with_context(|| format!("reading policy {}", a.policy.display()))?;
     let policy = GraspPolicy::from_json(&text)
         .map_err(|e| anyhow::anyhow!("policy {}: {e}", a.policy.display()))?;
-    let scene =
-        Scene::load(&a.model).with_context(|| format!("loading scene {}", a.model.display()))?;
+    let scene = pi2grasp::planner::policy_scene(&policy.grasp, a.model.as_deref())
+        .with_context(|| format!("the scene of policy {}", a.policy.display()))?;
     let dist = RotatedGaussian::new(
         a.sigma_major_cm / 100.0,
         a.sigma_minor_cm / 100.0,

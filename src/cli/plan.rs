@@ -1,6 +1,8 @@
 //! `pi2grasp plan`: plan grasps for an object with grasp-wrench-space quality (the paper's use of GraspIt!,
 //! Sec. IV and V-E): writes DIR/grasps.csv, DIR/grasps.json (ranked grasp definitions), DIR/grasp_<rank>.json
-//! (one definition each, for `learn --grasp`) and DIR/grasps.png.
+//! (one definition each, for `learn --grasp`) and DIR/grasps.png. Each grasp's `robustness` (the fraction of
+//! small object offsets its initial policy survives, see `pi2grasp::planner::search`) is written beside ε
+//! and volume.
 
 use std::path::PathBuf;
 use std::time::Instant;
@@ -9,6 +11,7 @@ use anyhow::{Context, Result};
 use clap::{Args, ValueEnum};
 
 use pi2grasp::planner::figure::draw_grasps;
+use pi2grasp::planner::search::DEFAULT_MIN_ROBUSTNESS;
 use pi2grasp::planner::{load_object_scene, plan_grasps, save_grasps, PlannerConfig, RankBy};
 use pi2grasp::report::write_atomic;
 
@@ -46,6 +49,10 @@ pub struct PlanArgs {
     /// Also require that each grasp's nominal roll-out lifts the object 10 cm.
     #[arg(long, conflicts_with = "no_validate")]
     pub require_lift: bool,
+    /// The smallest fraction of the robustness check's object offsets (±0.5 and ±1 cm along and across the
+    /// approach) at which a grasp's initial policy must still succeed (0 keeps every grasp).
+    #[arg(long, default_value_t = DEFAULT_MIN_ROBUSTNESS, allow_negative_numbers = true, conflicts_with = "no_validate")]
+    pub min_robustness: f64,
     /// The finer search grid (azimuths every 15°, rolls every 45°, three spreads; ~4× slower).
     #[arg(long)]
     pub fine: bool,
@@ -62,6 +69,7 @@ pub fn run(a: PlanArgs) -> Result<()> {
         preshape_margin: a.preshape_margin_cm / 100.0,
         validate: !a.no_validate,
         require_lift: a.require_lift,
+        min_robustness: a.min_robustness,
         ..if a.fine {
             PlannerConfig::fine()
         } else {
@@ -93,6 +101,7 @@ pub fn run(a: PlanArgs) -> Result<()> {
         "rank",
         "epsilon",
         "volume",
+        "robustness",
         "contacts",
         "links",
         "simulated_contacts",
@@ -128,6 +137,7 @@ pub fn run(a: PlanArgs) -> Result<()> {
             d.rank.to_string(),
             format!("{:.6}", d.epsilon),
             format!("{:.6}", d.volume),
+            opt(d.robustness.map(|r| format!("{r:.3}"))),
             d.contacts.to_string(),
             links.join("+"),
             p.simulated_contacts.to_string(),
@@ -175,15 +185,18 @@ pub fn run(a: PlanArgs) -> Result<()> {
         planned.len(),
         out.display()
     );
-    println!("rank  epsilon   volume  contacts  links            approach (az/el/roll, spread, standoff)");
+    println!(
+        "rank  epsilon   volume  robust  contacts  links            approach (az/el/roll, spread, standoff)"
+    );
     for p in &planned {
         let d = &p.definition;
         let links: Vec<String> = p.touching_links().iter().map(|l| l.label()).collect();
         println!(
-            "{:>4}  {:>7.4}  {:>7.4}  {:>8}  {:<15}  {:>4.0}/{:>2.0}/{:>3.0}, {:.2} rad, {:.1} cm",
+            "{:>4}  {:>7.4}  {:>7.4}  {:>6}  {:>8}  {:<15}  {:>4.0}/{:>2.0}/{:>3.0}, {:.2} rad, {:.1} cm",
             d.rank,
             d.epsilon,
             d.volume,
+            d.robustness.map_or("-".to_string(), |r| format!("{r:.2}")),
             d.contacts,
             links.join("+"),
             p.approach.azimuth_deg,

@@ -6,8 +6,10 @@
 //! 0.40–0.75; after learning three grasps ≈ 0.95 and two ≈ 0.6, the volume quality predicting both.
 //!
 //! Writes `learning_curves.csv` (`object,grasp,rank,volume,epsilon,seed,update,success_rate`), `grasps.csv`
-//! (one row per grasp: quality, initial and final success, mean over seeds) and `learning_curves.png`; the
-//! sessions live in `sessions/<object>_rank<r>_seed<s>/`.
+//! (one row per grasp: volume, ε, the planner's robustness fraction, initial and final success, mean over
+//! seeds), `correlations.csv` (`quality,success,spearman_rho,p,n`: Spearman's rank correlation of each
+//! quality with initial and with final success over the grasps, as the paper claims that the volume
+//! predicts both) and `learning_curves.png`; the sessions live in `sessions/<object>_rank<r>_seed<s>/`.
 
 use std::path::Path;
 
@@ -16,9 +18,15 @@ use serde::{Deserialize, Serialize};
 use super::{obtain_session, read_csv, write_csv, Ctx, ExperimentConfig, Result, Scale};
 use crate::experiments::fig3::{curve_lines, learning_curve_chart};
 use crate::grasp::session::LearnConfig;
+use crate::report::stats::spearman;
 
 /// The files Fig. 7 writes.
-pub const FILES: &[&str] = &["learning_curves.csv", "grasps.csv", "learning_curves.png"];
+pub const FILES: &[&str] = &[
+    "learning_curves.csv",
+    "grasps.csv",
+    "correlations.csv",
+    "learning_curves.png",
+];
 
 /// The planner grasps of one object to learn from.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -140,10 +148,56 @@ pub struct GraspRow {
     pub volume: f64,
     /// Ferrari–Canny ε.
     pub epsilon: f64,
+    /// The planner's robustness: the fraction of small object offsets at which the grasp's initial policy
+    /// succeeds (NaN if the grasp has none).
+    pub robustness: f64,
     /// Success before learning, mean over seeds.
     pub initial_success: f64,
     /// Success after the last update, mean over seeds.
     pub final_success: f64,
+}
+
+/// One row of `correlations.csv`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CorrelationRow {
+    /// The grasp quality: `volume`, `epsilon` or `robustness`.
+    pub quality: String,
+    /// Which success: `initial` or `final`.
+    pub success: String,
+    /// Spearman's ρ over the grasps (NaN when either side is constant).
+    pub spearman_rho: f64,
+    /// Its two-sided p-value (exact permutation p for up to 8 grasps).
+    pub p: f64,
+    /// Number of grasps.
+    pub n: usize,
+}
+
+/// Spearman's ρ of volume, ε and robustness against initial and final success over `grasps`.
+pub fn correlations(grasps: &[GraspRow]) -> Vec<CorrelationRow> {
+    let column = |f: fn(&GraspRow) -> f64| grasps.iter().map(f).collect::<Vec<f64>>();
+    let qualities: [(&str, Vec<f64>); 3] = [
+        ("volume", column(|g| g.volume)),
+        ("epsilon", column(|g| g.epsilon)),
+        ("robustness", column(|g| g.robustness)),
+    ];
+    let outcomes: [(&str, Vec<f64>); 2] = [
+        ("initial", column(|g| g.initial_success)),
+        ("final", column(|g| g.final_success)),
+    ];
+    let mut out = Vec::new();
+    for (q, qv) in &qualities {
+        for (o, ov) in &outcomes {
+            let c = spearman(qv, ov);
+            out.push(CorrelationRow {
+                quality: (*q).to_owned(),
+                success: (*o).to_owned(),
+                spearman_rho: c.r,
+                p: c.p,
+                n: c.n,
+            });
+        }
+    }
+    out
 }
 
 pub(crate) fn run(ctx: &Ctx, config: &Config) -> Result<Vec<String>> {
@@ -156,7 +210,8 @@ pub(crate) fn run(ctx: &Ctx, config: &Config) -> Result<Vec<String>> {
     for g in &config.grasps {
         for &rank in &g.ranks {
             let name = label(&g.object, rank);
-            let (mut first, mut last, mut quality) = (Vec::new(), Vec::new(), (f64::NAN, f64::NAN));
+            let (mut first, mut last, mut quality) =
+                (Vec::new(), Vec::new(), (f64::NAN, f64::NAN, f64::NAN));
             for &seed in &ctx.opts.seeds {
                 let key = format!(
                     "{}_rank{rank}_seed{seed}",
@@ -164,7 +219,8 @@ pub(crate) fn run(ctx: &Ctx, config: &Config) -> Result<Vec<String>> {
                 );
                 let s =
                     obtain_session(ctx, &key, &config.learn_config(&g.object, rank, seed), &[])?;
-                quality = (s.initial.grasp.volume, s.initial.grasp.epsilon);
+                let g = &s.initial.grasp;
+                quality = (g.volume, g.epsilon, g.robustness.unwrap_or(f64::NAN));
                 first.push(s.rows.first().map_or(f64::NAN, |r| r.success_rate));
                 last.push(s.rows.last().map_or(f64::NAN, |r| r.success_rate));
                 rows.extend(s.rows.iter().map(|r| CurveRow {
@@ -185,6 +241,7 @@ pub(crate) fn run(ctx: &Ctx, config: &Config) -> Result<Vec<String>> {
                 rank,
                 volume: quality.0,
                 epsilon: quality.1,
+                robustness: quality.2,
                 initial_success: mean(&first),
                 final_success: mean(&last),
             });
@@ -192,19 +249,46 @@ pub(crate) fn run(ctx: &Ctx, config: &Config) -> Result<Vec<String>> {
     }
     write_csv(&ctx.dir.join("learning_curves.csv"), &rows)?;
     write_csv(&ctx.dir.join("grasps.csv"), &grasps)?;
+    let corr = correlations(&grasps);
+    write_csv(&ctx.dir.join("correlations.csv"), &corr)?;
     let mut lines = vec![
         format!(
             "# Fig. 7: non-convex objects, α = {}°, σ {} × {} cm",
             config.alpha_deg, config.sigma_major_cm, config.sigma_minor_cm
         ),
         String::new(),
-        "| grasp | volume | ε | initial success | final success |".to_string(),
-        "|---|---|---|---|---|".to_string(),
+        "| grasp | volume | ε | robustness | initial success | final success |".to_string(),
+        "|---|---|---|---|---|---|".to_string(),
     ];
     for g in &grasps {
         lines.push(format!(
-            "| {} | {:.3} | {:.3} | {:.2} | {:.2} |",
-            g.grasp, g.volume, g.epsilon, g.initial_success, g.final_success
+            "| {} | {:.3} | {:.3} | {:.2} | {:.2} | {:.2} |",
+            g.grasp, g.volume, g.epsilon, g.robustness, g.initial_success, g.final_success
+        ));
+    }
+    lines.push(String::new());
+    lines.push(format!(
+        "Spearman's rank correlation over the {} grasps (robustness: the fraction of the planner's ±0.5 and \
+         ±1 cm object offsets along and across the approach at which the initial policy succeeds; p: exact \
+         permutation p, two-sided):",
+        grasps.len()
+    ));
+    lines.push(String::new());
+    lines.push("| quality | ρ with initial success (p) | ρ with final success (p) |".to_string());
+    lines.push("|---|---|---|".to_string());
+    for q in ["volume", "epsilon", "robustness"] {
+        let cell = |o: &str| {
+            corr.iter()
+                .find(|c| c.quality == q && c.success == o)
+                .map_or("–".to_string(), |c| {
+                    format!("{:.2} ({:.2})", c.spearman_rho, c.p)
+                })
+        };
+        let name = if q == "epsilon" { "ε" } else { q };
+        lines.push(format!(
+            "| {name} | {} | {} |",
+            cell("initial"),
+            cell("final")
         ));
     }
     lines.push(String::new());

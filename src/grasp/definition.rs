@@ -70,6 +70,11 @@ pub struct GraspDefinition {
     pub volume: f64,
     /// Number of hand–object contacts at the closed grasp.
     pub contacts: usize,
+    /// The planner's robustness check: the fraction of small object offsets (along and across the approach)
+    /// at which the initial policy still succeeds by the 3 mm criterion (`crate::planner::search`); absent
+    /// for a hand-made grasp or a grasp planned without execution.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub robustness: Option<f64>,
 }
 
 impl GraspDefinition {
@@ -99,6 +104,7 @@ impl GraspDefinition {
             epsilon: 0.0,
             volume: 0.0,
             contacts: 0,
+            robustness: None,
         }
     }
 }

@@ -9,7 +9,7 @@
 //! - [`gws`]: the grasp wrench space of a set of frictional point contacts and its
 //!   Ferrari–Canny ε and volume qualities (the mathematics, no physics).
 //! - [`search`]: the search over approach directions, rolls, spreads and standoffs, the filters (table,
-//!   reach, collisions, execution) and the ranking; [`plan_object`] is the one-call entry point.
+//!   reach, collisions, execution, robustness to small object offsets) and the ranking; [`plan_object`] is the one-call entry point.
 //! - [`figure`]: the drawing of the ranked grasps.
 //!
 //! ## References
@@ -26,10 +26,10 @@ pub mod gws;
 pub mod objects;
 pub mod search;
 
-pub use objects::{load_object_file, load_object_scene, ObjectScene, ObjectShape};
+pub use objects::{load_object_file, load_object_scene, policy_scene, ObjectScene, ObjectShape};
 pub use search::{
-    load_grasps, plan_grasps, plan_object, save_grasps, select_rank, PlannedGrasp, PlannerConfig,
-    RankBy,
+    load_grasps, plan_grasps, plan_object, robustness_fraction, robustness_trials, save_grasps,
+    select_rank, PlannedGrasp, PlannerConfig, RankBy, RobustnessTrial,
 };
 
 /// Why planning failed.
@@ -96,6 +96,16 @@ pub enum PlanError {
         path: String,
         /// The parser's message.
         message: String,
+    },
+    /// A scene does not hold the object a policy was learned on.
+    #[error("{model} does not hold the policy's object '{object}': {reason}")]
+    WrongScene {
+        /// The scene file.
+        model: String,
+        /// The policy's object.
+        object: String,
+        /// What differs.
+        reason: String,
     },
     /// MuJoCo failed while probing.
     #[error("mujoco: {0}")]

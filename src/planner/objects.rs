@@ -13,6 +13,9 @@
 //! (tested: 2.2.2 looks nested includes up in the VFS, by their bare names), which works for an object file
 //! anywhere on disk and writes nothing.
 //!
+//! [`policy_scene`] gives a saved policy the scene of its own object (what `pi2grasp eval` runs it in), and
+//! checks that a scene file given instead holds that object.
+//!
 //! The object's shape is read back from the compiled model ([`ObjectShape`]: its geoms as boxes,
 //! cylinders, capsules, spheres or ellipsoids in the object frame) for the planner's torque length, target
 //! points and drawings.
@@ -26,6 +29,7 @@ use std::path::{Path, PathBuf};
 use nalgebra::{Isometry3, Point3, Quaternion, Translation3, UnitQuaternion, Vector3};
 
 use super::PlanError;
+use crate::grasp::GraspDefinition;
 use crate::mujoco::{GeomKind, Model, ObjType};
 use crate::scene::{models_dir, Scene};
 
@@ -373,4 +377,96 @@ pub fn load_object_file(path: &Path) -> Result<ObjectScene, PlanError> {
         xml,
         files,
     })
+}
+
+/// Whether two object shapes are the same object: the same geoms (kind, size, pose in the object frame, in
+/// order) and centre, to 0.1 mm. `None` if they are, else what differs.
+fn shape_difference(expected: &ObjectShape, found: &ObjectShape) -> Option<String> {
+    const TOL: f64 = 1e-4;
+    if expected.geoms.len() != found.geoms.len() {
+        return Some(format!(
+            "its object has {} collision geoms, the policy's has {}",
+            found.geoms.len(),
+            expected.geoms.len()
+        ));
+    }
+    for (i, (e, f)) in expected.geoms.iter().zip(&found.geoms).enumerate() {
+        if e.kind != f.kind {
+            return Some(format!(
+                "object geom {i} is a {:?}, the policy's is a {:?}",
+                f.kind, e.kind
+            ));
+        }
+        let size = e.size.iter().zip(&f.size).any(|(a, b)| (a - b).abs() > TOL);
+        let place = (e.pose.translation.vector - f.pose.translation.vector).norm() > TOL
+            || e.pose.rotation.angle_to(&f.pose.rotation) > 1e-3;
+        if size || place {
+            return Some(format!(
+                "object geom {i} ({:?}) has size {:?} at {:?}, the policy's {:?} at {:?}",
+                f.kind,
+                f.size,
+                f.pose.translation.vector.as_slice(),
+                e.size,
+                e.pose.translation.vector.as_slice()
+            ));
+        }
+    }
+    if (expected.centre - found.centre).norm() > TOL {
+        return Some("its object's centre (site object_centre) differs".into());
+    }
+    None
+}
+
+/// The scene a policy learned on `grasp` runs in, as `pi2grasp learn` built it: `models/scene_cylinder.xml`
+/// for the hand-made cylinder grasp (rank 0), else the scene generated around the grasp's object
+/// (`models/objects/<object>.xml`). With `model`, that scene file is loaded instead, and it must hold the
+/// same object (the same collision geoms and centre, to 0.1 mm) at the same nominal pose (to 1 mm);
+/// otherwise [`PlanError::WrongScene`].
+pub fn policy_scene(grasp: &GraspDefinition, model: Option<&Path>) -> Result<Scene, PlanError> {
+    let hand_made_cylinder = grasp.object == "cylinder" && grasp.rank == 0;
+    let template = models_dir().join(TEMPLATE_SCENE);
+    let load_file = |path: &Path| {
+        Scene::load(path).map_err(|e| PlanError::ObjectLoad {
+            path: path.display().to_string(),
+            message: e.to_string(),
+        })
+    };
+    let expected = if hand_made_cylinder {
+        load_file(&template)?
+    } else {
+        // Only a shipped object can be found from its name alone (a policy stores the name, not the path).
+        if grasp.object.contains(['/', '\\']) || grasp.object.ends_with(".xml") {
+            return Err(PlanError::UnknownObject {
+                object: grasp.object.clone(),
+                known: KNOWN_OBJECTS.join(", "),
+            });
+        }
+        load_object_scene(&grasp.object)?.scene
+    };
+    let Some(path) = model else {
+        return Ok(expected);
+    };
+    let scene = load_file(path)?;
+    let wrong = |reason: String| PlanError::WrongScene {
+        model: path.display().to_string(),
+        object: grasp.object.clone(),
+        reason,
+    };
+    let want = ObjectShape::from_scene(&expected).map_err(PlanError::Template)?;
+    let found = ObjectShape::from_scene(&scene).map_err(&wrong)?;
+    if let Some(why) = shape_difference(&want, &found) {
+        return Err(wrong(why));
+    }
+    let (a, b) = (
+        expected.object_nominal.translation.vector,
+        scene.object_nominal.translation.vector,
+    );
+    if (a - b).norm() > 1e-3 {
+        return Err(wrong(format!(
+            "its object stands at {:?}, the policy's at {:?}",
+            b.as_slice(),
+            a.as_slice()
+        )));
+    }
+    Ok(scene)
 }

@@ -32,6 +32,15 @@
 //!    ([`closed_grasp_reference`]); and, if [`PlannerConfig::validate`], the learning task's initial policy
 //!    for this grasp is rolled out with the object at its nominal pose and must succeed by the paper's
 //!    3 mm criterion.
+//! 6. *Robustness* (with [`PlannerConfig::validate`], [`robustness_trials`]): the same initial policy is
+//!    rolled out with the object moved by each of [`PlannerConfig::robustness_offsets`] (default ±0.5 and
+//!    ±1 cm) along and across the approach; the fraction of these roll-outs that succeed by the 3 mm criterion
+//!    is the grasp's `robustness`, and a grasp below [`PlannerConfig::min_robustness`] is rejected as
+//!    knife-edge. A grasp whose closing only works with the object exactly where the planner put it cannot
+//!    start learning under the paper's centimetre-scale uncertainty: on the first H- and T-shapes (3 cm bars)
+//!    every planned grasp was of this kind, failing with the object 3–4 mm off (issue 13), and started at
+//!    0.03–0.05 success where the paper's started at 0.40–0.75. Rejection keeps the ranking by quality
+//!    among the grasps that pass, so the ranking remains the paper's (by ε or volume).
 //!
 //! The **preshape** is the grasp opened until each finger clears the object by
 //! [`PlannerConfig::preshape_margin`] at the grasp pose and along the straight reach that the initial
@@ -115,6 +124,12 @@ pub struct PlannerConfig {
     /// With [`Self::validate`], also require that the roll-out lifts the object (the paper's criterion is the
     /// 3 mm one only, so this is off by default).
     pub require_lift: bool,
+    /// With [`Self::validate`], the robustness check's object offsets, m: each is applied once along and once
+    /// across the approach direction (projected on the table), so 2 × len roll-outs per grasp.
+    pub robustness_offsets: Vec<f64>,
+    /// With [`Self::validate`], the smallest robustness fraction (of the offsets at which the initial policy
+    /// still succeeds) that a grasp needs to be kept; 0 keeps every grasp and only reports the fraction.
+    pub min_robustness: f64,
     /// Timing of the initial policy (reach start, closing time) used for the preshape sweep, the reference
     /// and the validation.
     pub timing: Timing,
@@ -126,7 +141,9 @@ pub struct PlannerConfig {
 
 impl Default for PlannerConfig {
     /// Horizontal and tilted approaches from the robot's side within ±60° of world +x (every 20°), plus from
-    /// above; rolls every 90°; spreads 0 and π/2; standoffs 0, 1 and 2 cm; top 5; preshape margin 1 cm.
+    /// above; rolls every 90°; spreads 0 and π/2; standoffs 0, 1 and 2 cm; top 5; preshape margin 1 cm;
+    /// robustness offsets ±0.5 and ±1 cm along and across the approach, of which a grasp must survive
+    /// [`DEFAULT_MIN_ROBUSTNESS`].
     fn default() -> Self {
         PlannerConfig {
             azimuths_deg: vec![-60.0, -40.0, -20.0, 0.0, 20.0, 40.0, 60.0],
@@ -144,6 +161,8 @@ impl Default for PlannerConfig {
             rank_by: RankBy::Epsilon,
             validate: true,
             require_lift: false,
+            robustness_offsets: vec![-0.01, -0.005, 0.005, 0.01],
+            min_robustness: DEFAULT_MIN_ROBUSTNESS,
             timing: Timing::default(),
             probe: ProbeConfig::default(),
             gws: GwsConfig::default(),
@@ -232,6 +251,22 @@ impl PlannerConfig {
         if !(p.table_clearance.is_finite() && p.table_clearance >= 0.0) {
             return bad("probe.table_clearance must be >= 0".into());
         }
+        if self
+            .robustness_offsets
+            .iter()
+            .any(|d| !(d.is_finite() && d.abs() <= 0.1))
+        {
+            return bad("robustness_offsets must be finite offsets within ±0.1 m".into());
+        }
+        if !(self.min_robustness.is_finite() && (0.0..=1.0).contains(&self.min_robustness)) {
+            return bad(format!(
+                "min_robustness = {}: expected a fraction in [0, 1]",
+                self.min_robustness
+            ));
+        }
+        if self.min_robustness > 0.0 && self.validate && self.robustness_offsets.is_empty() {
+            return bad("min_robustness > 0 needs at least one robustness offset".into());
+        }
         if p.sensing_range < self.preshape_margin {
             return bad("probe.sensing_range must be at least preshape_margin".into());
         }
@@ -279,7 +314,25 @@ pub struct PlannedGrasp {
     pub validation_error_mm: Option<f64>,
     /// Whether that roll-out also lifted the object.
     pub validation_lift: Option<bool>,
+    /// The robustness check's roll-outs, when validated (also summarised in the definition's `robustness`).
+    pub robustness_trials: Vec<RobustnessTrial>,
 }
+
+/// One roll-out of the robustness check: the initial policy with the object off its nominal place.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct RobustnessTrial {
+    /// Offset along the approach direction (projected on the table), m.
+    pub along: f64,
+    /// Offset across it (on the table, to the approach's left), m.
+    pub across: f64,
+    /// The paper's 3 mm criterion.
+    pub success: bool,
+    /// Distance from the planned place in the palm after closing, mm (NaN for a faulted roll-out).
+    pub relative_error_mm: f64,
+}
+
+/// The default [`PlannerConfig::min_robustness`]: a grasp must survive at least 5 of the 8 default offsets.
+pub const DEFAULT_MIN_ROBUSTNESS: f64 = 0.6;
 
 impl PlannedGrasp {
     /// The hand links that touch the object.
@@ -798,6 +851,7 @@ pub fn plan_grasps(
             epsilon: s.epsilon,
             volume: s.volume,
             contacts: s.contacts.len(),
+            robustness: None,
         };
         let (reference, simulated) =
             match closed_grasp_reference(scene, &definition, config.timing.duration / 2.0) {
@@ -808,7 +862,7 @@ pub fn plan_grasps(
                 }
             };
         definition.object_in_palm = [reference.x, reference.y, reference.z];
-        let (mut err_mm, mut lift) = (None, None);
+        let (mut err_mm, mut lift, mut trials) = (None, None, Vec::new());
         if config.validate {
             let outcome = validate(scene, &definition, config.timing)?;
             if !outcome.success {
@@ -821,6 +875,18 @@ pub fn plan_grasps(
             }
             err_mm = Some(outcome.relative_error_mm);
             lift = Some(outcome.lift);
+            trials = robustness_trials(
+                scene,
+                &definition,
+                config.timing,
+                &config.robustness_offsets,
+            )?;
+            let fraction = robustness_fraction(&trials);
+            if fraction.unwrap_or(1.0) < config.min_robustness {
+                rejections.add("knife-edge: fails at small object offsets");
+                continue;
+            }
+            definition.robustness = fraction;
         }
         accepted_poses.push((s.palm_in_object, s.approach.spread));
         accepted.push(PlannedGrasp {
@@ -834,6 +900,7 @@ pub fn plan_grasps(
             arm_q: sol.q,
             validation_error_mm: err_mm,
             validation_lift: lift,
+            robustness_trials: trials,
         });
     }
     tracing::info!(
@@ -869,6 +936,70 @@ fn validate(
     };
     let task = GraspTask::with_eval_offsets(scene.clone(), policy, Box::new(none), vec![offset])?;
     Ok(task.run(&theta, &offset))
+}
+
+/// The robustness check of a grasp: its initial policy (as [`PlannerConfig::validate`] runs it) rolled out
+/// with the object moved by each of `offsets` (m) along, and then across, the approach direction projected
+/// on the table (world x for an approach from above), in parallel; one trial per roll-out, offsets along
+/// first.
+pub fn robustness_trials(
+    scene: &Scene,
+    grasp: &GraspDefinition,
+    timing: Timing,
+    offsets: &[f64],
+) -> Result<Vec<RobustnessTrial>, PlanError> {
+    if offsets.is_empty() {
+        return Ok(Vec::new());
+    }
+    let policy = GraspPolicy::initial(grasp, &scene.object_nominal, timing)
+        .map_err(PlanError::InvalidConfig)?;
+    let theta = policy.dmp.theta().to_vec();
+    let approach = scene.object_nominal.rotation
+        * (grasp.palm_in_object.to_isometry().rotation * Vector3::z());
+    let flat = Vector3::new(approach.x, approach.y, 0.0);
+    let along = if flat.norm() > 0.1 {
+        flat.normalize()
+    } else {
+        Vector3::x()
+    };
+    let across = Vector3::z().cross(&along);
+    let shifts: Vec<(f64, f64)> = offsets
+        .iter()
+        .map(|&d| (d, 0.0))
+        .chain(offsets.iter().map(|&d| (0.0, d)))
+        .collect();
+    let world: Vec<ObjectOffset> = shifts
+        .iter()
+        .map(|&(u, v)| {
+            let d = along * u + across * v;
+            ObjectOffset {
+                dx: d.x,
+                dy: d.y,
+                yaw: 0.0,
+            }
+        })
+        .collect();
+    let none =
+        RotatedGaussian::new(0.0, 0.0, 0.0).map_err(|e| PlanError::InvalidConfig(e.to_string()))?;
+    let task = GraspTask::with_eval_offsets(scene.clone(), policy, Box::new(none), world.clone())?;
+    let outcomes: Vec<crate::grasp::GraspOutcome> =
+        world.par_iter().map(|o| task.run(&theta, o)).collect();
+    Ok(shifts
+        .iter()
+        .zip(outcomes)
+        .map(|(&(along, across), o)| RobustnessTrial {
+            along,
+            across,
+            success: o.success,
+            relative_error_mm: o.relative_error_mm,
+        })
+        .collect())
+}
+
+/// The fraction of trials that succeed (`None` without trials).
+pub fn robustness_fraction(trials: &[RobustnessTrial]) -> Option<f64> {
+    (!trials.is_empty())
+        .then(|| trials.iter().filter(|t| t.success).count() as f64 / trials.len() as f64)
 }
 
 /// Plans grasps for an object given by name (`cylinder`, `h-shape`, `t-shape`) or MJCF path: returns its

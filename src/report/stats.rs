@@ -2,7 +2,9 @@
 //!
 //! The few tests and intervals the paper reports (Stulp et al. 2011, Sec. V-B): Welch's t-test between the
 //! two spread fingers' joint angles per time step (Fig. 5), Pearson's R with its p-value for the adaptation
-//! of the end-effector to α (Fig. 4B/C), and mean ± 95 % t-intervals for learning curves over seeds.
+//! of the end-effector to α (Fig. 4B/C), mean ± 95 % t-intervals for learning curves over seeds, and
+//! Spearman's rank correlation for the grasp qualities against success (Fig. 7), with an exact permutation
+//! p-value for the few grasps of a figure.
 //!
 //! The Student t CDF goes through the regularised incomplete beta function
 //! `I_x(a, b)`, evaluated with Lentz's continued fraction, and `ln Γ` with a Lanczos approximation (g = 7,
@@ -11,7 +13,10 @@
 //! ## References
 //! - B. L. Welch. *The generalization of "Student's" problem when several different population variances are
 //!   involved.* Biometrika 34(1/2), 1947. doi:10.2307/2332510
-//! - W. H. Press et al. *Numerical Recipes*, 3rd ed., Sec. 6.1 (gamma), 6.4 (incomplete beta), 5.2 (Lentz).
+//! - W. H. Press et al. *Numerical Recipes*, 3rd ed., Sec. 6.1 (gamma), 6.4 (incomplete beta), 5.2 (Lentz),
+//!   14.6 (Spearman's rank-order correlation; ties get their mean rank).
+//! - C. Spearman. *The proof and measurement of association between two things.* American Journal of
+//!   Psychology 15(1):72–101, 1904. doi:10.2307/1412159
 
 /// Natural log of the gamma function, x > 0 (Lanczos, relative error ≈ 1e-15).
 pub fn ln_gamma(x: f64) -> f64 {
@@ -280,6 +285,80 @@ pub fn pearson(x: &[f64], y: &[f64]) -> Correlation {
     Correlation { r, p, n }
 }
 
+/// Ranks 1..=n of `x`, ties sharing their mean rank.
+pub fn ranks(x: &[f64]) -> Vec<f64> {
+    let mut order: Vec<usize> = (0..x.len()).collect();
+    order.sort_by(|&a, &b| x[a].total_cmp(&x[b]));
+    let mut out = vec![0.0; x.len()];
+    let mut i = 0;
+    while i < order.len() {
+        let mut j = i;
+        while j + 1 < order.len() && x[order[j + 1]] == x[order[i]] {
+            j += 1;
+        }
+        let rank = (i + j) as f64 / 2.0 + 1.0;
+        for &k in &order[i..=j] {
+            out[k] = rank;
+        }
+        i = j + 1;
+    }
+    out
+}
+
+/// Up to this many pairs, [`spearman`]'s p-value is exact (all n! orderings); above, the t approximation.
+pub const SPEARMAN_EXACT_MAX: usize = 8;
+
+/// Spearman's ρ between `x` and `y` (Pearson's R of their ranks, ties at their mean rank) with a two-sided
+/// p-value: for n ≤ [`SPEARMAN_EXACT_MAX`] the exact permutation p (the share of the n! orderings of `y`'s
+/// ranks whose |ρ| is at least the observed one), above it the t approximation of [`pearson`]. NaN values
+/// drop their pair; ρ is NaN when either side is constant, p is NaN for n < 3.
+pub fn spearman(x: &[f64], y: &[f64]) -> Correlation {
+    let (x, y): (Vec<f64>, Vec<f64>) = x
+        .iter()
+        .zip(y)
+        .filter(|(a, b)| !a.is_nan() && !b.is_nan())
+        .map(|(a, b)| (*a, *b))
+        .unzip();
+    let (rx, ry) = (ranks(&x), ranks(&y));
+    let c = pearson(&rx, &ry);
+    let n = c.n;
+    if n < 3 || c.r.is_nan() || n > SPEARMAN_EXACT_MAX {
+        return c;
+    }
+    let observed = c.r.abs() - 1e-12;
+    let mut perm = ry.clone();
+    let (mut total, mut extreme) = (0usize, 0usize);
+    // Heap's algorithm: every ordering of y's ranks once.
+    let mut count = vec![0usize; n];
+    let mut visit = |p: &[f64]| {
+        total += 1;
+        if pearson(&rx, p).r.abs() >= observed {
+            extreme += 1;
+        }
+    };
+    visit(&perm);
+    let mut i = 0;
+    while i < n {
+        if count[i] < i {
+            if i % 2 == 0 {
+                perm.swap(0, i);
+            } else {
+                perm.swap(count[i], i);
+            }
+            visit(&perm);
+            count[i] += 1;
+            i = 0;
+        } else {
+            count[i] = 0;
+            i += 1;
+        }
+    }
+    Correlation {
+        p: extreme as f64 / total as f64,
+        ..c
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -382,5 +461,59 @@ mod tests {
         close(m.high - m.mean, 1.963_243_2, 1e-6);
         let one = mean_ci95(&[0.4]);
         assert_eq!((one.low, one.high), (0.4, 0.4));
+    }
+
+    #[test]
+    fn spearman_of_monotone_and_tied_data() {
+        // A monotone but non-linear relation has ρ = 1 (Pearson's R would be below 1).
+        let x = [1.0, 2.0, 3.0, 4.0, 5.0];
+        let y = [1.0, 4.0, 9.0, 16.0, 100.0];
+        let c = spearman(&x, &y);
+        close(c.r, 1.0, 1e-12);
+        // Exact p for n = 5 and |ρ| = 1: 2 of the 120 orderings (ascending, descending) = 1/60.
+        close(c.p, 2.0 / 120.0, 1e-12);
+        close(spearman(&x, &[5.0, 4.0, 3.0, 2.0, 1.0]).r, -1.0, 1e-12);
+        // Ties take their mean rank: ranks of (10, 20, 20, 30) are (1, 2.5, 2.5, 4).
+        assert_eq!(ranks(&[10.0, 20.0, 20.0, 30.0]), vec![1.0, 2.5, 2.5, 4.0]);
+        // Textbook value without ties: x = (1..=5), y = (2, 1, 4, 3, 5): ρ = 1 − 6·Σd²/(n(n²−1)) = 1 − 24/120
+        // = 0.8; the exact p is checked against an independent count with the same Σd² formula over a
+        // recursive enumeration of the 120 orderings.
+        let c = spearman(&x, &[2.0, 1.0, 4.0, 3.0, 5.0]);
+        close(c.r, 0.8, 1e-12);
+        let mut brute = 0;
+        let idx = [0usize, 1, 2, 3, 4];
+        let mut all = Vec::new();
+        permutations(&idx, &mut Vec::new(), &mut all);
+        for p in &all {
+            let d2: f64 = p
+                .iter()
+                .enumerate()
+                .map(|(i, &r)| ((i as f64) - r as f64).powi(2))
+                .sum();
+            if (1.0 - 6.0 * d2 / 120.0).abs() >= 0.8 - 1e-12 {
+                brute += 1;
+            }
+        }
+        assert_eq!(all.len(), 120);
+        close(c.p, brute as f64 / 120.0, 1e-12);
+        // NaNs drop their pair; a constant side gives NaN.
+        assert_eq!(
+            spearman(&[1.0, f64::NAN, 2.0, 3.0], &[1.0, 5.0, 2.0, 3.0]).n,
+            3
+        );
+        assert!(spearman(&x, &[1.0; 5]).r.is_nan());
+    }
+
+    fn permutations(rest: &[usize], head: &mut Vec<usize>, out: &mut Vec<Vec<usize>>) {
+        if rest.is_empty() {
+            out.push(head.clone());
+        }
+        for i in 0..rest.len() {
+            let mut r = rest.to_vec();
+            let v = r.remove(i);
+            head.push(v);
+            permutations(&r, head, out);
+            head.pop();
+        }
     }
 }
