@@ -1,6 +1,7 @@
-//! The grasp planner (`pi2grasp::planner`): object scenes, the cylinder's top grasp (the power grasp at the
-//! centre that GraspIt! gave Stulp et al. 2011, Sec. V-A), execution of every planned grasp of the three
-//! objects with the learning task's initial policy, files, speed, and bad input.
+//! The grasp planner (`pi2grasp::planner`): object scenes, the objects standing on the table, the cylinder's
+//! top grasp (the power grasp at the centre that GraspIt! gave Stulp et al. 2011, Sec. V-A), execution of
+//! every planned grasp of the three objects with the learning task's initial policy, the robustness check
+//! (knife-edge grasps rejected), files, speed, `eval` in the policy's own scene, and bad input.
 
 use std::path::Path;
 use std::sync::OnceLock;
@@ -9,16 +10,25 @@ use std::time::Instant;
 use crate::common::pi2grasp;
 use nalgebra::Vector3;
 use pi2grasp::grasp::policy::Timing;
-use pi2grasp::grasp::{GraspDefinition, GraspPolicy, GraspTask, ObjectOffset, RotatedGaussian};
+use pi2grasp::grasp::{
+    closed_grasp_reference, GraspDefinition, GraspPolicy, GraspTask, ObjectOffset, RotatedGaussian,
+};
 use pi2grasp::planner::contacts::HandLink;
 use pi2grasp::planner::search::palm_rotation;
+use pi2grasp::planner::search::DEFAULT_MIN_ROBUSTNESS;
 use pi2grasp::planner::{
-    load_grasps, load_object_file, load_object_scene, plan_grasps, plan_object, save_grasps,
-    select_rank, PlanError, PlannedGrasp, PlannerConfig,
+    load_grasps, load_object_file, load_object_scene, plan_grasps, plan_object, policy_scene,
+    robustness_fraction, robustness_trials, save_grasps, select_rank, PlanError, PlannedGrasp,
+    PlannerConfig,
 };
+use pi2grasp::robot::{ArmController, ArmGains};
+use pi2grasp::scene::sim::{run_plan, JointPlan};
+use pi2grasp::scene::{models_dir, Scene};
 
-/// Planning one object must take less than this on the 2-core test machine (release build).
-const PLAN_TIME_LIMIT_S: f64 = 60.0;
+/// Planning one object must take less than this on the 2-core test machine (release build), with the other
+/// tests running beside it. Measured alone on a loaded machine: t-shape 15 s, h-shape 26 s; the robustness
+/// check costs 8 roll-outs of 3 s simulated time per grasp that reaches it.
+const PLAN_TIME_LIMIT_S: f64 = 150.0;
 
 fn plan_timed(name: &str) -> (Vec<PlannedGrasp>, f64) {
     let t0 = Instant::now();
@@ -43,9 +53,9 @@ fn planned(name: &str) -> &'static (Vec<PlannedGrasp>, f64) {
 
 #[test]
 fn planner_object_scenes_rest_on_the_table() {
-    // Lowest points at the support plane z = 0.70: cylinder half-height 8 cm, H posts 8 cm, the T's
-    // bounding-box centre 7.5 cm up.
-    for (name, z) in [("cylinder", 0.78), ("h-shape", 0.78), ("t-shape", 0.775)] {
+    // Lowest points at the support plane z = 0.70: cylinder half-height 8 cm, the H's bounding box (25 cm
+    // tall) 12.5 cm, the T's (20 cm tall) 10 cm.
+    for (name, z) in [("cylinder", 0.78), ("h-shape", 0.825), ("t-shape", 0.80)] {
         let o = load_object_scene(name).unwrap();
         let p = o.scene.object_nominal.translation.vector;
         assert!(
@@ -60,6 +70,86 @@ fn planner_object_scenes_rest_on_the_table() {
             (at - p).norm() < 1e-9,
             "{name}: home keyframe puts it at {at:?}"
         );
+    }
+}
+
+/// The object's tilt from upright (rad) and its displacement from `start` (m).
+fn tilt_and_shift(
+    scene: &Scene,
+    data: &pi2grasp::mujoco::Data,
+    start: &Vector3<f64>,
+) -> (f64, f64) {
+    let pose = scene.object_pose(data);
+    let up = pose.rotation * Vector3::z();
+    (
+        up.z.clamp(-1.0, 1.0).acos(),
+        (pose.translation.vector - start).norm(),
+    )
+}
+
+/// Each shipped object, placed at its nominal pose with the arm held at its home posture, settles and stays
+/// upright; pushed off at 0.3 m/s along the usual approach (world +x) and across it (+y), it slides and
+/// stops upright (its base is deep enough: the MJCF comments give the rule), as a hand's push would move it.
+#[test]
+fn planner_objects_stand_and_stay_upright() {
+    for name in ["cylinder", "h-shape", "t-shape"] {
+        for push in [[0.0, 0.0], [0.3, 0.0], [0.0, 0.3]] {
+            let o = load_object_scene(name).unwrap();
+            let scene = &o.scene;
+            let mut data = scene.new_data().unwrap();
+            scene.place_object(&mut data, 0.0, 0.0, 0.0);
+            let dof = scene.object_joint.dof_adr;
+            data.qvel_mut()[dof] = push[0];
+            data.qvel_mut()[dof + 1] = push[1];
+            data.forward().unwrap();
+            let start = scene.object_pose(&data).translation.vector;
+            let plan = JointPlan {
+                dt: 0.01,
+                arm: vec![scene.wam.q(&data)],
+                hand: vec![[0.0; 4]],
+            };
+            let arm = ArmController::new(ArmGains::default());
+            let mut worst_tilt: f64 = 0.0;
+            run_plan(scene, &arm, &mut data, &plan, 3.0, |d| {
+                worst_tilt = worst_tilt.max(tilt_and_shift(scene, d, &start).0);
+            })
+            .unwrap();
+            let (tilt, shift) = tilt_and_shift(scene, &data, &start);
+            let pose = scene.object_pose(&data);
+            let v: f64 = data.qvel()[dof..dof + 6]
+                .iter()
+                .map(|x| x * x)
+                .sum::<f64>()
+                .sqrt();
+            eprintln!(
+                "{name} pushed {push:?}: tilt {:.2} deg (worst {:.2}), moved {:.1} mm, z {:.4}, speed {v:.2e}",
+                tilt.to_degrees(),
+                worst_tilt.to_degrees(),
+                shift * 1000.0,
+                pose.translation.z
+            );
+            assert!(
+                worst_tilt.to_degrees() < 5.0,
+                "{name} {push:?}: tilted {:.1} deg",
+                worst_tilt.to_degrees()
+            );
+            assert!(
+                tilt.to_degrees() < 0.5,
+                "{name} {push:?}: ends tilted {:.2} deg",
+                tilt.to_degrees()
+            );
+            assert!(
+                (pose.translation.z - scene.object_nominal.translation.z).abs() < 0.002,
+                "{name} {push:?}: rests at z {}",
+                pose.translation.z
+            );
+            assert!(v < 0.01, "{name} {push:?}: still moving at {v} after 3 s");
+            if push == [0.0, 0.0] {
+                assert!(shift < 0.002, "{name}: drifted {shift} m at rest");
+            } else {
+                assert!(shift > 0.005, "{name} {push:?}: did not slide ({shift} m)");
+            }
+        }
     }
 }
 
@@ -312,4 +402,213 @@ fn planner_cli_writes_files_and_names_errors() {
     assert!(text.contains("--object"), "{text}");
     let (code, text) = pi2grasp(&["plan", "--object", "cylinder", "--top", "-1"]);
     assert_eq!(code, 2, "{text}");
+}
+
+/// The first H-shape of this project (3 x 3 cm bars, replaced because its grasps were knife-edge: issue 13),
+/// kept here as the robustness check's test object.
+const THIN_H: &str = r#"<mujoco>
+  <geom name="object_geom" type="box" size="0.015 0.015 0.08" pos="0 -0.06 0" mass="0.117" condim="3"
+        friction="0.4 0.005 0.0001" solref="0.01 1" solimp="0.95 0.99 0.001" contype="8" conaffinity="16"/>
+  <geom name="object_post2" type="box" size="0.015 0.015 0.08" pos="0 0.06 0" mass="0.117" condim="3"
+        friction="0.4 0.005 0.0001" solref="0.01 1" solimp="0.95 0.99 0.001" contype="8" conaffinity="16"/>
+  <geom name="object_bar" type="box" size="0.015 0.045 0.015" pos="0 0 0" mass="0.066" condim="3"
+        friction="0.4 0.005 0.0001" solref="0.01 1" solimp="0.95 0.99 0.001" contype="8" conaffinity="16"/>
+  <site name="object_centre" pos="0 0 0" size="0.005"/>
+</mujoco>"#;
+
+/// The robustness check on the cylinder's hand-made power grasp: 8 roll-outs (±0.5, ±1 cm along the
+/// approach, then across it, in that order), the fraction their share of successes; this wide power grasp
+/// survives all of them (the cylinder is captured over several cm, see the README's Status).
+#[test]
+fn planner_robustness_fraction_counts_the_offsets_a_grasp_survives() {
+    let scene = Scene::load(models_dir().join("scene_cylinder.xml")).unwrap();
+    let mut grasp = GraspDefinition::cylinder_power_grasp();
+    // The 3 mm reference measured as `learn` and the planner measure it (closing at the planned pose).
+    let (reference, _) =
+        closed_grasp_reference(&scene, &grasp, Timing::default().duration / 2.0).unwrap();
+    grasp.object_in_palm = [reference.x, reference.y, reference.z];
+    let offsets = PlannerConfig::default().robustness_offsets;
+    assert_eq!(offsets, vec![-0.01, -0.005, 0.005, 0.01]);
+    let trials = robustness_trials(&scene, &grasp, Timing::default(), &offsets).unwrap();
+    assert_eq!(trials.len(), 8);
+    for (i, t) in trials.iter().enumerate() {
+        let (along, across) = if i < 4 {
+            (offsets[i], 0.0)
+        } else {
+            (0.0, offsets[i - 4])
+        };
+        assert_eq!((t.along, t.across), (along, across));
+        eprintln!(
+            "cylinder offset ({along:+.3}, {across:+.3}): {} {:.2} mm",
+            t.success, t.relative_error_mm
+        );
+    }
+    let successes = trials.iter().filter(|t| t.success).count();
+    assert_eq!(robustness_fraction(&trials), Some(successes as f64 / 8.0));
+    assert_eq!(successes, 8, "{trials:?}");
+    assert_eq!(robustness_fraction(&[]), None);
+}
+
+/// A knife-edge grasp is rejected: on the thin H, the planner's best grasps by ε (planned with the check
+/// reporting only) fail at most of the small offsets; with the default check every returned grasp survives
+/// at least the default fraction, the knife-edge poses are gone, and each returned grasp's fraction is
+/// reproduced by running the check on its definition alone.
+#[test]
+fn planner_rejects_knife_edge_grasps() {
+    let tmp = tempfile::tempdir().unwrap();
+    let path = tmp.path().join("thin_h.xml");
+    std::fs::write(&path, THIN_H).unwrap();
+    let object = load_object_file(&path).unwrap();
+    let report_only = PlannerConfig {
+        top: 2,
+        min_robustness: 0.0,
+        ..PlannerConfig::default()
+    };
+    let all = plan_grasps(&object, &report_only).unwrap();
+    for g in &all {
+        eprintln!(
+            "thin H, unchecked #{}: eps {:.4} robustness {:?}",
+            g.definition.rank, g.definition.epsilon, g.definition.robustness
+        );
+    }
+    let knife: Vec<_> = all
+        .iter()
+        .filter(|g| g.definition.robustness.unwrap() < DEFAULT_MIN_ROBUSTNESS)
+        .collect();
+    assert!(
+        !knife.is_empty(),
+        "no knife-edge grasp among the thin H's best by epsilon"
+    );
+    let checked = plan_grasps(
+        &object,
+        &PlannerConfig {
+            top: 2,
+            ..PlannerConfig::default()
+        },
+    )
+    .unwrap();
+    for g in &checked {
+        let r = g.definition.robustness.unwrap();
+        eprintln!(
+            "thin H, checked #{}: eps {:.4} robustness {r}",
+            g.definition.rank, g.definition.epsilon
+        );
+        assert!(
+            r >= DEFAULT_MIN_ROBUSTNESS,
+            "grasp {} kept with robustness {r}",
+            g.definition.rank
+        );
+        assert_eq!(robustness_fraction(&g.robustness_trials), Some(r));
+        for k in &knife {
+            assert_ne!(
+                g.definition.palm_in_object, k.definition.palm_in_object,
+                "knife-edge grasp kept"
+            );
+        }
+        let again = robustness_trials(
+            &object.scene,
+            &g.definition,
+            Timing::default(),
+            &PlannerConfig::default().robustness_offsets,
+        )
+        .unwrap();
+        assert_eq!(robustness_fraction(&again), Some(r));
+    }
+    // Bad settings are errors.
+    for bad in [
+        PlannerConfig {
+            min_robustness: 1.5,
+            ..PlannerConfig::default()
+        },
+        PlannerConfig {
+            min_robustness: f64::NAN,
+            ..PlannerConfig::default()
+        },
+        PlannerConfig {
+            robustness_offsets: vec![0.5],
+            ..PlannerConfig::default()
+        },
+        PlannerConfig {
+            robustness_offsets: vec![],
+            ..PlannerConfig::default()
+        },
+    ] {
+        assert!(
+            matches!(bad.check(), Err(PlanError::InvalidConfig(_))),
+            "{bad:?}"
+        );
+    }
+}
+
+/// `eval` runs a policy in the scene of its own object: an H grasp's initial policy succeeds at the nominal
+/// pose (the planner validated it there); in the cylinder scene, which `eval` loaded for every policy before,
+/// it could not. A `--model` that does not hold the policy's object is refused, one that does is used.
+#[test]
+fn planner_eval_uses_the_policys_object() {
+    let tmp = tempfile::tempdir().unwrap();
+    let (grasps, _) = planned("h-shape");
+    let h = load_object_scene("h-shape").unwrap().scene;
+    let policy =
+        GraspPolicy::initial(&grasps[0].definition, &h.object_nominal, Timing::default()).unwrap();
+    let file = tmp.path().join("policy_h.json");
+    std::fs::write(&file, policy.to_json().unwrap()).unwrap();
+    let f = file.to_str().unwrap();
+    let out = tmp.path().join("eval");
+    let o = out.to_str().unwrap();
+    let nominal = [
+        "--sigma-major-cm",
+        "0",
+        "--sigma-minor-cm",
+        "0",
+        "--trials",
+        "2",
+        "--out",
+        o,
+    ];
+    let (code, text) = pi2grasp(&[&["eval", "--policy", f][..], &nominal[..]].concat());
+    assert_eq!(code, 0, "{text}");
+    assert!(text.contains("success rate 1.000 (3 mm criterion)"), "{text}");
+    let csv = std::fs::read_to_string(out.join("eval.csv")).unwrap();
+    // Both trials at the nominal place (0.70, 0), both successes.
+    for line in csv.lines().skip(1) {
+        let f: Vec<&str> = line.split(',').collect();
+        assert_eq!(f[1].parse::<f64>().unwrap(), 0.70, "{csv}");
+        assert_eq!(f[2].parse::<f64>().unwrap(), 0.0, "{csv}");
+        assert_eq!(f[3], "true", "{csv}");
+    }
+    // The cylinder scene does not hold the H.
+    let cylinder_scene = models_dir().join("scene_cylinder.xml");
+    let c = cylinder_scene.to_str().unwrap();
+    let (code, text) =
+        pi2grasp(&[&["eval", "--policy", f, "--model", c][..], &nominal[..]].concat());
+    assert_eq!(code, 1, "{text}");
+    assert!(
+        text.contains("does not hold the policy's object 'h-shape'"),
+        "{text}"
+    );
+    // The library call says the same, and accepts the scene that does hold the object.
+    let e = policy_scene(&grasps[0].definition, Some(&cylinder_scene))
+        .err()
+        .unwrap();
+    assert!(matches!(e, PlanError::WrongScene { .. }), "{e}");
+    let hand_made = GraspDefinition::cylinder_power_grasp();
+    let s = policy_scene(&hand_made, Some(&cylinder_scene)).unwrap();
+    assert!((s.object_nominal.translation.vector - Vector3::new(0.70, 0.0, 0.78)).norm() < 1e-9);
+    // The cylinder's hand-made policy with the cylinder scene given explicitly runs.
+    let cyl = GraspPolicy::initial(&hand_made, &s.object_nominal, Timing::default()).unwrap();
+    let cfile = tmp.path().join("policy_c.json");
+    std::fs::write(&cfile, cyl.to_json().unwrap()).unwrap();
+    let (code, text) = pi2grasp(
+        &[
+            &["eval", "--policy", cfile.to_str().unwrap(), "--model", c][..],
+            &nominal[..],
+        ]
+        .concat(),
+    );
+    assert_eq!(code, 0, "{text}");
+    // A policy of an object the shipped ones do not include cannot be given a scene by name.
+    let mut unknown = grasps[0].definition.clone();
+    unknown.object = "no-such-object".into();
+    let e = policy_scene(&unknown, None).err().unwrap();
+    assert!(matches!(e, PlanError::UnknownObject { .. }), "{e}");
 }
