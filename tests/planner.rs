@@ -567,7 +567,10 @@ fn planner_eval_uses_the_policys_object() {
     ];
     let (code, text) = pi2grasp(&[&["eval", "--policy", f][..], &nominal[..]].concat());
     assert_eq!(code, 0, "{text}");
-    assert!(text.contains("success rate 1.000 (3 mm criterion)"), "{text}");
+    assert!(
+        text.contains("success rate 1.000 (3 mm criterion)"),
+        "{text}"
+    );
     let csv = std::fs::read_to_string(out.join("eval.csv")).unwrap();
     // Both trials at the nominal place (0.70, 0), both successes.
     for line in csv.lines().skip(1) {
@@ -611,4 +614,42 @@ fn planner_eval_uses_the_policys_object() {
     unknown.object = "no-such-object".into();
     let e = policy_scene(&unknown, None).err().unwrap();
     assert!(matches!(e, PlanError::UnknownObject { .. }), "{e}");
+}
+
+/// Fig. 7's rank correlations: Spearman's ρ of each quality with initial and final success over the grasps,
+/// with the exact permutation p (5 grasps: 120 orderings).
+#[test]
+fn planner_fig7_correlates_qualities_with_success() {
+    use pi2grasp::experiments::fig7::{correlations, GraspRow};
+    let row = |rank: usize, volume: f64, epsilon: f64, robustness: f64, i: f64, f: f64| GraspRow {
+        object: "h-shape".into(),
+        grasp: format!("H{rank}"),
+        rank,
+        volume,
+        epsilon,
+        robustness,
+        initial_success: i,
+        final_success: f,
+    };
+    // Volume orders initial success exactly (ρ = 1, p = 2/120), ε reverses it (ρ = −1), robustness is tied
+    // for three grasps; final success is constant (ρ undefined).
+    let rows = vec![
+        row(1, 0.10, 0.5, 0.75, 0.30, 0.9),
+        row(2, 0.20, 0.4, 0.75, 0.40, 0.9),
+        row(3, 0.30, 0.3, 0.75, 0.50, 0.9),
+        row(4, 0.40, 0.2, 1.00, 0.60, 0.9),
+        row(5, 0.90, 0.1, 0.625, 0.70, 0.9),
+    ];
+    let c = correlations(&rows);
+    assert_eq!(c.len(), 6);
+    let get = |q: &str, s: &str| c.iter().find(|r| r.quality == q && r.success == s).unwrap();
+    assert!((get("volume", "initial").spearman_rho - 1.0).abs() < 1e-12);
+    assert!((get("volume", "initial").p - 2.0 / 120.0).abs() < 1e-12);
+    assert!((get("epsilon", "initial").spearman_rho + 1.0).abs() < 1e-12);
+    assert_eq!(get("volume", "initial").n, 5);
+    assert!(get("volume", "final").spearman_rho.is_nan());
+    // Robustness ranks, ties at their mean: (3, 3, 3, 5, 1) against (1, 2, 3, 4, 5): deviations (0, 0, 0, 2,
+    // −2) and (−2, −1, 0, 1, 2), so ρ = −2 / √(8 · 10).
+    let r = get("robustness", "initial").spearman_rho;
+    assert!((r + 2.0 / 80f64.sqrt()).abs() < 1e-12, "{r}");
 }

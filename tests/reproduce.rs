@@ -85,6 +85,20 @@ fn check_folder(root: &Path) {
         &root.join("fig6/cells.csv"),
         &["policy", "trials", "failures", "faults"],
     );
+    has_columns(
+        &root.join("fig7/grasps.csv"),
+        &[
+            "volume",
+            "epsilon",
+            "robustness",
+            "initial_success",
+            "final_success",
+        ],
+    );
+    has_columns(
+        &root.join("fig7/correlations.csv"),
+        &["quality", "success", "spearman_rho", "p", "n"],
+    );
     // The quick scale: 2 updates, 4 α, 1 seed → 12 curve rows; 3 × 3 table cells.
     assert_eq!(
         csv::Reader::from_path(root.join("fig3/learning_curves.csv"))

@@ -5,12 +5,11 @@
   (t-shape.xml) with a second bar on top. pi2grasp object fragment: same convention as cylinder.xml (the
   scene owns the body "object", its pose and the free joint; this file supplies geoms + site object_centre).
 
-  WHY ON ITS SIDE: upright (posts vertical, crossbar horizontal between them) the H was measured to give
-  no grasp that starts learning: a post is wrapped 10 cm off the H's centre, so the push of a closing hand
-  turns the whole H about its other post (start success 0.04-0.22 at the Fig. 7 distribution), and a
-  horizontal crossbar can only be wrapped (fingers over and under it) 17 cm or more above the table, since
-  the open fingers reach 15 cm from the palm centre in the palm plane and must clear the table. (Two upright
-  H's with 7 x 6 cm bars were tried: their planner grasps started at 0.04-0.30 success.)
+  WHY ON ITS SIDE: two upright H's (posts vertical, 7 x 6 cm bars, 22 and 24 cm tall) were tried; their
+  planner grasps started at 0.04-0.30 success on 50 positions of the Fig. 7 distribution (the grasps on
+  this one: 0.38-0.46). Upright, a post is wrapped 10 cm off the H's centre (why that fails was not measured
+  further), and a horizontal crossbar can only be wrapped (fingers over and under it) 17 cm or more above
+  the table, since the open fingers reach 15 cm from the palm centre in the palm plane and must clear it.
 
   SIZES, each chosen so that a BarrettHand can wrap a bar the way it wraps the 7 cm cylinder:
     - Crossbar 7 (x, along the usual approach) x 6 (y) x 13 (z) cm, from 6 to 19 cm above the table: the
