@@ -12,7 +12,6 @@ use serde::Serialize;
 use pi2grasp::grasp::{GraspPolicy, GraspTask, PositionDistribution, RotatedGaussian};
 use pi2grasp::report::lock::OutputLock;
 use pi2grasp::report::{read_text_limited, write_atomic, TEXT_LIMIT};
-use pi2grasp::scene::{models_dir, Scene};
 
 /// Options of `pi2grasp eval`.
 #[derive(Debug, Args)]
@@ -20,9 +19,10 @@ pub struct EvalArgs {
     /// A policy file (policy_initial.json or policy_final.json of a session).
     #[arg(long)]
     pub policy: PathBuf,
-    /// Scene MJCF file.
-    #[arg(long, default_value_os_t = models_dir().join("scene_cylinder.xml"))]
-    pub model: PathBuf,
+    /// Scene MJCF file (default: the scene of the policy's own object, as `learn` built it); it must hold
+    /// the policy's object.
+    #[arg(long)]
+    pub model: Option<PathBuf>,
     /// Orientation α of the major axis, degrees.
     #[arg(long, default_value_t = 45.0, allow_negative_numbers = true)]
     pub alpha_deg: f64,
@@ -119,8 +119,8 @@ pub fn run(a: EvalArgs) -> Result<()> {
     let text = read_text_limited(&a.policy, TEXT_LIMIT).context("reading the policy")?;
     let policy = GraspPolicy::from_json(&text)
         .map_err(|e| anyhow::anyhow!("policy {}: {e}", a.policy.display()))?;
-    let scene =
-        Scene::load(&a.model).with_context(|| format!("loading scene {}", a.model.display()))?;
+    let scene = pi2grasp::planner::policy_scene(&policy.grasp, a.model.as_deref())
+        .with_context(|| format!("the scene of policy {}", a.policy.display()))?;
     // Locked for the whole run, checked before any trial runs.
     let lock = OutputLock::acquire(&a.out, 0)?;
     super::note_swept(&lock);
