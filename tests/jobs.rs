@@ -62,9 +62,9 @@ fn emitted_jobs_run_through_xargs_give_the_files_of_a_plain_reproduce() {
         .lines()
         .map(str::to_owned)
         .collect();
-    // --quick, one seed: Fig. 3's four α (shared by Fig. 4–6 and the swap), Table I's three σ, Fig. 7's
-    // five grasps.
-    assert_eq!(lines.len(), 12, "{}", String::from_utf8_lossy(&o.stdout));
+    // --quick, one seed: Fig. 3's four α (shared by Fig. 4–6 and the swap), Table I's three σ, Fig. 3
+    // literal's four α, Fig. 7's five grasps.
+    assert_eq!(lines.len(), 16, "{}", String::from_utf8_lossy(&o.stdout));
     assert!(
         lines.iter().all(|l| l.contains(" learn --config ")),
         "{lines:?}"

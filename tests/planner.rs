@@ -564,6 +564,8 @@ fn planner_eval_uses_the_policys_object() {
         "2",
         "--out",
         o,
+        // Each eval below replaces the last one's eval.csv.
+        "--force",
     ];
     let (code, text) = pi2grasp(&[&["eval", "--policy", f][..], &nominal[..]].concat());
     assert_eq!(code, 0, "{text}");

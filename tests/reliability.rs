@@ -375,10 +375,10 @@ fn a_checkpoint_of_another_session_is_refused() {
         .unwrap();
     std::fs::write(a.join("checkpoint.json"), own).unwrap();
     let policy = std::fs::read_to_string(a.join("policy_initial.json")).unwrap();
-    assert!(policy.contains("\"tau\": 1.6,"));
+    assert!(policy.contains("\"tau\": 3.0,"));
     std::fs::write(
         a.join("policy_initial.json"),
-        policy.replace("\"tau\": 1.6,", "\"tau\": 1.7,"),
+        policy.replace("\"tau\": 3.0,", "\"tau\": 3.1,"),
     )
     .unwrap();
     let (code, text) = run(&["learn", "--resume", a.to_str().unwrap()]);
@@ -820,8 +820,8 @@ fn options_lists_limits_checkpoints_and_folders_are_checked() {
     for (file, from, to, needle) in [
         (
             "fig6.toml",
-            "x_range_m = [-0.2, 0.2]",
-            "x_range_m = [-0.2, 0.2, 0.4]",
+            "x_range_m = [-0.2, 0.0]",
+            "x_range_m = [-0.2, 0.0, 0.4]",
             "x_range_m",
         ),
         (

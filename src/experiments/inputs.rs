@@ -205,8 +205,20 @@ const FIG7: &[CsvSpec] = &[
             ("rank", Count),
             ("volume", NonNeg),
             ("epsilon", Real),
+            ("robustness", Rate),
             ("initial_success", Rate),
             ("final_success", Rate),
+        ],
+    },
+    CsvSpec {
+        file: "correlations.csv",
+        columns: &[
+            ("quality", Text),
+            ("success", Text),
+            // NaN when either side is constant over the grasps.
+            ("spearman_rho", RealOrNaN),
+            ("p", RateOrNaN),
+            ("n", Count),
         ],
     },
     CsvSpec {
@@ -227,7 +239,7 @@ const FIG7: &[CsvSpec] = &[
 /// The CSV files of experiment `name`, with their columns.
 pub fn csv_specs(name: &str) -> &'static [CsvSpec] {
     match name {
-        "fig3" => FIG3,
+        "fig3" | "fig3_literal" => FIG3,
         "fig4" => FIG4,
         "fig5" => FIG5,
         "finger_swap" => FINGER_SWAP,

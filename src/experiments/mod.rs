@@ -440,7 +440,8 @@ fn load_config<T: ExperimentConfig>(opts: &RunOptions, name: &str) -> Result<T> 
     let text = if crate::scene::shipped::is_shipped(&path) {
         crate::scene::shipped::read_to_string(&path).map_err(|e| e.to_string())
     } else {
-        crate::report::read_text_limited(&path, crate::report::TEXT_LIMIT).map_err(|e| e.to_string())
+        crate::report::read_text_limited(&path, crate::report::TEXT_LIMIT)
+            .map_err(|e| e.to_string())
     }
     .map_err(|message| ExperimentError::Config {
         path: path.clone(),

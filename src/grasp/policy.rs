@@ -77,7 +77,7 @@ impl Timing {
                 ))
             }
         };
-        pos("duration", self.duration, 20.0)?;
+        pos("duration", self.duration, 60.0)?;
         pos("plan_dt", self.plan_dt, self.duration / 10.0)?;
         pos("lift_time", self.lift_time, 10.0)?;
         for (name, v, lo, hi) in [
