@@ -25,10 +25,12 @@ use pi2grasp::robot::{ArmController, ArmGains};
 use pi2grasp::scene::sim::{run_plan, JointPlan};
 use pi2grasp::scene::{models_dir, Scene};
 
-/// Planning one object must take less than this on the 2-core test machine (release build), with the other
-/// tests running beside it. Measured alone on a loaded machine: t-shape 15 s, h-shape 26 s; the robustness
-/// check costs 8 roll-outs of 3 s simulated time per grasp that reaches it.
-const PLAN_TIME_LIMIT_S: f64 = 150.0;
+/// Planning one object must take less than this (wall time) on the 2-core test machine (release build),
+/// with the other tests running beside it: a guard against runaway planning, not a benchmark. Measured on
+/// a shared machine: t-shape 15 s and h-shape 26 s alone; the cylinder 304 s inside the full suite at a load
+/// average of about 10 on 2 cores. The robustness check costs 8 roll-outs of 3 s simulated time per grasp
+/// that reaches it.
+const PLAN_TIME_LIMIT_S: f64 = 480.0;
 
 fn plan_timed(name: &str) -> (Vec<PlannedGrasp>, f64) {
     let t0 = Instant::now();
