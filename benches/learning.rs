@@ -44,7 +44,7 @@ fn pi2_update(c: &mut Criterion) {
     };
     let cov = Covariance::isotropic(dmp.n_theta(), 5.0).expect("covariance");
     let mut opt = Optimizer::new(config, dmp.theta().to_vec(), cov, 1).expect("optimizer");
-    let thetas: Vec<Vec<f64>> = opt.sample().into_iter().map(|s| s.theta).collect();
+    let thetas: Vec<Vec<f64>> = opt.sample().unwrap().into_iter().map(|s| s.theta).collect();
     // Per-time-step costs: squared parameter deviation spread over time, plus a terminal cost.
     let costs: Vec<Cost> = thetas
         .iter()

@@ -1,4 +1,5 @@
 //! The integration-test suite: one crate, one module per area.
+mod cmaes;
 mod common;
 mod dmp;
 mod export;
@@ -13,3 +14,4 @@ mod reliability;
 mod reliability_io;
 mod reproduce;
 mod robot;
+mod uncertainty;

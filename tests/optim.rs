@@ -537,7 +537,7 @@ fn ties_follow_the_configured_policy() {
         assert_eq!(skip.optimizer().mean(), &[0.0; 10]);
         // Uniform: for PI^BB the mean moves to the mean of the K samples.
         let mut o = make(TiePolicy::Uniform);
-        let samples = o.sample();
+        let samples = o.sample().unwrap();
         let thetas: Vec<Vec<f64>> = samples.into_iter().map(|s| s.theta).collect();
         let info = o
             .update(&thetas, &vec![Cost::terminal(1.0); 20], Some(&structure))
@@ -580,7 +580,7 @@ fn pi2_with_terminal_cost_and_constant_basis_is_reward_weighted_averaging() {
     let cov = Covariance::isotropic(b, 1.0).unwrap();
     let mut pi2 = Optimizer::new(cfg(UpdateRule::Pi2), vec![0.0; b], cov.clone(), 9).unwrap();
     let mut pibb = Optimizer::new(cfg(UpdateRule::PiBB), vec![0.0; b], cov, 9).unwrap();
-    let thetas: Vec<Vec<f64>> = pi2.sample().into_iter().map(|s| s.theta).collect();
+    let thetas: Vec<Vec<f64>> = pi2.sample().unwrap().into_iter().map(|s| s.theta).collect();
     let costs: Vec<Cost> = thetas
         .iter()
         .map(|t| Cost::terminal(t.iter().map(|x| x * x).sum()))
@@ -612,7 +612,7 @@ fn exploration_noise_has_the_requested_covariance() {
             ..OptimizerConfig::default()
         };
         let mut o = Optimizer::new(config, vec![1.0, -1.0], cov, 11).unwrap();
-        let s = o.sample();
+        let s = o.sample().unwrap();
         let mut c = DMatrix::zeros(2, 2);
         for x in &s {
             let e = DVector::from_vec(vec![x.theta[0] - 1.0, x.theta[1] + 1.0]);
@@ -640,7 +640,7 @@ fn mirrored_sampling_pairs_opposite_noise_and_keeps_the_covariance() {
     };
     let mean = [1.0, -1.0];
     let mut o = Optimizer::new(config, mean.to_vec(), cov.clone(), 11).unwrap();
-    let s = o.sample();
+    let s = o.sample().unwrap();
     let eps: Vec<DVector<f64>> = s
         .iter()
         .map(|x| DVector::from_iterator(2, x.theta.iter().zip(&mean).map(|(t, m)| t - m)))
@@ -666,7 +666,8 @@ fn mirrored_sampling_pairs_opposite_noise_and_keeps_the_covariance() {
     };
     let s = Optimizer::new(odd, mean.to_vec(), cov, 11)
         .unwrap()
-        .sample();
+        .sample()
+        .unwrap();
     assert_eq!(s.len(), 3);
     assert!((s[0].theta[0] - 1.0 + s[1].theta[0] - 1.0).abs() < 1e-12);
     assert!((s[2].theta[0] - 1.0 + s[1].theta[0] - 1.0).abs() > 1e-9);
@@ -686,7 +687,7 @@ fn mirrored_sampling_does_not_move_the_mean_when_all_roll_outs_tie() {
         };
         let cov = Covariance::from_std_devs(&[1.0, 1.0, 1.0]).unwrap();
         let mut o = Optimizer::new(config, vec![0.5; 3], cov, 5).unwrap();
-        let s = o.sample();
+        let s = o.sample().unwrap();
         let thetas: Vec<Vec<f64>> = s.into_iter().map(|x| x.theta).collect();
         let costs = vec![Cost::terminal(0.0); thetas.len()];
         let info = o.update(&thetas, &costs, None).unwrap();

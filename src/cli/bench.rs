@@ -78,7 +78,7 @@ pub fn run(a: BenchArgs) -> Result<()> {
     let task = GraspTask::with_eval_offsets(
         Scene::load(&a.model)?,
         policy,
-        Box::new(config.distribution().map_err(anyhow::Error::msg)?),
+        config.position_distribution().map_err(anyhow::Error::msg)?,
         vec![],
     )?;
 

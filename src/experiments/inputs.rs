@@ -236,6 +236,95 @@ const FIG7: &[CsvSpec] = &[
     },
 ];
 
+const OPTIMIZERS: &[CsvSpec] = &[
+    CsvSpec {
+        file: "learning_curves.csv",
+        columns: &[
+            ("optimizer", Text),
+            ("alpha_deg", Real),
+            ("seed", Count),
+            ("update", Count),
+            ("rollouts", Count),
+            ("success_rate", Rate),
+            ("lift_success_rate", Rate),
+            ("exploration_success_rate", OptRate),
+        ],
+    },
+    CsvSpec {
+        file: "fresh.csv",
+        columns: &[
+            ("optimizer", Text),
+            ("alpha_deg", Real),
+            ("seed", Count),
+            ("trials", Count),
+            ("success_rate", Rate),
+            ("lift_success_rate", Rate),
+        ],
+    },
+    CsvSpec {
+        file: "comparison.csv",
+        columns: &[
+            ("optimizer", Text),
+            ("alpha_deg", Real),
+            ("seeds", Count),
+            ("initial_success", Rate),
+            ("final_success", Rate),
+            // A single seed has no interval; the reference has no test against itself.
+            ("final_low", RealOrNaN),
+            ("final_high", RealOrNaN),
+            ("rollouts_to_90", OptCount),
+            ("rollouts_to_95", OptCount),
+            ("best_curve", Rate),
+            ("diff_vs_reference", Real),
+            ("paired_t", RealOrNaN),
+            ("paired_p", RateOrNaN),
+            ("better", Count),
+            ("equal", Count),
+            ("worse", Count),
+        ],
+    },
+];
+
+const UNCERTAINTY: &[CsvSpec] = &[
+    CsvSpec {
+        file: "learning_curves.csv",
+        columns: &[
+            ("case", Text),
+            ("trained_on", Text),
+            ("seed", Count),
+            ("update", Count),
+            ("rollouts", Count),
+            ("success_rate", Rate),
+            ("lift_success_rate", Rate),
+        ],
+    },
+    CsvSpec {
+        file: "results.csv",
+        columns: &[
+            ("case", Text),
+            ("kind", Text),
+            ("seed", Count),
+            ("policy", Text),
+            ("trials", Count),
+            ("success_rate", Rate),
+            ("lift_success_rate", Rate),
+        ],
+    },
+    CsvSpec {
+        file: "positions.csv",
+        columns: &[
+            ("case", Text),
+            ("seed", Count),
+            ("policy", Text),
+            ("index", Count),
+            ("dx_cm", Real),
+            ("dy_cm", Real),
+            ("yaw_deg", Real),
+            ("success", Bool),
+        ],
+    },
+];
+
 /// The CSV files of experiment `name`, with their columns.
 pub fn csv_specs(name: &str) -> &'static [CsvSpec] {
     match name {
@@ -246,6 +335,8 @@ pub fn csv_specs(name: &str) -> &'static [CsvSpec] {
         "fig6" => FIG6,
         "table1" => TABLE1,
         "fig7" => FIG7,
+        "optimizers" => OPTIMIZERS,
+        "uncertainty" => UNCERTAINTY,
         _ => &[],
     }
 }

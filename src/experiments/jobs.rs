@@ -98,6 +98,37 @@ pub fn session_jobs(prepared: &[Prepared], opts: &RunOptions) -> Vec<SessionJob>
                 }
                 (out, Vec::new())
             }
+            Plan::Optimizers(c) => {
+                let mut out = Vec::new();
+                for seed in c.seeds(&opts.seeds) {
+                    for &alpha in &c.alphas_deg {
+                        for e in &c.optimizers {
+                            out.push((
+                                super::optimizers::key(&e.name, alpha, seed),
+                                c.learn_config(e, alpha, seed),
+                            ));
+                        }
+                    }
+                }
+                (out, Vec::new())
+            }
+            Plan::Uncertainty(c) => {
+                let mut out = Vec::new();
+                for case in &c.cases {
+                    for &seed in &opts.seeds {
+                        for (trained_on, gaussian) in [("gaussian", true), ("true", false)] {
+                            // The matched Gaussian was checked when the file was read.
+                            if let Ok(config) = c.learn_config(case, gaussian, seed) {
+                                out.push((
+                                    super::uncertainty::key(&case.name, trained_on, seed),
+                                    config,
+                                ));
+                            }
+                        }
+                    }
+                }
+                (out, Vec::new())
+            }
         };
         for (key, config) in list {
             add(own.clone(), key, config, &shared);

@@ -17,6 +17,8 @@
 //! | [`table1`] | Table I | training and testing with circular σ ∈ {0.5, 1, 5} cm |
 //! | [`fig7`] | Fig. 7 | planner grasps of the H- and T-shapes, learned at α = 45° |
 //! | `fig3_literal` | Fig. 3 | Fig. 3's protocol with the paper's literal parameterisation (the [`fig3`] module, `fig3_literal.toml`'s `[learn]` preset) |
+//! | [`optimizers`] | beyond | PI², PI^BB, PI²-CMA (diagonal, full) and CMA-ES on the same task, ≥ 10 seeds, paired tests |
+//! | [`uncertainty`] | beyond | learning for a Gaussian mixture, position + yaw, a uniform rectangle vs for one Gaussian |
 //!
 //! Fig. 4, Fig. 5, the finger swap and Fig. 6 analyse the policies of Fig. 3's sessions: they read them from
 //! `<out>/fig3/sessions/` (or from another of these four's `sessions/`) when a session there was run with the
@@ -34,7 +36,9 @@ pub mod fig7;
 pub mod finger_swap;
 pub mod inputs;
 pub mod jobs;
+pub mod optimizers;
 pub mod table1;
+pub mod uncertainty;
 
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -49,7 +53,7 @@ use crate::optim::StopReason;
 use crate::report::write_atomic;
 
 /// The experiments, in the order `all` runs them (later ones reuse Fig. 3's sessions).
-pub const NAMES: [&str; 8] = [
+pub const NAMES: [&str; 10] = [
     "fig3",
     "fig4",
     "fig5",
@@ -58,6 +62,8 @@ pub const NAMES: [&str; 8] = [
     "table1",
     "fig3_literal",
     "fig7",
+    "optimizers",
+    "uncertainty",
 ];
 
 /// The shipped experiment files, `pi2grasp:experiments` (embedded in the binary like the models; see
@@ -182,6 +188,8 @@ enum Plan {
     Fig6(fig6::Config, fig3::Config),
     Table1(table1::Config),
     Fig7(fig7::Config),
+    Optimizers(optimizers::Config),
+    Uncertainty(uncertainty::Config),
 }
 
 /// Checks names, reads and checks every experiment file and every output folder, before anything runs.
@@ -212,6 +220,8 @@ pub fn prepare(names: &[String], opts: &RunOptions) -> Result<Vec<Prepared>> {
             "finger_swap" => Plan::FingerSwap(load_config(opts, name)?, learning()?),
             "fig6" => Plan::Fig6(load_config(opts, name)?, learning()?),
             "fig7" => Plan::Fig7(load_config(opts, name)?),
+            "optimizers" => Plan::Optimizers(load_config(opts, name)?),
+            "uncertainty" => Plan::Uncertainty(load_config(opts, name)?),
             _ => Plan::Table1(load_config(opts, name)?),
         };
         let against_protocol = match &plan {
@@ -278,6 +288,14 @@ impl Prepared {
                 write_resolved(&ctx, "fig7", c, None)?;
                 fig7::run(&ctx, c)?
             }
+            Plan::Optimizers(c) => {
+                write_resolved(&ctx, "optimizers", c, None)?;
+                optimizers::run(&ctx, c)?
+            }
+            Plan::Uncertainty(c) => {
+                write_resolved(&ctx, "uncertainty", c, None)?;
+                uncertainty::run(&ctx, c)?
+            }
         };
         plot(self.name, &self.dir)?;
         lines.push(String::new());
@@ -310,6 +328,8 @@ pub fn plot(name: &str, dir: &Path) -> Result<()> {
         "fig6" => fig6::plot(dir),
         "table1" => table1::plot(dir),
         "fig7" => fig7::plot(dir),
+        "optimizers" => optimizers::plot(dir),
+        "uncertainty" => uncertainty::plot(dir),
         other => Err(ExperimentError::UnknownName {
             name: other.to_string(),
         }),
@@ -327,6 +347,8 @@ pub fn files_of(name: &str) -> &'static [&'static str] {
         "fig6" => fig6::FILES,
         "table1" => table1::FILES,
         "fig7" => fig7::FILES,
+        "optimizers" => optimizers::FILES,
+        "uncertainty" => uncertainty::FILES,
         _ => &[],
     }
 }
@@ -471,6 +493,9 @@ fn load_config<T: ExperimentConfig>(opts: &RunOptions, name: &str) -> Result<T> 
 /// with more entries than its setting takes (a range `[low, high]` with a third value: the typed value,
 /// written back, is shorter than what the file says), a list of values holding one twice, and a list of
 /// tables (`[[grasps]]`) holding the same table, or the same `object` or `name`, twice.
+/// Keys whose lists are coordinates, not sets of values.
+const POINT_KEYS: [&str; 1] = ["mean_cm"];
+
 fn check_lists<T: Serialize>(text: &str, typed: &T) -> std::result::Result<(), String> {
     use toml::Value;
     let original: toml::Table = text.parse().map_err(|e| format!("{e}"))?;
@@ -506,12 +531,20 @@ fn check_lists<T: Serialize>(text: &str, typed: &T) -> std::result::Result<(), S
                         ));
                     }
                 }
+                // A point's coordinates may repeat (`mean_cm = [3, 3]`).
+                let is_point = POINT_KEYS.iter().any(|k| key.ends_with(k));
                 for (i, a) in items.iter().enumerate() {
-                    if items[..i].contains(a) {
+                    if !is_point && items[..i].contains(a) {
                         return Err(format!("{key}: {} is listed twice", show(a)));
                     }
                     if let Value::Table(t) = a {
-                        for id in ["object", "name"] {
+                        // A table's identity is its `name` when it has one, else its `object`.
+                        let id = if t.contains_key("name") {
+                            "name"
+                        } else {
+                            "object"
+                        };
+                        {
                             if let Some(x) = t.get(id) {
                                 let twice = items[..i].iter().any(|b| b.get(id) == Some(x));
                                 if twice {
@@ -787,10 +820,10 @@ pub(crate) fn session_scene(config: &LearnConfig) -> Result<crate::scene::Scene>
 
 /// A roll-out task for `policy` in `scene` (shared: the model is reference-counted) whose evaluation
 /// positions are `offsets`.
-pub(crate) fn task_for(
+pub(crate) fn task_for<D: crate::grasp::PositionDistribution + 'static>(
     scene: &crate::scene::Scene,
     policy: &GraspPolicy,
-    distribution: crate::grasp::RotatedGaussian,
+    distribution: D,
     offsets: Vec<crate::grasp::ObjectOffset>,
 ) -> Result<crate::grasp::GraspTask> {
     crate::grasp::GraspTask::with_eval_offsets(
@@ -825,12 +858,11 @@ pub(crate) fn evaluate(
 
 /// `n` positions drawn from `distribution` with `seed` on a stream of their own (`stream`).
 pub(crate) fn positions(
-    distribution: &crate::grasp::RotatedGaussian,
+    distribution: &dyn crate::grasp::PositionDistribution,
     n: usize,
     seed: u64,
     stream: u64,
 ) -> Vec<crate::grasp::ObjectOffset> {
-    use crate::grasp::PositionDistribution;
     use rand::SeedableRng;
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
     rng.set_stream(stream);

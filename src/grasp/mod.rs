@@ -24,4 +24,7 @@ pub use policy::GraspPolicy;
 pub use task::{
     closed_grasp_reference, with_measured_reference, GraspOutcome, GraspTask, SUCCESS_TOLERANCE,
 };
-pub use uncertainty::{ObjectOffset, PositionDistribution, RotatedGaussian};
+pub use uncertainty::{
+    GaussianMixture, ObjectOffset, PoseGaussian, PositionDistribution, RotatedGaussian,
+    UncertaintySpec, UniformRectangle,
+};

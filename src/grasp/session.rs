@@ -32,7 +32,7 @@ use super::definition::GraspDefinition;
 use super::exploration::{calibrate, NoiseTargets};
 use super::policy::{GraspPolicy, Timing, PALM_GOAL_XY};
 use super::task::{with_measured_reference, GraspOutcome, GraspTask};
-use super::uncertainty::RotatedGaussian;
+use super::uncertainty::{PositionDistribution, RotatedGaussian, UncertaintySpec};
 use crate::dmp::{DmpParams, ParamSelection};
 use crate::optim::{
     Covariance, CovarianceUpdate, Optimizer, OptimizerConfig, Runner, StopReason, TiePolicy,
@@ -80,6 +80,11 @@ pub struct LearnConfig {
     pub noise: NoiseTargets,
     /// The update rule and its settings (`n_rollouts` is taken from `rollouts`).
     pub optimizer: OptimizerConfig,
+    /// Another distribution of the object's pose than the paper's Gaussian (`[uncertainty] kind = "mixture"`,
+    /// `"pose"`, `"uniform"` or `"gaussian"`: see [`UncertaintySpec`]). When given, it replaces `alpha_deg`,
+    /// `sigma_major_cm` and `sigma_minor_cm`, which are then not used.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub uncertainty: Option<UncertaintySpec>,
 }
 
 impl Default for LearnConfig {
@@ -126,6 +131,7 @@ impl Default for LearnConfig {
                 },
                 ..OptimizerConfig::default()
             },
+            uncertainty: None,
         }
     }
 }
@@ -190,6 +196,9 @@ impl LearnConfig {
         if self.grasp_rank == Some(0) {
             return Err("grasp-rank = 0: expected a rank of 1 or more (1 = best)".into());
         }
+        if let Some(u) = &self.uncertainty {
+            u.check()?;
+        }
         self.timing.check()?;
         self.dmp.check().map_err(|e| format!("dmp.{e}"))?;
         let mut o = self.optimizer;
@@ -227,14 +236,46 @@ impl LearnConfig {
         Ok(fnv1a(self.identity_toml()?.as_bytes()))
     }
 
-    /// The uncertainty distribution.
+    /// The paper's rotated Gaussian of `alpha_deg`, `sigma_major_cm`, `sigma_minor_cm` (the analyses of
+    /// Fig. 3–6 and Table I are defined on it). Refused when an `[uncertainty]` table of another kind
+    /// replaces it; [`LearnConfig::position_distribution`] gives the session's distribution of any kind.
     pub fn distribution(&self) -> Result<RotatedGaussian, String> {
+        match &self.uncertainty {
+            None => {}
+            Some(UncertaintySpec::Gaussian {
+                alpha_deg,
+                sigma_major_cm,
+                sigma_minor_cm,
+            }) => {
+                return RotatedGaussian::new(
+                    sigma_major_cm / 100.0,
+                    sigma_minor_cm / 100.0,
+                    alpha_deg.to_radians(),
+                )
+                .map_err(|e| e.to_string())
+            }
+            Some(u) => {
+                return Err(format!(
+                    "this analysis needs the paper's Gaussian uncertainty, but the session's [uncertainty] is of kind {}",
+                    u.kind()
+                ))
+            }
+        }
         RotatedGaussian::new(
             self.sigma_major_cm / 100.0,
             self.sigma_minor_cm / 100.0,
             self.alpha_deg.to_radians(),
         )
         .map_err(|e| e.to_string())
+    }
+
+    /// The distribution the session draws the object's pose from: the `[uncertainty]` table's, or the
+    /// paper's Gaussian.
+    pub fn position_distribution(&self) -> Result<Box<dyn PositionDistribution>, String> {
+        match &self.uncertainty {
+            Some(u) => Ok(u.build()?.distribution),
+            None => Ok(Box::new(self.distribution()?)),
+        }
     }
 }
 
@@ -846,7 +887,7 @@ pub fn run_session(
     let task = GraspTask::new(
         scene,
         policy.clone(),
-        Box::new(config.distribution()?),
+        config.position_distribution()?,
         config.eval_positions,
         config.seed,
     )
@@ -941,10 +982,17 @@ pub fn draw_curve(dir: &Path, rows: &[CurveRow], config: &LearnConfig) -> Result
             emphasis: false,
         },
     ];
-    let title = format!(
-        "PI2 learning, alpha = {} deg, sigma {} x {} cm, seed {}",
-        config.alpha_deg, config.sigma_major_cm, config.sigma_minor_cm, config.seed
-    );
+    let title = match &config.uncertainty {
+        Some(u) => format!(
+            "PI2 learning, uncertainty: {}, seed {}",
+            u.kind(),
+            config.seed
+        ),
+        None => format!(
+            "PI2 learning, alpha = {} deg, sigma {} x {} cm, seed {}",
+            config.alpha_deg, config.sigma_major_cm, config.sigma_minor_cm, config.seed
+        ),
+    };
     line_plot(
         &dir.join("learning_curve.png"),
         &title,

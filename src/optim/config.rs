@@ -50,6 +50,11 @@ pub enum UpdateRule {
     /// PI^BB (Stulp & Sigaud 2012): reward-weighted averaging of whole parameter vectors.
     #[serde(rename = "pibb")]
     PiBB,
+    /// CMA-ES (Hansen), through the `cmaes` crate ([`super::cmaes`]): rank-based recombination and its own
+    /// step-size and covariance adaptation. `eliteness`, `ties` and `covariance` do not apply (covariance
+    /// must be `constant`); no reuse, no control cost, no mirrored sampling; `K ≥ 4`.
+    #[serde(rename = "cmaes")]
+    CmaEs,
 }
 
 /// What to do when all costs are equal (see the module documentation).
@@ -163,6 +168,29 @@ impl OptimizerConfig {
                 self.control_cost,
                 "a finite number >= 0",
             ));
+        }
+        if self.rule == UpdateRule::CmaEs {
+            let conflicts = [
+                ("n_reuse", self.n_reuse != 0, "0 for CMA-ES"),
+                ("control_cost", self.control_cost != 0.0, "0 for CMA-ES"),
+                ("mirrored", self.mirrored, "false for CMA-ES"),
+                (
+                    "covariance",
+                    self.covariance != CovarianceUpdate::Constant,
+                    "constant for CMA-ES (it adapts its own)",
+                ),
+                ("n_rollouts", self.n_rollouts < 4, "at least 4 for CMA-ES"),
+            ];
+            if let Some((field, _, expected)) = conflicts.iter().find(|c| c.1) {
+                let value = match *field {
+                    "n_reuse" => self.n_reuse.to_string(),
+                    "control_cost" => self.control_cost.to_string(),
+                    "mirrored" => self.mirrored.to_string(),
+                    "n_rollouts" => self.n_rollouts.to_string(),
+                    _ => format!("{:?}", self.covariance),
+                };
+                return Err(ConfigError::new(field, value, expected));
+            }
         }
         match self.covariance {
             CovarianceUpdate::Constant => {}

@@ -9,11 +9,12 @@
 //!
 //! ```text
 //! config.rs      OptimizerConfig (serde, deny_unknown_fields, check() names the bad field):
-//!                rule = Pi2 | PiBB, K, h, TiePolicy, reuse, control cost, CovarianceUpdate
+//!                rule = Pi2 | PiBB | CmaEs, K, h, TiePolicy, reuse, control cost, CovarianceUpdate
 //! optimizer.rs   Optimizer: the whole serialisable state (θ, Σ, RNG, counters, reuse) = a checkpoint;
 //!                sample() ─▶ K (+ reused) θ+ε;  update(θs, costs, structure) ─▶ θ', Σ'   (one step)
 //! pi2.rs         the PI² step (cost-to-go, projection M_t, per-step weights, (N − i)ψ temporal average)
 //! pibb.rs        the PI^BB step (whole-vector reward-weighted averaging)
+//! cmaes.rs       CMA-ES (the `cmaes` crate) as ask/tell, its state replayed from the recorded costs
 //! weights.rs     exp(−h (S − min)/(max − min)) with the explicit tie policy
 //! covariance.rs  Covariance (diagonal | full), decay, adaptation with a lower bound, sampling
 //! structure.rs   PolicyStructure: parameter blocks with g_t and ψ_t per time step
@@ -63,6 +64,7 @@
 //! - F. Stulp, O. Sigaud. *Robot skill learning: from reinforcement learning to evolution strategies.* Paladyn,
 //!   Journal of Behavioral Robotics 4(1):49–61, 2013. doi:10.2478/pjbr-2013-0003
 
+pub mod cmaes;
 mod config;
 mod covariance;
 mod error;

@@ -14,6 +14,7 @@
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
+use super::cmaes::CmaEsState;
 use super::config::{CovarianceUpdate, OptimizerConfig, UpdateRule};
 use super::covariance::Covariance;
 use super::error::{same_size, ConfigError, OptimError};
@@ -57,6 +58,9 @@ pub struct Optimizer {
     initial_variances: Vec<f64>,
     rng: ChaCha8Rng,
     reused: Vec<Vec<f64>>,
+    /// CMA-ES's replayable state (only for [`UpdateRule::CmaEs`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    cmaes: Option<CmaEsState>,
 }
 
 #[derive(Deserialize)]
@@ -72,6 +76,8 @@ struct OptimizerData {
     initial_variances: Vec<f64>,
     rng: ChaCha8Rng,
     reused: Vec<Vec<f64>>,
+    #[serde(default)]
+    cmaes: Option<CmaEsState>,
 }
 
 impl TryFrom<OptimizerData> for Optimizer {
@@ -104,6 +110,29 @@ impl TryFrom<OptimizerData> for Optimizer {
         o.initial_variances = d.initial_variances;
         o.rng = d.rng;
         o.reused = d.reused;
+        match (o.config.rule, d.cmaes) {
+            (UpdateRule::CmaEs, Some(c)) => {
+                c.check(o.mean.len(), o.config.n_rollouts)?;
+                if c.generations() != o.update {
+                    return Err(ConfigError::new(
+                        "cmaes.history",
+                        c.generations(),
+                        "one generation per update",
+                    )
+                    .into());
+                }
+                o.cmaes = Some(c);
+            }
+            (UpdateRule::CmaEs, None) => {
+                return Err(ConfigError::new("cmaes", "missing", "the CMA-ES state").into())
+            }
+            (_, Some(_)) => {
+                return Err(
+                    ConfigError::new("cmaes", "present", "no CMA-ES state for this rule").into(),
+                )
+            }
+            (_, None) => {}
+        }
         Ok(o)
     }
 }
@@ -126,6 +155,19 @@ impl Optimizer {
             return Err(ConfigError::new("mean", "non-finite", "finite parameters").into());
         }
         same_size("covariance dimension", mean.len(), covariance.dim())?;
+        let cmaes = match config.rule {
+            UpdateRule::CmaEs => Some(CmaEsState::new(
+                mean.clone(),
+                covariance
+                    .diagonal_entries()
+                    .iter()
+                    .map(|v| v.sqrt())
+                    .collect(),
+                config.n_rollouts,
+                seed,
+            )?),
+            _ => None,
+        };
         Ok(Self {
             config,
             seed,
@@ -137,6 +179,7 @@ impl Optimizer {
             covariance,
             rng: noise_rng(seed),
             reused: Vec::new(),
+            cmaes,
         })
     }
 
@@ -190,8 +233,20 @@ impl Optimizer {
     }
 
     /// Draws the next update's samples: `K` new `θ + ε_k` from the noise stream (with `mirrored`, `ε_{2j+1} =
-    /// −ε_{2j}`), then the re-executed reuses.
-    pub fn sample(&mut self) -> Vec<Sample> {
+    /// −ε_{2j}`), then the re-executed reuses. For CMA-ES, the crate's next generation.
+    pub fn sample(&mut self) -> Result<Vec<Sample>, OptimError> {
+        if let Some(c) = &self.cmaes {
+            return Ok(c
+                .ask()?
+                .into_iter()
+                .enumerate()
+                .map(|(index, theta)| Sample {
+                    kind: RolloutKind::Exploration,
+                    index,
+                    theta,
+                })
+                .collect());
+        }
         let sampler = self.covariance.sampler();
         let mirrored = self.config.mirrored;
         let mut previous: Vec<f64> = Vec::new();
@@ -218,7 +273,7 @@ impl Optimizer {
             index: k,
             theta: t.clone(),
         }));
-        out
+        Ok(out)
     }
 
     /// Applies one update from the rolled-out `thetas` and their `costs` (same length, ≥ 2). PI² needs the
@@ -244,6 +299,33 @@ impl Optimizer {
             }
         }
         let totals: Vec<f64> = costs.iter().map(Cost::total).collect();
+        if let Some(c) = &mut self.cmaes {
+            if c.ask()? != thetas {
+                return Err(ConfigError::new(
+                    "samples",
+                    "other parameters",
+                    "the CMA-ES generation that sample() returned",
+                )
+                .into());
+            }
+            c.tell(totals)?;
+            let mean = c.mean()?;
+            let step_norm = mean
+                .iter()
+                .zip(&self.mean)
+                .map(|(a, b)| (a - b) * (a - b))
+                .sum::<f64>()
+                .sqrt();
+            self.mean = mean;
+            self.covariance = Covariance::diagonal(c.variances()?)?;
+            self.update += 1;
+            self.n_rollouts += thetas.len();
+            self.evaluated = false;
+            return Ok(UpdateInfo {
+                weights: None,
+                step_norm,
+            });
+        }
         let eps: Vec<Vec<f64>> = thetas
             .iter()
             .map(|t| t.iter().zip(&self.mean).map(|(t, m)| t - m).collect())
@@ -255,6 +337,7 @@ impl Optimizer {
                 pi2_update(&self.mean, &eps, costs, s, &self.config)?
             }
             UpdateRule::PiBB => pibb_update(&self.mean, &eps, &totals, &self.config),
+            UpdateRule::CmaEs => return Err(OptimError::Covariance("the CMA-ES state is missing")),
         };
         for (m, d) in self.mean.iter_mut().zip(&out.delta) {
             *m += d;

@@ -209,7 +209,7 @@ impl<'a, T: Task> Runner<'a, T> {
 
     /// The next update's samples and their roll-outs (without the evaluation batch).
     fn explore(&self) -> Result<Explored<T::Outcome>, OptimError> {
-        let (next, samples) = self.draw();
+        let (next, samples) = self.draw()?;
         let jobs = exploration_jobs(&samples, next.update_index() + 1);
         let results = rollout_all(self.task, next.seed(), &jobs)?;
         Ok(Explored {
@@ -220,10 +220,10 @@ impl<'a, T: Task> Runner<'a, T> {
     }
 
     /// The optimiser state after drawing the next update's samples, and the samples.
-    fn draw(&self) -> (Optimizer, Vec<Sample>) {
+    fn draw(&self) -> Result<(Optimizer, Vec<Sample>), OptimError> {
         let mut next = self.optimizer.clone();
-        let samples = next.sample();
-        (next, samples)
+        let samples = next.sample()?;
+        Ok((next, samples))
     }
 
     /// Applies the update from explored roll-outs; returns their records for the next report.
@@ -272,7 +272,7 @@ impl<'a, T: Task> Runner<'a, T> {
             })
             .collect();
         let (next, samples) = if explore_next {
-            let (next, samples) = self.draw();
+            let (next, samples) = self.draw()?;
             (Some(next), samples)
         } else {
             (None, Vec::new())

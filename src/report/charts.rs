@@ -407,7 +407,7 @@ fn draw_path_panel(area: &Area, p: &PathPanel) -> Result<(), String> {
     Ok(())
 }
 
-fn draw_scatter_panel(area: &Area, p: &ScatterPanel) -> Result<(), String> {
+fn draw_scatter_panel(area: &Area, p: &ScatterPanel, fit: bool) -> Result<(), String> {
     let (x0, x1) = data_range(p.points.iter().map(|q| q.0));
     let (y0, y1) = data_range(p.points.iter().map(|q| q.1));
     let mut chart = framed(
@@ -418,7 +418,7 @@ fn draw_scatter_panel(area: &Area, p: &ScatterPanel) -> Result<(), String> {
         SCATTER_FRAME,
     )?;
     let n = p.points.len() as f64;
-    if p.points.len() >= 2 {
+    if fit && p.points.len() >= 2 {
         let mx = p.points.iter().map(|q| q.0).sum::<f64>() / n;
         let my = p.points.iter().map(|q| q.1).sum::<f64>() / n;
         let sxx: f64 = p.points.iter().map(|q| (q.0 - mx).powi(2)).sum();
@@ -451,6 +451,18 @@ fn draw_scatter_panel(area: &Area, p: &ScatterPanel) -> Result<(), String> {
     Ok(())
 }
 
+/// Scatter panels without fitted lines, `columns` per row (e.g. where over a distribution a policy succeeds).
+pub fn scatter_grid(path: &Path, panels: &[ScatterPanel], columns: usize) -> Result<(), String> {
+    let columns = columns.clamp(1, panels.len().max(1));
+    let rows = panels.len().div_ceil(columns).max(1);
+    render(path, (520 * columns as u32, 520 * rows as u32), |root| {
+        for (a, s) in root.split_evenly((rows, columns)).iter().zip(panels) {
+            draw_scatter_panel(a, s, false)?;
+        }
+        Ok(())
+    })
+}
+
 /// A path panel beside scatter panels, side by side (Fig. 4).
 pub fn paths_and_scatters(
     path: &Path,
@@ -462,7 +474,7 @@ pub fn paths_and_scatters(
         let areas = root.split_evenly((1, n));
         draw_path_panel(&areas[0], paths)?;
         for (a, s) in areas[1..].iter().zip(scatters) {
-            draw_scatter_panel(a, s)?;
+            draw_scatter_panel(a, s, true)?;
         }
         Ok(())
     })

@@ -250,6 +250,45 @@ pub fn welch_t_test(a: &[f64], b: &[f64]) -> TTest {
     }
 }
 
+/// The paired t-test of `a` against `b` (same length, one pair per seed): `t = mean(d) / (sd(d)/√n)` on the
+/// differences `d = a − b`, `n − 1` degrees of freedom. With fewer than two pairs everything is NaN; when
+/// every difference is the same, `t` is 0 (`p` = 1) if they are all 0, else ±∞ (`p` = 0).
+pub fn paired_t_test(a: &[f64], b: &[f64]) -> TTest {
+    let nan = TTest {
+        t: f64::NAN,
+        df: f64::NAN,
+        p: f64::NAN,
+    };
+    if a.len() != b.len() || a.len() < 2 {
+        return nan;
+    }
+    let d: Vec<f64> = a.iter().zip(b).map(|(x, y)| x - y).collect();
+    let n = d.len() as f64;
+    let (m, v) = (mean(&d), variance(&d));
+    if !(m.is_finite() && v.is_finite()) {
+        return nan;
+    }
+    let df = n - 1.0;
+    if v <= 0.0 {
+        let t = if m == 0.0 {
+            0.0
+        } else {
+            m.signum() * f64::INFINITY
+        };
+        return TTest {
+            t,
+            df,
+            p: if m == 0.0 { 1.0 } else { 0.0 },
+        };
+    }
+    let t = m / (v / n).sqrt();
+    TTest {
+        t,
+        df,
+        p: two_sided_p(t, df),
+    }
+}
+
 /// Pearson's correlation with its two-sided p-value (t = R √((n−2)/(1−R²)), n − 2 degrees of freedom).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Correlation {

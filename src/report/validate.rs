@@ -19,6 +19,8 @@ pub enum Col {
     RateOrNaN,
     /// A non-negative integer.
     Count,
+    /// A non-negative integer, or empty (never reached).
+    OptCount,
     /// Any finite number.
     Real,
     /// A finite number, or NaN (not available).
@@ -72,6 +74,12 @@ impl Col {
                 .parse::<u64>()
                 .map(|_| ())
                 .map_err(|_| "not a non-negative integer"),
+            Col::OptCount if v.trim().is_empty() => Ok(()),
+            Col::OptCount => v
+                .trim()
+                .parse::<u64>()
+                .map(|_| ())
+                .map_err(|_| "not a non-negative integer or empty"),
             Col::Real => finite().map(|_| ()),
             Col::RealOrNaN => num().map(|_| ()),
             Col::NonNeg => nonneg(finite()?),

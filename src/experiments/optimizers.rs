@@ -1,0 +1,557 @@
+//! # Beyond the paper: which optimiser learns robust grasps fastest
+//!
+//! The paper learns with PI² alone. Its authors' later work compares PI² with black-box relatives on other
+//! tasks: PI^BB (reward-weighted averaging of whole parameter vectors) and PI²-CMA (PI² with covariance
+//! matrix adaptation), against CMA-ES (F. Stulp, O. Sigaud, *Path integral policy improvement with
+//! covariance matrix adaptation*, ICML 2012; *Robot skill learning: from reinforcement learning to evolution
+//! strategies*, Paladyn 4(1), 2013). This experiment runs that comparison on the grasp task: every optimiser
+//! in `experiments/optimizers.toml` learns the same task (the default task's parameters, shape and palm goal
+//! x, y), from the same initial policy and the same calibrated initial exploration, with the same K, the same
+//! number of updates, the same seeds and the same evaluation positions. Only the update rule differs.
+//!
+//! The run's `--seeds` are topped up with the next integers until there are `min_seeds` of them (10 at full
+//! scale), so each optimiser × α gets enough sessions for a paired test.
+//!
+//! Writes:
+//! - `learning_curves.csv` (`optimizer,alpha_deg,seed,update,rollouts,success_rate,lift_success_rate,
+//!   exploration_success_rate`): every session's curve on its E evaluation positions. These positions are
+//!   drawn once per seed from the distribution and never used for an update, so they are fresh positions for
+//!   the learner; the mean over seeds is measured on `seeds × E` of them.
+//! - `fresh.csv` (`optimizer,alpha_deg,seed,trials,success_rate,lift_success_rate`): the learned policy of
+//!   every session, and the common initial policy (`optimizer = initial`), on `fresh_positions` new draws.
+//! - `comparison.csv` (`optimizer,alpha_deg,seeds,initial_success,final_success,final_low,final_high,
+//!   rollouts_to_90,rollouts_to_95,best_curve,diff_vs_reference,paired_t,paired_p,better,equal,worse`): per
+//!   optimiser and α, the final success on the fresh positions (mean over seeds, 95 % t-interval), the
+//!   exploration roll-outs after which the mean curve first reaches 0.9 and 0.95 (empty: never), and the
+//!   paired t-test of the per-seed final success against the `reference` optimiser (same seeds).
+//! - `learning_curves.png`: one panel per α, the mean curve of each optimiser with its 95 % band.
+
+use std::path::Path;
+
+use serde::{Deserialize, Serialize};
+
+use super::fig3::curve_lines;
+use super::{
+    ci, evaluate, obtain_session, plot_err, positions, read_csv, session_scene, task_for,
+    write_csv, Ctx, ExperimentConfig, ExperimentError, Result, Scale, SessionResult,
+};
+use crate::grasp::session::LearnConfig;
+use crate::optim::OptimizerConfig;
+use crate::report::charts::{stacked_line_charts, LinePanel};
+use crate::report::stats::paired_t_test;
+
+/// The files this experiment writes.
+pub const FILES: &[&str] = &[
+    "learning_curves.csv",
+    "learning_curves.png",
+    "fresh.csv",
+    "comparison.csv",
+];
+
+/// The stream of the fresh evaluation positions (the same as Fig. 3's: session streams never reach it).
+const FRESH_STREAM: u64 = 1 << 42;
+
+/// The success rates whose first crossing by the mean curve is reported.
+pub const THRESHOLDS: [f64; 2] = [0.9, 0.95];
+
+/// One optimiser of the comparison.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Entry {
+    /// Its label (a session folder name part: letters, digits, `-`, `_`).
+    pub name: String,
+    /// The update rule and its settings (`n_rollouts` is the scale's K).
+    pub optimizer: OptimizerConfig,
+}
+
+/// `experiments/optimizers.toml`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Config {
+    /// Orientations of the uncertainty's major axis, degrees.
+    pub alphas_deg: Vec<f64>,
+    /// σ along the major axis, cm.
+    pub sigma_major_cm: f64,
+    /// σ along the minor axis, cm.
+    pub sigma_minor_cm: f64,
+    /// The run's seeds are topped up to this many.
+    pub min_seeds: usize,
+    /// `min_seeds` under `--quick`.
+    pub quick_min_seeds: usize,
+    /// The optimiser the others are tested against (one of `optimizers`' names).
+    pub reference: String,
+    /// The optimisers.
+    pub optimizers: Vec<Entry>,
+    /// New positions on which every learned policy and the initial one are evaluated.
+    pub fresh_positions: usize,
+    /// `fresh_positions` under `--quick`.
+    pub quick_fresh_positions: usize,
+    /// The scale of every session.
+    pub scale: Scale,
+    /// The `--quick` scale.
+    pub quick: Scale,
+}
+
+impl ExperimentConfig for Config {
+    fn check(&self) -> std::result::Result<(), String> {
+        if self.alphas_deg.is_empty() || self.alphas_deg.len() > 16 {
+            return Err("alphas_deg: expected 1 to 16 angles".into());
+        }
+        if let Some(a) = self
+            .alphas_deg
+            .iter()
+            .find(|a| !(a.is_finite() && a.abs() <= 360.0))
+        {
+            return Err(format!("alphas_deg: {a} is not an angle in [-360, 360]"));
+        }
+        super::check_sigmas_cm(&[
+            ("sigma_major_cm", self.sigma_major_cm),
+            ("sigma_minor_cm", self.sigma_minor_cm),
+        ])?;
+        for (name, n) in [
+            ("min_seeds", self.min_seeds),
+            ("quick_min_seeds", self.quick_min_seeds),
+        ] {
+            if !(1..=100).contains(&n) {
+                return Err(format!("{name} = {n}: expected an integer in 1..=100"));
+            }
+        }
+        for (name, n) in [
+            ("fresh_positions", self.fresh_positions),
+            ("quick_fresh_positions", self.quick_fresh_positions),
+        ] {
+            if !(1..=100_000).contains(&n) {
+                return Err(format!("{name} = {n}: expected an integer in 1..=100000"));
+            }
+        }
+        if self.optimizers.is_empty() || self.optimizers.len() > 16 {
+            return Err("optimizers: expected 1 to 16 optimisers".into());
+        }
+        for e in &self.optimizers {
+            let ok = !e.name.is_empty()
+                && e.name.len() <= 32
+                && e.name
+                    .chars()
+                    .all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_');
+            if !ok || e.name == "initial" {
+                return Err(format!(
+                    "optimizers.name = {:?}: expected 1 to 32 letters, digits, '-' or '_' (and not `initial`)",
+                    e.name
+                ));
+            }
+            for k in [self.scale.rollouts, self.quick.rollouts] {
+                let mut o = e.optimizer;
+                o.n_rollouts = k;
+                o.check()
+                    .map_err(|err| format!("optimizers ({}).optimizer.{err}", e.name))?;
+            }
+        }
+        if !self.optimizers.iter().any(|e| e.name == self.reference) {
+            return Err(format!(
+                "reference = {:?}: expected one of the optimizers' names",
+                self.reference
+            ));
+        }
+        super::check_scales(&self.scale, &self.quick)
+    }
+
+    fn quick(mut self) -> Self {
+        self.scale = self.quick;
+        self.fresh_positions = self.quick_fresh_positions;
+        self.min_seeds = self.quick_min_seeds;
+        self
+    }
+}
+
+impl Config {
+    /// The run's seeds topped up with the next integers after the largest until there are `min_seeds`.
+    pub fn seeds(&self, given: &[u64]) -> Vec<u64> {
+        let mut seeds = given.to_vec();
+        let mut next = given.iter().max().map_or(1, |m| m + 1);
+        while seeds.len() < self.min_seeds {
+            if !seeds.contains(&next) {
+                seeds.push(next);
+            }
+            next += 1;
+        }
+        seeds
+    }
+
+    /// The session configuration of `entry` at `alpha_deg` with `seed`: the default task, this experiment's
+    /// scale and uncertainty, and the entry's update rule.
+    pub fn learn_config(&self, entry: &Entry, alpha_deg: f64, seed: u64) -> LearnConfig {
+        let mut c = LearnConfig {
+            alpha_deg,
+            sigma_major_cm: self.sigma_major_cm,
+            sigma_minor_cm: self.sigma_minor_cm,
+            ..self.scale.learn_config(seed)
+        };
+        c.optimizer = entry.optimizer;
+        c
+    }
+
+    /// Roll-outs of the whole experiment with `n_seeds` seeds (for progress).
+    pub fn cost(&self, n_seeds: usize) -> u64 {
+        let per_alpha_seed = self.scale.rollouts_per_session() * self.optimizers.len() as u64
+            + ((self.optimizers.len() + 1) * self.fresh_positions) as u64;
+        per_alpha_seed * (self.alphas_deg.len() * n_seeds) as u64
+    }
+}
+
+/// A session's folder name.
+pub fn key(optimizer: &str, alpha_deg: f64, seed: u64) -> String {
+    format!("{optimizer}_alpha_{alpha_deg}_seed_{seed}")
+}
+
+/// One row of `learning_curves.csv`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CurveCsvRow {
+    /// The optimiser's name.
+    pub optimizer: String,
+    /// α, degrees.
+    pub alpha_deg: f64,
+    /// Seed.
+    pub seed: u64,
+    /// Updates applied.
+    pub update: usize,
+    /// Cumulative exploration roll-outs.
+    pub rollouts: usize,
+    /// Noise-free evaluation success rate on the session's E positions.
+    pub success_rate: f64,
+    /// Evaluation: object held through the lift.
+    pub lift_success_rate: f64,
+    /// Exploration success rate of the update.
+    pub exploration_success_rate: Option<f64>,
+}
+
+/// One row of `fresh.csv`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct FreshRow {
+    /// The optimiser whose learned policy this is, or `initial`.
+    pub optimizer: String,
+    /// α, degrees.
+    pub alpha_deg: f64,
+    /// Seed.
+    pub seed: u64,
+    /// Positions.
+    pub trials: usize,
+    /// Success rate (3 mm criterion).
+    pub success_rate: f64,
+    /// Lift success rate.
+    pub lift_success_rate: f64,
+}
+
+/// One row of `comparison.csv`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ComparisonRow {
+    /// The optimiser.
+    pub optimizer: String,
+    /// α, degrees.
+    pub alpha_deg: f64,
+    /// Seeds (sessions).
+    pub seeds: usize,
+    /// The initial policy on the fresh positions, mean over seeds.
+    pub initial_success: f64,
+    /// The learned policy on the fresh positions, mean over seeds.
+    pub final_success: f64,
+    /// Its 95 % t-interval, low end.
+    pub final_low: f64,
+    /// Its 95 % t-interval, high end.
+    pub final_high: f64,
+    /// Exploration roll-outs after which the mean curve first reaches 0.9 (empty: never).
+    pub rollouts_to_90: Option<usize>,
+    /// ... 0.95.
+    pub rollouts_to_95: Option<usize>,
+    /// The highest value of the mean curve.
+    pub best_curve: f64,
+    /// Mean over seeds of (this − reference) final success on the fresh positions.
+    pub diff_vs_reference: f64,
+    /// Paired t statistic against the reference (NaN for the reference itself).
+    pub paired_t: f64,
+    /// Its two-sided p-value.
+    pub paired_p: f64,
+    /// Seeds on which this optimiser's final success is higher than the reference's.
+    pub better: usize,
+    /// ... equal.
+    pub equal: usize,
+    /// ... lower.
+    pub worse: usize,
+}
+
+/// One learned session.
+struct Run {
+    optimizer: String,
+    alpha_deg: f64,
+    seed: u64,
+    session: SessionResult,
+}
+
+pub(crate) fn run(ctx: &Ctx, config: &Config) -> Result<Vec<String>> {
+    let seeds = config.seeds(&ctx.opts.seeds);
+    ctx.progress.set_total(config.cost(seeds.len()));
+    // Sessions first, seed-major, so that an interrupted run has whole seeds done.
+    let mut runs = Vec::new();
+    for &seed in &seeds {
+        for &alpha in &config.alphas_deg {
+            for e in &config.optimizers {
+                let c = config.learn_config(e, alpha, seed);
+                let session = obtain_session(ctx, &key(&e.name, alpha, seed), &c, &[])?;
+                runs.push(Run {
+                    optimizer: e.name.clone(),
+                    alpha_deg: alpha,
+                    seed,
+                    session,
+                });
+            }
+        }
+    }
+    let fresh_rows = fresh(ctx, config, &runs)?;
+    write_csv(&ctx.dir.join("fresh.csv"), &fresh_rows)?;
+    let curves: Vec<CurveCsvRow> = runs
+        .iter()
+        .flat_map(|r| {
+            r.session.rows.iter().map(move |x| CurveCsvRow {
+                optimizer: r.optimizer.clone(),
+                alpha_deg: r.alpha_deg,
+                seed: r.seed,
+                update: x.update,
+                rollouts: x.rollouts,
+                success_rate: x.success_rate,
+                lift_success_rate: x.lift_success_rate,
+                exploration_success_rate: x.exploration_success_rate,
+            })
+        })
+        .collect();
+    write_csv(&ctx.dir.join("learning_curves.csv"), &curves)?;
+    let comparison = compare(config, &curves, &fresh_rows);
+    write_csv(&ctx.dir.join("comparison.csv"), &comparison)?;
+    Ok(summary(config, &seeds, &comparison))
+}
+
+/// The learned policies and the initial one (once per α and seed) on fresh positions.
+fn fresh(ctx: &Ctx, config: &Config, runs: &[Run]) -> Result<Vec<FreshRow>> {
+    let mut rows = Vec::new();
+    let mut done_initial: Vec<(f64, u64)> = Vec::new();
+    for r in runs {
+        let c = &r.session.config;
+        let dist = c.distribution().map_err(ExperimentError::Setup)?;
+        let offsets = positions(&dist, config.fresh_positions, r.seed, FRESH_STREAM);
+        let scene = session_scene(c)?;
+        let mut todo = vec![(r.optimizer.as_str(), &r.session.learned)];
+        if !done_initial.contains(&(r.alpha_deg, r.seed)) {
+            done_initial.push((r.alpha_deg, r.seed));
+            todo.insert(0, ("initial", &r.session.initial));
+        }
+        for (name, policy) in todo {
+            ctx.progress.note(&format!(
+                "fresh positions, {name}, α {} seed {}",
+                r.alpha_deg, r.seed
+            ));
+            let out = evaluate(ctx, &task_for(&scene, policy, dist, offsets.clone())?)?;
+            let rate = |f: &dyn Fn(&crate::grasp::GraspOutcome) -> bool| {
+                out.iter().filter(|o| f(o)).count() as f64 / out.len().max(1) as f64
+            };
+            rows.push(FreshRow {
+                optimizer: name.into(),
+                alpha_deg: r.alpha_deg,
+                seed: r.seed,
+                trials: out.len(),
+                success_rate: rate(&|o| o.success),
+                lift_success_rate: rate(&|o| o.lift),
+            });
+        }
+    }
+    Ok(rows)
+}
+
+/// `(rollouts, mean success over seeds)` after every update, for one optimiser and α.
+fn mean_curve(curves: &[CurveCsvRow], optimizer: &str, alpha: f64) -> Vec<(usize, f64)> {
+    let max = curves.iter().map(|r| r.update).max().unwrap_or(0);
+    (0..=max)
+        .filter_map(|u| {
+            let v: Vec<&CurveCsvRow> = curves
+                .iter()
+                .filter(|r| r.optimizer == optimizer && r.alpha_deg == alpha && r.update == u)
+                .collect();
+            (!v.is_empty()).then(|| {
+                (
+                    v[0].rollouts,
+                    v.iter().map(|r| r.success_rate).sum::<f64>() / v.len() as f64,
+                )
+            })
+        })
+        .collect()
+}
+
+fn compare(config: &Config, curves: &[CurveCsvRow], fresh: &[FreshRow]) -> Vec<ComparisonRow> {
+    let per_seed = |name: &str, alpha: f64| -> Vec<(u64, f64)> {
+        let mut v: Vec<(u64, f64)> = fresh
+            .iter()
+            .filter(|r| r.optimizer == name && r.alpha_deg == alpha)
+            .map(|r| (r.seed, r.success_rate))
+            .collect();
+        v.sort_by_key(|x| x.0);
+        v
+    };
+    let mut rows = Vec::new();
+    for &alpha in &config.alphas_deg {
+        let initial: Vec<f64> = per_seed("initial", alpha).iter().map(|x| x.1).collect();
+        let reference = per_seed(&config.reference, alpha);
+        for e in &config.optimizers {
+            let mine = per_seed(&e.name, alpha);
+            let finals: Vec<f64> = mine.iter().map(|x| x.1).collect();
+            let (m, lo, hi) = ci(&finals);
+            let curve = mean_curve(curves, &e.name, alpha);
+            let reach = |thr: f64| curve.iter().find(|c| c.1 >= thr - 1e-12).map(|c| c.0);
+            // Pairs by seed (every seed has a session of every optimiser).
+            let pairs: Vec<(f64, f64)> = mine
+                .iter()
+                .filter_map(|(s, a)| reference.iter().find(|r| r.0 == *s).map(|r| (*a, r.1)))
+                .collect();
+            let (a, b): (Vec<f64>, Vec<f64>) = pairs.iter().copied().unzip();
+            let is_reference = e.name == config.reference;
+            let test = paired_t_test(&a, &b);
+            rows.push(ComparisonRow {
+                optimizer: e.name.clone(),
+                alpha_deg: alpha,
+                seeds: finals.len(),
+                initial_success: crate::report::stats::mean(&initial),
+                final_success: m,
+                final_low: lo,
+                final_high: hi,
+                rollouts_to_90: reach(THRESHOLDS[0]),
+                rollouts_to_95: reach(THRESHOLDS[1]),
+                best_curve: curve.iter().map(|c| c.1).fold(f64::NAN, f64::max),
+                diff_vs_reference: crate::report::stats::mean(
+                    &pairs.iter().map(|(a, b)| a - b).collect::<Vec<_>>(),
+                ),
+                // ±∞ (every pair differs by the same amount) is written as NaN; its p of 0 says it.
+                paired_t: if is_reference || test.t.is_infinite() {
+                    f64::NAN
+                } else {
+                    test.t
+                },
+                paired_p: if is_reference { f64::NAN } else { test.p },
+                better: pairs.iter().filter(|(a, b)| a > b).count(),
+                equal: pairs.iter().filter(|(a, b)| a == b).count(),
+                worse: pairs.iter().filter(|(a, b)| a < b).count(),
+            });
+        }
+    }
+    rows
+}
+
+fn summary(config: &Config, seeds: &[u64], rows: &[ComparisonRow]) -> Vec<String> {
+    let k = config.scale.rollouts;
+    let budget = config.scale.updates * k;
+    let mut lines = vec![
+        "# Optimisers on the grasp task: PI², PI^BB, PI²-CMA, CMA-ES".to_string(),
+        String::new(),
+        format!(
+            "σ {} × {} cm; K = {k}, {} updates ({budget} exploration roll-outs), E = {} evaluation positions \
+             per session; {} seeds ({:?}); final success on {} fresh positions per session. Paired test \
+             against {} over the same seeds.",
+            config.sigma_major_cm,
+            config.sigma_minor_cm,
+            config.scale.updates,
+            config.scale.eval_positions,
+            seeds.len(),
+            seeds,
+            config.fresh_positions,
+            config.reference
+        ),
+        String::new(),
+        "| α (°) | optimiser | initial | final (fresh), 95 % CI | roll-outs to 0.90 | roll-outs to 0.95 | \
+         best mean curve | Δ vs reference | paired p | better/equal/worse |"
+            .into(),
+        "|---|---|---|---|---|---|---|---|---|---|".into(),
+    ];
+    let show = |r: Option<usize>| r.map_or(format!("> {budget}"), |r| r.to_string());
+    for r in rows {
+        lines.push(format!(
+            "| {} | {} | {:.3} | {:.3} [{:.3}, {:.3}] | {} | {} | {:.3} | {:+.3} | {} | {}/{}/{} |",
+            r.alpha_deg,
+            r.optimizer,
+            r.initial_success,
+            r.final_success,
+            r.final_low,
+            r.final_high,
+            show(r.rollouts_to_90),
+            show(r.rollouts_to_95),
+            r.best_curve,
+            r.diff_vs_reference,
+            if r.paired_p.is_nan() {
+                "—".to_string()
+            } else {
+                format!("{:.3}", r.paired_p)
+            },
+            r.better,
+            r.equal,
+            r.worse
+        ));
+    }
+    // Which optimiser gets closest to the paper's 500 roll-outs to 1.0: the highest final success averaged
+    // over α, ties broken by the roll-outs to 0.95.
+    let mut names: Vec<&str> = config.optimizers.iter().map(|e| e.name.as_str()).collect();
+    let score = |n: &str| {
+        let v: Vec<&ComparisonRow> = rows.iter().filter(|r| r.optimizer == n).collect();
+        let f = v.iter().map(|r| r.final_success).sum::<f64>() / v.len().max(1) as f64;
+        let reach = v
+            .iter()
+            .map(|r| r.rollouts_to_95.unwrap_or(usize::MAX / 4))
+            .sum::<usize>();
+        (f, reach)
+    };
+    names.sort_by(|a, b| {
+        let (fa, ra) = score(a);
+        let (fb, rb) = score(b);
+        fb.total_cmp(&fa).then(ra.cmp(&rb))
+    });
+    if let Some(best) = names.first() {
+        let (f, _) = score(best);
+        lines.push(String::new());
+        lines.push(format!(
+            "Highest final success averaged over α: {best} ({f:.3}); order: {}. Paper (PI² only): 1.0 \
+             within 500 roll-outs.",
+            names.join(" > ")
+        ));
+    }
+    lines
+}
+
+/// Redraws `learning_curves.png` from `learning_curves.csv`.
+pub fn plot(dir: &Path) -> Result<()> {
+    let rows: Vec<CurveCsvRow> = read_csv(&dir.join("learning_curves.csv"))?;
+    let mut alphas: Vec<f64> = rows.iter().map(|r| r.alpha_deg).collect();
+    alphas.sort_by(f64::total_cmp);
+    alphas.dedup();
+    let panels: Vec<LinePanel> = alphas
+        .iter()
+        .map(|&alpha| {
+            let data: Vec<(String, u64, usize, f64)> = rows
+                .iter()
+                .filter(|r| r.alpha_deg == alpha)
+                .map(|r| (r.optimizer.clone(), r.seed, r.update, r.success_rate))
+                .collect();
+            let n_seeds = {
+                let mut s: Vec<u64> = rows.iter().map(|r| r.seed).collect();
+                s.sort_unstable();
+                s.dedup();
+                s.len()
+            };
+            LinePanel {
+                title: format!(
+                    "alpha = {alpha} deg: mean over {n_seeds} seed{} (95% CI)",
+                    if n_seeds == 1 { "" } else { "s" }
+                ),
+                x_label: "update (K roll-outs each)".into(),
+                y_label: "success rate (noise-free evaluation)".into(),
+                x_range: None,
+                y_range: Some((0.0, 1.02)),
+                lines: curve_lines(&data, false),
+            }
+        })
+        .collect();
+    let path = dir.join("learning_curves.png");
+    stacked_line_charts(&path, &panels).map_err(plot_err(&path))
+}

@@ -1,0 +1,437 @@
+//! # Beyond the paper: uncertainty that is not one Gaussian
+//!
+//! The paper models state-estimation uncertainty as one 2-D Gaussian and notes that "in principle, any
+//! (multi-modal) distribution can be used" (Stulp et al. 2011, Sec. IV). This experiment takes it at its
+//! word. Each case of `experiments/uncertainty.toml` names an object and a distribution of its pose (an
+//! `[uncertainty]` table: [`crate::grasp::UncertaintySpec`]), for instance two pose hypotheses 8 cm apart,
+//! position plus yaw for the T-shape, or a uniform rectangle. For every case and seed, two sessions learn:
+//! - `true`: on the case's distribution;
+//! - `gaussian`: on the single rotated Gaussian with the same position covariance (and no yaw), the model a
+//!   learner that assumes the paper's distribution would use.
+//!
+//! Then the initial policy and both learned policies are evaluated on the same `fresh_positions` new draws
+//! from the case's true distribution. This answers "does learning for the true shape of the uncertainty
+//! pay?".
+//!
+//! Writes:
+//! - `learning_curves.csv` (`case,trained_on,seed,update,rollouts,success_rate,lift_success_rate`);
+//! - `results.csv` (`case,kind,seed,policy,trials,success_rate,lift_success_rate`, policy ∈ `initial`,
+//!   `gaussian`, `true`);
+//! - `positions.csv` (`case,seed,policy,index,dx_cm,dy_cm,yaw_deg,success`): every fresh draw and its
+//!   verdict;
+//! - `scatter.png`: per case (rows) and policy (columns), the fresh draws, green where the grasp succeeds and
+//!   red where it fails;
+//! - `learning_curves.png`: one panel per case, learning on the true distribution vs on the Gaussian.
+
+use std::path::Path;
+
+use serde::{Deserialize, Serialize};
+
+use super::fig3::curve_lines;
+use super::{
+    evaluate, obtain_session, plot_err, positions, read_csv, session_scene, task_for, write_csv,
+    Ctx, ExperimentConfig, ExperimentError, Result, Scale, SessionResult,
+};
+use crate::grasp::session::LearnConfig;
+use crate::grasp::UncertaintySpec;
+use crate::report::charts::{scatter_grid, stacked_line_charts, LinePanel, ScatterPanel};
+use crate::report::stats::{mean, paired_t_test};
+
+/// The files this experiment writes.
+pub const FILES: &[&str] = &[
+    "learning_curves.csv",
+    "learning_curves.png",
+    "results.csv",
+    "positions.csv",
+    "scatter.png",
+];
+
+/// The stream of the fresh evaluation positions (session streams never reach it).
+const FRESH_STREAM: u64 = 1 << 42;
+
+/// The policies compared on each case.
+const POLICIES: [&str; 3] = ["initial", "gaussian", "true"];
+
+/// One distribution to learn for.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Case {
+    /// Its label (a session folder name part: letters, digits, `-`, `_`).
+    pub name: String,
+    /// The object (`cylinder`, `h-shape`, `t-shape` or an MJCF path), as `learn --object` takes it.
+    pub object: String,
+    /// The distribution of the object's pose.
+    pub uncertainty: UncertaintySpec,
+}
+
+/// `experiments/uncertainty.toml`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Config {
+    /// The cases.
+    pub cases: Vec<Case>,
+    /// New draws from each true distribution on which the three policies are evaluated.
+    pub fresh_positions: usize,
+    /// `fresh_positions` under `--quick`.
+    pub quick_fresh_positions: usize,
+    /// The scale of every session.
+    pub scale: Scale,
+    /// The `--quick` scale.
+    pub quick: Scale,
+}
+
+impl ExperimentConfig for Config {
+    fn check(&self) -> std::result::Result<(), String> {
+        if self.cases.is_empty() || self.cases.len() > 16 {
+            return Err("cases: expected 1 to 16 cases".into());
+        }
+        for c in &self.cases {
+            let ok = !c.name.is_empty()
+                && c.name.len() <= 32
+                && c.name
+                    .chars()
+                    .all(|ch| ch.is_ascii_alphanumeric() || ch == '-' || ch == '_');
+            if !ok {
+                return Err(format!(
+                    "cases.name = {:?}: expected 1 to 32 letters, digits, '-' or '_'",
+                    c.name
+                ));
+            }
+            c.uncertainty
+                .check()
+                .map_err(|e| format!("cases ({}).{e}", c.name))?;
+            c.uncertainty
+                .matched_gaussian()
+                .map_err(|e| format!("cases ({}): its matched Gaussian: {e}", c.name))?;
+            crate::planner::objects::resolve_object(&c.object)
+                .map_err(|e| format!("cases ({}).object: {e}", c.name))?;
+        }
+        for (name, n) in [
+            ("fresh_positions", self.fresh_positions),
+            ("quick_fresh_positions", self.quick_fresh_positions),
+        ] {
+            if !(1..=100_000).contains(&n) {
+                return Err(format!("{name} = {n}: expected an integer in 1..=100000"));
+            }
+        }
+        super::check_scales(&self.scale, &self.quick)
+    }
+
+    fn quick(mut self) -> Self {
+        self.scale = self.quick;
+        self.fresh_positions = self.quick_fresh_positions;
+        self
+    }
+}
+
+impl Config {
+    /// The session for `case` with `seed`, learning on the true distribution (`gaussian = false`) or on its
+    /// moment-matched Gaussian.
+    pub fn learn_config(&self, case: &Case, gaussian: bool, seed: u64) -> Result<LearnConfig> {
+        let mut c = LearnConfig {
+            object: case.object.clone(),
+            ..self.scale.learn_config(seed)
+        };
+        if gaussian {
+            let g = case
+                .uncertainty
+                .matched_gaussian()
+                .map_err(ExperimentError::Setup)?;
+            c.alpha_deg = g.alpha.to_degrees();
+            c.sigma_major_cm = g.sigma_major * 100.0;
+            c.sigma_minor_cm = g.sigma_minor * 100.0;
+        } else {
+            c.uncertainty = Some(case.uncertainty.clone());
+        }
+        Ok(c)
+    }
+
+    /// Roll-outs of the whole experiment with `n_seeds` seeds (for progress).
+    pub fn cost(&self, n_seeds: usize) -> u64 {
+        (self.cases.len() * n_seeds) as u64
+            * (2 * self.scale.rollouts_per_session() + 3 * self.fresh_positions as u64)
+    }
+}
+
+/// A session's folder name.
+pub fn key(case: &str, trained_on: &str, seed: u64) -> String {
+    format!("{case}_{trained_on}_seed_{seed}")
+}
+
+/// One row of `learning_curves.csv`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CurveCsvRow {
+    /// The case.
+    pub case: String,
+    /// `true` or `gaussian`.
+    pub trained_on: String,
+    /// Seed.
+    pub seed: u64,
+    /// Updates applied.
+    pub update: usize,
+    /// Cumulative exploration roll-outs.
+    pub rollouts: usize,
+    /// Noise-free evaluation success rate on the session's E positions (drawn from what it trains on).
+    pub success_rate: f64,
+    /// Evaluation: object held through the lift.
+    pub lift_success_rate: f64,
+}
+
+/// One row of `results.csv`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ResultRow {
+    /// The case.
+    pub case: String,
+    /// Its distribution's kind.
+    pub kind: String,
+    /// Seed.
+    pub seed: u64,
+    /// `initial`, `gaussian` (learned on the matched Gaussian) or `true` (learned on the case's distribution).
+    pub policy: String,
+    /// Fresh draws from the true distribution.
+    pub trials: usize,
+    /// Success rate (3 mm criterion).
+    pub success_rate: f64,
+    /// Lift success rate.
+    pub lift_success_rate: f64,
+}
+
+/// One row of `positions.csv`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct PositionRow {
+    /// The case.
+    pub case: String,
+    /// Seed.
+    pub seed: u64,
+    /// The policy (as in `results.csv`).
+    pub policy: String,
+    /// Index of the draw.
+    pub index: usize,
+    /// Offset along world x, cm.
+    pub dx_cm: f64,
+    /// Offset along world y, cm.
+    pub dy_cm: f64,
+    /// Yaw offset, degrees.
+    pub yaw_deg: f64,
+    /// The 3 mm verdict.
+    pub success: bool,
+}
+
+pub(crate) fn run(ctx: &Ctx, config: &Config) -> Result<Vec<String>> {
+    let seeds = &ctx.opts.seeds;
+    ctx.progress.set_total(config.cost(seeds.len()));
+    let mut curves = Vec::new();
+    let mut results = Vec::new();
+    let mut draws = Vec::new();
+    for case in &config.cases {
+        let built = case.uncertainty.build().map_err(ExperimentError::Setup)?;
+        for &seed in seeds {
+            let mut learned: Vec<(&str, SessionResult)> = Vec::new();
+            for (trained_on, gaussian) in [("gaussian", true), ("true", false)] {
+                let c = config.learn_config(case, gaussian, seed)?;
+                let s = obtain_session(ctx, &key(&case.name, trained_on, seed), &c, &[])?;
+                curves.extend(s.rows.iter().map(|r| CurveCsvRow {
+                    case: case.name.clone(),
+                    trained_on: trained_on.into(),
+                    seed,
+                    update: r.update,
+                    rollouts: r.rollouts,
+                    success_rate: r.success_rate,
+                    lift_success_rate: r.lift_success_rate,
+                }));
+                learned.push((trained_on, s));
+            }
+            let offsets = positions(
+                built.distribution.as_ref(),
+                config.fresh_positions,
+                seed,
+                FRESH_STREAM,
+            );
+            let scene = session_scene(&learned[1].1.config)?;
+            let policies = [
+                ("initial", &learned[1].1.initial),
+                ("gaussian", &learned[0].1.learned),
+                ("true", &learned[1].1.learned),
+            ];
+            for (name, policy) in policies {
+                ctx.progress.note(&format!(
+                    "{} on fresh draws, policy {name}, seed {seed}",
+                    case.name
+                ));
+                let dist = case
+                    .uncertainty
+                    .build()
+                    .map_err(ExperimentError::Setup)?
+                    .distribution;
+                let out = evaluate(ctx, &task_for(&scene, policy, dist, offsets.clone())?)?;
+                let rate = |f: &dyn Fn(&crate::grasp::GraspOutcome) -> bool| {
+                    out.iter().filter(|o| f(o)).count() as f64 / out.len().max(1) as f64
+                };
+                results.push(ResultRow {
+                    case: case.name.clone(),
+                    kind: case.uncertainty.kind().into(),
+                    seed,
+                    policy: name.into(),
+                    trials: out.len(),
+                    success_rate: rate(&|o| o.success),
+                    lift_success_rate: rate(&|o| o.lift),
+                });
+                draws.extend(
+                    offsets
+                        .iter()
+                        .zip(&out)
+                        .enumerate()
+                        .map(|(i, (o, r))| PositionRow {
+                            case: case.name.clone(),
+                            seed,
+                            policy: name.into(),
+                            index: i,
+                            dx_cm: o.dx * 100.0,
+                            dy_cm: o.dy * 100.0,
+                            yaw_deg: o.yaw.to_degrees(),
+                            success: r.success,
+                        }),
+                );
+            }
+        }
+    }
+    write_csv(&ctx.dir.join("learning_curves.csv"), &curves)?;
+    write_csv(&ctx.dir.join("results.csv"), &results)?;
+    write_csv(&ctx.dir.join("positions.csv"), &draws)?;
+    Ok(summary(config, seeds, &results))
+}
+
+fn summary(config: &Config, seeds: &[u64], rows: &[ResultRow]) -> Vec<String> {
+    let mut lines = vec![
+        "# Uncertainty that is not one Gaussian".to_string(),
+        String::new(),
+        format!(
+            "Each policy on the same {} fresh draws per seed from the case's true distribution; seeds {:?}; \
+             K = {}, {} updates, E = {}. `gaussian`: learned on the single Gaussian with the same position \
+             covariance (no yaw); `true`: learned on the case's distribution. Paired t-test of true − \
+             gaussian over seeds.",
+            config.fresh_positions,
+            seeds,
+            config.scale.rollouts,
+            config.scale.updates,
+            config.scale.eval_positions
+        ),
+        String::new(),
+        "| case | object | kind | matched Gaussian | initial | learned on Gaussian | learned on true | \
+         true − Gaussian | paired p |"
+            .into(),
+        "|---|---|---|---|---|---|---|---|---|".into(),
+    ];
+    for case in &config.cases {
+        let per = |policy: &str| -> Vec<f64> {
+            let mut v: Vec<(u64, f64)> = rows
+                .iter()
+                .filter(|r| r.case == case.name && r.policy == policy)
+                .map(|r| (r.seed, r.success_rate))
+                .collect();
+            v.sort_by_key(|x| x.0);
+            v.into_iter().map(|x| x.1).collect()
+        };
+        let (init, gauss, truth) = (per("initial"), per("gaussian"), per("true"));
+        let test = paired_t_test(&truth, &gauss);
+        let matched = case.uncertainty.matched_gaussian().map_or_else(
+            |e| e,
+            |g| {
+                format!(
+                    "α {:.1}°, σ {:.2} × {:.2} cm",
+                    g.alpha.to_degrees(),
+                    g.sigma_major * 100.0,
+                    g.sigma_minor * 100.0
+                )
+            },
+        );
+        let show = |v: &[f64]| {
+            format!(
+                "{:.2} ({})",
+                mean(v),
+                v.iter()
+                    .map(|x| format!("{x:.2}"))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            )
+        };
+        lines.push(format!(
+            "| {} | {} | {} | {matched} | {} | {} | {} | {:+.3} | {} |",
+            case.name,
+            case.object,
+            case.uncertainty.kind(),
+            show(&init),
+            show(&gauss),
+            show(&truth),
+            mean(&truth) - mean(&gauss),
+            if test.p.is_nan() {
+                "—".to_string()
+            } else {
+                format!("{:.3}", test.p)
+            }
+        ));
+    }
+    lines
+}
+
+/// Redraws `scatter.png` and `learning_curves.png` from the CSVs.
+pub fn plot(dir: &Path) -> Result<()> {
+    let draws: Vec<PositionRow> = read_csv(&dir.join("positions.csv"))?;
+    let mut cases: Vec<String> = Vec::new();
+    for d in &draws {
+        if !cases.contains(&d.case) {
+            cases.push(d.case.clone());
+        }
+    }
+    let mut panels = Vec::new();
+    for case in &cases {
+        for policy in POLICIES {
+            let pts: Vec<&PositionRow> = draws
+                .iter()
+                .filter(|d| &d.case == case && d.policy == policy)
+                .collect();
+            let ok = pts.iter().filter(|d| d.success).count();
+            panels.push(ScatterPanel {
+                title: format!("{case}: {policy}"),
+                x_label: "object offset x (cm)".into(),
+                y_label: "object offset y (cm)".into(),
+                points: pts
+                    .iter()
+                    .map(|d| (d.dx_cm, d.dy_cm, if d.success { 2 } else { 0 }))
+                    .collect(),
+                note: format!("success {ok}/{} (green), failure red", pts.len()),
+            });
+        }
+    }
+    let path = dir.join("scatter.png");
+    scatter_grid(&path, &panels, POLICIES.len()).map_err(plot_err(&path))?;
+
+    let rows: Vec<CurveCsvRow> = read_csv(&dir.join("learning_curves.csv"))?;
+    let panels: Vec<LinePanel> = cases
+        .iter()
+        .map(|case| {
+            let data: Vec<(String, u64, usize, f64)> = rows
+                .iter()
+                .filter(|r| &r.case == case)
+                .map(|r| {
+                    (
+                        format!("trained on {}", r.trained_on),
+                        r.seed,
+                        r.update,
+                        r.success_rate,
+                    )
+                })
+                .collect();
+            LinePanel {
+                title: format!("{case}: success on the session's own evaluation draws"),
+                x_label: "PI2 update".into(),
+                y_label: "success rate".into(),
+                x_range: None,
+                y_range: Some((0.0, 1.02)),
+                lines: curve_lines(&data, false),
+            }
+        })
+        .collect();
+    let path = dir.join("learning_curves.png");
+    stacked_line_charts(&path, &panels).map_err(plot_err(&path))
+}
