@@ -16,13 +16,18 @@
 //! |---|---|
 //! | MuJoCo 2.2.2 through FFI (the only `unsafe` code) | [`mujoco`] |
 //! | WAM and BarrettHand handles, PD control, inverse kinematics | [`robot`] |
-//! | the grasp scene: loading, placing the object, reading it relative to the palm | [`scene`] |
+//! | the grasp scene: loading objects and generating scenes, placing the object, reading it relative to the palm | [`scene`] |
 //! | Dynamic Movement Primitives and minimum-jerk trajectories (no physics) | [`dmp`] |
-//! | PI², PI^BB, covariance adaptation, the optimisation loop (no physics) | [`optim`] |
+//! | PI², PI^BB, CMA-ES, covariance adaptation, the optimisation loop (no physics) | [`optim`] |
 //! | the grasp-under-uncertainty task: roll-out, success criteria, uncertainty | [`grasp`] |
-//! | the grasp planner with grasp-wrench-space quality | [`planner`] |
+//! | the grasp planner with grasp-wrench-space quality (validates grasps with the task's initial policy) | [`planner`] |
+//! | a learning session on disk: configuration, the grasp (planned if needed), checkpoints, curve | [`session`] |
 //! | CSV, plots and statistics; atomic writes, NaN-safe JSON, the output-folder lock, input checks | [`report`] |
 //! | the paper's figures and tables, one module each (composes the rest) | [`experiments`] |
+//!
+//! Each module depends only on those above it in this table (the foundations `dmp`, `optim` and `report`
+//! on none of the simulation modules): `scene` on `mujoco` and `robot`; `grasp` on `scene`; `planner` on
+//! `grasp`; `session` on `planner` (it asks for a grasp when none is given); `experiments` on `session`.
 //!
 //! ## References
 //! - F. Stulp, E. Theodorou, J. Buchli, S. Schaal. *Learning to grasp under uncertainty.* ICRA 2011.
@@ -42,3 +47,4 @@ pub mod planner;
 pub mod report;
 pub mod robot;
 pub mod scene;
+pub mod session;

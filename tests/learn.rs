@@ -6,8 +6,8 @@ use std::sync::atomic::AtomicBool;
 use std::sync::Arc;
 
 use crate::common::pi2grasp;
-use pi2grasp::grasp::session::{run_session, LearnConfig};
 use pi2grasp::grasp::GraspPolicy;
+use pi2grasp::session::{run_session, LearnConfig};
 
 fn small(seed: u64, updates: usize) -> LearnConfig {
     LearnConfig {
@@ -215,7 +215,7 @@ fn calibrated_exploration_meets_the_papers_deviations_and_the_goal_target() {
     use pi2grasp::grasp::exploration::{calibrate, unit_deviation};
     let config = LearnConfig::default();
     let scene = pi2grasp::scene::Scene::load(&config.model).unwrap();
-    let policy = pi2grasp::grasp::session::initial_policy(&config, &scene).unwrap();
+    let policy = pi2grasp::session::initial_policy(&config, &scene).unwrap();
     let (sigma, per_param) = calibrate(&policy, &config.noise, 200, 7).unwrap();
     // Fresh samples (another seed): the calibrated σ gives the paper's mean maximum deviations.
     let unit = unit_deviation(&policy, 200, 1234).unwrap();

@@ -17,11 +17,11 @@ use pi2grasp::planner::contacts::HandLink;
 use pi2grasp::planner::search::palm_rotation;
 use pi2grasp::planner::search::DEFAULT_MIN_ROBUSTNESS;
 use pi2grasp::planner::{
-    load_grasps, load_object_file, load_object_scene, plan_grasps, plan_object, policy_scene,
-    robustness_fraction, robustness_trials, save_grasps, select_rank, PlanError, PlannedGrasp,
-    PlannerConfig,
+    load_grasps, plan_grasps, plan_object, robustness_fraction, robustness_trials, save_grasps,
+    select_rank, PlanError, PlannedGrasp, PlannerConfig,
 };
 use pi2grasp::robot::{ArmController, ArmGains};
+use pi2grasp::scene::objects::{load_object_file, load_object_scene, ObjectError};
 use pi2grasp::scene::sim::{run_plan, JointPlan};
 use pi2grasp::scene::{models_dir, Scene};
 
@@ -322,7 +322,10 @@ fn planner_bad_input_is_a_clear_error() {
     let config = PlannerConfig::default();
     // Unknown name.
     let e = plan_object("no-such-object", &config).err().unwrap();
-    assert!(matches!(e, PlanError::UnknownObject { .. }), "{e}");
+    assert!(
+        matches!(e, PlanError::Object(ObjectError::UnknownObject { .. })),
+        "{e}"
+    );
     assert!(e.to_string().contains("no-such-object"));
     // A file that does not load.
     let broken = write(
@@ -331,7 +334,10 @@ fn planner_bad_input_is_a_clear_error() {
         "<mujoco><geom type=\"box\" size=\"0.1\"",
     );
     let e = plan_object(&broken, &config).err().unwrap();
-    assert!(matches!(e, PlanError::ObjectLoad { .. }), "{e}");
+    assert!(
+        matches!(e, PlanError::Object(ObjectError::ObjectLoad { .. })),
+        "{e}"
+    );
     assert!(e.to_string().contains("broken.xml"), "{e}");
     // No object_centre site.
     let no_site = write(
@@ -340,7 +346,7 @@ fn planner_bad_input_is_a_clear_error() {
         r#"<mujoco><geom type="box" size="0.02 0.02 0.05" contype="8" conaffinity="16"/></mujoco>"#,
     );
     let e = load_object_file(Path::new(&no_site)).err().unwrap();
-    assert!(matches!(e, PlanError::InvalidObject { .. }), "{e}");
+    assert!(matches!(e, ObjectError::InvalidObject { .. }), "{e}");
     assert!(e.to_string().contains("object_centre"), "{e}");
     // A 1 m cube: nothing to wrap the fingers around.
     let cube = write(
@@ -594,12 +600,14 @@ fn planner_eval_uses_the_policys_object() {
         "{text}"
     );
     // The library call says the same, and accepts the scene that does hold the object.
-    let e = policy_scene(&grasps[0].definition, Some(&cylinder_scene))
+    let e = grasps[0]
+        .definition
+        .scene(Some(&cylinder_scene))
         .err()
         .unwrap();
-    assert!(matches!(e, PlanError::WrongScene { .. }), "{e}");
+    assert!(matches!(e, ObjectError::WrongScene { .. }), "{e}");
     let hand_made = GraspDefinition::cylinder_power_grasp();
-    let s = policy_scene(&hand_made, Some(&cylinder_scene)).unwrap();
+    let s = hand_made.scene(Some(&cylinder_scene)).unwrap();
     assert!((s.object_nominal.translation.vector - Vector3::new(0.70, 0.0, 0.78)).norm() < 1e-9);
     // The cylinder's hand-made policy with the cylinder scene given explicitly runs.
     let cyl = GraspPolicy::initial(&hand_made, &s.object_nominal, Timing::default()).unwrap();
@@ -616,8 +624,8 @@ fn planner_eval_uses_the_policys_object() {
     // A policy of an object the shipped ones do not include cannot be given a scene by name.
     let mut unknown = grasps[0].definition.clone();
     unknown.object = "no-such-object".into();
-    let e = policy_scene(&unknown, None).err().unwrap();
-    assert!(matches!(e, PlanError::UnknownObject { .. }), "{e}");
+    let e = unknown.scene(None).err().unwrap();
+    assert!(matches!(e, ObjectError::UnknownObject { .. }), "{e}");
 }
 
 /// Fig. 7's rank correlations: Spearman's ρ of each quality with initial and final success over the grasps,

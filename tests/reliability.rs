@@ -121,8 +121,8 @@ fn hostile_values_give_named_errors_never_panics() {
 #[test]
 fn an_unstable_rollout_is_a_marked_failure_not_a_crash() {
     let scene = Scene::load(models_dir().join("scene_cylinder.xml")).unwrap();
-    let config = pi2grasp::grasp::session::LearnConfig::default();
-    let policy: GraspPolicy = pi2grasp::grasp::session::initial_policy(&config, &scene).unwrap();
+    let config = pi2grasp::session::LearnConfig::default();
+    let policy: GraspPolicy = pi2grasp::session::initial_policy(&config, &scene).unwrap();
     let dist = RotatedGaussian::new(0.0, 0.0, 0.0).unwrap();
     let task = GraspTask::with_eval_offsets(scene, policy.clone(), Box::new(dist), vec![]).unwrap();
     let at = ObjectOffset {

@@ -1,10 +1,10 @@
 //! The I/O pieces behind issue 14, through the library: JSON with non-finite numbers, CSV round trips of the
 //! session rows, the output-folder lock, temporary files, bounded reads and CSV checks.
 
-use pi2grasp::grasp::session::{CurveRow, EvaluationRow};
 use pi2grasp::report::lock::{LockError, OutputLock, LOCK_FILE};
 use pi2grasp::report::validate::{check_csv, Col, CsvSpec};
 use pi2grasp::report::{json, read_text_limited, sweep_temporaries, temp_path, write_atomic};
+use pi2grasp::session::{CurveRow, EvaluationRow};
 use serde::{Deserialize, Serialize};
 
 #[derive(Debug, PartialEq, Serialize, Deserialize)]

@@ -2,9 +2,9 @@
 //! weights, means and covariance; yaw σ; uniform bounds and covariance), the moment-matched Gaussian, and
 //! validation of `[uncertainty]` tables that names the bad key.
 
-use pi2grasp::grasp::session::LearnConfig;
 use pi2grasp::grasp::uncertainty::{gaussian_with_covariance, ObjectOffset};
 use pi2grasp::grasp::{PositionDistribution, RotatedGaussian, UncertaintySpec};
+use pi2grasp::session::LearnConfig;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 

@@ -22,10 +22,10 @@ use pi2grasp::grasp::scripted::{
 use std::sync::atomic::AtomicBool;
 use std::sync::Arc;
 
-use pi2grasp::grasp::session::{initial_policy, run_session, LearnConfig};
 use pi2grasp::grasp::{GraspDefinition, GraspTask, ObjectOffset};
 use pi2grasp::mujoco::Data;
 use pi2grasp::scene::{models_dir, Scene};
+use pi2grasp::session::{initial_policy, run_session, LearnConfig};
 
 /// Options of `pi2grasp bench`.
 #[derive(Debug, Args)]

@@ -119,7 +119,9 @@ pub fn run(a: EvalArgs) -> Result<()> {
     let text = read_text_limited(&a.policy, TEXT_LIMIT).context("reading the policy")?;
     let policy = GraspPolicy::from_json(&text)
         .map_err(|e| anyhow::anyhow!("policy {}: {e}", a.policy.display()))?;
-    let scene = pi2grasp::planner::policy_scene(&policy.grasp, a.model.as_deref())
+    let scene = policy
+        .grasp
+        .scene(a.model.as_deref())
         .with_context(|| format!("the scene of policy {}", a.policy.display()))?;
     // Locked for the whole run, checked before any trial runs.
     let lock = OutputLock::acquire(&a.out, 0)?;

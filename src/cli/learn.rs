@@ -8,9 +8,9 @@ use anyhow::{bail, Context, Result};
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 
-use pi2grasp::grasp::session::{check_output_dir, remove_session_files, run_session, LearnConfig};
 use pi2grasp::optim::StopReason;
 use pi2grasp::report::lock::OutputLock;
+use pi2grasp::session::{check_output_dir, remove_session_files, run_session, LearnConfig};
 
 /// Options of `pi2grasp learn`; each overrides the config file, which overrides the paper's defaults.
 #[derive(Debug, Args)]
@@ -75,7 +75,7 @@ fn resolve(a: &LearnArgs) -> Result<LearnConfig> {
         c.model = v.clone();
     }
     if let Some(v) = &a.object {
-        pi2grasp::planner::objects::resolve_object(v)?;
+        pi2grasp::scene::objects::resolve_object(v)?;
         c.object = v.clone();
     }
     if a.grasp_rank.is_some() {

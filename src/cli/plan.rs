@@ -12,9 +12,10 @@ use clap::{Args, ValueEnum};
 
 use pi2grasp::planner::figure::draw_grasps;
 use pi2grasp::planner::search::DEFAULT_MIN_ROBUSTNESS;
-use pi2grasp::planner::{load_object_scene, plan_grasps, save_grasps, PlannerConfig, RankBy};
+use pi2grasp::planner::{plan_grasps, save_grasps, PlannerConfig, RankBy};
 use pi2grasp::report::lock::OutputLock;
 use pi2grasp::report::write_atomic;
+use pi2grasp::scene::objects::load_object_scene;
 
 /// The quality that orders the grasps.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]

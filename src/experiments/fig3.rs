@@ -22,8 +22,8 @@ use super::{
     ci, evaluate, obtain_session, plot_err, positions, read_csv, session_scene, task_for,
     write_csv, Ctx, ExperimentConfig, ExperimentError, Result, Scale, SessionResult,
 };
-use crate::grasp::session::{EvaluationRow, LearnConfig};
 use crate::report::charts::{line_chart, Line, LinePanel};
+use crate::session::{EvaluationRow, LearnConfig};
 
 /// The files Fig. 3 writes.
 pub const FILES: &[&str] = &["learning_curves.csv", "learning_curves.png", "fresh.csv"];

@@ -220,7 +220,7 @@ pub(crate) fn run(ctx: &Ctx, config: &Config, learning: &fig3::Config) -> Result
         // The grid rule (module docs), for the initial policy before anything is learned.
         let c = learning.learn_config(config.alpha_deg, 1);
         let scene = session_scene(&c)?;
-        let initial = crate::grasp::session::initial_policy(&c, &scene)
+        let initial = crate::session::initial_policy(&c, &scene)
             .map_err(|e| ExperimentError::Setup(format!("the initial policy: {e}")))?;
         check_reachable(ctx, &scene, &initial, "initial policy", &cells)?;
     }

@@ -17,8 +17,8 @@ use serde::{Deserialize, Serialize};
 
 use super::{obtain_session, read_csv, write_csv, Ctx, ExperimentConfig, Result, Scale};
 use crate::experiments::fig3::{curve_lines, learning_curve_chart};
-use crate::grasp::session::LearnConfig;
 use crate::report::stats::spearman;
+use crate::session::LearnConfig;
 
 /// The files Fig. 7 writes.
 pub const FILES: &[&str] = &[
@@ -72,7 +72,7 @@ impl ExperimentConfig for Config {
             return Err("grasps: expected 1 to 16 objects".into());
         }
         for g in &self.grasps {
-            crate::planner::objects::resolve_object(&g.object)
+            crate::scene::objects::resolve_object(&g.object)
                 .map_err(|e| format!("grasps.object: {e}"))?;
             if g.ranks.is_empty() || g.ranks.iter().any(|&r| !(1..=100).contains(&r)) {
                 return Err(format!(
@@ -105,7 +105,7 @@ impl Config {
 
 /// The paper's label of a grasp: the object's initial letter and the rank (`H1`, `T2`, ...).
 pub fn label(object: &str, rank: usize) -> String {
-    let name = crate::planner::objects::object_name(Path::new(object));
+    let name = crate::scene::objects::object_name(Path::new(object));
     let letter = name
         .chars()
         .next()
@@ -215,7 +215,7 @@ pub(crate) fn run(ctx: &Ctx, config: &Config) -> Result<Vec<String>> {
             for &seed in &ctx.opts.seeds {
                 let key = format!(
                     "{}_rank{rank}_seed{seed}",
-                    crate::planner::objects::object_name(Path::new(&g.object))
+                    crate::scene::objects::object_name(Path::new(&g.object))
                 );
                 let s =
                     obtain_session(ctx, &key, &config.learn_config(&g.object, rank, seed), &[])?;

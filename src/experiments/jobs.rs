@@ -17,7 +17,7 @@
 use std::path::{Path, PathBuf};
 
 use super::{complete_session, fig3, io, Plan, Prepared, Result, RunOptions};
-use crate::grasp::session::LearnConfig;
+use crate::session::LearnConfig;
 
 /// The experiments that share Fig. 3's sessions, in the order `reproduce` runs them.
 const FIG3_FAMILY: [&str; 5] = ["fig3", "fig4", "fig5", "finger_swap", "fig6"];
@@ -88,7 +88,7 @@ pub fn session_jobs(prepared: &[Prepared], opts: &RunOptions) -> Vec<SessionJob>
                 for g in &c.grasps {
                     for &rank in &g.ranks {
                         for &seed in &opts.seeds {
-                            let name = crate::planner::objects::object_name(Path::new(&g.object));
+                            let name = crate::scene::objects::object_name(Path::new(&g.object));
                             out.push((
                                 format!("{name}_rank{rank}_seed{seed}"),
                                 c.learn_config(&g.object, rank, seed),

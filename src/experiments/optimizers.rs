@@ -35,10 +35,10 @@ use super::{
     ci, evaluate, obtain_session, plot_err, positions, read_csv, session_scene, task_for,
     write_csv, Ctx, ExperimentConfig, ExperimentError, Result, Scale, SessionResult,
 };
-use crate::grasp::session::LearnConfig;
 use crate::optim::OptimizerConfig;
 use crate::report::charts::{stacked_line_charts, LinePanel};
 use crate::report::stats::paired_t_test;
+use crate::session::LearnConfig;
 
 /// The files this experiment writes.
 pub const FILES: &[&str] = &[

@@ -23,10 +23,10 @@ use super::{
     ci, evaluate, fig3, obtain_session, plot_err, read_csv, write_csv, Ctx, ExperimentConfig,
     ExperimentError, Result, Scale,
 };
-use crate::grasp::session::LearnConfig;
 use crate::grasp::GraspTask;
 use crate::report::charts::table_chart;
 use crate::scene::Scene;
+use crate::session::LearnConfig;
 
 /// The files Table I writes.
 pub const FILES: &[&str] = &[

@@ -32,10 +32,10 @@ use super::{
     evaluate, obtain_session, plot_err, positions, read_csv, session_scene, task_for, write_csv,
     Ctx, ExperimentConfig, ExperimentError, Result, Scale, SessionResult,
 };
-use crate::grasp::session::LearnConfig;
 use crate::grasp::UncertaintySpec;
 use crate::report::charts::{scatter_grid, stacked_line_charts, LinePanel, ScatterPanel};
 use crate::report::stats::{mean, paired_t_test};
+use crate::session::LearnConfig;
 
 /// The files this experiment writes.
 pub const FILES: &[&str] = &[
@@ -103,7 +103,7 @@ impl ExperimentConfig for Config {
             c.uncertainty
                 .matched_gaussian()
                 .map_err(|e| format!("cases ({}): its matched Gaussian: {e}", c.name))?;
-            crate::planner::objects::resolve_object(&c.object)
+            crate::scene::objects::resolve_object(&c.object)
                 .map_err(|e| format!("cases ({}).object: {e}", c.name))?;
         }
         for (name, n) in [

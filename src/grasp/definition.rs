@@ -78,6 +78,20 @@ pub struct GraspDefinition {
 }
 
 impl GraspDefinition {
+    /// The scene a policy learned on this grasp runs in (the hand-made cylinder grasp's scene file, else the
+    /// scene generated around the grasp's object); with `model`, that file, checked to hold the same object
+    /// at the same pose ([`crate::scene::objects::grasp_scene`]).
+    pub fn scene(
+        &self,
+        model: Option<&std::path::Path>,
+    ) -> Result<crate::scene::Scene, crate::scene::objects::ObjectError> {
+        crate::scene::objects::grasp_scene(
+            &self.object,
+            self.object == "cylinder" && self.rank == 0,
+            model,
+        )
+    }
+
     /// A hand-made power grasp at the centre of the upright cylinder (radius 3.5 cm), approached
     /// horizontally along the world x axis, the palm x axis pointing down, so that F1 closes above the centre
     /// and F2 below it while F3 opposes them — the grasp GraspIt! gave the paper (Sec. V-A).

@@ -15,7 +15,6 @@ pub mod definition;
 pub mod exploration;
 pub mod policy;
 pub mod scripted;
-pub mod session;
 pub mod task;
 pub mod uncertainty;
 

@@ -32,9 +32,9 @@ use nalgebra::{Isometry3, Point3, Rotation3, Translation3, Unit, UnitQuaternion,
 use serde::{Deserialize, Serialize};
 
 use super::gws;
-use super::objects::{ObjectGeom, TABLE_HEIGHT};
 use crate::mujoco::{Data, JointInfo, Model, ObjType};
 use crate::robot::{HandPosture, Wam};
+use crate::scene::objects::{ObjectGeom, TABLE_HEIGHT};
 use crate::scene::Scene;
 
 /// Largest inner-link flexion of the BarrettHand (rad, 140°).

@@ -13,8 +13,8 @@ use nalgebra::{Point2, Point3, Vector3};
 use plotters::prelude::*;
 
 use super::contacts::HandLink;
-use super::objects::ObjectShape;
 use super::search::PlannedGrasp;
+use crate::scene::objects::ObjectShape;
 
 /// Pixels per panel side.
 const PANEL: u32 = 380;

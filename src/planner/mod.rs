@@ -23,10 +23,8 @@
 pub mod contacts;
 pub mod figure;
 pub mod gws;
-pub mod objects;
 pub mod search;
 
-pub use objects::{load_object_file, load_object_scene, policy_scene, ObjectScene, ObjectShape};
 pub use search::{
     load_grasps, plan_grasps, plan_object, robustness_fraction, robustness_trials, save_grasps,
     select_rank, PlannedGrasp, PlannerConfig, RankBy, RobustnessTrial,
@@ -35,14 +33,6 @@ pub use search::{
 /// Why planning failed.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum PlanError {
-    /// Neither an existing file nor a known object name.
-    #[error("unknown object '{object}': not a file, and not one of the shipped objects ({known})")]
-    UnknownObject {
-        /// What was asked for.
-        object: String,
-        /// The shipped objects.
-        known: String,
-    },
     /// A file could not be read or written.
     #[error("{path}: {message}")]
     Io {
@@ -51,25 +41,6 @@ pub enum PlanError {
         /// The operating system's message.
         message: String,
     },
-    /// The scene with this object does not compile.
-    #[error("object file {path} does not load: {message}")]
-    ObjectLoad {
-        /// The object file.
-        path: String,
-        /// MuJoCo's message.
-        message: String,
-    },
-    /// The object loads but breaks the object convention.
-    #[error("object file {path} is not a pi2grasp object: {reason}")]
-    InvalidObject {
-        /// The object file.
-        path: String,
-        /// What is wrong.
-        reason: String,
-    },
-    /// The template scene is not as this module expects.
-    #[error("scene template: {0}")]
-    Template(String),
     /// A planner setting is out of range.
     #[error("invalid planner setting: {0}")]
     InvalidConfig(String),
@@ -97,19 +68,12 @@ pub enum PlanError {
         /// The parser's message.
         message: String,
     },
-    /// A scene does not hold the object a policy was learned on.
-    #[error("{model} does not hold the policy's object '{object}': {reason}")]
-    WrongScene {
-        /// The scene file.
-        model: String,
-        /// The policy's object.
-        object: String,
-        /// What differs.
-        reason: String,
-    },
     /// MuJoCo failed while probing.
     #[error("mujoco: {0}")]
     Mujoco(String),
+    /// An object or its scene could not be loaded.
+    #[error(transparent)]
+    Object(#[from] crate::scene::objects::ObjectError),
 }
 
 impl From<crate::mujoco::Error> for PlanError {

@@ -70,13 +70,13 @@ use serde::{Deserialize, Serialize};
 
 use super::contacts::{HandLink, HandProbe, ProbeConfig, ProbeContact, ProbeModel, MAX_FLEX};
 use super::gws::{self, GwsConfig, WrenchFrame};
-use super::objects::{load_object_scene, ObjectScene};
 use super::PlanError;
 use crate::grasp::policy::Timing;
 use crate::grasp::{closed_grasp_reference, GraspDefinition, GraspPolicy, GraspTask, Pose};
 use crate::grasp::{ObjectOffset, RotatedGaussian};
 use crate::mujoco::{Data, GeomKind, ObjType};
 use crate::robot::{HandPosture, Ik, WAM_DOF};
+use crate::scene::objects::{load_object_scene, ObjectError, ObjectScene};
 use crate::scene::Scene;
 
 /// Which quality orders the grasps.
@@ -721,24 +721,55 @@ pub fn plan_grasps(
     config: &PlannerConfig,
 ) -> Result<Vec<PlannedGrasp>, PlanError> {
     config.check()?;
-    let scene = &object.scene;
     let object_geoms: Vec<usize> = object.shape.geoms.iter().map(|g| g.id).collect();
     let probe_model = Arc::new(ProbeModel::new(
         object.compile_model()?,
-        scene,
+        &object.scene,
         &object_geoms,
         config.probe,
     )?);
     let frame =
         WrenchFrame::from_surface_points(object.shape.centre, &object.shape.surface_points())
-            .map_err(|e| PlanError::InvalidObject {
+            .map_err(|e| ObjectError::InvalidObject {
                 path: object.path.display().to_string(),
                 reason: format!("no torque length: {e}"),
             })?;
     let started = std::time::Instant::now();
+    let total = candidates(object, config).len() * config.backoffs.len();
+    let (scored, mut rejections) = probe_all(object, config, &probe_model, &frame)?;
+    tracing::info!(
+        object = %object.name,
+        candidates = total,
+        force_closure = scored.len(),
+        seconds = started.elapsed().as_secs_f64(),
+        "planner: probe phase done"
+    );
+    let accepted = accept_in_rank_order(object, config, &probe_model, &scored, &mut rejections)?;
+    tracing::info!(
+        object = %object.name,
+        rejections = %rejections.summary(total),
+        seconds = started.elapsed().as_secs_f64(),
+        "planner done"
+    );
+    if accepted.is_empty() {
+        return Err(PlanError::NoGraspablePose {
+            object: object.name.clone(),
+            summary: rejections.summary(total),
+        });
+    }
+    Ok(accepted)
+}
+
+/// Phase 1, in parallel: every candidate approach closed kinematically on the object and scored (ε,
+/// volume); the force-closure grasps in rank order, and why the others were rejected.
+fn probe_all(
+    object: &ObjectScene,
+    config: &PlannerConfig,
+    probe_model: &Arc<ProbeModel>,
+    frame: &WrenchFrame,
+) -> Result<(Vec<Scored>, Rejections), PlanError> {
     let cands = candidates(object, config);
-    let total = cands.len() * config.backoffs.len();
-    // Phase 1, in parallel, collected in candidate order.
+    // Collected in candidate order, whatever the thread count.
     let results: Vec<Result<(Vec<Scored>, Rejections), PlanError>> = cands
         .par_iter()
         .enumerate()
@@ -749,7 +780,7 @@ pub fn plan_grasps(
                     .as_mut()
                     .map_err(|e| PlanError::Mujoco(e.to_string()))?;
                 let mut rej = Rejections::default();
-                let found = probe_candidate(probe, object, &frame, config, cand, &mut rej)?;
+                let found = probe_candidate(probe, object, frame, config, cand, &mut rej)?;
                 let mut scored = Vec::new();
                 for (j, p) in found.into_iter().enumerate() {
                     let Probed {
@@ -783,139 +814,157 @@ pub fn plan_grasps(
         rejections.merge(&rej);
     }
     scored.sort_by_key(|s| rank_key(s, config.rank_by));
-    tracing::info!(
-        object = %object.name,
-        candidates = total,
-        force_closure = scored.len(),
-        seconds = started.elapsed().as_secs_f64(),
-        "planner: probe phase done"
-    );
+    Ok((scored, rejections))
+}
 
-    // Phase 2, sequential in rank order.
+/// What phase 2 checks a candidate with: the arm's IK, the robot's collision check and a hand probe.
+struct Vetting {
+    posture: [f64; 7],
+    ik: Ik,
+    check: RobotCheck,
+    probe: HandProbe,
+}
+
+/// Phase 2, sequential in rank order: candidates that are not near-duplicates of an accepted one are vetted
+/// ([`vet`]) until [`PlannerConfig::top`] are accepted.
+fn accept_in_rank_order(
+    object: &ObjectScene,
+    config: &PlannerConfig,
+    probe_model: &Arc<ProbeModel>,
+    scored: &[Scored],
+    rejections: &mut Rejections,
+) -> Result<Vec<PlannedGrasp>, PlanError> {
+    let scene = &object.scene;
     let posture = scene.reach_posture();
-    let mut ik = Ik::new(
-        scene.model.clone(),
-        scene.wam.clone(),
-        scene.hand.palm_site,
+    let mut tools = Vetting {
         posture,
-    )?;
-    let mut check = RobotCheck::new(probe_model.model(), scene)?;
-    let mut probe = HandProbe::new(probe_model.clone())?;
+        ik: Ik::new(
+            scene.model.clone(),
+            scene.wam.clone(),
+            scene.hand.palm_site,
+            posture,
+        )?,
+        check: RobotCheck::new(probe_model.model(), scene)?,
+        probe: HandProbe::new(probe_model.clone())?,
+    };
     let mut accepted: Vec<PlannedGrasp> = Vec::new();
     let mut accepted_poses: Vec<(Isometry3<f64>, f64)> = Vec::new();
-    for s in &scored {
+    for s in scored {
         if accepted.len() >= config.top {
             break;
         }
-        if accepted_poses.iter().any(|(p, spread)| {
+        let duplicate = accepted_poses.iter().any(|(p, spread)| {
             (spread - s.approach.spread).abs() < 0.1
                 && (p.translation.vector - s.palm_in_object.translation.vector).norm()
                     < config.min_separation
                 && rotation_angle_deg(p, &s.palm_in_object) < config.min_separation_deg
-        }) {
+        });
+        if duplicate {
             rejections.add("duplicate");
             continue;
         }
-        let goal = scene.object_nominal * s.palm_in_object;
-        let Ok(sol) = ik.solve(&goal, &posture) else {
-            rejections.add("out of the arm's reach");
-            continue;
-        };
-        let Some((pre, clear)) =
-            preshape(&mut probe, object, config, &s.palm_in_object, &s.closed)?
-        else {
-            rejections.add("reach path hits the object");
-            continue;
-        };
-        if check.collides(scene, &sol.q, &pre, true)? {
-            rejections.add("robot collides at the preshape");
-            continue;
-        }
-        if check.collides(scene, &sol.q, &s.closed, false)? {
-            rejections.add("robot collides at the closed grasp");
-            continue;
-        }
-        let grasp: HandPosture = [
-            s.closed[0],
-            (s.closed[1] + config.squeeze).min(MAX_FLEX),
-            (s.closed[2] + config.squeeze).min(MAX_FLEX),
-            (s.closed[3] + config.squeeze).min(MAX_FLEX),
-        ];
-        let mut definition = GraspDefinition {
-            object: object.name.clone(),
-            rank: accepted.len() + 1,
-            palm_in_object: Pose::from_isometry(&s.palm_in_object),
-            preshape: pre,
-            grasp,
-            object_in_palm: [0.0; 3],
-            epsilon: s.epsilon,
-            volume: s.volume,
-            contacts: s.contacts.len(),
-            robustness: None,
-        };
-        let (reference, simulated) =
-            match closed_grasp_reference(scene, &definition, config.timing.duration / 2.0) {
-                Ok(r) => r,
-                Err(_) => {
-                    rejections.add("closing in simulation failed");
-                    continue;
-                }
-            };
-        definition.object_in_palm = [reference.x, reference.y, reference.z];
-        let (mut err_mm, mut lift, mut trials) = (None, None, Vec::new());
-        if config.validate {
-            let outcome = validate(scene, &definition, config.timing)?;
-            if !outcome.success {
-                rejections.add("nominal roll-out fails");
-                continue;
+        match vet(&mut tools, object, config, s, accepted.len() + 1)? {
+            Ok(g) => {
+                accepted_poses.push((s.palm_in_object, s.approach.spread));
+                accepted.push(g);
             }
-            if config.require_lift && !outcome.lift {
-                rejections.add("nominal roll-out drops the object in the lift");
-                continue;
-            }
-            err_mm = Some(outcome.relative_error_mm);
-            lift = Some(outcome.lift);
-            trials = robustness_trials(
-                scene,
-                &definition,
-                config.timing,
-                &config.robustness_offsets,
-            )?;
-            let fraction = robustness_fraction(&trials);
-            if fraction.unwrap_or(1.0) < config.min_robustness {
-                rejections.add("knife-edge: fails at small object offsets");
-                continue;
-            }
-            definition.robustness = fraction;
+            Err(why) => rejections.add(why),
         }
-        accepted_poses.push((s.palm_in_object, s.approach.spread));
-        accepted.push(PlannedGrasp {
-            definition,
-            approach: s.approach,
-            contact_posture: s.closed,
-            contacts: s.contacts.clone(),
-            finger_segments: s.segments.clone(),
-            preshape_clear: clear,
-            simulated_contacts: simulated,
-            arm_q: sol.q,
-            validation_error_mm: err_mm,
-            validation_lift: lift,
-            robustness_trials: trials,
-        });
-    }
-    tracing::info!(
-        object = %object.name,
-        rejections = %rejections.summary(total),
-        seconds = started.elapsed().as_secs_f64(),
-        "planner done"
-    );
-    if accepted.is_empty() {
-        return Err(PlanError::NoGraspablePose {
-            object: object.name.clone(),
-            summary: rejections.summary(total),
-        });
     }
     Ok(accepted)
+}
+
+/// One scored candidate through IK, the reach path, the robot's collisions, closing in simulation and (with
+/// [`PlannerConfig::validate`]) the initial policy's roll-outs: the planned grasp of `rank`, or why it is
+/// rejected.
+fn vet(
+    tools: &mut Vetting,
+    object: &ObjectScene,
+    config: &PlannerConfig,
+    s: &Scored,
+    rank: usize,
+) -> Result<Result<PlannedGrasp, &'static str>, PlanError> {
+    let scene = &object.scene;
+    let goal = scene.object_nominal * s.palm_in_object;
+    let Ok(sol) = tools.ik.solve(&goal, &tools.posture) else {
+        return Ok(Err("out of the arm's reach"));
+    };
+    let Some((pre, clear)) = preshape(
+        &mut tools.probe,
+        object,
+        config,
+        &s.palm_in_object,
+        &s.closed,
+    )?
+    else {
+        return Ok(Err("reach path hits the object"));
+    };
+    if tools.check.collides(scene, &sol.q, &pre, true)? {
+        return Ok(Err("robot collides at the preshape"));
+    }
+    if tools.check.collides(scene, &sol.q, &s.closed, false)? {
+        return Ok(Err("robot collides at the closed grasp"));
+    }
+    let grasp: HandPosture = [
+        s.closed[0],
+        (s.closed[1] + config.squeeze).min(MAX_FLEX),
+        (s.closed[2] + config.squeeze).min(MAX_FLEX),
+        (s.closed[3] + config.squeeze).min(MAX_FLEX),
+    ];
+    let mut definition = GraspDefinition {
+        object: object.name.clone(),
+        rank,
+        palm_in_object: Pose::from_isometry(&s.palm_in_object),
+        preshape: pre,
+        grasp,
+        object_in_palm: [0.0; 3],
+        epsilon: s.epsilon,
+        volume: s.volume,
+        contacts: s.contacts.len(),
+        robustness: None,
+    };
+    let Ok((reference, simulated)) =
+        closed_grasp_reference(scene, &definition, config.timing.duration / 2.0)
+    else {
+        return Ok(Err("closing in simulation failed"));
+    };
+    definition.object_in_palm = [reference.x, reference.y, reference.z];
+    let (mut err_mm, mut lift, mut trials) = (None, None, Vec::new());
+    if config.validate {
+        let outcome = validate(scene, &definition, config.timing)?;
+        if !outcome.success {
+            return Ok(Err("nominal roll-out fails"));
+        }
+        if config.require_lift && !outcome.lift {
+            return Ok(Err("nominal roll-out drops the object in the lift"));
+        }
+        err_mm = Some(outcome.relative_error_mm);
+        lift = Some(outcome.lift);
+        trials = robustness_trials(
+            scene,
+            &definition,
+            config.timing,
+            &config.robustness_offsets,
+        )?;
+        let fraction = robustness_fraction(&trials);
+        if fraction.unwrap_or(1.0) < config.min_robustness {
+            return Ok(Err("knife-edge: fails at small object offsets"));
+        }
+        definition.robustness = fraction;
+    }
+    Ok(Ok(PlannedGrasp {
+        definition,
+        approach: s.approach,
+        contact_posture: s.closed,
+        contacts: s.contacts.clone(),
+        finger_segments: s.segments.clone(),
+        preshape_clear: clear,
+        simulated_contacts: simulated,
+        arm_q: sol.q,
+        validation_error_mm: err_mm,
+        validation_lift: lift,
+        robustness_trials: trials,
+    }))
 }
 
 /// The nominal roll-out of the initial policy for a grasp.

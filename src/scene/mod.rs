@@ -4,13 +4,14 @@
 //! joint named `object_free` whose body is `object`. It places the object at a sampled position on the table
 //! and reads the object's position relative to the palm frame, which is what the paper's success criterion
 //! compares (Stulp et al. 2011, Sec. IV: "within 3 mm of the relative position determined by GraspIt!").
-//! [`sim`] holds the controlled simulation loop; [`shipped`] the models and experiment files embedded in
-//! the binary.
+//! [`sim`] holds the controlled simulation loop; [`objects`] loads objects and generates the scene around
+//! any of them; [`shipped`] the models and experiment files embedded in the binary.
 //!
 //! ## References
 //! - F. Stulp, E. Theodorou, J. Buchli, S. Schaal. *Learning to grasp under uncertainty.* ICRA 2011.
 //!   doi:10.1109/ICRA.2011.5979644
 
+pub mod objects;
 pub mod shipped;
 pub mod sim;
 

@@ -28,12 +28,12 @@ use std::sync::Arc;
 
 use serde::{Deserialize, Serialize};
 
-use super::definition::GraspDefinition;
-use super::exploration::{calibrate, NoiseTargets};
-use super::policy::{GraspPolicy, Timing, PALM_GOAL_XY};
-use super::task::{with_measured_reference, GraspOutcome, GraspTask};
-use super::uncertainty::{PositionDistribution, RotatedGaussian, UncertaintySpec};
 use crate::dmp::{DmpParams, ParamSelection};
+use crate::grasp::definition::GraspDefinition;
+use crate::grasp::exploration::{calibrate, NoiseTargets};
+use crate::grasp::policy::{GraspPolicy, Timing, PALM_GOAL_XY};
+use crate::grasp::task::{with_measured_reference, GraspOutcome, GraspTask};
+use crate::grasp::uncertainty::{PositionDistribution, RotatedGaussian, UncertaintySpec};
 use crate::optim::{
     Covariance, CovarianceUpdate, Optimizer, OptimizerConfig, Runner, StopReason, TiePolicy,
     UpdateReport,
@@ -156,7 +156,7 @@ impl LearnConfig {
             }
         }
         self.parameters
-            .check(super::policy::N_DIMS)
+            .check(crate::grasp::policy::N_DIMS)
             .map_err(|e| format!("parameters: {e}"))?;
         if !(1..=10_000).contains(&self.updates) {
             return Err(format!(
@@ -778,7 +778,7 @@ fn uses_scene_file(config: &LearnConfig) -> bool {
 }
 
 /// The scene of a configuration: the `model` file for the cylinder, else a scene generated around the
-/// object file (see [`crate::planner::objects`]).
+/// object file (see [`crate::scene::objects`]).
 pub fn load_scene(config: &LearnConfig) -> Result<Scene, String> {
     if uses_scene_file(config) {
         Scene::load(&config.model).map_err(|e| e.to_string())
@@ -788,7 +788,7 @@ pub fn load_scene(config: &LearnConfig) -> Result<Scene, String> {
             crate::report::check_file_size(as_path, crate::report::MODEL_LIMIT)
                 .map_err(|e| format!("object: {e}"))?;
         }
-        crate::planner::load_object_scene(&config.object)
+        crate::scene::objects::load_object_scene(&config.object)
             .map(|o| o.scene)
             .map_err(|e| e.to_string())
     }

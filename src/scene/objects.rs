@@ -13,7 +13,7 @@
 //! (tested: 2.2.2 looks nested includes up in the VFS, by their bare names), which works for an object file
 //! anywhere on disk and writes nothing.
 //!
-//! [`policy_scene`] gives a saved policy the scene of its own object (what `pi2grasp eval` runs it in), and
+//! [`grasp_scene`] gives a saved policy the scene of its own object (what `pi2grasp eval` runs it in), and
 //! checks that a scene file given instead holds that object.
 //!
 //! The object's shape is read back from the compiled model ([`ObjectShape`]: its geoms as boxes,
@@ -28,10 +28,58 @@ use std::path::{Path, PathBuf};
 
 use nalgebra::{Isometry3, Point3, Quaternion, Translation3, UnitQuaternion, Vector3};
 
-use super::PlanError;
-use crate::grasp::GraspDefinition;
+use super::{models_dir, Scene};
 use crate::mujoco::{GeomKind, Model, ObjType};
-use crate::scene::{models_dir, Scene};
+
+/// Why an object or its scene could not be loaded.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ObjectError {
+    /// Neither an existing file nor a known object name.
+    #[error("unknown object '{object}': not a file, and not one of the shipped objects ({known})")]
+    UnknownObject {
+        /// What was asked for.
+        object: String,
+        /// The shipped objects.
+        known: String,
+    },
+    /// A file could not be read or written.
+    #[error("{path}: {message}")]
+    Io {
+        /// The file.
+        path: String,
+        /// The operating system's message.
+        message: String,
+    },
+    /// The scene with this object does not compile.
+    #[error("object file {path} does not load: {message}")]
+    ObjectLoad {
+        /// The object file.
+        path: String,
+        /// MuJoCo's message.
+        message: String,
+    },
+    /// The object loads but breaks the object convention.
+    #[error("object file {path} is not a pi2grasp object: {reason}")]
+    InvalidObject {
+        /// The object file.
+        path: String,
+        /// What is wrong.
+        reason: String,
+    },
+    /// The template scene is not as this module expects.
+    #[error("scene template: {0}")]
+    Template(String),
+    /// A scene does not hold the object a policy was learned on.
+    #[error("{model} does not hold the policy's object '{object}': {reason}")]
+    WrongScene {
+        /// The scene file.
+        model: String,
+        /// The policy's object.
+        object: String,
+        /// What differs.
+        reason: String,
+    },
+}
 
 /// Height of the table's support plane (`table_support`) in the template scene, m.
 pub const TABLE_HEIGHT: f64 = 0.70;
@@ -242,7 +290,7 @@ pub struct ObjectScene {
 
 impl ObjectScene {
     /// Compiles the scene again: a second, independent model (e.g. to modify it).
-    pub fn compile_model(&self) -> Result<Model, PlanError> {
+    pub fn compile_model(&self) -> Result<Model, ObjectError> {
         compile(&self.xml, &self.files, &self.path)
     }
 }
@@ -250,7 +298,7 @@ impl ObjectScene {
 /// The object file of a name (`cylinder`, `h-shape`, `t-shape`: `models/objects/<name>.xml`) or a path.
 ///
 /// A string that names an existing file is that file; otherwise it must be a known object's name.
-pub fn resolve_object(object: &str) -> Result<PathBuf, PlanError> {
+pub fn resolve_object(object: &str) -> Result<PathBuf, ObjectError> {
     let as_path = Path::new(object);
     if crate::scene::shipped::is_file(as_path) {
         return Ok(as_path.to_path_buf());
@@ -262,7 +310,7 @@ pub fn resolve_object(object: &str) -> Result<PathBuf, PlanError> {
     {
         return Ok(shipped);
     }
-    Err(PlanError::UnknownObject {
+    Err(ObjectError::UnknownObject {
         object: object.to_owned(),
         known: KNOWN_OBJECTS.join(", "),
     })
@@ -276,8 +324,8 @@ pub fn object_name(path: &Path) -> String {
         .to_owned()
 }
 
-fn read(path: &Path) -> Result<String, PlanError> {
-    crate::scene::shipped::read_to_string(path).map_err(|e| PlanError::Io {
+fn read(path: &Path) -> Result<String, ObjectError> {
+    crate::scene::shipped::read_to_string(path).map_err(|e| ObjectError::Io {
         path: path.display().to_string(),
         message: e.to_string(),
     })
@@ -285,8 +333,8 @@ fn read(path: &Path) -> Result<String, PlanError> {
 
 /// The scene MJCF for an object: the template with the object include replaced by [`VFS_OBJECT`] and the
 /// object's nominal centre at height `z`.
-fn scene_text(template: &str, name: &str, z: f64) -> Result<String, PlanError> {
-    let template_error = |what: &str| PlanError::Template(format!("{TEMPLATE_SCENE}: {what}"));
+fn scene_text(template: &str, name: &str, z: f64) -> Result<String, ObjectError> {
+    let template_error = |what: &str| ObjectError::Template(format!("{TEMPLATE_SCENE}: {what}"));
     let include = format!("<include file=\"{TEMPLATE_INCLUDE}\"/>");
     if template.matches(&include).count() != 1 {
         return Err(template_error(&format!("expected one `{include}`")));
@@ -315,20 +363,24 @@ fn scene_text(template: &str, name: &str, z: f64) -> Result<String, PlanError> {
         ))
 }
 
-fn compile(xml: &str, files: &[(String, Vec<u8>)], path: &Path) -> Result<Model, PlanError> {
+fn compile(xml: &str, files: &[(String, Vec<u8>)], path: &Path) -> Result<Model, ObjectError> {
     let extra: Vec<(&str, &[u8])> = files
         .iter()
         .map(|(n, c)| (n.as_str(), c.as_slice()))
         .collect();
-    Model::from_xml_str(xml, &extra).map_err(|e| PlanError::ObjectLoad {
+    Model::from_xml_str(xml, &extra).map_err(|e| ObjectError::ObjectLoad {
         path: path.display().to_string(),
         message: e.to_string(),
     })
 }
 
-fn compile_scene(xml: &str, files: &[(String, Vec<u8>)], path: &Path) -> Result<Scene, PlanError> {
+fn compile_scene(
+    xml: &str,
+    files: &[(String, Vec<u8>)],
+    path: &Path,
+) -> Result<Scene, ObjectError> {
     let model = compile(xml, files, path)?;
-    Scene::from_model(model).map_err(|e| PlanError::ObjectLoad {
+    Scene::from_model(model).map_err(|e| ObjectError::ObjectLoad {
         path: path.display().to_string(),
         message: e.to_string(),
     })
@@ -336,13 +388,13 @@ fn compile_scene(xml: &str, files: &[(String, Vec<u8>)], path: &Path) -> Result<
 
 /// Loads the scene of an object given by name or path (see [`resolve_object`]), with the object resting on
 /// the table at its nominal position.
-pub fn load_object_scene(object: &str) -> Result<ObjectScene, PlanError> {
+pub fn load_object_scene(object: &str) -> Result<ObjectScene, ObjectError> {
     let path = resolve_object(object)?;
     load_object_file(&path)
 }
 
 /// Loads the scene of the object file `path`.
-pub fn load_object_file(path: &Path) -> Result<ObjectScene, PlanError> {
+pub fn load_object_file(path: &Path) -> Result<ObjectScene, ObjectError> {
     let name = object_name(path);
     let models = models_dir();
     let template = read(&models.join(TEMPLATE_SCENE))?;
@@ -352,7 +404,7 @@ pub fn load_object_file(path: &Path) -> Result<ObjectScene, PlanError> {
     }
     let object_text = read(path)?;
     files.push((VFS_OBJECT.to_owned(), object_text.into_bytes()));
-    let invalid = |reason: String| PlanError::InvalidObject {
+    let invalid = |reason: String| ObjectError::InvalidObject {
         path: path.display().to_string(),
         reason,
     };
@@ -420,16 +472,19 @@ fn shape_difference(expected: &ObjectShape, found: &ObjectShape) -> Option<Strin
     None
 }
 
-/// The scene a policy learned on `grasp` runs in, as `pi2grasp learn` built it: `models/scene_cylinder.xml`
-/// for the hand-made cylinder grasp (rank 0), else the scene generated around the grasp's object
-/// (`models/objects/<object>.xml`). With `model`, that scene file is loaded instead, and it must hold the
+/// The scene a policy learned on a grasp of `object` runs in, as `pi2grasp learn` built it:
+/// `models/scene_cylinder.xml` for the hand-made cylinder grasp, else the scene generated around the object
+/// (`models/objects/<object>.xml`; see [`crate::grasp::GraspDefinition::scene`]). With `model`, that scene file is loaded instead, and it must hold the
 /// same object (the same collision geoms and centre, to 0.1 mm) at the same nominal pose (to 1 mm);
-/// otherwise [`PlanError::WrongScene`].
-pub fn policy_scene(grasp: &GraspDefinition, model: Option<&Path>) -> Result<Scene, PlanError> {
-    let hand_made_cylinder = grasp.object == "cylinder" && grasp.rank == 0;
+/// otherwise [`ObjectError::WrongScene`].
+pub fn grasp_scene(
+    object: &str,
+    hand_made_cylinder: bool,
+    model: Option<&Path>,
+) -> Result<Scene, ObjectError> {
     let template = models_dir().join(TEMPLATE_SCENE);
     let load_file = |path: &Path| {
-        Scene::load(path).map_err(|e| PlanError::ObjectLoad {
+        Scene::load(path).map_err(|e| ObjectError::ObjectLoad {
             path: path.display().to_string(),
             message: e.to_string(),
         })
@@ -438,24 +493,24 @@ pub fn policy_scene(grasp: &GraspDefinition, model: Option<&Path>) -> Result<Sce
         load_file(&template)?
     } else {
         // Only a shipped object can be found from its name alone (a policy stores the name, not the path).
-        if grasp.object.contains(['/', '\\']) || grasp.object.ends_with(".xml") {
-            return Err(PlanError::UnknownObject {
-                object: grasp.object.clone(),
+        if object.contains(['/', '\\']) || object.ends_with(".xml") {
+            return Err(ObjectError::UnknownObject {
+                object: object.to_string(),
                 known: KNOWN_OBJECTS.join(", "),
             });
         }
-        load_object_scene(&grasp.object)?.scene
+        load_object_scene(object)?.scene
     };
     let Some(path) = model else {
         return Ok(expected);
     };
     let scene = load_file(path)?;
-    let wrong = |reason: String| PlanError::WrongScene {
+    let wrong = |reason: String| ObjectError::WrongScene {
         model: path.display().to_string(),
-        object: grasp.object.clone(),
+        object: object.to_string(),
         reason,
     };
-    let want = ObjectShape::from_scene(&expected).map_err(PlanError::Template)?;
+    let want = ObjectShape::from_scene(&expected).map_err(ObjectError::Template)?;
     let found = ObjectShape::from_scene(&scene).map_err(&wrong)?;
     if let Some(why) = shape_difference(&want, &found) {
         return Err(wrong(why));

@@ -1,0 +1,264 @@
+//! # Experiment files and output folders
+//!
+//! Reading an experiment's TOML (shipped in the binary or on disk, size-limited, unknown keys refused, lists
+//! that would be silently truncated or repeated refused, then checked and scaled down by `--quick`), writing
+//! its resolved configuration, refusing output folders that hold files of others, and the atomic CSV and
+//! file writes every experiment uses.
+
+use std::path::Path;
+
+use serde::de::DeserializeOwned;
+use serde::Serialize;
+
+use super::{fig3, Ctx, ExperimentConfig, ExperimentError, Result, RunOptions};
+use crate::report::write_atomic;
+use crate::session::SESSION_FILES;
+
+/// Keys whose lists are coordinates, not sets of values.
+const POINT_KEYS: [&str; 1] = ["mean_cm"];
+
+/// Reads, checks and (with `--quick`) scales down experiment `name`'s file.
+pub(super) fn load_config<T: ExperimentConfig>(opts: &RunOptions, name: &str) -> Result<T> {
+    let path = opts.experiments_dir.join(format!("{name}.toml"));
+    // A shipped file comes from the binary; one on disk is read up to the text size limit.
+    let text = if crate::scene::shipped::is_shipped(&path) {
+        crate::scene::shipped::read_to_string(&path).map_err(|e| e.to_string())
+    } else {
+        crate::report::read_text_limited(&path, crate::report::TEXT_LIMIT)
+            .map_err(|e| e.to_string())
+    }
+    .map_err(|message| ExperimentError::Config {
+        path: path.clone(),
+        message,
+    })?;
+    let c: T = toml::from_str(&text).map_err(|e| ExperimentError::Config {
+        path: path.clone(),
+        message: e.to_string(),
+    })?;
+    check_lists(&text, &c).map_err(|message| ExperimentError::Config {
+        path: path.clone(),
+        message,
+    })?;
+    c.check().map_err(|message| ExperimentError::Config {
+        path: path.clone(),
+        message,
+    })?;
+    let c = if opts.quick { c.quick() } else { c };
+    c.check().map_err(|message| ExperimentError::Config {
+        path: path.clone(),
+        message: format!("[quick]: {message}"),
+    })?;
+    Ok(c)
+}
+
+/// Refuses lists in an experiment file that would otherwise be silently truncated or repeated: a list
+/// with more entries than its setting takes (a range `[low, high]` with a third value: the typed value,
+/// written back, is shorter than what the file says), a list of values holding one twice, and a list of
+/// tables (`[[grasps]]`) holding the same table, or two with the same `name` (or, without names, the same
+/// `object`). The coordinates of a point ([`POINT_KEYS`]) may repeat.
+fn check_lists<T: Serialize>(text: &str, typed: &T) -> std::result::Result<(), String> {
+    use toml::Value;
+    let original: toml::Table = text.parse().map_err(|e| format!("{e}"))?;
+    let round = Value::try_from(typed).map_err(|e| format!("{e}"))?;
+    fn show(v: &Value) -> String {
+        let t = v.to_string();
+        if t.chars().count() > 40 {
+            t.chars().take(40).collect::<String>() + "…"
+        } else {
+            t
+        }
+    }
+    fn walk(key: &str, v: &Value, round: Option<&Value>) -> std::result::Result<(), String> {
+        match v {
+            Value::Table(t) => {
+                for (k, x) in t {
+                    let path = if key.is_empty() {
+                        k.clone()
+                    } else {
+                        format!("{key}.{k}")
+                    };
+                    walk(&path, x, round.and_then(|r| r.get(k)))?;
+                }
+                Ok(())
+            }
+            Value::Array(items) => {
+                if let Some(Value::Array(r)) = round {
+                    if r.len() < items.len() {
+                        return Err(format!(
+                            "{key} has {} entries, but the setting takes {}",
+                            items.len(),
+                            r.len()
+                        ));
+                    }
+                }
+                // A point's coordinates may repeat (`mean_cm = [3, 3]`).
+                let is_point = POINT_KEYS.iter().any(|k| key.ends_with(k));
+                for (i, a) in items.iter().enumerate() {
+                    if !is_point && items[..i].contains(a) {
+                        return Err(format!("{key}: {} is listed twice", show(a)));
+                    }
+                    if let Value::Table(t) = a {
+                        // A table's identity is its `name` when it has one, else its `object`.
+                        let id = if t.contains_key("name") {
+                            "name"
+                        } else {
+                            "object"
+                        };
+                        {
+                            if let Some(x) = t.get(id) {
+                                let twice = items[..i].iter().any(|b| b.get(id) == Some(x));
+                                if twice {
+                                    return Err(format!(
+                                        "{key}: two entries with {id} = {}",
+                                        show(x)
+                                    ));
+                                }
+                            }
+                        }
+                    }
+                    let r = match round {
+                        Some(Value::Array(r)) => r.get(i),
+                        _ => None,
+                    };
+                    walk(&format!("{key}[{i}]"), a, r)?;
+                }
+                Ok(())
+            }
+            _ => Ok(()),
+        }
+    }
+    walk("", &Value::Table(original), Some(&round))
+}
+
+#[derive(Serialize)]
+struct Resolved<'a, T: Serialize> {
+    experiment: &'a str,
+    quick: bool,
+    seeds: &'a [u64],
+    config: &'a T,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    learning: Option<&'a fig3::Config>,
+}
+
+pub(super) fn write_resolved<T: Serialize>(
+    ctx: &Ctx,
+    name: &str,
+    config: &T,
+    learning: Option<&fig3::Config>,
+) -> Result<()> {
+    let r = Resolved {
+        experiment: name,
+        quick: ctx.opts.quick,
+        seeds: &ctx.opts.seeds,
+        config,
+        learning,
+    };
+    let text = toml::to_string_pretty(&r).map_err(|e| ExperimentError::Setup(e.to_string()))?;
+    write_file(&ctx.dir.join("config.resolved.toml"), text.as_bytes())
+}
+
+fn is_temporary(name: &str) -> bool {
+    name.starts_with('.') || crate::report::is_temporary(name)
+}
+
+/// Refuses `dir` if it holds anything but `files`, the common files and session folders (unless `force`).
+pub fn check_ours(dir: &Path, files: &[&str], force: bool) -> Result<()> {
+    if !dir.exists() {
+        return Ok(());
+    }
+    if !dir.is_dir() {
+        return Err(ExperimentError::Io {
+            path: dir.to_path_buf(),
+            message: "exists and is not a folder".into(),
+        });
+    }
+    let list = |d: &Path| -> Result<Vec<(String, bool)>> {
+        let entries = std::fs::read_dir(d).map_err(|e| io(d, e))?;
+        Ok(entries
+            .filter_map(|e| e.ok())
+            .map(|e| {
+                (
+                    e.file_name().to_string_lossy().into_owned(),
+                    e.path().is_dir(),
+                )
+            })
+            .collect())
+    };
+    let mut foreign = Vec::new();
+    for (name, is_dir) in list(dir)? {
+        if is_temporary(&name) {
+            continue;
+        }
+        let known = ["config.resolved.toml", "summary.md"].contains(&name.as_str())
+            || files.contains(&name.as_str());
+        if known && !is_dir {
+            continue;
+        }
+        if name == "sessions" && is_dir {
+            for (s, s_dir) in list(&dir.join("sessions"))? {
+                if !s_dir {
+                    foreign.push(format!("sessions/{s}"));
+                    continue;
+                }
+                for (f, f_dir) in list(&dir.join("sessions").join(&s))? {
+                    if f_dir || !(SESSION_FILES.contains(&f.as_str()) || is_temporary(&f)) {
+                        foreign.push(format!("sessions/{s}/{f}"));
+                    }
+                }
+            }
+            continue;
+        }
+        foreign.push(name);
+    }
+    if !foreign.is_empty() && !force {
+        foreign.sort();
+        return Err(ExperimentError::Foreign {
+            dir: dir.to_path_buf(),
+            files: foreign.join(", "),
+        });
+    }
+    Ok(())
+}
+
+pub(crate) fn io(path: &Path, e: impl std::fmt::Display) -> ExperimentError {
+    ExperimentError::Io {
+        path: path.to_path_buf(),
+        message: e.to_string(),
+    }
+}
+
+pub(crate) fn create_dir(dir: &Path) -> Result<()> {
+    std::fs::create_dir_all(dir).map_err(|e| io(dir, format!("cannot create: {e}")))
+}
+
+pub(crate) fn write_file(path: &Path, bytes: &[u8]) -> Result<()> {
+    write_atomic(path, bytes).map_err(|e| io(path, format!("cannot write: {e}")))
+}
+
+/// Writes rows as CSV (header from the row type), atomically.
+pub(crate) fn write_csv<T: Serialize>(path: &Path, rows: &[T]) -> Result<()> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    for r in rows {
+        w.serialize(r).map_err(|e| io(path, e))?;
+    }
+    let bytes = w.into_inner().map_err(|e| io(path, e))?;
+    write_file(path, &bytes)
+}
+
+/// Reads CSV rows.
+pub(crate) fn read_csv<T: DeserializeOwned>(path: &Path) -> Result<Vec<T>> {
+    let mut r = csv::Reader::from_path(path).map_err(|e| io(path, format!("cannot read: {e}")))?;
+    r.deserialize()
+        .collect::<std::result::Result<Vec<T>, _>>()
+        .map_err(|e| ExperimentError::BadResult {
+            path: path.to_path_buf(),
+            message: e.to_string(),
+        })
+}
+
+pub(crate) fn plot_err(path: &Path) -> impl Fn(String) -> ExperimentError + '_ {
+    move |message| ExperimentError::BadResult {
+        path: path.to_path_buf(),
+        message: format!("drawing: {message}"),
+    }
+}

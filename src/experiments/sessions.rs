@@ -1,0 +1,180 @@
+//! # Learning sessions and evaluations, as the experiments use them
+//!
+//! A session is identified by its configuration: [`obtain_session`] reuses a complete session run with the
+//! same configuration (in the experiment's own `sessions/` or a shared one, e.g. Fig. 3's for Fig. 4–6),
+//! resumes one with a checkpoint, or runs it. The evaluation helpers roll a policy out on given positions in
+//! parallel, in order.
+
+use std::path::{Path, PathBuf};
+use std::sync::atomic::Ordering;
+
+use super::{io, read_csv, Ctx, ExperimentError, Result};
+use crate::grasp::GraspPolicy;
+use crate::optim::StopReason;
+use crate::session::{run_session, CurveRow, LearnConfig};
+
+/// A finished learning session: its curve and its policies.
+pub struct SessionResult {
+    /// Its folder.
+    pub dir: PathBuf,
+    /// Its configuration.
+    pub config: LearnConfig,
+    /// The learning curve.
+    pub rows: Vec<CurveRow>,
+    /// The policy before learning.
+    pub initial: GraspPolicy,
+    /// The policy after learning.
+    pub learned: GraspPolicy,
+}
+
+fn read_policy(path: &Path) -> Result<GraspPolicy> {
+    let text = crate::report::read_text_limited(path, crate::report::TEXT_LIMIT)
+        .map_err(|e| ExperimentError::Setup(e.to_string()))?;
+    GraspPolicy::from_json(&text).map_err(|message| ExperimentError::BadResult {
+        path: path.to_path_buf(),
+        message,
+    })
+}
+
+/// The session in `dir` if it is complete and was run with `config`.
+pub(crate) fn complete_session(dir: &Path, config: &LearnConfig) -> Option<SessionResult> {
+    let c = LearnConfig::from_toml_file(&dir.join("config.resolved.toml")).ok()?;
+    if &c != config {
+        return None;
+    }
+    let rows: Vec<CurveRow> = read_csv(&dir.join("learning_curve.csv")).ok()?;
+    if rows.len() != config.updates + 1 {
+        return None;
+    }
+    Some(SessionResult {
+        dir: dir.to_path_buf(),
+        config: c,
+        initial: read_policy(&dir.join("policy_initial.json")).ok()?,
+        learned: read_policy(&dir.join("policy_final.json")).ok()?,
+        rows,
+    })
+}
+
+/// A session with `config`: taken from the first of `shared/<key>…` and `<own>/sessions/<key>` where it is
+/// complete, else run (or resumed) in `<own>/sessions/<key>`.
+pub fn obtain_session(
+    ctx: &Ctx,
+    key: &str,
+    config: &LearnConfig,
+    shared: &[PathBuf],
+) -> Result<SessionResult> {
+    ctx.check_stop()?;
+    let own = ctx.dir.join("sessions").join(key);
+    let cost = (config.updates + 1) * config.eval_positions + config.updates * config.rollouts;
+    let candidates: Vec<PathBuf> = shared.iter().map(|s| s.join(key)).collect();
+    for dir in candidates.iter().chain([&own]) {
+        if let Some(s) = complete_session(dir, config) {
+            ctx.reused_sessions.fetch_add(1, Ordering::Relaxed);
+            ctx.progress.advance(cost as u64);
+            return Ok(s);
+        }
+    }
+    // The session folder is locked while it is run, so a `learn --resume` on it meanwhile is refused.
+    let _lock = crate::report::lock::OutputLock::acquire(&own, 0).map_err(|e| {
+        ExperimentError::Session {
+            dir: own.clone(),
+            message: e.to_string(),
+        }
+    })?;
+    let resumable = LearnConfig::from_toml_file(&own.join("config.resolved.toml"))
+        .map(|c| &c == config)
+        .unwrap_or(false)
+        && own.join("checkpoint.json").exists();
+    if !resumable && own.exists() {
+        for f in ["policy_final.json", "checkpoint.json", "learning_curve.csv"] {
+            let p = own.join(f);
+            if p.exists() {
+                std::fs::remove_file(&p).map_err(|e| io(&p, e))?;
+            }
+        }
+    }
+    ctx.progress.note(&format!("learning {key}"));
+    let session_err = |message: String| ExperimentError::Session {
+        dir: own.clone(),
+        message,
+    };
+    let summary = run_session(config, &own, resumable, ctx.opts.stop.clone(), |row| {
+        let n = if row.update == 0 {
+            config.eval_positions
+        } else {
+            config.eval_positions + config.rollouts
+        };
+        ctx.progress.advance(n as u64);
+    })
+    .map_err(session_err)?;
+    if summary.stop == StopReason::Stopped {
+        return Err(ExperimentError::Interrupted);
+    }
+    complete_session(&own, config).ok_or_else(|| ExperimentError::Session {
+        dir: own.clone(),
+        message: "the session finished but its files are incomplete".into(),
+    })
+}
+
+/// `(mean, low, high)` of the values, 95 % t-interval.
+pub(crate) fn ci(xs: &[f64]) -> (f64, f64, f64) {
+    let m = crate::report::stats::mean_ci95(xs);
+    (m.mean, m.low, m.high)
+}
+
+/// The scene a session learned in (loaded once per session, shared by its evaluation tasks).
+pub(crate) fn session_scene(config: &LearnConfig) -> Result<crate::scene::Scene> {
+    crate::session::load_scene(config)
+        .map_err(|e| ExperimentError::Setup(format!("loading the scene: {e}")))
+}
+
+/// A roll-out task for `policy` in `scene` (shared: the model is reference-counted) whose evaluation
+/// positions are `offsets`.
+pub(crate) fn task_for<D: crate::grasp::PositionDistribution + 'static>(
+    scene: &crate::scene::Scene,
+    policy: &GraspPolicy,
+    distribution: D,
+    offsets: Vec<crate::grasp::ObjectOffset>,
+) -> Result<crate::grasp::GraspTask> {
+    crate::grasp::GraspTask::with_eval_offsets(
+        scene.clone(),
+        policy.clone(),
+        Box::new(distribution),
+        offsets,
+    )
+    .map_err(|e| ExperimentError::Setup(e.to_string()))
+}
+
+/// Rolls out the task's policy (its own θ) on every evaluation position, in parallel, in order.
+pub(crate) fn evaluate(
+    ctx: &Ctx,
+    task: &crate::grasp::GraspTask,
+) -> Result<Vec<crate::grasp::GraspOutcome>> {
+    use rayon::prelude::*;
+    ctx.check_stop()?;
+    let theta = task.policy().params();
+    let out = task
+        .eval_offsets()
+        .par_iter()
+        .map(|o| {
+            let r = task.run(&theta, o);
+            ctx.progress.advance(1);
+            r
+        })
+        .collect();
+    ctx.check_stop()?;
+    Ok(out)
+}
+
+/// `n` positions drawn from `distribution` with `seed` on a stream of their own (`stream`).
+pub(crate) fn positions(
+    distribution: &dyn crate::grasp::PositionDistribution,
+    n: usize,
+    seed: u64,
+    stream: u64,
+) -> Vec<crate::grasp::ObjectOffset> {
+    use rand::SeedableRng;
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+    rng.set_stream(stream);
+    (0..n).map(|_| distribution.sample(&mut rng)).collect()
+}
