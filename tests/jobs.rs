@@ -63,8 +63,8 @@ fn emitted_jobs_run_through_xargs_give_the_files_of_a_plain_reproduce() {
         .map(str::to_owned)
         .collect();
     // --quick, one seed: Fig. 3's four α (shared by Fig. 4–6 and the swap), Table I's three σ, Fig. 3
-    // literal's four α, Fig. 7's five grasps.
-    assert_eq!(lines.len(), 16, "{}", String::from_utf8_lossy(&o.stdout));
+    // literal's four α, Fig. 7's five grasps, five optimisers at two α, three uncertainty cases × 2.
+    assert_eq!(lines.len(), 32, "{}", String::from_utf8_lossy(&o.stdout));
     assert!(
         lines.iter().all(|l| l.contains(" learn --config ")),
         "{lines:?}"
@@ -112,7 +112,13 @@ fn emitted_jobs_run_through_xargs_give_the_files_of_a_plain_reproduce() {
         ],
     );
     // Every session-running experiment found its sessions complete.
-    for (name, n) in [("fig3", 4), ("table1", 3), ("fig7", 5)] {
+    for (name, n) in [
+        ("fig3", 4),
+        ("table1", 3),
+        ("fig7", 5),
+        ("optimizers", 10),
+        ("uncertainty", 6),
+    ] {
         let s = std::fs::read_to_string(w.join("jobs").join(name).join("summary.md")).unwrap();
         assert!(
             s.contains(&format!(

@@ -832,7 +832,7 @@ fn config_files_are_strict() {
     assert_eq!(ok.ties, TiePolicy::Skip);
     assert!(ok.check().is_ok());
     assert!(serde_json::from_str::<OptimizerConfig>(r#"{"rule":"pi2","sigma":1}"#).is_err());
-    assert!(serde_json::from_str::<OptimizerConfig>(r#"{"rule":"cmaes"}"#).is_err());
+    assert!(serde_json::from_str::<OptimizerConfig>(r#"{"rule":"nelder_mead"}"#).is_err());
     assert!(serde_json::from_str::<OptimizerConfig>(
         r#"{"covariance":{"kind":"decay","factor":0.9,"x":1}}"#
     )
