@@ -13,3 +13,4 @@ mod reliability;
 mod reliability_io;
 mod reproduce;
 mod robot;
+mod verdicts;

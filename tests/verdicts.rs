@@ -1,0 +1,167 @@
+//! The verdict check of the performance work (issue 17): a speed-up may change how a roll-out is simulated,
+//! never what it decides. Two policies — the paper-default initial policy and the policy learned by the
+//! α = 45°, seed 1 session of results/fig3 (both copied to tests/baselines/ so that a re-run of the figure
+//! cannot move them) — are rolled out on the same 200 object positions (the paper's distribution, α = 45°,
+//! σ 5 × 0.5 cm, drawn with a fixed seed). The committed reference (tests/baselines/verdicts.csv) was written
+//! by the code before any speed-up (`PI2GRASP_BLESS=1` rewrites it; only do so for a change that is meant to
+//! change verdicts). Each policy must keep ≥ 99 % of its per-position success decisions (3 mm) and lift
+//! decisions, and its success and lift rates within one position.
+
+use std::path::{Path, PathBuf};
+
+use pi2grasp::grasp::{GraspOutcome, GraspPolicy, GraspTask, ObjectOffset};
+use pi2grasp::grasp::{PositionDistribution, RotatedGaussian};
+use pi2grasp::scene::{models_dir, Scene};
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use rayon::prelude::*;
+
+/// Positions per policy.
+const N_POSITIONS: usize = 200;
+/// Seed of the positions.
+const SEED: u64 = 17;
+/// The policies: a name (the CSV's `policy` column) and their file under tests/baselines/.
+const POLICIES: [(&str, &str); 2] = [
+    ("initial", "verdicts_policy_initial.json"),
+    ("learned", "verdicts_policy_learned.json"),
+];
+const HEADER: &str = "policy,position,dx,dy,success,relative_error_mm,lift,fault";
+
+fn baselines() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/baselines")
+}
+
+/// The 200 object positions.
+pub fn positions() -> Vec<ObjectOffset> {
+    let d = RotatedGaussian::new(0.05, 0.005, 45f64.to_radians()).unwrap();
+    let mut rng = ChaCha8Rng::seed_from_u64(SEED);
+    (0..N_POSITIONS).map(|_| d.sample(&mut rng)).collect()
+}
+
+/// The task of a committed policy (no evaluation positions of its own).
+pub fn task_of(file: &str) -> GraspTask {
+    let text = std::fs::read_to_string(baselines().join(file)).unwrap();
+    let policy = GraspPolicy::from_json(&text).unwrap();
+    let scene = Scene::load(models_dir().join("scene_cylinder.xml")).unwrap();
+    let d = RotatedGaussian::new(0.05, 0.005, 45f64.to_radians()).unwrap();
+    GraspTask::with_eval_offsets(scene, policy, Box::new(d), vec![]).unwrap()
+}
+
+/// One reference row.
+struct Row {
+    policy: String,
+    position: usize,
+    dx: f64,
+    dy: f64,
+    success: bool,
+    error_mm: f64,
+    lift: bool,
+}
+
+fn csv_row(policy: &str, i: usize, o: &GraspOutcome) -> String {
+    format!(
+        "{policy},{i},{},{},{},{},{},{}",
+        o.object_dx,
+        o.object_dy,
+        o.success,
+        o.relative_error_mm,
+        o.lift,
+        o.fault.as_deref().unwrap_or("").replace(',', ";")
+    )
+}
+
+fn parse(text: &str) -> Vec<Row> {
+    let mut lines = text.lines();
+    assert_eq!(lines.next(), Some(HEADER), "verdicts.csv header");
+    lines
+        .map(|l| {
+            let f: Vec<&str> = l.splitn(8, ',').collect();
+            Row {
+                policy: f[0].into(),
+                position: f[1].parse().unwrap(),
+                dx: f[2].parse().unwrap(),
+                dy: f[3].parse().unwrap(),
+                success: f[4].parse().unwrap(),
+                error_mm: f[5].parse().unwrap(),
+                lift: f[6].parse().unwrap(),
+            }
+        })
+        .collect()
+}
+
+/// Full roll-outs (reach, close, settle, lift, hold: what an evaluation runs) of both policies.
+fn full_rollouts() -> Vec<(&'static str, Vec<GraspOutcome>)> {
+    let pos = positions();
+    POLICIES
+        .iter()
+        .map(|&(name, file)| {
+            let task = task_of(file);
+            let theta = task.policy().params();
+            let out: Vec<GraspOutcome> = pos.par_iter().map(|p| task.run(&theta, p)).collect();
+            (name, out)
+        })
+        .collect()
+}
+
+#[test]
+fn verdicts_match_the_reference() {
+    let got = full_rollouts();
+    let path = baselines().join("verdicts.csv");
+    if std::env::var_os("PI2GRASP_BLESS").is_some() {
+        let mut text = String::from(HEADER) + "\n";
+        for (name, outs) in &got {
+            for (i, o) in outs.iter().enumerate() {
+                text += &csv_row(name, i, o);
+                text.push('\n');
+            }
+        }
+        std::fs::write(&path, text).unwrap();
+    }
+    let want = parse(&std::fs::read_to_string(&path).expect("verdicts.csv exists"));
+    assert_eq!(want.len(), POLICIES.len() * N_POSITIONS, "reference rows");
+    for (name, outs) in &got {
+        let refs: Vec<&Row> = want.iter().filter(|r| r.policy == *name).collect();
+        assert_eq!(refs.len(), outs.len(), "{name}: rows");
+        let (mut same_success, mut same_lift, mut max_err_change) = (0, 0, 0.0f64);
+        for (r, o) in refs.iter().zip(outs) {
+            assert_eq!(
+                (r.dx, r.dy),
+                (o.object_dx, o.object_dy),
+                "{name} position {}: the positions changed",
+                r.position
+            );
+            same_success += usize::from(r.success == o.success);
+            same_lift += usize::from(r.lift == o.lift);
+            if r.error_mm.is_finite() && o.relative_error_mm.is_finite() {
+                max_err_change = max_err_change.max((r.error_mm - o.relative_error_mm).abs());
+            }
+        }
+        let count = |f: &dyn Fn(usize) -> bool| (0..outs.len()).filter(|&i| f(i)).count() as i64;
+        let (s_ref, s_got) = (count(&|i| refs[i].success), count(&|i| outs[i].success));
+        let (l_ref, l_got) = (count(&|i| refs[i].lift), count(&|i| outs[i].lift));
+        let faults = outs.iter().filter(|o| o.fault.is_some()).count();
+        eprintln!(
+            "verdicts {name}: success {s_got}/{n} (reference {s_ref}), same decisions {same_success}/{n}; \
+             lift {l_got}/{n} (reference {l_ref}), same {same_lift}/{n}; largest change of the error \
+             {max_err_change:.3} mm; {faults} faulted",
+            n = outs.len()
+        );
+        let n = outs.len();
+        assert!(
+            same_success * 100 >= 99 * n,
+            "{name}: only {same_success}/{n} success decisions unchanged"
+        );
+        assert!(
+            same_lift * 100 >= 99 * n,
+            "{name}: only {same_lift}/{n} lift decisions unchanged"
+        );
+        assert!(
+            (s_got - s_ref).abs() <= 1,
+            "{name}: success on {s_got} positions, reference {s_ref}"
+        );
+        assert!(
+            (l_got - l_ref).abs() <= 1,
+            "{name}: lift on {l_got} positions, reference {l_ref}"
+        );
+    }
+}
