@@ -5,10 +5,12 @@
 //! σ 5 × 0.5 cm, drawn with a fixed seed). The committed reference (tests/baselines/verdicts.csv) was written
 //! by the code before any speed-up (`PI2GRASP_BLESS=1` rewrites it; only do so for a change that is meant to
 //! change verdicts). Each policy must keep ≥ 99 % of its per-position success decisions (3 mm) and lift
-//! decisions, and its success and lift rates within one position.
+//! decisions, and its success and lift rates within one position. Exploration roll-outs stop at the verdict
+//! (`RolloutExtent::Verdict`); on every 4th position they must decide exactly as the full roll-out does.
 
 use std::path::{Path, PathBuf};
 
+use pi2grasp::grasp::task::RolloutExtent;
 use pi2grasp::grasp::{GraspOutcome, GraspPolicy, GraspTask, ObjectOffset};
 use pi2grasp::grasp::{PositionDistribution, RotatedGaussian};
 use pi2grasp::scene::{models_dir, Scene};
@@ -89,7 +91,8 @@ fn parse(text: &str) -> Vec<Row> {
         .collect()
 }
 
-/// Full roll-outs (reach, close, settle, lift, hold: what an evaluation runs) of both policies.
+/// Full roll-outs (reach, close, settle, lift, hold: what an evaluation runs) of both policies; checks on
+/// every 4th position that the roll-out that stops at the verdict (exploration) decides the same.
 fn full_rollouts() -> Vec<(&'static str, Vec<GraspOutcome>)> {
     let pos = positions();
     POLICIES
@@ -98,6 +101,22 @@ fn full_rollouts() -> Vec<(&'static str, Vec<GraspOutcome>)> {
             let task = task_of(file);
             let theta = task.policy().params();
             let out: Vec<GraspOutcome> = pos.par_iter().map(|p| task.run(&theta, p)).collect();
+            let short: Vec<(usize, GraspOutcome)> = (0..pos.len())
+                .into_par_iter()
+                .filter(|i| i % 4 == 0)
+                .map(|i| (i, task.run_with(&theta, &pos[i], RolloutExtent::Verdict)))
+                .collect();
+            // (A fault in the lift, which the short roll-out never reaches, makes the full one faulted.)
+            for (i, s) in short.iter().filter(|(i, _)| out[*i].fault.is_none()) {
+                let o = &out[*i];
+                assert_eq!(
+                    (s.success, s.relative_error_mm.to_bits(), &s.fault),
+                    (o.success, o.relative_error_mm.to_bits(), &o.fault),
+                    "{name} position {i}: the roll-out stopped at the verdict decides otherwise"
+                );
+                assert!(!s.lift_simulated && !s.lift, "{name} position {i}: no lift");
+                assert!(o.lift_simulated);
+            }
             (name, out)
         })
         .collect()

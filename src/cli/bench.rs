@@ -23,6 +23,7 @@ use std::sync::atomic::AtomicBool;
 use std::sync::Arc;
 
 use pi2grasp::grasp::session::{initial_policy, run_session, LearnConfig};
+use pi2grasp::grasp::task::RolloutExtent;
 use pi2grasp::grasp::{GraspDefinition, GraspTask, ObjectOffset};
 use pi2grasp::mujoco::Data;
 use pi2grasp::scene::{models_dir, Scene};
@@ -82,8 +83,13 @@ pub fn run(a: BenchArgs) -> Result<()> {
         vec![],
     )?;
 
-    let (mut raw, mut harness, mut rollout, mut scripted) =
-        (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+    let (mut raw, mut harness, mut rollout, mut scripted, mut short) =
+        (Vec::new(), Vec::new(), Vec::new(), Vec::new(), Vec::new());
+    let origin = ObjectOffset {
+        dx: 0.0,
+        dy: 0.0,
+        yaw: 0.0,
+    };
     for _ in 0..a.rounds {
         data.copy_from(&start)?;
         let t = Instant::now();
@@ -111,15 +117,16 @@ pub fn run(a: BenchArgs) -> Result<()> {
         scripted.push(t.elapsed().as_secs_f64() * 1e3);
 
         let t = Instant::now();
-        let out = task.run(
-            &theta,
-            &ObjectOffset {
-                dx: 0.0,
-                dy: 0.0,
-                yaw: 0.0,
-            },
-        );
+        let out = task.run(&theta, &origin);
         rollout.push(t.elapsed().as_secs_f64() * 1e3);
+        anyhow::ensure!(
+            out.fault.is_none(),
+            "benchmark roll-out faulted: {:?}",
+            out.fault
+        );
+        let t = Instant::now();
+        let out = task.run_with(&theta, &origin, RolloutExtent::Verdict);
+        short.push(t.elapsed().as_secs_f64() * 1e3);
         anyhow::ensure!(
             out.fault.is_none(),
             "benchmark roll-out faulted: {:?}",
@@ -133,6 +140,7 @@ pub fn run(a: BenchArgs) -> Result<()> {
         ("harness_steps_per_s", harness),
         ("harness_efficiency", harness / raw),
         ("rollout_ms", median(rollout)),
+        ("exploration_rollout_ms", median(short)),
         ("scripted_rollout_ms", median(scripted)),
         ("scripted_rollout_steps", steps as f64),
         ("timestep_s", scene.model.timestep()),

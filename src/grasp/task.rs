@@ -1,6 +1,13 @@
 //! The roll-out of the grasp-under-uncertainty task (Stulp et al. 2011, Sec. IV–V): shape parameters θ →
 //! DMP → palm poses and hand targets → IK → joint plan → MuJoCo, with the object placed at a position drawn
 //! from the uncertainty distribution while the robot plans for the mean → outcome → boolean cost.
+//!
+//! How much is simulated depends on what the roll-out is for ([`RolloutExtent`]): the boolean cost needs
+//! only the 3 mm verdict, which is read when the hand has closed and settled, so exploration roll-outs stop
+//! there (no lift planned or simulated: their `lift` is not measured, and a fault the lift would have hit
+//! is not counted); evaluation roll-outs also lift and hold, for the lift success rate, and end that phase
+//! early once the object is clearly out of the hand ([`LIFT_LOST_DISTANCE`]). So the lift success rate of a
+//! session (`lift_success_rate` of learning_curve.csv) comes from its evaluation roll-outs only.
 
 use std::sync::Mutex;
 
@@ -14,7 +21,7 @@ use super::uncertainty::{ObjectOffset, PositionDistribution};
 use crate::mujoco::Data;
 use crate::optim::{Cost, RolloutCtx, RolloutKind, Task};
 use crate::robot::{ArmController, ArmGains, HandPosture, Ik, WAM_DOF};
-use crate::scene::sim::{run_plan, JointPlan, SimFault};
+use crate::scene::sim::{run_plan, run_plan_until, JointPlan, SimFault};
 use crate::scene::Scene;
 
 /// The paper's success threshold: the object within 3 mm of its planned place in the palm.
@@ -23,6 +30,54 @@ pub const SUCCESS_TOLERANCE: f64 = 0.003;
 /// After the hand has closed, both the roll-out and the reference hold still this long (s) before the
 /// object's place in the palm is read, so that both are read in the same settled state.
 pub const SETTLE_TIME: f64 = 0.3;
+
+/// During the lift and hold of a [`RolloutExtent::Full`] roll-out, the simulation ends as soon as the
+/// object has moved this far (m) from where it was in the palm when the hand had closed: the lift then
+/// fails (it needs < 1 cm at the end of the hold), and a grasp that has let go this far does not catch the
+/// object again. Three times the 1 cm of the lift criterion; tests/verdicts.rs checks the lift decisions.
+pub const LIFT_LOST_DISTANCE: f64 = 0.03;
+
+/// How often (physics steps) the lift phase checks whether the object is lost.
+const LIFT_CHECK_EVERY: usize = 10;
+
+/// How much of a roll-out is simulated (see the module documentation).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum RolloutExtent {
+    /// Reach, close and settle: up to the 3 mm verdict, all the boolean cost uses (exploration).
+    Verdict,
+    /// ... then lift and hold, for the lift success (evaluation, `eval`, the planner's check).
+    Full,
+}
+
+/// Switches for the early ends of a roll-out; [`RolloutOptions::default`] turns them on, and
+/// [`RolloutOptions::complete`] turns them off (every roll-out simulated to the end of the hold, as before
+/// issue 17), so that a benchmark can time both in one run.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RolloutOptions {
+    /// Exploration roll-outs stop at the verdict ([`RolloutExtent::Verdict`]).
+    pub exploration_until_verdict: bool,
+    /// The lift phase ends once the object is this far out of its place in the palm (m); `None`: never.
+    pub lift_lost_distance: Option<f64>,
+}
+
+impl Default for RolloutOptions {
+    fn default() -> Self {
+        RolloutOptions {
+            exploration_until_verdict: true,
+            lift_lost_distance: Some(LIFT_LOST_DISTANCE),
+        }
+    }
+}
+
+impl RolloutOptions {
+    /// No early end: every roll-out runs reach, close, settle, lift and hold.
+    pub fn complete() -> Self {
+        RolloutOptions {
+            exploration_until_verdict: false,
+            lift_lost_distance: None,
+        }
+    }
+}
 
 /// What one roll-out produced.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -35,8 +90,13 @@ pub struct GraspOutcome {
     pub success: bool,
     /// Distance from the planned place in the palm after closing, mm (NaN if the roll-out faulted).
     pub relative_error_mm: f64,
-    /// The object stayed in the hand through the lift (rose ≥ 80 % of the lift, moved < 1 cm in the palm).
+    /// The object stayed in the hand through the lift (rose ≥ 80 % of the lift, moved < 1 cm in the palm);
+    /// `false` if the lift was not simulated (see `lift_simulated`).
     pub lift: bool,
+    /// Whether the lift was simulated: `false` for roll-outs that stopped at the verdict
+    /// ([`RolloutExtent::Verdict`]) or faulted before the lift.
+    #[serde(default = "yes")]
+    pub lift_simulated: bool,
     /// Why the roll-out could not be completed (IK failure, MuJoCo error or instability), if it could not.
     pub fault: Option<String>,
 }
@@ -49,9 +109,14 @@ impl GraspOutcome {
             success: false,
             relative_error_mm: f64::NAN,
             lift: false,
+            lift_simulated: false,
             fault: Some(why),
         }
     }
+}
+
+fn yes() -> bool {
+    true
 }
 
 struct Workspace {
@@ -69,6 +134,7 @@ pub struct GraspTask {
     reference: Vector3<f64>,
     posture: [f64; WAM_DOF],
     controller: ArmController,
+    options: RolloutOptions,
     pool: Mutex<Vec<Workspace>>,
 }
 
@@ -107,8 +173,20 @@ impl GraspTask {
             reference,
             posture,
             controller: ArmController::new(ArmGains::default()),
+            options: RolloutOptions::default(),
             pool: Mutex::new(Vec::new()),
         })
+    }
+
+    /// The same task with other early-end switches.
+    pub fn with_options(mut self, options: RolloutOptions) -> Self {
+        self.options = options;
+        self
+    }
+
+    /// The early-end switches.
+    pub fn options(&self) -> RolloutOptions {
+        self.options
     }
 
     /// The scene.
@@ -135,14 +213,25 @@ impl GraspTask {
         Ok(Workspace { data, ik })
     }
 
-    /// Rolls out the policy with shape parameters `theta` with the object at `offset`.
+    /// Rolls out the policy with shape parameters `theta` with the object at `offset`: reach, close, settle,
+    /// lift and hold ([`RolloutExtent::Full`]).
     pub fn run(&self, theta: &[f64], offset: &ObjectOffset) -> GraspOutcome {
+        self.run_with(theta, offset, RolloutExtent::Full)
+    }
+
+    /// [`GraspTask::run`], simulated as far as `extent`.
+    pub fn run_with(
+        &self,
+        theta: &[f64],
+        offset: &ObjectOffset,
+        extent: RolloutExtent,
+    ) -> GraspOutcome {
         let mut ws = match self.workspace() {
             Ok(w) => w,
             Err(e) => return GraspOutcome::faulted(offset, format!("mujoco: {e}")),
         };
         let out = self
-            .run_in(&mut ws, theta, offset)
+            .run_in(&mut ws, theta, offset, extent)
             .unwrap_or_else(|why| GraspOutcome::faulted(offset, why));
         if let Ok(mut p) = self.pool.lock() {
             p.push(ws);
@@ -153,11 +242,26 @@ impl GraspTask {
     /// The joint plan for `theta`: the DMP's movement, a settle of [`SETTLE_TIME`], then a lift, solved by IK
     /// from the arm's posture. Also returns the number of samples before the lift.
     pub fn plan(&self, ik: &mut Ik, theta: &[f64]) -> Result<(JointPlan, usize), String> {
+        self.plan_with(ik, theta, RolloutExtent::Full)
+    }
+
+    /// [`GraspTask::plan`]; for [`RolloutExtent::Verdict`] without the lift (the samples before it are the
+    /// same: IK runs along the path from the start, and the settle's last sample is the last one the
+    /// verdict's simulation reaches).
+    pub fn plan_with(
+        &self,
+        ik: &mut Ik,
+        theta: &[f64],
+        extent: RolloutExtent,
+    ) -> Result<(JointPlan, usize), String> {
         let t = &self.policy.timing;
         let mv = self.policy.movement(theta)?;
         let last_palm = *mv.palm.last().ok_or("empty movement")?;
         let last_hand: HandPosture = *mv.hand.last().ok_or("empty movement")?;
-        let n_lift = (t.lift_time / t.plan_dt).round().max(1.0) as usize;
+        let n_lift = match extent {
+            RolloutExtent::Full => (t.lift_time / t.plan_dt).round().max(1.0) as usize,
+            RolloutExtent::Verdict => 0,
+        };
         let n_settle = (SETTLE_TIME / t.plan_dt).round() as usize;
         let mut palm: Vec<Isometry3<f64>> = mv.palm;
         palm.extend(std::iter::repeat_n(last_palm, n_settle));
@@ -191,9 +295,10 @@ impl GraspTask {
         ws: &mut Workspace,
         theta: &[f64],
         offset: &ObjectOffset,
+        extent: RolloutExtent,
     ) -> Result<GraspOutcome, String> {
         let t = self.policy.timing;
-        let (plan, n_move) = self.plan(&mut ws.ik, theta)?;
+        let (plan, n_move) = self.plan_with(&mut ws.ik, theta, extent)?;
         let scene = &self.scene;
         let data = &mut ws.data;
         let sim = |e: SimFault| format!("{e}");
@@ -216,27 +321,42 @@ impl GraspTask {
         .map_err(sim)?;
         let closed = scene.object_in_palm(data);
         let error = (closed - self.reference).norm();
+        let mut outcome = GraspOutcome {
+            object_dx: offset.dx,
+            object_dy: offset.dy,
+            success: error < SUCCESS_TOLERANCE,
+            relative_error_mm: error * 1e3,
+            lift: false,
+            lift_simulated: false,
+            fault: None,
+        };
+        if extent == RolloutExtent::Verdict {
+            return Ok(outcome);
+        }
         let z0 = scene.object_pose(data).translation.z;
         let rest = plan.tail(n_move - 1);
-        run_plan(
+        let lost = self.options.lift_lost_distance;
+        let mut k = 0usize;
+        let ran = run_plan_until(
             scene,
             &self.controller,
             data,
             &rest,
             t.lift_time + t.hold_time,
-            |_| {},
+            |d| {
+                k += 1;
+                lost.is_some_and(|far| {
+                    k.is_multiple_of(LIFT_CHECK_EVERY)
+                        && (scene.object_in_palm(d) - closed).norm() > far
+                })
+            },
         )
         .map_err(sim)?;
         let rise = scene.object_pose(data).translation.z - z0;
         let moved = (scene.object_in_palm(data) - closed).norm();
-        Ok(GraspOutcome {
-            object_dx: offset.dx,
-            object_dy: offset.dy,
-            success: error < SUCCESS_TOLERANCE,
-            relative_error_mm: error * 1e3,
-            lift: rise >= 0.8 * t.lift_height && moved < 0.01,
-            fault: None,
-        })
+        outcome.lift = ran.completed && rise >= 0.8 * t.lift_height && moved < 0.01;
+        outcome.lift_simulated = true;
+        Ok(outcome)
     }
 }
 
@@ -252,7 +372,12 @@ impl Task for GraspTask {
                 self.distribution.sample(&mut ctx.rng())
             }
         };
-        self.run(theta, &offset)
+        let extent = if ctx.is_exploration() && self.options.exploration_until_verdict {
+            RolloutExtent::Verdict
+        } else {
+            RolloutExtent::Full
+        };
+        self.run_with(theta, &offset, extent)
     }
 
     /// The paper's boolean cost: 0 for a successful grasp, 1 otherwise (faulted roll-outs included).

@@ -114,6 +114,32 @@ pub fn run_plan(
     seconds: f64,
     mut each_step: impl FnMut(&Data),
 ) -> Result<usize, SimFault> {
+    run_plan_until(scene, arm, data, plan, seconds, |d| {
+        each_step(d);
+        false
+    })
+    .map(|r| r.steps)
+}
+
+/// How far [`run_plan_until`] got.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Ran {
+    /// Physics steps simulated.
+    pub steps: usize,
+    /// Whether all `seconds` were simulated (`false`: `stop` ended it).
+    pub completed: bool,
+}
+
+/// [`run_plan`], ending early after the first step at which `stop` (called after every physics step)
+/// returns true. The state is checked for warnings and NaN at the end either way.
+pub fn run_plan_until(
+    scene: &Scene,
+    arm: &ArmController,
+    data: &mut Data,
+    plan: &JointPlan,
+    seconds: f64,
+    mut stop: impl FnMut(&Data) -> bool,
+) -> Result<Ran, SimFault> {
     let dt = scene.model.timestep();
     let steps = (seconds / dt).round() as usize;
     let t0 = data.time();
@@ -121,15 +147,26 @@ pub fn run_plan(
         time: data.time(),
         message: e.to_string(),
     };
+    let mut ran = Ran {
+        steps,
+        completed: true,
+    };
     for k in 0..steps {
         data.step1().map_err(|e| fault(data, e))?;
         let (q, qd, h) = plan.sample(data.time() - t0);
         arm.apply(&scene.wam, data, &q, &qd);
         scene.hand.command(data, &h, dt);
         data.step2().map_err(|e| fault(data, e))?;
-        each_step(data);
+        let end = stop(data);
         if k % CHECK_EVERY == 0 {
             check(data)?;
+        }
+        if end {
+            ran = Ran {
+                steps: k + 1,
+                completed: false,
+            };
+            break;
         }
     }
     check(data)?;
@@ -139,5 +176,5 @@ pub fn run_plan(
             warnings: "non-finite state".into(),
         });
     }
-    Ok(steps)
+    Ok(ran)
 }
