@@ -1,10 +1,16 @@
-//! Benchmarks of the learning pipeline's hot paths: integrating the grasp task's 10-D DMP, and one PI² update of
-//! its size (K = 20 roll-outs, 100 parameters, 1500 time steps).
+//! Benchmarks of the learning pipeline's hot paths: integrating the grasp task's 10-D DMP, one PI² update of
+//! its size (K = 20 roll-outs, 100 parameters, 1500 time steps), and the non-physics part of one roll-out of
+//! the learning task: the paper-default initial policy's DMP → palm poses and hand targets → IK of the whole
+//! path (movement, settle, lift; and without the lift, as exploration plans it).
 
 use criterion::{black_box, criterion_group, criterion_main, BatchSize, Criterion};
 use nalgebra::DVector;
 use pi2grasp::dmp::{Dmp, DmpParams, Integrator, ParamSelection, PiecewiseMinJerk};
+use pi2grasp::grasp::session::{initial_policy, LearnConfig};
+use pi2grasp::grasp::task::RolloutExtent;
+use pi2grasp::grasp::GraspTask;
 use pi2grasp::optim::{Cost, Covariance, Optimizer, OptimizerConfig, UpdateRule};
+use pi2grasp::scene::Scene;
 
 const N_STEPS: usize = 1500;
 const DT: f64 = 0.001;
@@ -88,5 +94,31 @@ fn pi2_update(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, integration, pi2_update);
+fn rollout_planning(c: &mut Criterion) {
+    let config = LearnConfig::default();
+    let scene = Scene::load(&config.model).expect("scene");
+    let policy = initial_policy(&config, &scene).expect("initial policy");
+    let theta = policy.params();
+    let mut ik = scene.palm_ik().expect("ik");
+    let task = GraspTask::with_eval_offsets(
+        scene,
+        policy.clone(),
+        Box::new(config.distribution().expect("distribution")),
+        vec![],
+    )
+    .expect("task");
+    c.bench_function("grasp_policy_movement_dmp", |b| {
+        b.iter(|| black_box(policy.movement(&theta).expect("movement")))
+    });
+    for (name, extent) in [
+        ("full", RolloutExtent::Full),
+        ("to_verdict", RolloutExtent::Verdict),
+    ] {
+        c.bench_function(&format!("rollout_plan_dmp_ik_{name}"), |b| {
+            b.iter(|| black_box(task.plan_with(&mut ik, &theta, extent).expect("plan")))
+        });
+    }
+}
+
+criterion_group!(benches, integration, pi2_update, rollout_planning);
 criterion_main!(benches);

@@ -1,4 +1,5 @@
 //! The integration-test suite: one crate, one module per area.
+mod alloc;
 mod common;
 mod dmp;
 mod export;

@@ -4,10 +4,19 @@
 //! - `harness_steps_per_s`: the project's loop (`mj_step1` → PD + bias and hand servos → `mj_step2`) on the
 //!   same grasp; `harness_efficiency` is their ratio, measured in alternating rounds so that machine load
 //!   hits both alike;
-//! - `rollout_ms`: one roll-out of the learning task end to end (DMP, IK of the whole path, reach + grasp +
-//!   lift simulated); `scripted_rollout_ms`: the scripted grasp with its 2 s hold;
+//! - `rollout_ms`: one roll-out of the learning task end to end as an evaluation runs it (DMP, IK of the whole
+//!   path, reach + grasp + lift simulated); `exploration_rollout_ms`: the same roll-out stopped at the 3 mm
+//!   verdict, as exploration runs it, in the same rounds, and `exploration_speedup`, their ratio;
+//!   `scripted_rollout_ms`: the scripted grasp with its 2 s hold;
+//! - `share_*`: where the time of a roll-out goes, from a profiling pass over [`PROFILE_POSITIONS`] object
+//!   positions (MuJoCo's stage timers on, see [`pi2grasp::mujoco::timers`]): planning (DMP + IK), the
+//!   simulated phases (reach, close, settle, lift + hold), and across them the physics stages (collision,
+//!   constraint making, solver, the rest of the step), the harness's own loop (plan sampling, PD, servos,
+//!   checks) and reading the verdict; with `solver_iterations_per_step` and `contacts_per_step`;
 //! - `session_s_1thread`, `session_s_2threads`: a paper-default learning session (30 updates of 20 + 20
-//!   roll-outs) with 1 and 2 worker threads, and their ratio `session_speedup`.
+//!   roll-outs) with 1 and 2 worker threads, the median of `--session-repeats` runs each (alternating), and
+//!   their ratio `session_speedup`;
+//! - `peak_rss_mb`: the process's peak resident memory (Linux `VmHWM`) at the end.
 
 use std::io::Write;
 use std::path::PathBuf;
@@ -23,10 +32,14 @@ use std::sync::atomic::AtomicBool;
 use std::sync::Arc;
 
 use pi2grasp::grasp::session::{initial_policy, run_session, LearnConfig};
-use pi2grasp::grasp::task::RolloutExtent;
-use pi2grasp::grasp::{GraspDefinition, GraspTask, ObjectOffset};
-use pi2grasp::mujoco::Data;
+use pi2grasp::grasp::task::{RolloutExtent, SETTLE_TIME};
+use pi2grasp::grasp::{GraspDefinition, GraspTask, ObjectOffset, PositionDistribution};
+use pi2grasp::mujoco::{Data, Timer};
+use pi2grasp::robot::{ArmController, ArmGains};
+use pi2grasp::scene::sim::run_plan;
 use pi2grasp::scene::{models_dir, Scene};
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
 
 /// Options of `pi2grasp bench`.
 #[derive(Debug, Args)]
@@ -43,6 +56,142 @@ pub struct BenchArgs {
     /// Alternating measurement rounds.
     #[arg(long, default_value_t = 7, value_parser = clap::value_parser!(u32).range(1..=1000))]
     pub rounds: u32,
+    /// Runs of each timed session (the median is reported).
+    #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u32).range(1..=100))]
+    pub session_repeats: u32,
+}
+
+/// Object positions of the profiling pass (drawn from the paper-default distribution with seed 17).
+pub const PROFILE_POSITIONS: usize = 8;
+
+/// Time (s) of the parts of the profiled roll-outs.
+#[derive(Debug, Default)]
+struct Profile {
+    planning: f64,
+    reach: f64,
+    close: f64,
+    settle: f64,
+    lift: f64,
+    verdict: f64,
+    step: f64,
+    collision: f64,
+    make: f64,
+    solver: f64,
+    steps: f64,
+    solver_iterations: f64,
+    contacts: f64,
+}
+
+/// Runs full roll-outs of `theta` on `offsets` with MuJoCo's timers on, timing each part.
+fn profile(task: &GraspTask, theta: &[f64], offsets: &[ObjectOffset]) -> Result<Profile> {
+    let scene = task.scene();
+    let timing = task.policy().timing;
+    let mut ik = scene.palm_ik()?;
+    let mut data = scene.new_data()?;
+    let controller = ArmController::new(ArmGains::default());
+    let mut p = Profile::default();
+    pi2grasp::mujoco::set_timers(true);
+    let result = (|| -> Result<()> {
+        for o in offsets {
+            let t = Instant::now();
+            let (plan, n_move) = task
+                .plan_with(&mut ik, theta, RolloutExtent::Full)
+                .map_err(anyhow::Error::msg)?;
+            p.planning += t.elapsed().as_secs_f64();
+            scene.reset(&mut data)?;
+            scene.wam.set_q(&mut data, &plan.arm[0]);
+            scene
+                .hand
+                .set_posture(&scene.model, &mut data, &plan.hand[0])?;
+            scene.place_object(&mut data, o.dx, o.dy, o.yaw);
+            data.forward()?;
+            let before = [
+                Timer::Step,
+                Timer::Collision,
+                Timer::MakeConstraints,
+                Timer::ProjectConstraints,
+                Timer::Solver,
+            ]
+            .map(|s| data.timer(s));
+            let mut last = Instant::now();
+            let mut phases = [0.0; 3];
+            let (mut steps, mut iters, mut contacts) = (0.0, 0.0, 0.0);
+            let mut count = |d: &Data| {
+                steps += 1.0;
+                iters += d.ffi().solver_iter as f64;
+                contacts += d.ncon() as f64;
+            };
+            run_plan(
+                scene,
+                &controller,
+                &mut data,
+                &plan,
+                timing.duration + SETTLE_TIME,
+                |d| {
+                    let now = Instant::now();
+                    let t = d.time();
+                    let k = if t <= timing.duration / 2.0 {
+                        0
+                    } else if t <= timing.duration {
+                        1
+                    } else {
+                        2
+                    };
+                    phases[k] += (now - last).as_secs_f64();
+                    last = now;
+                    count(d);
+                },
+            )?;
+            let t = Instant::now();
+            let closed = scene.object_in_palm(&data);
+            std::hint::black_box(closed);
+            p.verdict += t.elapsed().as_secs_f64();
+            let t = Instant::now();
+            run_plan(
+                scene,
+                &controller,
+                &mut data,
+                &plan.tail(n_move - 1),
+                timing.lift_time + timing.hold_time,
+                &mut count,
+            )?;
+            p.lift += t.elapsed().as_secs_f64();
+            p.reach += phases[0];
+            p.close += phases[1];
+            p.settle += phases[2];
+            let after = [
+                Timer::Step,
+                Timer::Collision,
+                Timer::MakeConstraints,
+                Timer::ProjectConstraints,
+                Timer::Solver,
+            ]
+            .map(|s| data.timer(s));
+            p.step += after[0] - before[0];
+            p.collision += after[1] - before[1];
+            p.make += after[2] - before[2] + after[3] - before[3];
+            p.solver += after[4] - before[4];
+            p.steps += steps;
+            p.solver_iterations += iters;
+            p.contacts += contacts;
+        }
+        Ok(())
+    })();
+    pi2grasp::mujoco::set_timers(false);
+    result.map(|_| p)
+}
+
+/// The process's peak resident set size (MB), from /proc/self/status (Linux); NaN elsewhere.
+fn peak_rss_mb() -> f64 {
+    std::fs::read_to_string("/proc/self/status")
+        .ok()
+        .and_then(|s| {
+            s.lines()
+                .find(|l| l.starts_with("VmHWM:"))
+                .and_then(|l| l.split_whitespace().nth(1))
+                .and_then(|kb| kb.parse::<f64>().ok())
+        })
+        .map_or(f64::NAN, |kb| kb / 1024.0)
 }
 
 fn median(mut v: Vec<f64>) -> f64 {
@@ -135,39 +284,75 @@ pub fn run(a: BenchArgs) -> Result<()> {
     }
     let raw = median(raw);
     let harness = median(harness);
+    let (rollout, short) = (median(rollout), median(short));
     let mut rows = vec![
         ("raw_steps_per_s", raw),
         ("harness_steps_per_s", harness),
         ("harness_efficiency", harness / raw),
-        ("rollout_ms", median(rollout)),
-        ("exploration_rollout_ms", median(short)),
+        ("rollout_ms", rollout),
+        ("exploration_rollout_ms", short),
+        ("exploration_speedup", rollout / short),
         ("scripted_rollout_ms", median(scripted)),
         ("scripted_rollout_steps", steps as f64),
         ("timestep_s", scene.model.timestep()),
     ];
+    let offsets: Vec<ObjectOffset> = {
+        let d = config.distribution().map_err(anyhow::Error::msg)?;
+        let mut rng = ChaCha8Rng::seed_from_u64(17);
+        (0..PROFILE_POSITIONS).map(|_| d.sample(&mut rng)).collect()
+    };
+    let p = profile(&task, &theta, &offsets)?;
+    let total = p.planning + p.reach + p.close + p.settle + p.lift + p.verdict;
+    let sim = p.reach + p.close + p.settle + p.lift;
+    rows.extend([
+        ("share_planning", p.planning / total),
+        ("share_reach", p.reach / total),
+        ("share_close", p.close / total),
+        ("share_settle", p.settle / total),
+        ("share_lift", p.lift / total),
+        ("share_verdict", p.verdict / total),
+        ("share_physics_collision", p.collision / total),
+        ("share_physics_constraint_setup", p.make / total),
+        ("share_physics_solver", p.solver / total),
+        (
+            "share_physics_other",
+            (p.step - p.collision - p.make - p.solver) / total,
+        ),
+        ("share_harness_loop", (sim - p.step) / total),
+        ("solver_iterations_per_step", p.solver_iterations / p.steps),
+        ("contacts_per_step", p.contacts / p.steps),
+    ]);
     if a.session_updates > 0 {
         let tmp = std::env::temp_dir().join(format!("pi2grasp-bench-{}", std::process::id()));
-        let mut times = Vec::new();
-        for threads in [1, 2] {
-            let dir = tmp.join(format!("t{threads}"));
-            let c = LearnConfig {
-                updates: a.session_updates as usize,
-                ..LearnConfig::default()
-            };
-            let pool = rayon::ThreadPoolBuilder::new()
-                .num_threads(threads)
-                .build()?;
-            let t = Instant::now();
-            pool.install(|| run_session(&c, &dir, false, Arc::new(AtomicBool::new(false)), |_| {}))
+        let mut times = [Vec::new(), Vec::new()];
+        for r in 0..a.session_repeats {
+            for (i, threads) in [1, 2].into_iter().enumerate() {
+                let dir = tmp.join(format!("r{r}t{threads}"));
+                let c = LearnConfig {
+                    updates: a.session_updates as usize,
+                    ..LearnConfig::default()
+                };
+                let pool = rayon::ThreadPoolBuilder::new()
+                    .num_threads(threads)
+                    .build()?;
+                let t = Instant::now();
+                pool.install(|| {
+                    run_session(&c, &dir, false, Arc::new(AtomicBool::new(false)), |_| {})
+                })
                 .map_err(anyhow::Error::msg)?;
-            times.push(t.elapsed().as_secs_f64());
+                times[i].push(t.elapsed().as_secs_f64());
+                let _ = std::fs::remove_dir_all(&dir);
+            }
         }
         let _ = std::fs::remove_dir_all(&tmp);
+        let [one, two] = times.map(median);
         rows.push(("session_updates", a.session_updates as f64));
-        rows.push(("session_s_1thread", times[0]));
-        rows.push(("session_s_2threads", times[1]));
-        rows.push(("session_speedup", times[0] / times[1]));
+        rows.push(("session_repeats", a.session_repeats as f64));
+        rows.push(("session_s_1thread", one));
+        rows.push(("session_s_2threads", two));
+        rows.push(("session_speedup", one / two));
     }
+    rows.push(("peak_rss_mb", peak_rss_mb()));
     std::fs::create_dir_all(&a.out).with_context(|| format!("creating {}", a.out.display()))?;
     let path = a.out.join("bench.csv");
     let tmp = a.out.join(".bench.csv.tmp");
@@ -182,7 +367,7 @@ pub fn run(a: BenchArgs) -> Result<()> {
     }
     std::fs::rename(&tmp, &path).with_context(|| format!("writing {}", path.display()))?;
     for &(k, v) in &rows {
-        println!("{k:<22} {v:.4}");
+        println!("{k:<32} {v:.4}");
     }
     println!("wrote {}", path.display());
     Ok(())

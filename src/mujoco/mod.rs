@@ -17,8 +17,10 @@ pub mod error;
 mod model;
 #[allow(unsafe_op_in_unsafe_fn)]
 pub mod sys;
+pub mod timers;
 mod vfs;
 
 pub use data::{Contact, Data, Warnings, WARNING_NAMES};
 pub use error::{init, version_string, Error, Result};
 pub use model::{GeomKind, JointInfo, JointKind, Model, ObjType};
+pub use timers::{set_timers, Timer};
