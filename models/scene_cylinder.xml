@@ -25,6 +25,16 @@
     8  object                                    contype 8,  conaffinity 16 (support plane; arm/hand via theirs)
     16 table support plane (objects only)        contype 16, conaffinity 0
     robot base: contype 0, conaffinity 8 (object only).
+  EXCLUDED PAIRS (<contact> below): the world body (floor, table top) with wam_link1-3, the shoulder housings
+  and the upper arm. Link 1 only turns about the vertical axis at the base (its housing ends 0.16 m above the
+  floor), link 2 is the 7 cm housing at the shoulder (0.346 m, 0.4 m behind the table edge), and the upper
+  arm would have to lean > 45 deg forward from vertical to reach the table's front edge (the task's postures
+  keep it within ~10 deg, J2 ~ 0.17): none of them can touch the floor or the table in this task, but the
+  table box's 0.7 m bounding sphere sent each of them to the narrow phase every step. Measured (issue 17,
+  instructions of 4 full roll-outs under callgrind): 1.5 % fewer (excluding the forearm link 4 as well: 2.7 %,
+  but the forearm reaches the wrist, close to the table); verdicts bit-identical (tests/verdicts.rs: 400
+  roll-outs, no error changed). The table box against all arm links and the hand costs 8 % of a roll-out
+  (the same measurement with it not colliding at all), mostly for the hand, which can touch the table.
   An object resting on a box is a single MPR contact in 2.2.2 and keeps rocking (measured: 0.13 rad/s residual,
   0.7 mm sink after 5 s); on a plane it gets 3 contacts and comes to rest (0.14 mm sink, no motion). Hence the
   invisible plane table_support at the table-top height carries the object, while the box table_top is what
@@ -111,6 +121,13 @@
       <include file="objects/cylinder.xml"/>
     </body>
   </worldbody>
+
+  <!-- pairs that cannot touch in this task (see EXCLUDED PAIRS above) -->
+  <contact>
+    <exclude body1="world" body2="wam_link1"/>
+    <exclude body1="world" body2="wam_link2"/>
+    <exclude body1="world" body2="wam_link3"/>
+  </contact>
 
   <!-- arm: torque motors, gear 1; the controller (PD + gravity compensation) is computed outside.
        ctrlrange = [JHU] efforts 60/60/45/20/5/5/5 N m. [LB]'s 25/20/15/15/5/5/5 are libbarrett's

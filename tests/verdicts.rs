@@ -162,7 +162,7 @@ fn verdicts_match_the_reference() {
         eprintln!(
             "verdicts {name}: success {s_got}/{n} (reference {s_ref}), same decisions {same_success}/{n}; \
              lift {l_got}/{n} (reference {l_ref}), same {same_lift}/{n}; largest change of the error \
-             {max_err_change:.3} mm; {faults} faulted",
+             {max_err_change:.1e} mm; {faults} faulted",
             n = outs.len()
         );
         let n = outs.len();
