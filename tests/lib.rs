@@ -1,4 +1,5 @@
 //! The integration-test suite: one crate, one module per area.
+mod alloc;
 mod cmaes;
 mod common;
 mod dmp;
@@ -15,3 +16,4 @@ mod reliability_io;
 mod reproduce;
 mod robot;
 mod uncertainty;
+mod verdicts;
