@@ -299,11 +299,11 @@ impl Prepared {
         plot(self.name, &self.dir)?;
         lines.push(String::new());
         lines.push(format!(
-            "Scale: {}; seeds {:?}; wall time of this run {:.1} s{}.",
+            "Scale: {}; --seeds {:?}; wall time of this run {:.1} s{}.",
             if opts.quick {
                 "`--quick` (smoke test, not the paper's scale)"
             } else {
-                "the paper's"
+                "the experiment file's `[scale]`"
             },
             opts.seeds,
             start.elapsed().as_secs_f64(),
