@@ -1,7 +1,8 @@
 //! Links Debian's system MuJoCo 2.2.2 (`libmujoco-dev`).
 //!
 //! The raw bindings are generated once by `scripts/gen-bindings.sh` and committed as `src/mujoco/sys.rs`,
-//! so an ordinary build needs no libclang. This script only finds and links the shared library.
+//! so an ordinary build needs no libclang. This script only finds and links the shared library, and Mesa's
+//! `libOSMesa` (Debian's `libosmesa6-dev`) for headless rendering.
 //! `MUJOCO_DIR` may point at a directory holding `libmujoco.so` (or its `lib/` subdirectory).
 //!
 //! It also embeds the shipped files: every file under `models/` and `experiments/` (hidden files and editor
@@ -100,6 +101,8 @@ fn main() {
         Some(dir) => {
             println!("cargo:rustc-link-search=native={}", dir.display());
             println!("cargo:rustc-link-lib=dylib=mujoco");
+            // Mesa's off-screen OpenGL for `pi2grasp render` (src/mujoco/render.rs): libosmesa6-dev.
+            println!("cargo:rustc-link-lib=dylib=OSMesa");
         }
         None => {
             println!(

@@ -21,6 +21,7 @@
 //! | PI², PI^BB, covariance adaptation, the optimisation loop (no physics) | [`optim`] |
 //! | the grasp-under-uncertainty task: roll-out, success criteria, uncertainty | [`grasp`] |
 //! | the grasp planner with grasp-wrench-space quality | [`planner`] |
+//! | pictures: keyframes of a roll-out rendered headless (OSMesa) into labelled filmstrips | [`render`] |
 //! | CSV, plots and statistics; atomic writes, NaN-safe JSON, the output-folder lock, input checks | [`report`] |
 //! | the paper's figures and tables, one module each (composes the rest) | [`experiments`] |
 //!
@@ -39,6 +40,7 @@ pub mod grasp;
 pub mod mujoco;
 pub mod optim;
 pub mod planner;
+pub mod render;
 pub mod report;
 pub mod robot;
 pub mod scene;

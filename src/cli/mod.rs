@@ -7,6 +7,7 @@ mod grasp;
 mod learn;
 mod plan;
 mod plot;
+mod render;
 mod reproduce;
 
 use anyhow::{bail, Result};
@@ -60,6 +61,8 @@ enum Command {
     Plan(plan::PlanArgs),
     /// Reproduce the paper's figures and tables: writes OUT/NAME/ (config, CSV, PNG, summary.md) per experiment.
     Reproduce(reproduce::ReproduceArgs),
+    /// Execute a saved policy and draw a filmstrip of keyframes: writes DIR/filmstrip.png, filmstrip.csv.
+    Render(render::RenderArgs),
     /// Redraw every figure from the CSVs of the experiment folders under DIR.
     Plot(plot::PlotArgs),
     /// Run the scripted grasp of the cylinder (reach, close, lift 10 cm, hold 2 s) and print its result.
@@ -92,5 +95,6 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Plan(a) => plan::run(a),
         Command::Reproduce(a) => reproduce::run(a),
         Command::Plot(a) => plot::run(a),
+        Command::Render(a) => render::run(a),
     }
 }

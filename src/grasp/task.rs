@@ -142,12 +142,30 @@ impl GraspTask {
             Err(e) => return GraspOutcome::faulted(offset, format!("mujoco: {e}")),
         };
         let out = self
-            .run_in(&mut ws, theta, offset)
+            .run_in(&mut ws, theta, offset, |_| {})
             .unwrap_or_else(|why| GraspOutcome::faulted(offset, why));
         if let Ok(mut p) = self.pool.lock() {
             p.push(ws);
         }
         out
+    }
+
+    /// [`GraspTask::run`], calling `observe` with the state after every physics step of the roll-out (its
+    /// time runs from 0 at the start of the movement through the lift and hold), e.g. to take keyframes
+    /// for a picture (`crate::render`). The learning path passes a closure that does nothing and is
+    /// compiled without it.
+    pub fn run_observed(
+        &self,
+        theta: &[f64],
+        offset: &ObjectOffset,
+        observe: impl FnMut(&Data),
+    ) -> GraspOutcome {
+        let mut ws = match self.workspace() {
+            Ok(w) => w,
+            Err(e) => return GraspOutcome::faulted(offset, format!("mujoco: {e}")),
+        };
+        self.run_in(&mut ws, theta, offset, observe)
+            .unwrap_or_else(|why| GraspOutcome::faulted(offset, why))
     }
 
     /// The joint plan for `theta`: the DMP's movement, a settle of [`SETTLE_TIME`], then a lift, solved by IK
@@ -191,6 +209,7 @@ impl GraspTask {
         ws: &mut Workspace,
         theta: &[f64],
         offset: &ObjectOffset,
+        mut observe: impl FnMut(&Data),
     ) -> Result<GraspOutcome, String> {
         let t = self.policy.timing;
         let (plan, n_move) = self.plan(&mut ws.ik, theta)?;
@@ -211,7 +230,7 @@ impl GraspTask {
             data,
             &plan,
             t.duration + SETTLE_TIME,
-            |_| {},
+            &mut observe,
         )
         .map_err(sim)?;
         let closed = scene.object_in_palm(data);
@@ -224,7 +243,7 @@ impl GraspTask {
             data,
             &rest,
             t.lift_time + t.hold_time,
-            |_| {},
+            &mut observe,
         )
         .map_err(sim)?;
         let rise = scene.object_pose(data).translation.z - z0;
@@ -287,6 +306,31 @@ pub fn closed_grasp_reference(
     grasp: &super::GraspDefinition,
     close_time: f64,
 ) -> Result<(Vector3<f64>, usize), String> {
+    let data = closed_grasp_state(scene, grasp, close_time)?;
+    let contacts = data
+        .contacts()
+        .filter(|c| {
+            c.geom
+                .iter()
+                .any(|&g| scene.model.geom_body(g) == Some(scene.object_body))
+        })
+        .filter(|c| {
+            c.geom.iter().any(|&g| {
+                let b = scene.model.geom_body(g).unwrap_or(0);
+                b != scene.object_body && b != 0
+            })
+        })
+        .count();
+    Ok((scene.object_in_palm(&data), contacts))
+}
+
+/// The state in which [`closed_grasp_reference`] reads the reference: the arm at the grasp pose, the hand
+/// closed on the object at its nominal pose and settled (e.g. to draw the grasp).
+pub fn closed_grasp_state(
+    scene: &Scene,
+    grasp: &super::GraspDefinition,
+    close_time: f64,
+) -> Result<Data, String> {
     let mut data = scene.new_data().map_err(|e| e.to_string())?;
     let posture = scene.reach_posture();
     let mut ik = scene.palm_ik().map_err(|e| e.to_string())?;
@@ -326,19 +370,5 @@ pub fn closed_grasp_reference(
         |_| {},
     )
     .map_err(|e| e.to_string())?;
-    let contacts = data
-        .contacts()
-        .filter(|c| {
-            c.geom
-                .iter()
-                .any(|&g| scene.model.geom_body(g) == Some(scene.object_body))
-        })
-        .filter(|c| {
-            c.geom.iter().any(|&g| {
-                let b = scene.model.geom_body(g).unwrap_or(0);
-                b != scene.object_body && b != 0
-            })
-        })
-        .count();
-    Ok((scene.object_in_palm(&data), contacts))
+    Ok(data)
 }

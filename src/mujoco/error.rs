@@ -67,6 +67,9 @@ pub enum Error {
         /// The length the model requires.
         expected: usize,
     },
+    /// The offscreen renderer (OSMesa or MuJoCo's `mjr_*`) could not be set up or could not draw.
+    #[error("rendering: {0}")]
+    Render(String),
     /// An argument is invalid (a name with a NUL byte, an id out of range, ...).
     #[error("invalid argument: {0}")]
     Invalid(String),

@@ -5,6 +5,8 @@
 //! resolved once by name, and length-checked slices, in the manner of mujoco-rs (which targets MuJoCo 3.x
 //! and refuses 2.2.2 at run time, hence this layer).
 //!
+//! [`render`] draws states headless (MuJoCo's `mjr_*` renderer in a Mesa OSMesa context).
+//!
 //! MuJoCo errors never exit the process: [`error`] hooks `mju_user_error` and turns it into
 //! [`Error::Mujoco`]; warnings are counted per [`Data`] ([`Data::warnings`]) and logged through `tracing`.
 //!
@@ -15,6 +17,7 @@
 mod data;
 pub mod error;
 mod model;
+pub mod render;
 #[allow(unsafe_op_in_unsafe_fn)]
 pub mod sys;
 mod vfs;

@@ -1,0 +1,285 @@
+//! `pi2grasp render`: executes a saved policy in its own object's scene (the learning task's roll-out) and
+//! draws a filmstrip of keyframes, one row per object position: DIR/filmstrip.png and DIR/filmstrip.csv.
+
+use std::path::PathBuf;
+
+use anyhow::{bail, Context, Result};
+use clap::Args;
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use serde::Serialize;
+
+use pi2grasp::grasp::{
+    GraspPolicy, GraspTask, ObjectOffset, PositionDistribution, RotatedGaussian,
+};
+use pi2grasp::mujoco::render::{Camera, Renderer};
+use pi2grasp::mujoco::ObjType;
+use pi2grasp::render::{draw_filmstrip, keyframe_times, record, FilmRow, FilmStyle};
+use pi2grasp::report::lock::OutputLock;
+use pi2grasp::report::{read_text_limited, write_atomic, TEXT_LIMIT};
+
+/// Most rows (`--trials`) one filmstrip holds.
+const MAX_TRIALS: usize = 20;
+
+/// The files `render` writes into its folder.
+const OURS: [&str; 2] = ["filmstrip.png", "filmstrip.csv"];
+
+/// Options of `pi2grasp render`.
+#[derive(Debug, Args)]
+pub struct RenderArgs {
+    /// A policy file (policy_initial.json or policy_final.json of a session).
+    #[arg(long)]
+    pub policy: PathBuf,
+    /// Scene MJCF file (default: the scene of the policy's own object); it must hold the policy's object.
+    #[arg(long)]
+    pub model: Option<PathBuf>,
+    /// Object offset from its nominal position along x, cm (one row).
+    #[arg(long, allow_negative_numbers = true, conflicts_with_all = ["trials", "seed"])]
+    pub dx_cm: Option<f64>,
+    /// Object offset along y, cm (one row).
+    #[arg(long, allow_negative_numbers = true, conflicts_with_all = ["trials", "seed"])]
+    pub dy_cm: Option<f64>,
+    /// Rows: this many object positions drawn from the distribution as `eval` draws them (the same seed
+    /// gives eval's first N trials).
+    #[arg(long)]
+    pub trials: Option<usize>,
+    /// Seed of the trial positions (with --trials; default 1, as eval).
+    #[arg(long)]
+    pub seed: Option<u64>,
+    /// Orientation α of the distribution's major axis, degrees (with --trials).
+    #[arg(long, default_value_t = 45.0, allow_negative_numbers = true)]
+    pub alpha_deg: f64,
+    /// σ along the major axis, cm (with --trials).
+    #[arg(long, default_value_t = 5.0, allow_negative_numbers = true)]
+    pub sigma_major_cm: f64,
+    /// σ along the minor axis, cm (with --trials).
+    #[arg(long, default_value_t = 0.5, allow_negative_numbers = true)]
+    pub sigma_minor_cm: f64,
+    /// Keyframes per row (1..=12): 4 gives approach, contact, closed, lifted.
+    #[arg(long, default_value_t = 4)]
+    pub frames: usize,
+    /// Width of one frame, px.
+    #[arg(long, default_value_t = 480)]
+    pub width: usize,
+    /// Height of one frame, px.
+    #[arg(long, default_value_t = 360)]
+    pub height: usize,
+    /// A camera of the scene: overview, side, grasp_closeup or top.
+    #[arg(long, default_value = "grasp_closeup")]
+    pub camera: String,
+    /// Output folder for filmstrip.png and filmstrip.csv.
+    #[arg(long, default_value = "results/render")]
+    pub out: PathBuf,
+    /// Replace an existing filmstrip, or write into a folder that holds other files.
+    #[arg(long)]
+    pub force: bool,
+}
+
+#[derive(Serialize)]
+struct Row {
+    trial: usize,
+    object_x: f64,
+    object_y: f64,
+    success: bool,
+    relative_error_mm: f64,
+    lift: bool,
+    fault: String,
+    frame_times: String,
+}
+
+/// `eval`'s folder rule for render's two files.
+fn check_out(out: &std::path::Path, force: bool) -> Result<()> {
+    let entries = std::fs::read_dir(out).with_context(|| format!("reading {}", out.display()))?;
+    let mut foreign: Vec<String> = entries
+        .filter_map(|e| e.ok())
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .filter(|n| !OURS.contains(&n.as_str()) && !n.starts_with('.'))
+        .collect();
+    foreign.sort();
+    if !foreign.is_empty() && !force {
+        bail!(
+            "output folder {} holds files that are not render's ({}); choose another --out or pass --force",
+            out.display(),
+            foreign.into_iter().take(5).collect::<Vec<_>>().join(", ")
+        );
+    }
+    for name in OURS {
+        let old = out.join(name);
+        if old.exists() {
+            if !force {
+                bail!(
+                    "{} exists; choose another --out or pass --force to replace it",
+                    old.display()
+                );
+            }
+            std::fs::remove_file(&old)
+                .with_context(|| format!("removing the old {} (--force)", old.display()))?;
+        }
+    }
+    Ok(())
+}
+
+fn offsets(a: &RenderArgs) -> Result<Vec<ObjectOffset>> {
+    for (name, v) in [("--dx-cm", a.dx_cm), ("--dy-cm", a.dy_cm)] {
+        if let Some(v) = v {
+            if !(v.is_finite() && v.abs() <= 50.0) {
+                bail!("{name} = {v}: expected a finite offset in [-50, 50] cm");
+            }
+        }
+    }
+    if a.trials.is_none() && a.seed.is_none() {
+        return Ok(vec![ObjectOffset {
+            dx: a.dx_cm.unwrap_or(0.0) / 100.0,
+            dy: a.dy_cm.unwrap_or(0.0) / 100.0,
+            yaw: 0.0,
+        }]);
+    }
+    let n = a.trials.unwrap_or(1);
+    if !(1..=MAX_TRIALS).contains(&n) {
+        bail!("--trials = {n}: expected 1..={MAX_TRIALS} rows");
+    }
+    for (name, v) in [
+        ("--sigma-major-cm", a.sigma_major_cm),
+        ("--sigma-minor-cm", a.sigma_minor_cm),
+    ] {
+        if !(v.is_finite() && (0.0..=50.0).contains(&v)) {
+            bail!("{name} = {v}: expected a finite standard deviation in [0, 50] cm");
+        }
+    }
+    if !(a.alpha_deg.is_finite() && a.alpha_deg.abs() <= 360.0) {
+        bail!(
+            "--alpha-deg = {}: expected a finite angle in [-360, 360]",
+            a.alpha_deg
+        );
+    }
+    let dist = RotatedGaussian::new(
+        a.sigma_major_cm / 100.0,
+        a.sigma_minor_cm / 100.0,
+        a.alpha_deg.to_radians(),
+    )?;
+    // As eval draws its trials.
+    let mut rng = ChaCha8Rng::seed_from_u64(a.seed.unwrap_or(1));
+    Ok((0..n).map(|_| dist.sample(&mut rng)).collect())
+}
+
+/// Runs it.
+pub fn run(a: RenderArgs) -> Result<()> {
+    let offsets = offsets(&a)?;
+    if a.out.exists() && !a.out.is_dir() {
+        bail!("--out {}: exists and is not a folder", a.out.display());
+    }
+    let text = read_text_limited(&a.policy, TEXT_LIMIT).context("reading the policy")?;
+    let policy = GraspPolicy::from_json(&text)
+        .map_err(|e| anyhow::anyhow!("policy {}: {e}", a.policy.display()))?;
+    let times = keyframe_times(&policy.timing, a.frames).map_err(|e| anyhow::anyhow!("--{e}"))?;
+    let scene = pi2grasp::planner::policy_scene(&policy.grasp, a.model.as_deref())
+        .with_context(|| format!("the scene of policy {}", a.policy.display()))?;
+    let camera = match scene.model.id(ObjType::Camera, &a.camera) {
+        Ok(id) => Camera::Model(id),
+        Err(_) => {
+            let ncam = scene.model.ffi().ncam as usize;
+            let names: Vec<&str> = (0..ncam)
+                .filter_map(|i| scene.model.name(ObjType::Camera, i))
+                .collect();
+            bail!(
+                "--camera {}: the scene {} has no such camera (it has: {})",
+                a.camera,
+                scene.model.source(),
+                names.join(", ")
+            );
+        }
+    };
+    let mut renderer = Renderer::new(scene.model.clone(), a.width, a.height)
+        .map_err(|e| anyhow::anyhow!("--width {} --height {}: {e}", a.width, a.height))?;
+    let lock = OutputLock::acquire(&a.out, 0)?;
+    super::note_swept(&lock);
+    check_out(&a.out, a.force)?;
+
+    let nominal = scene.object_nominal.translation.vector;
+    let dist = RotatedGaussian::new(0.0, 0.0, 0.0)?;
+    let task = GraspTask::with_eval_offsets(
+        scene.clone(),
+        policy.clone(),
+        Box::new(dist),
+        offsets.clone(),
+    )?;
+    let theta = policy.params();
+    let mut rows = Vec::with_capacity(offsets.len());
+    let mut csv_rows = Vec::with_capacity(offsets.len());
+    for (i, o) in offsets.iter().enumerate() {
+        let take = record(&task, &theta, o, &times);
+        let label = if offsets.len() == 1 && a.trials.is_none() {
+            format!(
+                "object at dx = {:+.1} cm, dy = {:+.1} cm from nominal",
+                o.dx * 100.0,
+                o.dy * 100.0
+            )
+        } else {
+            format!(
+                "trial {i}: object at dx = {:+.1} cm, dy = {:+.1} cm from nominal",
+                o.dx * 100.0,
+                o.dy * 100.0
+            )
+        };
+        let out = &take.outcome;
+        csv_rows.push(Row {
+            trial: i,
+            object_x: nominal.x + o.dx,
+            object_y: nominal.y + o.dy,
+            success: out.success,
+            relative_error_mm: out.relative_error_mm,
+            lift: out.lift,
+            fault: out.fault.clone().unwrap_or_default(),
+            frame_times: take
+                .frames
+                .iter()
+                .map(|f| format!("{:.3}", f.time))
+                .collect::<Vec<_>>()
+                .join(" "),
+        });
+        rows.push(FilmRow { label, take });
+    }
+    let name = a
+        .policy
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let title = format!(
+        "{} ({}, object {}), camera {}",
+        name,
+        a.policy
+            .parent()
+            .and_then(|p| p.file_name())
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_default(),
+        policy.grasp.object,
+        a.camera
+    );
+    let png = a.out.join("filmstrip.png");
+    draw_filmstrip(
+        &png,
+        &title,
+        &scene,
+        &mut renderer,
+        &FilmStyle { camera },
+        &rows,
+    )?;
+    let mut w = csv::Writer::from_writer(Vec::new());
+    for r in &csv_rows {
+        w.serialize(r)?;
+    }
+    let csv_path = a.out.join("filmstrip.csv");
+    let bytes = w
+        .into_inner()
+        .with_context(|| format!("writing {}", csv_path.display()))?;
+    write_atomic(&csv_path, &bytes)?;
+    drop(lock);
+    let ok = csv_rows.iter().filter(|r| r.success).count();
+    println!(
+        "{} of {} roll-outs succeed (3 mm) -> {}",
+        ok,
+        csv_rows.len(),
+        png.display()
+    );
+    Ok(())
+}
