@@ -1,11 +1,12 @@
 #!/usr/bin/env bash
 # Installs what pi2grasp needs on Debian 12 when it is missing, then builds the release binary.
 # Debian packages: libmujoco-dev (MuJoCo 2.2.2, linked by build.rs), libclang1-14 and libclang-common-14-dev
-# (the qhull crate's build), libmujoco-samples (mujoco-simulate, mujoco-testspeed; optional).
+# (the qhull crate's build), libosmesa6-dev (Mesa's off-screen OpenGL, linked for `pi2grasp render`),
+# libmujoco-samples (mujoco-simulate, mujoco-testspeed; optional).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 need=()
-for pkg in libmujoco-dev libclang1-14 libclang-common-14-dev libmujoco-samples; do
+for pkg in libmujoco-dev libosmesa6-dev libclang1-14 libclang-common-14-dev libmujoco-samples; do
   dpkg-query -W -f='${Status}' "$pkg" 2>/dev/null | grep -q "install ok installed" || need+=("$pkg")
 done
 if [ ${#need[@]} -gt 0 ]; then

@@ -11,5 +11,6 @@ mod planner;
 mod planner_gws;
 mod reliability;
 mod reliability_io;
+mod render;
 mod reproduce;
 mod robot;
