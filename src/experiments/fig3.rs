@@ -26,7 +26,12 @@ use crate::grasp::session::{EvaluationRow, LearnConfig};
 use crate::report::charts::{line_chart, Line, LinePanel};
 
 /// The files Fig. 3 writes.
-pub const FILES: &[&str] = &["learning_curves.csv", "learning_curves.png", "fresh.csv"];
+pub const FILES: &[&str] = &[
+    "learning_curves.csv",
+    "learning_curves.png",
+    "fresh.csv",
+    super::panels::FILE,
+];
 
 /// The stream of the fresh evaluation positions (session streams never reach it).
 const FRESH_STREAM: u64 = 1 << 42;
@@ -321,6 +326,20 @@ pub(crate) fn run(ctx: &Ctx, config: &Config) -> Result<Vec<String>> {
             .into(),
     );
     lines.extend(misses(&sessions)?);
+    if let Some(s) = sessions
+        .iter()
+        .find(|s| s.alpha_deg == 45.0)
+        .or(sessions.first())
+    {
+        let shown = super::panels::Shown {
+            label: format!("α = {}°, seed {}", s.alpha_deg, s.seed),
+            session: &s.session,
+            at_sigma: vec![1.0, -1.0],
+        };
+        let title = format!("Fig. 3, α = {}°: initial vs learned policy", s.alpha_deg);
+        lines.push(String::new());
+        lines.push(super::panels::draw(&ctx.dir, &title, &[shown]));
+    }
     Ok(lines)
 }
 

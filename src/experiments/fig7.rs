@@ -26,6 +26,7 @@ pub const FILES: &[&str] = &[
     "grasps.csv",
     "correlations.csv",
     "learning_curves.png",
+    super::panels::FILE,
 ];
 
 /// The planner grasps of one object to learn from.
@@ -207,6 +208,7 @@ pub(crate) fn run(ctx: &Ctx, config: &Config) -> Result<Vec<String>> {
         .set_total(config.scale.rollouts_per_session() * n_sessions as u64);
     let mut rows = Vec::new();
     let mut grasps = Vec::new();
+    let mut pictured = Vec::new();
     for g in &config.grasps {
         for &rank in &g.ranks {
             let name = label(&g.object, rank);
@@ -233,6 +235,9 @@ pub(crate) fn run(ctx: &Ctx, config: &Config) -> Result<Vec<String>> {
                     update: r.update,
                     success_rate: r.success_rate,
                 }));
+                if Some(&seed) == ctx.opts.seeds.first() {
+                    pictured.push((format!("{name}, seed {seed}"), s));
+                }
             }
             let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len().max(1) as f64;
             grasps.push(GraspRow {
@@ -297,6 +302,20 @@ pub(crate) fn run(ctx: &Ctx, config: &Config) -> Result<Vec<String>> {
          100 updates); the volume quality predicts initial and final success."
             .into(),
     );
+    let shown: Vec<super::panels::Shown> = pictured
+        .iter()
+        .map(|(label, session)| super::panels::Shown {
+            label: label.clone(),
+            session,
+            at_sigma: vec![1.0],
+        })
+        .collect();
+    lines.push(String::new());
+    lines.push(super::panels::draw(
+        &ctx.dir,
+        "Fig. 7: each grasp, initial vs learned policy",
+        &shown,
+    ));
     Ok(lines)
 }
 

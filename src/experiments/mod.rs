@@ -34,6 +34,7 @@ pub mod fig7;
 pub mod finger_swap;
 pub mod inputs;
 pub mod jobs;
+pub mod panels;
 pub mod table1;
 
 use std::path::{Path, PathBuf};
