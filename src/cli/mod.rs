@@ -57,7 +57,8 @@ enum Command {
     Export(export::ExportArgs),
     /// Measure simulation speed: writes DIR/bench.csv.
     Bench(bench::BenchArgs),
-    /// Plan grasps for an object with grasp-wrench-space quality: writes DIR/grasps.csv, grasps.json, grasps.png.
+    /// Plan grasps for an object with grasp-wrench-space quality: writes DIR/grasps.csv, grasps.json, grasps.png,
+    /// grasps_3d.png.
     Plan(plan::PlanArgs),
     /// Reproduce the paper's figures and tables: writes OUT/NAME/ (config, CSV, PNG, summary.md) per experiment.
     Reproduce(reproduce::ReproduceArgs),

@@ -1,8 +1,9 @@
 //! `pi2grasp plan`: plan grasps for an object with grasp-wrench-space quality (the paper's use of GraspIt!,
 //! Sec. IV and V-E): writes DIR/grasps.csv, DIR/grasps.json (ranked grasp definitions), DIR/grasp_<rank>.json
-//! (one definition each, for `learn --grasp`) and DIR/grasps.png. Each grasp's `robustness` (the fraction of
-//! small object offsets its initial policy survives, see `pi2grasp::planner::search`) is written beside ε
-//! and volume.
+//! (one definition each, for `learn --grasp`), DIR/grasps.png (side and top views) and DIR/grasps_3d.png
+//! (each grasp closed on the object, rendered, as the paper's Fig. 7 top row). Each grasp's `robustness`
+//! (the fraction of small object offsets its initial policy survives, see `pi2grasp::planner::search`) is
+//! written beside ε and volume.
 
 use std::path::PathBuf;
 use std::time::Instant;
@@ -13,6 +14,7 @@ use clap::{Args, ValueEnum};
 use pi2grasp::planner::figure::draw_grasps;
 use pi2grasp::planner::search::DEFAULT_MIN_ROBUSTNESS;
 use pi2grasp::planner::{load_object_scene, plan_grasps, save_grasps, PlannerConfig, RankBy};
+use pi2grasp::render::draw_grasps_3d;
 use pi2grasp::report::lock::OutputLock;
 use pi2grasp::report::write_atomic;
 
@@ -64,7 +66,8 @@ fn remove_plan_files(out: &std::path::Path) -> Result<()> {
     let entries = std::fs::read_dir(out).with_context(|| format!("reading {}", out.display()))?;
     for e in entries.filter_map(|e| e.ok()) {
         let name = e.file_name().to_string_lossy().into_owned();
-        let ours = ["grasps.csv", "grasps.json", "grasps.png"].contains(&name.as_str())
+        let ours = ["grasps.csv", "grasps.json", "grasps.png", "grasps_3d.png"]
+            .contains(&name.as_str())
             || name
                 .strip_prefix("grasp_")
                 .and_then(|r| r.strip_suffix(".json"))
@@ -216,6 +219,15 @@ pub fn run(a: PlanArgs) -> Result<()> {
     draw_grasps(&png, &title, &object.shape, &planned)
         .map_err(anyhow::Error::msg)
         .with_context(|| format!("drawing {}", png.display()))?;
+    let png_3d = out.join("grasps_3d.png");
+    draw_grasps_3d(
+        &png_3d,
+        &title,
+        &object.scene,
+        &defs,
+        config.timing.duration / 2.0,
+    )
+    .with_context(|| format!("drawing {}", png_3d.display()))?;
 
     println!(
         "{}: {} grasps planned in {seconds:.1} s -> {}",

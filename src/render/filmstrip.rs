@@ -235,13 +235,13 @@ pub fn compose(path: &Path, title: &str, rows: &[(String, Vec<Tile>)]) -> Result
                 root.draw(&image).map_err(e)?;
                 let line_h = font as usize + 6;
                 if !tile.lines.is_empty() {
-                    let longest = tile
-                        .lines
-                        .iter()
-                        .map(|l| l.0.chars().count())
-                        .max()
-                        .unwrap_or(0);
-                    let band_w = (longest as f64 * font as f64 * 0.56) as usize + 12;
+                    let mut longest = 0;
+                    for (text, _) in &tile.lines {
+                        let style = caption.clone().color(&WHITE);
+                        let (w, _) = root.estimate_text_size(text, &style).map_err(e)?;
+                        longest = longest.max(w as usize);
+                    }
+                    let band_w = longest + 12;
                     let band = [
                         (x as i32, y as i32),
                         (
