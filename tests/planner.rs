@@ -392,6 +392,11 @@ fn planner_cli_writes_files_and_names_errors() {
     );
     let png = std::fs::read(out.join("grasps.png")).unwrap();
     assert_eq!(&png[1..4], b"PNG");
+    // Each grasp rendered from two sides (400 px wide each, 6 px apart, 10 px margins), one row a grasp.
+    let decoder = png::Decoder::new(std::fs::File::open(out.join("grasps_3d.png")).unwrap());
+    let info = decoder.read_info().unwrap().info().clone();
+    assert_eq!(info.width, 2 * 10 + 2 * 400 + 6);
+    assert!(info.height > 2 * 300, "{}", info.height);
 
     let (code, text) = pi2grasp(&["plan", "--object", "no-such-object", "--out", out_s]);
     assert_eq!(code, 1, "{text}");

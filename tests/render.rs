@@ -278,3 +278,27 @@ fn render_refuses_bad_input_naming_it() {
     let (code, text) = pi2grasp(&["render", "--policy", p, "--dx-cm", "1", "--trials", "2"]);
     assert_eq!(code, 2, "usage error: {text}");
 }
+
+#[test]
+fn a_grasp_is_drawn_closed_on_its_object() {
+    let scene = Scene::load(pi2grasp::scene::models_dir().join("scene_cylinder.xml")).unwrap();
+    let config = LearnConfig::default();
+    let grasp = initial_policy(&config, &scene).unwrap().grasp;
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("grasps_3d.png");
+    pi2grasp::render::draw_grasps_3d(&path, "cylinder", &scene, &[grasp], 1.5).unwrap();
+    let (w, h, rgb) = decode(&path);
+    assert_eq!(w, 2 * 10 + 2 * 400 + 6);
+    assert!(h > 300, "{h}");
+    assert!(variance(&rgb) > 100.0, "a blank picture");
+    let img = Image {
+        width: w as usize,
+        height: h as usize,
+        rgb,
+    };
+    // The cylinder is seen in both views, though the fingers wrap it.
+    let mask = object_mask(&img);
+    let left = mask.iter().filter(|p| p.0 < 10 + 400).count();
+    let right = mask.len() - left;
+    assert!(left > 500 && right > 500, "object pixels {left} / {right}");
+}
