@@ -162,19 +162,11 @@ pub fn draw_filmstrip(
     compose(path, title, &grid)
 }
 
-/// Draws a grid of captioned panels at `path` (e.g. each grasp of a plan): rows of (header, tiles).
-pub fn draw_grasp_panels(
-    path: &Path,
-    title: &str,
-    rows: &[(String, Vec<Tile>)],
-) -> Result<(), RenderError> {
-    compose(path, title, rows)
-}
-
 const GAP: usize = 6;
 const MARGIN: usize = 10;
 
-/// Lays out rows of tiles under a title and writes the PNG. Every tile of a picture must have one size.
+/// Lays out rows of captioned tiles (header, tiles) under a title and writes the PNG at `path` (e.g. each
+/// grasp of a plan, or filmstrip rows). Every tile of a picture must have one size.
 pub fn compose(path: &Path, title: &str, rows: &[(String, Vec<Tile>)]) -> Result<(), RenderError> {
     let first = rows
         .iter()

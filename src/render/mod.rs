@@ -17,8 +17,8 @@ pub mod grasps;
 pub mod keyframes;
 
 pub use filmstrip::{
-    compose, draw_filmstrip, draw_grasp_panels, render_qpos, take_tiles, verdict_lines, FilmRow,
-    FilmStyle, RenderError, Tile, Tone,
+    compose, draw_filmstrip, render_qpos, take_tiles, verdict_lines, FilmRow, FilmStyle,
+    RenderError, Tile, Tone,
 };
 pub use grasps::draw_grasps_3d;
 pub use keyframes::{keyframe_times, record, KeyTime, Snapshot, Take, MAX_FRAMES};
