@@ -110,6 +110,8 @@ pub struct Renderer {
     scn: Box<sys::mjvScene>,
     opt: sys::mjvOption,
     last_camera: Option<sys::mjvGLCamera>,
+    // Whether mjv_makeScene / mjr_makeContext ran (Drop frees only what was made).
+    made: bool,
     _thread_bound: PhantomData<*const ()>,
 }
 
@@ -142,6 +144,7 @@ impl Renderer {
             scn: Box::new(unsafe { std::mem::zeroed() }),
             opt: unsafe { std::mem::zeroed() },
             last_camera: None,
+            made: false,
             _thread_bound: PhantomData,
         };
         // SAFETY: the buffer holds width·height RGBA bytes and is kept alive in `r` (moved, its heap
@@ -172,6 +175,7 @@ impl Renderer {
             &mut r.opt as *mut _,
         );
         // SAFETY: valid model; con, scn, opt point into `r`; the GL context is current on this thread.
+        r.made = true;
         guard(|| unsafe {
             sys::mjv_defaultOption(opt);
             sys::mjv_defaultScene(scn);
@@ -348,12 +352,19 @@ impl Drop for Renderer {
         );
         let (w, h) = (self.width as c_int, self.height as c_int);
         let (con, scn) = (&mut *self.con as *mut _, &mut *self.scn as *mut _);
-        // SAFETY: our context is made current so that MuJoCo frees its GL objects in it; then the scene's
-        // arrays and the context itself are freed, each once.
+        let made = self.made;
+        // SAFETY: our context is made current so that MuJoCo frees its GL objects in it (only when it
+        // made them, and only in a current context); then the scene's arrays and the context itself are
+        // freed, each once. mjv_freeScene and mjr_freeContext accept what mjv_defaultScene /
+        // mjr_defaultContext left when making failed half-way.
         let _ = guard(|| unsafe {
-            OSMesaMakeCurrent(ctx, buf, GL_UNSIGNED_BYTE, w, h);
-            sys::mjr_freeContext(con);
-            sys::mjv_freeScene(scn);
+            let current = OSMesaMakeCurrent(ctx, buf, GL_UNSIGNED_BYTE, w, h) != 0;
+            if made && current {
+                sys::mjr_freeContext(con);
+            }
+            if made {
+                sys::mjv_freeScene(scn);
+            }
             OSMesaDestroyContext(ctx);
         });
     }
