@@ -1,4 +1,5 @@
 //! The integration-test suite: one crate, one module per area.
+mod cmaes;
 mod common;
 mod dmp;
 mod export;
@@ -14,3 +15,4 @@ mod reliability_io;
 mod render;
 mod reproduce;
 mod robot;
+mod uncertainty;

@@ -5,11 +5,11 @@
 
 use std::path::Path;
 
-use pi2grasp::grasp::session::{initial_policy, LearnConfig};
 use pi2grasp::mujoco::render::{Camera, Image, Renderer};
 use pi2grasp::mujoco::ObjType;
 use pi2grasp::render::keyframe_times;
 use pi2grasp::scene::Scene;
+use pi2grasp::session::{initial_policy, LearnConfig};
 
 use crate::common::pi2grasp;
 

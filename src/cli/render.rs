@@ -172,7 +172,9 @@ pub fn run(a: RenderArgs) -> Result<()> {
     let policy = GraspPolicy::from_json(&text)
         .map_err(|e| anyhow::anyhow!("policy {}: {e}", a.policy.display()))?;
     let times = keyframe_times(&policy.timing, a.frames).map_err(|e| anyhow::anyhow!("--{e}"))?;
-    let scene = pi2grasp::planner::policy_scene(&policy.grasp, a.model.as_deref())
+    let scene = policy
+        .grasp
+        .scene(a.model.as_deref())
         .with_context(|| format!("the scene of policy {}", a.policy.display()))?;
     let camera = match scene.model.id(ObjType::Camera, &a.camera) {
         Ok(id) => Camera::Model(id),

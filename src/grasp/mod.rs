@@ -15,7 +15,6 @@ pub mod definition;
 pub mod exploration;
 pub mod policy;
 pub mod scripted;
-pub mod session;
 pub mod task;
 pub mod uncertainty;
 
@@ -24,4 +23,7 @@ pub use policy::GraspPolicy;
 pub use task::{
     closed_grasp_reference, with_measured_reference, GraspOutcome, GraspTask, SUCCESS_TOLERANCE,
 };
-pub use uncertainty::{ObjectOffset, PositionDistribution, RotatedGaussian};
+pub use uncertainty::{
+    GaussianMixture, ObjectOffset, PoseGaussian, PositionDistribution, RotatedGaussian,
+    UncertaintySpec, UniformRectangle,
+};
