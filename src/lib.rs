@@ -22,6 +22,7 @@
 //! | the grasp-under-uncertainty task: roll-out, success criteria, uncertainty | [`grasp`] |
 //! | the grasp planner with grasp-wrench-space quality (validates grasps with the task's initial policy) | [`planner`] |
 //! | a learning session on disk: configuration, the grasp (planned if needed), checkpoints, curve | [`session`] |
+//! | pictures: keyframes of a roll-out rendered headless (OSMesa) into labelled filmstrips | [`render`] |
 //! | CSV, plots and statistics; atomic writes, NaN-safe JSON, the output-folder lock, input checks | [`report`] |
 //! | the paper's figures and tables, one module each (composes the rest) | [`experiments`] |
 //!
@@ -44,6 +45,7 @@ pub mod grasp;
 pub mod mujoco;
 pub mod optim;
 pub mod planner;
+pub mod render;
 pub mod report;
 pub mod robot;
 pub mod scene;

@@ -13,6 +13,7 @@ mod planner;
 mod planner_gws;
 mod reliability;
 mod reliability_io;
+mod render;
 mod reproduce;
 mod robot;
 mod uncertainty;

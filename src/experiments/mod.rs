@@ -38,6 +38,7 @@ pub mod finger_swap;
 pub mod inputs;
 pub mod jobs;
 pub mod optimizers;
+pub mod panels;
 mod sessions;
 pub mod table1;
 pub mod uncertainty;
