@@ -122,23 +122,19 @@ impl CmaEsState {
         theta
     }
 
-    /// The current mean, in θ.
-    pub fn mean(&self) -> Result<Vec<f64>, OptimError> {
+    /// The current mean and the exploration variances `σ² D² diag(C)` of the next generation, in θ (one
+    /// replay for both).
+    pub fn mean_and_variances(&self) -> Result<(Vec<f64>, Vec<f64>), OptimError> {
         let c = self.replayed()?;
+        let active = self.active();
         let m: Vec<f64> = c.mean().iter().copied().collect();
-        Ok(self.to_theta(&self.active(), &m))
-    }
-
-    /// The exploration variances `σ² D² diag(C)` of the next generation, in θ.
-    pub fn variances(&self) -> Result<Vec<f64>, OptimError> {
-        let c = self.replayed()?;
         let s2 = c.sigma() * c.sigma();
         let diag: Vec<f64> = c.covariance_matrix().diagonal().iter().copied().collect();
         let mut v = vec![0.0; self.scales.len()];
-        for (&i, d) in self.active().iter().zip(diag) {
+        for (&i, d) in active.iter().zip(diag) {
             v[i] = s2 * d * self.scales[i] * self.scales[i];
         }
-        Ok(v)
+        Ok((self.to_theta(&active, &m), v))
     }
 
     /// The next generation's λ parameter vectors (the same on every call until [`CmaEsState::tell`]).

@@ -309,7 +309,7 @@ impl Optimizer {
                 .into());
             }
             c.tell(totals)?;
-            let mean = c.mean()?;
+            let (mean, variances) = c.mean_and_variances()?;
             let step_norm = mean
                 .iter()
                 .zip(&self.mean)
@@ -317,7 +317,7 @@ impl Optimizer {
                 .sum::<f64>()
                 .sqrt();
             self.mean = mean;
-            self.covariance = Covariance::diagonal(c.variances()?)?;
+            self.covariance = Covariance::diagonal(variances)?;
             self.update += 1;
             self.n_rollouts += thetas.len();
             self.evaluated = false;
