@@ -25,7 +25,19 @@ fn clipped(text: &str) -> String {
         .join("\n")
 }
 
+/// Gives SIGPIPE back its default action. Rust ignores it, so a write to a pipe whose reader has gone
+/// (`pi2grasp grasp … | head`) fails with EPIPE and `println!` panics; with the default action the process
+/// ends quietly, as any Unix filter does.
+fn restore_sigpipe() {
+    // SAFETY: `signal` with a valid signal number and SIG_DFL has no memory-safety preconditions; it runs
+    // first thing in `main`, before any other thread exists.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+    }
+}
+
 fn main() -> ExitCode {
+    restore_sigpipe();
     let args = match cli::Cli::try_parse() {
         Ok(a) => a,
         Err(e) => {

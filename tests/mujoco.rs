@@ -53,6 +53,9 @@ fn malformed_and_missing_models_are_errors() {
     let err = Model::from_xml_file("/definitely/not/here.xml").unwrap_err();
     assert!(matches!(err, Error::Io { .. }), "{err}");
     assert!(err.to_string().contains("/definitely/not/here.xml"));
+    // The OS's reason is in the message, once, also in an error chain printed with `{:#}`.
+    let chain = format!("{:#}", anyhow::Error::new(err));
+    assert_eq!(chain.matches("No such file").count(), 1, "{chain}");
     // The process goes on: a good model still loads afterwards.
     assert!(Model::from_xml_str(PENDULUM, &[]).is_ok());
 }

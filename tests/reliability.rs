@@ -12,6 +12,32 @@ const BIN: &str = env!("CARGO_BIN_EXE_pi2grasp");
 
 use crate::common::pi2grasp as run;
 
+/// A reader that goes away (`pi2grasp … | head`) ends the run quietly (SIGPIPE's default action, as any
+/// Unix filter), never with a panic on the failed write.
+#[test]
+fn a_closed_stdout_pipe_ends_the_run_without_a_panic() {
+    use std::os::unix::process::ExitStatusExt;
+    for args in [&["--help"][..], &["learn", "--help"][..], &["grasp"][..]] {
+        let mut child = Command::new(BIN)
+            .args(args)
+            .stdin(Stdio::null())
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap();
+        // Close the read end before the child writes (it is still starting up).
+        drop(child.stdout.take());
+        let out = child.wait_with_output().unwrap();
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert!(!stderr.contains("panicked"), "{args:?}: {stderr}");
+        assert!(
+            out.status.success() || out.status.signal() == Some(13),
+            "{args:?}: {:?} {stderr}",
+            out.status
+        );
+    }
+}
+
 #[test]
 fn hostile_values_give_named_errors_never_panics() {
     let tmp = tempfile::tempdir().unwrap();

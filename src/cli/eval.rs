@@ -9,7 +9,7 @@ use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
 use serde::Serialize;
 
-use pi2grasp::grasp::{GraspPolicy, GraspTask, PositionDistribution, RotatedGaussian};
+use pi2grasp::grasp::{GraspPolicy, GraspTask, PositionDistribution};
 use pi2grasp::report::lock::OutputLock;
 use pi2grasp::report::{read_text_limited, write_atomic, TEXT_LIMIT};
 
@@ -46,40 +46,6 @@ pub struct EvalArgs {
     pub force: bool,
 }
 
-/// The folder rule of `learn`, for eval.csv: an existing eval.csv or other files are refused without
-/// `--force`; with it, the old eval.csv is removed before anything runs.
-fn check_out(out: &std::path::Path, force: bool) -> Result<()> {
-    let entries = std::fs::read_dir(out).with_context(|| format!("reading {}", out.display()))?;
-    let foreign: Vec<String> = entries
-        .filter_map(|e| e.ok())
-        .map(|e| e.file_name().to_string_lossy().into_owned())
-        .filter(|n| n != "eval.csv" && !n.starts_with('.'))
-        .collect();
-    if !foreign.is_empty() && !force {
-        let mut shown: Vec<String> = foreign.iter().take(5).cloned().collect();
-        if foreign.len() > 5 {
-            shown.push(format!("and {} more", foreign.len() - 5));
-        }
-        bail!(
-            "output folder {} holds files that are not eval's ({}); choose another --out or pass --force",
-            out.display(),
-            shown.join(", ")
-        );
-    }
-    let old = out.join("eval.csv");
-    if old.exists() {
-        if !force {
-            bail!(
-                "{} exists; choose another --out or pass --force to replace it",
-                old.display()
-            );
-        }
-        std::fs::remove_file(&old)
-            .with_context(|| format!("removing the old {} (--force)", old.display()))?;
-    }
-    Ok(())
-}
-
 #[derive(Serialize)]
 struct Row {
     trial: usize,
@@ -99,20 +65,7 @@ pub fn run(a: EvalArgs) -> Result<()> {
             a.trials
         );
     }
-    for (name, v) in [
-        ("--sigma-major-cm", a.sigma_major_cm),
-        ("--sigma-minor-cm", a.sigma_minor_cm),
-    ] {
-        if !(v.is_finite() && (0.0..=50.0).contains(&v)) {
-            bail!("{name} = {v}: expected a finite standard deviation in [0, 50] cm");
-        }
-    }
-    if !(a.alpha_deg.is_finite() && a.alpha_deg.abs() <= 360.0) {
-        bail!(
-            "--alpha-deg = {}: expected a finite angle in [-360, 360]",
-            a.alpha_deg
-        );
-    }
+    let dist = super::gaussian_from_args(a.alpha_deg, a.sigma_major_cm, a.sigma_minor_cm)?;
     if a.out.exists() && !a.out.is_dir() {
         bail!("--out {}: exists and is not a folder", a.out.display());
     }
@@ -126,12 +79,7 @@ pub fn run(a: EvalArgs) -> Result<()> {
     // Locked for the whole run, checked before any trial runs.
     let lock = OutputLock::acquire(&a.out, 0)?;
     super::note_swept(&lock);
-    check_out(&a.out, a.force)?;
-    let dist = RotatedGaussian::new(
-        a.sigma_major_cm / 100.0,
-        a.sigma_minor_cm / 100.0,
-        a.alpha_deg.to_radians(),
-    )?;
+    super::check_out_folder(&a.out, "eval", &["eval.csv"], a.force)?;
     let mut rng = ChaCha8Rng::seed_from_u64(a.seed);
     let offsets: Vec<_> = (0..a.trials).map(|_| dist.sample(&mut rng)).collect();
     let nominal = scene.object_nominal.translation.vector;

@@ -35,6 +35,76 @@ fn note_swept(lock: &pi2grasp::report::lock::OutputLock) {
     }
 }
 
+/// The folder rule of `learn`, for a command that writes the files `ours` into `out` (`eval`, `render`):
+/// other files there (hidden ones aside) are refused without `--force`, and so is an existing one of
+/// `ours`; with `--force` the old ones of `ours` are removed before anything runs, so that a failed run
+/// cannot leave an old result beside a new one.
+fn check_out_folder(
+    out: &std::path::Path,
+    command: &str,
+    ours: &[&str],
+    force: bool,
+) -> Result<()> {
+    use anyhow::Context;
+    let entries = std::fs::read_dir(out).with_context(|| format!("reading {}", out.display()))?;
+    let mut foreign: Vec<String> = entries
+        .filter_map(|e| e.ok())
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .filter(|n| !ours.contains(&n.as_str()) && !n.starts_with('.'))
+        .collect();
+    foreign.sort();
+    if !foreign.is_empty() && !force {
+        let mut shown: Vec<String> = foreign.iter().take(5).cloned().collect();
+        if foreign.len() > 5 {
+            shown.push(format!("and {} more", foreign.len() - 5));
+        }
+        bail!(
+            "output folder {} holds files that are not {command}'s ({}); choose another --out or pass --force",
+            out.display(),
+            shown.join(", ")
+        );
+    }
+    for name in ours {
+        let old = out.join(name);
+        if old.exists() {
+            if !force {
+                bail!(
+                    "{} exists; choose another --out or pass --force to replace it",
+                    old.display()
+                );
+            }
+            std::fs::remove_file(&old)
+                .with_context(|| format!("removing the old {} (--force)", old.display()))?;
+        }
+    }
+    Ok(())
+}
+
+/// The paper's rotated Gaussian (Sec. V) from the `--alpha-deg`, `--sigma-major-cm` and `--sigma-minor-cm`
+/// options of `eval` and `render`, each checked by name.
+fn gaussian_from_args(
+    alpha_deg: f64,
+    sigma_major_cm: f64,
+    sigma_minor_cm: f64,
+) -> Result<pi2grasp::grasp::RotatedGaussian> {
+    for (name, v) in [
+        ("--sigma-major-cm", sigma_major_cm),
+        ("--sigma-minor-cm", sigma_minor_cm),
+    ] {
+        if !(v.is_finite() && (0.0..=50.0).contains(&v)) {
+            bail!("{name} = {v}: expected a finite standard deviation in [0, 50] cm");
+        }
+    }
+    if !(alpha_deg.is_finite() && alpha_deg.abs() <= 360.0) {
+        bail!("--alpha-deg = {alpha_deg}: expected a finite angle in [-360, 360]");
+    }
+    Ok(pi2grasp::grasp::RotatedGaussian::new(
+        sigma_major_cm / 100.0,
+        sigma_minor_cm / 100.0,
+        alpha_deg.to_radians(),
+    )?)
+}
+
 /// Learning to grasp under uncertainty: a simulated Barrett WAM + BarrettHand learns, with PI², reach-and-grasp
 /// motions that succeed although the object's position is uncertain (Stulp et al., ICRA 2011).
 #[derive(Debug, Parser)]

@@ -87,38 +87,6 @@ struct Row {
     frame_times: String,
 }
 
-/// `eval`'s folder rule for render's two files.
-fn check_out(out: &std::path::Path, force: bool) -> Result<()> {
-    let entries = std::fs::read_dir(out).with_context(|| format!("reading {}", out.display()))?;
-    let mut foreign: Vec<String> = entries
-        .filter_map(|e| e.ok())
-        .map(|e| e.file_name().to_string_lossy().into_owned())
-        .filter(|n| !OURS.contains(&n.as_str()) && !n.starts_with('.'))
-        .collect();
-    foreign.sort();
-    if !foreign.is_empty() && !force {
-        bail!(
-            "output folder {} holds files that are not render's ({}); choose another --out or pass --force",
-            out.display(),
-            foreign.into_iter().take(5).collect::<Vec<_>>().join(", ")
-        );
-    }
-    for name in OURS {
-        let old = out.join(name);
-        if old.exists() {
-            if !force {
-                bail!(
-                    "{} exists; choose another --out or pass --force to replace it",
-                    old.display()
-                );
-            }
-            std::fs::remove_file(&old)
-                .with_context(|| format!("removing the old {} (--force)", old.display()))?;
-        }
-    }
-    Ok(())
-}
-
 fn offsets(a: &RenderArgs) -> Result<Vec<ObjectOffset>> {
     for (name, v) in [("--dx-cm", a.dx_cm), ("--dy-cm", a.dy_cm)] {
         if let Some(v) = v {
@@ -138,25 +106,7 @@ fn offsets(a: &RenderArgs) -> Result<Vec<ObjectOffset>> {
     if !(1..=MAX_TRIALS).contains(&n) {
         bail!("--trials = {n}: expected 1..={MAX_TRIALS} rows");
     }
-    for (name, v) in [
-        ("--sigma-major-cm", a.sigma_major_cm),
-        ("--sigma-minor-cm", a.sigma_minor_cm),
-    ] {
-        if !(v.is_finite() && (0.0..=50.0).contains(&v)) {
-            bail!("{name} = {v}: expected a finite standard deviation in [0, 50] cm");
-        }
-    }
-    if !(a.alpha_deg.is_finite() && a.alpha_deg.abs() <= 360.0) {
-        bail!(
-            "--alpha-deg = {}: expected a finite angle in [-360, 360]",
-            a.alpha_deg
-        );
-    }
-    let dist = RotatedGaussian::new(
-        a.sigma_major_cm / 100.0,
-        a.sigma_minor_cm / 100.0,
-        a.alpha_deg.to_radians(),
-    )?;
+    let dist = super::gaussian_from_args(a.alpha_deg, a.sigma_major_cm, a.sigma_minor_cm)?;
     // As eval draws its trials.
     let mut rng = ChaCha8Rng::seed_from_u64(a.seed.unwrap_or(1));
     Ok((0..n).map(|_| dist.sample(&mut rng)).collect())
@@ -195,7 +145,7 @@ pub fn run(a: RenderArgs) -> Result<()> {
         .map_err(|e| anyhow::anyhow!("--width {} --height {}: {e}", a.width, a.height))?;
     let lock = OutputLock::acquire(&a.out, 0)?;
     super::note_swept(&lock);
-    check_out(&a.out, a.force)?;
+    super::check_out_folder(&a.out, "render", &OURS, a.force)?;
 
     let nominal = scene.object_nominal.translation.vector;
     let dist = RotatedGaussian::new(0.0, 0.0, 0.0)?;

@@ -14,7 +14,8 @@ use pi2grasp::report::lock::OutputLock;
 /// Options of `pi2grasp reproduce`.
 #[derive(Debug, Args)]
 pub struct ReproduceArgs {
-    /// Experiments to run (fig3, fig4, fig5, finger_swap, fig6, table1), or `all`.
+    /// Experiments to run (fig3, fig4, fig5, finger_swap, fig6, table1, fig3_literal, fig7, optimizers,
+    /// uncertainty), or `all`.
     #[arg(value_name = "NAME", required = true)]
     pub names: Vec<String>,
     /// Smoke-test scale (each experiment file's [quick] values): minutes for `all`, not the paper's numbers.
@@ -126,6 +127,7 @@ pub fn run(a: ReproduceArgs) -> Result<()> {
         "{prefix:>12} {bar:30} {pos}/{len} roll-outs {msg} [{elapsed} < {eta}]",
     )
     .unwrap_or_else(|_| ProgressStyle::default_bar());
+    let total = std::time::Instant::now();
     for p in &plan {
         let bar = ProgressBar::new(0).with_style(style.clone());
         bar.set_prefix(p.name);
@@ -138,6 +140,14 @@ pub fn run(a: ReproduceArgs) -> Result<()> {
             p.name,
             start.elapsed().as_secs_f64(),
             p.dir.display()
+        );
+    }
+    if plan.len() > 1 {
+        println!(
+            "{:>12}: {} experiments in {:.1} s",
+            "total",
+            plan.len(),
+            total.elapsed().as_secs_f64()
         );
     }
     drop(locks);

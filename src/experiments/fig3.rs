@@ -63,28 +63,18 @@ pub struct Config {
 
 impl ExperimentConfig for Config {
     fn check(&self) -> std::result::Result<(), String> {
-        if self.alphas_deg.is_empty() || self.alphas_deg.len() > 64 {
-            return Err("alphas_deg: expected 1 to 64 angles".into());
-        }
-        if let Some(a) = self
-            .alphas_deg
-            .iter()
-            .find(|a| !(a.is_finite() && a.abs() <= 360.0))
-        {
-            return Err(format!("alphas_deg: {a} is not an angle in [-360, 360]"));
-        }
+        super::check_alphas_deg(&self.alphas_deg, 64)?;
         super::check_sigmas_cm(&[
             ("sigma_major_cm", self.sigma_major_cm),
             ("sigma_minor_cm", self.sigma_minor_cm),
         ])?;
-        for (name, n) in [
-            ("fresh_positions", self.fresh_positions),
-            ("quick_fresh_positions", self.quick_fresh_positions),
-        ] {
-            if !(1..=100_000).contains(&n) {
-                return Err(format!("{name} = {n}: expected an integer in 1..=100000"));
-            }
-        }
+        super::check_counts(
+            &[
+                ("fresh_positions", self.fresh_positions),
+                ("quick_fresh_positions", self.quick_fresh_positions),
+            ],
+            1..=100_000,
+        )?;
         if let Some(learn) = &self.learn {
             learn.check().map_err(|e| format!("[learn]: {e}"))?;
         }

@@ -427,6 +427,49 @@ pub(crate) fn check_sigmas_cm(keys: &[(&str, f64)]) -> std::result::Result<(), S
     }
 }
 
+/// Checks a list of angles `alphas_deg` (1 to `max` finite angles in [-360, 360] degrees).
+pub(crate) fn check_alphas_deg(alphas: &[f64], max: usize) -> std::result::Result<(), String> {
+    if alphas.is_empty() || alphas.len() > max {
+        return Err(format!("alphas_deg: expected 1 to {max} angles"));
+    }
+    match alphas.iter().find(|a| !(a.is_finite() && a.abs() <= 360.0)) {
+        Some(a) => Err(format!("alphas_deg: {a} is not an angle in [-360, 360]")),
+        None => Ok(()),
+    }
+}
+
+/// Checks counts (`fresh_positions`, `min_seeds`, …) against `range`, naming the key of the first bad one.
+pub(crate) fn check_counts(
+    keys: &[(&str, usize)],
+    range: std::ops::RangeInclusive<usize>,
+) -> std::result::Result<(), String> {
+    match keys.iter().find(|(_, n)| !range.contains(n)) {
+        Some((k, n)) => Err(format!(
+            "{k} = {n}: expected an integer in {}..={}",
+            range.start(),
+            range.end()
+        )),
+        None => Ok(()),
+    }
+}
+
+/// Checks a label that names folders and CSV rows (`optimizers.name`, `cases.name`): 1 to 32 ASCII
+/// letters, digits, '-' or '_'.
+pub(crate) fn check_label(key: &str, label: &str) -> std::result::Result<(), String> {
+    let ok = !label.is_empty()
+        && label.len() <= 32
+        && label
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_');
+    if ok {
+        Ok(())
+    } else {
+        Err(format!(
+            "{key} = {label:?}: expected 1 to 32 letters, digits, '-' or '_'"
+        ))
+    }
+}
+
 /// Checks an experiment's `scale` and `[quick]` tables.
 pub(crate) fn check_scales(scale: &Scale, quick: &Scale) -> std::result::Result<(), String> {
     scale.check().map_err(|e| format!("scale.{e}"))?;

@@ -94,50 +94,34 @@ pub struct Config {
 
 impl ExperimentConfig for Config {
     fn check(&self) -> std::result::Result<(), String> {
-        if self.alphas_deg.is_empty() || self.alphas_deg.len() > 16 {
-            return Err("alphas_deg: expected 1 to 16 angles".into());
-        }
-        if let Some(a) = self
-            .alphas_deg
-            .iter()
-            .find(|a| !(a.is_finite() && a.abs() <= 360.0))
-        {
-            return Err(format!("alphas_deg: {a} is not an angle in [-360, 360]"));
-        }
+        super::check_alphas_deg(&self.alphas_deg, 16)?;
         super::check_sigmas_cm(&[
             ("sigma_major_cm", self.sigma_major_cm),
             ("sigma_minor_cm", self.sigma_minor_cm),
         ])?;
-        for (name, n) in [
-            ("min_seeds", self.min_seeds),
-            ("quick_min_seeds", self.quick_min_seeds),
-        ] {
-            if !(1..=100).contains(&n) {
-                return Err(format!("{name} = {n}: expected an integer in 1..=100"));
-            }
-        }
-        for (name, n) in [
-            ("fresh_positions", self.fresh_positions),
-            ("quick_fresh_positions", self.quick_fresh_positions),
-        ] {
-            if !(1..=100_000).contains(&n) {
-                return Err(format!("{name} = {n}: expected an integer in 1..=100000"));
-            }
-        }
+        super::check_counts(
+            &[
+                ("min_seeds", self.min_seeds),
+                ("quick_min_seeds", self.quick_min_seeds),
+            ],
+            1..=100,
+        )?;
+        super::check_counts(
+            &[
+                ("fresh_positions", self.fresh_positions),
+                ("quick_fresh_positions", self.quick_fresh_positions),
+            ],
+            1..=100_000,
+        )?;
         if self.optimizers.is_empty() || self.optimizers.len() > 16 {
             return Err("optimizers: expected 1 to 16 optimisers".into());
         }
         for e in &self.optimizers {
-            let ok = !e.name.is_empty()
-                && e.name.len() <= 32
-                && e.name
-                    .chars()
-                    .all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_');
-            if !ok || e.name == "initial" {
-                return Err(format!(
-                    "optimizers.name = {:?}: expected 1 to 32 letters, digits, '-' or '_' (and not `initial`)",
-                    e.name
-                ));
+            super::check_label("optimizers.name", &e.name)?;
+            if e.name == "initial" {
+                return Err(
+                    "optimizers.name = \"initial\": the name of the initial policy's rows".into(),
+                );
             }
             for k in [self.scale.rollouts, self.quick.rollouts] {
                 let mut o = e.optimizer;

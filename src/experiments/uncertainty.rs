@@ -86,17 +86,7 @@ impl ExperimentConfig for Config {
             return Err("cases: expected 1 to 16 cases".into());
         }
         for c in &self.cases {
-            let ok = !c.name.is_empty()
-                && c.name.len() <= 32
-                && c.name
-                    .chars()
-                    .all(|ch| ch.is_ascii_alphanumeric() || ch == '-' || ch == '_');
-            if !ok {
-                return Err(format!(
-                    "cases.name = {:?}: expected 1 to 32 letters, digits, '-' or '_'",
-                    c.name
-                ));
-            }
+            super::check_label("cases.name", &c.name)?;
             c.uncertainty
                 .check()
                 .map_err(|e| format!("cases ({}).{e}", c.name))?;
@@ -106,14 +96,13 @@ impl ExperimentConfig for Config {
             crate::scene::objects::resolve_object(&c.object)
                 .map_err(|e| format!("cases ({}).object: {e}", c.name))?;
         }
-        for (name, n) in [
-            ("fresh_positions", self.fresh_positions),
-            ("quick_fresh_positions", self.quick_fresh_positions),
-        ] {
-            if !(1..=100_000).contains(&n) {
-                return Err(format!("{name} = {n}: expected an integer in 1..=100000"));
-            }
-        }
+        super::check_counts(
+            &[
+                ("fresh_positions", self.fresh_positions),
+                ("quick_fresh_positions", self.quick_fresh_positions),
+            ],
+            1..=100_000,
+        )?;
         super::check_scales(&self.scale, &self.quick)
     }
 

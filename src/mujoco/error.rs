@@ -23,12 +23,13 @@ pub const REQUIRED_VERSION: &str = "2.2.2";
 #[derive(Debug, thiserror::Error)]
 pub enum Error {
     /// The model file does not exist or cannot be read.
-    #[error("cannot read model file {path}: {source}")]
+    #[error("cannot read model file {path}: {reason}")]
     Io {
         /// The path as given.
         path: String,
-        /// The operating system's reason.
-        source: std::io::Error,
+        /// The operating system's reason (shown in the message, so deliberately not the error's `source()`:
+        /// a `{:#}` chain would print it twice).
+        reason: std::io::Error,
     },
     /// MuJoCo's compiler rejected the model; `message` is MuJoCo's own text.
     #[error("MuJoCo could not load model {path}: {message}")]

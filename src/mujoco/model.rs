@@ -145,14 +145,14 @@ impl Model {
         init()?;
         let path = path.as_ref();
         let shown = path.display().to_string();
-        std::fs::File::open(path).map_err(|source| Error::Io {
+        std::fs::File::open(path).map_err(|reason| Error::Io {
             path: shown.clone(),
-            source,
+            reason,
         })?;
         if path.is_dir() {
             return Err(Error::Io {
                 path: shown,
-                source: std::io::Error::other("is a directory, not an MJCF file"),
+                reason: std::io::Error::other("is a directory, not an MJCF file"),
             });
         }
         let cpath = CString::new(shown.as_bytes())

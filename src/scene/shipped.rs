@@ -167,7 +167,7 @@ pub fn compile_model(path: &Path) -> Result<Model> {
     let shown = path.display().to_string();
     let not_found = |what: &str, e: std::io::Error| Error::Io {
         path: what.to_owned(),
-        source: e,
+        reason: e,
     };
     let (folder, rel) = split(path).ok_or_else(|| {
         not_found(
