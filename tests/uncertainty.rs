@@ -252,3 +252,119 @@ fn a_learn_config_takes_an_uncertainty_table_and_checks_it() {
         .unwrap_err();
     assert!(e.contains("uncertainty.half_minor_cm"), "{e}");
 }
+
+/// `eval --uncertainty FILE` draws its trials from the file's `[uncertainty]` table: the Gaussian kind gives
+/// exactly the trials of the α/σ options, a uniform rectangle stays inside its bounds, position + yaw
+/// turns the object (`object_yaw_deg`), and a file without the table, a bad kind or α/σ options beside it
+/// are refused.
+#[test]
+fn eval_draws_from_an_uncertainty_table() {
+    use crate::common::pi2grasp;
+    use pi2grasp::grasp::policy::Timing;
+    use pi2grasp::grasp::{GraspDefinition, GraspPolicy};
+    use pi2grasp::scene::{models_dir, Scene};
+
+    let tmp = tempfile::tempdir().unwrap();
+    let scene = Scene::load(models_dir().join("scene_cylinder.xml")).unwrap();
+    let policy = GraspPolicy::initial(
+        &GraspDefinition::cylinder_power_grasp(),
+        &scene.object_nominal,
+        Timing::default(),
+    )
+    .unwrap();
+    let pfile = tmp.path().join("policy.json");
+    std::fs::write(&pfile, policy.to_json().unwrap()).unwrap();
+    let p = pfile.to_str().unwrap();
+    let nominal = scene.object_nominal.translation.vector;
+    let eval = |name: &str, extra: &[&str]| -> (i32, String, Vec<Vec<String>>) {
+        let out = tmp.path().join(name);
+        let o = out.to_str().unwrap();
+        let mut args = vec![
+            "eval", "--policy", p, "--trials", "3", "--seed", "4", "--out", o,
+        ];
+        args.extend_from_slice(extra);
+        let (code, text) = pi2grasp(&args);
+        let rows = std::fs::read_to_string(out.join("eval.csv"))
+            .map(|t| {
+                t.lines()
+                    .map(|l| l.split(',').map(str::to_string).collect())
+                    .collect()
+            })
+            .unwrap_or_default();
+        (code, text, rows)
+    };
+    let write = |name: &str, text: &str| {
+        let f = tmp.path().join(name);
+        std::fs::write(&f, text).unwrap();
+        f.to_str().unwrap().to_string()
+    };
+
+    let g = write(
+        "g.toml",
+        "[uncertainty]\nkind = \"gaussian\"\nalpha_deg = 30.0\nsigma_major_cm = 4.0\nsigma_minor_cm = 1.0\n",
+    );
+    let (code, text, from_file) = eval("g", &["--uncertainty", &g]);
+    assert_eq!(code, 0, "{text}");
+    let (code, text, from_args) = eval(
+        "a",
+        &[
+            "--alpha-deg",
+            "30",
+            "--sigma-major-cm",
+            "4",
+            "--sigma-minor-cm",
+            "1",
+        ],
+    );
+    assert_eq!(code, 0, "{text}");
+    assert_eq!(
+        from_file, from_args,
+        "the Gaussian kind draws as the options do"
+    );
+    assert_eq!(
+        from_file[0].last().map(String::as_str),
+        Some("object_yaw_deg")
+    );
+    assert_eq!(from_file.len(), 4);
+
+    let u = write(
+        "u.toml",
+        "[uncertainty]\nkind = \"uniform\"\nalpha_deg = 0.0\nhalf_major_cm = 2.0\nhalf_minor_cm = 1.0\n",
+    );
+    let (code, text, rows) = eval("u", &["--uncertainty", &u]);
+    assert_eq!(code, 0, "{text}");
+    for r in &rows[1..] {
+        let x: f64 = r[1].parse().unwrap();
+        let y: f64 = r[2].parse().unwrap();
+        assert!((x - nominal.x).abs() <= 0.02 + 1e-12, "{r:?}");
+        assert!((y - nominal.y).abs() <= 0.01 + 1e-12, "{r:?}");
+        assert_eq!(r[7].parse::<f64>().unwrap(), 0.0, "{r:?}");
+    }
+
+    let pose = write(
+        "pose.toml",
+        "[uncertainty]\nkind = \"pose\"\nalpha_deg = 0.0\nsigma_major_cm = 0.0\nsigma_minor_cm = 0.0\n\
+         yaw_sigma_deg = 10.0\n",
+    );
+    let (code, text, rows) = eval("pose", &["--uncertainty", &pose]);
+    assert_eq!(code, 0, "{text}");
+    let yaws: Vec<f64> = rows[1..].iter().map(|r| r[7].parse().unwrap()).collect();
+    assert!(
+        yaws.iter().all(|y| y.abs() < 60.0) && yaws.iter().any(|y| y.abs() > 0.1),
+        "{yaws:?}"
+    );
+
+    let none = write("none.toml", "updates = 3\n");
+    let (code, text, _) = eval("n", &["--uncertainty", &none]);
+    assert_eq!(code, 1, "{text}");
+    assert!(text.contains("no [uncertainty] table"), "{text}");
+    let bad = write("bad.toml", "[uncertainty]\nkind = \"cauchy\"\n");
+    let (code, text, _) = eval("b", &["--uncertainty", &bad]);
+    assert_eq!(code, 1, "{text}");
+    assert!(
+        text.contains("cauchy") && !text.contains("panicked"),
+        "{text}"
+    );
+    let (code, text, _) = eval("c", &["--uncertainty", &g, "--alpha-deg", "10"]);
+    assert_eq!(code, 2, "α beside --uncertainty is a usage error: {text}");
+}

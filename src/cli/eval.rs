@@ -9,7 +9,7 @@ use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
 use serde::Serialize;
 
-use pi2grasp::grasp::{GraspPolicy, GraspTask, PositionDistribution};
+use pi2grasp::grasp::{GraspPolicy, GraspTask, PositionDistribution, UncertaintySpec};
 use pi2grasp::report::lock::OutputLock;
 use pi2grasp::report::{read_text_limited, write_atomic, TEXT_LIMIT};
 
@@ -23,6 +23,11 @@ pub struct EvalArgs {
     /// the policy's object.
     #[arg(long)]
     pub model: Option<PathBuf>,
+    /// A TOML file whose `[uncertainty]` table (as in a `learn` configuration, e.g. a session's
+    /// config.resolved.toml) gives the distribution instead of α and σ: a Gaussian, a mixture, position +
+    /// yaw, or a uniform rectangle.
+    #[arg(long, conflicts_with_all = ["alpha_deg", "sigma_major_cm", "sigma_minor_cm"])]
+    pub uncertainty: Option<PathBuf>,
     /// Orientation α of the major axis, degrees.
     #[arg(long, default_value_t = 45.0, allow_negative_numbers = true)]
     pub alpha_deg: f64,
@@ -55,6 +60,29 @@ struct Row {
     relative_error_mm: f64,
     lift: bool,
     fault: String,
+    object_yaw_deg: f64,
+}
+
+/// The distribution of `--uncertainty FILE`: its `[uncertainty]` table.
+fn uncertainty_from(path: &std::path::Path) -> Result<Box<dyn PositionDistribution>> {
+    let text = read_text_limited(path, TEXT_LIMIT)
+        .with_context(|| format!("reading --uncertainty {}", path.display()))?;
+    let doc: toml::Table = toml::from_str(&text)
+        .map_err(|e| anyhow::anyhow!("--uncertainty {}: not TOML: {e}", path.display()))?;
+    let table = doc.get("uncertainty").ok_or_else(|| {
+        anyhow::anyhow!(
+            "--uncertainty {}: no [uncertainty] table (kind = \"gaussian\" | \"mixture\" | \"pose\" | \"uniform\")",
+            path.display()
+        )
+    })?;
+    let spec: UncertaintySpec = table
+        .clone()
+        .try_into()
+        .map_err(|e| anyhow::anyhow!("--uncertainty {}: [uncertainty]: {e}", path.display()))?;
+    let built = spec
+        .build()
+        .map_err(|e| anyhow::anyhow!("--uncertainty {}: {e}", path.display()))?;
+    Ok(built.distribution)
 }
 
 /// Runs it.
@@ -65,7 +93,14 @@ pub fn run(a: EvalArgs) -> Result<()> {
             a.trials
         );
     }
-    let dist = super::gaussian_from_args(a.alpha_deg, a.sigma_major_cm, a.sigma_minor_cm)?;
+    let dist: Box<dyn PositionDistribution> = match &a.uncertainty {
+        Some(path) => uncertainty_from(path)?,
+        None => Box::new(super::gaussian_from_args(
+            a.alpha_deg,
+            a.sigma_major_cm,
+            a.sigma_minor_cm,
+        )?),
+    };
     if a.out.exists() && !a.out.is_dir() {
         bail!("--out {}: exists and is not a folder", a.out.display());
     }
@@ -83,8 +118,7 @@ pub fn run(a: EvalArgs) -> Result<()> {
     let mut rng = ChaCha8Rng::seed_from_u64(a.seed);
     let offsets: Vec<_> = (0..a.trials).map(|_| dist.sample(&mut rng)).collect();
     let nominal = scene.object_nominal.translation.vector;
-    let task =
-        GraspTask::with_eval_offsets(scene, policy.clone(), Box::new(dist), offsets.clone())?;
+    let task = GraspTask::with_eval_offsets(scene, policy.clone(), dist, offsets.clone())?;
     let theta = policy.params();
     let outcomes: Vec<_> = offsets.par_iter().map(|o| task.run(&theta, o)).collect();
     let mut w = csv::Writer::from_writer(Vec::new());
@@ -97,6 +131,7 @@ pub fn run(a: EvalArgs) -> Result<()> {
             relative_error_mm: o.relative_error_mm,
             lift: o.lift,
             fault: o.fault.clone().unwrap_or_default(),
+            object_yaw_deg: offsets[i].yaw.to_degrees(),
         })?;
     }
     let path = a.out.join("eval.csv");
