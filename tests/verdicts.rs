@@ -106,16 +106,22 @@ fn full_rollouts() -> Vec<(&'static str, Vec<GraspOutcome>)> {
                 .filter(|i| i % 4 == 0)
                 .map(|i| (i, task.run_with(&theta, &pos[i], RolloutExtent::Verdict)))
                 .collect();
-            // (A fault in the lift, which the short roll-out never reaches, makes the full one faulted.)
-            for (i, s) in short.iter().filter(|(i, _)| out[*i].fault.is_none()) {
+            // A fault in the lift, which the short roll-out never reaches, fails only the full one's lift.
+            for (i, s) in &short {
                 let o = &out[*i];
+                let before_lift =
+                    |f: &Option<String>| f.clone().filter(|f| !f.starts_with("lift: "));
                 assert_eq!(
                     (s.success, s.relative_error_mm.to_bits(), &s.fault),
-                    (o.success, o.relative_error_mm.to_bits(), &o.fault),
+                    (
+                        o.success,
+                        o.relative_error_mm.to_bits(),
+                        &before_lift(&o.fault)
+                    ),
                     "{name} position {i}: the roll-out stopped at the verdict decides otherwise"
                 );
                 assert!(!s.lift_simulated && !s.lift, "{name} position {i}: no lift");
-                assert!(o.lift_simulated);
+                assert!(o.lift_simulated || o.fault.is_some());
             }
             (name, out)
         })
@@ -183,4 +189,38 @@ fn verdicts_match_the_reference() {
             "{name}: lift on {l_got} positions, reference {l_ref}"
         );
     }
+}
+
+/// The lift decides only the lift: with a lift of 2 m, which the arm cannot reach, the full roll-out's lift
+/// fails with a `lift: ik at sample …` fault, and its verdict and error are bit for bit those of the
+/// roll-out that stops at the verdict (and of the full roll-out with the reachable 10 cm lift).
+#[test]
+fn a_lift_that_cannot_be_planned_fails_only_the_lift() {
+    let text = std::fs::read_to_string(baselines().join("verdicts_policy_learned.json")).unwrap();
+    let mut policy = GraspPolicy::from_json(&text).unwrap();
+    let theta = policy.params();
+    let at = ObjectOffset {
+        dx: 0.01,
+        dy: 0.005,
+        yaw: 0.0,
+    };
+    let reachable = task_of("verdicts_policy_learned.json").run(&theta, &at);
+    assert!(reachable.fault.is_none() && reachable.lift, "{reachable:?}");
+    policy.timing.lift_height = 2.0;
+    let scene = Scene::load(models_dir().join("scene_cylinder.xml")).unwrap();
+    let d = RotatedGaussian::new(0.05, 0.005, 45f64.to_radians()).unwrap();
+    let task = GraspTask::with_eval_offsets(scene, policy, Box::new(d), vec![]).unwrap();
+    let full = task.run(&theta, &at);
+    let short = task.run_with(&theta, &at, RolloutExtent::Verdict);
+    let fault = full.fault.clone().unwrap_or_default();
+    assert!(fault.starts_with("lift: ik at sample "), "{full:?}");
+    assert!(!full.lift && !full.lift_simulated, "{full:?}");
+    for o in [&short, &reachable] {
+        assert_eq!(
+            (full.success, full.relative_error_mm.to_bits()),
+            (o.success, o.relative_error_mm.to_bits()),
+            "{full:?} vs {o:?}"
+        );
+    }
+    assert!(full.success, "the learned grasp succeeds here: {full:?}");
 }

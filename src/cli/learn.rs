@@ -193,7 +193,7 @@ pub fn run(a: LearnArgs) -> Result<()> {
     }
     let faulted: usize = summary.rows.iter().map(|r| r.faulted_rollouts).sum();
     println!(
-        "{faulted} roll-out(s) faulted (IK failure, MuJoCo error or unstable simulation; counted as failed grasps)"
+        "{faulted} roll-out(s) faulted (IK failure, MuJoCo error or unstable simulation; counted as failed grasps, or as failed lifts when only the lift faulted)"
     );
     if summary.stop == StopReason::Stopped {
         bail!("interrupted; the last checkpoint is in {0}: continue with `pi2grasp learn --resume {0}`", dir.display());

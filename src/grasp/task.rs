@@ -8,6 +8,11 @@
 //! is not counted); evaluation roll-outs also lift and hold, for the lift success rate, and end that phase
 //! early once the object is clearly out of the hand ([`LIFT_LOST_DISTANCE`]). So the lift success rate of a
 //! session (`lift_success_rate` of learning_curve.csv) comes from its evaluation roll-outs only.
+//!
+//! The lift only decides the lift: when its path cannot be planned (IK) or simulated, the roll-out's
+//! `lift` fails and its `fault` says why (`lift: …`), but the grasp's verdict, read before, stands. So an
+//! exploration roll-out and an evaluation roll-out of the same θ and position always agree on the verdict
+//! (tests/verdicts.rs), and a grasp near the edge of the arm's workspace is judged as a grasp.
 
 use std::sync::Mutex;
 
@@ -98,6 +103,8 @@ pub struct GraspOutcome {
     #[serde(default = "yes")]
     pub lift_simulated: bool,
     /// Why the roll-out could not be completed (IK failure, MuJoCo error or instability), if it could not.
+    /// A fault before the verdict fails the grasp (`success` false, error NaN); one in the lift, marked
+    /// `lift: …`, fails only the lift and leaves the verdict as it was read.
     pub fault: Option<String>,
 }
 
@@ -273,13 +280,28 @@ impl GraspTask {
 
     /// [`GraspTask::plan`]; for [`RolloutExtent::Verdict`] without the lift (the samples before it are the
     /// same: IK runs along the path from the start, and the settle's last sample is the last one the
-    /// verdict's simulation reaches).
+    /// verdict's simulation reaches). An IK failure anywhere, the lift included, is an error.
     pub fn plan_with(
         &self,
         ik: &mut Ik,
         theta: &[f64],
         extent: RolloutExtent,
     ) -> Result<(JointPlan, usize), String> {
+        match self.plan_parts(ik, theta, extent)? {
+            (plan, n_move, None) => Ok((plan, n_move)),
+            (_, _, Some(lift_error)) => Err(lift_error),
+        }
+    }
+
+    /// The plan up to the verdict, and the lift when `extent` asks for it. Fails only when the movement up
+    /// to the verdict cannot be planned; an IK failure on the lift's path comes back as its message (third
+    /// field), with the plan ending at the verdict, so that a roll-out can still judge the grasp.
+    fn plan_parts(
+        &self,
+        ik: &mut Ik,
+        theta: &[f64],
+        extent: RolloutExtent,
+    ) -> Result<(JointPlan, usize, Option<String>), String> {
         let t = &self.policy.timing;
         let mv = self.policy.movement(theta)?;
         let last_palm = *mv.palm.last().ok_or("empty movement")?;
@@ -303,9 +325,22 @@ impl GraspTask {
             .solve(&palm[0], &self.posture)
             .map_err(|e| format!("ik at start: {e}"))?
             .q;
-        let arm = ik
-            .solve_trajectory(&palm, &start)
+        // Each sample is seeded with the previous solution, so solving the lift after the movement gives
+        // the samples one call over the whole path would.
+        let mut arm = ik
+            .solve_trajectory(&palm[..n_move], &start)
             .map_err(|(i, e)| format!("ik at sample {i}: {e}"))?;
+        let last_q = *arm.last().ok_or("empty movement")?;
+        let lift_error = match ik.solve_trajectory(&palm[n_move..], &last_q) {
+            Ok(lift) => {
+                arm.extend(lift);
+                None
+            }
+            Err((i, e)) => {
+                hand.truncate(n_move);
+                Some(format!("ik at sample {}: {e}", n_move + i))
+            }
+        };
         Ok((
             JointPlan {
                 dt: t.plan_dt,
@@ -313,6 +348,7 @@ impl GraspTask {
                 hand,
             },
             n_move,
+            lift_error,
         ))
     }
 
@@ -326,7 +362,7 @@ impl GraspTask {
         mut observe: impl FnMut(&Data),
     ) -> Result<GraspOutcome, String> {
         let t = self.policy.timing;
-        let (plan, n_move) = self.plan_with(&mut ws.ik, theta, extent)?;
+        let (plan, n_move, lift_error) = self.plan_parts(&mut ws.ik, theta, extent)?;
         let scene = &self.scene;
         let data = &mut ws.data;
         let sim = |e: SimFault| format!("{e}");
@@ -361,6 +397,12 @@ impl GraspTask {
         if extent == RolloutExtent::Verdict {
             return Ok(outcome);
         }
+        // From here on only the lift is decided: a lift that cannot be planned or simulated fails the lift
+        // and is reported as the roll-out's fault, but leaves the grasp's verdict as it was read.
+        if let Some(why) = lift_error {
+            outcome.fault = Some(format!("lift: {why}"));
+            return Ok(outcome);
+        }
         let z0 = scene.object_pose(data).translation.z;
         let rest = plan.tail(n_move - 1);
         let lost = lift_lost;
@@ -379,12 +421,18 @@ impl GraspTask {
                         && (scene.object_in_palm(d) - closed).norm() > far
                 })
             },
-        )
-        .map_err(sim)?;
+        );
+        outcome.lift_simulated = true;
+        let ran = match ran {
+            Ok(r) => r,
+            Err(e) => {
+                outcome.fault = Some(format!("lift: {}", sim(e)));
+                return Ok(outcome);
+            }
+        };
         let rise = scene.object_pose(data).translation.z - z0;
         let moved = (scene.object_in_palm(data) - closed).norm();
         outcome.lift = ran.completed && rise >= 0.8 * t.lift_height && moved < 0.01;
-        outcome.lift_simulated = true;
         Ok(outcome)
     }
 }
