@@ -41,6 +41,15 @@ use pi2grasp::session::{initial_policy, run_session, LearnConfig};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
+/// MuJoCo's stage timers read before and after each profiled roll-out (indices as used below).
+const STAGES: [Timer; 5] = [
+    Timer::Step,
+    Timer::Collision,
+    Timer::MakeConstraints,
+    Timer::ProjectConstraints,
+    Timer::Solver,
+];
+
 /// Options of `pi2grasp bench`.
 #[derive(Debug, Args)]
 pub struct BenchArgs {
@@ -105,14 +114,7 @@ fn profile(task: &GraspTask, theta: &[f64], offsets: &[ObjectOffset]) -> Result<
                 .set_posture(&scene.model, &mut data, &plan.hand[0])?;
             scene.place_object(&mut data, o.dx, o.dy, o.yaw);
             data.forward()?;
-            let before = [
-                Timer::Step,
-                Timer::Collision,
-                Timer::MakeConstraints,
-                Timer::ProjectConstraints,
-                Timer::Solver,
-            ]
-            .map(|s| data.timer(s));
+            let before = STAGES.map(|s| data.timer(s));
             let mut last = Instant::now();
             let mut phases = [0.0; 3];
             let (mut steps, mut iters, mut contacts) = (0.0, 0.0, 0.0);
@@ -159,14 +161,7 @@ fn profile(task: &GraspTask, theta: &[f64], offsets: &[ObjectOffset]) -> Result<
             p.reach += phases[0];
             p.close += phases[1];
             p.settle += phases[2];
-            let after = [
-                Timer::Step,
-                Timer::Collision,
-                Timer::MakeConstraints,
-                Timer::ProjectConstraints,
-                Timer::Solver,
-            ]
-            .map(|s| data.timer(s));
+            let after = STAGES.map(|s| data.timer(s));
             p.step += after[0] - before[0];
             p.collision += after[1] - before[1];
             p.make += after[2] - before[2] + after[3] - before[3];
