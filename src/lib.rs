@@ -20,15 +20,15 @@
 //! | Dynamic Movement Primitives and minimum-jerk trajectories (no physics) | [`dmp`] |
 //! | PI², PI^BB, CMA-ES, covariance adaptation, the optimisation loop (no physics) | [`optim`] |
 //! | the grasp-under-uncertainty task: roll-out, success criteria, uncertainty | [`grasp`] |
+//! | pictures: keyframes of a roll-out rendered headless (OSMesa) into labelled filmstrips | [`render`] |
 //! | the grasp planner with grasp-wrench-space quality (validates grasps with the task's initial policy) | [`planner`] |
 //! | a learning session on disk: configuration, the grasp (planned if needed), checkpoints, curve | [`session`] |
-//! | pictures: keyframes of a roll-out rendered headless (OSMesa) into labelled filmstrips | [`render`] |
 //! | CSV, plots and statistics; atomic writes, NaN-safe JSON, the output-folder lock, input checks | [`report`] |
 //! | the paper's figures and tables, one module each (composes the rest) | [`experiments`] |
 //!
 //! Each module depends only on those above it in this table (the foundations `dmp`, `optim` and `report`
-//! on none of the simulation modules): `scene` on `mujoco` and `robot`; `grasp` on `scene`; `planner` on
-//! `grasp`; `session` on `planner` (it asks for a grasp when none is given); `experiments` on `session`.
+//! on none of the simulation modules): `scene` on `mujoco` and `robot`; `grasp` on `scene`; `render` on
+//! `grasp`; `planner` on `grasp` and `render` (it draws the grasps it writes); `session` on `planner` (it asks for a grasp when none is given); `experiments` on `session`.
 //!
 //! ## References
 //! - F. Stulp, E. Theodorou, J. Buchli, S. Schaal. *Learning to grasp under uncertainty.* ICRA 2011.

@@ -296,10 +296,16 @@ pub struct CurveRow {
     pub mean_error_mm: f64,
     /// Roll-outs of this update (exploration and evaluation) that faulted (IK, MuJoCo error, instability).
     pub faulted_rollouts: usize,
+    /// Updates so far (this one included) that changed nothing because every exploration roll-out had the
+    /// same cost (all failed or all succeeded: with the boolean cost there is then nothing to learn from,
+    /// and the optimiser skips the update, `TiePolicy::Skip`). Absent in sessions written before this
+    /// column existed (read as 0).
+    #[serde(default)]
+    pub skipped_updates: usize,
 }
 
 impl CurveRow {
-    fn from_report(r: &UpdateReport<GraspOutcome>) -> CurveRow {
+    fn from_report(r: &UpdateReport<GraspOutcome>, skipped_before: usize) -> CurveRow {
         let rate = |xs: &[&GraspOutcome], f: fn(&GraspOutcome) -> bool| {
             xs.iter().filter(|o| f(o)).count() as f64 / xs.len().max(1) as f64
         };
@@ -326,6 +332,8 @@ impl CurveRow {
                 .chain(&expl)
                 .filter(|o| o.fault.is_some())
                 .count(),
+            skipped_updates: skipped_before
+                + usize::from(r.update_info.as_ref().is_some_and(|i| i.weights.is_none())),
         }
     }
 }
@@ -903,7 +911,13 @@ pub fn run_session(
         let observer = |r: &UpdateReport<GraspOutcome>,
                         o: &Optimizer|
          -> Result<(), crate::optim::ObserverError> {
-            let row = CurveRow::from_report(r);
+            let skipped_before = rows_ref
+                .iter()
+                .filter(|x| x.update < r.update)
+                .map(|x| x.skipped_updates)
+                .max()
+                .unwrap_or(0);
+            let row = CurveRow::from_report(r, skipped_before);
             rows_ref.retain(|x| x.update < row.update);
             rows_ref.push(row.clone());
             evals_ref.retain(|x| x.update < row.update);

@@ -100,6 +100,7 @@ fn session_csv_rows_round_trip_non_finite_values() {
         lift_success_rate: 0.0,
         mean_error_mm: f64::NAN,
         faulted_rollouts: 2,
+        skipped_updates: 1,
     }];
     let evals = vec![EvaluationRow {
         update: 0,

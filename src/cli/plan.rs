@@ -11,12 +11,11 @@ use std::time::Instant;
 use anyhow::{Context, Result};
 use clap::{Args, ValueEnum};
 
-use pi2grasp::planner::figure::draw_grasps;
+use pi2grasp::planner::output::{write_plan_files, PLAN_FILES};
 use pi2grasp::planner::search::DEFAULT_MIN_ROBUSTNESS;
-use pi2grasp::planner::{plan_grasps, save_grasps, PlannerConfig, RankBy};
-use pi2grasp::render::draw_grasps_3d;
+use pi2grasp::planner::stability::StabilityLimits;
+use pi2grasp::planner::{plan_grasps_report, PlannerConfig, RankBy};
 use pi2grasp::report::lock::OutputLock;
-use pi2grasp::report::write_atomic;
 use pi2grasp::scene::objects::load_object_scene;
 
 /// The quality that orders the grasps.
@@ -26,6 +25,8 @@ pub enum RankArg {
     Epsilon,
     /// GWS volume, then ε.
     Volume,
+    /// The robustness check's success fraction, then ε (3 × top grasps are vetted, the most robust kept).
+    Robustness,
 }
 
 /// Options of `pi2grasp plan`.
@@ -60,15 +61,51 @@ pub struct PlanArgs {
     /// The finer search grid (azimuths every 15°, rolls every 45°, three spreads; ~4× slower).
     #[arg(long)]
     pub fine: bool,
+    /// Only approach directions whose azimuth (degrees about world z, 0 = world +x, away from the robot;
+    /// positive to the robot's left) lies in MIN,MAX; the approach from above has azimuth 0.
+    #[arg(long, value_name = "MIN,MAX", value_parser = parse_range, allow_hyphen_values = true)]
+    pub azimuth_deg: Option<(f64, f64)>,
+    /// Only approach directions whose elevation (degrees downward from horizontal; 90 = from above) lies in
+    /// MIN,MAX.
+    #[arg(long, value_name = "MIN,MAX", value_parser = parse_range, allow_hyphen_values = true)]
+    pub elevation_deg: Option<(f64, f64)>,
+    /// Stability check: the largest turn of the object in the palm while the hand closes and settles, degrees.
+    #[arg(long, default_value_t = StabilityLimits::default().max_close_turn_deg, conflicts_with = "no_validate")]
+    pub max_close_turn_deg: f64,
+    /// Stability check: the largest turn of the object in the palm during the lift and hold, degrees.
+    #[arg(long, default_value_t = StabilityLimits::default().max_lift_turn_deg, conflicts_with = "no_validate")]
+    pub max_lift_turn_deg: f64,
+    /// Stability check: the largest move of the object's centre in the palm during the lift and hold, mm.
+    #[arg(long, default_value_t = StabilityLimits::default().max_lift_shift_mm, conflicts_with = "no_validate")]
+    pub max_lift_shift_mm: f64,
+    /// Report the stability check's measurements without rejecting unstable grasps.
+    #[arg(long, conflicts_with = "no_validate")]
+    pub no_stability_check: bool,
 }
 
-/// Removes the files an earlier `plan` wrote in `out` (grasps.*, grasp_<rank>.json).
+/// `MIN,MAX` as two numbers.
+fn parse_range(s: &str) -> std::result::Result<(f64, f64), String> {
+    let (a, b) = s
+        .split_once(',')
+        .ok_or_else(|| format!("'{s}': expected MIN,MAX (two numbers, degrees)"))?;
+    let num = |v: &str| {
+        v.trim()
+            .parse::<f64>()
+            .map_err(|_| format!("'{s}': '{v}' is not a number"))
+    };
+    Ok((num(a)?, num(b)?))
+}
+
+/// The most grasps `plan` draws: `grasps_3d.png` holds one 300 px row per grasp and stays under the
+/// picture limit of 20 000 px (checked by a test in `pi2grasp::render::grasps`).
+pub const MAX_TOP: usize = pi2grasp::render::grasps::MAX_ROWS;
+
+/// Removes the files an earlier `plan` wrote in `out` (grasps.*, rejections.csv, grasp_<rank>.json).
 fn remove_plan_files(out: &std::path::Path) -> Result<()> {
     let entries = std::fs::read_dir(out).with_context(|| format!("reading {}", out.display()))?;
     for e in entries.filter_map(|e| e.ok()) {
         let name = e.file_name().to_string_lossy().into_owned();
-        let ours = ["grasps.csv", "grasps.json", "grasps.png", "grasps_3d.png"]
-            .contains(&name.as_str())
+        let ours = PLAN_FILES.contains(&name.as_str())
             || name
                 .strip_prefix("grasp_")
                 .and_then(|r| r.strip_suffix(".json"))
@@ -81,18 +118,36 @@ fn remove_plan_files(out: &std::path::Path) -> Result<()> {
     Ok(())
 }
 
-/// Runs the planner and writes its files.
+/// Runs the planner and writes its files: every file is first written into a staging folder inside DIR,
+/// and only when all are complete do they replace the previous run's set, so a failure leaves the old set
+/// as it was.
 pub fn run(a: PlanArgs) -> Result<()> {
+    // Every limit first, before the object is loaded or anything is planned.
+    if !(1..=MAX_TOP).contains(&a.top) {
+        anyhow::bail!(
+            "--top = {}: expected an integer in 1..={MAX_TOP} (grasps_3d.png holds at most {MAX_TOP} rows)",
+            a.top
+        );
+    }
     let config = PlannerConfig {
         top: a.top,
         rank_by: match a.rank_by {
             RankArg::Epsilon => RankBy::Epsilon,
             RankArg::Volume => RankBy::Volume,
+            RankArg::Robustness => RankBy::Robustness,
         },
         preshape_margin: a.preshape_margin_cm / 100.0,
         validate: !a.no_validate,
         require_lift: a.require_lift,
         min_robustness: a.min_robustness,
+        check_stability: !a.no_stability_check,
+        stability: StabilityLimits {
+            max_close_turn_deg: a.max_close_turn_deg,
+            max_lift_turn_deg: a.max_lift_turn_deg,
+            max_lift_shift_mm: a.max_lift_shift_mm,
+        },
+        azimuth_range_deg: a.azimuth_deg,
+        elevation_range_deg: a.elevation_deg,
         ..if a.fine {
             PlannerConfig::fine()
         } else {
@@ -100,8 +155,8 @@ pub fn run(a: PlanArgs) -> Result<()> {
         }
     };
     config.check()?;
-    if !(1..=1000).contains(&a.top) {
-        anyhow::bail!("--top = {}: expected an integer in 1..=1000", a.top);
+    if a.rank_by == RankArg::Robustness && a.no_validate {
+        anyhow::bail!("--rank-by robustness needs the validation roll-outs (drop --no-validate)");
     }
     if std::path::Path::new(&a.object).is_file() {
         pi2grasp::report::check_file_size(
@@ -122,113 +177,31 @@ pub fn run(a: PlanArgs) -> Result<()> {
     // Locked for the whole run: a second planner into the same folder is refused before it plans.
     let _lock = OutputLock::acquire(&out, 0)?;
     super::note_swept(&_lock);
-    let planned = plan_grasps(&object, &config)?;
+    let report = plan_grasps_report(&object, &config)?;
     let seconds = t0.elapsed().as_secs_f64();
+    let planned = &report.grasps;
+
+    let staging = out.join(format!(".plan-staging-{}", std::process::id()));
+    let written = write_plan_files(&staging, &object, &config, &report);
+    if let Err(e) = written {
+        let _ = std::fs::remove_dir_all(&staging);
+        return Err(anyhow::Error::new(e)
+            .context("nothing was replaced: the previous plan's files are as they were"));
+    }
     // The old run's files go first, so that fewer grasps than before leave no stale grasp_<rank>.json.
-    remove_plan_files(&out)?;
-
-    let defs: Vec<_> = planned.iter().map(|p| p.definition.clone()).collect();
-    save_grasps(&out.join("grasps.json"), &defs)?;
-    for d in &defs {
-        let path = out.join(format!("grasp_{}.json", d.rank));
-        let text = serde_json::to_string_pretty(d)
-            .with_context(|| format!("writing {}", path.display()))?;
-        write_atomic(&path, text.as_bytes())?;
-    }
-
-    let mut w = csv::Writer::from_writer(Vec::new());
-    w.write_record([
-        "rank",
-        "epsilon",
-        "volume",
-        "robustness",
-        "contacts",
-        "links",
-        "simulated_contacts",
-        "px",
-        "py",
-        "pz",
-        "qw",
-        "qx",
-        "qy",
-        "qz",
-        "spread",
-        "pre_f1",
-        "pre_f2",
-        "pre_f3",
-        "grasp_f1",
-        "grasp_f2",
-        "grasp_f3",
-        "object_in_palm_x",
-        "object_in_palm_y",
-        "object_in_palm_z",
-        "azimuth_deg",
-        "elevation_deg",
-        "roll_deg",
-        "backoff",
-        "validation_error_mm",
-        "validation_lift",
-    ])?;
-    for p in &planned {
-        let d = &p.definition;
-        let links: Vec<String> = p.touching_links().iter().map(|l| l.label()).collect();
-        let opt = |v: Option<String>| v.unwrap_or_default();
-        let mut row: Vec<String> = vec![
-            d.rank.to_string(),
-            format!("{:.6}", d.epsilon),
-            format!("{:.6}", d.volume),
-            opt(d.robustness.map(|r| format!("{r:.3}"))),
-            d.contacts.to_string(),
-            links.join("+"),
-            p.simulated_contacts.to_string(),
-        ];
-        row.extend(d.palm_in_object.position.iter().map(|v| format!("{v:.6}")));
-        row.extend(
-            d.palm_in_object
-                .quaternion
-                .iter()
-                .map(|v| format!("{v:.6}")),
-        );
-        row.push(format!("{:.6}", d.grasp[0]));
-        row.extend(d.preshape[1..].iter().map(|v| format!("{v:.6}")));
-        row.extend(d.grasp[1..].iter().map(|v| format!("{v:.6}")));
-        row.extend(d.object_in_palm.iter().map(|v| format!("{v:.6}")));
-        row.push(format!("{:.1}", p.approach.azimuth_deg));
-        row.push(format!("{:.1}", p.approach.elevation_deg));
-        row.push(format!("{:.1}", p.approach.roll_deg));
-        row.push(format!("{:.4}", p.approach.backoff));
-        row.push(opt(p.validation_error_mm.map(|e| format!("{e:.3}"))));
-        row.push(opt(p.validation_lift.map(|l| l.to_string())));
-        w.write_record(&row)?;
-    }
-    let csv_path = out.join("grasps.csv");
-    let bytes = w
-        .into_inner()
-        .with_context(|| format!("writing {}", csv_path.display()))?;
-    write_atomic(&csv_path, &bytes)?;
-
-    let png = out.join("grasps.png");
-    let title = format!(
-        "{}: top {} grasps by {}",
-        object.name,
-        planned.len(),
-        match config.rank_by {
-            RankBy::Epsilon => "epsilon",
-            RankBy::Volume => "volume",
+    let replaced = remove_plan_files(&out).and_then(|()| {
+        for e in std::fs::read_dir(&staging)?.filter_map(|e| e.ok()) {
+            std::fs::rename(e.path(), out.join(e.file_name()))
+                .with_context(|| format!("moving {} into {}", e.path().display(), out.display()))?;
         }
-    );
-    draw_grasps(&png, &title, &object.shape, &planned)
-        .map_err(anyhow::Error::msg)
-        .with_context(|| format!("drawing {}", png.display()))?;
-    let png_3d = out.join("grasps_3d.png");
-    draw_grasps_3d(
-        &png_3d,
-        &title,
-        &object.scene,
-        &defs,
-        config.timing.duration / 2.0,
-    )
-    .with_context(|| format!("drawing {}", png_3d.display()))?;
+        // The renames durable (best effort, as write_atomic does).
+        if let Ok(d) = std::fs::File::open(&out) {
+            let _ = d.sync_all();
+        }
+        Ok(())
+    });
+    let _ = std::fs::remove_dir_all(&staging);
+    replaced?;
 
     println!(
         "{}: {} grasps planned in {seconds:.1} s -> {}",
@@ -236,18 +209,23 @@ pub fn run(a: PlanArgs) -> Result<()> {
         planned.len(),
         out.display()
     );
+    println!("{}", report.summary());
     println!(
-        "rank  epsilon   volume  robust  contacts  links            approach (az/el/roll, spread, standoff)"
+        "rank  epsilon   volume  robust  turn°  lift  contacts  links            approach (az/el/roll, spread, standoff)"
     );
-    for p in &planned {
+    for p in planned {
         let d = &p.definition;
         let links: Vec<String> = p.touching_links().iter().map(|l| l.label()).collect();
         println!(
-            "{:>4}  {:>7.4}  {:>7.4}  {:>6}  {:>8}  {:<15}  {:>4.0}/{:>2.0}/{:>3.0}, {:.2} rad, {:.1} cm",
+            "{:>4}  {:>7.4}  {:>7.4}  {:>6}  {:>5}  {:>4}  {:>8}  {:<15}  {:>4.0}/{:>2.0}/{:>3.0}, {:.2} rad, {:.1} cm",
             d.rank,
             d.epsilon,
             d.volume,
             d.robustness.map_or("-".to_string(), |r| format!("{r:.2}")),
+            p.stability
+                .as_ref()
+                .map_or("-".to_string(), |s| format!("{:.1}", s.close_turn_deg)),
+            p.validation_lift.map_or("-", |l| if l { "yes" } else { "no" }),
             d.contacts,
             links.join("+"),
             p.approach.azimuth_deg,
@@ -259,7 +237,7 @@ pub fn run(a: PlanArgs) -> Result<()> {
     }
     if planned.len() < a.top {
         eprintln!(
-            "note: only {} of the {} requested grasps passed every filter",
+            "note: only {} of the {} requested grasps passed every filter (rejections.csv says why)",
             planned.len(),
             a.top
         );

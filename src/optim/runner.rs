@@ -22,7 +22,7 @@ use serde::{Deserialize, Serialize};
 use super::config::UpdateRule;
 use super::error::{same_size, ConfigError, OptimError};
 use super::observer::Observer;
-use super::optimizer::{Optimizer, Sample};
+use super::optimizer::{Optimizer, Sample, UpdateInfo};
 use super::structure::PolicyStructure;
 use super::task::{Cost, RolloutCtx, RolloutKind, Task};
 
@@ -54,6 +54,9 @@ pub struct UpdateReport<O> {
     pub covariance_diagonal: Vec<f64>,
     /// The exploration (and re-executed) roll-outs of this update (empty for update 0).
     pub exploration: Vec<RolloutRecord<O>>,
+    /// What the update that produced this mean did (its weights, `None` when it was skipped on a tie);
+    /// `None` for update 0 and for the first report after a resume (the update ran before the checkpoint).
+    pub update_info: Option<UpdateInfo>,
     /// The `E` noise-free evaluation roll-outs of `mean`.
     pub evaluation: Vec<RolloutRecord<O>>,
 }
@@ -171,6 +174,7 @@ impl<'a, T: Task> Runner<'a, T> {
             )?;
         }
         let mut exploration = Vec::new();
+        let mut update_info = None;
         let mut pending = None;
         loop {
             if !self.optimizer.is_evaluated() {
@@ -179,8 +183,11 @@ impl<'a, T: Task> Runner<'a, T> {
                 // separate batches, so the results are the same).
                 let explore_next = self.optimizer.update_index() < self.max_updates
                     && !self.stop.as_ref().is_some_and(|f| f.load(Ordering::SeqCst));
-                let (report, next) =
-                    self.evaluate_and_explore(std::mem::take(&mut exploration), explore_next)?;
+                let (report, next) = self.evaluate_and_explore(
+                    std::mem::take(&mut exploration),
+                    update_info.take(),
+                    explore_next,
+                )?;
                 pending = next;
                 self.optimizer.set_evaluated();
                 for o in &mut self.observers {
@@ -203,7 +210,9 @@ impl<'a, T: Task> Runner<'a, T> {
                 Some(p) => p,
                 None => self.explore()?,
             };
-            exploration = self.update(explored)?;
+            let (records, info) = self.update(explored)?;
+            exploration = records;
+            update_info = Some(info);
         }
     }
 
@@ -230,7 +239,7 @@ impl<'a, T: Task> Runner<'a, T> {
     fn update(
         &mut self,
         explored: Explored<T::Outcome>,
-    ) -> Result<Vec<RolloutRecord<T::Outcome>>, OptimError> {
+    ) -> Result<Applied<T::Outcome>, OptimError> {
         let Explored {
             mut next,
             samples,
@@ -238,9 +247,9 @@ impl<'a, T: Task> Runner<'a, T> {
         } = explored;
         let thetas: Vec<Vec<f64>> = samples.iter().map(|s| s.theta.clone()).collect();
         let costs: Vec<Cost> = results.iter().map(|(_, c)| c.clone()).collect();
-        next.update(&thetas, &costs, self.structure.as_ref())?;
+        let info = next.update(&thetas, &costs, self.structure.as_ref())?;
         self.optimizer = next;
-        Ok(samples
+        let records = samples
             .into_iter()
             .zip(results)
             .map(|(s, (outcome, cost))| RolloutRecord {
@@ -250,7 +259,8 @@ impl<'a, T: Task> Runner<'a, T> {
                 outcome,
                 cost,
             })
-            .collect())
+            .collect();
+        Ok((records, info))
     }
 
     /// Evaluates the mean on the task's fixed conditions and, with `explore_next`, rolls out the next update's
@@ -259,6 +269,7 @@ impl<'a, T: Task> Runner<'a, T> {
     fn evaluate_and_explore(
         &self,
         exploration: Vec<RolloutRecord<T::Outcome>>,
+        update_info: Option<UpdateInfo>,
         explore_next: bool,
     ) -> Result<(UpdateReport<T::Outcome>, Option<Explored<T::Outcome>>), OptimError> {
         let o = &self.optimizer;
@@ -286,6 +297,7 @@ impl<'a, T: Task> Runner<'a, T> {
             mean: o.mean().to_vec(),
             covariance_diagonal: o.covariance().diagonal_entries(),
             exploration,
+            update_info,
             evaluation: results
                 .into_iter()
                 .enumerate()
@@ -363,3 +375,6 @@ fn rollout_all<T: Task>(
     }
     Ok(results)
 }
+
+/// The records of an update's explored roll-outs and what the update did.
+type Applied<O> = (Vec<RolloutRecord<O>>, UpdateInfo);

@@ -23,11 +23,14 @@
 pub mod contacts;
 pub mod figure;
 pub mod gws;
+pub mod output;
 pub mod search;
+pub mod stability;
 
 pub use search::{
-    load_grasps, plan_grasps, plan_object, robustness_fraction, robustness_trials, save_grasps,
-    select_rank, PlannedGrasp, PlannerConfig, RankBy, RobustnessTrial,
+    failed_offsets, load_grasps, plan_grasps, plan_grasps_report, plan_object, robustness_fraction,
+    robustness_trials, save_grasps, select_rank, PlanReport, PlannedGrasp, PlannerConfig, RankBy,
+    Rejection, Rejections, RobustnessTrial,
 };
 
 /// Why planning failed.
@@ -45,12 +48,14 @@ pub enum PlanError {
     #[error("invalid planner setting: {0}")]
     InvalidConfig(String),
     /// No candidate passed every filter.
-    #[error("no graspable pose found for object '{object}' ({summary})")]
+    #[error("no graspable pose found for object '{object}' ({summary}); {hint}")]
     NoGraspablePose {
         /// The object.
         object: String,
         /// How many candidates each filter rejected.
         summary: String,
+        /// What to try.
+        hint: String,
     },
     /// A requested rank is not among the planned grasps.
     #[error("rank {rank} requested, but there are {available} planned grasps (ranks start at 1)")]

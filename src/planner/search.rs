@@ -70,10 +70,13 @@ use serde::{Deserialize, Serialize};
 
 use super::contacts::{HandLink, HandProbe, ProbeConfig, ProbeContact, ProbeModel, MAX_FLEX};
 use super::gws::{self, GwsConfig, WrenchFrame};
+use super::stability::{
+    offsets_failure, stability, stability_at, symmetric_about_z, Stability, StabilityLimits,
+};
 use super::PlanError;
 use crate::grasp::policy::Timing;
-use crate::grasp::{closed_grasp_reference, GraspDefinition, GraspPolicy, GraspTask, Pose};
-use crate::grasp::{ObjectOffset, RotatedGaussian};
+use crate::grasp::ObjectOffset;
+use crate::grasp::{closed_grasp_reference, GraspDefinition, Pose};
 use crate::mujoco::{Data, GeomKind, ObjType};
 use crate::robot::{HandPosture, Ik, WAM_DOF};
 use crate::scene::objects::{load_object_scene, ObjectError, ObjectScene};
@@ -88,7 +91,15 @@ pub enum RankBy {
     Epsilon,
     /// GWS volume first, ε breaks ties (the measure of the paper's Fig. 7).
     Volume,
+    /// The robustness fraction first (the share of the robustness check's object offsets at which the
+    /// initial policy succeeds), then ε and volume: [`ROBUSTNESS_POOL`] × `top` grasps are vetted in ε order
+    /// and the most robust `top` of them are kept.
+    Robustness,
 }
+
+/// With [`RankBy::Robustness`], how many times `top` grasps are vetted (in ε order) before the most robust
+/// `top` of them are kept.
+pub const ROBUSTNESS_POOL: usize = 3;
 
 /// All tunables of the planner.
 #[derive(Debug, Clone, PartialEq)]
@@ -130,6 +141,16 @@ pub struct PlannerConfig {
     /// With [`Self::validate`], the smallest robustness fraction (of the offsets at which the initial policy
     /// still succeeds) that a grasp needs to be kept; 0 keeps every grasp and only reports the fraction.
     pub min_robustness: f64,
+    /// With [`Self::validate`], reject grasps whose object turns or slides in the hand
+    /// ([`super::stability`]); the measurements are reported either way.
+    pub check_stability: bool,
+    /// The stability check's thresholds.
+    pub stability: StabilityLimits,
+    /// Only approaches whose azimuth lies in this range (degrees, inclusive) are tried; the approach from
+    /// above has azimuth 0.
+    pub azimuth_range_deg: Option<(f64, f64)>,
+    /// Only approaches whose elevation lies in this range (degrees, inclusive) are tried.
+    pub elevation_range_deg: Option<(f64, f64)>,
     /// Timing of the initial policy (reach start, closing time) used for the preshape sweep, the reference
     /// and the validation.
     pub timing: Timing,
@@ -163,6 +184,10 @@ impl Default for PlannerConfig {
             require_lift: false,
             robustness_offsets: vec![-0.01, -0.005, 0.005, 0.01],
             min_robustness: DEFAULT_MIN_ROBUSTNESS,
+            check_stability: true,
+            stability: StabilityLimits::default(),
+            azimuth_range_deg: None,
+            elevation_range_deg: None,
             timing: Timing::default(),
             probe: ProbeConfig::default(),
             gws: GwsConfig::default(),
@@ -171,6 +196,27 @@ impl Default for PlannerConfig {
 }
 
 impl PlannerConfig {
+    /// The (azimuth, elevation) pairs of the grid inside the approach filters, degrees: every azimuth for
+    /// each elevation below 90°, and azimuth 0 alone for the approach from above.
+    pub fn approach_directions(&self) -> Vec<(f64, f64)> {
+        let inside =
+            |v: f64, r: Option<(f64, f64)>| r.is_none_or(|(a, b)| a - 1e-9 <= v && v <= b + 1e-9);
+        let mut out = Vec::new();
+        for &el in &self.elevations_deg {
+            let azimuths: &[f64] = if el >= 89.999 {
+                &[0.0]
+            } else {
+                &self.azimuths_deg
+            };
+            for &az in azimuths {
+                if inside(az, self.azimuth_range_deg) && inside(el, self.elevation_range_deg) {
+                    out.push((az, el));
+                }
+            }
+        }
+        out
+    }
+
     /// A finer search: azimuths every 15°, rolls every 45°, spreads 0, π/4 and π/2 (about 4× the candidates
     /// of the default, 15–35 s per object on 2 cores instead of 3–10 s). It finds slightly better grasps
     /// (e.g. on the cylinder a power grasp at the centre with spread π/4, ε 0.175 against 0.160).
@@ -270,6 +316,29 @@ impl PlannerConfig {
         if p.sensing_range < self.preshape_margin {
             return bad("probe.sensing_range must be at least preshape_margin".into());
         }
+        for (name, range, lo, hi) in [
+            ("azimuth", self.azimuth_range_deg, -180.0, 180.0),
+            ("elevation", self.elevation_range_deg, -30.0, 90.0),
+        ] {
+            if let Some((a, b)) = range {
+                if !(a.is_finite() && b.is_finite() && lo <= a && a <= b && b <= hi) {
+                    return bad(format!(
+                        "{name} range {a},{b}: expected MIN,MAX with {lo} <= MIN <= MAX <= {hi} degrees"
+                    ));
+                }
+            }
+        }
+        if self.azimuth_range_deg.is_some() || self.elevation_range_deg.is_some() {
+            let kept = self.approach_directions().len();
+            if kept == 0 {
+                return bad(format!(
+                    "no approach direction of the grid lies in the azimuth/elevation ranges (azimuths {:?}, \
+                     elevations {:?} degrees)",
+                    self.azimuths_deg, self.elevations_deg
+                ));
+            }
+        }
+        self.stability.check()?;
         self.timing.check().map_err(PlanError::InvalidConfig)
     }
 }
@@ -316,6 +385,24 @@ pub struct PlannedGrasp {
     pub validation_lift: Option<bool>,
     /// The robustness check's roll-outs, when validated (also summarised in the definition's `robustness`).
     pub robustness_trials: Vec<RobustnessTrial>,
+    /// The stability check's measurements, when validated ([`super::stability`]).
+    pub stability: Option<Stability>,
+}
+
+/// The offsets of `trials` that failed, as `along+1.0cm;across-0.5cm` (empty: none).
+pub fn failed_offsets(trials: &[RobustnessTrial]) -> String {
+    trials
+        .iter()
+        .filter(|t| !t.success)
+        .map(|t| {
+            if t.across == 0.0 {
+                format!("along{:+.1}cm", t.along * 100.0)
+            } else {
+                format!("across{:+.1}cm", t.across * 100.0)
+            }
+        })
+        .collect::<Vec<_>>()
+        .join(";")
 }
 
 /// One roll-out of the robustness check: the initial policy with the object off its nominal place.
@@ -329,6 +416,14 @@ pub struct RobustnessTrial {
     pub success: bool,
     /// Distance from the planned place in the palm after closing, mm (NaN for a faulted roll-out).
     pub relative_error_mm: f64,
+    /// How far the object turned in the palm while the hand closed and settled, degrees (the stability
+    /// check's measure, [`super::stability`]; NaN for a faulted roll-out).
+    #[serde(default = "nan")]
+    pub close_turn_deg: f64,
+}
+
+fn nan() -> f64 {
+    f64::NAN
 }
 
 /// The default [`PlannerConfig::min_robustness`]: a grasp must survive at least 5 of the 8 default offsets.
@@ -359,6 +454,7 @@ struct Scored {
 
 /// One standoff of an approach line after the probe.
 struct Probed {
+    candidate: usize,
     approach: Approach,
     palm: Isometry3<f64>,
     closed: HandPosture,
@@ -366,22 +462,88 @@ struct Probed {
     quality: gws::GraspQuality,
 }
 
-/// Why candidates were dropped, for the error message and the log.
-#[derive(Debug, Default, Clone)]
-struct Rejections(BTreeMap<&'static str, usize>);
+/// One candidate (an approach line at one standoff) that the planner did not keep, and why.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Rejection {
+    /// The candidate's index: approach line × standoffs + standoff, in the order the grid is generated.
+    pub candidate: usize,
+    /// The candidate's pose parameters.
+    pub approach: Approach,
+    /// The filter that rejected it (a fixed phrase, the key of the summary).
+    pub reason: &'static str,
+    /// What the filter measured, where it measured something (e.g. how far the object turned).
+    pub detail: String,
+}
+
+/// Why candidates were dropped: one row per candidate, for `rejections.csv`, the error message and the
+/// summary that `plan` prints.
+#[derive(Debug, Default, Clone, PartialEq)]
+pub struct Rejections(pub Vec<Rejection>);
 
 impl Rejections {
-    fn add(&mut self, why: &'static str) {
-        *self.0.entry(why).or_insert(0) += 1;
+    fn add(&mut self, candidate: usize, approach: &Approach, reason: &'static str) {
+        self.add_detail(candidate, approach, reason, String::new());
     }
-    fn merge(&mut self, other: &Rejections) {
-        for (k, v) in &other.0 {
-            *self.0.entry(k).or_insert(0) += v;
+    fn add_detail(
+        &mut self,
+        candidate: usize,
+        approach: &Approach,
+        reason: &'static str,
+        detail: String,
+    ) {
+        self.0.push(Rejection {
+            candidate,
+            approach: *approach,
+            reason,
+            detail,
+        });
+    }
+    /// How many candidates each reason rejected, by reason.
+    pub fn counts(&self) -> BTreeMap<&'static str, usize> {
+        let mut m = BTreeMap::new();
+        for r in &self.0 {
+            *m.entry(r.reason).or_insert(0) += 1;
         }
+        m
     }
-    fn summary(&self, total: usize) -> String {
-        let parts: Vec<String> = self.0.iter().map(|(k, v)| format!("{k}: {v}")).collect();
+    /// "N candidates; rejected: reason: n, …".
+    pub fn summary(&self, total: usize) -> String {
+        let parts: Vec<String> = self
+            .counts()
+            .iter()
+            .map(|(k, v)| format!("{k}: {v}"))
+            .collect();
         format!("{total} candidates; rejected: {}", parts.join(", "))
+    }
+}
+
+/// What a planner run produced: the accepted grasps and an account of every other candidate.
+#[derive(Debug, Clone)]
+pub struct PlanReport {
+    /// The accepted grasps, ranked (rank 1 first).
+    pub grasps: Vec<PlannedGrasp>,
+    /// Every candidate that was not accepted, with its reason (`not examined` for the ones after the
+    /// search had its `top` grasps); `grasps.len() + rejections.0.len()` is [`PlanReport::candidates`].
+    pub rejections: Rejections,
+    /// How many candidates the grid made (approach lines × standoffs).
+    pub candidates: usize,
+}
+
+impl PlanReport {
+    /// One line: candidates, accepted, and the count of each rejection reason.
+    pub fn summary(&self) -> String {
+        let parts: Vec<String> = self
+            .rejections
+            .counts()
+            .iter()
+            .map(|(k, v)| format!("{k} {v}"))
+            .collect();
+        format!(
+            "{} candidates: {} accepted; {}",
+            self.candidates,
+            self.grasps.len(),
+            parts.join(", ")
+        )
     }
 }
 
@@ -445,25 +607,19 @@ fn targets(object: &ObjectScene, spacing: f64) -> Vec<Point3<f64>> {
 
 fn candidates(object: &ObjectScene, config: &PlannerConfig) -> Vec<Approach> {
     let mut out = Vec::new();
+    let directions = config.approach_directions();
     for t in targets(object, config.target_spacing) {
-        for &el in &config.elevations_deg {
-            let azimuths: &[f64] = if el >= 89.999 {
-                &[0.0]
-            } else {
-                &config.azimuths_deg
-            };
-            for &az in azimuths {
-                for &roll in &config.rolls_deg {
-                    for &spread in &config.spreads {
-                        out.push(Approach {
-                            target: [t.x, t.y, t.z],
-                            azimuth_deg: az,
-                            elevation_deg: el,
-                            roll_deg: roll,
-                            spread,
-                            backoff: 0.0,
-                        });
-                    }
+        for &(az, el) in &directions {
+            for &roll in &config.rolls_deg {
+                for &spread in &config.spreads {
+                    out.push(Approach {
+                        target: [t.x, t.y, t.z],
+                        azimuth_deg: az,
+                        elevation_deg: el,
+                        roll_deg: roll,
+                        spread,
+                        backoff: 0.0,
+                    });
                 }
             }
         }
@@ -477,9 +633,14 @@ fn probe_candidate(
     object: &ObjectScene,
     frame: &WrenchFrame,
     config: &PlannerConfig,
-    approach: &Approach,
+    (line, approach): (usize, &Approach),
     rejections: &mut Rejections,
 ) -> Result<Vec<Probed>, PlanError> {
+    let n_standoffs = config.backoffs.len();
+    let at = |b: usize| Approach {
+        backoff: config.backoffs[b],
+        ..*approach
+    };
     let target = Point3::from(approach.target);
     let rot_world = palm_rotation(
         approach.azimuth_deg,
@@ -492,40 +653,45 @@ fn probe_candidate(
     let far = Isometry3::from_parts(Translation3::from(target.coords - a * radius), rot);
     let open: HandPosture = [approach.spread, 0.0, 0.0, 0.0];
     let Some(travel) = probe.approach(&far, &open, 2.0 * radius)? else {
-        rejections.add("approach misses the object");
+        for b in 0..n_standoffs {
+            rejections.add(line * n_standoffs + b, &at(b), "approach misses the object");
+        }
         return Ok(Vec::new());
     };
     let mut out = Vec::new();
-    for &backoff in &config.backoffs {
+    for (b, &backoff) in config.backoffs.iter().enumerate() {
+        let candidate = line * n_standoffs + b;
+        let reject = |rejections: &mut Rejections, why| rejections.add(candidate, &at(b), why);
         let palm = Translation3::from(a * (travel - backoff)) * far;
         probe.set(&palm, &open)?;
         if !probe.clears_table() {
-            rejections.add("open hand below the table");
+            reject(rejections, "open hand below the table");
             continue;
         }
         let closed = probe.close(&palm, &open)?;
         if !probe.clears_table() {
-            rejections.add("closed hand below the table");
+            reject(rejections, "closed hand below the table");
             continue;
         }
         let contacts = probe.touching();
         if contacts.len() < config.min_contacts {
-            rejections.add("too few contacts");
+            reject(rejections, "too few contacts");
             continue;
         }
         let gws_contacts: Result<Vec<_>, _> = contacts.iter().map(|c| c.to_gws()).collect();
         let quality = match gws_contacts.and_then(|c| gws::grasp_quality(&c, frame, &config.gws)) {
             Ok(q) => q,
             Err(_) => {
-                rejections.add("wrench space failed");
+                reject(rejections, "wrench space failed");
                 continue;
             }
         };
         if !quality.force_closure {
-            rejections.add("no force closure");
+            reject(rejections, "no force closure");
             continue;
         }
         out.push(Probed {
+            candidate,
             approach: Approach {
                 backoff,
                 ..*approach
@@ -705,7 +871,7 @@ fn rotation_angle_deg(a: &Isometry3<f64>, b: &Isometry3<f64>) -> f64 {
 fn rank_key(s: &Scored, rank_by: RankBy) -> (i64, i64, i64, i64, usize) {
     let q = |x: f64, res: f64| -> i64 { -((x / res).round() as i64) };
     let (first, second) = match rank_by {
-        RankBy::Epsilon => (q(s.epsilon, 1e-3), q(s.volume, 1e-4)),
+        RankBy::Epsilon | RankBy::Robustness => (q(s.epsilon, 1e-3), q(s.volume, 1e-4)),
         RankBy::Volume => (q(s.volume, 1e-4), q(s.epsilon, 1e-3)),
     };
     let a = &s.approach;
@@ -715,11 +881,20 @@ fn rank_key(s: &Scored, rank_by: RankBy) -> (i64, i64, i64, i64, usize) {
 }
 
 /// Plans grasps for a loaded object scene: the ranked, validated top [`PlannerConfig::top`] grasps (fewer if
-/// fewer pass), or [`PlanError::NoGraspablePose`].
+/// fewer pass), or [`PlanError::NoGraspablePose`]. [`plan_grasps_report`] also accounts for every rejected
+/// candidate.
 pub fn plan_grasps(
     object: &ObjectScene,
     config: &PlannerConfig,
 ) -> Result<Vec<PlannedGrasp>, PlanError> {
+    plan_grasps_report(object, config).map(|r| r.grasps)
+}
+
+/// [`plan_grasps`] with the account of every candidate ([`PlanReport`]).
+pub fn plan_grasps_report(
+    object: &ObjectScene,
+    config: &PlannerConfig,
+) -> Result<PlanReport, PlanError> {
     config.check()?;
     let object_geoms: Vec<usize> = object.shape.geoms.iter().map(|g| g.id).collect();
     let probe_model = Arc::new(ProbeModel::new(
@@ -745,20 +920,97 @@ pub fn plan_grasps(
         "planner: probe phase done"
     );
     let accepted = accept_in_rank_order(object, config, &probe_model, &scored, &mut rejections)?;
+    rejections.0.sort_by_key(|r| r.candidate);
+    let report = PlanReport {
+        grasps: accepted,
+        rejections,
+        candidates: total,
+    };
     tracing::info!(
         object = %object.name,
-        rejections = %rejections.summary(total),
+        summary = %report.summary(),
         seconds = started.elapsed().as_secs_f64(),
         "planner done"
     );
-    if accepted.is_empty() {
+    if report.grasps.is_empty() {
         return Err(PlanError::NoGraspablePose {
             object: object.name.clone(),
-            summary: rejections.summary(total),
+            summary: report.rejections.summary(total),
+            hint: failure_hint(object, config, &report.rejections),
         });
     }
-    Ok(accepted)
+    Ok(report)
 }
+
+/// What to try when no candidate passed, from the object's size and the filter that rejected the most.
+fn failure_hint(object: &ObjectScene, config: &PlannerConfig, rejections: &Rejections) -> String {
+    // The BarrettHand closes on objects up to about 20 cm across (F3 opposite F1/F2 at 10 cm apart on
+    // 14 cm fingers, barrett.md); the narrowest horizontal width is what a side grasp must span.
+    let points = object.shape.surface_points();
+    let width = |dir: Vector3<f64>| {
+        let (lo, hi) = points.iter().fold((f64::MAX, f64::MIN), |(lo, hi), p| {
+            let v = p.coords.dot(&dir);
+            (lo.min(v), hi.max(v))
+        });
+        hi - lo
+    };
+    let narrowest = (0..36)
+        .map(|k| {
+            let t = (k as f64 * 5.0).to_radians();
+            width(Vector3::new(t.cos(), t.sin(), 0.0))
+        })
+        .fold(f64::MAX, f64::min);
+    let height = width(Vector3::z());
+    let mut tips = Vec::new();
+    if narrowest > 0.20 {
+        tips.push(format!(
+            "the object is {:.0} cm wide at its narrowest, wider than the hand's span of about 20 cm: grasp a \
+             narrower part or scale the object",
+            narrowest * 100.0
+        ));
+    } else if narrowest < 0.015 && height < 0.015 {
+        tips.push(
+            "the object is thinner than 1.5 cm: the fingers cannot find force closure on it".into(),
+        );
+    }
+    let counts = rejections.counts();
+    let top = counts
+        .iter()
+        .filter(|(k, _)| **k != NOT_EXAMINED)
+        .max_by_key(|(_, v)| **v)
+        .map(|(k, _)| *k);
+    match top {
+        Some("out of the arm's reach") => tips.push(
+            "most candidates are out of the WAM's reach: move the object's nominal place (docs/objects.md)".into(),
+        ),
+        Some("no force closure") | Some("too few contacts") | Some("approach misses the object") => tips
+            .push("most candidates find no force closure: try --fine (a denser grid of approaches)".into()),
+        Some("nominal roll-out fails")
+        | Some("knife-edge: fails at small object offsets")
+        | Some("unstable in the hand") => tips.push(format!(
+            "most candidates fail in execution: try --fine, --min-robustness below {}, or wider stability \
+             limits (--max-close-turn-deg)",
+            config.min_robustness
+        )),
+        Some("open hand below the table") | Some("closed hand below the table") => tips.push(
+            "most candidates put the hand below the table: raise the object or allow approaches from above \
+             (--elevation-deg)"
+                .into(),
+        ),
+        _ => {}
+    }
+    if config.azimuth_range_deg.is_some() || config.elevation_range_deg.is_some() {
+        tips.push("the approach filters (--azimuth-deg, --elevation-deg) leave few directions: widen them".into());
+    }
+    if tips.is_empty() {
+        "try --fine".into()
+    } else {
+        format!("try: {}", tips.join("; "))
+    }
+}
+
+/// The reason recorded for candidates after the search had its grasps.
+pub const NOT_EXAMINED: &str = "not examined (enough grasps accepted before it)";
 
 /// Phase 1, in parallel: every candidate approach closed kinematically on the object and scored (ε,
 /// volume); the force-closure grasps in rank order, and why the others were rejected.
@@ -780,10 +1032,11 @@ fn probe_all(
                     .as_mut()
                     .map_err(|e| PlanError::Mujoco(e.to_string()))?;
                 let mut rej = Rejections::default();
-                let found = probe_candidate(probe, object, frame, config, cand, &mut rej)?;
+                let found = probe_candidate(probe, object, frame, config, (i, cand), &mut rej)?;
                 let mut scored = Vec::new();
-                for (j, p) in found.into_iter().enumerate() {
+                for p in found {
                     let Probed {
+                        candidate,
                         approach,
                         palm,
                         closed,
@@ -792,7 +1045,7 @@ fn probe_all(
                     } = p;
                     probe.set(&palm, &closed)?;
                     scored.push(Scored {
-                        index: i * config.backoffs.len() + j,
+                        index: candidate,
                         approach,
                         palm_in_object: palm,
                         closed,
@@ -811,7 +1064,7 @@ fn probe_all(
     for r in results {
         let (s, rej) = r?;
         scored.extend(s);
-        rejections.merge(&rej);
+        rejections.0.extend(rej.0);
     }
     scored.sort_by_key(|s| rank_key(s, config.rank_by));
     Ok((scored, rejections))
@@ -819,6 +1072,7 @@ fn probe_all(
 
 /// What phase 2 checks a candidate with: the arm's IK, the robot's collision check and a hand probe.
 struct Vetting {
+    symmetric: bool,
     posture: [f64; 7],
     ik: Ik,
     check: RobotCheck,
@@ -826,7 +1080,10 @@ struct Vetting {
 }
 
 /// Phase 2, sequential in rank order: candidates that are not near-duplicates of an accepted one are vetted
-/// ([`vet`]) until [`PlannerConfig::top`] are accepted.
+/// ([`vet`]) until [`PlannerConfig::top`] are accepted ([`ROBUSTNESS_POOL`] × top with
+/// [`RankBy::Robustness`]); the accepted ones are then ordered with every grasp that passes its lift check
+/// before every grasp that fails it (and, with [`RankBy::Robustness`], by robustness first), keeping the
+/// quality order otherwise, and ranked 1, 2, … in that order.
 fn accept_in_rank_order(
     object: &ObjectScene,
     config: &PlannerConfig,
@@ -846,12 +1103,18 @@ fn accept_in_rank_order(
         )?,
         check: RobotCheck::new(probe_model.model(), scene)?,
         probe: HandProbe::new(probe_model.clone())?,
+        symmetric: symmetric_about_z(&object.shape),
     };
-    let mut accepted: Vec<PlannedGrasp> = Vec::new();
+    let wanted = match config.rank_by {
+        RankBy::Robustness => config.top.saturating_mul(ROBUSTNESS_POOL),
+        _ => config.top,
+    };
+    let mut accepted: Vec<(usize, PlannedGrasp)> = Vec::new();
     let mut accepted_poses: Vec<(Isometry3<f64>, f64)> = Vec::new();
     for s in scored {
-        if accepted.len() >= config.top {
-            break;
+        if accepted.len() >= wanted {
+            rejections.add(s.index, &s.approach, NOT_EXAMINED);
+            continue;
         }
         let duplicate = accepted_poses.iter().any(|(p, spread)| {
             (spread - s.approach.spread).abs() < 0.1
@@ -860,18 +1123,42 @@ fn accept_in_rank_order(
                 && rotation_angle_deg(p, &s.palm_in_object) < config.min_separation_deg
         });
         if duplicate {
-            rejections.add("duplicate");
+            rejections.add(s.index, &s.approach, "duplicate");
             continue;
         }
-        match vet(&mut tools, object, config, s, accepted.len() + 1)? {
+        match vet(&mut tools, object, config, s)? {
             Ok(g) => {
                 accepted_poses.push((s.palm_in_object, s.approach.spread));
-                accepted.push(g);
+                accepted.push((s.index, g));
             }
-            Err(why) => rejections.add(why),
+            Err((why, detail)) => rejections.add_detail(s.index, &s.approach, why, detail),
         }
     }
-    Ok(accepted)
+    // Quality order is the order of acceptance; sort_by_key is stable.
+    let fails_lift = |g: &PlannedGrasp| g.validation_lift == Some(false);
+    match config.rank_by {
+        RankBy::Robustness => accepted.sort_by_key(|(_, g)| {
+            let r = g.definition.robustness.unwrap_or(0.0);
+            (fails_lift(g), -((r * 1e6).round() as i64))
+        }),
+        _ => accepted.sort_by_key(|(_, g)| fails_lift(g)),
+    }
+    for (index, g) in accepted.drain(config.top.min(accepted.len())..) {
+        rejections.add_detail(
+            index,
+            &g.approach,
+            "less robust than the kept grasps",
+            format!("robustness {:.3}", g.definition.robustness.unwrap_or(0.0)),
+        );
+    }
+    Ok(accepted
+        .into_iter()
+        .enumerate()
+        .map(|(i, (_, mut g))| {
+            g.definition.rank = i + 1;
+            g
+        })
+        .collect())
 }
 
 /// One scored candidate through IK, the reach path, the robot's collisions, closing in simulation and (with
@@ -882,12 +1169,12 @@ fn vet(
     object: &ObjectScene,
     config: &PlannerConfig,
     s: &Scored,
-    rank: usize,
-) -> Result<Result<PlannedGrasp, &'static str>, PlanError> {
+) -> Result<Result<PlannedGrasp, (&'static str, String)>, PlanError> {
+    let no = |why: &'static str| Ok(Err((why, String::new())));
     let scene = &object.scene;
     let goal = scene.object_nominal * s.palm_in_object;
     let Ok(sol) = tools.ik.solve(&goal, &tools.posture) else {
-        return Ok(Err("out of the arm's reach"));
+        return no("out of the arm's reach");
     };
     let Some((pre, clear)) = preshape(
         &mut tools.probe,
@@ -897,13 +1184,13 @@ fn vet(
         &s.closed,
     )?
     else {
-        return Ok(Err("reach path hits the object"));
+        return no("reach path hits the object");
     };
     if tools.check.collides(scene, &sol.q, &pre, true)? {
-        return Ok(Err("robot collides at the preshape"));
+        return no("robot collides at the preshape");
     }
     if tools.check.collides(scene, &sol.q, &s.closed, false)? {
-        return Ok(Err("robot collides at the closed grasp"));
+        return no("robot collides at the closed grasp");
     }
     let grasp: HandPosture = [
         s.closed[0],
@@ -913,7 +1200,7 @@ fn vet(
     ];
     let mut definition = GraspDefinition {
         object: object.name.clone(),
-        rank,
+        rank: 0,
         palm_in_object: Pose::from_isometry(&s.palm_in_object),
         preshape: pre,
         grasp,
@@ -926,31 +1213,54 @@ fn vet(
     let Ok((reference, simulated)) =
         closed_grasp_reference(scene, &definition, config.timing.duration / 2.0)
     else {
-        return Ok(Err("closing in simulation failed"));
+        return no("closing in simulation failed");
     };
     definition.object_in_palm = [reference.x, reference.y, reference.z];
-    let (mut err_mm, mut lift, mut trials) = (None, None, Vec::new());
+    let (mut err_mm, mut lift, mut trials, mut held) = (None, None, Vec::new(), None);
     if config.validate {
-        let outcome = validate(scene, &definition, config.timing)?;
+        let st = stability(scene, &definition, config.timing, tools.symmetric)?;
+        let outcome = &st.outcome;
         if !outcome.success {
-            return Ok(Err("nominal roll-out fails"));
+            return Ok(Err((
+                "nominal roll-out fails",
+                format!("{:.2} mm", outcome.relative_error_mm),
+            )));
         }
         if config.require_lift && !outcome.lift {
-            return Ok(Err("nominal roll-out drops the object in the lift"));
+            return no("nominal roll-out drops the object in the lift");
+        }
+        if config.check_stability {
+            if let Some(why) = st.failure(&config.stability) {
+                return Ok(Err(("unstable in the hand", why)));
+            }
         }
         err_mm = Some(outcome.relative_error_mm);
         lift = Some(outcome.lift);
-        trials = robustness_trials(
+        trials = robustness_trials_observed(
             scene,
             &definition,
             config.timing,
             &config.robustness_offsets,
+            tools.symmetric,
         )?;
+        if config.check_stability {
+            if let Some(why) = offsets_failure(&trials, &config.stability) {
+                return Ok(Err(("unstable in the hand", why)));
+            }
+        }
         let fraction = robustness_fraction(&trials);
         if fraction.unwrap_or(1.0) < config.min_robustness {
-            return Ok(Err("knife-edge: fails at small object offsets"));
+            return Ok(Err((
+                "knife-edge: fails at small object offsets",
+                format!(
+                    "robustness {:.3}; fails at {}",
+                    fraction.unwrap_or(0.0),
+                    failed_offsets(&trials)
+                ),
+            )));
         }
         definition.robustness = fraction;
+        held = Some(st);
     }
     Ok(Ok(PlannedGrasp {
         definition,
@@ -964,27 +1274,8 @@ fn vet(
         validation_error_mm: err_mm,
         validation_lift: lift,
         robustness_trials: trials,
+        stability: held,
     }))
-}
-
-/// The nominal roll-out of the initial policy for a grasp.
-fn validate(
-    scene: &Scene,
-    grasp: &GraspDefinition,
-    timing: Timing,
-) -> Result<crate::grasp::GraspOutcome, PlanError> {
-    let policy = GraspPolicy::initial(grasp, &scene.object_nominal, timing)
-        .map_err(PlanError::InvalidConfig)?;
-    let theta = policy.dmp.theta().to_vec();
-    let none =
-        RotatedGaussian::new(0.0, 0.0, 0.0).map_err(|e| PlanError::InvalidConfig(e.to_string()))?;
-    let offset = ObjectOffset {
-        dx: 0.0,
-        dy: 0.0,
-        yaw: 0.0,
-    };
-    let task = GraspTask::with_eval_offsets(scene.clone(), policy, Box::new(none), vec![offset])?;
-    Ok(task.run(&theta, &offset))
 }
 
 /// The robustness check of a grasp: its initial policy (as [`PlannerConfig::validate`] runs it) rolled out
@@ -997,12 +1288,21 @@ pub fn robustness_trials(
     timing: Timing,
     offsets: &[f64],
 ) -> Result<Vec<RobustnessTrial>, PlanError> {
+    robustness_trials_observed(scene, grasp, timing, offsets, false)
+}
+
+/// [`robustness_trials`], each roll-out observed for the stability check (`symmetric` as
+/// [`symmetric_about_z`]): the trials also record how far the object turned in the closing hand.
+pub fn robustness_trials_observed(
+    scene: &Scene,
+    grasp: &GraspDefinition,
+    timing: Timing,
+    offsets: &[f64],
+    symmetric: bool,
+) -> Result<Vec<RobustnessTrial>, PlanError> {
     if offsets.is_empty() {
         return Ok(Vec::new());
     }
-    let policy = GraspPolicy::initial(grasp, &scene.object_nominal, timing)
-        .map_err(PlanError::InvalidConfig)?;
-    let theta = policy.dmp.theta().to_vec();
     let approach = scene.object_nominal.rotation
         * (grasp.palm_in_object.to_isometry().rotation * Vector3::z());
     let flat = Vector3::new(approach.x, approach.y, 0.0);
@@ -1028,19 +1328,16 @@ pub fn robustness_trials(
             }
         })
         .collect();
-    let none =
-        RotatedGaussian::new(0.0, 0.0, 0.0).map_err(|e| PlanError::InvalidConfig(e.to_string()))?;
-    let task = GraspTask::with_eval_offsets(scene.clone(), policy, Box::new(none), world.clone())?;
-    let outcomes: Vec<crate::grasp::GraspOutcome> =
-        world.par_iter().map(|o| task.run(&theta, o)).collect();
+    let observed = stability_at(scene, grasp, timing, symmetric, &world)?;
     Ok(shifts
         .iter()
-        .zip(outcomes)
-        .map(|(&(along, across), o)| RobustnessTrial {
+        .zip(observed)
+        .map(|(&(along, across), st)| RobustnessTrial {
             along,
             across,
-            success: o.success,
-            relative_error_mm: o.relative_error_mm,
+            success: st.outcome.success,
+            relative_error_mm: st.outcome.relative_error_mm,
+            close_turn_deg: st.close_turn_deg,
         })
         .collect())
 }

@@ -13,6 +13,10 @@ use crate::scene::Scene;
 /// Size of one view, px.
 pub const VIEW: (usize, usize) = (400, 300);
 
+/// The most grasps one picture holds: 50 rows of [`VIEW`] stay under the compositor's 20 000 px limit
+/// (tested below), which `plan --top` checks before it plans.
+pub const MAX_ROWS: usize = 50;
+
 /// The two views: MuJoCo's free camera on the object's centre from the front right and from the back
 /// left (azimuth, elevation in degrees; distance 0.7 m).
 const VIEWS: [(f64, f64, &str); 2] = [(120.0, -25.0, "front right"), (-60.0, -25.0, "back left")];
@@ -26,18 +30,45 @@ pub fn draw_grasps_3d(
     grasps: &[GraspDefinition],
     close_time: f64,
 ) -> Result<(), RenderError> {
-    let mut renderer = Renderer::new(scene.model.clone(), VIEW.0, VIEW.1)?;
-    let c = scene.object_nominal.translation.vector;
+    let rows: Vec<(String, &Scene, &GraspDefinition)> = grasps
+        .iter()
+        .map(|g| {
+            let header = format!(
+                "rank {}: ε {:.3}, volume {:.3}, robustness {}, {} contacts",
+                g.rank,
+                g.epsilon,
+                g.volume,
+                g.robustness.map_or("–".to_string(), |r| format!("{r:.2}")),
+                g.contacts
+            );
+            (header, scene, g)
+        })
+        .collect();
+    draw_grasp_rows(path, title, &rows, close_time)
+}
+
+/// Draws `path`: one row per `(header, scene, grasp)`, each grasp closed on its object in its own scene,
+/// from two sides (e.g. one grasp of each of several objects).
+pub fn draw_grasp_rows(
+    path: &Path,
+    title: &str,
+    grasps: &[(String, &Scene, &GraspDefinition)],
+    close_time: f64,
+) -> Result<(), RenderError> {
     let mut rows = Vec::with_capacity(grasps.len());
-    for g in grasps {
-        let header = format!(
-            "rank {}: ε {:.3}, volume {:.3}, robustness {}, {} contacts",
-            g.rank,
-            g.epsilon,
-            g.volume,
-            g.robustness.map_or("–".to_string(), |r| format!("{r:.2}")),
-            g.contacts
-        );
+    // One renderer per model: consecutive rows of the same scene share it.
+    let mut current: Option<(&Scene, Renderer)> = None;
+    for (header, scene, g) in grasps {
+        let fresh = current
+            .as_ref()
+            .is_none_or(|(s, _)| !std::sync::Arc::ptr_eq(&s.model, &scene.model));
+        if fresh {
+            current = Some((scene, Renderer::new(scene.model.clone(), VIEW.0, VIEW.1)?));
+        }
+        let Some((_, renderer)) = current.as_mut() else {
+            continue;
+        };
+        let c = scene.object_nominal.translation.vector;
         let mut data = closed_grasp_state(scene, g, close_time)
             .map_err(|e| RenderError::Draw(format!("closing grasp {}: {e}", g.rank)))?;
         let mut tiles = Vec::with_capacity(VIEWS.len());
@@ -54,7 +85,37 @@ pub fn draw_grasps_3d(
                 lines: vec![(format!("grasp {}, {side}", g.rank), Tone::Plain)],
             });
         }
-        rows.push((header, tiles));
+        rows.push((header.clone(), tiles));
     }
     compose(path, title, &rows)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::mujoco::render::Image;
+
+    #[test]
+    fn max_rows_of_views_fit_in_one_picture() {
+        let tile = || Tile {
+            image: Image {
+                width: VIEW.0,
+                height: VIEW.1,
+                rgb: vec![255; VIEW.0 * VIEW.1 * 3],
+            },
+            lines: vec![("grasp".into(), Tone::Plain)],
+        };
+        let rows: Vec<(String, Vec<Tile>)> = (0..MAX_ROWS)
+            .map(|i| (format!("rank {i}"), vec![tile(), tile()]))
+            .collect();
+        let dir = std::env::temp_dir().join(format!("pi2grasp-maxrows-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("rows.png");
+        compose(&path, "max rows", &rows).unwrap();
+        let too_many: Vec<(String, Vec<Tile>)> = (0..MAX_ROWS * 2)
+            .map(|i| (format!("rank {i}"), vec![tile(), tile()]))
+            .collect();
+        assert!(compose(&path, "too many", &too_many).is_err());
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
 }

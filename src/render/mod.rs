@@ -20,5 +20,5 @@ pub use filmstrip::{
     compose, draw_filmstrip, render_qpos, take_tiles, verdict_lines, FilmRow, FilmStyle,
     RenderError, Tile, Tone,
 };
-pub use grasps::draw_grasps_3d;
+pub use grasps::{draw_grasp_rows, draw_grasps_3d};
 pub use keyframes::{keyframe_times, record, KeyTime, Snapshot, Take, MAX_FRAMES};
