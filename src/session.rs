@@ -39,6 +39,8 @@ use crate::optim::{
     UpdateReport,
 };
 use crate::report::write_atomic;
+use crate::scene::embedded::EmbeddedObject;
+use crate::scene::objects::ObjectId;
 use crate::scene::{models_dir, Scene};
 
 /// Everything a learning session depends on.
@@ -85,6 +87,12 @@ pub struct LearnConfig {
     /// `sigma_major_cm` and `sigma_minor_cm`, which are then not used.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub uncertainty: Option<UncertaintySpec>,
+    /// The object itself when it is an object file rather than a shipped object (`object` is then its name):
+    /// its MJCF text, meshes and digest ([`crate::scene::embedded`]), recorded when the session starts, so
+    /// that the session resumes and its configuration runs again from any folder, also after the file moved
+    /// or was deleted. Absent for shipped objects.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub object_file: Option<EmbeddedObject>,
 }
 
 impl Default for LearnConfig {
@@ -132,6 +140,7 @@ impl Default for LearnConfig {
                 ..OptimizerConfig::default()
             },
             uncertainty: None,
+            object_file: None,
         }
     }
 }
@@ -199,6 +208,15 @@ impl LearnConfig {
         if let Some(u) = &self.uncertainty {
             u.check()?;
         }
+        if let Some(o) = &self.object_file {
+            if o.name != self.object {
+                return Err(format!(
+                    "object = \"{}\" but [object_file] holds the object '{}': expected its name",
+                    self.object, o.name
+                ));
+            }
+            o.check().map_err(|e| format!("object_file: {e}"))?;
+        }
         self.timing.check()?;
         self.dmp.check().map_err(|e| format!("dmp.{e}"))?;
         let mut o = self.optimizer;
@@ -217,6 +235,30 @@ impl LearnConfig {
     /// The resolved configuration as `config.resolved.toml` holds it.
     pub fn to_toml(&self) -> Result<String, String> {
         toml::to_string_pretty(self).map_err(|e| format!("serialising the configuration: {e}"))
+    }
+
+    /// The configuration with its object recorded as a session records it: an object file (not a shipped
+    /// object) by its name and its embedded copy ([`LearnConfig::object_file`]); anything else unchanged.
+    pub fn with_object_recorded(&self) -> Result<LearnConfig, String> {
+        if self.object_file.is_some() || uses_scene_file(self) {
+            return Ok(self.clone());
+        }
+        let (object, object_file) = crate::scene::objects::record_object(&self.object)
+            .map_err(|e| format!("object: {e}"))?;
+        Ok(LearnConfig {
+            object,
+            object_file,
+            ..self.clone()
+        })
+    }
+
+    /// The identity (name, digest) of the session's object.
+    pub fn object_id(&self) -> ObjectId {
+        if uses_scene_file(self) {
+            ObjectId::of("cylinder", None)
+        } else {
+            ObjectId::of(&self.object, self.object_file.as_ref())
+        }
     }
 
     /// The configuration's identity as a checkpoint records it: [`LearnConfig::to_toml`] of every setting
@@ -774,55 +816,77 @@ pub fn check_output_dir(dir: &Path, force: bool) -> Result<(), String> {
 }
 
 fn uses_scene_file(config: &LearnConfig) -> bool {
-    config.object == "cylinder" && config.grasp_rank.is_none()
+    config.object == "cylinder" && config.grasp_rank.is_none() && config.object_file.is_none()
+}
+
+/// The generated scene of a configuration's object (not the cylinder's scene file): its embedded copy, or
+/// the shipped object or object file it names.
+fn object_scene(config: &LearnConfig) -> Result<crate::scene::objects::ObjectScene, String> {
+    match &config.object_file {
+        Some(o) => crate::scene::objects::load_embedded(o),
+        None => crate::scene::objects::load_object_scene(&config.object),
+    }
+    .map_err(|e| e.to_string())
 }
 
 /// The scene of a configuration: the `model` file for the cylinder, else a scene generated around the
-/// object file (see [`crate::scene::objects`]).
+/// object (its embedded copy, or the object file; see [`crate::scene::objects`]).
 pub fn load_scene(config: &LearnConfig) -> Result<Scene, String> {
     if uses_scene_file(config) {
         Scene::load(&config.model).map_err(|e| e.to_string())
     } else {
-        let as_path = Path::new(&config.object);
-        if as_path.is_file() {
-            crate::report::check_file_size(as_path, crate::report::MODEL_LIMIT)
-                .map_err(|e| format!("object: {e}"))?;
+        object_scene(config).map(|o| o.scene)
+    }
+}
+
+/// The grasp of a grasp file: one definition, or the planner's ranked list and a rank (1 = best).
+pub fn grasp_from_file(path: &Path, rank: usize) -> Result<GraspDefinition, String> {
+    let text = crate::report::read_text_limited(path, crate::report::TEXT_LIMIT)
+        .map_err(|e| format!("grasp: {e}"))?;
+    match serde_json::from_str::<GraspDefinition>(&text) {
+        Ok(g) => Ok(g),
+        Err(_) => {
+            let list = crate::planner::search::load_grasps(path).map_err(|e| e.to_string())?;
+            crate::planner::search::select_rank(&list, rank)
+                .map_err(|e| e.to_string())
+                .cloned()
         }
-        crate::scene::objects::load_object_scene(&config.object)
-            .map(|o| o.scene)
-            .map_err(|e| e.to_string())
     }
 }
 
 /// Builds the initial policy of a configuration: the grasp (file or hand-made, its reference measured by
-/// closing the hand at the planned pose), the two-phase minimum-jerk DMP.
+/// closing the hand at the planned pose), the two-phase minimum-jerk DMP. A grasp file's grasp must be of
+/// the session's object (the same digest; [`crate::scene::objects::ObjectError::DifferentObject`]).
 pub fn initial_policy(config: &LearnConfig, scene: &Scene) -> Result<GraspPolicy, String> {
     let rank = config.grasp_rank.unwrap_or(1);
     let grasp = match &config.grasp {
         Some(path) => {
-            let text = crate::report::read_text_limited(path, crate::report::TEXT_LIMIT)
-                .map_err(|e| format!("grasp: {e}"))?;
-            match serde_json::from_str::<GraspDefinition>(&text) {
-                Ok(g) => g,
-                Err(_) => {
-                    let list =
-                        crate::planner::search::load_grasps(path).map_err(|e| e.to_string())?;
-                    crate::planner::search::select_rank(&list, rank)
-                        .map_err(|e| e.to_string())?
-                        .clone()
-                }
-            }
+            let g = grasp_from_file(path, rank)?;
+            g.object_id()
+                .require_same(
+                    &format!("grasp file {}", path.display()),
+                    &config.object_id(),
+                    "the session's object",
+                    "a grasp is only executed on its own object (leave out --object to learn on the \
+                     grasp's own object)",
+                )
+                .map_err(|e| e.to_string())?;
+            g
         }
         None if uses_scene_file(config) => GraspDefinition::cylinder_power_grasp(),
         None => {
-            let (_, list) = crate::planner::search::plan_object(
-                &config.object,
+            let object = object_scene(config)?;
+            let list = crate::planner::search::plan_grasps(
+                &object,
                 &crate::planner::search::PlannerConfig::default(),
             )
             .map_err(|e| e.to_string())?;
-            crate::planner::search::select_rank(&list, rank)
-                .map_err(|e| e.to_string())?
-                .clone()
+            crate::planner::search::select_rank(
+                &list.into_iter().map(|p| p.definition).collect::<Vec<_>>(),
+                rank,
+            )
+            .map_err(|e| e.to_string())?
+            .clone()
         }
     };
     if !grasp.palm_in_object.is_valid() {
@@ -844,9 +908,16 @@ pub fn run_session(
     mut progress: impl FnMut(&CurveRow),
 ) -> Result<SessionSummary, String> {
     config.check()?;
-    let scene = load_scene(config)?;
     // A session killed before its first checkpoint resumes by starting again (from the same folder's config).
     let resume = resume && dir.join("checkpoint.json").exists();
+    let recorded;
+    let config = if resume {
+        config
+    } else {
+        recorded = config.with_object_recorded()?;
+        &recorded
+    };
+    let scene = load_scene(config)?;
     let (policy, binding, optimizer, mut rows, mut evaluations) = if resume {
         let path = dir.join("policy_initial.json");
         let text = crate::report::read_text_limited(&path, crate::report::TEXT_LIMIT)

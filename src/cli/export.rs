@@ -25,7 +25,7 @@ use clap::Args;
 use pi2grasp::grasp::{GraspPolicy, GraspTask, RotatedGaussian};
 use pi2grasp::report::write_atomic;
 use pi2grasp::robot::WAM_DOF;
-use pi2grasp::scene::{models_dir, Scene};
+use pi2grasp::scene::Scene;
 
 /// Options of `pi2grasp export`.
 #[derive(Debug, Args)]
@@ -45,9 +45,10 @@ pub struct ExportArgs {
     /// Slow the motion down by this factor (the DMP's τ and T, and the lift time, are multiplied by it).
     #[arg(long, default_value_t = 1.0)]
     pub time_scale: f64,
-    /// Scene MJCF file whose arm and hand the IK uses.
-    #[arg(long, default_value_os_t = models_dir().join("scene_cylinder.xml"))]
-    pub model: PathBuf,
+    /// Scene MJCF file whose arm and hand the IK uses (default: the scene of the policy's own object, as
+    /// `learn` built it); it must hold the policy's object.
+    #[arg(long)]
+    pub model: Option<PathBuf>,
     /// Output folder.
     #[arg(long)]
     pub out: PathBuf,
@@ -128,14 +129,15 @@ fn first_violation(
 /// The joint torques of the arm that give `q`, `qd`, `qdd` (inverse dynamics, constraints off, the hand
 /// held at its planned posture, at rest relative to the flange).
 fn arm_torques(
-    model_path: &std::path::Path,
+    policy: &GraspPolicy,
+    model_path: Option<&std::path::Path>,
     scene: &Scene,
     q: &[[f64; WAM_DOF]],
     qd: &[[f64; WAM_DOF]],
     qdd: &[[f64; WAM_DOF]],
     hand: &[pi2grasp::robot::HandPosture],
 ) -> Result<Vec<[f64; WAM_DOF]>> {
-    let mut model = match Scene::load(model_path) {
+    let mut model = match policy.grasp.scene(model_path) {
         Ok(s) => std::sync::Arc::try_unwrap(s.model)
             .map_err(|_| anyhow::anyhow!("the dynamics model is shared"))?,
         Err(e) => bail!("loading the model again for the inverse dynamics: {e}"),
@@ -224,8 +226,10 @@ pub fn run(a: ExportArgs) -> Result<()> {
             a.time_scale
         )
     })?;
-    let scene =
-        Scene::load(&a.model).with_context(|| format!("loading scene {}", a.model.display()))?;
+    let scene = policy
+        .grasp
+        .scene(a.model.as_deref())
+        .with_context(|| format!("the scene of policy {}", a.policy.display()))?;
     let theta = policy.params();
     let hold = RotatedGaussian::new(0.0, 0.0, 0.0)?;
     let task = GraspTask::with_eval_offsets(scene, policy.clone(), Box::new(hold), Vec::new())?;
@@ -240,7 +244,15 @@ pub fn run(a: ExportArgs) -> Result<()> {
     let t: Vec<f64> = (0..n).map(|k| k as f64 * dt).collect();
     let q = &plan.arm[..n];
     let (qd, qdd) = derivatives(q, dt);
-    let torque = arm_torques(&a.model, task.scene(), q, &qd, &qdd, &plan.hand[..n])?;
+    let torque = arm_torques(
+        &policy,
+        a.model.as_deref(),
+        task.scene(),
+        q,
+        &qd,
+        &qdd,
+        &plan.hand[..n],
+    )?;
     let limits = task.scene().wam.torque_limits;
     let peak = |xs: &[[f64; WAM_DOF]], j: usize| xs.iter().map(|x| x[j].abs()).fold(0.0, f64::max);
     println!(

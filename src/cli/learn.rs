@@ -21,10 +21,12 @@ pub struct LearnArgs {
     /// Scene MJCF file.
     #[arg(long)]
     pub model: Option<PathBuf>,
-    /// Object: `cylinder`, `h-shape`, `t-shape`, or the path of an object MJCF file (default cylinder).
+    /// Object: a shipped name (`cylinder`, `h-shape`, `t-shape`, ...) or the path of an object MJCF file, whose
+    /// text the session records (default cylinder, or the --grasp file's object).
     #[arg(long)]
     pub object: Option<String>,
-    /// A grasp definition JSON, or a planner's grasps.json (then --grasp-rank picks one).
+    /// A grasp definition JSON, or a planner's grasps.json (then --grasp-rank picks one). The session learns
+    /// on the grasp's own object; with --object, that must be the same object (same digest).
     #[arg(long)]
     pub grasp: Option<PathBuf>,
     /// Learn from the planner's grasp of this rank (1 = best; default for objects other than the cylinder).
@@ -75,14 +77,24 @@ fn resolve(a: &LearnArgs) -> Result<LearnConfig> {
         c.model = v.clone();
     }
     if let Some(v) = &a.object {
-        pi2grasp::scene::objects::resolve_object(v)?;
-        c.object = v.clone();
+        // An object file is recorded by its name and its embedded copy, a shipped object by its name.
+        let (object, object_file) = pi2grasp::scene::objects::record_object(v)?;
+        c.object = object;
+        c.object_file = object_file;
     }
     if a.grasp_rank.is_some() {
         c.grasp_rank = a.grasp_rank;
     }
     if let Some(v) = &a.grasp {
         c.grasp = Some(v.clone());
+        if a.object.is_none() {
+            // A grasp is executed on its own object: without --object, the session learns on the object the
+            // grasp file names (and carries, unless it is a shipped one).
+            let g = pi2grasp::session::grasp_from_file(v, c.grasp_rank.unwrap_or(1))
+                .map_err(anyhow::Error::msg)?;
+            c.object = g.object.clone();
+            c.object_file = g.object_file.clone();
+        }
     }
     macro_rules! set {
         ($($f:ident),*) => { $( if let Some(v) = a.$f { c.$f = v; } )* };

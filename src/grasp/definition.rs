@@ -75,6 +75,11 @@ pub struct GraspDefinition {
     /// for a hand-made grasp or a grasp planned without execution.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub robustness: Option<f64>,
+    /// The object itself (its MJCF text, meshes and digest: [`crate::scene::embedded`]) when it is not a
+    /// shipped object, so that the grasp and the policies learned from it run on their own object from any
+    /// folder; absent for shipped objects (named by `object`) and in files written before it existed.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub object_file: Option<crate::scene::embedded::EmbeddedObject>,
 }
 
 impl GraspDefinition {
@@ -87,9 +92,15 @@ impl GraspDefinition {
     ) -> Result<crate::scene::Scene, crate::scene::objects::ObjectError> {
         crate::scene::objects::grasp_scene(
             &self.object,
+            self.object_file.as_ref(),
             self.object == "cylinder" && self.rank == 0,
             model,
         )
+    }
+
+    /// The identity of the grasp's object (name and digest).
+    pub fn object_id(&self) -> crate::scene::objects::ObjectId {
+        crate::scene::objects::ObjectId::of(&self.object, self.object_file.as_ref())
     }
 
     /// A hand-made power grasp at the centre of the upright cylinder (radius 3.5 cm), approached
@@ -125,6 +136,7 @@ impl GraspDefinition {
             volume: 0.0,
             contacts: 0,
             robustness: None,
+            object_file: None,
         }
     }
 }

@@ -426,6 +426,35 @@ impl Model {
         })
     }
 
+    /// The vertices of a mesh geom's mesh in the mesh's frame (which the geom's pose places), as MuJoCo
+    /// compiled them (`mesh_vert[mesh_vertadr[m] ..][.. mesh_vertnum[m]]`, m = `geom_dataid`); `None` for a
+    /// geom that is not a mesh.
+    pub fn geom_mesh_vertices(&self, geom: usize) -> Option<Vec<[f64; 3]>> {
+        if self.geom_kind(geom)? != GeomKind::Mesh {
+            return None;
+        }
+        let m = self.ffi();
+        // SAFETY: geom < ngeom (geom_kind checked it); dataid is checked against nmesh, and a mesh's
+        // vertices lie within mesh_vert's 3 × nmeshvert floats, as mjModel guarantees.
+        unsafe {
+            let id = *m.geom_dataid.add(geom);
+            if id < 0 || id >= m.nmesh {
+                return None;
+            }
+            let adr = *m.mesh_vertadr.add(id as usize);
+            let num = *m.mesh_vertnum.add(id as usize);
+            if adr < 0 || num < 0 || adr + num > m.nmeshvert {
+                return None;
+            }
+            let v = std::slice::from_raw_parts(m.mesh_vert.add(3 * adr as usize), 3 * num as usize);
+            Some(
+                v.chunks_exact(3)
+                    .map(|p| [p[0] as f64, p[1] as f64, p[2] as f64])
+                    .collect(),
+            )
+        }
+    }
+
     /// A geom's pose in its body's frame: position and quaternion `[w, x, y, z]`.
     pub fn geom_local_pose(&self, geom: usize) -> Option<([f64; 3], [f64; 4])> {
         (geom < self.ngeom()).then(|| {

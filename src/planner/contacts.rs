@@ -191,6 +191,7 @@ impl ProbeModel {
                 kind: model.geom_kind(g).unwrap_or(crate::mujoco::GeomKind::Other),
                 size: model.geom_size(g).unwrap_or([0.0; 3]),
                 pose: Isometry3::identity(),
+                vertices: std::sync::Arc::from(Vec::new()),
             });
         }
         let adr = |name: &str| -> crate::mujoco::Result<usize> { Ok(model.joint(name)?.qpos_adr) };

@@ -922,6 +922,7 @@ fn vet(
         volume: s.volume,
         contacts: s.contacts.len(),
         robustness: None,
+        object_file: object.embedded.clone(),
     };
     let Ok((reference, simulated)) =
         closed_grasp_reference(scene, &definition, config.timing.duration / 2.0)

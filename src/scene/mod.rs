@@ -11,6 +11,7 @@
 //! - F. Stulp, E. Theodorou, J. Buchli, S. Schaal. *Learning to grasp under uncertainty.* ICRA 2011.
 //!   doi:10.1109/ICRA.2011.5979644
 
+pub mod embedded;
 pub mod objects;
 pub mod shipped;
 pub mod sim;

@@ -25,9 +25,11 @@
 //!   (the non-convex objects made of boxes). doi:10.1109/ICRA.2011.5979644
 
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
 
 use nalgebra::{Isometry3, Point3, Quaternion, Translation3, UnitQuaternion, Vector3};
 
+use super::embedded::EmbeddedObject;
 use super::{models_dir, Scene};
 use crate::mujoco::{GeomKind, Model, ObjType};
 
@@ -69,6 +71,39 @@ pub enum ObjectError {
     /// The template scene is not as this module expects.
     #[error("scene template: {0}")]
     Template(String),
+    /// A policy or grasp file names an object that is not shipped and does not carry it.
+    #[error(
+        "the object '{object}' is not one of the shipped objects ({known}), and the file records only its \
+         name, not the object (written by a pi2grasp before objects were embedded in policies and grasp \
+         files): plan or learn it again with this version"
+    )]
+    NotCarried {
+        /// The object's name.
+        object: String,
+        /// The shipped objects.
+        known: String,
+    },
+    /// Two things that must hold the same object hold different ones.
+    #[error(
+        "{first} holds object '{first_name}' ({first_digest}), but {second} holds object '{second_name}' \
+         ({second_digest}): {consequence}"
+    )]
+    DifferentObject {
+        /// The first (e.g. the grasp file).
+        first: String,
+        /// Its object's name.
+        first_name: String,
+        /// Its object's digest (or `no digest recorded`).
+        first_digest: String,
+        /// The second (e.g. `--object FILE`).
+        second: String,
+        /// Its object's name.
+        second_name: String,
+        /// Its object's digest.
+        second_digest: String,
+        /// What to do about it.
+        consequence: String,
+    },
     /// A scene does not hold the object a policy was learned on.
     #[error("{model} does not hold the policy's object '{object}': {reason}")]
     WrongScene {
@@ -111,12 +146,15 @@ pub struct ObjectGeom {
     pub size: [f64; 3],
     /// Pose in the object (body) frame.
     pub pose: Isometry3<f64>,
+    /// A mesh geom's vertices in the geom's frame, as MuJoCo compiled them (empty for primitives).
+    pub vertices: Arc<[Point3<f64>]>,
 }
 
 impl ObjectGeom {
     /// Points on the geom's surface (object frame): box corners, cylinder rims, capsule rims and poles, or
-    /// the extreme points of spheres and ellipsoids along their axes and diagonals. Their convex hull is the
-    /// geom up to ~2 % (16 points per circle), good for radii, outlines and bounds.
+    /// the extreme points of spheres and ellipsoids along their axes and diagonals, or a mesh's vertices.
+    /// Their convex hull is the geom up to ~2 % (16 points per circle; exactly the hull MuJoCo collides
+    /// with for a mesh), good for radii, outlines and bounds.
     pub fn surface_points(&self) -> Vec<Point3<f64>> {
         const N: usize = 16;
         let [a, b, c] = self.size;
@@ -157,6 +195,7 @@ impl ObjectGeom {
                     local.push(Vector3::new(0.0, ry * t.cos(), rz * t.sin()));
                 }
             }
+            GeomKind::Mesh => local.extend(self.vertices.iter().map(|v| v.coords)),
             _ => {}
         }
         local
@@ -168,6 +207,13 @@ impl ObjectGeom {
     /// The lowest z of the geom in a frame where the object has orientation `rotation` (exact for every
     /// supported kind).
     pub fn lowest_z(&self, rotation: &UnitQuaternion<f64>) -> f64 {
+        if self.kind == GeomKind::Mesh {
+            return self
+                .vertices
+                .iter()
+                .map(|v| (rotation * (self.pose * v)).z)
+                .fold(f64::INFINITY, f64::min);
+        }
         let r = (rotation * self.pose.rotation).to_rotation_matrix();
         let m = r.matrix();
         let cz = (rotation * self.pose.translation.vector).z;
@@ -232,11 +278,19 @@ impl ObjectShape {
                     | GeomKind::Capsule
                     | GeomKind::Sphere
                     | GeomKind::Ellipsoid
+                    | GeomKind::Mesh
             ) {
                 return Err(format!(
-                    "object geom {name} is a {kind:?}: the planner supports boxes, cylinders, capsules, spheres and ellipsoids"
+                    "object geom {name} is a {kind:?}: the planner supports boxes, cylinders, capsules, spheres, ellipsoids and meshes"
                 ));
             }
+            let vertices: Arc<[Point3<f64>]> = match model.geom_mesh_vertices(id) {
+                Some(v) => v.into_iter().map(Point3::from).collect(),
+                None if kind == GeomKind::Mesh => {
+                    return Err(format!("object geom {name}: its mesh has no vertices"))
+                }
+                None => Arc::from(Vec::new()),
+            };
             let (p, q) = model.geom_local_pose(id).ok_or("bad geom id")?;
             let pose = Isometry3::from_parts(
                 Translation3::new(p[0], p[1], p[2]),
@@ -247,6 +301,7 @@ impl ObjectShape {
                 kind,
                 size: model.geom_size(id).ok_or("bad geom id")?,
                 pose,
+                vertices,
             });
         }
         if geoms.is_empty() {
@@ -277,7 +332,7 @@ fn contype_affinity(model: &Model, geom: usize) -> (i32, i32) {
 pub struct ObjectScene {
     /// The object's name (the file stem, e.g. `h-shape`).
     pub name: String,
-    /// The object file.
+    /// The object file (for an embedded object, `embedded:<name>`).
     pub path: PathBuf,
     /// The loaded scene (object at its nominal pose, resting on the table).
     pub scene: Scene,
@@ -285,6 +340,11 @@ pub struct ObjectScene {
     pub shape: ObjectShape,
     /// The generated scene MJCF (compiled from memory together with the robot fragments).
     pub xml: String,
+    /// The object's digest ([`crate::scene::embedded::object_digest`] of its file and meshes).
+    pub digest: String,
+    /// The object as grasp files, policies and sessions carry it: `None` for a shipped object, which the
+    /// binary holds (and which files name as before), else the file's text and meshes.
+    pub embedded: Option<EmbeddedObject>,
     files: Vec<(String, Vec<u8>)>,
 }
 
@@ -295,7 +355,27 @@ impl ObjectScene {
     }
 }
 
-/// The object file of a name (`cylinder`, `h-shape`, `t-shape`: `models/objects/<name>.xml`) or a path.
+/// The shipped objects' names (`models/objects/*.xml` in the binary), comma-separated.
+pub fn known_objects() -> String {
+    crate::scene::shipped::list("models")
+        .iter()
+        .filter_map(|f| f.strip_prefix("objects/")?.strip_suffix(".xml"))
+        .filter(|n| !n.contains('/'))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+/// The shipped object file of a name (`models/objects/<name>.xml` in the binary), if there is one.
+pub fn shipped_object(name: &str) -> Option<PathBuf> {
+    let path = models_dir().join("objects").join(format!("{name}.xml"));
+    (!name.contains(['/', '\\'])
+        && !name.ends_with(".xml")
+        && !name.is_empty()
+        && crate::scene::shipped::is_file(&path))
+    .then_some(path)
+}
+
+/// The object file of a name (`cylinder`, `h-shape`, `t-shape`, …: `models/objects/<name>.xml`) or a path.
 ///
 /// A string that names an existing file is that file; otherwise it must be a known object's name.
 pub fn resolve_object(object: &str) -> Result<PathBuf, ObjectError> {
@@ -303,16 +383,9 @@ pub fn resolve_object(object: &str) -> Result<PathBuf, ObjectError> {
     if crate::scene::shipped::is_file(as_path) {
         return Ok(as_path.to_path_buf());
     }
-    let shipped = models_dir().join("objects").join(format!("{object}.xml"));
-    if !object.contains(['/', '\\'])
-        && !object.ends_with(".xml")
-        && crate::scene::shipped::is_file(&shipped)
-    {
-        return Ok(shipped);
-    }
-    Err(ObjectError::UnknownObject {
+    shipped_object(object).ok_or_else(|| ObjectError::UnknownObject {
         object: object.to_owned(),
-        known: KNOWN_OBJECTS.join(", "),
+        known: known_objects(),
     })
 }
 
@@ -331,9 +404,283 @@ fn read(path: &Path) -> Result<String, ObjectError> {
     })
 }
 
-/// The scene MJCF for an object: the template with the object include replaced by [`VFS_OBJECT`] and the
-/// object's nominal centre at height `z`.
-fn scene_text(template: &str, name: &str, z: f64) -> Result<String, ObjectError> {
+/// An object's files: its MJCF text and the mesh files it names, read from disk, from the binary, or from
+/// an embedded copy.
+#[derive(Debug, Clone)]
+pub struct ObjectSource {
+    /// The object's name.
+    pub name: String,
+    /// Where it came from (for messages; `embedded:<name>` for an embedded copy).
+    pub path: PathBuf,
+    /// The object file's text.
+    pub mjcf: String,
+    /// The mesh files its `<asset>` names (file name, bytes), in its order.
+    pub meshes: Vec<(String, Vec<u8>)>,
+    /// Whether it is a shipped object (`pi2grasp:models/objects/…`).
+    pub shipped: bool,
+}
+
+impl ObjectSource {
+    /// Reads an object file and the mesh files beside it that its `<asset>` names.
+    pub fn read(path: &Path) -> Result<ObjectSource, ObjectError> {
+        let shipped = crate::scene::shipped::is_shipped(path);
+        let check_size = |p: &Path| {
+            if shipped {
+                Ok(())
+            } else {
+                crate::report::check_file_size(p, crate::report::MODEL_LIMIT).map_err(|e| {
+                    ObjectError::Io {
+                        path: p.display().to_string(),
+                        message: e.to_string(),
+                    }
+                })
+            }
+        };
+        check_size(path)?;
+        let mjcf = read(path)?;
+        let parts = split_object(&mjcf).map_err(|reason| ObjectError::InvalidObject {
+            path: path.display().to_string(),
+            reason,
+        })?;
+        let folder = path.parent().unwrap_or(Path::new(""));
+        let mut meshes = Vec::new();
+        for file in parts.mesh_files {
+            let p = folder.join(&file);
+            check_size(&p)?;
+            let bytes = crate::scene::shipped::read(&p)
+                .map_err(|e| ObjectError::Io {
+                    path: p.display().to_string(),
+                    message: format!("the mesh file the object names: {e}"),
+                })?
+                .into_owned();
+            meshes.push((file, bytes));
+        }
+        Ok(ObjectSource {
+            name: object_name(path),
+            path: path.to_path_buf(),
+            mjcf,
+            meshes,
+            shipped,
+        })
+    }
+
+    /// The object an embedded copy holds (its digest checked).
+    pub fn from_embedded(e: &EmbeddedObject) -> Result<ObjectSource, ObjectError> {
+        let path = PathBuf::from(format!("embedded:{}", e.name));
+        let invalid = |reason: String| ObjectError::InvalidObject {
+            path: path.display().to_string(),
+            reason,
+        };
+        e.check().map_err(invalid)?;
+        Ok(ObjectSource {
+            name: e.name.clone(),
+            mjcf: e.mjcf.clone(),
+            meshes: e.mesh_bytes().map_err(invalid)?,
+            path,
+            shipped: false,
+        })
+    }
+
+    /// Its digest.
+    pub fn digest(&self) -> String {
+        crate::scene::embedded::object_digest(self.mjcf.as_bytes(), &self.meshes)
+    }
+
+    /// Its embedded copy.
+    pub fn embed(&self) -> EmbeddedObject {
+        EmbeddedObject::new(&self.name, &self.mjcf, &self.meshes)
+    }
+}
+
+/// The digest of the shipped object of this name, if there is one.
+pub fn shipped_digest(name: &str) -> Option<String> {
+    let path = shipped_object(name)?;
+    ObjectSource::read(&path).ok().map(|s| s.digest())
+}
+
+/// How a session, grasp file or policy records an object given by name or path: a shipped object by its
+/// name (as typed, no embedded copy); an object file by its name and its embedded copy.
+pub fn record_object(object: &str) -> Result<(String, Option<EmbeddedObject>), ObjectError> {
+    let path = resolve_object(object)?;
+    if crate::scene::shipped::is_shipped(&path) {
+        return Ok((object.to_owned(), None));
+    }
+    let source = ObjectSource::read(&path)?;
+    Ok((source.name.clone(), Some(source.embed())))
+}
+
+/// An object file split for the scene: the fragment without its `<asset>`, the `<mesh>` elements of that
+/// `<asset>` (for the scene's own `<asset>`), and the mesh files they name.
+struct ObjectParts {
+    fragment: String,
+    assets: String,
+    mesh_files: Vec<String>,
+}
+
+/// The text with its comments blanked out (same length, so positions match the original).
+fn blank_comments(xml: &str) -> String {
+    let mut out = xml.as_bytes().to_vec();
+    let mut from = 0;
+    while let Some(start) = xml[from..].find("<!--").map(|i| i + from) {
+        let end = xml[start..]
+            .find("-->")
+            .map(|i| start + i + 3)
+            .unwrap_or(xml.len());
+        for b in &mut out[start..end] {
+            if !b.is_ascii_whitespace() {
+                *b = b' ';
+            }
+        }
+        from = end;
+    }
+    // Only ASCII bytes were replaced by ASCII spaces: the text stays UTF-8.
+    String::from_utf8(out).unwrap_or_default()
+}
+
+/// The value of attribute `key` in an element's text (`<mesh name="a" file='b.stl'/>`).
+fn attribute(element: &str, key: &str) -> Option<String> {
+    let bytes = element.as_bytes();
+    let mut from = 0;
+    while let Some(i) = element[from..].find(key).map(|i| i + from) {
+        let before_ok = i > 0 && bytes[i - 1].is_ascii_whitespace();
+        let rest = element[i + key.len()..].trim_start();
+        if before_ok {
+            if let Some(rest) = rest.strip_prefix('=') {
+                let rest = rest.trim_start();
+                if let Some(q) = rest.chars().next().filter(|c| *c == '"' || *c == '\'') {
+                    let value = &rest[1..];
+                    return value.find(q).map(|e| value[..e].to_owned());
+                }
+            }
+        }
+        from = i + key.len();
+    }
+    None
+}
+
+/// The start tags `<name …>` of the elements called `name` in a (comment-blanked) text.
+fn start_tags<'a>(text: &'a str, name: &str) -> Vec<&'a str> {
+    let open = format!("<{name}");
+    let mut out = Vec::new();
+    let mut from = 0;
+    while let Some(i) = text[from..].find(&open).map(|i| i + from) {
+        let after = text[i + open.len()..].chars().next();
+        let end = text[i..].find('>').map(|e| i + e + 1).unwrap_or(text.len());
+        if matches!(after, Some(c) if c.is_ascii_whitespace() || c == '>' || c == '/') {
+            out.push(&text[i..end]);
+        }
+        from = end.max(i + open.len());
+    }
+    out
+}
+
+/// Splits an object file (see [`ObjectParts`]) and checks what can be checked in its text: at most one
+/// `<asset>`, holding only `<mesh>` elements, each naming a binary STL file beside the object file by a
+/// bare name; a mass (`mass`, `density` or `<inertial>`).
+fn split_object(xml: &str) -> Result<ObjectParts, String> {
+    let text = blank_comments(xml);
+    let tags = start_tags(&text, "asset");
+    let mut fragment = xml.to_owned();
+    let mut assets = String::new();
+    let mut mesh_files = Vec::new();
+    match tags.len() {
+        0 => {}
+        1 => {
+            let start = text.find(tags[0]).unwrap_or(0);
+            let open_end = start + tags[0].len();
+            let (inner, end) = if tags[0].ends_with("/>") {
+                (open_end..open_end, open_end)
+            } else {
+                let close = text[open_end..]
+                    .find("</asset>")
+                    .map(|i| open_end + i)
+                    .ok_or("its <asset> element is not closed")?;
+                (open_end..close, close + "</asset>".len())
+            };
+            let blank_inner = &text[inner.clone()];
+            let mut rest = blank_inner;
+            while let Some(i) = rest.find('<') {
+                let tag = &rest[i + 1..];
+                let name_end = tag
+                    .find(|c: char| c.is_ascii_whitespace() || c == '/' || c == '>')
+                    .unwrap_or(tag.len());
+                let name = &tag[..name_end];
+                if name != "mesh" && !name.is_empty() {
+                    return Err(format!(
+                        "its <asset> holds a <{name}>: an object's <asset> may hold only the <mesh> elements \
+                         of its mesh geoms (a primitive object has no <asset>: colour its geoms with rgba; \
+                         docs/objects.md)"
+                    ));
+                }
+                rest = &tag[name_end..];
+            }
+            let meshes = start_tags(blank_inner, "mesh");
+            if meshes.is_empty() {
+                return Err(
+                    "it has an <asset> without <mesh> elements: a primitive object has no <asset> \
+                     (colour its geoms with rgba; docs/objects.md)"
+                        .into(),
+                );
+            }
+            for m in &meshes {
+                let file = attribute(m, "file").ok_or_else(|| {
+                    format!("its {m} names no file: expected file=\"NAME.stl\", a binary STL beside the object file")
+                })?;
+                if file.contains(['/', '\\'])
+                    || file.starts_with('.')
+                    || !file.to_ascii_lowercase().ends_with(".stl")
+                    || RESERVED_NAMES.contains(&file.as_str())
+                {
+                    return Err(format!(
+                        "its mesh file '{file}': expected the bare name of a binary STL file beside the object \
+                         file (NAME.stl, no folders)"
+                    ));
+                }
+                if mesh_files.contains(&file) {
+                    return Err(format!("its <asset> names the mesh file '{file}' twice"));
+                }
+                mesh_files.push(file);
+            }
+            assets = xml[inner].to_owned();
+            fragment = format!("{}{}", &xml[..start], &xml[end..]);
+        }
+        n => {
+            return Err(format!(
+                "it has {n} <asset> elements: expected at most one, holding the <mesh> elements of its mesh geoms"
+            ))
+        }
+    }
+    let blank = blank_comments(&fragment);
+    if !(blank.contains("mass=")
+        || blank.contains("density=")
+        || !start_tags(&blank, "inertial").is_empty())
+    {
+        return Err(
+            "it gives no mass: set mass=\"…\" (kg) on its geoms (the shipped objects weigh 0.3 kg), or \
+             density, or an <inertial>; MuJoCo's default density of 1000 kg/m³ (water) is not a \
+             deliberate mass (docs/objects.md)"
+                .into(),
+        );
+    }
+    Ok(ObjectParts {
+        fragment,
+        assets,
+        mesh_files,
+    })
+}
+
+/// File names the generated scene's virtual file system uses itself.
+const RESERVED_NAMES: [&str; 5] = [
+    VFS_OBJECT,
+    "wam7.xml",
+    "bhand_body.xml",
+    "bhand.xml",
+    "pi2grasp_model.xml",
+];
+
+/// The scene MJCF for an object: the template with the object include replaced by [`VFS_OBJECT`], the
+/// object's `<mesh>` elements added to the scene's `<asset>`, and the object's nominal centre at height `z`.
+fn scene_text(template: &str, name: &str, assets: &str, z: f64) -> Result<String, ObjectError> {
     let template_error = |what: &str| ObjectError::Template(format!("{TEMPLATE_SCENE}: {what}"));
     let include = format!("<include file=\"{TEMPLATE_INCLUDE}\"/>");
     if template.matches(&include).count() != 1 {
@@ -343,6 +690,9 @@ fn scene_text(template: &str, name: &str, z: f64) -> Result<String, ObjectError>
         return Err(template_error(&format!(
             "expected the nominal pose `{TEMPLATE_POSE}` {TEMPLATE_POSE_COUNT} times"
         )));
+    }
+    if template.matches("<asset>").count() != 1 {
+        return Err(template_error("expected one `<asset>`"));
     }
     let safe_name: String = name
         .chars()
@@ -354,13 +704,17 @@ fn scene_text(template: &str, name: &str, z: f64) -> Result<String, ObjectError>
             }
         })
         .collect();
-    Ok(template
+    let mut text = template
         .replace(&include, &format!("<include file=\"{VFS_OBJECT}\"/>"))
         .replace(TEMPLATE_POSE, &format!("0.70 0 {z:.6}"))
         .replace(
             "model=\"pi2grasp_scene_cylinder\"",
             &format!("model=\"pi2grasp_scene_{safe_name}\""),
-        ))
+        );
+    if !assets.trim().is_empty() {
+        text = text.replace("<asset>", &format!("<asset>{assets}"));
+    }
+    Ok(text)
 }
 
 fn compile(xml: &str, files: &[(String, Vec<u8>)], path: &Path) -> Result<Model, ObjectError> {
@@ -395,22 +749,69 @@ pub fn load_object_scene(object: &str) -> Result<ObjectScene, ObjectError> {
 
 /// Loads the scene of the object file `path`.
 pub fn load_object_file(path: &Path) -> Result<ObjectScene, ObjectError> {
-    let name = object_name(path);
+    load_object_source(&ObjectSource::read(path)?)
+}
+
+/// Loads the scene of an embedded object (its digest checked first).
+pub fn load_embedded(object: &EmbeddedObject) -> Result<ObjectScene, ObjectError> {
+    load_object_source(&ObjectSource::from_embedded(object)?)
+}
+
+/// The object convention that only the compiled model shows: every geom the hand can touch has
+/// contype 8 / conaffinity 16 (touched by arm and hand, resting on the table's support plane only).
+fn check_contact_bits(scene: &Scene, shape: &ObjectShape) -> Result<(), String> {
+    for g in &shape.geoms {
+        let (ct, ca) = contype_affinity(&scene.model, g.id);
+        if (ct, ca) != (8, 16) {
+            let name = scene
+                .model
+                .name(ObjType::Geom, g.id)
+                .map(str::to_owned)
+                .unwrap_or_else(|| format!("#{}", g.id));
+            let default = if (ct, ca) == (1, 1) {
+                " (MuJoCo's default: the object would rest on the table box, a single rocking contact, \
+                 and miss the support plane)"
+            } else {
+                ""
+            };
+            return Err(format!(
+                "geom {name} has contype {ct} / conaffinity {ca}{default}: expected contype=\"8\" \
+                 conaffinity=\"16\" on every collision geom (arm and hand touch bit 8, the table's support \
+                 plane is contype 16), or contype=\"0\" conaffinity=\"0\" for a visual-only geom \
+                 (docs/objects.md)"
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// Loads the scene of an object's files.
+pub fn load_object_source(source: &ObjectSource) -> Result<ObjectScene, ObjectError> {
+    let path = source.path.as_path();
+    let name = source.name.clone();
+    let invalid = |reason: String| ObjectError::InvalidObject {
+        path: path.display().to_string(),
+        reason,
+    };
+    let parts = split_object(&source.mjcf).map_err(invalid)?;
     let models = models_dir();
     let template = read(&models.join(TEMPLATE_SCENE))?;
     let mut files: Vec<(String, Vec<u8>)> = Vec::new();
     for f in ROBOT_FILES {
         files.push((f.to_owned(), read(&models.join(f))?.into_bytes()));
     }
-    let object_text = read(path)?;
-    files.push((VFS_OBJECT.to_owned(), object_text.into_bytes()));
-    let invalid = |reason: String| ObjectError::InvalidObject {
-        path: path.display().to_string(),
-        reason,
-    };
+    files.push((VFS_OBJECT.to_owned(), parts.fragment.into_bytes()));
+    for (file, bytes) in &source.meshes {
+        files.push((file.clone(), bytes.clone()));
+    }
     // First pass at the template's height, to measure the object; second pass resting on the table.
-    let first = compile_scene(&scene_text(&template, &name, 0.78)?, &files, path)?;
+    let first = compile_scene(
+        &scene_text(&template, &name, &parts.assets, 0.78)?,
+        &files,
+        path,
+    )?;
     let shape = ObjectShape::from_scene(&first).map_err(invalid)?;
+    check_contact_bits(&first, &shape).map_err(invalid)?;
     let rot = first.object_nominal.rotation;
     let lowest = shape
         .geoms
@@ -421,7 +822,7 @@ pub fn load_object_file(path: &Path) -> Result<ObjectScene, ObjectError> {
     if !z.is_finite() {
         return Err(invalid("the object's extent is not finite".into()));
     }
-    let xml = scene_text(&template, &name, z)?;
+    let xml = scene_text(&template, &name, &parts.assets, z)?;
     let scene = compile_scene(&xml, &files, path)?;
     let shape = ObjectShape::from_scene(&scene).map_err(invalid)?;
     Ok(ObjectScene {
@@ -430,6 +831,8 @@ pub fn load_object_file(path: &Path) -> Result<ObjectScene, ObjectError> {
         scene,
         shape,
         xml,
+        digest: source.digest(),
+        embedded: (!source.shipped).then(|| source.embed()),
         files,
     })
 }
@@ -455,7 +858,13 @@ fn shape_difference(expected: &ObjectShape, found: &ObjectShape) -> Option<Strin
         let size = e.size.iter().zip(&f.size).any(|(a, b)| (a - b).abs() > TOL);
         let place = (e.pose.translation.vector - f.pose.translation.vector).norm() > TOL
             || e.pose.rotation.angle_to(&f.pose.rotation) > 1e-3;
-        if size || place {
+        let mesh = e.vertices.len() != f.vertices.len()
+            || e
+                .vertices
+                .iter()
+                .zip(f.vertices.iter())
+                .any(|(a, b)| (a - b).norm() > TOL);
+        if size || place || mesh {
             return Some(format!(
                 "object geom {i} ({:?}) has size {:?} at {:?}, the policy's {:?} at {:?}",
                 f.kind,
@@ -472,13 +881,97 @@ fn shape_difference(expected: &ObjectShape, found: &ObjectShape) -> Option<Strin
     None
 }
 
+/// An object's identity: its name and, where known, its digest.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct ObjectId {
+    /// The name (a file's stem).
+    pub name: String,
+    /// The digest; `None` only for an object recorded by the name of an object file that is not at hand.
+    pub digest: Option<String>,
+}
+
+impl ObjectId {
+    /// The identity of an object as a file records it: its embedded copy, else the shipped object of that
+    /// name, else the object file at that path (a session configuration written before objects were
+    /// embedded records the path), else the name alone.
+    pub fn of(object: &str, embedded: Option<&EmbeddedObject>) -> ObjectId {
+        if let Some(e) = embedded {
+            return ObjectId {
+                name: e.name.clone(),
+                digest: Some(e.digest.clone()),
+            };
+        }
+        if let Some(d) = shipped_digest(object) {
+            return ObjectId {
+                name: object.to_owned(),
+                digest: Some(d),
+            };
+        }
+        let path = Path::new(object);
+        if crate::scene::shipped::is_file(path) {
+            if let Ok(source) = ObjectSource::read(path) {
+                return ObjectId {
+                    name: source.name.clone(),
+                    digest: Some(source.digest()),
+                };
+            }
+        }
+        ObjectId {
+            name: object_name(path),
+            digest: None,
+        }
+    }
+
+    /// Whether two identities are the same object: the same digest when both are known, else the same
+    /// name.
+    pub fn same_as(&self, other: &ObjectId) -> bool {
+        match (&self.digest, &other.digest) {
+            (Some(a), Some(b)) => a == b,
+            _ => self.name == other.name,
+        }
+    }
+
+    /// The digest, or `no digest recorded`.
+    pub fn digest_text(&self) -> String {
+        self.digest
+            .clone()
+            .unwrap_or_else(|| "no digest recorded".into())
+    }
+
+    /// [`ObjectError::DifferentObject`] unless `self` (held by `first`) and `other` (held by `second`) are
+    /// the same object.
+    pub fn require_same(
+        &self,
+        first: &str,
+        other: &ObjectId,
+        second: &str,
+        consequence: &str,
+    ) -> Result<(), ObjectError> {
+        if self.same_as(other) {
+            return Ok(());
+        }
+        Err(ObjectError::DifferentObject {
+            first: first.to_owned(),
+            first_name: self.name.clone(),
+            first_digest: self.digest_text(),
+            second: second.to_owned(),
+            second_name: other.name.clone(),
+            second_digest: other.digest_text(),
+            consequence: consequence.to_owned(),
+        })
+    }
+}
+
 /// The scene a policy learned on a grasp of `object` runs in, as `pi2grasp learn` built it:
-/// `models/scene_cylinder.xml` for the hand-made cylinder grasp, else the scene generated around the object
-/// (`models/objects/<object>.xml`; see [`crate::grasp::GraspDefinition::scene`]). With `model`, that scene file is loaded instead, and it must hold the
-/// same object (the same collision geoms and centre, to 0.1 mm) at the same nominal pose (to 1 mm);
-/// otherwise [`ObjectError::WrongScene`].
+/// `models/scene_cylinder.xml` for the hand-made cylinder grasp; the scene generated around the object the
+/// file carries (`embedded`); else around the shipped object of that name (never a file in the working
+/// folder that happens to have the name: [`ObjectError::NotCarried`]). See
+/// [`crate::grasp::GraspDefinition::scene`]. With `model`, that scene file is loaded instead, and it must
+/// hold the same object (the same collision geoms and centre, to 0.1 mm) at the same nominal pose (to
+/// 1 mm); otherwise [`ObjectError::WrongScene`].
 pub fn grasp_scene(
     object: &str,
+    embedded: Option<&EmbeddedObject>,
     hand_made_cylinder: bool,
     model: Option<&Path>,
 ) -> Result<Scene, ObjectError> {
@@ -489,17 +982,26 @@ pub fn grasp_scene(
             message: e.to_string(),
         })
     };
-    let expected = if hand_made_cylinder {
-        load_file(&template)?
-    } else {
-        // Only a shipped object can be found from its name alone (a policy stores the name, not the path).
-        if object.contains(['/', '\\']) || object.ends_with(".xml") {
-            return Err(ObjectError::UnknownObject {
-                object: object.to_string(),
-                known: KNOWN_OBJECTS.join(", "),
-            });
+    let expected = match (embedded, hand_made_cylinder) {
+        (Some(e), _) => {
+            if e.name != object {
+                return Err(ObjectError::InvalidObject {
+                    path: format!("embedded:{}", e.name),
+                    reason: format!("the file names its object '{object}' but carries '{}'", e.name),
+                });
+            }
+            load_embedded(e)?.scene
         }
-        load_object_scene(object)?.scene
+        (None, true) => load_file(&template)?,
+        (None, false) => match shipped_object(object) {
+            Some(path) => load_object_file(&path)?.scene,
+            None => {
+                return Err(ObjectError::NotCarried {
+                    object: object.to_string(),
+                    known: known_objects(),
+                })
+            }
+        },
     };
     let Some(path) = model else {
         return Ok(expected);
