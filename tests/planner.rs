@@ -630,7 +630,7 @@ fn planner_eval_uses_the_policys_object() {
     let mut unknown = grasps[0].definition.clone();
     unknown.object = "no-such-object".into();
     let e = unknown.scene(None).err().unwrap();
-    assert!(matches!(e, ObjectError::UnknownObject { .. }), "{e}");
+    assert!(matches!(e, ObjectError::NotCarried { .. }), "{e}");
 }
 
 /// Fig. 7's rank correlations: Spearman's ρ of each quality with initial and final success over the grasps,

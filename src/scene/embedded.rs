@@ -117,7 +117,8 @@ const K: [u32; 64] = [
 /// SHA-256 of `data` (FIPS 180-4, Sec. 6.2).
 pub fn sha256(data: &[u8]) -> [u8; 32] {
     let mut h: [u32; 8] = [
-        0x6a09e667, 0xbb67ae85, 0x3c6ef372, 0xa54ff53a, 0x510e527f, 0x9b05688c, 0x1f83d9ab, 0x5be0cd19,
+        0x6a09e667, 0xbb67ae85, 0x3c6ef372, 0xa54ff53a, 0x510e527f, 0x9b05688c, 0x1f83d9ab,
+        0x5be0cd19,
     ];
     // Padding (Sec. 5.1.1): a 1 bit, zeros, the length in bits as 64 bits big-endian.
     let mut msg = data.to_vec();
@@ -197,7 +198,7 @@ pub fn base64_encode(data: &[u8]) -> String {
 /// Decodes [`base64_encode`]'s output (whitespace is skipped; anything else is an error).
 pub fn base64_decode(text: &str) -> Result<Vec<u8>, String> {
     let symbols: Vec<u8> = text.bytes().filter(|b| !b.is_ascii_whitespace()).collect();
-    if symbols.len() % 4 != 0 {
+    if !symbols.len().is_multiple_of(4) {
         return Err(format!(
             "base64 text of {} symbols: expected a multiple of 4",
             symbols.len()

@@ -83,27 +83,10 @@ pub enum ObjectError {
         /// The shipped objects.
         known: String,
     },
-    /// Two things that must hold the same object hold different ones.
-    #[error(
-        "{first} holds object '{first_name}' ({first_digest}), but {second} holds object '{second_name}' \
-         ({second_digest}): {consequence}"
-    )]
-    DifferentObject {
-        /// The first (e.g. the grasp file).
-        first: String,
-        /// Its object's name.
-        first_name: String,
-        /// Its object's digest (or `no digest recorded`).
-        first_digest: String,
-        /// The second (e.g. `--object FILE`).
-        second: String,
-        /// Its object's name.
-        second_name: String,
-        /// Its object's digest.
-        second_digest: String,
-        /// What to do about it.
-        consequence: String,
-    },
+    /// Two things that must hold the same object hold different ones: the message names both, their objects
+    /// and their digests.
+    #[error("{0}")]
+    DifferentObject(String),
     /// A scene does not hold the object a policy was learned on.
     #[error("{model} does not hold the policy's object '{object}': {reason}")]
     WrongScene {
@@ -859,8 +842,7 @@ fn shape_difference(expected: &ObjectShape, found: &ObjectShape) -> Option<Strin
         let place = (e.pose.translation.vector - f.pose.translation.vector).norm() > TOL
             || e.pose.rotation.angle_to(&f.pose.rotation) > 1e-3;
         let mesh = e.vertices.len() != f.vertices.len()
-            || e
-                .vertices
+            || e.vertices
                 .iter()
                 .zip(f.vertices.iter())
                 .any(|(a, b)| (a - b).norm() > TOL);
@@ -950,15 +932,13 @@ impl ObjectId {
         if self.same_as(other) {
             return Ok(());
         }
-        Err(ObjectError::DifferentObject {
-            first: first.to_owned(),
-            first_name: self.name.clone(),
-            first_digest: self.digest_text(),
-            second: second.to_owned(),
-            second_name: other.name.clone(),
-            second_digest: other.digest_text(),
-            consequence: consequence.to_owned(),
-        })
+        Err(ObjectError::DifferentObject(format!(
+            "{first} holds object '{}' ({}), but {second} holds object '{}' ({}): {consequence}",
+            self.name,
+            self.digest_text(),
+            other.name,
+            other.digest_text()
+        )))
     }
 }
 
@@ -987,7 +967,10 @@ pub fn grasp_scene(
             if e.name != object {
                 return Err(ObjectError::InvalidObject {
                     path: format!("embedded:{}", e.name),
-                    reason: format!("the file names its object '{object}' but carries '{}'", e.name),
+                    reason: format!(
+                        "the file names its object '{object}' but carries '{}'",
+                        e.name
+                    ),
                 });
             }
             load_embedded(e)?.scene
