@@ -8,6 +8,7 @@ mod install;
 mod jobs;
 mod learn;
 mod mujoco;
+mod objects;
 mod optim;
 mod planner;
 mod planner_gws;
