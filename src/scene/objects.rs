@@ -498,6 +498,8 @@ struct ObjectParts {
     fragment: String,
     assets: String,
     mesh_files: Vec<String>,
+    /// Whether the text gives a mass (`mass`, `density` or `<inertial>`).
+    has_mass: bool,
 }
 
 /// The text with its comments blanked out (same length, so positions match the original).
@@ -559,7 +561,7 @@ fn start_tags<'a>(text: &'a str, name: &str) -> Vec<&'a str> {
 
 /// Splits an object file (see [`ObjectParts`]) and checks what can be checked in its text: at most one
 /// `<asset>`, holding only `<mesh>` elements, each naming a binary STL file beside the object file by a
-/// bare name; a mass (`mass`, `density` or `<inertial>`).
+/// bare name. Whether it gives a mass is checked once it compiles ([`load_object_source`]).
 fn split_object(xml: &str) -> Result<ObjectParts, String> {
     let text = blank_comments(xml);
     let tags = start_tags(&text, "asset");
@@ -634,21 +636,14 @@ fn split_object(xml: &str) -> Result<ObjectParts, String> {
         }
     }
     let blank = blank_comments(&fragment);
-    if !(blank.contains("mass=")
+    let has_mass = blank.contains("mass=")
         || blank.contains("density=")
-        || !start_tags(&blank, "inertial").is_empty())
-    {
-        return Err(
-            "it gives no mass: set mass=\"…\" (kg) on its geoms (the shipped objects weigh 0.3 kg), or \
-             density, or an <inertial>; MuJoCo's default density of 1000 kg/m³ (water) is not a \
-             deliberate mass (docs/objects.md)"
-                .into(),
-        );
-    }
+        || !start_tags(&blank, "inertial").is_empty();
     Ok(ObjectParts {
         fragment,
         assets,
         mesh_files,
+        has_mass,
     })
 }
 
@@ -795,6 +790,14 @@ pub fn load_object_source(source: &ObjectSource) -> Result<ObjectScene, ObjectEr
     )?;
     let shape = ObjectShape::from_scene(&first).map_err(invalid)?;
     check_contact_bits(&first, &shape).map_err(invalid)?;
+    if !parts.has_mass {
+        return Err(invalid(
+            "it gives no mass: set mass=\"…\" (kg) on its geoms (the shipped objects weigh 0.3 kg), or \
+             density, or an <inertial>; MuJoCo's default density of 1000 kg/m³ (water) is not a \
+             deliberate mass (docs/objects.md)"
+                .into(),
+        ));
+    }
     let rot = first.object_nominal.rotation;
     let lowest = shape
         .geoms
