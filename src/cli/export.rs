@@ -23,7 +23,8 @@ use anyhow::{bail, Context, Result};
 use clap::Args;
 
 use pi2grasp::grasp::{GraspPolicy, GraspTask, RotatedGaussian};
-use pi2grasp::report::write_atomic;
+use pi2grasp::report::lock::OutputLock;
+use pi2grasp::report::{read_text_limited, write_set_atomic, TEXT_LIMIT};
 use pi2grasp::robot::WAM_DOF;
 use pi2grasp::scene::{models_dir, Scene};
 
@@ -40,17 +41,21 @@ pub struct ExportArgs {
     #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
     pub dy_cm: f64,
     /// Samples per second (the WAM's control loop runs at 500 Hz).
-    #[arg(long, default_value_t = 500.0)]
+    #[arg(long, default_value_t = 500.0, allow_negative_numbers = true)]
     pub rate: f64,
-    /// Slow the motion down by this factor (the DMP's τ and T, and the lift time, are multiplied by it).
-    #[arg(long, default_value_t = 1.0)]
+    /// Slow the motion down by this factor (the DMP's τ and T, and the lift time, are multiplied by it; at
+    /// most to a 60 s movement and a 10 s lift).
+    #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
     pub time_scale: f64,
     /// Scene MJCF file whose arm and hand the IK uses.
     #[arg(long, default_value_os_t = models_dir().join("scene_cylinder.xml"))]
     pub model: PathBuf,
-    /// Output folder.
+    /// Output folder (locked while export runs; other files there are refused without --force).
     #[arg(long)]
     pub out: PathBuf,
+    /// Replace an existing wam_joints.csv and bhand.csv, or write into a folder that holds other files.
+    #[arg(long)]
+    pub force: bool,
 }
 
 /// The arm trajectory file (`t,j1,…,j7`: s, rad).
@@ -90,39 +95,103 @@ pub const WAM_LIMITS: [JointLimit; WAM_DOF] = [
     limit(-2.95, 2.95, 0.2),
 ];
 
-/// The first sample (in time) that breaks a limit, described with its joint, quantity and time.
-fn first_violation(
-    t: &[f64],
-    q: &[[f64; WAM_DOF]],
-    qd: &[[f64; WAM_DOF]],
-    torque: &[[f64; WAM_DOF]],
-    torque_limits: &[f64; WAM_DOF],
-) -> Option<String> {
-    for k in 0..t.len() {
-        for (j, lim) in WAM_LIMITS.iter().enumerate() {
-            let name = format!("j{}", j + 1);
-            let time = t[k];
-            if !(lim.lower..=lim.upper).contains(&q[k][j]) {
-                return Some(format!(
-                    "joint {name} position {:.4} rad at t = {time:.3} s is outside the WAM's range [{}, {}] rad",
-                    q[k][j], lim.lower, lim.upper
-                ));
+/// Which kind of limit a sample breaks: a position limit does not depend on the timing, a velocity limit
+/// scales with 1/time-scale, a torque limit only roughly so.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Broken {
+    Position,
+    Velocity,
+    Torque,
+}
+
+/// The planned export at one time scale: samples, arm and hand trajectories and their derivatives.
+struct Planned {
+    t: Vec<f64>,
+    q: Vec<[f64; WAM_DOF]>,
+    qd: Vec<[f64; WAM_DOF]>,
+    qdd: Vec<[f64; WAM_DOF]>,
+    torque: Vec<[f64; WAM_DOF]>,
+    torque_limits: [f64; WAM_DOF],
+    hand: Vec<pi2grasp::robot::HandPosture>,
+    hand_d: Vec<pi2grasp::robot::HandPosture>,
+}
+
+/// The BarrettHand's columns of `bhand.csv`, their ranges (barrett.md: spread 0…π, flex 0…140° =
+/// 2.4435 rad, [JHU]) and speeds (180° in 0.5 s, 140° in 1.0 s: [`pi2grasp::robot::SPEED_LIMITS`]).
+const HAND_COLUMNS: [&str; 4] = ["spread", "f1", "f2", "f3"];
+
+impl Planned {
+    /// The largest ratio of a peak speed (arm joints and hand servos) to its limit: the factor by which the
+    /// motion must be slowed for its velocities to fit.
+    fn speed_ratio(&self) -> f64 {
+        let arm = (0..WAM_DOF).map(|j| peak(&self.qd, j) / WAM_LIMITS[j].velocity);
+        let hand = (0..4).map(|j| {
+            self.hand_d.iter().map(|x| x[j].abs()).fold(0.0, f64::max)
+                / pi2grasp::robot::SPEED_LIMITS[j]
+        });
+        arm.chain(hand).fold(0.0, f64::max)
+    }
+
+    /// The first sample (in time) that breaks a limit, described with its joint, quantity and time.
+    fn first_violation(&self) -> Option<(Broken, String)> {
+        let hand_high = pi2grasp::grasp::policy::HAND_RANGE_HIGH;
+        for k in 0..self.t.len() {
+            let time = self.t[k];
+            for (j, lim) in WAM_LIMITS.iter().enumerate() {
+                let name = format!("j{}", j + 1);
+                let q = self.q[k][j];
+                if !(lim.lower..=lim.upper).contains(&q) {
+                    return Some((Broken::Position, format!(
+                        "joint {name} position {q:.4} rad at t = {time:.3} s is outside the WAM's range [{}, {}] rad",
+                        lim.lower, lim.upper
+                    )));
+                }
+                if self.qd[k][j].abs() > lim.velocity {
+                    return Some((Broken::Velocity, format!(
+                        "joint {name} velocity {:.4} rad/s at t = {time:.3} s exceeds the WAM's limit {} rad/s",
+                        self.qd[k][j], lim.velocity
+                    )));
+                }
+                if self.torque[k][j].abs() > self.torque_limits[j] {
+                    return Some((Broken::Torque, format!(
+                        "joint {name} acceleration needs {:.2} N·m at t = {time:.3} s, beyond the WAM's effort limit {} N·m",
+                        self.torque[k][j], self.torque_limits[j]
+                    )));
+                }
             }
-            if qd[k][j].abs() > lim.velocity {
-                return Some(format!(
-                    "joint {name} velocity {:.4} rad/s at t = {time:.3} s exceeds the WAM's limit {} rad/s",
-                    qd[k][j], lim.velocity
-                ));
-            }
-            if torque[k][j].abs() > torque_limits[j] {
-                return Some(format!(
-                    "joint {name} acceleration needs {:.2} N·m at t = {time:.3} s, beyond the WAM's effort limit {} N·m",
-                    torque[k][j], torque_limits[j]
-                ));
+            for (j, col) in HAND_COLUMNS.iter().enumerate() {
+                let h = self.hand[k][j];
+                if !(h.is_finite() && (0.0..=hand_high[j] + 1e-9).contains(&h)) {
+                    return Some((Broken::Position, format!(
+                        "hand column {col} target {h:.4} rad at t = {time:.3} s is outside the BarrettHand's range [0, {}] rad",
+                        hand_high[j]
+                    )));
+                }
+                let v = self.hand_d[k][j];
+                let limit = pi2grasp::robot::SPEED_LIMITS[j];
+                if v.abs() > limit {
+                    return Some((Broken::Velocity, format!(
+                        "hand column {col} moves at {v:.4} rad/s at t = {time:.3} s, beyond the BarrettHand's {limit:.4} rad/s"
+                    )));
+                }
             }
         }
+        None
     }
-    None
+}
+
+fn peak(xs: &[[f64; WAM_DOF]], j: usize) -> f64 {
+    xs.iter().map(|x| x[j].abs()).fold(0.0, f64::max)
+}
+
+/// `x` rounded up to two decimals (a suggested `--time-scale` must pass, not fall just short).
+fn ceil2(x: f64) -> f64 {
+    (x * 100.0 - 1e-9).ceil() / 100.0
+}
+
+/// `x` rounded down to two decimals (a stated upper bound must be accepted).
+fn floor2(x: f64) -> f64 {
+    (x * 100.0 + 1e-9).floor() / 100.0
 }
 
 /// The joint torques of the arm that give `q`, `qd`, `qdd` (inverse dynamics, constraints off, the hand
@@ -181,47 +250,33 @@ fn derivatives(q: &[[f64; WAM_DOF]], dt: f64) -> (Vec<[f64; WAM_DOF]>, Vec<[f64;
     (qd, qdd)
 }
 
-/// Runs it.
-pub fn run(a: ExportArgs) -> Result<()> {
-    if !(a.rate.is_finite() && (10.0..=5000.0).contains(&a.rate)) {
-        bail!(
-            "--rate = {}: expected a sample rate in [10, 5000] Hz (the WAM runs at 500)",
-            a.rate
-        );
-    }
-    for (name, v) in [("--dx-cm", a.dx_cm), ("--dy-cm", a.dy_cm)] {
-        if !(v.is_finite() && v.abs() <= 50.0) {
-            bail!("{name} = {v}: expected an offset in [-50, 50] cm");
-        }
-    }
-    if !(a.time_scale.is_finite() && (1.0..=100.0).contains(&a.time_scale)) {
-        bail!(
-            "--time-scale = {}: expected a factor in [1, 100] (1 = the policy's own timing)",
-            a.time_scale
-        );
-    }
-    let text = std::fs::read_to_string(&a.policy)
-        .with_context(|| format!("reading policy {}", a.policy.display()))?;
-    let policy = GraspPolicy::from_json(&text)
-        .map_err(|e| anyhow::anyhow!("policy {}: {e}", a.policy.display()))?;
-    let mut policy =
-        pi2grasp::experiments::fig6::shifted(&policy, a.dx_cm / 100.0, a.dy_cm / 100.0)
-            .with_context(|| format!("policy {}", a.policy.display()))?;
+/// The largest `--time-scale` the policy's timing allows: its movement may be slowed to at most 60 s and
+/// its lift to at most 10 s ([`pi2grasp::grasp::Timing::check`]), and no factor beyond 100.
+fn max_time_scale(policy: &GraspPolicy) -> f64 {
+    floor2(
+        (60.0 / policy.timing.duration)
+            .min(10.0 / policy.timing.lift_time)
+            .min(100.0),
+    )
+}
+
+/// Plans `policy` (already shifted by the object offset) at `time_scale` and samples it at `a.rate`.
+fn plan_at(policy: &GraspPolicy, a: &ExportArgs, time_scale: f64) -> Result<Planned> {
+    let mut policy = policy.clone();
     let dt = 1.0 / a.rate;
-    let tau = policy.dmp.tau() * a.time_scale;
+    let tau = policy.dmp.tau() * time_scale;
     policy
         .dmp
         .set_tau(tau)
-        .map_err(|e| anyhow::anyhow!("--time-scale {}: {e}", a.time_scale))?;
-    policy.timing.duration *= a.time_scale;
-    policy.timing.lift_time *= a.time_scale;
+        .map_err(|e| anyhow::anyhow!("--time-scale {time_scale}: {e}"))?;
+    policy.timing.duration *= time_scale;
+    policy.timing.lift_time *= time_scale;
     policy.timing.plan_dt = dt;
     policy.timing.check().map_err(|e| {
         anyhow::anyhow!(
-            "policy {} at --rate {} --time-scale {}: {e}",
+            "policy {} at --rate {} --time-scale {time_scale}: {e}",
             a.policy.display(),
             a.rate,
-            a.time_scale
         )
     })?;
     let scene =
@@ -238,15 +293,119 @@ pub fn run(a: ExportArgs) -> Result<()> {
         .map_err(|e| anyhow::anyhow!("policy {}: {e}", a.policy.display()))?;
     let n = plan.arm.len().min(plan.hand.len());
     let t: Vec<f64> = (0..n).map(|k| k as f64 * dt).collect();
-    let q = &plan.arm[..n];
-    let (qd, qdd) = derivatives(q, dt);
-    let torque = arm_torques(&a.model, task.scene(), q, &qd, &qdd, &plan.hand[..n])?;
-    let limits = task.scene().wam.torque_limits;
-    let peak = |xs: &[[f64; WAM_DOF]], j: usize| xs.iter().map(|x| x[j].abs()).fold(0.0, f64::max);
+    let q = plan.arm[..n].to_vec();
+    let (qd, qdd) = derivatives(&q, dt);
+    let hand = plan.hand[..n].to_vec();
+    let torque = arm_torques(&a.model, task.scene(), &q, &qd, &qdd, &hand)?;
+    let hand_d = {
+        let at = |k: isize| hand[k.clamp(0, n as isize - 1) as usize];
+        (0..n as isize)
+            .map(|k| {
+                let (p, c) = (at(k - 1), at(k + 1));
+                std::array::from_fn(|j| (c[j] - p[j]) / (2.0 * dt))
+            })
+            .collect()
+    };
+    Ok(Planned {
+        t,
+        q,
+        qd,
+        qdd,
+        torque,
+        torque_limits: task.scene().wam.torque_limits,
+        hand,
+        hand_d,
+    })
+}
+
+/// What to say about the time scale when the trajectory at `time_scale` breaks a limit of kind `kind`:
+/// for velocities, the smallest factor (two decimals, rounded up) that was planned again and passes every
+/// limit, or why none was found.
+fn suggestion(
+    policy: &GraspPolicy,
+    a: &ExportArgs,
+    planned: &Planned,
+    kind: Broken,
+    max_scale: f64,
+) -> Result<String> {
+    if kind == Broken::Position {
+        return Ok("a slower --time-scale does not change the positions".into());
+    }
+    let mut scale = a.time_scale;
+    let mut ratio = planned.speed_ratio();
+    for _ in 0..6 {
+        let next = ceil2(scale * ratio.max(1.0)).max(ceil2(scale + 0.01));
+        if next > max_scale {
+            return Ok(format!(
+                "no --time-scale up to this policy's largest, {max_scale}, fits the limits"
+            ));
+        }
+        scale = next;
+        let p = plan_at(policy, a, scale)?;
+        match p.first_violation() {
+            None => return Ok(format!("--time-scale {scale:.2} passes every limit (checked)")),
+            Some((Broken::Velocity, _)) => ratio = p.speed_ratio(),
+            Some((_, why)) => {
+                return Ok(format!(
+                    "at --time-scale {scale:.2} the velocities fit but {why}"
+                ))
+            }
+        }
+    }
+    Ok(format!(
+        "even --time-scale {scale:.2} does not fit the velocity limits"
+    ))
+}
+
+/// Runs it.
+pub fn run(a: ExportArgs) -> Result<()> {
+    if !(a.rate.is_finite() && (10.0..=5000.0).contains(&a.rate)) {
+        bail!(
+            "--rate = {}: expected a sample rate in [10, 5000] Hz (the WAM runs at 500)",
+            a.rate
+        );
+    }
+    for (name, v) in [("--dx-cm", a.dx_cm), ("--dy-cm", a.dy_cm)] {
+        if !(v.is_finite() && v.abs() <= 50.0) {
+            bail!("{name} = {v}: expected an offset in [-50, 50] cm");
+        }
+    }
+    if !(a.time_scale.is_finite() && a.time_scale >= 1.0) {
+        bail!(
+            "--time-scale = {}: expected a factor >= 1 (1 = the policy's own timing; the largest depends on the \
+             policy: its movement may take at most 60 s, its lift at most 10 s)",
+            a.time_scale
+        );
+    }
+    if a.out.exists() && !a.out.is_dir() {
+        bail!("--out {}: exists and is not a folder", a.out.display());
+    }
+    let text = read_text_limited(&a.policy, TEXT_LIMIT)
+        .with_context(|| format!("reading policy {}", a.policy.display()))?;
+    let policy = GraspPolicy::from_json(&text)
+        .map_err(|e| anyhow::anyhow!("policy {}: {e}", a.policy.display()))?;
+    let max_scale = max_time_scale(&policy);
+    if a.time_scale > max_scale {
+        bail!(
+            "--time-scale = {}: expected a factor in [1, {max_scale}] for this policy (its movement of {} s may \
+             be slowed to at most 60 s, its lift of {} s to at most 10 s)",
+            a.time_scale,
+            policy.timing.duration,
+            policy.timing.lift_time
+        );
+    }
+    let policy = pi2grasp::experiments::fig6::shifted(&policy, a.dx_cm / 100.0, a.dy_cm / 100.0)
+        .with_context(|| format!("policy {}", a.policy.display()))?;
+    // Locked for the whole run and checked (foreign files, old exports) before anything is planned.
+    let lock = OutputLock::acquire(&a.out, 0)?;
+    super::note_swept(&lock);
+    super::check_out_folder(&a.out, "export", &[ARM_FILE, HAND_FILE], a.force)?;
+    let p = plan_at(&policy, &a, a.time_scale)?;
+    let n = p.t.len();
     println!(
         "policy {} (T = {:.3} s, x{} time scale), {n} samples at {} Hz",
         a.policy.display(),
-        policy.timing.duration,
+        policy.timing.duration * a.time_scale,
         a.time_scale,
         a.rate
     );
@@ -255,30 +414,24 @@ pub fn run(a: ExportArgs) -> Result<()> {
         println!(
             "  j{}   {:>8.4} ({:>3})                {:>8.3}                 {:>7.2} ({:>2})",
             j + 1,
-            peak(&qd, j),
+            peak(&p.qd, j),
             WAM_LIMITS[j].velocity,
-            peak(&qdd, j),
-            peak(&torque, j),
-            limits[j]
+            peak(&p.qdd, j),
+            peak(&p.torque, j),
+            p.torque_limits[j]
         );
     }
-    if let Some(why) = first_violation(&t, q, &qd, &torque, &limits) {
-        // Velocities scale with 1/time-scale: the factor that brings the fastest joint to its limit.
-        let slower = (0..WAM_DOF)
-            .map(|j| peak(&qd, j) / WAM_LIMITS[j].velocity)
-            .fold(0.0, f64::max)
-            * a.time_scale;
+    if let Some((kind, why)) = p.first_violation() {
+        let hint = suggestion(&policy, &a, &p, kind, max_scale)?;
         bail!(
-            "refused: {why}; nothing written (the limits: README, `pi2grasp export`; the velocities fit from \
-             --time-scale {:.2} on, the torques must then be checked again)",
-            slower.max(a.time_scale)
+            "refused: {why}; nothing written (the limits: README, `pi2grasp export`; {hint})"
         );
     }
     let mut arm = csv::Writer::from_writer(Vec::new());
     arm.write_record(["t", "j1", "j2", "j3", "j4", "j5", "j6", "j7"])?;
     let mut hand = csv::Writer::from_writer(Vec::new());
     hand.write_record(["t", "spread", "f1", "f2", "f3"])?;
-    for ((time, qk), hk) in t.iter().zip(q).zip(&plan.hand[..n]) {
+    for ((time, qk), hk) in p.t.iter().zip(&p.q).zip(&p.hand) {
         let mut row = vec![format!("{time:.6}")];
         row.extend(qk.iter().map(|v| format!("{v:.9}")));
         arm.write_record(&row)?;
@@ -286,16 +439,16 @@ pub fn run(a: ExportArgs) -> Result<()> {
         row.extend(hk.iter().map(|v| format!("{v:.9}")));
         hand.write_record(&row)?;
     }
-    std::fs::create_dir_all(&a.out).with_context(|| format!("creating {}", a.out.display()))?;
-    for (name, w) in [(ARM_FILE, arm), (HAND_FILE, hand)] {
-        let path = a.out.join(name);
-        write_atomic(&path, &w.into_inner()?)
-            .with_context(|| format!("writing {}", path.display()))?;
-    }
+    // Both files or neither: written to temporary files, synced, then renamed.
+    write_set_atomic(&[
+        (a.out.join(ARM_FILE), arm.into_inner()?),
+        (a.out.join(HAND_FILE), hand.into_inner()?),
+    ])?;
+    drop(lock);
     println!(
-        "{n} samples at {} Hz ({:.3} s) within the WAM's joint limits -> {}/{{{ARM_FILE},{HAND_FILE}}}",
+        "{n} samples at {} Hz ({:.3} s) within the WAM's joint limits and the BarrettHand's -> {}/{{{ARM_FILE},{HAND_FILE}}}",
         a.rate,
-        t.last().copied().unwrap_or(0.0),
+        p.t.last().copied().unwrap_or(0.0),
         a.out.display()
     );
     Ok(())

@@ -258,10 +258,127 @@ impl GraspPolicy {
                 p.dmp.n_dims()
             ));
         }
-        p.timing.check()?;
-        if !p.grasp.palm_in_object.is_valid() {
-            return Err("policy grasp pose is not finite".into());
-        }
+        p.check()?;
         Ok(p)
     }
+
+    /// Checks every number of a loaded policy, naming the first bad field as the file spells it
+    /// (`dmp.tau`, `grasp.object_in_palm[2]`, …): the timing ([`Timing::check`]); `dmp.tau` equal to
+    /// `timing.duration` (the DMP plays its movement in τ, the task runs it for T); the DMP's start and goal
+    /// within reach (palm position within 3 m of the world origin, orientation offsets within 2π, hand
+    /// entries within 2π rad), its weights within 10⁶; the orientation reference a unit quaternion; the grasp's
+    /// palm pose finite with a nonzero quaternion and within 1 m of the object, its preshape and grasp
+    /// postures within the BarrettHand's range (spread 0…π, flexion 0…2.4435 rad: barrett.md), the object
+    /// within 0.5 m of the palm, ε and the volume finite and ≥ 0, the robustness in [0, 1]; the parameter
+    /// selection valid for 10 dimensions.
+    pub fn check(&self) -> Result<(), String> {
+        fn bad(field: &str, value: impl std::fmt::Display, expected: &str) -> Result<(), String> {
+            Err(format!("{field} = {value}: expected {expected}"))
+        }
+        let within = |field: &str, xs: &[f64], lo: f64, hi: f64, expected: &str| {
+            match xs.iter().position(|v| !(v.is_finite() && (lo..=hi).contains(v))) {
+                Some(i) => bad(&format!("{field}[{i}]"), xs[i], expected),
+                None => Ok(()),
+            }
+        };
+        self.timing.check()?;
+        let tau = self.dmp.tau();
+        let t = self.timing.duration;
+        if !(tau.is_finite() && (tau - t).abs() <= 1e-9 * t) {
+            return bad(
+                "dmp.tau",
+                tau,
+                &format!("the movement's duration, timing.duration = {t} s"),
+            );
+        }
+        let two_pi = 2.0 * std::f64::consts::PI;
+        for (name, v) in [("dmp.y0", self.dmp.y0()), ("dmp.goal", self.dmp.goal())] {
+            for (range, lo, hi, expected) in [
+                (0..3, -3.0, 3.0, "a palm position within 3 m of the world origin"),
+                (3..6, -two_pi, two_pi, "an orientation offset within 2π rad"),
+                (6..10, -two_pi, two_pi, "a hand angle within 2π rad"),
+            ] {
+                if let Some(i) = range
+                    .clone()
+                    .find(|&i| !(v[i].is_finite() && (lo..=hi).contains(&v[i])))
+                {
+                    return bad(&format!("{name}[{i}]"), v[i], expected);
+                }
+            }
+        }
+        if let Some((i, w)) = self
+            .dmp
+            .theta()
+            .iter()
+            .enumerate()
+            .find(|(_, w)| !(w.is_finite() && w.abs() <= 1e6))
+        {
+            let nb = self.dmp.params().n_basis;
+            return bad(
+                &format!("dmp.weights[{}][{}]", i / nb, i % nb),
+                w,
+                "a finite weight within 1e6",
+            );
+        }
+        let r = self.orientation_reference.reference().coords;
+        let norm = r.norm();
+        if !(r.iter().all(|v| v.is_finite()) && (norm - 1.0).abs() <= 1e-6) {
+            return bad(
+                "orientation_reference.reference",
+                format!("[{}, {}, {}, {}] (norm {norm})", r.x, r.y, r.z, r.w),
+                "a unit quaternion",
+            );
+        }
+        let g = &self.grasp;
+        within(
+            "grasp.palm_in_object.position",
+            &g.palm_in_object.position,
+            -1.0,
+            1.0,
+            "a finite offset within 1 m of the object",
+        )?;
+        let q = &g.palm_in_object.quaternion;
+        if !(q.iter().all(|v| v.is_finite()) && q.iter().map(|v| v * v).sum::<f64>() > 1e-12) {
+            return bad(
+                "grasp.palm_in_object.quaternion",
+                format!("[{}, {}, {}, {}]", q[0], q[1], q[2], q[3]),
+                "a finite, nonzero quaternion [w, x, y, z]",
+            );
+        }
+        for (name, posture) in [("grasp.preshape", &g.preshape), ("grasp.grasp", &g.grasp)] {
+            for (i, (v, hi)) in posture.iter().zip(HAND_RANGE_HIGH).enumerate() {
+                if !(v.is_finite() && (-1e-9..=hi + 1e-9).contains(v)) {
+                    return bad(
+                        &format!("{name}[{i}]"),
+                        v,
+                        &format!("a finite angle in the BarrettHand's range [0, {hi}] rad"),
+                    );
+                }
+            }
+        }
+        within(
+            "grasp.object_in_palm",
+            &g.object_in_palm,
+            -0.5,
+            0.5,
+            "a finite position within 0.5 m of the palm",
+        )?;
+        for (name, v) in [("grasp.epsilon", g.epsilon), ("grasp.volume", g.volume)] {
+            if !(v.is_finite() && v >= 0.0) {
+                return bad(name, v, "a finite number >= 0");
+            }
+        }
+        if let Some(r) = g.robustness {
+            if !(0.0..=1.0).contains(&r) {
+                return bad("grasp.robustness", r, "a fraction in [0, 1]");
+            }
+        }
+        self.parameters
+            .check(N_DIMS)
+            .map_err(|e| format!("parameters: {e}"))
+    }
 }
+
+/// The upper ends of the BarrettHand's joint ranges `[spread, f1, f2, f3]`, rad (barrett.md: spread 0…π,
+/// flex 0…140° = 2.4435 rad); every lower end is 0.
+pub const HAND_RANGE_HIGH: [f64; 4] = [std::f64::consts::PI, 2.4435, 2.4435, 2.4435];

@@ -178,19 +178,20 @@ impl GaussianMixture {
                 });
             }
         }
-        let total: f64 = components.iter().map(|c| c.weight).sum();
+        let mut mixture = GaussianMixture {
+            components,
+            cumulative: Vec::new(),
+        };
         let mut acc = 0.0;
-        let cumulative = components
+        mixture.cumulative = mixture
+            .weights()
             .iter()
-            .map(|c| {
-                acc += c.weight / total;
+            .map(|w| {
+                acc += w;
                 acc
             })
             .collect();
-        Ok(GaussianMixture {
-            components,
-            cumulative,
-        })
+        Ok(mixture)
     }
 
     /// The components, weights as given.
@@ -198,10 +199,20 @@ impl GaussianMixture {
         &self.components
     }
 
-    /// Normalised weights.
+    /// Normalised weights. The weights are first scaled by a power of two that brings the largest into
+    /// [1, 2), so that their sum (of at most 64 terms) cannot overflow, whatever finite weights are given
+    /// (`1.7e308` beside `1e308`); a power-of-two scaling is exact, so weights whose plain sum is finite
+    /// normalise to exactly the same numbers as without it.
     pub fn weights(&self) -> Vec<f64> {
-        let total: f64 = self.components.iter().map(|c| c.weight).sum();
-        self.components.iter().map(|c| c.weight / total).collect()
+        let largest = self.components.iter().map(|c| c.weight).fold(0.0, f64::max);
+        let scale = power_of_two_scale(largest);
+        let scaled: Vec<f64> = self
+            .components
+            .iter()
+            .map(|c| c.weight * scale[0] * scale[1])
+            .collect();
+        let total: f64 = scaled.iter().sum();
+        scaled.iter().map(|w| w / total).collect()
     }
 
     /// The mixture's mean offset, m.
@@ -235,6 +246,25 @@ impl GaussianMixture {
         }
         s
     }
+}
+
+/// Two powers of two whose product brings `x` (finite, > 0) into [1, 2): `x · a · b` is exact. Two factors,
+/// because the factor a subnormal `x` needs (up to 2^1074) is not itself a finite `f64`.
+fn power_of_two_scale(x: f64) -> [f64; 2] {
+    let pow2 = |e: i32| f64::from_bits(((e + 1023) as u64) << 52);
+    if !(x.is_finite() && x > 0.0) {
+        return [1.0, 1.0];
+    }
+    // A subnormal x is first brought into the normal range (exactly: 2^600 is a power of two).
+    let (x, first) = if x < f64::MIN_POSITIVE {
+        (x * pow2(600), pow2(600))
+    } else {
+        (x, 1.0)
+    };
+    let exponent = ((x.to_bits() >> 52) & 0x7ff) as i32 - 1023;
+    // 2^-exponent for exponent in [-1022, 1023]: 2^-1023 is subnormal, so split it in two halves.
+    let (a, b) = (-exponent / 2, -exponent - (-exponent / 2));
+    [first * pow2(a), pow2(b)]
 }
 
 impl PositionDistribution for GaussianMixture {

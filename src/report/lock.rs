@@ -1,7 +1,7 @@
 //! # The output-folder lock
 //!
-//! Every command that writes results (`learn`, `learn --resume`, `eval`, `plan`, `reproduce`, `plot`) holds
-//! an exclusive lock on its output folder for the whole run, so that two writers can never mix their files
+//! Every command that writes results (`learn`, `learn --resume`, `eval`, `render`, `export`, `plan`,
+//! `reproduce`, `plot`) holds an exclusive lock on its output folder for the whole run, so that two writers can never mix their files
 //! in one folder: the second is refused at once, with the holder's process id. The lock is an advisory
 //! `flock(2)` (std's `File::try_lock`, Rust ≥ 1.89) on the hidden file `.pi2grasp.lock` in the folder, which holds the holder's pid; the kernel
 //! releases it when the holder exits in any way (a `SIGKILL` included), so a stale lock never blocks a
@@ -63,6 +63,14 @@ impl OutputLock {
         };
         if dir.exists() && !dir.is_dir() {
             return Err(io("it exists and is not a folder".into()));
+        }
+        if !dir.exists() && dir.symlink_metadata().is_ok() {
+            let target = std::fs::read_link(dir)
+                .map(|t| t.display().to_string())
+                .unwrap_or_else(|_| "?".into());
+            return Err(io(format!(
+                "it is a symbolic link to {target}, which does not exist (a dangling link)"
+            )));
         }
         let mut created = Vec::new();
         let mut p = dir.to_path_buf();

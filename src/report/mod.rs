@@ -72,24 +72,79 @@ pub fn write_atomic(path: &Path, contents: &[u8]) -> std::io::Result<()> {
     }
     // Make the rename itself durable (best effort: not every file system can sync a directory).
     if let Some(dir) = path.parent().filter(|p| !p.as_os_str().is_empty()) {
-        if let Ok(d) = std::fs::File::open(dir) {
-            let _ = d.sync_all();
-        }
+        sync_dir(dir);
     }
     Ok(())
 }
 
-/// Finishes a file that a writer (an image encoder) produced at `tmp`, the [`temp_path`] of `path`: renames
-/// it over `path` if `result` is `Ok`, and removes it otherwise (or when the rename fails). Errors name
-/// `path`.
+/// Writes several files as a set: each to its hidden temporary file, all synced, then all renamed; if any
+/// write or rename fails, every temporary file and every file of the set already renamed is removed, so
+/// the folder holds either the whole new set or none of it (the caller removes old files of the set
+/// before, as `--force` does). Errors name the file.
+pub fn write_set_atomic(files: &[(PathBuf, Vec<u8>)]) -> std::io::Result<()> {
+    let temps: Vec<PathBuf> = files.iter().map(|(p, _)| temp_path(p)).collect();
+    let remove_temps = || {
+        for t in &temps {
+            let _ = std::fs::remove_file(t);
+        }
+    };
+    for ((path, contents), tmp) in files.iter().zip(&temps) {
+        let written = (|| {
+            let mut f = std::fs::File::create(tmp)?;
+            f.write_all(contents)?;
+            f.sync_all()
+        })();
+        if let Err(e) = written {
+            remove_temps();
+            return Err(named(path, "writing", e));
+        }
+    }
+    for (k, ((path, _), tmp)) in files.iter().zip(&temps).enumerate() {
+        if let Err(e) = std::fs::rename(tmp, path) {
+            for (done, _) in &files[..k] {
+                let _ = std::fs::remove_file(done);
+            }
+            remove_temps();
+            return Err(named(path, "writing", e));
+        }
+    }
+    for dir in files
+        .iter()
+        .filter_map(|(p, _)| p.parent().filter(|d| !d.as_os_str().is_empty()))
+    {
+        sync_dir(dir);
+    }
+    Ok(())
+}
+
+/// Makes a rename in `dir` durable (best effort: not every file system can sync a directory).
+fn sync_dir(dir: &Path) {
+    if let Ok(d) = std::fs::File::open(dir) {
+        let _ = d.sync_all();
+    }
+}
+
+/// Finishes a file that a writer (an image encoder) produced at `tmp`, the [`temp_path`] of `path`: syncs
+/// it and renames it over `path` if `result` is `Ok` (then syncs the folder, as [`write_atomic`] does), and
+/// removes it otherwise (or when the sync or the rename fails). Errors name `path`.
 pub fn finish_temporary(tmp: &Path, path: &Path, result: Result<(), String>) -> Result<(), String> {
     let result = result
         .map_err(|e| format!("drawing {}: {e}", path.display()))
         .and_then(|_| {
-            std::fs::rename(tmp, path).map_err(|e| format!("writing {}: {e}", path.display()))
+            std::fs::File::open(tmp)
+                .and_then(|f| f.sync_all())
+                .and_then(|_| std::fs::rename(tmp, path))
+                .map_err(|e| format!("writing {}: {e}", path.display()))
         });
-    if result.is_err() {
-        let _ = std::fs::remove_file(tmp);
+    match &result {
+        Err(_) => {
+            let _ = std::fs::remove_file(tmp);
+        }
+        Ok(()) => {
+            if let Some(dir) = path.parent().filter(|p| !p.as_os_str().is_empty()) {
+                sync_dir(dir);
+            }
+        }
     }
     result
 }
@@ -97,6 +152,7 @@ pub fn finish_temporary(tmp: &Path, path: &Path, result: Result<(), String>) -> 
 /// Reads a text file of at most `limit` bytes, refusing (naming the file and the limit) a larger one, one
 /// that never ends (`/dev/zero`), or one that is not UTF-8.
 pub fn read_text_limited(path: &Path, limit: u64) -> std::io::Result<String> {
+    refuse_pipe(path)?;
     let f = std::fs::File::open(path).map_err(|e| named(path, "cannot read", e))?;
     let mut bytes = Vec::new();
     f.take(limit + 1)
@@ -122,6 +178,26 @@ pub fn read_text_limited(path: &Path, limit: u64) -> std::io::Result<String> {
             ),
         )
     })
+}
+
+/// Refuses a named pipe (FIFO) or a socket before it is opened: opening one for reading waits for a writer
+/// that may never come.
+fn refuse_pipe(path: &Path) -> std::io::Result<()> {
+    use std::os::unix::fs::FileTypeExt;
+    if let Ok(m) = std::fs::metadata(path) {
+        let kind = m.file_type();
+        if kind.is_fifo() || kind.is_socket() {
+            return Err(std::io::Error::new(
+                std::io::ErrorKind::InvalidInput,
+                format!(
+                    "{} is a {}, not a regular file (refused: reading it could wait forever)",
+                    path.display(),
+                    if kind.is_fifo() { "named pipe (FIFO)" } else { "socket" }
+                ),
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// Checks that `path` is a regular file of at most `limit` bytes (for files handed to a C parser, such as
