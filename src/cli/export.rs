@@ -114,11 +114,15 @@ struct Planned {
     torque_limits: [f64; WAM_DOF],
     hand: Vec<pi2grasp::robot::HandPosture>,
     hand_d: Vec<pi2grasp::robot::HandPosture>,
+    servo: ServoNotes,
 }
 
 /// The BarrettHand's columns of `bhand.csv`, their ranges (barrett.md: spread 0…π, flex 0…140° =
 /// 2.4435 rad, [JHU]) and speeds (180° in 0.5 s, 140° in 1.0 s: [`pi2grasp::robot::SPEED_LIMITS`]).
 const HAND_COLUMNS: [&str; 4] = ["spread", "f1", "f2", "f3"];
+
+/// How far (rad) a hand set-point may lie outside barrett.md's range (a model's `ctrlrange` rounded).
+const HAND_RANGE_SLACK: f64 = 0.01;
 
 impl Planned {
     /// The largest ratio of a peak speed (arm joints and hand servos) to its limit: the factor by which the
@@ -161,7 +165,7 @@ impl Planned {
             }
             for (j, col) in HAND_COLUMNS.iter().enumerate() {
                 let h = self.hand[k][j];
-                if !(h.is_finite() && (0.0..=hand_high[j] + 1e-9).contains(&h)) {
+                if !(h.is_finite() && (-HAND_RANGE_SLACK..=hand_high[j] + HAND_RANGE_SLACK).contains(&h)) {
                     return Some((Broken::Position, format!(
                         "hand column {col} target {h:.4} rad at t = {time:.3} s is outside the BarrettHand's range [0, {}] rad",
                         hand_high[j]
@@ -169,7 +173,7 @@ impl Planned {
                 }
                 let v = self.hand_d[k][j];
                 let limit = pi2grasp::robot::SPEED_LIMITS[j];
-                if v.abs() > limit {
+                if v.abs() > limit * (1.0 + 1e-9) {
                     return Some((Broken::Velocity, format!(
                         "hand column {col} moves at {v:.4} rad/s at t = {time:.3} s, beyond the BarrettHand's {limit:.4} rad/s"
                     )));
@@ -295,7 +299,7 @@ fn plan_at(policy: &GraspPolicy, a: &ExportArgs, time_scale: f64) -> Result<Plan
     let t: Vec<f64> = (0..n).map(|k| k as f64 * dt).collect();
     let q = plan.arm[..n].to_vec();
     let (qd, qdd) = derivatives(&q, dt);
-    let hand = plan.hand[..n].to_vec();
+    let (hand, servo) = servo_setpoints(&plan.hand[..n], &task.scene().hand.ranges, dt);
     let torque = arm_torques(&a.model, task.scene(), &q, &qd, &qdd, &hand)?;
     let hand_d = {
         let at = |k: isize| hand[k.clamp(0, n as isize - 1) as usize];
@@ -315,7 +319,58 @@ fn plan_at(policy: &GraspPolicy, a: &ExportArgs, time_scale: f64) -> Result<Plan
         torque_limits: task.scene().wam.torque_limits,
         hand,
         hand_d,
+        servo,
     })
+}
+
+/// How often the servo rule changed the DMP's hand targets.
+#[derive(Debug, Clone, Copy, Default)]
+struct ServoNotes {
+    /// Samples at which a target lay outside the servo's range (clamped onto it).
+    clamped: usize,
+    /// The farthest a target lay outside the range, rad.
+    farthest: f64,
+    /// Samples at which the speed limit held a set-point back.
+    rate_limited: usize,
+}
+
+/// The hand's set-points as the simulated servo forms them from the DMP's targets
+/// ([`pi2grasp::robot::Hand::command`]): each target clamped to the servo's range, each step limited to
+/// the BarrettHand's speed ([`pi2grasp::robot::SPEED_LIMITS`] × `dt`), starting at the first target.
+fn servo_setpoints(
+    targets: &[pi2grasp::robot::HandPosture],
+    ranges: &[[f64; 2]; 4],
+    dt: f64,
+) -> (Vec<pi2grasp::robot::HandPosture>, ServoNotes) {
+    let mut notes = ServoNotes::default();
+    let mut out: Vec<pi2grasp::robot::HandPosture> = Vec::with_capacity(targets.len());
+    for (k, target) in targets.iter().enumerate() {
+        let mut clamped = false;
+        let mut limited = false;
+        let next = std::array::from_fn(|i| {
+            let [lo, hi] = ranges[i];
+            let wanted = target[i].clamp(lo, hi);
+            if wanted != target[i] {
+                clamped = true;
+                notes.farthest = notes.farthest.max((wanted - target[i]).abs());
+            }
+            match out.last() {
+                None => wanted,
+                Some(prev) => {
+                    let step = pi2grasp::robot::SPEED_LIMITS[i] * dt;
+                    let moved = (wanted - prev[i]).clamp(-step, step);
+                    if moved != wanted - prev[i] {
+                        limited = true;
+                    }
+                    prev[i] + moved
+                }
+            }
+        });
+        notes.clamped += clamped as usize;
+        notes.rate_limited += (limited && k > 0) as usize;
+        out.push(next);
+    }
+    (out, notes)
 }
 
 /// What to say about the time scale when the trajectory at `time_scale` breaks a limit of kind `kind`:
@@ -419,6 +474,20 @@ pub fn run(a: ExportArgs) -> Result<()> {
             peak(&p.qdd, j),
             peak(&p.torque, j),
             p.torque_limits[j]
+        );
+    }
+    if p.servo.clamped > 0 {
+        println!(
+            "note: the policy's hand targets lie outside the hand's range at {} of {n} samples (by up to {:.4} rad): \
+             bhand.csv holds them clamped onto it, as the simulated servo clamps them",
+            p.servo.clamped, p.servo.farthest
+        );
+    }
+    if p.servo.rate_limited > 0 {
+        println!(
+            "note: the BarrettHand's speed holds the hand's set-points back at {} of {n} samples: bhand.csv holds \
+             them rate-limited, as the simulated servo limits them",
+            p.servo.rate_limited
         );
     }
     if let Some((kind, why)) = p.first_violation() {
