@@ -200,23 +200,76 @@ impl LearnConfig {
             u.check()?;
         }
         self.timing.check()?;
-        self.dmp.check().map_err(|e| format!("dmp.{e}"))?;
+        self.dmp.check().map_err(|e| match e {
+            crate::dmp::DmpError::InvalidParameter {
+                field,
+                value,
+                expected,
+            } => format!("dmp.{field} = {value}: expected {expected}"),
+            other => format!("dmp: {other}"),
+        })?;
+        if self.uncertainty.is_some() {
+            let paper = LearnConfig::default();
+            for (name, v, default) in [
+                ("alpha_deg", self.alpha_deg, paper.alpha_deg),
+                ("sigma_major_cm", self.sigma_major_cm, paper.sigma_major_cm),
+                ("sigma_minor_cm", self.sigma_minor_cm, paper.sigma_minor_cm),
+            ] {
+                if v != default {
+                    return Err(format!(
+                        "{name} = {v} beside an [uncertainty] table: the table gives the distribution and \
+                         {name} would not be used; set it in the table (or drop the table)"
+                    ));
+                }
+            }
+        }
+        self.check_n_rollouts()?;
         let mut o = self.optimizer;
         o.n_rollouts = self.rollouts;
-        o.check().map_err(|e| format!("optimizer.{e}"))?;
+        o.check().map_err(|e| {
+            let key = match e.field {
+                "n_rollouts" => "rollouts".to_string(),
+                f => format!("optimizer.{f}"),
+            };
+            format!("{key} = {}: expected {}", e.value, e.expected)
+        })?;
         Ok(())
     }
 
-    /// Reads a TOML configuration (unknown keys are errors).
+    /// `optimizer.n_rollouts` is not a setting of a session (K is `rollouts`): it may only hold the value
+    /// earlier versions recorded (20, the optimiser's default) or `rollouts`' own.
+    fn check_n_rollouts(&self) -> Result<(), String> {
+        let n = self.optimizer.n_rollouts;
+        if n != OptimizerConfig::default().n_rollouts && n != self.rollouts {
+            return Err(format!(
+                "optimizer.n_rollouts = {n}: K is set by `rollouts` (here {}) alone; remove \
+                 optimizer.n_rollouts (earlier versions recorded 20 there, which is still read)",
+                self.rollouts
+            ));
+        }
+        Ok(())
+    }
+
+    /// Reads a TOML configuration (unknown keys are errors). `optimizer.n_rollouts`, which earlier versions
+    /// recorded (always 20, beside the `rollouts` that was used), is read and checked
+    /// ([`LearnConfig::check`]) but not kept: K is `rollouts`.
     pub fn from_toml_file(path: &Path) -> Result<LearnConfig, String> {
         let text = crate::report::read_text_limited(path, crate::report::TEXT_LIMIT)
             .map_err(|e| format!("config: {e}"))?;
-        toml::from_str(&text).map_err(|e| format!("config {}: {e}", path.display()))
+        let mut c: LearnConfig =
+            toml::from_str(&text).map_err(|e| format!("config {}: {e}", path.display()))?;
+        c.check_n_rollouts()
+            .map_err(|e| format!("config {}: {e}", path.display()))?;
+        c.optimizer.n_rollouts = OptimizerConfig::default().n_rollouts;
+        Ok(c)
     }
 
-    /// The resolved configuration as `config.resolved.toml` holds it.
+    /// The resolved configuration as `config.resolved.toml` holds it: every setting once, so without
+    /// `optimizer.n_rollouts` (K is `rollouts`).
     pub fn to_toml(&self) -> Result<String, String> {
-        toml::to_string_pretty(self).map_err(|e| format!("serialising the configuration: {e}"))
+        let text = toml::to_string_pretty(self)
+            .map_err(|e| format!("serialising the configuration: {e}"))?;
+        Ok(without_optimizer_rollouts(&text))
     }
 
     /// The configuration's identity as a checkpoint records it: [`LearnConfig::to_toml`] of every setting
@@ -277,6 +330,24 @@ impl LearnConfig {
             None => Ok(Box::new(self.distribution()?)),
         }
     }
+}
+
+/// `text` (a configuration as [`toml::to_string_pretty`] writes it) without the `n_rollouts` line of its
+/// `[optimizer]` table: the number of roll-outs is `rollouts`, recorded once. Applied to a checkpoint's
+/// configuration text of an earlier version, it gives the text this version records.
+fn without_optimizer_rollouts(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    let mut in_optimizer = false;
+    for line in text.split_inclusive('\n') {
+        let trimmed = line.trim();
+        if trimmed.starts_with('[') {
+            in_optimizer = trimmed == "[optimizer]";
+        } else if in_optimizer && trimmed.starts_with("n_rollouts =") {
+            continue;
+        }
+        out.push_str(line);
+    }
+    out
 }
 
 /// One row of `learning_curve.csv`.
@@ -493,15 +564,23 @@ fn toml_differences(a: &str, b: &str) -> String {
                     flat(&key, x, out);
                 }
             }
-            other => {
-                let mut text = other.to_string();
-                if text.chars().count() > 40 {
-                    text = text.chars().take(40).collect::<String>() + "…";
+            // Arrays by element (`uncertainty.components[0].weight`), so a nested setting is named.
+            toml::Value::Array(xs) if !xs.is_empty() => {
+                for (i, x) in xs.iter().enumerate() {
+                    flat(&format!("{prefix}[{i}]"), x, out);
                 }
-                out.push((prefix.to_string(), text));
             }
+            other => out.push((prefix.to_string(), other.to_string())),
         }
     }
+    // Long values are clipped for the message only (they are compared whole).
+    let clip = |text: String| {
+        if text.chars().count() > 40 {
+            text.chars().take(40).collect::<String>() + "…"
+        } else {
+            text
+        }
+    };
     let parse = |t: &str| {
         let mut out = Vec::new();
         if let Ok(v) = t.parse::<toml::Table>() {
@@ -525,8 +604,8 @@ fn toml_differences(a: &str, b: &str) -> String {
         .map(|k| {
             format!(
                 "{k} = {} in the checkpoint, {} in the folder",
-                get(&fa, k),
-                get(&fb, k)
+                clip(get(&fa, k)),
+                clip(get(&fb, k))
             )
         })
         .collect();
@@ -547,7 +626,9 @@ fn check_checkpoint(
     n_params: usize,
 ) -> Result<(), String> {
     let dir = path.parent().unwrap_or(Path::new("."));
-    if p.config_digest != binding.config_digest {
+    // A checkpoint of an earlier version recorded `optimizer.n_rollouts` in its configuration text.
+    let legacy = fnv1a(without_optimizer_rollouts(&p.config).as_bytes()) == binding.config_digest;
+    if p.config_digest != binding.config_digest && !legacy {
         return Err(format!(
             "{} belongs to another configuration (digest {}) than {} (digest {}): {}; refusing to mix \
              two sessions (start over with --force, or resume the session the checkpoint came from)",

@@ -84,6 +84,20 @@ fn resolve(a: &LearnArgs) -> Result<LearnConfig> {
     if let Some(v) = &a.grasp {
         c.grasp = Some(v.clone());
     }
+    if c.uncertainty.is_some() {
+        for (name, given) in [
+            ("--alpha-deg", a.alpha_deg.is_some()),
+            ("--sigma-major-cm", a.sigma_major_cm.is_some()),
+            ("--sigma-minor-cm", a.sigma_minor_cm.is_some()),
+        ] {
+            if given {
+                bail!(
+                    "{name}: the configuration's [uncertainty] table gives the distribution, so {name} would \
+                     not be used; set the value in the table (or drop the table)"
+                );
+            }
+        }
+    }
     macro_rules! set {
         ($($f:ident),*) => { $( if let Some(v) = a.$f { c.$f = v; } )* };
     }
@@ -138,11 +152,15 @@ pub fn run(a: LearnArgs) -> Result<()> {
             (c, dir, false, lock)
         }
     };
+    let distribution = match &config.uncertainty {
+        Some(u) => format!("uncertainty {}", u.summary()),
+        None => format!(
+            "alpha {} deg, sigma {} x {} cm",
+            config.alpha_deg, config.sigma_major_cm, config.sigma_minor_cm
+        ),
+    };
     eprintln!(
-        "pi2grasp learn: alpha {} deg, sigma {} x {} cm, K = {}, E = {}, {} updates, seed {}, {} threads -> {}",
-        config.alpha_deg,
-        config.sigma_major_cm,
-        config.sigma_minor_cm,
+        "pi2grasp learn: {distribution}, K = {}, E = {}, {} updates, seed {}, {} threads -> {}",
         config.rollouts,
         config.eval_positions,
         config.updates,

@@ -46,15 +46,15 @@ pub struct RenderArgs {
     /// Seed of the trial positions (with --trials; default 1, as eval).
     #[arg(long)]
     pub seed: Option<u64>,
-    /// Orientation α of the distribution's major axis, degrees (with --trials).
-    #[arg(long, default_value_t = 45.0, allow_negative_numbers = true)]
-    pub alpha_deg: f64,
-    /// σ along the major axis, cm (with --trials).
-    #[arg(long, default_value_t = 5.0, allow_negative_numbers = true)]
-    pub sigma_major_cm: f64,
-    /// σ along the minor axis, cm (with --trials).
-    #[arg(long, default_value_t = 0.5, allow_negative_numbers = true)]
-    pub sigma_minor_cm: f64,
+    /// Orientation α of the distribution's major axis, degrees (only with --trials or --seed; default 45).
+    #[arg(long, allow_negative_numbers = true)]
+    pub alpha_deg: Option<f64>,
+    /// σ along the major axis, cm (only with --trials or --seed; default 5).
+    #[arg(long, allow_negative_numbers = true)]
+    pub sigma_major_cm: Option<f64>,
+    /// σ along the minor axis, cm (only with --trials or --seed; default 0.5).
+    #[arg(long, allow_negative_numbers = true)]
+    pub sigma_minor_cm: Option<f64>,
     /// Keyframes per row (1..=12): 4 gives approach, contact, closed, lifted.
     #[arg(long, default_value_t = 4)]
     pub frames: usize,
@@ -95,7 +95,18 @@ fn offsets(a: &RenderArgs) -> Result<Vec<ObjectOffset>> {
             }
         }
     }
+    let given = [
+        ("--alpha-deg", a.alpha_deg),
+        ("--sigma-major-cm", a.sigma_major_cm),
+        ("--sigma-minor-cm", a.sigma_minor_cm),
+    ];
     if a.trials.is_none() && a.seed.is_none() {
+        if let Some((name, _)) = given.iter().find(|(_, v)| v.is_some()) {
+            bail!(
+                "{name} shapes the distribution of --trials: without --trials (or --seed) render draws one \
+                 row at --dx-cm/--dy-cm and would not use it"
+            );
+        }
         return Ok(vec![ObjectOffset {
             dx: a.dx_cm.unwrap_or(0.0) / 100.0,
             dy: a.dy_cm.unwrap_or(0.0) / 100.0,
@@ -106,7 +117,11 @@ fn offsets(a: &RenderArgs) -> Result<Vec<ObjectOffset>> {
     if !(1..=MAX_TRIALS).contains(&n) {
         bail!("--trials = {n}: expected 1..={MAX_TRIALS} rows");
     }
-    let dist = super::gaussian_from_args(a.alpha_deg, a.sigma_major_cm, a.sigma_minor_cm)?;
+    let dist = super::gaussian_from_args(
+        a.alpha_deg.unwrap_or(45.0),
+        a.sigma_major_cm.unwrap_or(5.0),
+        a.sigma_minor_cm.unwrap_or(0.5),
+    )?;
     // As eval draws its trials.
     let mut rng = ChaCha8Rng::seed_from_u64(a.seed.unwrap_or(1));
     Ok((0..n).map(|_| dist.sample(&mut rng)).collect())

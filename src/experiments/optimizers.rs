@@ -127,7 +127,12 @@ impl ExperimentConfig for Config {
                 let mut o = e.optimizer;
                 o.n_rollouts = k;
                 o.check()
-                    .map_err(|err| format!("optimizers ({}).optimizer.{err}", e.name))?;
+                    .map_err(|err| {
+                        format!(
+                            "optimizers ({}).optimizer.{} = {}: expected {}",
+                            e.name, err.field, err.value, err.expected
+                        )
+                    })?;
             }
         }
         if !self.optimizers.iter().any(|e| e.name == self.reference) {

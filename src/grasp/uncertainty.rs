@@ -658,6 +658,53 @@ impl UncertaintySpec {
         gaussian_with_covariance(self.build()?.covariance).map_err(|e| e.to_string())
     }
 
+    /// One line describing the distribution with its values, as the start-up line of `learn` shows it.
+    pub fn summary(&self) -> String {
+        match self {
+            UncertaintySpec::Gaussian {
+                alpha_deg,
+                sigma_major_cm,
+                sigma_minor_cm,
+            } => format!("gaussian alpha {alpha_deg} deg, sigma {sigma_major_cm} x {sigma_minor_cm} cm"),
+            UncertaintySpec::Mixture { components } => {
+                let parts: Vec<String> = components
+                    .iter()
+                    .map(|c| {
+                        format!(
+                            "{} at ({}, {}) cm, alpha {} deg, sigma {} x {} cm",
+                            c.weight,
+                            c.mean_cm[0],
+                            c.mean_cm[1],
+                            c.alpha_deg,
+                            c.sigma_major_cm,
+                            c.sigma_minor_cm
+                        )
+                    })
+                    .collect();
+                format!(
+                    "mixture of {} Gaussians (weight, mean, spread: {})",
+                    components.len(),
+                    parts.join("; ")
+                )
+            }
+            UncertaintySpec::Pose {
+                alpha_deg,
+                sigma_major_cm,
+                sigma_minor_cm,
+                yaw_sigma_deg,
+            } => format!(
+                "pose: alpha {alpha_deg} deg, sigma {sigma_major_cm} x {sigma_minor_cm} cm, yaw sigma {yaw_sigma_deg} deg"
+            ),
+            UncertaintySpec::Uniform {
+                alpha_deg,
+                half_major_cm,
+                half_minor_cm,
+            } => format!(
+                "uniform rectangle alpha {alpha_deg} deg, half-sides {half_major_cm} x {half_minor_cm} cm"
+            ),
+        }
+    }
+
     /// A short name of the kind (`gaussian`, `mixture`, `pose`, `uniform`).
     pub fn kind(&self) -> &'static str {
         match self {
