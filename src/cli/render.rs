@@ -12,9 +12,11 @@ use serde::Serialize;
 use pi2grasp::grasp::{
     GraspPolicy, GraspTask, ObjectOffset, PositionDistribution, RotatedGaussian,
 };
-use pi2grasp::mujoco::render::{Camera, Renderer};
+use pi2grasp::mujoco::render::{Camera, Renderer, MAX_SIDE, MIN_SIDE};
 use pi2grasp::mujoco::ObjType;
-use pi2grasp::render::{draw_filmstrip, keyframe_times, record, FilmRow, FilmStyle};
+use pi2grasp::render::{
+    draw_filmstrip, keyframe_times, picture_size, record, FilmRow, FilmStyle, MAX_CAPTION_LINES,
+};
 use pi2grasp::report::lock::OutputLock;
 use pi2grasp::report::{read_text_limited, write_atomic, TEXT_LIMIT};
 
@@ -137,6 +139,21 @@ pub fn run(a: RenderArgs) -> Result<()> {
     let policy = GraspPolicy::from_json(&text)
         .map_err(|e| anyhow::anyhow!("policy {}: {e}", a.policy.display()))?;
     let times = keyframe_times(&policy.timing, a.frames).map_err(|e| anyhow::anyhow!("--{e}"))?;
+    // Every size limit is checked before anything is simulated or drawn.
+    for (name, v) in [("--width", a.width), ("--height", a.height)] {
+        if !(MIN_SIDE..=MAX_SIDE).contains(&v) {
+            bail!("{name} = {v}: expected {MIN_SIDE}..={MAX_SIDE} px");
+        }
+    }
+    picture_size(a.width, a.height, times.len(), offsets.len(), MAX_CAPTION_LINES).map_err(|e| {
+        anyhow::anyhow!(
+            "--width {} --height {} --frames {} with {} row(s): {e}; use fewer --frames or --trials, or smaller frames",
+            a.width,
+            a.height,
+            a.frames,
+            offsets.len()
+        )
+    })?;
     let scene = policy
         .grasp
         .scene(a.model.as_deref())

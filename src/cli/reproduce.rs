@@ -33,7 +33,8 @@ pub struct ReproduceArgs {
     /// Folder of the experiment files NAME.toml.
     #[arg(long, default_value_os_t = experiments_dir())]
     pub experiments: PathBuf,
-    /// Write into experiment folders that hold files `reproduce` did not write.
+    /// Write into experiment folders that hold files `reproduce` did not write (with --emit-jobs: replace
+    /// an existing FILE).
     #[arg(long)]
     pub force: bool,
     /// Run nothing: write the learning sessions still to run, one `pi2grasp learn …` command a line, to
@@ -101,7 +102,7 @@ pub fn run(a: ReproduceArgs) -> Result<()> {
     // Everything is checked before anything runs: names, experiment files, output folders.
     let plan = prepare(&a.names, &opts)?;
     if let Some(file) = &a.emit_jobs {
-        return emit_jobs(file, &plan, &opts, a.threads.unwrap_or(1));
+        return emit_jobs(file, &plan, &opts, a.threads.unwrap_or(1), a.force);
     }
     {
         let stop = stop.clone();
@@ -160,14 +161,50 @@ fn emit_jobs(
     plan: &[pi2grasp::experiments::Prepared],
     opts: &RunOptions,
     threads: usize,
+    force: bool,
 ) -> Result<()> {
     use pi2grasp::experiments::jobs::{session_jobs, write_job_lines};
+    // Everything about FILE and the paths its lines hold is checked before any session's configuration is
+    // written.
+    if file.is_dir() {
+        bail!("--emit-jobs {}: is a folder", file.display());
+    }
+    if file.symlink_metadata().is_ok() && !force {
+        bail!(
+            "--emit-jobs {}: exists; choose another file or pass --force to replace it",
+            file.display()
+        );
+    }
+    let parent = file
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(std::path::Path::new("."));
+    if !parent.is_dir() {
+        bail!(
+            "--emit-jobs {}: its folder {} does not exist",
+            file.display(),
+            parent.display()
+        );
+    }
     let bin = std::env::current_exe().context("finding the pi2grasp binary's path")?;
+    let cwd = std::env::current_dir().context("finding the working directory")?;
+    for (what, path) in [
+        ("--out", opts.out.as_path()),
+        ("the working directory", cwd.as_path()),
+        ("the pi2grasp binary's path", bin.as_path()),
+    ] {
+        if path.to_string_lossy().chars().any(|c| c.is_control()) {
+            bail!(
+                "{what} {:?} holds a line break or another control character: the job file holds one \
+                 command a line, and such a path would break it; choose another",
+                path
+            );
+        }
+    }
     let jobs = session_jobs(plan, opts);
     let lines = write_job_lines(&jobs, &bin, threads)?;
     let text: String = lines.iter().map(|l| format!("{l}\n")).collect();
-    pi2grasp::report::write_atomic(file, text.as_bytes())
-        .with_context(|| format!("writing {}", file.display()))?;
+    pi2grasp::report::write_atomic(file, text.as_bytes())?;
     println!(
         "{} learning session(s) to run -> {} (one `pi2grasp learn` a line, {threads} thread(s) each); \
          run them, then the same `pi2grasp reproduce` without --emit-jobs analyses and draws",

@@ -172,8 +172,7 @@ pub fn write_job_lines(jobs: &[SessionJob], bin: &Path, threads: usize) -> Resul
             continue;
         }
         super::create_dir(&dir)?;
-        let text = toml::to_string_pretty(&j.config)
-            .map_err(|e| super::ExperimentError::Setup(e.to_string()))?;
+        let text = j.config.to_toml().map_err(super::ExperimentError::Setup)?;
         super::write_file(&config, text.as_bytes())?;
         // A checkpoint of another configuration is stale: `reproduce` would start over, and so does --force.
         lines.push(format!(

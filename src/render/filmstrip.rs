@@ -80,8 +80,10 @@ pub fn verdict_lines(take: &Take) -> Vec<(String, Tone)> {
     let tol_mm = SUCCESS_TOLERANCE * 1e3;
     let mut lines = Vec::new();
     if let Some(f) = &o.fault {
-        let short: String = f.chars().take(48).collect();
-        lines.push((format!("fault: {short}"), Tone::Bad));
+        // The whole fault, wrapped (at most 6 lines of 40 characters; a longer one ends with "…").
+        for line in wrap(&format!("fault: {f}"), 40, 6) {
+            lines.push((line, Tone::Bad));
+        }
         return lines;
     }
     if o.success {
@@ -106,6 +108,48 @@ pub fn verdict_lines(take: &Take) -> Vec<(String, Tone)> {
         },
         if o.lift { Tone::Good } else { Tone::Bad },
     ));
+    lines
+}
+
+/// `text` broken at spaces into lines of at most `width` characters (a longer word is split), at most
+/// `max_lines` of them, the last ending with "…" when text was left out.
+fn wrap(text: &str, width: usize, max_lines: usize) -> Vec<String> {
+    let mut lines: Vec<String> = Vec::new();
+    let mut current = String::new();
+    for word in text.split_whitespace() {
+        let mut word: Vec<char> = word.chars().collect();
+        loop {
+            let used = current.chars().count();
+            let sep = usize::from(used > 0);
+            if used + sep + word.len() <= width {
+                if sep == 1 {
+                    current.push(' ');
+                }
+                current.extend(word.iter());
+                break;
+            }
+            if used > 0 {
+                lines.push(std::mem::take(&mut current));
+                continue;
+            }
+            let rest = word.split_off(width.min(word.len()));
+            lines.push(word.iter().collect());
+            word = rest;
+            if word.is_empty() {
+                break;
+            }
+        }
+    }
+    if !current.is_empty() {
+        lines.push(current);
+    }
+    if lines.len() > max_lines {
+        lines.truncate(max_lines);
+        if let Some(last) = lines.last_mut() {
+            let keep: String = last.chars().take(width.saturating_sub(1)).collect();
+            *last = keep + "…";
+        }
+    }
     lines
 }
 
@@ -165,6 +209,64 @@ pub fn draw_filmstrip(
 const GAP: usize = 6;
 const MARGIN: usize = 10;
 
+/// The largest picture [`compose`] draws: 20 000 px a side and 100 million pixels (300 MB of RGB, the
+/// tiles as much again).
+pub const MAX_PICTURE_SIDE: usize = 20_000;
+/// See [`MAX_PICTURE_SIDE`].
+pub const MAX_PICTURE_PIXELS: usize = 100_000_000;
+/// The most caption lines a filmstrip tile carries: its time, and a verdict of two lines or a fault of up
+/// to six ([`verdict_lines`]).
+pub const MAX_CAPTION_LINES: usize = 7;
+
+/// The caption font size of tiles `th` px high.
+fn font_size(th: usize) -> u32 {
+    (th / 22).clamp(12, 40) as u32
+}
+
+/// Height of a caption block of `lines` lines at `font`, px.
+fn caption_height(lines: usize, font: u32) -> usize {
+    if lines == 0 {
+        0
+    } else {
+        lines * (font as usize + 6) + 6
+    }
+}
+
+/// The size of the picture [`compose`] draws for `rows` rows of at most `cols` tiles of `tw × th` px whose
+/// captions have at most `caption_lines` lines, or why it is too large. Callers check it before they
+/// render anything (`render` before any roll-out runs).
+pub fn picture_size(
+    tw: usize,
+    th: usize,
+    cols: usize,
+    rows: usize,
+    caption_lines: usize,
+) -> Result<(usize, usize), String> {
+    let cols = cols.max(1);
+    let font = font_size(th);
+    let title_h = 2 * font as usize + 8;
+    let header_h = font as usize + 10;
+    // A caption taller than its tile continues in a band under the row instead of being cut.
+    let below = caption_height(caption_lines, font).saturating_sub(th);
+    let width = (2 * MARGIN).saturating_add(
+        cols.saturating_mul(tw)
+            .saturating_add((cols - 1).saturating_mul(GAP)),
+    );
+    let height = (title_h + MARGIN)
+        .saturating_add(rows.saturating_mul(header_h + th + below + GAP));
+    if width > MAX_PICTURE_SIDE
+        || height > MAX_PICTURE_SIDE
+        || width.saturating_mul(height) > MAX_PICTURE_PIXELS
+    {
+        return Err(format!(
+            "{width} × {height} px is too large a picture (at most {MAX_PICTURE_SIDE} px a side and {} million \
+             pixels)",
+            MAX_PICTURE_PIXELS / 1_000_000
+        ));
+    }
+    Ok((width, height))
+}
+
 /// Lays out rows of captioned tiles (header, tiles) under a title and writes the PNG at `path` (e.g. each
 /// grasp of a plan, or filmstrip rows). Every tile of a picture must have one size.
 pub fn compose(path: &Path, title: &str, rows: &[(String, Vec<Tile>)]) -> Result<(), RenderError> {
@@ -185,17 +287,18 @@ pub fn compose(path: &Path, title: &str, rows: &[(String, Vec<Tile>)]) -> Result
         )));
     }
     let cols = rows.iter().map(|r| r.1.len()).max().unwrap_or(1).max(1);
-    let font = (th / 22).clamp(12, 40) as u32;
+    let max_lines = rows
+        .iter()
+        .flat_map(|r| &r.1)
+        .map(|t| t.lines.len())
+        .max()
+        .unwrap_or(0);
+    let (width, height) = picture_size(tw, th, cols, rows.len(), max_lines)
+        .map_err(|e| RenderError::Draw(format!("{}: {e}", path.display())))?;
+    let font = font_size(th);
     let title_h = 2 * font as usize + 8;
     let header_h = font as usize + 10;
-    let width = 2 * MARGIN + cols * tw + (cols - 1) * GAP;
-    let height = title_h + MARGIN + rows.len() * (header_h + th + GAP);
-    if width > 20_000 || height > 20_000 {
-        return Err(RenderError::Draw(format!(
-            "{}: {width} × {height} px is too large a picture; use fewer or smaller frames",
-            path.display()
-        )));
-    }
+    let below = caption_height(max_lines, font).saturating_sub(th);
     crate::report::plot::register_font();
     let tmp = crate::report::temp_path(path);
     let drawn = (|| {
@@ -258,7 +361,7 @@ pub fn compose(path: &Path, title: &str, rows: &[(String, Vec<Tile>)]) -> Result
                     .map_err(e)?;
                 }
             }
-            y += th + GAP;
+            y += th + below + GAP;
         }
         root.present().map_err(|e| e.to_string())
     })();

@@ -17,7 +17,8 @@ pub mod grasps;
 pub mod keyframes;
 
 pub use filmstrip::{
-    compose, draw_filmstrip, render_qpos, take_tiles, verdict_lines, FilmRow, FilmStyle,
+    compose, draw_filmstrip, picture_size, render_qpos, take_tiles, verdict_lines, FilmRow, FilmStyle,
+    MAX_CAPTION_LINES,
     RenderError, Tile, Tone,
 };
 pub use grasps::draw_grasps_3d;
