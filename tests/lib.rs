@@ -12,6 +12,7 @@ mod optim;
 mod planner;
 mod planner_gws;
 mod reliability;
+mod reliability3;
 mod reliability_io;
 mod render;
 mod reproduce;

@@ -165,7 +165,9 @@ impl Planned {
             }
             for (j, col) in HAND_COLUMNS.iter().enumerate() {
                 let h = self.hand[k][j];
-                if !(h.is_finite() && (-HAND_RANGE_SLACK..=hand_high[j] + HAND_RANGE_SLACK).contains(&h)) {
+                if !(h.is_finite()
+                    && (-HAND_RANGE_SLACK..=hand_high[j] + HAND_RANGE_SLACK).contains(&h))
+                {
                     return Some((Broken::Position, format!(
                         "hand column {col} target {h:.4} rad at t = {time:.3} s is outside the BarrettHand's range [0, {}] rad",
                         hand_high[j]
@@ -398,7 +400,11 @@ fn suggestion(
         scale = next;
         let p = plan_at(policy, a, scale)?;
         match p.first_violation() {
-            None => return Ok(format!("--time-scale {scale:.2} passes every limit (checked)")),
+            None => {
+                return Ok(format!(
+                    "--time-scale {scale:.2} passes every limit (checked)"
+                ))
+            }
             Some((Broken::Velocity, _)) => ratio = p.speed_ratio(),
             Some((_, why)) => {
                 return Ok(format!(
@@ -492,9 +498,7 @@ pub fn run(a: ExportArgs) -> Result<()> {
     }
     if let Some((kind, why)) = p.first_violation() {
         let hint = suggestion(&policy, &a, &p, kind, max_scale)?;
-        bail!(
-            "refused: {why}; nothing written (the limits: README, `pi2grasp export`; {hint})"
-        );
+        bail!("refused: {why}; nothing written (the limits: README, `pi2grasp export`; {hint})");
     }
     let mut arm = csv::Writer::from_writer(Vec::new());
     arm.write_record(["t", "j1", "j2", "j3", "j4", "j5", "j6", "j7"])?;

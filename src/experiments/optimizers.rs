@@ -126,13 +126,12 @@ impl ExperimentConfig for Config {
             for k in [self.scale.rollouts, self.quick.rollouts] {
                 let mut o = e.optimizer;
                 o.n_rollouts = k;
-                o.check()
-                    .map_err(|err| {
-                        format!(
-                            "optimizers ({}).optimizer.{} = {}: expected {}",
-                            e.name, err.field, err.value, err.expected
-                        )
-                    })?;
+                o.check().map_err(|err| {
+                    format!(
+                        "optimizers ({}).optimizer.{} = {}: expected {}",
+                        e.name, err.field, err.value, err.expected
+                    )
+                })?;
             }
         }
         if !self.optimizers.iter().any(|e| e.name == self.reference) {

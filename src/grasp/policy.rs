@@ -275,11 +275,12 @@ impl GraspPolicy {
         fn bad(field: &str, value: impl std::fmt::Display, expected: &str) -> Result<(), String> {
             Err(format!("{field} = {value}: expected {expected}"))
         }
-        let within = |field: &str, xs: &[f64], lo: f64, hi: f64, expected: &str| {
-            match xs.iter().position(|v| !(v.is_finite() && (lo..=hi).contains(v))) {
-                Some(i) => bad(&format!("{field}[{i}]"), xs[i], expected),
-                None => Ok(()),
-            }
+        let within = |field: &str, xs: &[f64], lo: f64, hi: f64, expected: &str| match xs
+            .iter()
+            .position(|v| !(v.is_finite() && (lo..=hi).contains(v)))
+        {
+            Some(i) => bad(&format!("{field}[{i}]"), xs[i], expected),
+            None => Ok(()),
         };
         self.timing.check()?;
         let tau = self.dmp.tau();
@@ -294,7 +295,12 @@ impl GraspPolicy {
         let two_pi = 2.0 * std::f64::consts::PI;
         for (name, v) in [("dmp.y0", self.dmp.y0()), ("dmp.goal", self.dmp.goal())] {
             for (range, lo, hi, expected) in [
-                (0..3, -3.0, 3.0, "a palm position within 3 m of the world origin"),
+                (
+                    0..3,
+                    -3.0,
+                    3.0,
+                    "a palm position within 3 m of the world origin",
+                ),
                 (3..6, -two_pi, two_pi, "an orientation offset within 2π rad"),
                 (6..10, -two_pi, two_pi, "a hand angle within 2π rad"),
             ] {

@@ -252,8 +252,8 @@ pub fn picture_size(
         cols.saturating_mul(tw)
             .saturating_add((cols - 1).saturating_mul(GAP)),
     );
-    let height = (title_h + MARGIN)
-        .saturating_add(rows.saturating_mul(header_h + th + below + GAP));
+    let height =
+        (title_h + MARGIN).saturating_add(rows.saturating_mul(header_h + th + below + GAP));
     if width > MAX_PICTURE_SIDE
         || height > MAX_PICTURE_SIDE
         || width.saturating_mul(height) > MAX_PICTURE_PIXELS

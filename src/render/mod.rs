@@ -17,9 +17,8 @@ pub mod grasps;
 pub mod keyframes;
 
 pub use filmstrip::{
-    compose, draw_filmstrip, picture_size, render_qpos, take_tiles, verdict_lines, FilmRow, FilmStyle,
-    MAX_CAPTION_LINES,
-    RenderError, Tile, Tone,
+    compose, draw_filmstrip, picture_size, render_qpos, take_tiles, verdict_lines, FilmRow,
+    FilmStyle, RenderError, Tile, Tone, MAX_CAPTION_LINES,
 };
 pub use grasps::draw_grasps_3d;
 pub use keyframes::{keyframe_times, record, KeyTime, Snapshot, Take, MAX_FRAMES};

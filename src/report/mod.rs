@@ -192,7 +192,11 @@ fn refuse_pipe(path: &Path) -> std::io::Result<()> {
                 format!(
                     "{} is a {}, not a regular file (refused: reading it could wait forever)",
                     path.display(),
-                    if kind.is_fifo() { "named pipe (FIFO)" } else { "socket" }
+                    if kind.is_fifo() {
+                        "named pipe (FIFO)"
+                    } else {
+                        "socket"
+                    }
                 ),
             ));
         }
