@@ -75,10 +75,40 @@ fn embed_shipped_files() {
         .unwrap_or_else(|e| panic!("cannot write {}: {e}", target.display()));
 }
 
+/// The output of `git ARGS` in the crate's folder, trimmed, or `None` (no git, not a checkout).
+fn git(args: &[&str]) -> Option<String> {
+    let out = std::process::Command::new("git")
+        .args(args)
+        .current_dir(std::env::var("CARGO_MANIFEST_DIR").ok()?)
+        .output()
+        .ok()?;
+    let text = String::from_utf8(out.stdout).ok()?.trim().to_string();
+    (out.status.success() && !text.is_empty()).then_some(text)
+}
+
+/// Sets `PI2GRASP_GIT_COMMIT` (for `--version`) to the checkout's commit, or "unknown" outside a git
+/// checkout (a source tarball, `cargo install` from a copy). Reruns when HEAD or the branch it names moves.
+fn git_commit() {
+    let commit = git(&["rev-parse", "--short=12", "HEAD"]).unwrap_or_else(|| "unknown".into());
+    println!("cargo:rustc-env=PI2GRASP_GIT_COMMIT={commit}");
+    if let Some(head) = git(&["rev-parse", "--git-path", "HEAD"]) {
+        let root = PathBuf::from(std::env::var("CARGO_MANIFEST_DIR").unwrap_or_default());
+        println!("cargo:rerun-if-changed={}", root.join(head).display());
+        if let Some(branch) = git(&["symbolic-ref", "-q", "HEAD"]) {
+            for p in [branch.as_str(), "packed-refs"] {
+                if let Some(path) = git(&["rev-parse", "--git-path", p]) {
+                    println!("cargo:rerun-if-changed={}", root.join(path).display());
+                }
+            }
+        }
+    }
+}
+
 fn main() {
     println!("cargo:rerun-if-env-changed=MUJOCO_DIR");
     println!("cargo:rerun-if-changed=build.rs");
     embed_shipped_files();
+    git_commit();
 
     let mut candidates: Vec<PathBuf> = Vec::new();
     if let Ok(dir) = std::env::var("MUJOCO_DIR") {

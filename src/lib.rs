@@ -39,6 +39,7 @@
 //!   learning attractor models for motor behaviors.* Neural Computation 25(2), 2013. doi:10.1162/NECO_a_00393
 #![warn(missing_docs)]
 
+pub mod check;
 pub mod dmp;
 pub mod experiments;
 pub mod grasp;

@@ -1,6 +1,8 @@
 //! Subcommands, one file each. Usage errors exit 2 (clap), run-time errors exit 1 (main).
 
 mod bench;
+mod check;
+mod conventions;
 mod eval;
 mod export;
 mod grasp;
@@ -108,7 +110,7 @@ fn gaussian_from_args(
 /// Learning to grasp under uncertainty: a simulated Barrett WAM + BarrettHand learns, with PI², reach-and-grasp
 /// motions that succeed although the object's position is uncertain (Stulp et al., ICRA 2011).
 #[derive(Debug, Parser)]
-#[command(name = "pi2grasp", version, about, long_about = None)]
+#[command(name = "pi2grasp", version = conventions::VERSION, about, long_about = None)]
 pub struct Cli {
     /// More log output on stderr (-v info, -vv debug).
     #[arg(short, long, action = clap::ArgAction::Count, global = true)]
@@ -138,6 +140,13 @@ enum Command {
     Plot(plot::PlotArgs),
     /// Run the scripted grasp of the cylinder (reach, close, lift 10 cm, hold 2 s) and print its result.
     Grasp(grasp::GraspArgs),
+    /// Compare every success rate of two result folders for a significant drop (CI regression): writes
+    /// check.json, a JUnit file with --junit; exit 1 on a drop.
+    Check(check::CheckArgs),
+    /// Print a shell completion script (bash, zsh, fish, elvish, powershell) on stdout.
+    Completions(conventions::CompletionsArgs),
+    /// Print the man page (roff) on stdout.
+    Man,
 }
 
 /// Sets up `tracing` on stderr.
@@ -151,6 +160,7 @@ pub fn init_logging(verbose: u8) {
         .unwrap_or_else(|_| tracing_subscriber::EnvFilter::new(level));
     let _ = tracing_subscriber::fmt()
         .with_env_filter(filter)
+        .with_ansi(conventions::colour_on_stderr())
         .with_writer(std::io::stderr)
         .try_init();
 }
@@ -167,5 +177,8 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Reproduce(a) => reproduce::run(a),
         Command::Plot(a) => plot::run(a),
         Command::Render(a) => render::run(a),
+        Command::Check(a) => check::run(a),
+        Command::Completions(a) => conventions::completions(a),
+        Command::Man => conventions::man(),
     }
 }
