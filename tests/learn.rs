@@ -78,11 +78,14 @@ fn same_seed_same_curve_with_1_or_2_threads_and_after_resume() {
     }
 }
 
-/// The committed baseline (tests/baselines/learn_alpha0_seed3.csv) was produced by this configuration with
-/// this code: the first 6 updates of the paper-scale α = 0° session of seed 3 (results/fig3), in which the
-/// success rate climbs. Success rates are multiples of 1/E, so a tolerance of one evaluation position (1/20)
-/// per update absorbs a floating-point difference that flips one borderline grasp on another CPU, not a
-/// regression; and the baseline itself must show learning, so re-blessing a broken learner fails too.
+/// The committed baseline (tests/baselines/learn_alpha0_seed3/: learning_curve.csv and evaluation.csv) was
+/// produced by this configuration with this code: the first 6 updates of the paper-scale α = 0° session of
+/// seed 3 (results/fig3), in which the success rate climbs. It is compared with `pi2grasp check`'s code: no
+/// cell (success and lift per update, paired by evaluation position: McNemar, Holm α = 0.05) may drop
+/// significantly, and none may differ by more than one evaluation position (1/20) either way, which absorbs
+/// a floating-point difference that flips one borderline grasp on another CPU, not a regression; and the
+/// baseline itself must show learning, so re-blessing a broken learner fails too.
+/// `PI2GRASP_BLESS=1` rewrites the baseline folder from this run.
 #[test]
 fn short_session_matches_committed_baseline() {
     let tmp = tempfile::tempdir().unwrap();
@@ -95,26 +98,44 @@ fn short_session_matches_committed_baseline() {
         ..LearnConfig::default()
     };
     let got = run_in_pool(&c, tmp.path(), false, 2);
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/baselines/learn_alpha0_seed3.csv");
+    let base = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/baselines/learn_alpha0_seed3");
     if std::env::var_os("PI2GRASP_BLESS").is_some() {
-        std::fs::write(&path, &got).unwrap();
+        std::fs::create_dir_all(&base).unwrap();
+        for f in ["learning_curve.csv", "evaluation.csv"] {
+            std::fs::copy(tmp.path().join(f), base.join(f)).unwrap();
+        }
     }
-    let want =
-        std::fs::read_to_string(&path).expect("baseline exists (PI2GRASP_BLESS=1 writes it)");
+    assert!(
+        base.join("evaluation.csv").is_file(),
+        "baseline exists (PI2GRASP_BLESS=1 writes it)"
+    );
+    let check =
+        pi2grasp::check::check_folders(&base, tmp.path(), pi2grasp::check::CheckOptions::default())
+            .unwrap();
+    assert!(check.passed, "a significant drop:\n{}", check.table());
+    assert_eq!(
+        check.cells.len(),
+        2 * 7,
+        "success and lift of updates 0..=6"
+    );
+    assert!(check.only_in_baseline.is_empty() && check.only_in_candidate.is_empty());
+    for cell in &check.cells {
+        assert_eq!(cell.test, "mcnemar", "{}: the same positions", cell.cell);
+        assert!(
+            (cell.baseline.rate - cell.candidate.rate).abs() <= 0.05 + 1e-9,
+            "{}: {} vs baseline {}",
+            cell.cell,
+            cell.candidate.rate,
+            cell.baseline.rate
+        );
+    }
     let rates = |s: &str| -> Vec<f64> {
         s.lines()
             .skip(1)
             .map(|l| l.split(',').nth(2).unwrap().parse::<f64>().unwrap())
             .collect()
     };
-    let (g, w) = (rates(&got), rates(&want));
-    assert_eq!(g.len(), w.len(), "number of updates");
-    for (i, (a, b)) in g.iter().zip(&w).enumerate() {
-        assert!(
-            (a - b).abs() <= 0.05 + 1e-9,
-            "update {i}: success {a} vs baseline {b}"
-        );
-    }
+    let g = rates(&got);
     assert!(
         g[g.len() - 1] >= g[0] + 0.2,
         "the session should learn: success {} -> {}",

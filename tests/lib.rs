@@ -1,7 +1,10 @@
 //! The integration-test suite: one crate, one module per area.
 mod alloc;
+mod animate;
+mod check;
 mod cmaes;
 mod common;
+mod conventions;
 mod dmp;
 mod export;
 mod install;

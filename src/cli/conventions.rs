@@ -54,17 +54,33 @@ pub fn colour_on_stderr() -> bool {
     !no_color && std::io::stderr().is_terminal()
 }
 
-/// A progress bar on stderr of `len` steps with `template`, hidden unless both stdout and stderr are
-/// terminals (piped or redirected output stays free of it).
-pub fn progress_bar(len: u64, template: &str) -> ProgressBar {
-    let bar = ProgressBar::with_draw_target(
-        Some(len),
-        if std::io::stdout().is_terminal() && std::io::stderr().is_terminal() {
-            ProgressDrawTarget::stderr()
-        } else {
-            ProgressDrawTarget::hidden()
-        },
+/// Where progress goes: stderr when both stdout and stderr are terminals, else nowhere (piped or
+/// redirected output stays free of it).
+pub(super) fn progress_target() -> ProgressDrawTarget {
+    if std::io::stdout().is_terminal() && std::io::stderr().is_terminal() {
+        ProgressDrawTarget::stderr()
+    } else {
+        ProgressDrawTarget::hidden()
+    }
+}
+
+/// A spinner on stderr with `message` for a run of unknown length (`plan`), ticking every 200 ms;
+/// hidden when the output is not a terminal.
+pub fn spinner(message: &str) -> ProgressBar {
+    let s = ProgressBar::with_draw_target(None, progress_target());
+    s.set_style(
+        ProgressStyle::with_template("{spinner} {msg} [{elapsed}]")
+            .unwrap_or_else(|_| ProgressStyle::default_spinner()),
     );
+    s.set_message(message.to_string());
+    s.enable_steady_tick(std::time::Duration::from_millis(200));
+    s
+}
+
+/// A progress bar on stderr of `len` steps with `template`, hidden unless both stdout and stderr are
+/// terminals.
+pub fn progress_bar(len: u64, template: &str) -> ProgressBar {
+    let bar = ProgressBar::with_draw_target(Some(len), progress_target());
     bar.set_style(
         ProgressStyle::with_template(template).unwrap_or_else(|_| ProgressStyle::default_bar()),
     );

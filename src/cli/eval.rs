@@ -120,7 +120,19 @@ pub fn run(a: EvalArgs) -> Result<()> {
     let nominal = scene.object_nominal.translation.vector;
     let task = GraspTask::with_eval_offsets(scene, policy.clone(), dist, offsets.clone())?;
     let theta = policy.params();
-    let outcomes: Vec<_> = offsets.par_iter().map(|o| task.run(&theta, o)).collect();
+    let bar = super::conventions::progress_bar(
+        offsets.len() as u64,
+        "{bar:30} trial {pos}/{len} [{elapsed} < {eta}]",
+    );
+    let outcomes: Vec<_> = offsets
+        .par_iter()
+        .map(|o| {
+            let out = task.run(&theta, o);
+            bar.inc(1);
+            out
+        })
+        .collect();
+    bar.finish_and_clear();
     let mut w = csv::Writer::from_writer(Vec::new());
     for (i, o) in outcomes.iter().enumerate() {
         w.serialize(Row {

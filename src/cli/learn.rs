@@ -6,7 +6,6 @@ use std::sync::Arc;
 
 use anyhow::{bail, Context, Result};
 use clap::Args;
-use indicatif::{ProgressBar, ProgressStyle};
 
 use pi2grasp::optim::StopReason;
 use pi2grasp::report::lock::OutputLock;
@@ -162,10 +161,9 @@ pub fn run(a: LearnArgs) -> Result<()> {
             eprintln!("\nstopping after the current update (Ctrl-C again to quit now)...");
         });
     }
-    let bar = ProgressBar::new(config.updates as u64 + 1);
-    bar.set_style(
-        ProgressStyle::with_template("{bar:30} update {pos}/{len} {msg} [{elapsed} < {eta}]")
-            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    let bar = super::conventions::progress_bar(
+        config.updates as u64 + 1,
+        "{bar:30} update {pos}/{len} {msg} [{elapsed} < {eta}]",
     );
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)

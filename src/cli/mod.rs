@@ -1,5 +1,6 @@
 //! Subcommands, one file each. Usage errors exit 2 (clap), run-time errors exit 1 (main).
 
+mod animate;
 mod bench;
 mod check;
 mod conventions;

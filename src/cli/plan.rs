@@ -122,7 +122,10 @@ pub fn run(a: PlanArgs) -> Result<()> {
     // Locked for the whole run: a second planner into the same folder is refused before it plans.
     let _lock = OutputLock::acquire(&out, 0)?;
     super::note_swept(&_lock);
-    let planned = plan_grasps(&object, &config)?;
+    let spinner = super::conventions::spinner("planning grasps");
+    let planned = plan_grasps(&object, &config);
+    spinner.finish_and_clear();
+    let planned = planned?;
     let seconds = t0.elapsed().as_secs_f64();
     // The old run's files go first, so that fewer grasps than before leave no stale grasp_<rank>.json.
     remove_plan_files(&out)?;

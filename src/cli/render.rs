@@ -56,8 +56,19 @@ pub struct RenderArgs {
     #[arg(long, default_value_t = 0.5, allow_negative_numbers = true)]
     pub sigma_minor_cm: f64,
     /// Keyframes per row (1..=12): 4 gives approach, contact, closed, lifted.
-    #[arg(long, default_value_t = 4)]
+    #[arg(long, default_value_t = 4, conflicts_with = "animate")]
     pub frames: usize,
+    /// Instead of the filmstrip, write the whole roll-out as an animation to FILE (.gif, or .mp4 where
+    /// ffmpeg is installed): a frame every 1/fps s, labelled with t, the last with the verdict.
+    #[arg(long, value_name = "FILE")]
+    pub animate: Option<PathBuf>,
+    /// Frames per second of --animate (1..=60).
+    #[arg(long, default_value_t = 10, requires = "animate")]
+    pub fps: u32,
+    /// With --animate: a second policy (same object and timing) drawn beside the first, e.g. the learned
+    /// beside the initial.
+    #[arg(long, value_name = "FILE", requires = "animate")]
+    pub beside: Option<PathBuf>,
     /// Width of one frame, px.
     #[arg(long, default_value_t = 480)]
     pub width: usize,
@@ -87,7 +98,7 @@ struct Row {
     frame_times: String,
 }
 
-fn offsets(a: &RenderArgs) -> Result<Vec<ObjectOffset>> {
+pub(super) fn offsets(a: &RenderArgs) -> Result<Vec<ObjectOffset>> {
     for (name, v) in [("--dx-cm", a.dx_cm), ("--dy-cm", a.dy_cm)] {
         if let Some(v) = v {
             if !(v.is_finite() && v.abs() <= 50.0) {
@@ -112,8 +123,30 @@ fn offsets(a: &RenderArgs) -> Result<Vec<ObjectOffset>> {
     Ok((0..n).map(|_| dist.sample(&mut rng)).collect())
 }
 
+/// The scene's camera named `name` (`--camera`), or an error listing the cameras it has.
+pub(super) fn scene_camera(scene: &pi2grasp::scene::Scene, name: &str) -> Result<Camera> {
+    match scene.model.id(ObjType::Camera, name) {
+        Ok(id) => Ok(Camera::Model(id)),
+        Err(_) => {
+            let ncam = scene.model.ffi().ncam as usize;
+            let names: Vec<&str> = (0..ncam)
+                .filter_map(|i| scene.model.name(ObjType::Camera, i))
+                .collect();
+            bail!(
+                "--camera {}: the scene {} has no such camera (it has: {})",
+                name,
+                scene.model.source(),
+                names.join(", ")
+            );
+        }
+    }
+}
+
 /// Runs it.
 pub fn run(a: RenderArgs) -> Result<()> {
+    if let Some(file) = &a.animate {
+        return super::animate::run(&a, file);
+    }
     let offsets = offsets(&a)?;
     if a.out.exists() && !a.out.is_dir() {
         bail!("--out {}: exists and is not a folder", a.out.display());
@@ -126,21 +159,7 @@ pub fn run(a: RenderArgs) -> Result<()> {
         .grasp
         .scene(a.model.as_deref())
         .with_context(|| format!("the scene of policy {}", a.policy.display()))?;
-    let camera = match scene.model.id(ObjType::Camera, &a.camera) {
-        Ok(id) => Camera::Model(id),
-        Err(_) => {
-            let ncam = scene.model.ffi().ncam as usize;
-            let names: Vec<&str> = (0..ncam)
-                .filter_map(|i| scene.model.name(ObjType::Camera, i))
-                .collect();
-            bail!(
-                "--camera {}: the scene {} has no such camera (it has: {})",
-                a.camera,
-                scene.model.source(),
-                names.join(", ")
-            );
-        }
-    };
+    let camera = scene_camera(&scene, &a.camera)?;
     let mut renderer = Renderer::new(scene.model.clone(), a.width, a.height)
         .map_err(|e| anyhow::anyhow!("--width {} --height {}: {e}", a.width, a.height))?;
     let lock = OutputLock::acquire(&a.out, 0)?;
@@ -158,8 +177,13 @@ pub fn run(a: RenderArgs) -> Result<()> {
     let theta = policy.params();
     let mut rows = Vec::with_capacity(offsets.len());
     let mut csv_rows = Vec::with_capacity(offsets.len());
+    let bar = super::conventions::progress_bar(
+        offsets.len() as u64,
+        "{bar:30} roll-out {pos}/{len} [{elapsed} < {eta}]",
+    );
     for (i, o) in offsets.iter().enumerate() {
         let take = record(&task, &theta, o, &times);
+        bar.inc(1);
         let label = if offsets.len() == 1 && a.trials.is_none() {
             format!(
                 "object at dx = {:+.1} cm, dy = {:+.1} cm from nominal",
@@ -207,6 +231,7 @@ pub fn run(a: RenderArgs) -> Result<()> {
         policy.grasp.object,
         a.camera
     );
+    bar.finish_and_clear();
     let png = a.out.join("filmstrip.png");
     draw_filmstrip(
         &png,

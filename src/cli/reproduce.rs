@@ -129,7 +129,8 @@ pub fn run(a: ReproduceArgs) -> Result<()> {
     .unwrap_or_else(|_| ProgressStyle::default_bar());
     let total = std::time::Instant::now();
     for p in &plan {
-        let bar = ProgressBar::new(0).with_style(style.clone());
+        let bar = ProgressBar::with_draw_target(Some(0), super::conventions::progress_target())
+            .with_style(style.clone());
         bar.set_prefix(p.name);
         let start = std::time::Instant::now();
         let result = pool.install(|| p.run(&opts, &Bar(bar.clone())));

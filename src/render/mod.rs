@@ -6,19 +6,21 @@
 //! where the paper's 3 mm criterion is read) and lifted (the end of the hold). [`filmstrip`] draws them with
 //! MuJoCo's renderer ([`crate::mujoco::render`], headless through Mesa's OSMesa) into one PNG: a row of
 //! frames per roll-out, each labelled with its time, the last with the 3 mm verdict and the error in mm.
-//! [`grasps`] draws each planned grasp closed on its object (`plan`'s `grasps_3d.png`).
+//! [`grasps`] draws each planned grasp closed on its object (`plan`'s `grasps_3d.png`). [`animate`] draws a
+//! whole roll-out, frame by frame at a fixed rate, as a GIF or MP4 (`render --animate`).
 //!
 //! ## References
 //! - F. Stulp, E. Theodorou, J. Buchli, S. Schaal. *Learning to grasp under uncertainty.* ICRA 2011.
 //!   doi:10.1109/ICRA.2011.5979644 (Fig. 4: the learned motion pushes the object into the hand).
 
+pub mod animate;
 pub mod filmstrip;
 pub mod grasps;
 pub mod keyframes;
 
 pub use filmstrip::{
-    compose, draw_filmstrip, render_qpos, take_tiles, verdict_lines, FilmRow, FilmStyle,
-    RenderError, Tile, Tone,
+    compose, compose_rgb, draw_filmstrip, render_qpos, take_tiles, verdict_lines, FilmRow,
+    FilmStyle, GridLayout, RenderError, Tile, Tone,
 };
 pub use grasps::draw_grasps_3d;
 pub use keyframes::{keyframe_times, record, KeyTime, Snapshot, Take, MAX_FRAMES};
