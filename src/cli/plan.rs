@@ -177,7 +177,10 @@ pub fn run(a: PlanArgs) -> Result<()> {
     // Locked for the whole run: a second planner into the same folder is refused before it plans.
     let _lock = OutputLock::acquire(&out, 0)?;
     super::note_swept(&_lock);
-    let report = plan_grasps_report(&object, &config)?;
+    let spinner = super::conventions::spinner("planning grasps");
+    let report = plan_grasps_report(&object, &config);
+    spinner.finish_and_clear();
+    let report = report?;
     let seconds = t0.elapsed().as_secs_f64();
     let planned = &report.grasps;
 
