@@ -6,6 +6,14 @@
 //! Spearman's rank correlation for the grasp qualities against success (Fig. 7), with an exact permutation
 //! p-value for the few grasps of a figure.
 //!
+//! Beyond the paper's tests, those its data call for (issue 23): circular statistics for directions and
+//! axial data (lines without sense, analysed on doubled angles): the mean direction, the Rayleigh test of
+//! uniformity, the V-test against a given direction and the Jammalamadaka–SenGupta circular–circular
+//! correlation; a permutation test of any statistic over the labels of one variable (exact for n ≤ 8, else
+//! Monte Carlo on a ChaCha8 stream); McNemar's test on paired binary outcomes (exact binomial); and Holm's
+//! step-down correction for several comparisons. The normal CDF goes through `erfc` (Numerical Recipes'
+//! Chebyshev fit, fractional error < 1.2e-7).
+//!
 //! The Student t CDF goes through the regularised incomplete beta function
 //! `I_x(a, b)`, evaluated with Lentz's continued fraction, and `ln Γ` with a Lanczos approximation (g = 7,
 //! 9 coefficients); quantiles invert the CDF by bisection.
@@ -17,6 +25,16 @@
 //!   14.6 (Spearman's rank-order correlation; ties get their mean rank).
 //! - C. Spearman. *The proof and measurement of association between two things.* American Journal of
 //!   Psychology 15(1):72–101, 1904. doi:10.2307/1412159
+//! - J. H. Zar. *Biostatistical Analysis*, 5th ed., 2010, Ch. 26–27: mean angle, Rayleigh's z with the
+//!   p-value approximation of Eq. 27.4 (Greenwood & Durand 1955), the V-test (Eq. 27.5–27.6), axial data
+//!   by doubling angles (Sec. 26.8); Example 27.1 is a unit test here.
+//! - S. R. Jammalamadaka, A. SenGupta. *Topics in Circular Statistics*, World Scientific 2001, Sec. 8.2: the
+//!   circular–circular correlation r_c and its asymptotic normal test.
+//! - Q. McNemar. *Note on the sampling error of the difference between correlated proportions or
+//!   percentages.* Psychometrika 12(2):153–157, 1947. doi:10.1007/BF02295996
+//! - S. Holm. *A simple sequentially rejective multiple test procedure.* Scandinavian Journal of Statistics
+//!   6(2):65–70, 1979.
+//! - W. H. Press et al. *Numerical Recipes in C*, 2nd ed., Sec. 6.2 (`erfcc`).
 
 /// Natural log of the gamma function, x > 0 (Lanczos, relative error ≈ 1e-15).
 pub fn ln_gamma(x: f64) -> f64 {
@@ -398,6 +416,275 @@ pub fn spearman(x: &[f64], y: &[f64]) -> Correlation {
     }
 }
 
+/// The complementary error function (Numerical Recipes' `erfcc`, fractional error < 1.2e-7).
+pub fn erfc(x: f64) -> f64 {
+    let z = x.abs();
+    let t = 1.0 / (1.0 + 0.5 * z);
+    let poly = -z * z - 1.265_512_23
+        + t * (1.000_023_68
+            + t * (0.374_091_96
+                + t * (0.096_784_18
+                    + t * (-0.186_288_06
+                        + t * (0.278_868_07
+                            + t * (-1.135_203_98
+                                + t * (1.488_515_87 + t * (-0.822_152_23 + t * 0.170_872_77))))))));
+    let r = t * poly.exp();
+    if x >= 0.0 {
+        r
+    } else {
+        2.0 - r
+    }
+}
+
+/// The standard normal CDF Φ(x).
+pub fn normal_cdf(x: f64) -> f64 {
+    0.5 * erfc(-x / std::f64::consts::SQRT_2)
+}
+
+/// A sample of directions summarised: mean direction and mean resultant length.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CircularMean {
+    /// Mean direction, rad in (−π, π] (NaN when the resultant is 0 or there are no angles).
+    pub mean: f64,
+    /// Mean resultant length r̄ in [0, 1].
+    pub rbar: f64,
+    /// Number of angles.
+    pub n: usize,
+}
+
+/// Mean direction and mean resultant length of `angles` (rad).
+pub fn circular_mean(angles: &[f64]) -> CircularMean {
+    let n = angles.len();
+    let (s, c) = angles
+        .iter()
+        .fold((0.0, 0.0), |(s, c), a| (s + a.sin(), c + a.cos()));
+    let r = (s * s + c * c).sqrt();
+    CircularMean {
+        mean: if n == 0 || r <= 1e-12 * n as f64 {
+            f64::NAN
+        } else {
+            s.atan2(c)
+        },
+        rbar: if n == 0 { f64::NAN } else { r / n as f64 },
+        n,
+    }
+}
+
+/// The mean axis of axial data (lines without sense, rad): the circular mean of the doubled angles,
+/// halved, in (−π/2, π/2]; `rbar` is that of the doubled angles.
+pub fn axial_mean(angles: &[f64]) -> CircularMean {
+    let doubled: Vec<f64> = angles.iter().map(|a| 2.0 * a).collect();
+    let m = circular_mean(&doubled);
+    CircularMean {
+        mean: m.mean / 2.0,
+        ..m
+    }
+}
+
+/// A one-sample test on directions.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CircularTest {
+    /// The sample's mean direction and resultant length.
+    pub sample: CircularMean,
+    /// The test statistic: Rayleigh's z = n r̄², or the V-test's u.
+    pub statistic: f64,
+    /// The p-value (NaN for fewer than two angles).
+    pub p: f64,
+}
+
+/// Rayleigh's test of uniformity against a unimodal alternative: z = n r̄², p by Zar's Eq. 27.4,
+/// `p = exp(√(1 + 4n + 4(n² − R²)) − (1 + 2n))` with R = n r̄. For axial data pass doubled angles.
+pub fn rayleigh(angles: &[f64]) -> CircularTest {
+    let m = circular_mean(angles);
+    let n = m.n as f64;
+    if m.n < 2 {
+        return CircularTest {
+            sample: m,
+            statistic: f64::NAN,
+            p: f64::NAN,
+        };
+    }
+    let r = n * m.rbar;
+    let p = ((1.0 + 4.0 * n + 4.0 * (n * n - r * r)).sqrt() - (1.0 + 2.0 * n))
+        .exp()
+        .min(1.0);
+    CircularTest {
+        sample: m,
+        statistic: r * r / n,
+        p,
+    }
+}
+
+/// The V-test of uniformity against a unimodal alternative with mean direction `mu0` (rad):
+/// V = R cos(θ̄ − μ₀), u = V √(2/n), one-sided p = 1 − Φ(u) (Zar, Eq. 27.5–27.6, the normal
+/// approximation). For axial data pass doubled angles and a doubled `mu0`.
+pub fn v_test(angles: &[f64], mu0: f64) -> CircularTest {
+    let m = circular_mean(angles);
+    let n = m.n as f64;
+    if m.n < 2 {
+        return CircularTest {
+            sample: m,
+            statistic: f64::NAN,
+            p: f64::NAN,
+        };
+    }
+    // The projection of the resultant on μ₀, also defined when the resultant is 0.
+    let v: f64 = angles.iter().map(|a| (a - mu0).cos()).sum();
+    let u = v * (2.0 / n).sqrt();
+    CircularTest {
+        sample: m,
+        statistic: u,
+        p: 1.0 - normal_cdf(u),
+    }
+}
+
+/// The Jammalamadaka–SenGupta circular–circular correlation of angles `a` and `b` (rad, pairs):
+/// `r = Σ sin(aᵢ − ā) sin(bᵢ − b̄) / √(Σ sin²(aᵢ − ā) Σ sin²(bᵢ − b̄))`, with the two-sided p of its
+/// asymptotic normal test, z = r √(n λ₂₀ λ₀₂ / λ₂₂), λᵢⱼ = mean of sinⁱ(a − ā) sinʲ(b − b̄) (large n; for
+/// few pairs use [`permutation_p`] with [`circular_correlation_r`]). For axial data pass doubled angles.
+pub fn circular_correlation(a: &[f64], b: &[f64]) -> Correlation {
+    let n = a.len().min(b.len());
+    let (a, b) = (&a[..n], &b[..n]);
+    let r = circular_correlation_r(a, b);
+    let centred = |x: &[f64]| -> Vec<f64> {
+        let m = circular_mean(x).mean;
+        x.iter().map(|v| (v - m).sin()).collect()
+    };
+    let (sa, sb) = (centred(a), centred(b));
+    let nf = n as f64;
+    let l20 = sa.iter().map(|x| x * x).sum::<f64>() / nf;
+    let l02 = sb.iter().map(|x| x * x).sum::<f64>() / nf;
+    let l22 = sa.iter().zip(&sb).map(|(x, y)| x * x * y * y).sum::<f64>() / nf;
+    let p = if n < 3 || r.is_nan() || l22 <= 0.0 {
+        f64::NAN
+    } else {
+        let z = r * (nf * l20 * l02 / l22).sqrt();
+        2.0 * (1.0 - normal_cdf(z.abs()))
+    };
+    Correlation { r, p, n }
+}
+
+/// The Jammalamadaka–SenGupta coefficient alone (see [`circular_correlation`]; NaN when either sample has
+/// no mean direction or no spread about it).
+pub fn circular_correlation_r(a: &[f64], b: &[f64]) -> f64 {
+    let n = a.len().min(b.len());
+    let (ma, mb) = (circular_mean(&a[..n]).mean, circular_mean(&b[..n]).mean);
+    let (mut sab, mut saa, mut sbb) = (0.0, 0.0, 0.0);
+    for (x, y) in a[..n].iter().zip(&b[..n]) {
+        let (u, v) = ((x - ma).sin(), (y - mb).sin());
+        sab += u * v;
+        saa += u * u;
+        sbb += v * v;
+    }
+    if saa > 0.0 && sbb > 0.0 {
+        (sab / (saa * sbb).sqrt()).clamp(-1.0, 1.0)
+    } else {
+        f64::NAN
+    }
+}
+
+/// Two-sided permutation p-value of `statistic(x, y)` against shuffles of the labels `x` (y fixed):
+/// the fraction of permutations whose |statistic| reaches the observed one. Exact over all n!
+/// orderings for n ≤ 8; else `samples` random orderings drawn from a ChaCha8 stream of `seed`, with
+/// p = (1 + hits) / (1 + samples). NaN when the observed statistic is NaN.
+pub fn permutation_p(
+    x: &[f64],
+    y: &[f64],
+    statistic: impl Fn(&[f64], &[f64]) -> f64,
+    samples: usize,
+    seed: u64,
+) -> f64 {
+    use rand::seq::SliceRandom;
+    use rand::SeedableRng;
+    let n = x.len().min(y.len());
+    let (x, y) = (&x[..n], &y[..n]);
+    let observed = statistic(x, y).abs();
+    if observed.is_nan() {
+        return f64::NAN;
+    }
+    // Ties of the statistic with the observed value (to rounding) count as reaching it.
+    let reaches = |v: f64| v.abs() >= observed - 1e-12 * observed.max(1.0);
+    if n <= 8 {
+        let mut order: Vec<usize> = (0..n).collect();
+        let (mut hits, mut total) = (0u64, 0u64);
+        let mut buf = vec![0.0; n];
+        // Heap's algorithm over all orderings.
+        let mut c = vec![0usize; n];
+        let mut visit = |order: &[usize], hits: &mut u64, total: &mut u64| {
+            for (b, &i) in buf.iter_mut().zip(order) {
+                *b = x[i];
+            }
+            *total += 1;
+            if reaches(statistic(&buf, y)) {
+                *hits += 1;
+            }
+        };
+        visit(&order, &mut hits, &mut total);
+        let mut i = 0;
+        while i < n {
+            if c[i] < i {
+                if i % 2 == 0 {
+                    order.swap(0, i);
+                } else {
+                    order.swap(c[i], i);
+                }
+                visit(&order, &mut hits, &mut total);
+                c[i] += 1;
+                i = 0;
+            } else {
+                c[i] = 0;
+                i += 1;
+            }
+        }
+        return hits as f64 / total as f64;
+    }
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+    let mut shuffled = x.to_vec();
+    let mut hits = 0u64;
+    for _ in 0..samples {
+        shuffled.shuffle(&mut rng);
+        if reaches(statistic(&shuffled, y)) {
+            hits += 1;
+        }
+    }
+    (1 + hits) as f64 / (1 + samples) as f64
+}
+
+/// McNemar's test on paired binary outcomes, from the discordant counts `b` (first succeeds, second
+/// fails) and `c` (the reverse): the exact two-sided binomial p, `min(1, 2 P(X ≤ min(b, c)))` with
+/// X ~ Bin(b + c, ½) (exact at every count; 1 when there is no discordant pair).
+pub fn mcnemar_exact(b: u64, c: u64) -> f64 {
+    let n = b + c;
+    if n == 0 {
+        return 1.0;
+    }
+    let k = b.min(c);
+    // Σ_{i ≤ k} C(n, i) / 2ⁿ in logs (n may be in the thousands).
+    let ln_choose = |i: u64| {
+        ln_gamma(n as f64 + 1.0) - ln_gamma(i as f64 + 1.0) - ln_gamma((n - i) as f64 + 1.0)
+    };
+    let tail: f64 = (0..=k)
+        .map(|i| (ln_choose(i) - n as f64 * std::f64::consts::LN_2).exp())
+        .sum();
+    (2.0 * tail).min(1.0)
+}
+
+/// Holm's step-down adjusted p-values for `p` (same order as given): sorted ascending, the j-th
+/// (0-based) of m becomes max over i ≤ j of min(1, (m − i) p₍ᵢ₎). A NaN stays NaN and does not count
+/// in m.
+pub fn holm(p: &[f64]) -> Vec<f64> {
+    let mut order: Vec<usize> = (0..p.len()).filter(|&i| !p[i].is_nan()).collect();
+    order.sort_by(|&a, &b| p[a].total_cmp(&p[b]));
+    let m = order.len();
+    let mut out = vec![f64::NAN; p.len()];
+    let mut running: f64 = 0.0;
+    for (j, &i) in order.iter().enumerate() {
+        running = running.max(((m - j) as f64 * p[i]).min(1.0));
+        out[i] = running;
+    }
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -541,6 +828,138 @@ mod tests {
             3
         );
         assert!(spearman(&x, &[1.0; 5]).r.is_nan());
+    }
+
+    #[test]
+    fn normal_cdf_matches_tables() {
+        close(normal_cdf(0.0), 0.5, 1e-7);
+        close(normal_cdf(1.959_964), 0.975, 1e-7);
+        close(normal_cdf(-1.644_854), 0.05, 1e-7);
+        close(normal_cdf(3.0), 0.998_650_1, 1e-7);
+    }
+
+    const DEG: f64 = std::f64::consts::PI / 180.0;
+
+    #[test]
+    fn rayleigh_reproduces_zars_example_27_1() {
+        // Zar (2010), Example 27.1: eight directions; r = 0.8252, z = 5.448; p from Eq. 27.4 (hand-computed).
+        let a: Vec<f64> = [45.0, 55.0, 81.0, 96.0, 110.0, 117.0, 132.0, 154.0]
+            .iter()
+            .map(|d| d * DEG)
+            .collect();
+        let t = rayleigh(&a);
+        close(t.sample.rbar, 0.825_218, 1e-6);
+        close(t.statistic, 5.447_875, 1e-5);
+        close(t.sample.mean / DEG, 98.987_752, 1e-5);
+        close(t.p, 0.001_851_64, 1e-7);
+        // Directions spread evenly: r̄ = 0, p = 1.
+        let even: Vec<f64> = (0..6).map(|k| k as f64 * 60.0 * DEG).collect();
+        let t = rayleigh(&even);
+        assert!(t.sample.rbar < 1e-12 && t.p > 0.999, "{t:?}");
+    }
+
+    #[test]
+    fn v_test_on_zars_data_against_90_degrees() {
+        // Hand-computed: V = Σ cos(θᵢ − 90°) = 6.520684, u = V √(2/8) = 3.260342, p = 1 − Φ(u).
+        let a: Vec<f64> = [45.0, 55.0, 81.0, 96.0, 110.0, 117.0, 132.0, 154.0]
+            .iter()
+            .map(|d| d * DEG)
+            .collect();
+        let t = v_test(&a, 90.0 * DEG);
+        close(t.statistic, 3.260_342, 1e-6);
+        close(t.p, 0.000_556_39, 1e-6);
+        // Against the opposite direction the same data give no evidence.
+        assert!(v_test(&a, -90.0 * DEG).p > 0.99);
+    }
+
+    #[test]
+    fn axial_mean_treats_opposite_directions_as_one_line() {
+        let lines = [10.0 * DEG, 190.0 * DEG, -170.0 * DEG, 10.0 * DEG];
+        let m = axial_mean(&lines);
+        close(m.mean / DEG, 10.0, 1e-9);
+        close(m.rbar, 1.0, 1e-12);
+        // As directions they nearly cancel.
+        assert!(circular_mean(&lines).rbar < 1e-12);
+    }
+
+    #[test]
+    fn circular_correlation_on_a_hand_computed_example() {
+        // Computed independently from the definition (plain Python, math module).
+        let x: Vec<f64> = [10.0, 40.0, 70.0, 100.0, 150.0, 200.0, 260.0, 330.0]
+            .iter()
+            .map(|d| d * DEG)
+            .collect();
+        let y: Vec<f64> = [20.0, 30.0, 95.0, 90.0, 170.0, 230.0, 250.0, 300.0]
+            .iter()
+            .map(|d| d * DEG)
+            .collect();
+        let c = circular_correlation(&x, &y);
+        close(c.r, 0.932_186_416, 1e-8);
+        close(c.p, 0.031_826_67, 1e-6);
+        // Rotating either sample leaves it unchanged; reversing one flips its sign.
+        let shifted: Vec<f64> = y.iter().map(|v| v + 1.0).collect();
+        close(circular_correlation_r(&x, &shifted), c.r, 1e-12);
+        let reversed: Vec<f64> = y.iter().map(|v| -v).collect();
+        close(circular_correlation_r(&x, &reversed), -c.r, 1e-12);
+    }
+
+    #[test]
+    fn permutation_p_exact_and_sampled() {
+        // Exact over the 120 orderings of 5 pairs: 4 reach |r| = 0.9525 (hand-enumerated in Python).
+        let x: Vec<f64> = [10.0, 40.0, 70.0, 100.0, 150.0]
+            .iter()
+            .map(|d| d * DEG)
+            .collect();
+        let y: Vec<f64> = [20.0, 30.0, 95.0, 90.0, 170.0]
+            .iter()
+            .map(|d| d * DEG)
+            .collect();
+        let p = permutation_p(&x, &y, circular_correlation_r, 0, 0);
+        close(p, 4.0 / 120.0, 1e-12);
+        // Pearson on 3 increasing pairs: the identity and the reversal reach |R| = 1, 2 of 6.
+        let p = permutation_p(
+            &[1.0, 2.0, 3.0],
+            &[1.0, 2.0, 3.0],
+            |a, b| pearson(a, b).r,
+            0,
+            0,
+        );
+        close(p, 2.0 / 6.0, 1e-12);
+        // Sampled (n = 12): a perfect linear relation is reached by almost no shuffle; pure noise often.
+        let a: Vec<f64> = (0..12).map(|i| i as f64).collect();
+        let p = permutation_p(&a, &a, |u, v| pearson(u, v).r, 20_000, 7);
+        assert!(p < 0.001, "{p}");
+        let noise = [
+            3.0, -1.0, 4.0, 1.0, -5.0, 9.0, 2.0, -6.0, 5.0, 3.0, -5.0, 8.0,
+        ];
+        let p = permutation_p(&a, &noise, |u, v| pearson(u, v).r, 20_000, 7);
+        let exact_t = pearson(&a, &noise).p;
+        assert!((p - exact_t).abs() < 0.05, "{p} vs t-test {exact_t}");
+    }
+
+    #[test]
+    fn mcnemar_exact_binomial() {
+        // 17 vs 3 discordant pairs: 2 (1 + 20 + 190 + 1140) / 2²⁰ = 0.002577 (hand-computed).
+        close(mcnemar_exact(17, 3), 2.0 * 1351.0 / 1_048_576.0, 1e-12);
+        close(mcnemar_exact(3, 17), 2.0 * 1351.0 / 1_048_576.0, 1e-12);
+        close(mcnemar_exact(0, 4), 0.125, 1e-12);
+        close(mcnemar_exact(5, 5), 1.0, 1e-12);
+        close(mcnemar_exact(0, 0), 1.0, 0.0);
+        // Large counts stay finite: 20 vs 101 (Python's exact integer sum: 3.2919e-14).
+        close(mcnemar_exact(20, 101) / 3.291_899_2e-14, 1.0, 1e-6);
+    }
+
+    #[test]
+    fn holm_adjusts_step_down() {
+        // m = 4: sorted 0.005, 0.01, 0.03, 0.04 → 0.02, 0.03, max(0.06, 0.03) = 0.06, max(0.04, 0.06).
+        let adj = holm(&[0.01, 0.04, 0.03, 0.005]);
+        for (a, b) in adj.iter().zip([0.03, 0.06, 0.06, 0.02]) {
+            close(*a, b, 1e-12);
+        }
+        let adj = holm(&[0.5, f64::NAN, 0.9]);
+        close(adj[0], 1.0, 0.0);
+        assert!(adj[1].is_nan());
+        close(adj[2], 1.0, 0.0);
     }
 
     fn permutations(rest: &[usize], head: &mut Vec<usize>, out: &mut Vec<Vec<usize>>) {
