@@ -1,5 +1,6 @@
 //! Subcommands, one file each. Usage errors exit 2 (clap), run-time errors exit 1 (main).
 
+mod analyse;
 mod bench;
 mod eval;
 mod export;
@@ -136,6 +137,8 @@ enum Command {
     Render(render::RenderArgs),
     /// Redraw every figure from the CSVs of the experiment folders under DIR.
     Plot(plot::PlotArgs),
+    /// Rewrite every summary.md and README.md's generated tables from the files under DIR (no simulation).
+    Analyse(analyse::AnalyseArgs),
     /// Run the scripted grasp of the cylinder (reach, close, lift 10 cm, hold 2 s) and print its result.
     Grasp(grasp::GraspArgs),
 }
@@ -166,6 +169,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Plan(a) => plan::run(a),
         Command::Reproduce(a) => reproduce::run(a),
         Command::Plot(a) => plot::run(a),
+        Command::Analyse(a) => analyse::run(a),
         Command::Render(a) => render::run(a),
     }
 }

@@ -18,6 +18,7 @@ use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
+use super::analyse::Resolved;
 use super::{
     ci, evaluate, obtain_session, plot_err, positions, read_csv, session_scene, task_for,
     write_csv, Ctx, ExperimentConfig, ExperimentError, Result, Scale, SessionResult,
@@ -256,6 +257,41 @@ pub(crate) fn run(ctx: &Ctx, config: &Config) -> Result<Vec<String>> {
         })
         .collect();
     write_csv(&ctx.dir.join("learning_curves.csv"), &rows)?;
+    let mut notes = Vec::new();
+    if let Some(s) = sessions
+        .iter()
+        .find(|s| s.alpha_deg == 45.0)
+        .or(sessions.first())
+    {
+        let shown = super::panels::Shown {
+            label: format!("α = {}°, seed {}", s.alpha_deg, s.seed),
+            session: &s.session,
+            at_sigma: vec![1.0, -1.0],
+        };
+        let title = format!("Fig. 3, α = {}°: initial vs learned policy", s.alpha_deg);
+        notes.push(super::panels::draw(&ctx.dir, &title, &[shown]));
+    }
+    Ok(notes)
+}
+
+/// The summary of a Fig. 3 folder (`fig3` or `fig3_literal`), from `learning_curves.csv`, `fresh.csv` and
+/// the sessions' `evaluation.csv`.
+pub(crate) fn summary(dir: &Path) -> Result<Vec<String>> {
+    let resolved: Resolved<Config> = Resolved::read(dir)?;
+    let config = &resolved.config;
+    let rows: Vec<CurveCsvRow> = read_csv(&dir.join("learning_curves.csv"))?;
+    let fresh_rows: Vec<FreshRow> = read_csv(&dir.join("fresh.csv"))?;
+    let mut keys: Vec<(f64, u64)> = Vec::new();
+    for r in &rows {
+        if !keys.contains(&(r.alpha_deg, r.seed)) {
+            keys.push((r.alpha_deg, r.seed));
+        }
+    }
+    let curve_of = |alpha: f64, seed: u64| -> Vec<&CurveCsvRow> {
+        rows.iter()
+            .filter(|r| r.alpha_deg == alpha && r.seed == seed)
+            .collect()
+    };
     let mut lines = vec![
         "# Fig. 3: learning curves, σ 5 × 0.5 cm".to_string(),
         String::new(),
@@ -280,11 +316,11 @@ pub(crate) fn run(ctx: &Ctx, config: &Config) -> Result<Vec<String>> {
             .iter()
             .find(|c| c.1 >= 1.0)
             .map_or("never".to_string(), |c| format!("{}", c.0));
-        let per_seed: Vec<String> = sessions
+        let per_seed: Vec<String> = keys
             .iter()
-            .filter(|s| s.alpha_deg == alpha)
-            .map(|s| {
-                let r = &s.session.rows;
+            .filter(|k| k.0 == alpha)
+            .map(|&(a, seed)| {
+                let r = curve_of(a, seed);
                 format!(
                     "{:.2} → {:.2}",
                     r.first().map_or(f64::NAN, |x| x.success_rate),
@@ -315,21 +351,7 @@ pub(crate) fn run(ctx: &Ctx, config: &Config) -> Result<Vec<String>> {
         "Paper: initial success 0.75–0.85; 1.0 for all four α within 25 updates (500 roll-outs)."
             .into(),
     );
-    lines.extend(misses(&sessions)?);
-    if let Some(s) = sessions
-        .iter()
-        .find(|s| s.alpha_deg == 45.0)
-        .or(sessions.first())
-    {
-        let shown = super::panels::Shown {
-            label: format!("α = {}°, seed {}", s.alpha_deg, s.seed),
-            session: &s.session,
-            at_sigma: vec![1.0, -1.0],
-        };
-        let title = format!("Fig. 3, α = {}°: initial vs learned policy", s.alpha_deg);
-        lines.push(String::new());
-        lines.push(super::panels::draw(&ctx.dir, &title, &[shown]));
-    }
+    lines.extend(misses(dir, &keys)?);
     Ok(lines)
 }
 
@@ -337,7 +359,7 @@ pub(crate) fn run(ctx: &Ctx, config: &Config) -> Result<Vec<String>> {
 /// `evaluation.csv`), in standard deviations along (u) and across (v) the distribution's major axis, beside
 /// the second-largest |u| of the 20 positions: the half-length a capture window along the major axis needs
 /// for 19 of 20.
-fn misses(sessions: &[AlphaSession]) -> Result<Vec<String>> {
+fn misses(dir: &Path, keys: &[(f64, u64)]) -> Result<Vec<String>> {
     let mut lines = vec![
         String::new(),
         "Misses of the learned policy on the session's evaluation positions (u, v: offset along / across \
@@ -347,14 +369,21 @@ fn misses(sessions: &[AlphaSession]) -> Result<Vec<String>> {
         "| α (°) | seed | final success | misses at (u, v) | second-largest \\|u\\| |".into(),
         "|---|---|---|---|---|".into(),
     ];
-    for s in sessions {
-        let path = s.session.dir.join("evaluation.csv");
+    for &(alpha_deg, seed) in keys {
+        let session = dir.join("sessions").join(key(alpha_deg, seed));
+        let path = session.join("evaluation.csv");
         if !path.exists() {
             continue;
         }
         let rows: Vec<EvaluationRow> = read_csv(&path)?;
         let last = rows.iter().map(|r| r.update).max().unwrap_or(0);
-        let c = &s.session.config;
+        let config_path = session.join("config.resolved.toml");
+        let c = &LearnConfig::from_toml_file(&config_path).map_err(|message| {
+            ExperimentError::BadResult {
+                path: config_path.clone(),
+                message,
+            }
+        })?;
         let nominal = session_scene(c)?.object_nominal.translation.vector;
         let (sin, cos) = c.alpha_deg.to_radians().sin_cos();
         let uv = |r: &EvaluationRow| {
@@ -383,9 +412,7 @@ fn misses(sessions: &[AlphaSession]) -> Result<Vec<String>> {
         let second = abs_u.iter().rev().nth(1).copied().unwrap_or(f64::NAN);
         let success = finals.iter().filter(|f| f.2).count() as f64 / finals.len().max(1) as f64;
         lines.push(format!(
-            "| {} | {} | {success:.2} | {} | {second:.2} |",
-            s.alpha_deg,
-            s.seed,
+            "| {alpha_deg} | {seed} | {success:.2} | {} | {second:.2} |",
             if missed.is_empty() {
                 "none".to_string()
             } else {

@@ -210,10 +210,16 @@ pub(crate) fn run(ctx: &Ctx, config: &Config, learning: &fig3::Config) -> Result
     write_csv(&ctx.dir.join("paths.csv"), &paths)?;
     write_csv(&ctx.dir.join("adaptation.csv"), &adapt)?;
     write_csv(&ctx.dir.join("distributions.csv"), &dists)?;
+    Ok(Vec::new())
+}
+
+/// The summary of a Fig. 4 folder, from `adaptation.csv`.
+pub(crate) fn summary(dir: &Path) -> Result<Vec<String>> {
+    let adapt: Vec<AdaptationRow> = read_csv(&dir.join("adaptation.csv"))?;
     let alphas: Vec<f64> = adapt.iter().map(|r| r.alpha_deg).collect();
     let yaw: Vec<f64> = adapt.iter().map(|r| r.yaw_rad).collect();
-    let dir: Vec<f64> = adapt.iter().map(|r| r.direction_deg).collect();
-    let (cy, cd) = (pearson(&alphas, &yaw), pearson(&alphas, &dir));
+    let dirs: Vec<f64> = adapt.iter().map(|r| r.direction_deg).collect();
+    let (cy, cd) = (pearson(&alphas, &yaw), pearson(&alphas, &dirs));
     let range = |v: &[f64]| {
         v.iter()
             .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| {

@@ -19,6 +19,7 @@ use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
+use super::analyse::Resolved;
 use super::{fig3, plot_err, read_csv, write_csv, Ctx, ExperimentConfig, ExperimentError, Result};
 use crate::grasp::GraspPolicy;
 use crate::report::charts::{stacked_line_charts, Line, LinePanel};
@@ -215,6 +216,14 @@ pub(crate) fn run(ctx: &Ctx, config: &Config, learning: &fig3::Config) -> Result
     write_csv(&ctx.dir.join("span.csv"), &spans)?;
     write_csv(&ctx.dir.join("span_summary.csv"), &summary)?;
     write_csv(&ctx.dir.join("flex.csv"), &flex)?;
+    Ok(Vec::new())
+}
+
+/// The summary of a Fig. 5 folder, from `span_summary.csv` and `flex.csv`.
+pub(crate) fn summary(dir: &Path) -> Result<Vec<String>> {
+    let config = Resolved::<Config>::read(dir)?.config;
+    let summary: Vec<SpanSummaryRow> = read_csv(&dir.join("span_summary.csv"))?;
+    let flex: Vec<FlexRow> = read_csv(&dir.join("flex.csv"))?;
     let inc: Vec<f64> = summary.iter().map(|r| r.increase_pct).collect();
     let sig: Vec<&FlexRow> = flex.iter().filter(|r| r.significant).collect();
     let sig_text = match (sig.first(), sig.last()) {
@@ -253,7 +262,7 @@ pub(crate) fn run(ctx: &Ctx, config: &Config, learning: &fig3::Config) -> Result
         ),
         format!(
             "Welch t-test F1 vs F2 over {} sessions, p < {}: {sig_text} (paper: significant around t = 2.0 s).",
-            learned_hands.len(),
+            summary.len(),
             config.significance
         ),
         format!("{more_open} (mean F2 − F1 flex {:+.3} rad; paper: the fingers differ, the one grasping lower opening more in its discussion).", mean(&open)),

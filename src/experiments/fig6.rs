@@ -21,6 +21,7 @@ use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
+use super::analyse::Resolved;
 use super::{
     evaluate, fig3, plot_err, positions, read_csv, session_scene, task_for, write_csv, Ctx,
     ExperimentConfig, ExperimentError, Result,
@@ -273,6 +274,14 @@ pub(crate) fn run(ctx: &Ctx, config: &Config, learning: &fig3::Config) -> Result
         }
     }
     write_csv(&ctx.dir.join("cells.csv"), &rows)?;
+    Ok(Vec::new())
+}
+
+/// The summary of a Fig. 6 folder, from `cells.csv`.
+pub(crate) fn summary(dir: &Path) -> Result<Vec<String>> {
+    let resolved = Resolved::<Config>::read(dir)?;
+    let config = &resolved.config;
+    let rows: Vec<CellRow> = read_csv(&dir.join("cells.csv"))?;
     let mut lines = vec![
         format!(
             "# Fig. 6: generalisation to new positions (α = {}°, {} × {} cells over {:.2} × {:.2} m, {} trials each)",
@@ -287,7 +296,7 @@ pub(crate) fn run(ctx: &Ctx, config: &Config, learning: &fig3::Config) -> Result
         "| seed | policy | good cells (≥ 0.95) | failures in good cells | cells ≥ 0.9 | cells with faults |".into(),
         "|---|---|---|---|---|---|".into(),
     ];
-    for s in &ctx.opts.seeds {
+    for s in &resolved.seeds {
         for name in ["learned", "initial"] {
             let of: Vec<&CellRow> = rows
                 .iter()

@@ -15,6 +15,7 @@ use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
+use super::analyse::Resolved;
 use super::{obtain_session, read_csv, write_csv, Ctx, ExperimentConfig, Result, Scale};
 use crate::experiments::fig3::{curve_lines, learning_curve_chart};
 use crate::report::stats::spearman;
@@ -256,6 +257,26 @@ pub(crate) fn run(ctx: &Ctx, config: &Config) -> Result<Vec<String>> {
     write_csv(&ctx.dir.join("grasps.csv"), &grasps)?;
     let corr = correlations(&grasps);
     write_csv(&ctx.dir.join("correlations.csv"), &corr)?;
+    let shown: Vec<super::panels::Shown> = pictured
+        .iter()
+        .map(|(label, session)| super::panels::Shown {
+            label: label.clone(),
+            session,
+            at_sigma: vec![1.0],
+        })
+        .collect();
+    Ok(vec![super::panels::draw(
+        &ctx.dir,
+        "Fig. 7: each grasp, initial vs learned policy",
+        &shown,
+    )])
+}
+
+/// The summary of a Fig. 7 folder, from `grasps.csv` and `correlations.csv`.
+pub(crate) fn summary(dir: &Path) -> Result<Vec<String>> {
+    let config = Resolved::<Config>::read(dir)?.config;
+    let grasps: Vec<GraspRow> = read_csv(&dir.join("grasps.csv"))?;
+    let corr: Vec<CorrelationRow> = read_csv(&dir.join("correlations.csv"))?;
     let mut lines = vec![
         format!(
             "# Fig. 7: non-convex objects, α = {}°, σ {} × {} cm",
@@ -302,20 +323,6 @@ pub(crate) fn run(ctx: &Ctx, config: &Config) -> Result<Vec<String>> {
          100 updates); the volume quality predicts initial and final success."
             .into(),
     );
-    let shown: Vec<super::panels::Shown> = pictured
-        .iter()
-        .map(|(label, session)| super::panels::Shown {
-            label: label.clone(),
-            session,
-            at_sigma: vec![1.0],
-        })
-        .collect();
-    lines.push(String::new());
-    lines.push(super::panels::draw(
-        &ctx.dir,
-        "Fig. 7: each grasp, initial vs learned policy",
-        &shown,
-    ));
     Ok(lines)
 }
 

@@ -189,7 +189,12 @@ pub fn check_ours(dir: &Path, files: &[&str], force: bool) -> Result<()> {
         if is_temporary(&name) {
             continue;
         }
-        let known = ["config.resolved.toml", "summary.md"].contains(&name.as_str())
+        let known = [
+            "config.resolved.toml",
+            "summary.md",
+            super::analyse::RUN_FILE,
+        ]
+        .contains(&name.as_str())
             || files.contains(&name.as_str());
         if known && !is_dir {
             continue;

@@ -12,6 +12,7 @@ use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
+use super::analyse::Resolved;
 use super::{
     evaluate, fig3, plot_err, positions, read_csv, session_scene, task_for, write_csv, Ctx,
     ExperimentConfig, ExperimentError, Result,
@@ -183,6 +184,13 @@ pub(crate) fn run(ctx: &Ctx, config: &Config, learning: &fig3::Config) -> Result
     }
     write_csv(&ctx.dir.join("failures.csv"), &failures)?;
     write_csv(&ctx.dir.join("trials.csv"), &trials)?;
+    Ok(Vec::new())
+}
+
+/// The summary of a finger-swap folder, from `failures.csv`.
+pub(crate) fn summary(dir: &Path) -> Result<Vec<String>> {
+    let config = Resolved::<Config>::read(dir)?.config;
+    let failures: Vec<FailureRow> = read_csv(&dir.join("failures.csv"))?;
     let mut lines = vec![
         format!(
             "# Finger swap: {} positions from α = {}°",

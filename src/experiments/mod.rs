@@ -2,8 +2,9 @@
 //!
 //! One module per figure or table of Stulp et al. 2011 (Sec. V), each driven by its `experiments/<name>.toml`
 //! (unknown keys are errors) and writing one folder `<out>/<name>/`: the resolved configuration
-//! (`config.resolved.toml`), CSV rows, PNG figures drawn from those rows, and `summary.md` with the key numbers
-//! beside the paper's, written last (a folder without it is an unfinished run). These modules only compose
+//! (`config.resolved.toml`), CSV rows, PNG figures drawn from those rows, `run.toml` (its wall time), and
+//! `summary.md` with the key numbers beside the paper's, written last (a folder without it is an unfinished
+//! run) by [`analyse`] from those files alone. These modules only compose
 //! the rest of the crate: learning sessions ([`crate::session`]), roll-outs ([`crate::grasp::GraspTask`]),
 //! statistics and charts ([`crate::report`]).
 //!
@@ -28,6 +29,8 @@
 //! - F. Stulp, E. Theodorou, J. Buchli, S. Schaal. *Learning to grasp under uncertainty.* ICRA 2011.
 //!   doi:10.1109/ICRA.2011.5979644
 
+pub mod analyse;
+mod claims;
 pub mod fig3;
 pub mod fig4;
 pub mod fig5;
@@ -259,7 +262,8 @@ impl Prepared {
             dir: self.dir.clone(),
             reused_sessions: Default::default(),
         };
-        let mut lines = match &self.plan {
+        // The run's own notes (e.g. whether its pictures could be drawn); its numbers come from its files.
+        let notes = match &self.plan {
             Plan::Fig3(c) => {
                 write_resolved(&ctx, self.name, c, None)?;
                 fig3::run(&ctx, c)?
@@ -297,24 +301,14 @@ impl Prepared {
                 uncertainty::run(&ctx, c)?
             }
         };
+        analyse::RunRecord {
+            wall_time_s: start.elapsed().as_secs_f64(),
+            reused_sessions: ctx.reused_sessions.load(Ordering::Relaxed),
+            notes,
+        }
+        .write(&self.dir)?;
         plot(self.name, &self.dir)?;
-        lines.push(String::new());
-        lines.push(format!(
-            "Scale: {}; --seeds {:?}; wall time of this run {:.1} s{}.",
-            if opts.quick {
-                "`--quick` (smoke test, not the paper's scale)"
-            } else {
-                "the experiment file's `[scale]`"
-            },
-            opts.seeds,
-            start.elapsed().as_secs_f64(),
-            match ctx.reused_sessions.load(Ordering::Relaxed) {
-                0 => String::new(),
-                n => format!(" ({n} learning sessions were already complete and reused)"),
-            }
-        ));
-        let text = lines.join("\n") + "\n";
-        write_file(&summary, text.as_bytes())
+        analyse::write_summary(self.name, &self.dir)
     }
 }
 
@@ -336,8 +330,8 @@ pub fn plot(name: &str, dir: &Path) -> Result<()> {
     }
 }
 
-/// The files experiment `name` writes in its folder (besides `config.resolved.toml`, `summary.md` and
-/// `sessions/`).
+/// The files experiment `name` writes in its folder (besides `config.resolved.toml`, `run.toml`,
+/// `summary.md` and `sessions/`).
 pub fn files_of(name: &str) -> &'static [&'static str] {
     match name {
         "fig3" | "fig3_literal" => fig3::FILES,

@@ -30,6 +30,7 @@ use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
+use super::analyse::Resolved;
 use super::fig3::curve_lines;
 use super::{
     ci, evaluate, obtain_session, plot_err, positions, read_csv, session_scene, task_for,
@@ -309,7 +310,15 @@ pub(crate) fn run(ctx: &Ctx, config: &Config) -> Result<Vec<String>> {
     write_csv(&ctx.dir.join("learning_curves.csv"), &curves)?;
     let comparison = compare(config, &curves, &fresh_rows);
     write_csv(&ctx.dir.join("comparison.csv"), &comparison)?;
-    Ok(summary(config, &seeds, &comparison))
+    Ok(Vec::new())
+}
+
+/// The summary of an optimisers folder, from `comparison.csv`.
+pub(crate) fn summary_from(dir: &Path) -> Result<Vec<String>> {
+    let resolved = Resolved::<Config>::read(dir)?;
+    let config = &resolved.config;
+    let comparison: Vec<ComparisonRow> = read_csv(&dir.join("comparison.csv"))?;
+    Ok(summary(config, &config.seeds(&resolved.seeds), &comparison))
 }
 
 /// The learned policies and the initial one (once per α and seed) on fresh positions.

@@ -19,6 +19,7 @@ use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
+use super::analyse::Resolved;
 use super::{
     ci, evaluate, fig3, obtain_session, plot_err, read_csv, write_csv, Ctx, ExperimentConfig,
     ExperimentError, Result, Scale,
@@ -228,6 +229,14 @@ pub(crate) fn run(ctx: &Ctx, config: &Config) -> Result<Vec<String>> {
     write_csv(&ctx.dir.join("table1_per_seed.csv"), &per_seed)?;
     write_csv(&ctx.dir.join("learning_curves.csv"), &curves)?;
     write_csv(&ctx.dir.join("table1.csv"), &table)?;
+    Ok(Vec::new())
+}
+
+/// The summary of a Table I folder, from `table1.csv`.
+pub(crate) fn summary(dir: &Path) -> Result<Vec<String>> {
+    let config = Resolved::<Config>::read(dir)?.config;
+    let table: Vec<TableRow> = read_csv(&dir.join("table1.csv"))?;
+    let n = config.sigmas_cm.len();
     let mut lines = vec![
         "# Table I: success rates, trained with σ_train (rows), tested with σ_test (columns); ours (paper)"
             .to_string(),

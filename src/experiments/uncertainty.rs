@@ -27,6 +27,7 @@ use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
+use super::analyse::Resolved;
 use super::fig3::curve_lines;
 use super::{
     evaluate, obtain_session, plot_err, positions, read_csv, session_scene, task_for, write_csv,
@@ -287,7 +288,14 @@ pub(crate) fn run(ctx: &Ctx, config: &Config) -> Result<Vec<String>> {
     write_csv(&ctx.dir.join("learning_curves.csv"), &curves)?;
     write_csv(&ctx.dir.join("results.csv"), &results)?;
     write_csv(&ctx.dir.join("positions.csv"), &draws)?;
-    Ok(summary(config, seeds, &results))
+    Ok(Vec::new())
+}
+
+/// The summary of an uncertainty folder, from `results.csv`.
+pub(crate) fn summary_from(dir: &Path) -> Result<Vec<String>> {
+    let resolved = Resolved::<Config>::read(dir)?;
+    let results: Vec<ResultRow> = read_csv(&dir.join("results.csv"))?;
+    Ok(summary(&resolved.config, &resolved.seeds, &results))
 }
 
 fn summary(config: &Config, seeds: &[u64], rows: &[ResultRow]) -> Vec<String> {
