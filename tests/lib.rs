@@ -1,5 +1,6 @@
 //! The integration-test suite: one crate, one module per area.
 mod alloc;
+mod analyse;
 mod cmaes;
 mod common;
 mod dmp;
