@@ -108,7 +108,10 @@ fn a_changed_number_is_found() {
     let (code, text) = pi2grasp(&["analyse", copy.to_str().unwrap()]);
     assert_eq!(code, 0, "{text}");
     let summary = std::fs::read_to_string(copy.join("table1").join("summary.md")).unwrap();
-    assert!(summary.contains("| 5 cm | 1.00 (1.00) | 1.00 (1.00) | 0.50 (0.80) |"), "{summary}");
+    assert!(
+        summary.contains("| 5 cm | 1.00 (1.00) | 1.00 (1.00) | 0.50 (0.80) |"),
+        "{summary}"
+    );
     assert!(!differences(&results(), &copy).is_empty());
 }
 

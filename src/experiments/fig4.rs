@@ -7,7 +7,10 @@
 //!   p = 0.002). Yaw = the direction of the palm's approach axis (its z) projected on the table plane;
 //! - (C) the direction of the line from the initial policy's preshape position (the palm at T/2) to the
 //!   learned one's, against α (paper: R = 0.992, p = 0.008). A line has no sense, so its direction is taken
-//!   modulo 180° and expressed within ±90° of α (the deviation of the line from the distribution's axis).
+//!   modulo 180° and written in `adaptation.csv` within ±90° of α (the deviation of the line from the
+//!   distribution's axis). That form correlates with α by construction, so the summary tests the lines as
+//!   axial data (issue 23): Rayleigh's test and the V-test on doubled angles, and the Fisher–Lee circular
+//!   correlation of the doubled direction with 2α (permutation p), each with n = 12 sessions and with the paper's n = 4 (one point per α).
 //!
 //! Writes `paths.csv`, `adaptation.csv`, `distributions.csv` and `fig4.png`.
 
@@ -19,7 +22,10 @@ use serde::{Deserialize, Serialize};
 use super::{fig3, plot_err, read_csv, write_csv, Ctx, ExperimentConfig, Result};
 use crate::grasp::GraspPolicy;
 use crate::report::charts::{paths_and_scatters, Ellipse, Line, PathPanel, ScatterPanel};
-use crate::report::stats::pearson;
+use crate::report::stats::{
+    axial_mean, circular_mean, fisher_lee, pearson, permutation_p, rayleigh, v_test, CircularTest,
+    Correlation,
+};
 use crate::scene::Scene;
 
 /// The files Fig. 4 writes.
@@ -213,48 +219,235 @@ pub(crate) fn run(ctx: &Ctx, config: &Config, learning: &fig3::Config) -> Result
     Ok(Vec::new())
 }
 
+/// Random orderings of the permutation tests (n > 8; n ≤ 8 is enumerated), and their stream.
+const PERMUTATIONS: usize = 100_000;
+const PERMUTATION_SEED: u64 = 23;
+
+/// The tests of Fig. 4B and 4C on `n` points: the paper's Pearson R, and the tests fit for the data.
+pub struct Fig4Tests {
+    /// Points: 12 sessions, or one per α.
+    pub n: usize,
+    /// (B) Pearson's R of yaw against α (the paper's test).
+    pub yaw_pearson: Correlation,
+    /// (B) Fisher–Lee ρ of the yaw and 2α (α is the axis of a distribution), permutation p.
+    pub yaw_circular: (f64, f64),
+    /// (C) Rayleigh test of the doubled displacement directions: is there a preferred axis in the world?
+    pub rayleigh: CircularTest,
+    /// (C) Rayleigh test of the doubled deviations (direction − α): do the lines keep one angle to α?
+    pub rayleigh_deviation: CircularTest,
+    /// (C) V-test of the doubled deviation (direction − α) against 0: do the displacements lie along α?
+    pub along_alpha: CircularTest,
+    /// (C) Fisher–Lee ρ of the doubled direction and 2α, permutation p over the α labels (2α has no mean
+    /// direction for α ∈ {0, 45, 90, 135}°, so Jammalamadaka–SenGupta's coefficient is undefined here).
+    pub circular: (f64, f64),
+    /// (C) the old analysis: Pearson's R of α and the direction written within ±90° of α, its t-test p.
+    pub pearson_near: Correlation,
+    /// (C) ... its permutation p over α labels (each shuffle re-expresses the directions near the shuffled
+    /// α, as the old analysis would), and the mean R over shuffles.
+    pub pearson_near_permuted: (f64, f64),
+}
+
+/// The raw direction of a row's displacement line, degrees (sense arbitrary).
+fn raw_direction(r: &AdaptationRow) -> f64 {
+    (r.preshape_y - r.initial_y)
+        .atan2(r.preshape_x - r.initial_x)
+        .to_degrees()
+}
+
+/// Pearson's R of `alpha` and the directions `raw` written within ±90° of it.
+fn pearson_near(alpha: &[f64], raw: &[f64]) -> f64 {
+    let near: Vec<f64> = raw
+        .iter()
+        .zip(alpha)
+        .map(|(d, a)| axial_near(*d, *a))
+        .collect();
+    pearson(alpha, &near).r
+}
+
+/// The tests on points (α deg, yaw rad, raw direction deg).
+pub fn fig4_tests(points: &[(f64, f64, f64)]) -> Fig4Tests {
+    let rad = |v: f64| v.to_radians();
+    let alpha: Vec<f64> = points.iter().map(|p| p.0).collect();
+    let yaw: Vec<f64> = points.iter().map(|p| p.1).collect();
+    let raw: Vec<f64> = points.iter().map(|p| p.2).collect();
+    let alpha2: Vec<f64> = alpha.iter().map(|a| 2.0 * rad(*a)).collect();
+    let dir2: Vec<f64> = raw.iter().map(|d| 2.0 * rad(*d)).collect();
+    let dev2: Vec<f64> = raw
+        .iter()
+        .zip(&alpha)
+        .map(|(d, a)| 2.0 * rad(d - a))
+        .collect();
+    let perm = |x: &[f64], y: &[f64], f: &dyn Fn(&[f64], &[f64]) -> f64| {
+        permutation_p(x, y, f, PERMUTATIONS, PERMUTATION_SEED)
+    };
+    let near: Vec<f64> = raw
+        .iter()
+        .zip(&alpha)
+        .map(|(d, a)| axial_near(*d, *a))
+        .collect();
+    // The mean R over shuffled α labels (the same stream as the permutation p).
+    let shuffled_mean = {
+        use rand::seq::SliceRandom;
+        use rand::SeedableRng;
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(PERMUTATION_SEED);
+        let mut a = alpha.clone();
+        let k = 10_000;
+        (0..k)
+            .map(|_| {
+                a.shuffle(&mut rng);
+                pearson_near(&a, &raw)
+            })
+            .sum::<f64>()
+            / k as f64
+    };
+    Fig4Tests {
+        n: points.len(),
+        yaw_pearson: pearson(&alpha, &yaw),
+        yaw_circular: (fisher_lee(&alpha2, &yaw), perm(&alpha2, &yaw, &fisher_lee)),
+        rayleigh: rayleigh(&dir2),
+        rayleigh_deviation: rayleigh(&dev2),
+        along_alpha: v_test(&dev2, 0.0),
+        circular: (
+            fisher_lee(&alpha2, &dir2),
+            perm(&alpha2, &dir2, &fisher_lee),
+        ),
+        pearson_near: pearson(&alpha, &near),
+        pearson_near_permuted: (perm(&alpha, &raw, &pearson_near), shuffled_mean),
+    }
+}
+
+/// The points of Fig. 4B/C: one per session (n = 12), and one per α (n = 4, the paper's: the circular mean
+/// of the yaws, the axial mean of the directions over seeds).
+pub fn fig4_points(adapt: &[AdaptationRow]) -> (Vec<(f64, f64, f64)>, Vec<(f64, f64, f64)>) {
+    let all: Vec<(f64, f64, f64)> = adapt
+        .iter()
+        .map(|r| (r.alpha_deg, r.yaw_rad, raw_direction(r)))
+        .collect();
+    let mut alphas: Vec<f64> = Vec::new();
+    for r in adapt {
+        if !alphas.contains(&r.alpha_deg) {
+            alphas.push(r.alpha_deg);
+        }
+    }
+    let per_alpha = alphas
+        .iter()
+        .map(|&a| {
+            let of: Vec<&(f64, f64, f64)> = all.iter().filter(|p| p.0 == a).collect();
+            let yaw: Vec<f64> = of.iter().map(|p| p.1).collect();
+            let dir: Vec<f64> = of.iter().map(|p| p.2.to_radians()).collect();
+            (
+                a,
+                circular_mean(&yaw).mean,
+                axial_mean(&dir).mean.to_degrees(),
+            )
+        })
+        .collect();
+    (all, per_alpha)
+}
+
 /// The summary of a Fig. 4 folder, from `adaptation.csv`.
 pub(crate) fn summary(dir: &Path) -> Result<Vec<String>> {
     let adapt: Vec<AdaptationRow> = read_csv(&dir.join("adaptation.csv"))?;
-    let alphas: Vec<f64> = adapt.iter().map(|r| r.alpha_deg).collect();
-    let yaw: Vec<f64> = adapt.iter().map(|r| r.yaw_rad).collect();
-    let dirs: Vec<f64> = adapt.iter().map(|r| r.direction_deg).collect();
-    let (cy, cd) = (pearson(&alphas, &yaw), pearson(&alphas, &dirs));
+    let (all, per_alpha) = fig4_points(&adapt);
+    let (t12, t4) = (fig4_tests(&all), fig4_tests(&per_alpha));
     let range = |v: &[f64]| {
         v.iter()
             .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| {
                 (a.min(x), b.max(x))
             })
     };
+    let yaw: Vec<f64> = adapt.iter().map(|r| r.yaw_rad).collect();
     let (y0, y1) = range(&yaw);
+    let yaw4: Vec<f64> = per_alpha.iter().map(|p| p.1).collect();
+    let (y40, y41) = range(&yaw4);
     let disp: Vec<f64> = adapt.iter().map(|r| r.displacement_mm).collect();
     let (d0, d1) = range(&disp);
+    let raw: Vec<f64> = all.iter().map(|p| p.2.rem_euclid(180.0)).collect();
+    let spread = |v: &[f64]| {
+        // The directions as lines within ±90° of 0 (the approach axis), for their range.
+        let w: Vec<f64> = v.iter().map(|d| axial_near(*d, 0.0)).collect();
+        range(&w)
+    };
+    let (r0, r1) = spread(&raw);
+    let axes: Vec<String> = per_alpha
+        .iter()
+        .map(|p| format!("{}°: {:.1}°", p.0, axial_near(p.2, 0.0)))
+        .collect();
+    let pair = |r: (f64, f64)| format!("ρ = {:.2}, {}", r.0, p_text(r.1));
+    let corr = |c: &Correlation| format!("R = {:.3}, {}", c.r, p_text(c.p));
+    let test = |t: &CircularTest| format!("{}", p_text(t.p));
     Ok(vec![
         "# Fig. 4: adaptation of the end-effector to α".into(),
         String::new(),
         format!(
-            "{} sessions (α × seed); correlations pool all of them.",
-            adapt.len()
+            "{} sessions (α × seed). The paper's R comes from one point per α (n = 4); ours are given with all \
+             sessions (n = {}) and with one point per α (the circular mean of the yaws and the axial mean of the \
+             directions over seeds). A displacement is a line without sense, so its direction is axial (analysed on \
+             doubled angles), as is α, the axis of a distribution (0° and 180° are one). Permutation p: over the α \
+             labels, exact for n ≤ 8, else {PERMUTATIONS} random orderings (ChaCha8, seed {PERMUTATION_SEED}).",
+            adapt.len(),
+            t12.n
         ),
         String::new(),
-        "| quantity | ours | paper |".into(),
-        "|---|---|---|".into(),
+        "| quantity | ours, n = 12 | ours, n = 4 (per α) | paper (n = 4) |".into(),
+        "|---|---|---|---|".into(),
         format!(
-            "| (B) yaw at T/2 | {y0:.3}–{y1:.3} rad (initial {:.3}) | 1.64–1.68 rad |",
+            "| (B) yaw at T/2 | {y0:.3} … {y1:.3} rad (initial {:.3}) | {y40:.3} … {y41:.3} rad | 1.64–1.68 rad |",
             adapt.first().map_or(f64::NAN, |r| r.yaw_initial_rad)
         ),
         format!(
-            "| (B) R, p (yaw vs α) | R = {:.3}, {} | R = 0.998, p = 0.002 |",
-            cy.r,
-            p_text(cy.p)
+            "| (B) Pearson R of yaw and α (the paper's test) | {} | {} | R = 0.998, p = 0.002 |",
+            corr(&t12.yaw_pearson),
+            corr(&t4.yaw_pearson)
         ),
-        format!("| (C) preshape displacement | {d0:.1}–{d1:.1} mm | — |"),
         format!(
-            "| (C) R, p (direction vs α) | R = {:.3}, {} | R = 0.992, p = 0.008 |",
-            cd.r,
-            p_text(cd.p)
+            "| (B) circular correlation (Fisher–Lee) of yaw and 2α, permutation p | {} | {} | — |",
+            pair(t12.yaw_circular),
+            pair(t4.yaw_circular)
+        ),
+        format!("| (C) preshape displacement | {d0:.1}–{d1:.1} mm | — | — |"),
+        format!(
+            "| (C) its direction (as a line, within ±90° of the approach) | {r0:.1}° … {r1:.1}° | {} | along α |",
+            axes.join(", ")
+        ),
+        format!(
+            "| (C) Rayleigh test of the doubled directions (a preferred axis in the world) | z = {:.2}, {} | z = {:.2}, {} | — |",
+            t12.rayleigh.statistic,
+            test(&t12.rayleigh),
+            t4.rayleigh.statistic,
+            test(&t4.rayleigh)
+        ),
+        format!(
+            "| (C) Rayleigh test of the doubled direction − α (one angle to α) | z = {:.2}, {} | z = {:.2}, {} | — |",
+            t12.rayleigh_deviation.statistic,
+            test(&t12.rayleigh_deviation),
+            t4.rayleigh_deviation.statistic,
+            test(&t4.rayleigh_deviation)
+        ),
+        format!(
+            "| (C) V-test of the doubled direction − α against 0 (displacement along α) | u = {:.2}, {} | u = {:.2}, {} | — |",
+            t12.along_alpha.statistic,
+            test(&t12.along_alpha),
+            t4.along_alpha.statistic,
+            test(&t4.along_alpha)
+        ),
+        format!(
+            "| (C) circular correlation (Fisher–Lee) of the doubled direction and 2α, permutation p | {} | {} | R = 0.992, p = 0.008 (Pearson) |",
+            pair(t12.circular),
+            pair(t4.circular)
+        ),
+        format!(
+            "| (C) the old analysis: Pearson R of α and the direction written within ±90° of α | {} (permutation p {:.2}; mean R over shuffled α {:.2}) | {} (permutation p {:.2}) | R = 0.992, p = 0.008 |",
+            corr(&t12.pearson_near),
+            t12.pearson_near_permuted.0,
+            t12.pearson_near_permuted.1,
+            corr(&t4.pearson_near),
+            t4.pearson_near_permuted.0
         ),
         String::new(),
+        "Writing a line's direction within ±90° of α makes it follow α whatever the data (a direction at α + d, |d| < 90°, \
+         correlates with α by construction): the old analysis's R is as high for shuffled α, so only the axial tests \
+         say whether the displacement follows α.".into(),
         "Yaw is the palm's approach axis in this scene's world frame (the approach runs along +x, so the initial yaw is 0); the paper's 1.64 rad is in its own frame: compare the spread and the correlation, not the offset.".into(),
     ])
 }
@@ -300,10 +493,7 @@ pub fn plot(dir: &Path) -> Result<()> {
     let object = dists
         .first()
         .map(|d| ((d.center_x, d.center_y), d.object_radius_m));
-    let a: Vec<f64> = adapt.iter().map(|r| r.alpha_deg).collect();
-    let yaw: Vec<f64> = adapt.iter().map(|r| r.yaw_rad).collect();
-    let dirs: Vec<f64> = adapt.iter().map(|r| r.direction_deg).collect();
-    let (cy, cd) = (pearson(&a, &yaw), pearson(&a, &dirs));
+    let t = fig4_tests(&fig4_points(&adapt).0);
     let path = dir.join("fig4.png");
     paths_and_scatters(
         &path,
@@ -322,7 +512,11 @@ pub fn plot(dir: &Path) -> Result<()> {
                     .iter()
                     .map(|r| (r.alpha_deg, r.yaw_rad, color_of(r.alpha_deg)))
                     .collect(),
-                note: format!("R = {:.3}, {}", cy.r, p_text(cy.p)),
+                note: format!(
+                    "Fisher-Lee rho (yaw, 2 alpha) = {:.2}, perm. {}",
+                    t.yaw_circular.0,
+                    p_text(t.yaw_circular.1)
+                ),
             },
             ScatterPanel {
                 title: "C: direction of preshape displacement".into(),
@@ -332,7 +526,11 @@ pub fn plot(dir: &Path) -> Result<()> {
                     .iter()
                     .map(|r| (r.alpha_deg, r.direction_deg, color_of(r.alpha_deg)))
                     .collect(),
-                note: format!("R = {:.3}, {}", cd.r, p_text(cd.p)),
+                note: format!(
+                    "Fisher-Lee rho (2 dir, 2 alpha) = {:.2}, perm. {}",
+                    t.circular.0,
+                    p_text(t.circular.1)
+                ),
             },
         ],
     )
@@ -350,7 +548,42 @@ fn p_text(p: f64) -> String {
 
 #[cfg(test)]
 mod tests {
-    use super::axial_near;
+    use super::{axial_near, fig4_tests};
+
+    /// 12 sessions' points (α, yaw, direction) with the direction `along(α, i)`.
+    fn points(along: impl Fn(f64, usize) -> f64) -> Vec<(f64, f64, f64)> {
+        let wobble = [
+            -4.0, 1.0, 3.0, -2.0, 5.0, -1.0, 2.0, -3.0, 0.5, 4.0, -5.0, 1.5,
+        ];
+        (0..12)
+            .map(|i| {
+                let a = [0.0, 45.0, 90.0, 135.0][i / 3];
+                (a, 0.001 * wobble[i], along(a, i) + wobble[i])
+            })
+            .collect()
+    }
+
+    #[test]
+    fn the_axial_tests_find_lines_along_alpha_and_only_those() {
+        // Lines along α (sense flipped for some): every axial test finds it.
+        let t = fig4_tests(&points(|a, i| if i % 2 == 0 { a } else { a + 180.0 }));
+        assert!(t.along_alpha.p < 0.001, "{}", t.along_alpha.p);
+        assert!(t.rayleigh_deviation.p < 0.001);
+        assert!(
+            t.circular.0 > 0.9 && t.circular.1 < 0.01,
+            "{:?}",
+            t.circular
+        );
+        // Lines along the approach whatever α (as ours): the axial tests find nothing that follows α, a
+        // preferred axis in the world, and the old analysis a high R anyway (shuffled α too).
+        let t = fig4_tests(&points(|_, _| 8.0));
+        assert!(t.along_alpha.p > 0.1, "{}", t.along_alpha.p);
+        assert!(t.rayleigh_deviation.p > 0.1);
+        assert!(t.circular.1 > 0.1, "{:?}", t.circular);
+        assert!(t.rayleigh.p < 0.001);
+        assert!(t.pearson_near.r > 0.7 && t.pearson_near_permuted.1 > 0.7);
+        assert!(t.pearson_near_permuted.0 > 0.05);
+    }
 
     #[test]
     fn axial_directions() {

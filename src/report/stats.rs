@@ -8,8 +8,8 @@
 //!
 //! Beyond the paper's tests, those its data call for (issue 23): circular statistics for directions and
 //! axial data (lines without sense, analysed on doubled angles): the mean direction, the Rayleigh test of
-//! uniformity, the V-test against a given direction and the Jammalamadaka–SenGupta circular–circular
-//! correlation; a permutation test of any statistic over the labels of one variable (exact for n ≤ 8, else
+//! uniformity, the V-test against a given direction, and the circular–circular correlations of
+//! Jammalamadaka–SenGupta and of Fisher–Lee; a permutation test of any statistic over the labels of one variable (exact for n ≤ 8, else
 //! Monte Carlo on a ChaCha8 stream); McNemar's test on paired binary outcomes (exact binomial); and Holm's
 //! step-down correction for several comparisons. The normal CDF goes through `erfc` (Numerical Recipes'
 //! Chebyshev fit, fractional error < 1.2e-7).
@@ -30,6 +30,8 @@
 //!   by doubling angles (Sec. 26.8); Example 27.1 is a unit test here.
 //! - S. R. Jammalamadaka, A. SenGupta. *Topics in Circular Statistics*, World Scientific 2001, Sec. 8.2: the
 //!   circular–circular correlation r_c and its asymptotic normal test.
+//! - N. I. Fisher, A. J. Lee. *A correlation coefficient for circular data.* Biometrika 70(2):327–332,
+//!   1983. doi:10.1093/biomet/70.2.327
 //! - Q. McNemar. *Note on the sampling error of the difference between correlated proportions or
 //!   percentages.* Psychometrika 12(2):153–157, 1947. doi:10.1007/BF02295996
 //! - S. Holm. *A simple sequentially rejective multiple test procedure.* Scandinavian Journal of Statistics
@@ -583,6 +585,30 @@ pub fn circular_correlation_r(a: &[f64], b: &[f64]) -> f64 {
     }
 }
 
+/// The Fisher–Lee circular–circular correlation of angles `a` and `b` (rad, pairs):
+/// `ρ = Σ_{i<j} sin(aᵢ − aⱼ) sin(bᵢ − bⱼ) / √(Σ_{i<j} sin²(aᵢ − aⱼ) Σ_{i<j} sin²(bᵢ − bⱼ))`, in [−1, 1],
+/// invariant to rotating either sample and defined also when a sample has no mean direction (angles
+/// spread evenly round the circle, as 2α for α ∈ {0, 45, 90, 135}°, where Jammalamadaka–SenGupta's is not).
+/// NaN when either sample is concentrated on one point (or its antipode). Test it with [`permutation_p`].
+/// For axial data pass doubled angles.
+pub fn fisher_lee(a: &[f64], b: &[f64]) -> f64 {
+    let n = a.len().min(b.len());
+    let (mut sab, mut saa, mut sbb) = (0.0, 0.0, 0.0);
+    for i in 0..n {
+        for j in i + 1..n {
+            let (u, v) = ((a[i] - a[j]).sin(), (b[i] - b[j]).sin());
+            sab += u * v;
+            saa += u * u;
+            sbb += v * v;
+        }
+    }
+    if saa > 1e-24 && sbb > 1e-24 {
+        (sab / (saa * sbb).sqrt()).clamp(-1.0, 1.0)
+    } else {
+        f64::NAN
+    }
+}
+
 /// Two-sided permutation p-value of `statistic(x, y)` against shuffles of the labels `x` (y fixed):
 /// the fraction of permutations whose |statistic| reaches the observed one. Exact over all n!
 /// orderings for n ≤ 8; else `samples` random orderings drawn from a ChaCha8 stream of `seed`, with
@@ -901,6 +927,32 @@ mod tests {
         close(circular_correlation_r(&x, &shifted), c.r, 1e-12);
         let reversed: Vec<f64> = y.iter().map(|v| -v).collect();
         close(circular_correlation_r(&x, &reversed), -c.r, 1e-12);
+    }
+
+    #[test]
+    fn fisher_lee_on_a_hand_computed_example() {
+        // From the definition, in plain Python (math module): 0.892476.
+        let x: Vec<f64> = [10.0, 40.0, 70.0, 100.0, 150.0, 200.0, 260.0, 330.0]
+            .iter()
+            .map(|d| d * DEG)
+            .collect();
+        let y: Vec<f64> = [20.0, 30.0, 95.0, 90.0, 170.0, 230.0, 250.0, 300.0]
+            .iter()
+            .map(|d| d * DEG)
+            .collect();
+        close(fisher_lee(&x, &y), 0.892_475_830, 1e-8);
+        // Doubled axes spread evenly round the circle (no mean direction): rotated copies correlate 1,
+        // reflected ones −1.
+        let a: Vec<f64> = [0.0, 45.0, 90.0, 135.0]
+            .iter()
+            .map(|d| 2.0 * d * DEG)
+            .collect();
+        let b: Vec<f64> = a.iter().map(|v| v + 10.0 * DEG).collect();
+        close(fisher_lee(&a, &b), 1.0, 1e-12);
+        let c: Vec<f64> = a.iter().map(|v| -v).collect();
+        close(fisher_lee(&a, &c), -1.0, 1e-12);
+        assert!(circular_correlation_r(&a, &b).is_nan());
+        assert!(fisher_lee(&a, &[0.3; 4]).is_nan());
     }
 
     #[test]
