@@ -94,6 +94,20 @@ impl<T: DeserializeOwned> Resolved<T> {
     }
 }
 
+/// McNemar's test on paired binary outcomes `(first, second)` (same position, same seed): the discordant
+/// counts (first succeeds and second fails, the reverse) and the exact p.
+pub(crate) fn mcnemar(pairs: impl IntoIterator<Item = (bool, bool)>) -> (u64, u64, f64) {
+    let (mut b, mut c) = (0, 0);
+    for (x, y) in pairs {
+        match (x, y) {
+            (true, false) => b += 1,
+            (false, true) => c += 1,
+            _ => {}
+        }
+    }
+    (b, c, crate::report::stats::mcnemar_exact(b, c))
+}
+
 /// The summary lines of experiment `name` from the files in `dir` (without the run's notes and scale line).
 fn body(name: &str, dir: &Path) -> Result<Vec<String>> {
     match name {

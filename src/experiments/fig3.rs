@@ -351,8 +351,65 @@ pub(crate) fn summary(dir: &Path) -> Result<Vec<String>> {
         "Paper: initial success 0.75–0.85; 1.0 for all four α within 25 updates (500 roll-outs)."
             .into(),
     );
+    lines.extend(goal_shifts(dir, &keys)?);
     lines.extend(misses(dir, &keys)?);
     Ok(lines)
+}
+
+/// The palm goal's x (forward, along the approach) of a policy file, m.
+fn goal_x(path: &Path) -> Result<f64> {
+    let text = crate::report::read_text_limited(path, crate::report::TEXT_LIMIT)
+        .map_err(|e| ExperimentError::Setup(e.to_string()))?;
+    let v: serde_json::Value =
+        serde_json::from_str(&text).map_err(|e| ExperimentError::BadResult {
+            path: path.to_path_buf(),
+            message: e.to_string(),
+        })?;
+    v.pointer("/dmp/goal/0")
+        .and_then(serde_json::Value::as_f64)
+        .ok_or_else(|| ExperimentError::BadResult {
+            path: path.to_path_buf(),
+            message: "no dmp.goal[0]".into(),
+        })
+}
+
+/// How far learning moved the palm goal forward (x), per α over seeds, from the sessions' policies.
+fn goal_shifts(dir: &Path, keys: &[(f64, u64)]) -> Result<Vec<String>> {
+    let mut alphas: Vec<f64> = Vec::new();
+    let mut shifts: Vec<(f64, f64)> = Vec::new();
+    for &(alpha, seed) in keys {
+        let s = dir.join("sessions").join(key(alpha, seed));
+        let (i, f) = (s.join("policy_initial.json"), s.join("policy_final.json"));
+        if !(i.exists() && f.exists()) {
+            continue;
+        }
+        if !alphas.contains(&alpha) {
+            alphas.push(alpha);
+        }
+        shifts.push((alpha, (goal_x(&f)? - goal_x(&i)?) * 100.0));
+    }
+    if shifts.is_empty() {
+        return Ok(Vec::new());
+    }
+    let per: Vec<String> = alphas
+        .iter()
+        .map(|&a| {
+            let v: Vec<f64> = shifts.iter().filter(|s| s.0 == a).map(|s| s.1).collect();
+            let (lo, hi) = v
+                .iter()
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &x| {
+                    (l.min(x), h.max(x))
+                });
+            format!("{a}°: {lo:+.1} … {hi:+.1} cm")
+        })
+        .collect();
+    Ok(vec![
+        String::new(),
+        format!(
+            "The palm goal's forward shift (x, learned − initial policy, over seeds): {}.",
+            per.join(", ")
+        ),
+    ])
 }
 
 /// Where each learned policy misses on its session's evaluation positions (from the session's

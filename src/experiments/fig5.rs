@@ -268,7 +268,71 @@ pub(crate) fn summary(dir: &Path) -> Result<Vec<String>> {
         format!("{more_open} (mean F2 − F1 flex {:+.3} rad; paper: the fingers differ, the one grasping lower opening more in its discussion).", mean(&open)),
         "Span: thumb (F3) tip to the farther of the F1/F2 tips, from the commanded posture.".into(),
     ]);
+    lines.extend(when(dir, &flex)?);
     Ok(lines)
+}
+
+/// When the span and the finger difference arise, from `span.csv` and `flex.csv`: the time of each learned
+/// policy's maximum span, the span's change at T/2 (the end of the reach), and the mean F2 − F1 during the
+/// reach (t < T/2), during the close, and at t = 2.0 s (where the paper's fingers differ).
+fn when(dir: &Path, flex: &[FlexRow]) -> Result<Vec<String>> {
+    let spans: Vec<SpanRow> = read_csv(&dir.join("span.csv"))?;
+    let end = spans.iter().map(|r| r.t).fold(0.0, f64::max);
+    let half = end / 2.0;
+    let mut keys: Vec<(f64, u64)> = Vec::new();
+    for r in &spans {
+        if !keys.contains(&(r.alpha_deg, r.seed)) {
+            keys.push((r.alpha_deg, r.seed));
+        }
+    }
+    let at = |k: (f64, u64), policy: &str, t: f64| {
+        spans
+            .iter()
+            .filter(|r| (r.alpha_deg, r.seed) == k && r.policy == policy)
+            .min_by(|a, b| (a.t - t).abs().total_cmp(&(b.t - t).abs()))
+            .map_or(f64::NAN, |r| r.span_mm)
+    };
+    let mut t_max = Vec::new();
+    let mut change_half = Vec::new();
+    for &k in &keys {
+        let learned = spans
+            .iter()
+            .filter(|r| (r.alpha_deg, r.seed) == k && r.policy == "learned");
+        if let Some(m) = learned.max_by(|a, b| a.span_mm.total_cmp(&b.span_mm)) {
+            t_max.push(m.t);
+        }
+        change_half.push((at(k, "learned", half) / at(k, "initial", half) - 1.0) * 100.0);
+    }
+    let range = |v: &[f64]| {
+        v.iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| (a.min(x), b.max(x)))
+    };
+    let (t0, t1) = range(&t_max);
+    let diff = |pick: &dyn Fn(f64) -> bool| {
+        let v: Vec<f64> = flex
+            .iter()
+            .filter(|r| pick(r.t))
+            .map(|r| r.f2_mean - r.f1_mean)
+            .collect();
+        mean(&v)
+    };
+    let at_two = flex
+        .iter()
+        .min_by(|a, b| (a.t - 2.0).abs().total_cmp(&(b.t - 2.0).abs()))
+        .map_or(f64::NAN, |r| r.f2_mean - r.f1_mean);
+    Ok(vec![
+        format!(
+            "When: the learned maximum span is reached at t = {t0:.2} … {t1:.2} s (during the reach, which ends at \
+             T/2 = {half:.2} s); at T/2 the span changed by {:+.2} % on average.",
+            mean(&change_half)
+        ),
+        format!(
+            "Mean F2 − F1 flex: {:+.3} rad during the reach (t < T/2), {:+.3} rad while closing (t ≥ T/2), {at_two:+.3} \
+             rad at t = 2.0 s (negative: F2 more open).",
+            diff(&|t| t < half),
+            diff(&|t| t >= half)
+        ),
+    ])
 }
 
 fn runs(rows: &[FlexRow], value: impl Fn(&FlexRow) -> f64) -> Vec<Vec<(f64, f64)>> {

@@ -317,6 +317,25 @@ pub(crate) fn summary(dir: &Path) -> Result<Vec<String>> {
             ));
         }
     }
+    let mean_of = |name: &str| {
+        let v: Vec<f64> = rows
+            .iter()
+            .filter(|r| r.policy == name)
+            .map(|r| r.success_rate)
+            .collect();
+        crate::report::stats::mean(&v)
+    };
+    let best_initial = rows
+        .iter()
+        .filter(|r| r.policy == "initial")
+        .map(|r| r.success_rate)
+        .fold(f64::NAN, f64::max);
+    lines.push(String::new());
+    lines.push(format!(
+        "Mean success over every cell and seed: learned {:.2}, initial {:.2} (its best cell {best_initial:.2}).",
+        mean_of("learned"),
+        mean_of("initial")
+    ));
     lines.push(String::new());
     lines.push("Paper: learned policy 3 failures in 260 trials (13 positions) inside a good area of ≈ 0.4 × 0.3 m; the initial policy above 0.9 at one position only.".into());
     Ok(lines)

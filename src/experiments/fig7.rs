@@ -323,8 +323,29 @@ pub(crate) fn summary(dir: &Path) -> Result<Vec<String>> {
          100 updates); the volume quality predicts initial and final success."
             .into(),
     );
+    let (low, high) = PAPER_INITIAL;
+    let inside: Vec<&str> = grasps
+        .iter()
+        .filter(|g| (low..=high).contains(&g.initial_success))
+        .map(|g| g.grasp.as_str())
+        .collect();
+    lines.push(format!(
+        "Initial success in the paper's {low:.2}–{high:.2}: {} of {} grasps ({}); final success ≥ 0.85: {} of {}.",
+        inside.len(),
+        grasps.len(),
+        if inside.is_empty() {
+            "none".to_string()
+        } else {
+            inside.join(", ")
+        },
+        grasps.iter().filter(|g| g.final_success >= 0.85).count(),
+        grasps.len()
+    ));
     Ok(lines)
 }
+
+/// The paper's range of initial success rates of its planner grasps (Fig. 7).
+const PAPER_INITIAL: (f64, f64) = (0.40, 0.75);
 
 /// Redraws `learning_curves.png` from `learning_curves.csv`.
 pub fn plot(dir: &Path) -> Result<()> {

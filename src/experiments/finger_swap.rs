@@ -187,10 +187,11 @@ pub(crate) fn run(ctx: &Ctx, config: &Config, learning: &fig3::Config) -> Result
     Ok(Vec::new())
 }
 
-/// The summary of a finger-swap folder, from `failures.csv`.
+/// The summary of a finger-swap folder, from `failures.csv` and `trials.csv`.
 pub(crate) fn summary(dir: &Path) -> Result<Vec<String>> {
     let config = Resolved::<Config>::read(dir)?.config;
     let failures: Vec<FailureRow> = read_csv(&dir.join("failures.csv"))?;
+    let trials: Vec<TrialRow> = read_csv(&dir.join("trials.csv"))?;
     let mut lines = vec![
         format!(
             "# Finger swap: {} positions from α = {}°",
@@ -208,6 +209,39 @@ pub(crate) fn summary(dir: &Path) -> Result<Vec<String>> {
             .collect();
         lines.push(format!("| {label} | {} | {paper} |", per.join(", ")));
     }
+    // Every variant runs on the same positions (seed, trial) as the learned policy: McNemar on those pairs,
+    // pooled over seeds, Holm-corrected over the two swaps.
+    let outcome = |variant: &str, seed: u64, trial: usize| {
+        trials
+            .iter()
+            .find(|t| t.variant == variant && t.seed == seed && t.trial == trial)
+            .map(|t| t.success)
+    };
+    let tests: Vec<(&str, (u64, u64, f64))> = VARIANTS[1..]
+        .iter()
+        .map(|(variant, label, _)| {
+            let pairs = trials
+                .iter()
+                .filter(|t| t.variant == VARIANTS[0].0)
+                .filter_map(|t| outcome(variant, t.seed, t.trial).map(|v| (t.success, v)));
+            (*label, super::analyse::mcnemar(pairs))
+        })
+        .collect();
+    let holm = crate::report::stats::holm(&tests.iter().map(|t| t.1 .2).collect::<Vec<_>>());
+    lines.push(String::new());
+    lines.push(format!(
+        "Against the learned policy on the same positions (McNemar, exact, pooled over seeds; Holm over the {} \
+         swaps): {}.",
+        tests.len(),
+        tests
+            .iter()
+            .zip(&holm)
+            .map(|((label, (b, c, p)), h)| format!(
+                "{label}: {b} positions only the learned policy grasps, {c} only the swap, p = {p:.2} (Holm {h:.2})"
+            ))
+            .collect::<Vec<_>>()
+            .join("; ")
+    ));
     Ok(lines)
 }
 

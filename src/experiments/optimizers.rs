@@ -443,7 +443,7 @@ fn summary(config: &Config, seeds: &[u64], rows: &[ComparisonRow]) -> Vec<String
         format!(
             "σ {} × {} cm; K = {k}, {} updates ({budget} exploration roll-outs), E = {} evaluation positions \
              per session; {} seeds ({:?}); final success on {} fresh positions per session. Paired test \
-             against {} over the same seeds.",
+             against {} over the same seeds; Holm's correction over all comparisons.",
             config.sigma_major_cm,
             config.sigma_minor_cm,
             config.scale.updates,
@@ -455,14 +455,16 @@ fn summary(config: &Config, seeds: &[u64], rows: &[ComparisonRow]) -> Vec<String
         ),
         String::new(),
         "| α (°) | optimiser | initial | final (fresh), 95 % CI | roll-outs to 0.90 | roll-outs to 0.95 | \
-         best mean curve | Δ vs reference | paired p | better/equal/worse |"
+         best mean curve | Δ vs reference | paired p | Holm p | better/equal/worse |"
             .into(),
-        "|---|---|---|---|---|---|---|---|---|---|".into(),
+        "|---|---|---|---|---|---|---|---|---|---|---|".into(),
     ];
+    // Every comparison against the reference is one of several: Holm over all of them.
+    let holm = crate::report::stats::holm(&rows.iter().map(|r| r.paired_p).collect::<Vec<_>>());
     let show = |r: Option<usize>| r.map_or(format!("> {budget}"), |r| r.to_string());
-    for r in rows {
+    for (r, h) in rows.iter().zip(&holm) {
         lines.push(format!(
-            "| {} | {} | {:.3} | {:.3} [{:.3}, {:.3}] | {} | {} | {:.3} | {:+.3} | {} | {}/{}/{} |",
+            "| {} | {} | {:.3} | {:.3} [{:.3}, {:.3}] | {} | {} | {:.3} | {:+.3} | {} | {} | {}/{}/{} |",
             r.alpha_deg,
             r.optimizer,
             r.initial_success,
@@ -477,6 +479,11 @@ fn summary(config: &Config, seeds: &[u64], rows: &[ComparisonRow]) -> Vec<String
                 "—".to_string()
             } else {
                 format!("{:.3}", r.paired_p)
+            },
+            if h.is_nan() {
+                "—".to_string()
+            } else {
+                format!("{h:.3}")
             },
             r.better,
             r.equal,

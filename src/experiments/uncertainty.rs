@@ -291,11 +291,58 @@ pub(crate) fn run(ctx: &Ctx, config: &Config) -> Result<Vec<String>> {
     Ok(Vec::new())
 }
 
-/// The summary of an uncertainty folder, from `results.csv`.
+/// The summary of an uncertainty folder, from `results.csv` and `positions.csv`.
 pub(crate) fn summary_from(dir: &Path) -> Result<Vec<String>> {
     let resolved = Resolved::<Config>::read(dir)?;
     let results: Vec<ResultRow> = read_csv(&dir.join("results.csv"))?;
-    Ok(summary(&resolved.config, &resolved.seeds, &results))
+    let draws: Vec<PositionRow> = read_csv(&dir.join("positions.csv"))?;
+    let mut lines = summary(&resolved.config, &resolved.seeds, &results);
+    // Both learned policies meet the same draws (seed, index): McNemar on those pairs, pooled over seeds,
+    // Holm-corrected over the cases.
+    let tests: Vec<(&str, (u64, u64, f64))> = resolved
+        .config
+        .cases
+        .iter()
+        .map(|case| {
+            let of = |policy: &str| -> Vec<&PositionRow> {
+                draws
+                    .iter()
+                    .filter(|d| d.case == case.name && d.policy == policy)
+                    .collect()
+            };
+            let gaussian = of("gaussian");
+            let pairs = of("true").into_iter().filter_map(|t| {
+                gaussian
+                    .iter()
+                    .find(|g| g.seed == t.seed && g.index == t.index)
+                    .map(|g| (t.success, g.success))
+            });
+            (case.name.as_str(), super::analyse::mcnemar(pairs))
+        })
+        .collect();
+    let holm = crate::report::stats::holm(&tests.iter().map(|t| t.1 .2).collect::<Vec<_>>());
+    lines.push(String::new());
+    lines.push(
+        "Paired on the draws (the same fresh positions for both learned policies, pooled over seeds): McNemar, exact, \
+         Holm-corrected over the cases."
+            .into(),
+    );
+    lines.push(String::new());
+    lines.push("| case | only learned on true succeeds | only learned on Gaussian succeeds | McNemar p | Holm p |".into());
+    lines.push("|---|---|---|---|---|".into());
+    for ((name, (b, c, p)), h) in tests.iter().zip(&holm) {
+        lines.push(format!("| {name} | {b} | {c} | {} | {} |", p_short(*p), p_short(*h)));
+    }
+    Ok(lines)
+}
+
+/// `0.012`, or `< 0.001`.
+pub(crate) fn p_short(p: f64) -> String {
+    if p < 0.001 {
+        "< 0.001".into()
+    } else {
+        format!("{p:.3}")
+    }
 }
 
 fn summary(config: &Config, seeds: &[u64], rows: &[ResultRow]) -> Vec<String> {
