@@ -1,5 +1,6 @@
 //! Subcommands, one file each. Usage errors exit 2 (clap), run-time errors exit 1 (main).
 
+mod analyse;
 mod animate;
 mod bench;
 mod check;
@@ -139,6 +140,8 @@ enum Command {
     Render(render::RenderArgs),
     /// Redraw every figure from the CSVs of the experiment folders under DIR.
     Plot(plot::PlotArgs),
+    /// Rewrite every summary.md and README.md's generated tables from the files under DIR (no simulation).
+    Analyse(analyse::AnalyseArgs),
     /// Run the scripted grasp of the cylinder (reach, close, lift 10 cm, hold 2 s) and print its result.
     Grasp(grasp::GraspArgs),
     /// Compare every success rate of two result folders for a significant drop (CI regression): writes
@@ -177,6 +180,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Plan(a) => plan::run(a),
         Command::Reproduce(a) => reproduce::run(a),
         Command::Plot(a) => plot::run(a),
+        Command::Analyse(a) => analyse::run(a),
         Command::Render(a) => render::run(a),
         Command::Check(a) => check::run(a),
         Command::Completions(a) => conventions::completions(a),

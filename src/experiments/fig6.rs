@@ -21,6 +21,7 @@ use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
+use super::analyse::Resolved;
 use super::{
     evaluate, fig3, plot_err, positions, read_csv, session_scene, task_for, write_csv, Ctx,
     ExperimentConfig, ExperimentError, Result,
@@ -273,6 +274,14 @@ pub(crate) fn run(ctx: &Ctx, config: &Config, learning: &fig3::Config) -> Result
         }
     }
     write_csv(&ctx.dir.join("cells.csv"), &rows)?;
+    Ok(Vec::new())
+}
+
+/// The summary of a Fig. 6 folder, from `cells.csv`.
+pub(crate) fn summary(dir: &Path) -> Result<Vec<String>> {
+    let resolved = Resolved::<Config>::read(dir)?;
+    let config = &resolved.config;
+    let rows: Vec<CellRow> = read_csv(&dir.join("cells.csv"))?;
     let mut lines = vec![
         format!(
             "# Fig. 6: generalisation to new positions (α = {}°, {} × {} cells over {:.2} × {:.2} m, {} trials each)",
@@ -287,7 +296,7 @@ pub(crate) fn run(ctx: &Ctx, config: &Config, learning: &fig3::Config) -> Result
         "| seed | policy | good cells (≥ 0.95) | failures in good cells | cells ≥ 0.9 | cells with faults |".into(),
         "|---|---|---|---|---|---|".into(),
     ];
-    for s in &ctx.opts.seeds {
+    for s in &resolved.seeds {
         for name in ["learned", "initial"] {
             let of: Vec<&CellRow> = rows
                 .iter()
@@ -308,6 +317,25 @@ pub(crate) fn run(ctx: &Ctx, config: &Config, learning: &fig3::Config) -> Result
             ));
         }
     }
+    let mean_of = |name: &str| {
+        let v: Vec<f64> = rows
+            .iter()
+            .filter(|r| r.policy == name)
+            .map(|r| r.success_rate)
+            .collect();
+        crate::report::stats::mean(&v)
+    };
+    let best_initial = rows
+        .iter()
+        .filter(|r| r.policy == "initial")
+        .map(|r| r.success_rate)
+        .fold(f64::NAN, f64::max);
+    lines.push(String::new());
+    lines.push(format!(
+        "Mean success over every cell and seed: learned {:.2}, initial {:.2} (its best cell {best_initial:.2}).",
+        mean_of("learned"),
+        mean_of("initial")
+    ));
     lines.push(String::new());
     lines.push("Paper: learned policy 3 failures in 260 trials (13 positions) inside a good area of ≈ 0.4 × 0.3 m; the initial policy above 0.9 at one position only.".into());
     Ok(lines)

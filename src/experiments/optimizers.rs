@@ -30,6 +30,7 @@ use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
+use super::analyse::Resolved;
 use super::fig3::curve_lines;
 use super::{
     ci, evaluate, obtain_session, plot_err, positions, read_csv, session_scene, task_for,
@@ -313,7 +314,15 @@ pub(crate) fn run(ctx: &Ctx, config: &Config) -> Result<Vec<String>> {
     write_csv(&ctx.dir.join("learning_curves.csv"), &curves)?;
     let comparison = compare(config, &curves, &fresh_rows);
     write_csv(&ctx.dir.join("comparison.csv"), &comparison)?;
-    Ok(summary(config, &seeds, &comparison))
+    Ok(Vec::new())
+}
+
+/// The summary of an optimisers folder, from `comparison.csv`.
+pub(crate) fn summary_from(dir: &Path) -> Result<Vec<String>> {
+    let resolved = Resolved::<Config>::read(dir)?;
+    let config = &resolved.config;
+    let comparison: Vec<ComparisonRow> = read_csv(&dir.join("comparison.csv"))?;
+    Ok(summary(config, &config.seeds(&resolved.seeds), &comparison))
 }
 
 /// The learned policies and the initial one (once per α and seed) on fresh positions.
@@ -438,7 +447,7 @@ fn summary(config: &Config, seeds: &[u64], rows: &[ComparisonRow]) -> Vec<String
         format!(
             "σ {} × {} cm; K = {k}, {} updates ({budget} exploration roll-outs), E = {} evaluation positions \
              per session; {} seeds ({:?}); final success on {} fresh positions per session. Paired test \
-             against {} over the same seeds.",
+             against {} over the same seeds; Holm's correction over all comparisons.",
             config.sigma_major_cm,
             config.sigma_minor_cm,
             config.scale.updates,
@@ -450,14 +459,16 @@ fn summary(config: &Config, seeds: &[u64], rows: &[ComparisonRow]) -> Vec<String
         ),
         String::new(),
         "| α (°) | optimiser | initial | final (fresh), 95 % CI | roll-outs to 0.90 | roll-outs to 0.95 | \
-         best mean curve | Δ vs reference | paired p | better/equal/worse |"
+         best mean curve | Δ vs reference | paired p | Holm p | better/equal/worse |"
             .into(),
-        "|---|---|---|---|---|---|---|---|---|---|".into(),
+        "|---|---|---|---|---|---|---|---|---|---|---|".into(),
     ];
+    // Every comparison against the reference is one of several: Holm over all of them.
+    let holm = crate::report::stats::holm(&rows.iter().map(|r| r.paired_p).collect::<Vec<_>>());
     let show = |r: Option<usize>| r.map_or(format!("> {budget}"), |r| r.to_string());
-    for r in rows {
+    for (r, h) in rows.iter().zip(&holm) {
         lines.push(format!(
-            "| {} | {} | {:.3} | {:.3} [{:.3}, {:.3}] | {} | {} | {:.3} | {:+.3} | {} | {}/{}/{} |",
+            "| {} | {} | {:.3} | {:.3} [{:.3}, {:.3}] | {} | {} | {:.3} | {:+.3} | {} | {} | {}/{}/{} |",
             r.alpha_deg,
             r.optimizer,
             r.initial_success,
@@ -472,6 +483,11 @@ fn summary(config: &Config, seeds: &[u64], rows: &[ComparisonRow]) -> Vec<String
                 "—".to_string()
             } else {
                 format!("{:.3}", r.paired_p)
+            },
+            if h.is_nan() {
+                "—".to_string()
+            } else {
+                format!("{h:.3}")
             },
             r.better,
             r.equal,
