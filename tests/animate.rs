@@ -134,7 +134,7 @@ fn animation_sizes_and_formats_are_refused_before_any_work() {
     // --fps without --animate is a usage error.
     let (code, _) = pi2grasp(&["render", "--policy", p, "--fps", "5"]);
     assert_eq!(code, 2);
-    assert!(MAX_ANIMATION_FRAMES >= 60 * 4);
+    const { assert!(MAX_ANIMATION_FRAMES >= 60 * 4) };
 }
 
 #[test]

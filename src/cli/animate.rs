@@ -115,12 +115,8 @@ pub fn run(a: &RenderArgs, file: &Path) -> Result<()> {
     for o in &offsets {
         let mut row = Vec::with_capacity(policies.len());
         for p in &policies {
-            let task = GraspTask::with_eval_offsets(
-                scene.clone(),
-                p.clone(),
-                Box::new(dist.clone()),
-                vec![*o],
-            )?;
+            let task =
+                GraspTask::with_eval_offsets(scene.clone(), p.clone(), Box::new(dist), vec![*o])?;
             row.push(record(&task, &p.params(), o, &times));
             bar.inc(1);
         }

@@ -306,7 +306,15 @@ fn plan_at(policy: &GraspPolicy, a: &ExportArgs, time_scale: f64) -> Result<Plan
     let q = plan.arm[..n].to_vec();
     let (qd, qdd) = derivatives(&q, dt);
     let (hand, servo) = servo_setpoints(&plan.hand[..n], &task.scene().hand.ranges, dt);
-    let torque = arm_torques(&policy, a.model.as_deref(), task.scene(), &q, &qd, &qdd, &hand)?;
+    let torque = arm_torques(
+        &policy,
+        a.model.as_deref(),
+        task.scene(),
+        &q,
+        &qd,
+        &qdd,
+        &hand,
+    )?;
     let hand_d = {
         let at = |k: isize| hand[k.clamp(0, n as isize - 1) as usize];
         (0..n as isize)
@@ -475,12 +483,12 @@ pub fn run(a: ExportArgs) -> Result<()> {
         a.rate
     );
     println!("joint  peak |velocity| rad/s (limit)  peak |acceleration| rad/s²  peak |torque| N·m (limit)");
-    for j in 0..WAM_DOF {
+    for (j, limit) in WAM_LIMITS.iter().enumerate().take(WAM_DOF) {
         println!(
             "  j{}   {:>8.4} ({:>3})                {:>8.3}                 {:>7.2} ({:>2})",
             j + 1,
             peak(&p.qd, j),
-            WAM_LIMITS[j].velocity,
+            limit.velocity,
             peak(&p.qdd, j),
             peak(&p.torque, j),
             p.torque_limits[j]

@@ -316,9 +316,12 @@ pub fn fig4_tests(points: &[(f64, f64, f64)]) -> Fig4Tests {
     }
 }
 
+/// A point of Fig. 4B/C: α (degrees), yaw (rad), direction (rad).
+pub type Fig4Point = (f64, f64, f64);
+
 /// The points of Fig. 4B/C: one per session (n = 12), and one per α (n = 4, the paper's: the circular mean
 /// of the yaws, the axial mean of the directions over seeds).
-pub fn fig4_points(adapt: &[AdaptationRow]) -> (Vec<(f64, f64, f64)>, Vec<(f64, f64, f64)>) {
+pub fn fig4_points(adapt: &[AdaptationRow]) -> (Vec<Fig4Point>, Vec<Fig4Point>) {
     let all: Vec<(f64, f64, f64)> = adapt
         .iter()
         .map(|r| (r.alpha_deg, r.yaw_rad, raw_direction(r)))
@@ -375,7 +378,7 @@ pub(crate) fn summary(dir: &Path) -> Result<Vec<String>> {
         .collect();
     let pair = |r: (f64, f64)| format!("ρ = {:.2}, {}", r.0, p_text(r.1));
     let corr = |c: &Correlation| format!("R = {:.3}, {}", c.r, p_text(c.p));
-    let test = |t: &CircularTest| format!("{}", p_text(t.p));
+    let test = |t: &CircularTest| p_text(t.p);
     Ok(vec![
         "# Fig. 4: adaptation of the end-effector to α".into(),
         String::new(),

@@ -305,7 +305,9 @@ fn when(dir: &Path, flex: &[FlexRow]) -> Result<Vec<String>> {
     }
     let range = |v: &[f64]| {
         v.iter()
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| (a.min(x), b.max(x)))
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| {
+                (a.min(x), b.max(x))
+            })
     };
     let (t0, t1) = range(&t_max);
     let diff = |pick: &dyn Fn(f64) -> bool| {

@@ -331,7 +331,11 @@ pub(crate) fn summary_from(dir: &Path) -> Result<Vec<String>> {
     lines.push("| case | only learned on true succeeds | only learned on Gaussian succeeds | McNemar p | Holm p |".into());
     lines.push("|---|---|---|---|---|".into());
     for ((name, (b, c, p)), h) in tests.iter().zip(&holm) {
-        lines.push(format!("| {name} | {b} | {c} | {} | {} |", p_short(*p), p_short(*h)));
+        lines.push(format!(
+            "| {name} | {b} | {c} | {} | {} |",
+            p_short(*p),
+            p_short(*h)
+        ));
     }
     Ok(lines)
 }
