@@ -208,24 +208,57 @@ pub fn run(a: LearnArgs) -> Result<()> {
         })
         .map_err(anyhow::Error::msg)?;
     bar.finish_and_clear();
+    let mut skipped_before = 0;
     for r in &summary.rows {
         let faulted = if r.faulted_rollouts > 0 {
             format!(" ({} faulted roll-outs)", r.faulted_rollouts)
         } else {
             String::new()
         };
+        let skipped = if r.skipped_updates > skipped_before {
+            "  (update skipped: every exploration roll-out had the same cost)"
+        } else {
+            ""
+        };
+        skipped_before = r.skipped_updates;
         println!(
-            "update {:>3}  roll-outs {:>4}  success {:.2}  lift {:.2}{}",
-            r.update, r.rollouts, r.success_rate, r.lift_success_rate, faulted
+            "update {:>3}  roll-outs {:>4}  success {:.2}  lift {:.2}{}{}",
+            r.update, r.rollouts, r.success_rate, r.lift_success_rate, faulted, skipped
         );
     }
     let faulted: usize = summary.rows.iter().map(|r| r.faulted_rollouts).sum();
     println!(
         "{faulted} roll-out(s) faulted (IK failure, MuJoCo error or unstable simulation; counted as failed grasps, or as failed lifts when only the lift faulted)"
     );
+    if let Some(line) = verdict_line(&summary.rows, config.eval_positions) {
+        println!("{line}");
+    }
     if summary.stop == StopReason::Stopped {
         bail!("interrupted; the last checkpoint is in {0}: continue with `pi2grasp learn --resume {0}`", dir.display());
     }
     println!("wrote {}/{{learning_curve.csv,learning_curve.png,evaluation.csv,policy_initial.json,policy_final.json,config.resolved.toml,checkpoint.json}}", dir.display());
     Ok(())
+}
+
+/// The session's closing line: its skipped updates, and a warning when its final policy evaluates below its
+/// initial one on the session's own evaluation positions.
+fn verdict_line(rows: &[pi2grasp::session::CurveRow], eval_positions: usize) -> Option<String> {
+    let (first, last) = (rows.first()?, rows.last()?);
+    let updates = rows.len() - 1;
+    let mut line = format!(
+        "{} of {updates} update(s) skipped (every exploration roll-out of the update had the same cost, so PI² \
+         had nothing to weigh; learning_curve.csv counts them in skipped_updates)",
+        last.skipped_updates
+    );
+    if last.success_rate < first.success_rate {
+        line.push_str(&format!(
+            "\nwarning: the final policy evaluates below the initial one ({:.2} < {:.2} on the session's {} \
+             evaluation positions): learning went backwards; evaluate both on fresh positions \
+             (`pi2grasp eval --trials 100`) before using it",
+            last.success_rate,
+            first.success_rate,
+            eval_positions
+        ));
+    }
+    Some(line)
 }

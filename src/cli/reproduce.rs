@@ -164,7 +164,7 @@ fn emit_jobs(
     threads: usize,
     force: bool,
 ) -> Result<()> {
-    use pi2grasp::experiments::jobs::{session_jobs, write_job_lines};
+    use pi2grasp::experiments::jobs::{plan_inputs, session_jobs, write_job_lines};
     // Everything about FILE and the paths its lines hold is checked before any session's configuration is
     // written.
     if file.is_dir() {
@@ -202,6 +202,7 @@ fn emit_jobs(
             );
         }
     }
+    plan_inputs(plan, opts)?;
     let jobs = session_jobs(plan, opts);
     let lines = write_job_lines(&jobs, &bin, threads)?;
     let text: String = lines.iter().map(|l| format!("{l}\n")).collect();

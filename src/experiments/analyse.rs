@@ -120,6 +120,7 @@ fn body(name: &str, dir: &Path) -> Result<Vec<String>> {
         "fig7" => super::fig7::summary(dir),
         "optimizers" => super::optimizers::summary_from(dir),
         "uncertainty" => super::uncertainty::summary_from(dir),
+        "objects" => super::objects::summary_from(dir),
         other => Err(ExperimentError::UnknownName {
             name: other.to_string(),
         }),

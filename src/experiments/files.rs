@@ -199,6 +199,20 @@ pub fn check_ours(dir: &Path, files: &[&str], force: bool) -> Result<()> {
         if known && !is_dir {
             continue;
         }
+        if name == super::plans::PLANS_DIR && is_dir {
+            for (o, o_dir) in list(&dir.join(&name))? {
+                if !o_dir {
+                    foreign.push(format!("{name}/{o}"));
+                    continue;
+                }
+                for (f, f_dir) in list(&dir.join(&name).join(&o))? {
+                    if f_dir || !(super::plans::plan_file(&f) || is_temporary(&f)) {
+                        foreign.push(format!("{name}/{o}/{f}"));
+                    }
+                }
+            }
+            continue;
+        }
         if name == "sessions" && is_dir {
             for (s, s_dir) in list(&dir.join("sessions"))? {
                 if !s_dir {

@@ -325,6 +325,62 @@ const UNCERTAINTY: &[CsvSpec] = &[
     },
 ];
 
+const OBJECTS: &[CsvSpec] = &[
+    CsvSpec {
+        file: "learning_curves.csv",
+        columns: &[
+            ("object", Text),
+            ("seed", Count),
+            ("update", Count),
+            ("rollouts", Count),
+            ("success_rate", Rate),
+            ("lift_success_rate", Rate),
+            ("skipped_updates", Count),
+        ],
+    },
+    CsvSpec {
+        file: "objects.csv",
+        columns: &[
+            ("object", Text),
+            ("seed", Count),
+            ("policy", Text),
+            ("trials", Count),
+            ("success_rate", Rate),
+            ("lift_success_rate", Rate),
+        ],
+    },
+    CsvSpec {
+        file: "fresh.csv",
+        columns: &[
+            ("object", Text),
+            ("seed", Count),
+            ("policy", Text),
+            ("index", Count),
+            ("dx_cm", Real),
+            ("dy_cm", Real),
+            ("success", Bool),
+            ("lift", Bool),
+            ("fault", Text),
+        ],
+    },
+    CsvSpec {
+        file: "grasps.csv",
+        columns: &[
+            ("object", Text),
+            ("azimuth_deg", Real),
+            ("elevation_deg", Real),
+            ("roll_deg", Real),
+            ("epsilon", NonNeg),
+            ("robustness", RateOrNaN),
+            ("robustness_failed", Text),
+            ("validation_lift", Bool),
+            ("close_turn_deg", NonNegOrNaN),
+            ("lift_turn_deg", NonNegOrNaN),
+            ("lift_shift_mm", NonNegOrNaN),
+        ],
+    },
+];
+
 /// The CSV files of experiment `name`, with their columns.
 pub fn csv_specs(name: &str) -> &'static [CsvSpec] {
     match name {
@@ -337,6 +393,7 @@ pub fn csv_specs(name: &str) -> &'static [CsvSpec] {
         "fig7" => FIG7,
         "optimizers" => OPTIMIZERS,
         "uncertainty" => UNCERTAINTY,
+        "objects" => OBJECTS,
         _ => &[],
     }
 }

@@ -129,12 +129,40 @@ pub fn session_jobs(prepared: &[Prepared], opts: &RunOptions) -> Vec<SessionJob>
                 }
                 (out, Vec::new())
             }
+            Plan::Objects(c) => {
+                let dir = opts.out.join(p.name);
+                let mut out = Vec::new();
+                for object in &c.objects {
+                    let grasps = super::plans::grasp_file(&dir, object);
+                    for &seed in &opts.seeds {
+                        out.push((
+                            super::objects::key(object, seed),
+                            c.learn_config(object, &grasps, seed),
+                        ));
+                    }
+                }
+                (out, Vec::new())
+            }
         };
         for (key, config) in list {
             add(own.clone(), key, config, &shared);
         }
     }
     jobs
+}
+
+/// Plans the objects whose sessions learn from a planned grasp file (`objects`), as a run would, so that
+/// the sessions' jobs find their grasp files.
+pub fn plan_inputs(prepared: &[Prepared], opts: &RunOptions) -> Result<()> {
+    for p in prepared {
+        if let Plan::Objects(c) = &p.plan {
+            let dir = opts.out.join(p.name);
+            for object in &c.objects {
+                super::plans::ensure_plan(&dir, object)?;
+            }
+        }
+    }
+    Ok(())
 }
 
 /// A word for a POSIX shell: as it is when it is made of safe characters, else single-quoted.
@@ -174,9 +202,14 @@ pub fn write_job_lines(jobs: &[SessionJob], bin: &Path, threads: usize) -> Resul
         super::create_dir(&dir)?;
         let text = j.config.to_toml().map_err(super::ExperimentError::Setup)?;
         super::write_file(&config, text.as_bytes())?;
+        // A grasp file named relative to the working directory (an experiment's own plan) is found from there.
+        let cd = match &j.config.grasp {
+            Some(g) if g.is_relative() => format!("cd {} && ", word(&cwd)),
+            _ => String::new(),
+        };
         // A checkpoint of another configuration is stale: `reproduce` would start over, and so does --force.
         lines.push(format!(
-            "{} learn --config {} --out {} --threads {threads}{}",
+            "{cd}{} learn --config {} --out {} --threads {threads}{}",
             word(bin),
             word(&config),
             word(&dir),

@@ -20,6 +20,7 @@
 //! | `fig3_literal` | Fig. 3 | Fig. 3's protocol with the paper's literal parameterisation (the [`fig3`] module, `fig3_literal.toml`'s `[learn]` preset) |
 //! | [`optimizers`] | beyond | PI², PI^BB, PI²-CMA (diagonal, full) and CMA-ES on the same task, ≥ 10 seeds, paired tests |
 //! | [`uncertainty`] | beyond | learning for a Gaussian mixture, position + yaw, a uniform rectangle vs for one Gaussian |
+//! | [`objects`] | beyond | nine objects (the cylinder, H, T, five everyday shapes, a mesh), each from the planner's first grasp |
 //!
 //! Fig. 4, Fig. 5, the finger swap and Fig. 6 analyse the policies of Fig. 3's sessions: they read them from
 //! `<out>/fig3/sessions/` (or from another of these four's `sessions/`) when a session there was run with the
@@ -40,8 +41,10 @@ mod files;
 pub mod finger_swap;
 pub mod inputs;
 pub mod jobs;
+pub mod objects;
 pub mod optimizers;
 pub mod panels;
+pub mod plans;
 mod sessions;
 pub mod table1;
 pub mod uncertainty;
@@ -56,7 +59,7 @@ use serde::{Deserialize, Serialize};
 use crate::session::LearnConfig;
 
 /// The experiments, in the order `all` runs them (later ones reuse Fig. 3's sessions).
-pub const NAMES: [&str; 10] = [
+pub const NAMES: [&str; 11] = [
     "fig3",
     "fig4",
     "fig5",
@@ -67,6 +70,7 @@ pub const NAMES: [&str; 10] = [
     "fig7",
     "optimizers",
     "uncertainty",
+    "objects",
 ];
 
 /// The shipped experiment files, `pi2grasp:experiments` (embedded in the binary like the models; see
@@ -193,6 +197,7 @@ enum Plan {
     Fig7(fig7::Config),
     Optimizers(optimizers::Config),
     Uncertainty(uncertainty::Config),
+    Objects(objects::Config),
 }
 
 /// Checks names, reads and checks every experiment file and every output folder, before anything runs.
@@ -225,6 +230,7 @@ pub fn prepare(names: &[String], opts: &RunOptions) -> Result<Vec<Prepared>> {
             "fig7" => Plan::Fig7(load_config(opts, name)?),
             "optimizers" => Plan::Optimizers(load_config(opts, name)?),
             "uncertainty" => Plan::Uncertainty(load_config(opts, name)?),
+            "objects" => Plan::Objects(load_config(opts, name)?),
             _ => Plan::Table1(load_config(opts, name)?),
         };
         let against_protocol = match &plan {
@@ -300,6 +306,10 @@ impl Prepared {
                 write_resolved(&ctx, "uncertainty", c, None)?;
                 uncertainty::run(&ctx, c)?
             }
+            Plan::Objects(c) => {
+                write_resolved(&ctx, "objects", c, None)?;
+                objects::run(&ctx, c)?
+            }
         };
         analyse::RunRecord {
             wall_time_s: start.elapsed().as_secs_f64(),
@@ -324,6 +334,7 @@ pub fn plot(name: &str, dir: &Path) -> Result<()> {
         "fig7" => fig7::plot(dir),
         "optimizers" => optimizers::plot(dir),
         "uncertainty" => uncertainty::plot(dir),
+        "objects" => objects::plot(dir),
         other => Err(ExperimentError::UnknownName {
             name: other.to_string(),
         }),
@@ -343,6 +354,7 @@ pub fn files_of(name: &str) -> &'static [&'static str] {
         "fig7" => fig7::FILES,
         "optimizers" => optimizers::FILES,
         "uncertainty" => uncertainty::FILES,
+        "objects" => objects::FILES,
         _ => &[],
     }
 }

@@ -1,0 +1,682 @@
+//! # Beyond the paper: an object benchmark
+//!
+//! The paper learns on a cylinder and on two non-convex objects (Stulp et al. 2011, Sec. V-E, Fig. 7).
+//! This experiment asks the question a researcher asks next: does the method hold on objects of one's own?
+//! Each object of `experiments/objects.toml` (the paper's cylinder with the planner's grasp, the H and the
+//! T, and everyday shapes: a box, a bottle, a mug, a flat box, a ball on a stand, a bottle given as a mesh)
+//! is planned once ([`super::plans`]); every session learns from the planner's best grasp at the paper's
+//! α = 45°, σ 5 × 0.5 cm; the initial and the learned policy of each session are then evaluated on the same
+//! `fresh_positions` new draws from that Gaussian (a paired design: McNemar per object, Holm over objects).
+//!
+//! Writes:
+//! - `plans/<object>/`: the plan (the files of `pi2grasp plan`, and `plan.toml`);
+//! - `learning_curves.csv` (`object,seed,update,rollouts,success_rate,lift_success_rate,skipped_updates`);
+//! - `objects.csv` (`object,seed,policy,trials,success_rate,lift_success_rate`, policy ∈ `initial`,
+//!   `learned`);
+//! - `fresh.csv` (`object,seed,policy,index,dx_cm,dy_cm,success,lift,fault`): every fresh trial;
+//! - `grasps.csv` (`object,azimuth_deg,elevation_deg,roll_deg,epsilon,robustness,robustness_failed,
+//!   validation_lift,close_turn_deg,lift_turn_deg,lift_shift_mm`): each object's planned first grasp;
+//! - `grasps.png`: each object's first grasp closed on it (rendered), when OpenGL is there;
+//! - `learning_curves.png`: one panel per object.
+
+use std::path::Path;
+
+use serde::{Deserialize, Serialize};
+
+use super::analyse::Resolved;
+use super::fig3::curve_lines;
+use super::{
+    evaluate, obtain_session, plot_err, positions, read_csv, task_for, write_csv, Ctx,
+    ExperimentConfig, ExperimentError, Result, Scale,
+};
+use crate::grasp::RotatedGaussian;
+use crate::report::charts::{stacked_line_charts, LinePanel};
+use crate::report::stats::{holm, mcnemar_exact};
+use crate::session::LearnConfig;
+
+/// The files this experiment writes (besides `plans/`).
+pub const FILES: &[&str] = &[
+    "learning_curves.csv",
+    "learning_curves.png",
+    "objects.csv",
+    "fresh.csv",
+    "grasps.csv",
+    "grasps.png",
+];
+
+/// The stream of the fresh evaluation positions (session streams never reach it).
+const FRESH_STREAM: u64 = 1 << 42;
+
+/// The gain that counts as learning (in success rate, over seeds and fresh positions).
+pub const GAIN: f64 = 0.15;
+/// The end that counts as good whatever the gain.
+pub const GOOD_END: f64 = 0.85;
+/// How far a learned mean may fall below its initial one and still count as not going backwards.
+pub const BACKWARDS: f64 = 0.03;
+
+/// `experiments/objects.toml`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Config {
+    /// The objects (shipped names such as `box`, or MJCF paths, as `learn --object` takes them).
+    pub objects: Vec<String>,
+    /// The objects under `--quick` (planning dominates a quick run).
+    pub quick_objects: Vec<String>,
+    /// Orientation of the uncertainty's major axis, degrees.
+    pub alpha_deg: f64,
+    /// Standard deviation along the major axis, cm.
+    pub sigma_major_cm: f64,
+    /// Standard deviation along the minor axis, cm.
+    pub sigma_minor_cm: f64,
+    /// New draws on which the initial and the learned policy of each session are evaluated.
+    pub fresh_positions: usize,
+    /// `fresh_positions` under `--quick`.
+    pub quick_fresh_positions: usize,
+    /// The scale of every session.
+    pub scale: Scale,
+    /// The `--quick` scale.
+    pub quick: Scale,
+}
+
+impl ExperimentConfig for Config {
+    fn check(&self) -> std::result::Result<(), String> {
+        for (key, list) in [
+            ("objects", &self.objects),
+            ("quick_objects", &self.quick_objects),
+        ] {
+            if list.is_empty() || list.len() > 32 {
+                return Err(format!("{key}: expected 1 to 32 objects"));
+            }
+            let mut names = Vec::new();
+            for o in list {
+                crate::scene::objects::resolve_object(o).map_err(|e| format!("{key}: {e}"))?;
+                let name = crate::scene::objects::object_name(Path::new(o));
+                if names.contains(&name) {
+                    return Err(format!(
+                        "{key}: two objects are named '{name}' (their plans and sessions would share folders)"
+                    ));
+                }
+                names.push(name);
+            }
+        }
+        if !(self.alpha_deg.is_finite() && self.alpha_deg.abs() <= 360.0) {
+            return Err(format!(
+                "alpha_deg = {}: expected an angle in [-360, 360]",
+                self.alpha_deg
+            ));
+        }
+        super::check_sigmas_cm(&[
+            ("sigma_major_cm", self.sigma_major_cm),
+            ("sigma_minor_cm", self.sigma_minor_cm),
+        ])?;
+        super::check_counts(
+            &[
+                ("fresh_positions", self.fresh_positions),
+                ("quick_fresh_positions", self.quick_fresh_positions),
+            ],
+            1..=100_000,
+        )?;
+        super::check_scales(&self.scale, &self.quick)
+    }
+
+    fn quick(mut self) -> Self {
+        self.scale = self.quick;
+        self.objects = self.quick_objects.clone();
+        self.fresh_positions = self.quick_fresh_positions;
+        self
+    }
+}
+
+impl Config {
+    /// The session of `object` with `seed`, learning from the first grasp of `grasp_file`.
+    pub fn learn_config(&self, object: &str, grasp_file: &Path, seed: u64) -> LearnConfig {
+        LearnConfig {
+            object: object.to_owned(),
+            grasp: Some(grasp_file.to_path_buf()),
+            grasp_rank: Some(1),
+            alpha_deg: self.alpha_deg,
+            sigma_major_cm: self.sigma_major_cm,
+            sigma_minor_cm: self.sigma_minor_cm,
+            ..self.scale.learn_config(seed)
+        }
+    }
+
+    /// Roll-outs of the whole experiment with `n_seeds` seeds (for progress).
+    pub fn cost(&self, n_seeds: usize) -> u64 {
+        (self.objects.len() * n_seeds) as u64
+            * (self.scale.rollouts_per_session() + 2 * self.fresh_positions as u64)
+    }
+}
+
+/// A session's folder name.
+pub fn key(object: &str, seed: u64) -> String {
+    format!(
+        "{}_seed_{seed}",
+        crate::scene::objects::object_name(Path::new(object))
+    )
+}
+
+/// One row of `learning_curves.csv`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CurveCsvRow {
+    /// The object.
+    pub object: String,
+    /// Seed.
+    pub seed: u64,
+    /// Updates applied.
+    pub update: usize,
+    /// Cumulative exploration roll-outs.
+    pub rollouts: usize,
+    /// Noise-free evaluation success rate on the session's E positions.
+    pub success_rate: f64,
+    /// Evaluation: object held through the lift.
+    pub lift_success_rate: f64,
+    /// Updates skipped so far (every exploration roll-out of the update had the same cost).
+    pub skipped_updates: usize,
+}
+
+/// One row of `objects.csv`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ResultRow {
+    /// The object.
+    pub object: String,
+    /// Seed.
+    pub seed: u64,
+    /// `initial` or `learned`.
+    pub policy: String,
+    /// Fresh positions.
+    pub trials: usize,
+    /// Success rate (3 mm criterion).
+    pub success_rate: f64,
+    /// Lift success rate.
+    pub lift_success_rate: f64,
+}
+
+/// One row of `fresh.csv`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TrialRow {
+    /// The object.
+    pub object: String,
+    /// Seed.
+    pub seed: u64,
+    /// `initial` or `learned`.
+    pub policy: String,
+    /// Index of the fresh draw (the same draws for both policies of a session).
+    pub index: usize,
+    /// Offset along world x, cm.
+    pub dx_cm: f64,
+    /// Offset along world y, cm.
+    pub dy_cm: f64,
+    /// The 3 mm verdict.
+    pub success: bool,
+    /// Held through the lift.
+    pub lift: bool,
+    /// Why the roll-out faulted, if it did.
+    pub fault: String,
+}
+
+/// One row of `grasps.csv`: an object's planned first grasp.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct GraspRow {
+    /// The object.
+    pub object: String,
+    /// Approach azimuth, degrees.
+    pub azimuth_deg: f64,
+    /// Approach elevation, degrees.
+    pub elevation_deg: f64,
+    /// Roll about the approach, degrees.
+    pub roll_deg: f64,
+    /// GWS ε.
+    pub epsilon: f64,
+    /// Fraction of the robustness offsets at which the grasp succeeds.
+    pub robustness: f64,
+    /// The robustness offsets that failed.
+    pub robustness_failed: String,
+    /// Whether the planner's own lift check held.
+    pub validation_lift: bool,
+    /// How far the object turned in the closing hand, degrees.
+    pub close_turn_deg: f64,
+    /// How far it turned in the hand during the lift, degrees.
+    pub lift_turn_deg: f64,
+    /// How far it moved in the hand during the lift, mm.
+    pub lift_shift_mm: f64,
+}
+
+/// The row of the planner's `grasps.csv` for one grasp, as the columns this experiment reads.
+#[derive(Debug, Deserialize)]
+struct PlanCsvRow {
+    rank: usize,
+    epsilon: f64,
+    robustness: Option<f64>,
+    azimuth_deg: f64,
+    elevation_deg: f64,
+    roll_deg: f64,
+    validation_lift: Option<bool>,
+    robustness_failed: String,
+    close_turn_deg: Option<f64>,
+    lift_turn_deg: Option<f64>,
+    lift_shift_mm: Option<f64>,
+}
+
+/// The first grasp of a plan folder's `grasps.csv`.
+fn first_grasp(object: &str, plan_dir: &Path) -> Result<GraspRow> {
+    let path = plan_dir.join("grasps.csv");
+    let rows: Vec<PlanCsvRow> = read_csv(&path)?;
+    let r = rows
+        .into_iter()
+        .find(|r| r.rank == 1)
+        .ok_or_else(|| ExperimentError::BadResult {
+            path: path.clone(),
+            message: "no grasp of rank 1".into(),
+        })?;
+    Ok(GraspRow {
+        object: object.to_owned(),
+        azimuth_deg: r.azimuth_deg,
+        elevation_deg: r.elevation_deg,
+        roll_deg: r.roll_deg,
+        epsilon: r.epsilon,
+        robustness: r.robustness.unwrap_or(f64::NAN),
+        robustness_failed: r.robustness_failed,
+        validation_lift: r.validation_lift.unwrap_or(false),
+        close_turn_deg: r.close_turn_deg.unwrap_or(f64::NAN),
+        lift_turn_deg: r.lift_turn_deg.unwrap_or(f64::NAN),
+        lift_shift_mm: r.lift_shift_mm.unwrap_or(f64::NAN),
+    })
+}
+
+pub(crate) fn run(ctx: &Ctx, config: &Config) -> Result<Vec<String>> {
+    let seeds = &ctx.opts.seeds;
+    ctx.progress.set_total(config.cost(seeds.len()));
+    let dist = RotatedGaussian::new(
+        config.sigma_major_cm / 100.0,
+        config.sigma_minor_cm / 100.0,
+        config.alpha_deg.to_radians(),
+    )
+    .map_err(|e| ExperimentError::Setup(e.to_string()))?;
+    let (mut curves, mut results, mut trials, mut grasps) =
+        (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+    let mut pictured = Vec::new();
+    let mut notes = Vec::new();
+    for object in &config.objects {
+        ctx.check_stop()?;
+        ctx.progress.note(&format!("planning {object}"));
+        let (grasp_file, _) = super::plans::ensure_plan(&ctx.dir, object)?;
+        grasps.push(first_grasp(
+            object,
+            &super::plans::plan_dir(&ctx.dir, object),
+        )?);
+        for &seed in seeds {
+            let c = config.learn_config(object, &grasp_file, seed);
+            let s = obtain_session(ctx, &key(object, seed), &c, &[])?;
+            curves.extend(s.rows.iter().map(|r| CurveCsvRow {
+                object: object.clone(),
+                seed,
+                update: r.update,
+                rollouts: r.rollouts,
+                success_rate: r.success_rate,
+                lift_success_rate: r.lift_success_rate,
+                skipped_updates: r.skipped_updates,
+            }));
+            let offsets = positions(&dist, config.fresh_positions, seed, FRESH_STREAM);
+            let scene = super::session_scene(&s.config)?;
+            for (name, policy) in [("initial", &s.initial), ("learned", &s.learned)] {
+                ctx.progress
+                    .note(&format!("{object} on fresh positions, {name}, seed {seed}"));
+                let out = evaluate(ctx, &task_for(&scene, policy, dist, offsets.clone())?)?;
+                let rate = |f: &dyn Fn(&crate::grasp::GraspOutcome) -> bool| {
+                    out.iter().filter(|o| f(o)).count() as f64 / out.len().max(1) as f64
+                };
+                results.push(ResultRow {
+                    object: object.clone(),
+                    seed,
+                    policy: name.into(),
+                    trials: out.len(),
+                    success_rate: rate(&|o| o.success),
+                    lift_success_rate: rate(&|o| o.lift),
+                });
+                trials.extend(
+                    offsets
+                        .iter()
+                        .zip(&out)
+                        .enumerate()
+                        .map(|(i, (o, r))| TrialRow {
+                            object: object.clone(),
+                            seed,
+                            policy: name.into(),
+                            index: i,
+                            dx_cm: o.dx * 100.0,
+                            dy_cm: o.dy * 100.0,
+                            success: r.success,
+                            lift: r.lift,
+                            fault: r.fault.clone().unwrap_or_default(),
+                        }),
+                );
+            }
+            if Some(&seed) == seeds.first() {
+                pictured.push((object.clone(), scene, s.initial.grasp.clone()));
+            }
+        }
+    }
+    write_csv(&ctx.dir.join("learning_curves.csv"), &curves)?;
+    write_csv(&ctx.dir.join("objects.csv"), &results)?;
+    write_csv(&ctx.dir.join("fresh.csv"), &trials)?;
+    write_csv(&ctx.dir.join("grasps.csv"), &grasps)?;
+    // Each object's first grasp, closed on it: drawn now, while the scenes are at hand (OpenGL may be missing).
+    let picture = ctx.dir.join("grasps.png");
+    let rows: Vec<(String, &crate::scene::Scene, &crate::grasp::GraspDefinition)> = pictured
+        .iter()
+        .map(|(o, scene, g)| (format!("{o}: the planner's first grasp"), scene, g))
+        .collect();
+    let close = LearnConfig::default().timing.duration / 2.0;
+    match crate::render::draw_grasp_rows(
+        &picture,
+        "objects: each object's first grasp",
+        &rows,
+        close,
+    ) {
+        Ok(()) => {}
+        Err(e) => {
+            if picture.exists() {
+                std::fs::remove_file(&picture).map_err(|err| super::io(&picture, err))?;
+            }
+            notes.push(format!("grasps.png was not drawn: {e}"));
+        }
+    }
+    Ok(notes)
+}
+
+/// An object's paired comparison over seeds and fresh positions.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ObjectResult {
+    /// The object.
+    pub object: String,
+    /// Mean initial success rate over seeds.
+    pub initial: f64,
+    /// Mean learned success rate over seeds.
+    pub learned: f64,
+    /// Trials only the initial policy grasped.
+    pub only_initial: u64,
+    /// Trials only the learned policy grasped.
+    pub only_learned: u64,
+    /// McNemar's exact two-sided p.
+    pub p: f64,
+    /// Holm-corrected over the objects.
+    pub p_holm: f64,
+}
+
+impl ObjectResult {
+    /// Whether it learned: gained at least [`GAIN`] or ended at [`GOOD_END`] or more.
+    pub fn learned_enough(&self) -> bool {
+        self.learned - self.initial >= GAIN - 1e-12 || self.learned >= GOOD_END - 1e-12
+    }
+
+    /// Whether its learned mean is below its initial one by more than [`BACKWARDS`].
+    pub fn backwards(&self) -> bool {
+        self.learned < self.initial - BACKWARDS - 1e-12
+    }
+}
+
+/// Per object (in file order): the means over seeds and McNemar on the paired fresh trials.
+pub fn compare(results: &[ResultRow], trials: &[TrialRow]) -> Vec<ObjectResult> {
+    let mut objects: Vec<&str> = Vec::new();
+    for r in results {
+        if !objects.contains(&r.object.as_str()) {
+            objects.push(&r.object);
+        }
+    }
+    let mean = |o: &str, policy: &str| {
+        let v: Vec<f64> = results
+            .iter()
+            .filter(|r| r.object == o && r.policy == policy)
+            .map(|r| r.success_rate)
+            .collect();
+        v.iter().sum::<f64>() / v.len().max(1) as f64
+    };
+    let mut out: Vec<ObjectResult> = objects
+        .iter()
+        .map(|&o| {
+            let (mut b, mut c) = (0, 0);
+            for t in trials
+                .iter()
+                .filter(|t| t.object == o && t.policy == "initial")
+            {
+                let learned = trials.iter().find(|u| {
+                    u.object == o && u.policy == "learned" && u.seed == t.seed && u.index == t.index
+                });
+                match learned.map(|u| (t.success, u.success)) {
+                    Some((true, false)) => b += 1,
+                    Some((false, true)) => c += 1,
+                    _ => {}
+                }
+            }
+            ObjectResult {
+                object: o.to_owned(),
+                initial: mean(o, "initial"),
+                learned: mean(o, "learned"),
+                only_initial: b,
+                only_learned: c,
+                p: mcnemar_exact(b, c),
+                p_holm: f64::NAN,
+            }
+        })
+        .collect();
+    let adjusted = holm(&out.iter().map(|r| r.p).collect::<Vec<_>>());
+    for (r, h) in out.iter_mut().zip(adjusted) {
+        r.p_holm = h;
+    }
+    out
+}
+
+fn p_text(p: f64) -> String {
+    if p < 0.001 {
+        "< 0.001".into()
+    } else {
+        format!("{p:.3}")
+    }
+}
+
+/// The summary of an objects folder, from its CSVs.
+pub(crate) fn summary_from(dir: &Path) -> Result<Vec<String>> {
+    let resolved = Resolved::<Config>::read(dir)?;
+    let config = &resolved.config;
+    let results: Vec<ResultRow> = read_csv(&dir.join("objects.csv"))?;
+    let trials: Vec<TrialRow> = read_csv(&dir.join("fresh.csv"))?;
+    let grasps: Vec<GraspRow> = read_csv(&dir.join("grasps.csv"))?;
+    let curves: Vec<CurveCsvRow> = read_csv(&dir.join("learning_curves.csv"))?;
+    let compared = compare(&results, &trials);
+    let n_fresh = results.first().map_or(0, |r| r.trials);
+    let mut lines = vec![
+        format!(
+            "# Objects: the planner's first grasp of each object, learned at α = {}°, σ {} × {} cm",
+            config.alpha_deg, config.sigma_major_cm, config.sigma_minor_cm
+        ),
+        String::new(),
+        format!(
+            "Seeds {}; {} fresh positions per session, the same for its initial and its learned policy \
+             (McNemar, exact, on the paired trials pooled over seeds; Holm over the {} objects).",
+            resolved
+                .seeds
+                .iter()
+                .map(|s| s.to_string())
+                .collect::<Vec<_>>()
+                .join(", "),
+            n_fresh,
+            compared.len()
+        ),
+        String::new(),
+        "| object | grasp (azimuth / elevation / roll) | lift check | turn closing | initial | learned | \
+         change | only initial / only learned | McNemar p | Holm p | skipped updates |"
+            .into(),
+        "|---|---|---|---|---|---|---|---|---|---|---|".into(),
+    ];
+    for r in &compared {
+        let g = grasps.iter().find(|g| g.object == r.object);
+        let pose = g.map_or("?".into(), |g| {
+            format!(
+                "{:.0}° / {:.0}° / {:.0}°",
+                g.azimuth_deg, g.elevation_deg, g.roll_deg
+            )
+        });
+        let lift = g.map_or("?", |g| if g.validation_lift { "holds" } else { "fails" });
+        let turn = g.map_or("?".into(), |g| format!("{:.1}°", g.close_turn_deg));
+        let skipped: usize = resolved
+            .seeds
+            .iter()
+            .map(|&s| {
+                curves
+                    .iter()
+                    .filter(|c| c.object == r.object && c.seed == s)
+                    .map(|c| c.skipped_updates)
+                    .max()
+                    .unwrap_or(0)
+            })
+            .sum();
+        lines.push(format!(
+            "| {} | {pose} | {lift} | {turn} | {:.2} | {:.2} | {:+.2} | {} / {} | {} | {} | {skipped} |",
+            r.object,
+            r.initial,
+            r.learned,
+            r.learned - r.initial,
+            r.only_initial,
+            r.only_learned,
+            p_text(r.p),
+            p_text(r.p_holm)
+        ));
+    }
+    let enough = compared.iter().filter(|r| r.learned_enough()).count();
+    let backwards: Vec<&str> = compared
+        .iter()
+        .filter(|r| r.backwards())
+        .map(|r| r.object.as_str())
+        .collect();
+    let unstable: Vec<&str> = grasps
+        .iter()
+        .filter(|g| !g.validation_lift)
+        .map(|g| g.object.as_str())
+        .collect();
+    lines.push(String::new());
+    lines.push(format!(
+        "- {enough} of {} objects gain ≥ {GAIN} or end ≥ {GOOD_END} (target: at least 5 of 8).",
+        compared.len()
+    ));
+    lines.push(if backwards.is_empty() {
+        format!("- No object's learned mean is below its initial mean by more than {BACKWARDS}.")
+    } else {
+        format!(
+            "- Learned below initial by more than {BACKWARDS}: {}.",
+            backwards.join(", ")
+        )
+    });
+    lines.push(if unstable.is_empty() {
+        "- Every object's first grasp passes the planner's lift check and its stability check (a grasp that \
+         fails the stability check is not accepted)."
+            .into()
+    } else {
+        format!(
+            "- First grasps that fail the planner's lift check: {}.",
+            unstable.join(", ")
+        )
+    });
+    Ok(lines)
+}
+
+/// Redraws `learning_curves.png` from `learning_curves.csv` (`grasps.png` needs the simulation: `run`).
+pub fn plot(dir: &Path) -> Result<()> {
+    let rows: Vec<CurveCsvRow> = read_csv(&dir.join("learning_curves.csv"))?;
+    let mut objects: Vec<&str> = Vec::new();
+    for r in &rows {
+        if !objects.contains(&r.object.as_str()) {
+            objects.push(&r.object);
+        }
+    }
+    let panels: Vec<LinePanel> = objects
+        .iter()
+        .map(|&o| {
+            let data: Vec<(String, u64, usize, f64)> = rows
+                .iter()
+                .filter(|r| r.object == o)
+                .map(|r| ("success".to_string(), r.seed, r.update, r.success_rate))
+                .collect();
+            LinePanel {
+                title: format!("{o}: success on the session's own evaluation positions"),
+                x_label: "PI2 update".into(),
+                y_label: "success rate".into(),
+                x_range: None,
+                y_range: Some((0.0, 1.02)),
+                lines: curve_lines(&data, false),
+            }
+        })
+        .collect();
+    let path = dir.join("learning_curves.png");
+    stacked_line_charts(&path, &panels).map_err(plot_err(&path))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn trial(object: &str, policy: &str, index: usize, success: bool) -> TrialRow {
+        TrialRow {
+            object: object.into(),
+            seed: 1,
+            policy: policy.into(),
+            index,
+            dx_cm: 0.0,
+            dy_cm: 0.0,
+            success,
+            lift: success,
+            fault: String::new(),
+        }
+    }
+
+    fn result(object: &str, policy: &str, rate: f64) -> ResultRow {
+        ResultRow {
+            object: object.into(),
+            seed: 1,
+            policy: policy.into(),
+            trials: 10,
+            success_rate: rate,
+            lift_success_rate: rate,
+        }
+    }
+
+    #[test]
+    fn pairs_are_counted_by_seed_and_index() {
+        // Index i: initial succeeds for i < 3, learned for i >= 1 and i < 9: b = 0, c = 6.
+        let mut trials = Vec::new();
+        for i in 0..10 {
+            trials.push(trial("box", "initial", i, i < 3));
+            trials.push(trial("box", "learned", i, (1..9).contains(&i)));
+        }
+        let results = [result("box", "initial", 0.3), result("box", "learned", 0.8)];
+        let r = &compare(&results, &trials)[0];
+        assert_eq!((r.only_initial, r.only_learned), (0, 6));
+        assert!((r.p - 2.0 * 0.5f64.powi(6)).abs() < 1e-12, "{}", r.p);
+        assert!(r.learned_enough() && !r.backwards());
+        // Shuffling the learned policy's indices breaks the pairing: the counts change.
+        let mut shuffled = trials.clone();
+        for t in shuffled.iter_mut().filter(|t| t.policy == "learned") {
+            t.index = (t.index + 5) % 10;
+        }
+        let s = &compare(&results, &shuffled)[0];
+        assert_ne!((s.only_initial, s.only_learned), (0, 6));
+    }
+
+    #[test]
+    fn backwards_and_enough_follow_the_thresholds() {
+        let r = |initial: f64, learned: f64| ObjectResult {
+            object: "x".into(),
+            initial,
+            learned,
+            only_initial: 0,
+            only_learned: 0,
+            p: 1.0,
+            p_holm: 1.0,
+        };
+        assert!(r(0.5, 0.46).backwards());
+        assert!(!r(0.5, 0.48).backwards());
+        assert!(r(0.5, 0.65).learned_enough());
+        assert!(!r(0.5, 0.64).learned_enough());
+        assert!(r(0.8, 0.85).learned_enough());
+    }
+}
