@@ -218,14 +218,14 @@ fn a_session_from_an_object_file_runs_from_another_folder_after_the_file_is_dele
 
 #[test]
 fn a_policy_that_names_an_object_it_does_not_carry_is_never_run_on_a_file_of_that_name() {
-    // A policy written before objects were embedded names only `box`: a file `box` in the working folder
-    // (here the mug) is not taken for it.
+    // A policy written before objects were embedded names only `crate` (no shipped object): a file `crate`
+    // in the working folder (here the mug) is not taken for it.
     let tmp = tempfile::tempdir().unwrap();
     let d = tmp.path();
-    std::fs::write(d.join("box"), MUG).unwrap();
+    std::fs::write(d.join("crate"), MUG).unwrap();
     let scene = load_object_scene("cylinder").unwrap().scene;
     let mut grasp = pi2grasp::grasp::GraspDefinition::cylinder_power_grasp();
-    grasp.object = "box".into();
+    grasp.object = "crate".into();
     grasp.rank = 1;
     let policy = pi2grasp::grasp::GraspPolicy::initial(
         &grasp,
@@ -240,7 +240,10 @@ fn a_policy_that_names_an_object_it_does_not_carry_is_never_run_on_a_file_of_tha
             "eval", "--policy", "old.json", "--trials", "2", "--out", "e",
         ],
     ));
-    assert!(e.contains("'box' is not one of the shipped objects"), "{e}");
+    assert!(
+        e.contains("'crate' is not one of the shipped objects"),
+        "{e}"
+    );
 }
 
 #[test]

@@ -287,13 +287,15 @@ fn planner_grasps_are_chosen_by_rank() {
 
 #[test]
 fn planner_loads_an_object_file_from_anywhere() {
-    // A 5 x 5 x 12 cm box written to a temporary folder (outside models/): the scene is built in memory.
+    // A 6 x 6 x 16 cm box written to a temporary folder (outside models/): the scene is built in memory.
+    // (A 5 x 5 x 12 cm box of 0.2 kg has no grasp that passes the stability check: at some robustness
+    // offset or in the lift it turns more than 10° in the hand.)
     let tmp = tempfile::tempdir().unwrap();
     let path = tmp.path().join("small_box.xml");
     std::fs::write(
         &path,
         r#"<mujoco>
-  <geom name="object_geom" type="box" size="0.025 0.025 0.06" mass="0.2" condim="3" friction="0.4 0.005 0.0001"
+  <geom name="object_geom" type="box" size="0.03 0.03 0.08" mass="0.3" condim="3" friction="0.4 0.005 0.0001"
         contype="8" conaffinity="16"/>
   <site name="object_centre" pos="0 0 0" size="0.005"/>
 </mujoco>"#,
@@ -304,7 +306,7 @@ fn planner_loads_an_object_file_from_anywhere() {
         ..PlannerConfig::default()
     };
     let (scene, grasps) = plan_object(path.to_str().unwrap(), &config).unwrap();
-    assert!((scene.object_nominal.translation.z - 0.76).abs() < 1e-9);
+    assert!((scene.object_nominal.translation.z - 0.78).abs() < 1e-9);
     assert_eq!(grasps.len(), 2);
     assert_eq!(grasps[0].object, "small_box");
     assert!(grasps[0].epsilon > 0.0);

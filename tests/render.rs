@@ -245,11 +245,11 @@ fn render_refuses_bad_input_naming_it() {
         ),
         (
             vec!["render", "--policy", p, "--width", "100000", "--out", o],
-            "width 100000",
+            "--width = 100000",
         ),
         (
             vec!["render", "--policy", p, "--height", "3", "--out", o],
-            "height 3",
+            "--height = 3",
         ),
         (
             vec!["render", "--policy", p, "--trials", "0", "--out", o],

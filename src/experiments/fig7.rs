@@ -93,9 +93,18 @@ impl ExperimentConfig for Config {
 }
 
 impl Config {
-    pub(crate) fn learn_config(&self, object: &str, rank: usize, seed: u64) -> LearnConfig {
+    /// The session of grasp `rank` of `object` with `seed`, learning from the object's plan in experiment
+    /// folder `dir` ([`super::plans`]).
+    pub(crate) fn learn_config(
+        &self,
+        dir: &Path,
+        object: &str,
+        rank: usize,
+        seed: u64,
+    ) -> LearnConfig {
         LearnConfig {
             object: object.to_owned(),
+            grasp: Some(super::plans::grasp_file(dir, object)),
             grasp_rank: Some(rank),
             alpha_deg: self.alpha_deg,
             sigma_major_cm: self.sigma_major_cm,
@@ -211,6 +220,8 @@ pub(crate) fn run(ctx: &Ctx, config: &Config) -> Result<Vec<String>> {
     let mut grasps = Vec::new();
     let mut pictured = Vec::new();
     for g in &config.grasps {
+        ctx.progress.note(&format!("planning {}", g.object));
+        super::plans::ensure_plan(&ctx.dir, &g.object)?;
         for &rank in &g.ranks {
             let name = label(&g.object, rank);
             let (mut first, mut last, mut quality) =
@@ -220,8 +231,12 @@ pub(crate) fn run(ctx: &Ctx, config: &Config) -> Result<Vec<String>> {
                     "{}_rank{rank}_seed{seed}",
                     crate::scene::objects::object_name(Path::new(&g.object))
                 );
-                let s =
-                    obtain_session(ctx, &key, &config.learn_config(&g.object, rank, seed), &[])?;
+                let s = obtain_session(
+                    ctx,
+                    &key,
+                    &config.learn_config(&ctx.dir, &g.object, rank, seed),
+                    &[],
+                )?;
                 let g = &s.initial.grasp;
                 quality = (g.volume, g.epsilon, g.robustness.unwrap_or(f64::NAN));
                 first.push(s.rows.first().map_or(f64::NAN, |r| r.success_rate));

@@ -91,7 +91,7 @@ pub fn session_jobs(prepared: &[Prepared], opts: &RunOptions) -> Vec<SessionJob>
                             let name = crate::scene::objects::object_name(Path::new(&g.object));
                             out.push((
                                 format!("{name}_rank{rank}_seed{seed}"),
-                                c.learn_config(&g.object, rank, seed),
+                                c.learn_config(&opts.out.join(p.name), &g.object, rank, seed),
                             ));
                         }
                     }
@@ -118,7 +118,9 @@ pub fn session_jobs(prepared: &[Prepared], opts: &RunOptions) -> Vec<SessionJob>
                     for &seed in &opts.seeds {
                         for (trained_on, gaussian) in [("gaussian", true), ("true", false)] {
                             // The matched Gaussian was checked when the file was read.
-                            if let Ok(config) = c.learn_config(case, gaussian, seed) {
+                            if let Ok(config) =
+                                c.learn_config(&opts.out.join(p.name), case, gaussian, seed)
+                            {
                                 out.push((
                                     super::uncertainty::key(&case.name, trained_on, seed),
                                     config,
@@ -151,15 +153,24 @@ pub fn session_jobs(prepared: &[Prepared], opts: &RunOptions) -> Vec<SessionJob>
     jobs
 }
 
-/// Plans the objects whose sessions learn from a planned grasp file (`objects`), as a run would, so that
-/// the sessions' jobs find their grasp files.
+/// Plans the objects whose sessions learn from a planned grasp file (`objects`, `fig7`, `uncertainty`), as a
+/// run would, so that the sessions' jobs find their grasp files.
 pub fn plan_inputs(prepared: &[Prepared], opts: &RunOptions) -> Result<()> {
     for p in prepared {
-        if let Plan::Objects(c) = &p.plan {
-            let dir = opts.out.join(p.name);
-            for object in &c.objects {
-                super::plans::ensure_plan(&dir, object)?;
-            }
+        let dir = opts.out.join(p.name);
+        let objects: Vec<&String> = match &p.plan {
+            Plan::Objects(c) => c.objects.iter().collect(),
+            Plan::Fig7(c) => c.grasps.iter().map(|g| &g.object).collect(),
+            Plan::Uncertainty(c) => c
+                .cases
+                .iter()
+                .filter(|case| super::uncertainty::plans_object(&case.object))
+                .map(|case| &case.object)
+                .collect(),
+            _ => Vec::new(),
+        };
+        for object in objects {
+            super::plans::ensure_plan(&dir, object)?;
         }
     }
     Ok(())

@@ -475,7 +475,30 @@ fn p_text(p: f64) -> String {
     }
 }
 
-/// The summary of an objects folder, from its CSVs.
+/// What a session's files say about how it learned: the palm goal's move in the table plane, initial to
+/// learned, cm (from `policy_initial.json`, `policy_final.json`), and the mean success of its exploration
+/// roll-outs over the updates (`learning_curve.csv`).
+fn session_diagnosis(dir: &Path, object: &str, seed: u64) -> Result<(f64, f64)> {
+    let session = dir.join("sessions").join(key(object, seed));
+    let read = |name: &str| -> Result<crate::grasp::GraspPolicy> {
+        let path = session.join(name);
+        let text = crate::report::read_text_limited(&path, crate::report::TEXT_LIMIT)
+            .map_err(|e| super::io(&path, e))?;
+        crate::grasp::GraspPolicy::from_json(&text)
+            .map_err(|message| ExperimentError::BadResult { path, message })
+    };
+    let (a, b) = (read("policy_initial.json")?, read("policy_final.json")?);
+    let (ga, gb) = (a.dmp.goal(), b.dmp.goal());
+    let moved = ((gb[0] - ga[0]).powi(2) + (gb[1] - ga[1]).powi(2)).sqrt() * 100.0;
+    let rows: Vec<crate::session::CurveRow> = read_csv(&session.join("learning_curve.csv"))?;
+    let expl: Vec<f64> = rows
+        .iter()
+        .filter_map(|r| r.exploration_success_rate)
+        .collect();
+    Ok((moved, expl.iter().sum::<f64>() / expl.len().max(1) as f64))
+}
+
+/// The summary of an objects folder, from its CSVs and its sessions' files.
 pub(crate) fn summary_from(dir: &Path) -> Result<Vec<String>> {
     let resolved = Resolved::<Config>::read(dir)?;
     let config = &resolved.config;
@@ -505,9 +528,10 @@ pub(crate) fn summary_from(dir: &Path) -> Result<Vec<String>> {
         ),
         String::new(),
         "| object | grasp (azimuth / elevation / roll) | lift check | turn closing | initial | learned | \
-         change | only initial / only learned | McNemar p | Holm p | skipped updates |"
+         change | only initial / only learned | McNemar p | Holm p | skipped updates | exploration success | \
+         goal moved (cm) |"
             .into(),
-        "|---|---|---|---|---|---|---|---|---|---|---|".into(),
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|".into(),
     ];
     for r in &compared {
         let g = grasps.iter().find(|g| g.object == r.object);
@@ -531,8 +555,17 @@ pub(crate) fn summary_from(dir: &Path) -> Result<Vec<String>> {
                     .unwrap_or(0)
             })
             .sum();
+        let diagnosis: Vec<(f64, f64)> = resolved
+            .seeds
+            .iter()
+            .map(|&s| session_diagnosis(dir, &r.object, s))
+            .collect::<Result<_>>()?;
+        let n = diagnosis.len().max(1) as f64;
+        let moved = diagnosis.iter().map(|d| d.0).sum::<f64>() / n;
+        let explored = diagnosis.iter().map(|d| d.1).sum::<f64>() / n;
         lines.push(format!(
-            "| {} | {pose} | {lift} | {turn} | {:.2} | {:.2} | {:+.2} | {} / {} | {} | {} | {skipped} |",
+            "| {} | {pose} | {lift} | {turn} | {:.2} | {:.2} | {:+.2} | {} / {} | {} | {} | {skipped} | \
+             {explored:.2} | {moved:.1} |",
             r.object,
             r.initial,
             r.learned,
@@ -543,6 +576,14 @@ pub(crate) fn summary_from(dir: &Path) -> Result<Vec<String>> {
             p_text(r.p_holm)
         ));
     }
+    lines.push(String::new());
+    lines.push(
+        "Initial and learned: mean success over seeds on the fresh positions; skipped updates: summed over \
+         seeds; exploration success: the mean over updates and seeds of the share of exploration roll-outs \
+         that succeed; goal moved: the palm goal's move in the table plane from the initial to the learned \
+         policy, mean over seeds."
+            .into(),
+    );
     let enough = compared.iter().filter(|r| r.learned_enough()).count();
     let backwards: Vec<&str> = compared
         .iter()
@@ -642,7 +683,8 @@ mod tests {
 
     #[test]
     fn pairs_are_counted_by_seed_and_index() {
-        // Index i: initial succeeds for i < 3, learned for i >= 1 and i < 9: b = 0, c = 6.
+        // Index i: initial succeeds for i < 3, learned for 1 <= i < 9: only initial at i = 0, only learned
+        // at 3..=8.
         let mut trials = Vec::new();
         for i in 0..10 {
             trials.push(trial("box", "initial", i, i < 3));
@@ -650,8 +692,9 @@ mod tests {
         }
         let results = [result("box", "initial", 0.3), result("box", "learned", 0.8)];
         let r = &compare(&results, &trials)[0];
-        assert_eq!((r.only_initial, r.only_learned), (0, 6));
-        assert!((r.p - 2.0 * 0.5f64.powi(6)).abs() < 1e-12, "{}", r.p);
+        assert_eq!((r.only_initial, r.only_learned), (1, 6));
+        // Two-sided exact: 2 P(X <= 1), X ~ Bin(7, 1/2) = 2 (1 + 7) / 128.
+        assert!((r.p - 0.125).abs() < 1e-12, "{}", r.p);
         assert!(r.learned_enough() && !r.backwards());
         // Shuffling the learned policy's indices breaks the pairing: the counts change.
         let mut shuffled = trials.clone();
@@ -659,7 +702,7 @@ mod tests {
             t.index = (t.index + 5) % 10;
         }
         let s = &compare(&results, &shuffled)[0];
-        assert_ne!((s.only_initial, s.only_learned), (0, 6));
+        assert_ne!((s.only_initial, s.only_learned), (1, 6));
     }
 
     #[test]

@@ -117,11 +117,23 @@ impl ExperimentConfig for Config {
 impl Config {
     /// The session for `case` with `seed`, learning on the true distribution (`gaussian = false`) or on its
     /// moment-matched Gaussian.
-    pub fn learn_config(&self, case: &Case, gaussian: bool, seed: u64) -> Result<LearnConfig> {
+    /// An object other than the cylinder learns from the first grasp of its plan in experiment folder `dir`
+    /// ([`super::plans`]); the cylinder from its hand-made grasp, as Fig. 3.
+    pub fn learn_config(
+        &self,
+        dir: &Path,
+        case: &Case,
+        gaussian: bool,
+        seed: u64,
+    ) -> Result<LearnConfig> {
         let mut c = LearnConfig {
             object: case.object.clone(),
             ..self.scale.learn_config(seed)
         };
+        if plans_object(&case.object) {
+            c.grasp = Some(super::plans::grasp_file(dir, &case.object));
+            c.grasp_rank = Some(1);
+        }
         if gaussian {
             let g = case
                 .uncertainty
@@ -141,6 +153,12 @@ impl Config {
         (self.cases.len() * n_seeds) as u64
             * (2 * self.scale.rollouts_per_session() + 3 * self.fresh_positions as u64)
     }
+}
+
+/// Whether a case's object learns from a planned grasp (every object but the cylinder, whose sessions use
+/// the hand-made grasp of the paper's scene).
+pub fn plans_object(object: &str) -> bool {
+    object != "cylinder"
 }
 
 /// A session's folder name.
@@ -214,11 +232,15 @@ pub(crate) fn run(ctx: &Ctx, config: &Config) -> Result<Vec<String>> {
     let mut results = Vec::new();
     let mut draws = Vec::new();
     for case in &config.cases {
+        if plans_object(&case.object) {
+            ctx.progress.note(&format!("planning {}", case.object));
+            super::plans::ensure_plan(&ctx.dir, &case.object)?;
+        }
         let built = case.uncertainty.build().map_err(ExperimentError::Setup)?;
         for &seed in seeds {
             let mut learned: Vec<(&str, SessionResult)> = Vec::new();
             for (trained_on, gaussian) in [("gaussian", true), ("true", false)] {
-                let c = config.learn_config(case, gaussian, seed)?;
+                let c = config.learn_config(&ctx.dir, case, gaussian, seed)?;
                 let s = obtain_session(ctx, &key(&case.name, trained_on, seed), &c, &[])?;
                 curves.extend(s.rows.iter().map(|r| CurveCsvRow {
                     case: case.name.clone(),

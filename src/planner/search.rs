@@ -973,31 +973,47 @@ fn failure_hint(object: &ObjectScene, config: &PlannerConfig, rejections: &Rejec
             "the object is thinner than 1.5 cm: the fingers cannot find force closure on it".into(),
         );
     }
+    // The hint follows the furthest stage any candidate reached: execution in simulation, then the grasp
+    // wrench space, then the geometry of the approach.
     let counts = rejections.counts();
-    let top = counts
-        .iter()
-        .filter(|(k, _)| **k != NOT_EXAMINED)
-        .max_by_key(|(_, v)| **v)
-        .map(|(k, _)| *k);
-    match top {
-        Some("out of the arm's reach") => tips.push(
-            "most candidates are out of the WAM's reach: move the object's nominal place (docs/objects.md)".into(),
-        ),
-        Some("no force closure") | Some("too few contacts") | Some("approach misses the object") => tips
-            .push("most candidates find no force closure: try --fine (a denser grid of approaches)".into()),
-        Some("nominal roll-out fails")
-        | Some("knife-edge: fails at small object offsets")
-        | Some("unstable in the hand") => tips.push(format!(
-            "most candidates fail in execution: try --fine, --min-robustness below {}, or wider stability \
-             limits (--max-close-turn-deg)",
+    let count = |reasons: &[&str]| -> usize {
+        reasons
+            .iter()
+            .map(|r| counts.get(r).copied().unwrap_or(0))
+            .sum()
+    };
+    let executed = count(&[
+        "nominal roll-out fails",
+        "knife-edge: fails at small object offsets",
+        "unstable in the hand",
+    ]);
+    let gws = count(&[
+        "no force closure",
+        "too few contacts",
+        "approach misses the object",
+    ]);
+    let reach = count(&["out of the arm's reach"]);
+    let table = count(&["open hand below the table", "closed hand below the table"]);
+    if executed > 0 {
+        tips.push(format!(
+            "{executed} candidates reached the simulation and failed there: try --fine, --min-robustness below \
+             {}, or wider stability limits (--max-close-turn-deg, --max-lift-turn-deg, --max-lift-shift-mm; \
+             --no-stability-check shows the grasps with their turns)",
             config.min_robustness
-        )),
-        Some("open hand below the table") | Some("closed hand below the table") => tips.push(
-            "most candidates put the hand below the table: raise the object or allow approaches from above \
+        ));
+    } else if gws > 0 {
+        tips.push(format!(
+            "{gws} candidates touched the object without force closure: try --fine (a denser grid of approaches)"
+        ));
+    } else if reach >= table && reach > 0 {
+        tips.push(format!(
+            "{reach} candidates are out of the WAM's reach: move the object's nominal place (docs/objects.md)"
+        ));
+    } else if table > 0 {
+        tips.push(format!(
+            "{table} candidates put the hand below the table: raise the object or allow approaches from above \
              (--elevation-deg)"
-                .into(),
-        ),
-        _ => {}
+        ));
     }
     if config.azimuth_range_deg.is_some() || config.elevation_range_deg.is_some() {
         tips.push("the approach filters (--azimuth-deg, --elevation-deg) leave few directions: widen them".into());

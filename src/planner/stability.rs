@@ -141,8 +141,45 @@ pub fn symmetric_about_z(shape: &ObjectShape) -> bool {
             match g.kind {
                 GeomKind::Sphere => on_axis,
                 GeomKind::Cylinder | GeomKind::Capsule => on_axis && axis.z.abs() > 1.0 - 1e-9,
+                GeomKind::Mesh => mesh_of_revolution(g),
                 _ => false,
             }
+        })
+}
+
+/// Whether a mesh geom is a body of revolution about the object's z axis, as a lathe makes it: its vertices
+/// (object frame) lie on rings about the z axis, each ring at one height and one radius (to 0.5 mm) with at
+/// least 12 vertices no more than 45° apart (a box's four corners at one radius are no ring), or on the
+/// axis itself.
+fn mesh_of_revolution(g: &crate::scene::objects::ObjectGeom) -> bool {
+    if g.vertices.is_empty() {
+        return false;
+    }
+    let mut rings: Vec<(f64, Vec<(f64, f64)>)> = Vec::new();
+    for v in g.vertices.iter() {
+        let p = g.pose * v;
+        let (r, angle) = (p.x.hypot(p.y), p.y.atan2(p.x));
+        if r < 5e-4 {
+            continue;
+        }
+        match rings.iter_mut().find(|(z, _)| (z - p.z).abs() < 5e-4) {
+            Some((_, ring)) => ring.push((r, angle)),
+            None => rings.push((p.z, vec![(r, angle)])),
+        }
+    }
+    !rings.is_empty()
+        && rings.iter().all(|(_, ring)| {
+            let r0 = ring[0].0;
+            let mut angles: Vec<f64> = ring.iter().map(|q| q.1).collect();
+            angles.sort_by(f64::total_cmp);
+            let widest = angles
+                .windows(2)
+                .map(|w| w[1] - w[0])
+                .chain([angles[0] + std::f64::consts::TAU - angles[angles.len() - 1]])
+                .fold(0.0, f64::max);
+            ring.len() >= 12
+                && ring.iter().all(|q| (q.0 - r0).abs() < 5e-4)
+                && widest <= std::f64::consts::FRAC_PI_4 + 1e-9
         })
 }
 
@@ -269,4 +306,58 @@ pub fn offsets_failure(
                 limits.max_close_turn_deg
             )
         })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::mesh_of_revolution;
+    use crate::scene::objects::{GeomKind, ObjectGeom};
+    use nalgebra::{Isometry3, Point3};
+
+    fn mesh(vertices: Vec<Point3<f64>>, pose: Isometry3<f64>) -> ObjectGeom {
+        ObjectGeom {
+            id: 0,
+            kind: GeomKind::Mesh,
+            size: [0.0; 3],
+            pose,
+            vertices: vertices.into(),
+        }
+    }
+
+    /// Rings of `n` vertices at the given (z, r), and the two poles.
+    fn lathe(n: usize, rings: &[(f64, f64)]) -> Vec<Point3<f64>> {
+        let mut out = vec![Point3::new(0.0, 0.0, -0.1), Point3::new(0.0, 0.0, 0.1)];
+        for &(z, r) in rings {
+            for k in 0..n {
+                let a = k as f64 * std::f64::consts::TAU / n as f64;
+                out.push(Point3::new(r * a.cos(), r * a.sin(), z));
+            }
+        }
+        out
+    }
+
+    #[test]
+    fn a_lathe_mesh_is_round_and_a_box_or_an_off_axis_lathe_is_not() {
+        let rings = [(-0.08, 0.035), (0.05, 0.035), (0.08, 0.015)];
+        assert!(mesh_of_revolution(&mesh(
+            lathe(32, &rings),
+            Isometry3::identity()
+        )));
+        // Too few vertices per ring (a square prism's corners share one radius).
+        assert!(!mesh_of_revolution(&mesh(
+            lathe(4, &rings),
+            Isometry3::identity()
+        )));
+        // Moved off the object's z axis, or lying on its side.
+        let off = Isometry3::translation(0.01, 0.0, 0.0);
+        assert!(!mesh_of_revolution(&mesh(lathe(32, &rings), off)));
+        let side = Isometry3::rotation(nalgebra::Vector3::x() * std::f64::consts::FRAC_PI_2);
+        assert!(!mesh_of_revolution(&mesh(lathe(32, &rings), side)));
+        // An ellipse-like ring (radii differ) is no ring.
+        let mut squashed = lathe(32, &rings);
+        for p in squashed.iter_mut() {
+            p.x *= 1.2;
+        }
+        assert!(!mesh_of_revolution(&mesh(squashed, Isometry3::identity())));
+    }
 }

@@ -108,14 +108,24 @@ pub fn read(path: &Path) -> std::io::Result<Cow<'static, [u8]>> {
     }
     get(path).map(Cow::Borrowed).ok_or_else(|| {
         let known = match split(path) {
-            Some((folder, _)) => format!(
-                "; the shipped {folder} are {}",
-                list(folder)
+            Some((folder, _)) => {
+                // The folder's own files by name; its subfolders (the objects) by folder, so the list stays
+                // short enough to read in an error message.
+                let files = list(folder);
+                let mut shown: Vec<String> = files
                     .iter()
+                    .filter(|f| !f.contains('/'))
                     .map(|f| format!("{PREFIX}{folder}/{f}"))
-                    .collect::<Vec<_>>()
-                    .join(", ")
-            ),
+                    .collect();
+                let mut subs: Vec<&str> = files
+                    .iter()
+                    .filter_map(|f| f.split_once('/'))
+                    .map(|s| s.0)
+                    .collect();
+                subs.dedup();
+                shown.extend(subs.iter().map(|d| format!("{PREFIX}{folder}/{d}/…")));
+                format!("; the shipped {folder} are {}", shown.join(", "))
+            }
             None => format!("; shipped files are named {PREFIX}models/… or {PREFIX}experiments/…"),
         };
         std::io::Error::new(
