@@ -14,6 +14,7 @@ mod learn;
 mod mujoco;
 mod objects;
 mod optim;
+mod plan_holds;
 mod planner;
 mod planner_gws;
 mod reliability;

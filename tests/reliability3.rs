@@ -646,3 +646,41 @@ fn pictures_are_synced_before_they_are_renamed() {
         .unwrap_or_else(|| panic!("no rename of the picture:\n{trace}"));
     assert!(synced < renamed, "synced after the rename:\n{trace}");
 }
+
+#[test]
+fn a_paper_default_sessions_config_works_as_an_uncertainty_file() {
+    // Class 10: "a session's config.resolved.toml works as it is", also without an [uncertainty] table.
+    let tmp = tempfile::tempdir().unwrap();
+    let config = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("results/fig3/sessions/alpha_0_seed_1/config.resolved.toml");
+    let out = tmp.path().join("e");
+    let (code, text) = run(&[
+        "eval",
+        "--policy",
+        s(&policy()),
+        "--uncertainty",
+        s(&config),
+        "--trials",
+        "2",
+        "--out",
+        s(&out),
+    ]);
+    assert_eq!(code, 0, "{text}");
+    assert!(out.join("eval.csv").is_file());
+    let bad = tmp.path().join("bad.toml");
+    std::fs::write(&bad, "updates = 3\n").unwrap();
+    let (code, text) = run(&[
+        "eval",
+        "--policy",
+        s(&policy()),
+        "--uncertainty",
+        s(&bad),
+        "--trials",
+        "2",
+        "--out",
+        s(&out),
+        "--force",
+    ]);
+    assert_eq!(code, 1, "{text}");
+    assert!(text.contains("no [uncertainty] table"), "{text}");
+}

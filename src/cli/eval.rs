@@ -69,12 +69,33 @@ fn uncertainty_from(path: &std::path::Path) -> Result<Box<dyn PositionDistributi
         .with_context(|| format!("reading --uncertainty {}", path.display()))?;
     let doc: toml::Table = toml::from_str(&text)
         .map_err(|e| anyhow::anyhow!("--uncertainty {}: not TOML: {e}", path.display()))?;
-    let table = doc.get("uncertainty").ok_or_else(|| {
-        anyhow::anyhow!(
-            "--uncertainty {}: no [uncertainty] table (kind = \"gaussian\" | \"mixture\" | \"pose\" | \"uniform\")",
+    let learn_keys = ["alpha_deg", "sigma_major_cm", "sigma_minor_cm"];
+    let table = match doc.get("uncertainty") {
+        Some(t) => t,
+        // A learn configuration without the table (a paper-default session's config.resolved.toml): its
+        // Gaussian, as the session learned on it.
+        None if learn_keys.iter().any(|k| doc.contains_key(*k)) => {
+            let defaults = pi2grasp::session::LearnConfig::default();
+            let get = |key: &str, default: f64| -> Result<f64> {
+                match doc.get(key) {
+                    None => Ok(default),
+                    Some(v) => v.as_float().or(v.as_integer().map(|i| i as f64)).ok_or_else(|| {
+                        anyhow::anyhow!("--uncertainty {}: {key} = {v}: expected a number", path.display())
+                    }),
+                }
+            };
+            return Ok(Box::new(super::gaussian_from_args(
+                get("alpha_deg", defaults.alpha_deg)?,
+                get("sigma_major_cm", defaults.sigma_major_cm)?,
+                get("sigma_minor_cm", defaults.sigma_minor_cm)?,
+            )?));
+        }
+        None => bail!(
+            "--uncertainty {}: no [uncertainty] table (kind = \"gaussian\" | \"mixture\" | \"pose\" | \"uniform\") \
+             and no alpha_deg / sigma_major_cm / sigma_minor_cm of a learn configuration",
             path.display()
-        )
-    })?;
+        ),
+    };
     let spec: UncertaintySpec = table
         .clone()
         .try_into()

@@ -262,3 +262,32 @@ fn verdict_line(rows: &[pi2grasp::session::CurveRow], eval_positions: usize) -> 
     }
     Some(line)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::verdict_line;
+    use pi2grasp::session::CurveRow;
+
+    fn row(update: usize, success_rate: f64, skipped_updates: usize) -> CurveRow {
+        CurveRow {
+            update,
+            rollouts: update * 20,
+            success_rate,
+            exploration_success_rate: None,
+            lift_success_rate: success_rate,
+            mean_error_mm: 1.0,
+            faulted_rollouts: 0,
+            skipped_updates,
+        }
+    }
+
+    #[test]
+    fn the_closing_line_warns_when_learning_went_backwards() {
+        let worse = verdict_line(&[row(0, 0.35, 0), row(1, 0.30, 1), row(2, 0.10, 1)], 20).unwrap();
+        assert!(worse.starts_with("1 of 2 update(s) skipped"), "{worse}");
+        assert!(worse.contains("warning: the final policy evaluates below the initial one (0.10 < 0.35 on the session's 20"), "{worse}");
+        let better = verdict_line(&[row(0, 0.35, 0), row(1, 0.50, 0)], 20).unwrap();
+        assert!(!better.contains("warning"), "{better}");
+        assert!(verdict_line(&[], 20).is_none());
+    }
+}

@@ -311,7 +311,8 @@ pub fn offsets_failure(
 #[cfg(test)]
 mod tests {
     use super::mesh_of_revolution;
-    use crate::scene::objects::{GeomKind, ObjectGeom};
+    use crate::mujoco::GeomKind;
+    use crate::scene::objects::ObjectGeom;
     use nalgebra::{Isometry3, Point3};
 
     fn mesh(vertices: Vec<Point3<f64>>, pose: Isometry3<f64>) -> ObjectGeom {
