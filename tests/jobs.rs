@@ -63,8 +63,9 @@ fn emitted_jobs_run_through_xargs_give_the_files_of_a_plain_reproduce() {
         .map(str::to_owned)
         .collect();
     // --quick, one seed: Fig. 3's four α (shared by Fig. 4–6 and the swap), Table I's three σ, Fig. 3
-    // literal's four α, Fig. 7's five grasps, five optimisers at two α, three uncertainty cases × 2.
-    assert_eq!(lines.len(), 32, "{}", String::from_utf8_lossy(&o.stdout));
+    // literal's four α, Fig. 7's five grasps, five optimisers at two α, three uncertainty cases × 2, and the
+    // objects benchmark's two quick objects.
+    assert_eq!(lines.len(), 34, "{}", String::from_utf8_lossy(&o.stdout));
     assert!(
         lines.iter().all(|l| l.contains(" learn --config ")),
         "{lines:?}"
@@ -118,6 +119,7 @@ fn emitted_jobs_run_through_xargs_give_the_files_of_a_plain_reproduce() {
         ("fig7", 5),
         ("optimizers", 10),
         ("uncertainty", 6),
+        ("objects", 2),
     ] {
         let s = std::fs::read_to_string(w.join("jobs").join(name).join("summary.md")).unwrap();
         assert!(
@@ -143,9 +145,20 @@ fn emitted_jobs_run_through_xargs_give_the_files_of_a_plain_reproduce() {
     assert_eq!(files, data_files(&w.join("plain")));
     assert!(files.len() > 40, "{files:?}");
     for f in &files {
+        // run.toml records the run's own wall time and reused sessions, which differ by design.
+        if f.file_name().is_some_and(|n| n == "run.toml") {
+            continue;
+        }
+        let mut ours = std::fs::read(w.join("jobs").join(f)).unwrap();
+        // A session that learns from its experiment's plan records the plan's path, under its own --out.
+        if f.file_name().is_some_and(|n| n == "config.resolved.toml") {
+            ours = String::from_utf8(ours)
+                .unwrap()
+                .replace("grasp = \"jobs/", "grasp = \"plain/")
+                .into_bytes();
+        }
         assert!(
-            std::fs::read(w.join("jobs").join(f)).unwrap()
-                == std::fs::read(w.join("plain").join(f)).unwrap(),
+            ours == std::fs::read(w.join("plain").join(f)).unwrap(),
             "{} differs",
             f.display()
         );

@@ -48,7 +48,7 @@ pub enum PlanError {
     #[error("invalid planner setting: {0}")]
     InvalidConfig(String),
     /// No candidate passed every filter.
-    #[error("no graspable pose found for object '{object}' ({summary}); {hint}")]
+    #[error("no graspable pose found for object '{object}' ({summary});\n{hint}")]
     NoGraspablePose {
         /// The object.
         object: String,
