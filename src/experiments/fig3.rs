@@ -217,16 +217,14 @@ fn fresh(ctx: &Ctx, sessions: &[AlphaSession], n: usize) -> Result<Vec<FreshRow>
                 s.alpha_deg, s.seed
             ));
             let out = evaluate(ctx, &task_for(&scene, policy, dist, offsets.clone())?)?;
-            let rate = |f: &dyn Fn(&crate::grasp::GraspOutcome) -> bool| {
-                out.iter().filter(|o| f(o)).count() as f64 / out.len().max(1) as f64
-            };
+            let (success_rate, lift_success_rate) = super::sessions::rates(&out);
             rows.push(FreshRow {
                 alpha_deg: s.alpha_deg,
                 seed: s.seed,
                 policy: name.into(),
                 trials: out.len(),
-                success_rate: rate(&|o| o.success),
-                lift_success_rate: rate(&|o| o.lift),
+                success_rate,
+                lift_success_rate,
             });
         }
     }

@@ -60,16 +60,7 @@ pub struct Config {
 
 impl ExperimentConfig for Config {
     fn check(&self) -> std::result::Result<(), String> {
-        if !(self.alpha_deg.is_finite() && self.alpha_deg.abs() <= 360.0) {
-            return Err(format!(
-                "alpha_deg = {}: expected an angle in [-360, 360]",
-                self.alpha_deg
-            ));
-        }
-        super::check_sigmas_cm(&[
-            ("sigma_major_cm", self.sigma_major_cm),
-            ("sigma_minor_cm", self.sigma_minor_cm),
-        ])?;
+        super::check_gaussian(self.alpha_deg, self.sigma_major_cm, self.sigma_minor_cm)?;
         if self.grasps.is_empty() || self.grasps.len() > 16 {
             return Err("grasps: expected 1 to 16 objects".into());
         }

@@ -420,6 +420,24 @@ impl Scale {
     }
 }
 
+/// Checks the paper's Gaussian as an experiment file gives it (`alpha_deg`, `sigma_major_cm`,
+/// `sigma_minor_cm`), naming the first bad key.
+pub(crate) fn check_gaussian(
+    alpha_deg: f64,
+    sigma_major_cm: f64,
+    sigma_minor_cm: f64,
+) -> std::result::Result<(), String> {
+    if !(alpha_deg.is_finite() && alpha_deg.abs() <= 360.0) {
+        return Err(format!(
+            "alpha_deg = {alpha_deg}: expected an angle in [-360, 360]"
+        ));
+    }
+    check_sigmas_cm(&[
+        ("sigma_major_cm", sigma_major_cm),
+        ("sigma_minor_cm", sigma_minor_cm),
+    ])
+}
+
 /// Checks standard deviations given in cm (finite, in [0, 50]), naming the key of the first bad one.
 pub(crate) fn check_sigmas_cm(keys: &[(&str, f64)]) -> std::result::Result<(), String> {
     match keys

@@ -99,16 +99,7 @@ impl ExperimentConfig for Config {
                 names.push(name);
             }
         }
-        if !(self.alpha_deg.is_finite() && self.alpha_deg.abs() <= 360.0) {
-            return Err(format!(
-                "alpha_deg = {}: expected an angle in [-360, 360]",
-                self.alpha_deg
-            ));
-        }
-        super::check_sigmas_cm(&[
-            ("sigma_major_cm", self.sigma_major_cm),
-            ("sigma_minor_cm", self.sigma_minor_cm),
-        ])?;
+        super::check_gaussian(self.alpha_deg, self.sigma_major_cm, self.sigma_minor_cm)?;
         super::check_counts(
             &[
                 ("fresh_positions", self.fresh_positions),
@@ -323,16 +314,14 @@ pub(crate) fn run(ctx: &Ctx, config: &Config) -> Result<Vec<String>> {
                 ctx.progress
                     .note(&format!("{object} on fresh positions, {name}, seed {seed}"));
                 let out = evaluate(ctx, &task_for(&scene, policy, dist, offsets.clone())?)?;
-                let rate = |f: &dyn Fn(&crate::grasp::GraspOutcome) -> bool| {
-                    out.iter().filter(|o| f(o)).count() as f64 / out.len().max(1) as f64
-                };
+                let (success_rate, lift_success_rate) = super::sessions::rates(&out);
                 results.push(ResultRow {
                     object: object.clone(),
                     seed,
                     policy: name.into(),
                     trials: out.len(),
-                    success_rate: rate(&|o| o.success),
-                    lift_success_rate: rate(&|o| o.lift),
+                    success_rate,
+                    lift_success_rate,
                 });
                 trials.extend(
                     offsets

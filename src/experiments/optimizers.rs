@@ -345,16 +345,14 @@ fn fresh(ctx: &Ctx, config: &Config, runs: &[Run]) -> Result<Vec<FreshRow>> {
                 r.alpha_deg, r.seed
             ));
             let out = evaluate(ctx, &task_for(&scene, policy, dist, offsets.clone())?)?;
-            let rate = |f: &dyn Fn(&crate::grasp::GraspOutcome) -> bool| {
-                out.iter().filter(|o| f(o)).count() as f64 / out.len().max(1) as f64
-            };
+            let (success_rate, lift_success_rate) = super::sessions::rates(&out);
             rows.push(FreshRow {
                 optimizer: name.into(),
                 alpha_deg: r.alpha_deg,
                 seed: r.seed,
                 trials: out.len(),
-                success_rate: rate(&|o| o.success),
-                lift_success_rate: rate(&|o| o.lift),
+                success_rate,
+                lift_success_rate,
             });
         }
     }

@@ -128,6 +128,15 @@ pub(crate) fn session_scene(config: &LearnConfig) -> Result<crate::scene::Scene>
         .map_err(|e| ExperimentError::Setup(format!("loading the scene: {e}")))
 }
 
+/// The success rate (3 mm criterion) and the lift success rate of outcomes (0 for none).
+pub(crate) fn rates(out: &[crate::grasp::GraspOutcome]) -> (f64, f64) {
+    let n = out.len().max(1) as f64;
+    (
+        out.iter().filter(|o| o.success).count() as f64 / n,
+        out.iter().filter(|o| o.lift).count() as f64 / n,
+    )
+}
+
 /// A roll-out task for `policy` in `scene` (shared: the model is reference-counted) whose evaluation
 /// positions are `offsets`.
 pub(crate) fn task_for<D: crate::grasp::PositionDistribution + 'static>(

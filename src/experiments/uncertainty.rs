@@ -276,17 +276,15 @@ pub(crate) fn run(ctx: &Ctx, config: &Config) -> Result<Vec<String>> {
                     .map_err(ExperimentError::Setup)?
                     .distribution;
                 let out = evaluate(ctx, &task_for(&scene, policy, dist, offsets.clone())?)?;
-                let rate = |f: &dyn Fn(&crate::grasp::GraspOutcome) -> bool| {
-                    out.iter().filter(|o| f(o)).count() as f64 / out.len().max(1) as f64
-                };
+                let (success_rate, lift_success_rate) = super::sessions::rates(&out);
                 results.push(ResultRow {
                     case: case.name.clone(),
                     kind: case.uncertainty.kind().into(),
                     seed,
                     policy: name.into(),
                     trials: out.len(),
-                    success_rate: rate(&|o| o.success),
-                    lift_success_rate: rate(&|o| o.lift),
+                    success_rate,
+                    lift_success_rate,
                 });
                 draws.extend(
                     offsets
