@@ -11,7 +11,7 @@ use std::time::Instant;
 use anyhow::{Context, Result};
 use clap::{Args, ValueEnum};
 
-use pi2grasp::planner::output::{write_plan_files, PLAN_FILES};
+use pi2grasp::planner::output::{is_plan_file, write_plan_files};
 use pi2grasp::planner::search::DEFAULT_MIN_ROBUSTNESS;
 use pi2grasp::planner::stability::StabilityLimits;
 use pi2grasp::planner::{plan_grasps_report, PlannerConfig, RankBy};
@@ -105,11 +105,7 @@ fn remove_plan_files(out: &std::path::Path) -> Result<()> {
     let entries = std::fs::read_dir(out).with_context(|| format!("reading {}", out.display()))?;
     for e in entries.filter_map(|e| e.ok()) {
         let name = e.file_name().to_string_lossy().into_owned();
-        let ours = PLAN_FILES.contains(&name.as_str())
-            || name
-                .strip_prefix("grasp_")
-                .and_then(|r| r.strip_suffix(".json"))
-                .is_some_and(|r| !r.is_empty() && r.bytes().all(|b| b.is_ascii_digit()));
+        let ours = is_plan_file(&name);
         if ours && e.path().is_file() {
             std::fs::remove_file(e.path())
                 .with_context(|| format!("removing the old {}", e.path().display()))?;

@@ -13,6 +13,7 @@
 
 use std::path::Path;
 
+use super::fig4::p_text;
 use super::{read_csv, Result};
 
 /// The significance level of every verdict.
@@ -36,14 +37,6 @@ pub fn verdict(p: f64, effect: f64) -> &'static str {
         "direction only"
     } else {
         "not reproduced"
-    }
-}
-
-fn p_text(p: f64) -> String {
-    if p < 0.001 {
-        "p < 0.001".into()
-    } else {
-        format!("p = {p:.3}")
     }
 }
 

@@ -541,7 +541,8 @@ pub fn plot(dir: &Path) -> Result<()> {
 }
 
 /// `p = 0.012`, or `p < 0.001` below what three decimals show.
-fn p_text(p: f64) -> String {
+/// `p = 0.012`, or `p < 0.001`.
+pub(crate) fn p_text(p: f64) -> String {
     if p < 0.001 {
         "p < 0.001".into()
     } else {

@@ -25,13 +25,14 @@ use serde::{Deserialize, Serialize};
 
 use super::analyse::Resolved;
 use super::fig3::curve_lines;
+use super::uncertainty::p_short as p_text;
 use super::{
     evaluate, obtain_session, plot_err, positions, read_csv, task_for, write_csv, Ctx,
     ExperimentConfig, ExperimentError, Result, Scale,
 };
 use crate::grasp::RotatedGaussian;
 use crate::report::charts::{stacked_line_charts, LinePanel};
-use crate::report::stats::{holm, mcnemar_exact};
+use crate::report::stats::holm;
 use crate::session::LearnConfig;
 
 /// The files this experiment writes (besides `plans/`).
@@ -424,27 +425,24 @@ pub fn compare(results: &[ResultRow], trials: &[TrialRow]) -> Vec<ObjectResult> 
     let mut out: Vec<ObjectResult> = objects
         .iter()
         .map(|&o| {
-            let (mut b, mut c) = (0, 0);
-            for t in trials
-                .iter()
-                .filter(|t| t.object == o && t.policy == "initial")
-            {
-                let learned = trials.iter().find(|u| {
-                    u.object == o && u.policy == "learned" && u.seed == t.seed && u.index == t.index
-                });
-                match learned.map(|u| (t.success, u.success)) {
-                    Some((true, false)) => b += 1,
-                    Some((false, true)) => c += 1,
-                    _ => {}
-                }
-            }
+            let of = |policy: &'static str| {
+                trials
+                    .iter()
+                    .filter(move |t| t.object == o && t.policy == policy)
+            };
+            let pairs = of("initial").filter_map(|t| {
+                of("learned")
+                    .find(|u| u.seed == t.seed && u.index == t.index)
+                    .map(|u| (t.success, u.success))
+            });
+            let (b, c, p) = super::analyse::mcnemar(pairs);
             ObjectResult {
                 object: o.to_owned(),
                 initial: mean(o, "initial"),
                 learned: mean(o, "learned"),
                 only_initial: b,
                 only_learned: c,
-                p: mcnemar_exact(b, c),
+                p,
                 p_holm: f64::NAN,
             }
         })
@@ -454,14 +452,6 @@ pub fn compare(results: &[ResultRow], trials: &[TrialRow]) -> Vec<ObjectResult> 
         r.p_holm = h;
     }
     out
-}
-
-fn p_text(p: f64) -> String {
-    if p < 0.001 {
-        "< 0.001".into()
-    } else {
-        format!("{p:.3}")
-    }
 }
 
 /// What a session's files say about how it learned: the palm goal's move in the table plane, initial to

@@ -15,7 +15,7 @@ use std::path::{Path, PathBuf};
 use serde::{Deserialize, Serialize};
 
 use super::{io, ExperimentError, Result};
-use crate::planner::output::{write_plan_files, PLAN_FILES};
+use crate::planner::output::{is_plan_file, write_plan_files};
 use crate::planner::search::{plan_grasps_report, PlannerConfig};
 use crate::scene::objects::{load_object_scene, object_name, ObjectScene};
 
@@ -102,14 +102,9 @@ pub fn ensure_plan(dir: &Path, object: &str) -> Result<(PathBuf, bool)> {
     Ok((grasps, true))
 }
 
-/// Whether `name` is a file a plan folder holds.
+/// Whether `name` is a file a plan folder holds: a plan's file, or the record.
 pub fn plan_file(name: &str) -> bool {
-    PLAN_FILES.contains(&name)
-        || name == PLAN_RECORD
-        || name
-            .strip_prefix("grasp_")
-            .and_then(|r| r.strip_suffix(".json"))
-            .is_some_and(|r| !r.is_empty() && r.bytes().all(|b| b.is_ascii_digit()))
+    is_plan_file(name) || name == PLAN_RECORD
 }
 
 #[cfg(test)]

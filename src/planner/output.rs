@@ -30,6 +30,15 @@ pub const PLAN_FILES: [&str; 5] = [
     "rejections.csv",
 ];
 
+/// Whether `name` is a file a plan writes: one of [`PLAN_FILES`] or `grasp_<rank>.json`.
+pub fn is_plan_file(name: &str) -> bool {
+    PLAN_FILES.contains(&name)
+        || name
+            .strip_prefix("grasp_")
+            .and_then(|r| r.strip_suffix(".json"))
+            .is_some_and(|r| !r.is_empty() && r.bytes().all(|b| b.is_ascii_digit()))
+}
+
 fn io(path: &Path, e: impl std::fmt::Display) -> PlanError {
     PlanError::Io {
         path: path.display().to_string(),

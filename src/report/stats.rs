@@ -908,17 +908,19 @@ mod tests {
         assert!(circular_mean(&lines).rbar < 1e-12);
     }
 
+    /// The two samples of angles (radians) of the hand-computed circular correlations below.
+    fn hand_computed_pair() -> (Vec<f64>, Vec<f64>) {
+        let rad = |v: [f64; 8]| v.iter().map(|d| d * DEG).collect::<Vec<f64>>();
+        (
+            rad([10.0, 40.0, 70.0, 100.0, 150.0, 200.0, 260.0, 330.0]),
+            rad([20.0, 30.0, 95.0, 90.0, 170.0, 230.0, 250.0, 300.0]),
+        )
+    }
+
     #[test]
     fn circular_correlation_on_a_hand_computed_example() {
         // Computed independently from the definition (plain Python, math module).
-        let x: Vec<f64> = [10.0, 40.0, 70.0, 100.0, 150.0, 200.0, 260.0, 330.0]
-            .iter()
-            .map(|d| d * DEG)
-            .collect();
-        let y: Vec<f64> = [20.0, 30.0, 95.0, 90.0, 170.0, 230.0, 250.0, 300.0]
-            .iter()
-            .map(|d| d * DEG)
-            .collect();
+        let (x, y) = hand_computed_pair();
         let c = circular_correlation(&x, &y);
         close(c.r, 0.932_186_416, 1e-8);
         close(c.p, 0.031_826_67, 1e-6);
@@ -932,14 +934,7 @@ mod tests {
     #[test]
     fn fisher_lee_on_a_hand_computed_example() {
         // From the definition, in plain Python (math module): 0.892476.
-        let x: Vec<f64> = [10.0, 40.0, 70.0, 100.0, 150.0, 200.0, 260.0, 330.0]
-            .iter()
-            .map(|d| d * DEG)
-            .collect();
-        let y: Vec<f64> = [20.0, 30.0, 95.0, 90.0, 170.0, 230.0, 250.0, 300.0]
-            .iter()
-            .map(|d| d * DEG)
-            .collect();
+        let (x, y) = hand_computed_pair();
         close(fisher_lee(&x, &y), 0.892_475_830, 1e-8);
         // Doubled axes spread evenly round the circle (no mean direction): rotated copies correlate 1,
         // reflected ones −1.
