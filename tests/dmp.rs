@@ -306,6 +306,71 @@ fn sigmoid_gating_keeps_the_forcing_terms_authority_late_in_the_movement() {
 }
 
 #[test]
+fn a_gate_on_some_dimensions_leaves_the_others_phase_gated() {
+    // The hand joints (6–9) under the sigmoid gate, the rest under the phase: each dimension trains and
+    // integrates exactly as in the DMP whose gate it shares, and its θ acts through that gate (issue 26).
+    let demo = two_phase(0.01);
+    let sigmoid = Gating::Sigmoid {
+        centre: 0.9,
+        steepness: 40.0,
+    };
+    let all = DmpParams {
+        gating: sigmoid,
+        ..DmpParams::default()
+    };
+    let hand = DmpParams {
+        gated_dims: Some(DimSet::new(&[6, 7, 8, 9]).unwrap()),
+        ..all
+    };
+    let (phase_dmp, _) = Dmp::train(DmpParams::default(), &demo).unwrap();
+    let (all_dmp, _) = Dmp::train(all, &demo).unwrap();
+    let (hand_dmp, _) = Dmp::train(hand, &demo).unwrap();
+    let run = |dmp: &Dmp| dmp.integrate(0.01, 151, Integrator::Rk4).unwrap();
+    let (p, a, h) = (run(&phase_dmp), run(&all_dmp), run(&hand_dmp));
+    for d in 0..10 {
+        let like = if d >= 6 { &a } else { &p };
+        for k in 0..151 {
+            assert_relative_eq!(h.ys[(k, d)], like.ys[(k, d)], epsilon = 1e-12);
+        }
+    }
+    assert_eq!(&hand_dmp.theta()[..60], &phase_dmp.theta()[..60]);
+    assert_eq!(&hand_dmp.theta()[60..], &all_dmp.theta()[60..]);
+    // The policy structure PI² projects with uses each dimension's own gate.
+    let s_hand = hand_dmp
+        .policy_structure(ParamSelection::Shape, 0.01, 151)
+        .unwrap();
+    let s_phase = phase_dmp
+        .policy_structure(ParamSelection::Shape, 0.01, 151)
+        .unwrap();
+    let s_all = all_dmp
+        .policy_structure(ParamSelection::Shape, 0.01, 151)
+        .unwrap();
+    assert_eq!(
+        s_hand.blocks()[0].basis_vectors,
+        s_phase.blocks()[0].basis_vectors
+    );
+    assert_eq!(
+        s_hand.blocks()[7].basis_vectors,
+        s_all.blocks()[7].basis_vectors
+    );
+    assert_ne!(
+        s_hand.blocks()[7].basis_vectors,
+        s_phase.blocks()[7].basis_vectors
+    );
+    // Round trip, and a dimension beyond the DMP is an error that names the field.
+    let back = Dmp::from_json(&hand_dmp.to_json().unwrap()).unwrap();
+    assert_eq!(back, hand_dmp);
+    let bad = DmpParams {
+        gated_dims: Some(DimSet::new(&[10]).unwrap()),
+        ..all
+    };
+    match Dmp::train(bad, &demo) {
+        Err(DmpError::InvalidParameter { field, .. }) => assert_eq!(field, "gated_dims"),
+        other => panic!("expected an invalid gated_dims, got {other:?}"),
+    }
+}
+
+#[test]
 fn json_round_trip_is_exact_and_validated() {
     let (dmp, _) = Dmp::train(DmpParams::default(), &two_phase(0.01)).unwrap();
     let json = dmp.to_json().unwrap();

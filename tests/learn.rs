@@ -263,3 +263,35 @@ fn calibrated_exploration_meets_the_papers_deviations_and_the_goal_target() {
     }
     assert!(config.noise.goal > config.noise.position);
 }
+
+#[test]
+fn the_planners_close_preshape_replaces_the_grasps_own() {
+    // `preshape = "planner"` (issue 26): the cylinder's power grasp keeps its pose and grasp posture, and its
+    // reach holds the planner's preshape instead of flex 0.3: more flexed, short of the grasp posture.
+    use pi2grasp::session::Preshape;
+    let own = LearnConfig::default();
+    let close = LearnConfig {
+        preshape: Preshape::Planner,
+        ..LearnConfig::default()
+    };
+    let scene = pi2grasp::scene::Scene::load(&own.model).unwrap();
+    let a = pi2grasp::session::initial_policy(&own, &scene).unwrap();
+    let b = pi2grasp::session::initial_policy(&close, &scene).unwrap();
+    assert_eq!(a.grasp.palm_in_object, b.grasp.palm_in_object);
+    assert_eq!(a.grasp.grasp, b.grasp.grasp);
+    assert_eq!(a.grasp.preshape, [0.0, 0.3, 0.3, 0.3]);
+    for k in 1..4 {
+        let flex = b.grasp.preshape[k];
+        assert!(flex > 0.6 && flex < a.grasp.grasp[k], "finger {k}: {flex}");
+    }
+    // The DMP starts and ends the reach in the preshape.
+    let m = b.movement(&b.params()).unwrap();
+    let half = m.hand.len() / 2;
+    for k in 1..4 {
+        assert!((m.hand[0][k] - b.grasp.preshape[k]).abs() < 1e-3);
+        assert!((m.hand[half][k] - b.grasp.preshape[k]).abs() < 0.02);
+    }
+    // The setting is written only when it is not the default (old configurations keep their digests).
+    assert!(!own.to_toml().unwrap().contains("preshape"));
+    assert!(close.to_toml().unwrap().contains("preshape = \"planner\""));
+}

@@ -846,9 +846,15 @@ fn options_lists_limits_checkpoints_and_folders_are_checked() {
     for (file, from, to, needle) in [
         (
             "fig6.toml",
-            "x_range_m = [-0.2, 0.0]",
-            "x_range_m = [-0.2, 0.0, 0.4]",
+            "x_range_m = [-0.3, 0.1]",
+            "x_range_m = [-0.3, 0.1, 0.4]",
             "x_range_m",
+        ),
+        (
+            "fig6.toml",
+            "skip_near_start_m = 0.15",
+            "skip_near_start_m = -0.15",
+            "skip_near_start_m",
         ),
         (
             "fig3.toml",

@@ -8,7 +8,8 @@
 //!                                                         s_d = 1            (ForcingScaling::Unit)
 //! ```
 //!
-//! The gate `v` is the phase `x` itself (the classic DMP) or a sigmoid in time ([`Gating`]).
+//! The gate `v` is the phase `x` itself (the classic DMP) or a sigmoid in time ([`Gating`]), for every
+//! dimension or only for some ([`DmpParams::gated_dims`]; the others keep the phase).
 //!
 //! The `(g − y0)` factor is what makes a DMP generalise to a new goal, but it vanishes when a dimension does not
 //! move (a hand joint that holds still, an orientation component that is zero): such a dimension could never
@@ -56,6 +57,9 @@ pub struct DmpParams {
     pub regularisation: f64,
     /// What gates the forcing term: the phase (default) or a sigmoid in time.
     pub gating: Gating,
+    /// The dimensions `gating` applies to; the others are gated by the phase (default: every dimension).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub gated_dims: Option<DimSet>,
 }
 
 impl Default for DmpParams {
@@ -68,6 +72,7 @@ impl Default for DmpParams {
             min_amplitude: 1e-6,
             regularisation: 1e-9,
             gating: Gating::Phase,
+            gated_dims: None,
         }
     }
 }
@@ -315,6 +320,15 @@ impl Dmp {
             });
         }
         same_size("goal", y0.len(), goal.len())?;
+        if let Some(dims) = params.gated_dims {
+            if let Some(d) = dims.indices().find(|&d| d >= y0.len()) {
+                return Err(DmpError::InvalidParameter {
+                    field: "gated_dims",
+                    value: d.to_string(),
+                    expected: "dimension indices below the DMP's number of dimensions",
+                });
+            }
+        }
         all_finite("y0", y0)?;
         all_finite("goal", goal)?;
         let scaling = y0
@@ -359,26 +373,35 @@ impl Dmp {
         )?;
         let (nd, nb, tau) = (dmp.n_dims(), params.n_basis, dmp.tau);
         let (az, bz) = (params.alpha_z, params.beta_z);
-        // Design matrix of the unscaled regressors ψ̄_j(x_t) v_t.
-        let mut a = DMatrix::zeros(n, nb);
+        // Design matrices of the unscaled regressors ψ̄_j(x_t) v_t: with the configured gate, and (for the
+        // dimensions it does not apply to) with the phase.
+        let mut a_gated = DMatrix::zeros(n, nb);
+        let mut a_phase = DMatrix::zeros(n, nb);
         let mut row = vec![0.0; nb];
         for t in 0..n {
             let (x, v) = dmp.phase_and_gate(demo.ts[t] - demo.ts[0]);
             dmp.basis.normalised(x, &mut row);
             for j in 0..nb {
-                a[(t, j)] = row[j] * v;
+                a_gated[(t, j)] = row[j] * v;
+                a_phase[(t, j)] = row[j] * x;
             }
         }
-        let gram = a.transpose() * &a;
+        let gram_gated = a_gated.transpose() * &a_gated;
+        let gram_phase = a_phase.transpose() * &a_phase;
         let mut forcing_rms = Vec::with_capacity(nd);
         for d in 0..nd {
+            let (a, gram) = if dmp.gated(d) {
+                (&a_gated, &gram_gated)
+            } else {
+                (&a_phase, &gram_phase)
+            };
             let g = dmp.goal[d];
             let f = DVector::from_fn(n, |t, _| {
                 tau * tau * demo.ydds[(t, d)]
                     - az * (bz * (g - demo.ys[(t, d)]) - tau * demo.yds[(t, d)])
             });
             let s = dmp.scale(d);
-            let mut lhs = &gram * (s * s);
+            let mut lhs = gram * (s * s);
             let lambda = params.regularisation * lhs.trace() / nb as f64;
             for j in 0..nb {
                 lhs[(j, j)] += lambda.max(f64::MIN_POSITIVE);
@@ -390,7 +413,7 @@ impl Dmp {
                 .solve(&rhs);
             all_finite("trained weights", theta.as_slice())
                 .map_err(|_| DmpError::SingularRegression { dim: d })?;
-            let resid = &a * &theta * s - &f;
+            let resid = a * &theta * s - &f;
             forcing_rms.push((resid.norm_squared() / n as f64).sqrt());
             dmp.weights[d * nb..(d + 1) * nb].copy_from_slice(theta.as_slice());
         }
@@ -580,6 +603,12 @@ impl Dmp {
         (x, self.params.gating.value(t, self.tau, x))
     }
 
+    /// Whether dimension `d` is gated by [`DmpParams::gating`] (else by the phase).
+    #[inline]
+    fn gated(&self, d: usize) -> bool {
+        self.params.gated_dims.is_none_or(|s| s.contains(d))
+    }
+
     /// Forcing terms `f_d(t)` of all dimensions at time `t`, into `out`; `psi` is scratch of length `n_basis`.
     fn forcing_into(&self, t: f64, psi: &mut [f64], out: &mut [f64]) {
         let (x, v) = self.phase_and_gate(t);
@@ -588,7 +617,8 @@ impl Dmp {
         for (d, o) in out.iter_mut().enumerate() {
             let w = &self.weights[d * nb..(d + 1) * nb];
             let dot: f64 = w.iter().zip(psi.iter()).map(|(a, b)| a * b).sum();
-            *o = dot * v * self.scale(d);
+            let gate = if self.gated(d) { v } else { x };
+            *o = dot * gate * self.scale(d);
         }
     }
 
@@ -699,6 +729,7 @@ impl Dmp {
         let nb = self.params.n_basis;
         let mut raw = DMatrix::zeros(n_steps, nb);
         let mut normalised = DMatrix::zeros(n_steps, nb);
+        let mut normalised_phase = DMatrix::zeros(n_steps, nb);
         let mut psi = vec![0.0; nb];
         for t in 0..n_steps {
             let (x, v) = self.phase_and_gate(t as f64 * dt);
@@ -709,12 +740,17 @@ impl Dmp {
             self.basis.normalised(x, &mut psi);
             for j in 0..nb {
                 normalised[(t, j)] = psi[j] * v;
+                normalised_phase[(t, j)] = psi[j] * x;
             }
         }
         let blocks = (0..self.n_dims())
             .map(|d| ParamBlock {
                 offset: d * nb,
-                basis_vectors: &normalised * self.scale(d),
+                basis_vectors: if self.gated(d) {
+                    &normalised * self.scale(d)
+                } else {
+                    &normalised_phase * self.scale(d)
+                },
                 activations: raw.clone(),
             })
             .collect();

@@ -533,14 +533,22 @@ fn fig5_rows(dir: &Path) -> Result<Vec<[String; 5]>> {
         .map(|(_, &p)| p)
         .collect();
     let best_near = near_two.iter().cloned().fold(f64::NAN, f64::min);
+    // The paper's direction: the upper finger F1 opens more (is less flexed) than F2 ("the one that grasps
+    // the cylinder at a higher position opens more").
+    let f1_more_open_near_two = flex
+        .iter()
+        .zip(&holm_p)
+        .filter(|(r, &p)| (r.t - 2.0).abs() <= 0.5 && p < LEVEL)
+        .all(|(r, _)| r.f2_mean > r.f1_mean);
     let corrected = holm_p.iter().filter(|&&p| p < LEVEL).count();
     Ok(vec![
         [
             "Fig. 5: the maximum finger span grows".into(),
             format!("+{PAPER_SPAN_PCT:.0} %"),
             format!(
-                "{m:+.1} % (sd {sd:.1}; {wider} of {} sessions wider)",
-                inc.len()
+                "{m:+.1} % (sd {sd:.1}; {wider} of {} sessions wider); at T/2 {:+.1} %",
+                inc.len(),
+                mean(&summary.iter().map(|r| r.increase_half_pct).collect::<Vec<_>>())
             ),
             format!(
                 "t-test of the change against 0: t = {:.2}, {}, d = {d:.2}; against +{PAPER_SPAN_PCT:.0} %: {}",
@@ -571,8 +579,10 @@ fn fig5_rows(dir: &Path) -> Result<Vec<[String; 5]>> {
                 flex.len(),
                 p_text(best_near)
             ),
-            if best_near < LEVEL {
-                "**reproduced**".into()
+            if best_near < LEVEL && f1_more_open_near_two {
+                "**reproduced** (F1, the upper finger, more open)".into()
+            } else if best_near < LEVEL {
+                "not reproduced (significant, but F2 more open)".into()
             } else {
                 "not reproduced".into()
             },
@@ -662,6 +672,9 @@ fn finger_swap_row(dir: &Path) -> Result<[String; 5]> {
 }
 
 /// Fig. 6: the good cells per seed and the failures inside them.
+/// The paper's good area in Fig. 6: positions with success ≥ 0.95.
+const PAPER_FIG6_GOOD: usize = 13;
+
 fn fig6_row(dir: &Path) -> Result<[String; 5]> {
     use super::fig6::CellRow;
     let cells: Vec<CellRow> = read_csv(&dir.join("cells.csv"))?;
@@ -703,7 +716,7 @@ fn fig6_row(dir: &Path) -> Result<[String; 5]> {
     Ok([
         "Fig. 6: good cells (≥ 0.95) of the learned policy".into(),
         format!(
-            "13 positions, 3 failures in 260 trials; initial: {PAPER_FIG6_INITIAL} position ≥ 0.9"
+            "{PAPER_FIG6_GOOD} positions, 3 failures in 260 trials; initial: {PAPER_FIG6_INITIAL} position ≥ 0.9"
         ),
         format!(
             "learned {} of {n_cells} per seed, initial {} of {n_cells}",
@@ -714,12 +727,19 @@ fn fig6_row(dir: &Path) -> Result<[String; 5]> {
             "failures inside the good cells: {}",
             level_word((trials - fails) as u64, trials as u64, 257.0 / 260.0, 260)
         ),
-        format!(
-            "lower than the paper's: {:.1} vs 13 good cells per seed; learning adds {:.1} per seed",
-            learned.iter().sum::<usize>() as f64 / seeds.len() as f64,
-            (learned.iter().sum::<usize>() as f64 - initial.iter().sum::<usize>() as f64)
-                / seeds.len() as f64
-        ),
+        {
+            let mean_good = learned.iter().sum::<usize>() as f64 / seeds.len() as f64;
+            format!(
+                "{}: {mean_good:.1} vs {PAPER_FIG6_GOOD} good cells per seed; learning adds {:.1} per seed",
+                if mean_good >= PAPER_FIG6_GOOD as f64 {
+                    "as many as the paper's"
+                } else {
+                    "fewer than the paper's"
+                },
+                (learned.iter().sum::<usize>() as f64 - initial.iter().sum::<usize>() as f64)
+                    / seeds.len() as f64
+            )
+        },
     ])
 }
 

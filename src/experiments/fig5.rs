@@ -82,6 +82,12 @@ pub struct SpanSummaryRow {
     pub max_span_learned_mm: f64,
     /// Relative increase, %.
     pub increase_pct: f64,
+    /// Span of the initial policy at T/2 (the end of the reach, where the hand starts closing), mm.
+    pub span_half_initial_mm: f64,
+    /// Span of the learned policy at T/2, mm.
+    pub span_half_learned_mm: f64,
+    /// Relative change at T/2, %.
+    pub increase_half_pct: f64,
 }
 
 /// One row of `flex.csv`: flex angles (rad) at one time, initial and mean learned, and the F1–F2 test.
@@ -183,12 +189,21 @@ pub(crate) fn run(ctx: &Ctx, config: &Config, learning: &fig3::Config) -> Result
             initial_span.iter().copied().fold(f64::NAN, f64::max),
             span.iter().copied().fold(f64::NAN, f64::max),
         );
+        // The sample nearest T/2 (the reach ends and the hand starts closing there).
+        let half = (first.session.initial.timing.duration / 2.0 / dt).round() as usize;
+        let (hi, hl) = (
+            initial_span.get(half).copied().unwrap_or(f64::NAN),
+            span.get(half).copied().unwrap_or(f64::NAN),
+        );
         summary.push(SpanSummaryRow {
             alpha_deg: s.alpha_deg,
             seed: s.seed,
             max_span_initial_mm: mi * 1e3,
             max_span_learned_mm: ml * 1e3,
             increase_pct: (ml / mi - 1.0) * 100.0,
+            span_half_initial_mm: hi * 1e3,
+            span_half_learned_mm: hl * 1e3,
+            increase_half_pct: (hl / hi - 1.0) * 100.0,
         });
         learned_hands.push(hand);
     }
@@ -245,20 +260,31 @@ pub(crate) fn summary(dir: &Path) -> Result<Vec<String>> {
     let mut lines = vec![
         "# Fig. 5: hand posture".to_string(),
         String::new(),
-        "| α (°) | seed | max span initial (mm) | max span learned (mm) | change |".into(),
-        "|---|---|---|---|---|".into(),
+        "| α (°) | seed | max span initial (mm) | max span learned (mm) | change | span at T/2 initial (mm) | \
+         span at T/2 learned (mm) | change at T/2 |"
+            .into(),
+        "|---|---|---|---|---|---|---|---|".into(),
     ];
     for r in &summary {
         lines.push(format!(
-            "| {} | {} | {:.1} | {:.1} | {:+.1} % |",
-            r.alpha_deg, r.seed, r.max_span_initial_mm, r.max_span_learned_mm, r.increase_pct
+            "| {} | {} | {:.1} | {:.1} | {:+.1} % | {:.1} | {:.1} | {:+.1} % |",
+            r.alpha_deg,
+            r.seed,
+            r.max_span_initial_mm,
+            r.max_span_learned_mm,
+            r.increase_pct,
+            r.span_half_initial_mm,
+            r.span_half_learned_mm,
+            r.increase_half_pct
         ));
     }
     lines.extend([
         String::new(),
         format!(
-            "Mean change of the maximum finger span: {:+.1} % (paper: +31 %, larger for every α).",
-            mean(&inc)
+            "Mean change of the maximum finger span: {:+.1} % (paper: +31 %, larger for every α); of the span at \
+             T/2: {:+.1} %.",
+            mean(&inc),
+            mean(&summary.iter().map(|r| r.increase_half_pct).collect::<Vec<_>>())
         ),
         format!(
             "Welch t-test F1 vs F2 over {} sessions, p < {}: {sig_text} (paper: significant around t = 2.0 s).",

@@ -13,7 +13,11 @@
 //! is one of them, and every cell inside the arm's workspace for every policy evaluated — the initial and
 //! each learned policy, shifted there, has an IK solution along its whole plan (reach, close, settle, lift).
 //! The paper leaves out positions outside the workspace; here a grid with such a cell is refused before any
-//! cell is evaluated (for the initial policy before anything is learned), naming the cells.
+//! cell is evaluated (for the initial policy before anything is learned), naming the cells — unless
+//! `skip_unreachable` is set, and then such cells are not tested, as the paper's were not. The paper also
+//! leaves out the positions that "lead to an immediate collision with the end-effector" at its start:
+//! `skip_near_start_m` leaves out every cell whose object lies within that horizontal distance of the palm's
+//! start position (the same for every cell: only the goal moves). The summary counts the cells left out.
 //!
 //! Writes `cells.csv` and `fig6.png`.
 
@@ -59,6 +63,14 @@ pub struct Config {
     pub y_range_m: [f64; 2],
     /// A cell is good at this success rate or above.
     pub good_rate: f64,
+    /// Cells whose object centre lies within this horizontal distance of the palm's start position are not
+    /// tested (the paper's "immediate collision with the end-effector"), m.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub skip_near_start_m: Option<f64>,
+    /// Cells outside the arm's workspace for any policy evaluated are not tested (instead of refusing the
+    /// grid).
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub skip_unreachable: bool,
     /// The paper's scale.
     pub grid: Grid,
     /// The `--quick` scale.
@@ -70,6 +82,13 @@ impl ExperimentConfig for Config {
         for (k, r) in [("x_range_m", self.x_range_m), ("y_range_m", self.y_range_m)] {
             if !(r.iter().all(|v| v.is_finite() && v.abs() <= 1.0) && r[0] <= r[1]) {
                 return Err(format!("{k} = {r:?}: expected [low, high] within ±1 m"));
+            }
+        }
+        if let Some(d) = self.skip_near_start_m {
+            if !(d.is_finite() && (0.0..=1.0).contains(&d)) {
+                return Err(format!(
+                    "skip_near_start_m = {d}: expected a distance in [0, 1] m"
+                ));
             }
         }
         if !(self.good_rate > 0.0 && self.good_rate <= 1.0) {
@@ -207,7 +226,7 @@ fn check_reachable(
 
 pub(crate) fn run(ctx: &Ctx, config: &Config, learning: &fig3::Config) -> Result<Vec<String>> {
     let n_seeds = ctx.opts.seeds.len();
-    let cells = config.cells();
+    let mut cells = config.cells();
     ctx.progress.set_total(
         learning.scale.rollouts_per_session() * n_seeds as u64
             + (2 * cells.len() * config.grid.trials * n_seeds) as u64,
@@ -218,14 +237,41 @@ pub(crate) fn run(ctx: &Ctx, config: &Config, learning: &fig3::Config) -> Result
         let scene = session_scene(&c)?;
         let initial = crate::session::initial_policy(&c, &scene)
             .map_err(|e| ExperimentError::Setup(format!("the initial policy: {e}")))?;
-        check_reachable(ctx, &scene, &initial, "initial policy", &cells)?;
+        if let Some(d) = config.skip_near_start_m {
+            let start = initial.dmp.y0();
+            let centre = scene.object_nominal.translation.vector;
+            cells.retain(|&(cx, cy)| {
+                (centre.x + cx - start[0]).hypot(centre.y + cy - start[1]) >= d
+            });
+        }
+        if config.skip_unreachable {
+            let bad = unreachable_cells(&scene, &initial, &cells)?;
+            cells.retain(|c| !bad.contains(c));
+        } else {
+            check_reachable(ctx, &scene, &initial, "initial policy", &cells)?;
+        }
     }
     let sessions = fig3::sessions(ctx, learning, Some(config.alpha_deg))?;
     for s in &sessions {
         // ... and for every learned policy, before any cell is evaluated.
         let scene = session_scene(&s.session.config)?;
-        let what = format!("learned policy of seed {}", s.seed);
-        check_reachable(ctx, &scene, &s.session.learned, &what, &cells)?;
+        if config.skip_unreachable {
+            let bad = unreachable_cells(&scene, &s.session.learned, &cells)?;
+            cells.retain(|c| !bad.contains(c));
+        } else {
+            let what = format!("learned policy of seed {}", s.seed);
+            check_reachable(ctx, &scene, &s.session.learned, &what, &cells)?;
+        }
+    }
+    if cells.is_empty() {
+        return Err(ExperimentError::Config {
+            path: ctx.opts.experiments_dir.join("fig6.toml"),
+            message: format!(
+                "every one of the grid's {} cells is left out (skip_near_start_m, skip_unreachable): place the \
+                 grid where a policy can reach",
+                config.cells().len()
+            ),
+        });
     }
     let mut rows = Vec::new();
     for s in &sessions {
@@ -331,6 +377,22 @@ pub(crate) fn summary(dir: &Path) -> Result<Vec<String>> {
         mean_of("learned"),
         mean_of("initial")
     ));
+    let tested = rows
+        .iter()
+        .filter(|r| r.seed == resolved.seeds.first().copied().unwrap_or(0) && r.policy == "initial")
+        .count();
+    let left_out = config.cells().len().saturating_sub(tested);
+    if left_out > 0 {
+        lines.push(format!(
+            "Not tested: {left_out} of the grid's {} cells (near the palm's start, within {}, or outside the \
+             workspace of a policy{}), as the paper left out its own.",
+            config.cells().len(),
+            config
+                .skip_near_start_m
+                .map_or("—".to_string(), |d| format!("{d:.2} m")),
+            if config.skip_unreachable { "" } else { " (not skipped: refused)" }
+        ));
+    }
     lines.push(String::new());
     lines.push("Paper: learned policy 3 failures in 260 trials (13 positions) inside a good area of ≈ 0.4 × 0.3 m; the initial policy above 0.9 at one position only.".into());
     Ok(lines)

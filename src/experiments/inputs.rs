@@ -98,6 +98,9 @@ const FIG5: &[CsvSpec] = &[
             ("max_span_initial_mm", NonNeg),
             ("max_span_learned_mm", NonNeg),
             ("increase_pct", Real),
+            ("span_half_initial_mm", NonNeg),
+            ("span_half_learned_mm", NonNeg),
+            ("increase_half_pct", Real),
         ],
     },
     CsvSpec {

@@ -33,6 +33,12 @@ pub struct Timing {
     pub approach_distance: f64,
     /// ... and this far above it, m.
     pub approach_height: f64,
+    /// ... and this far to the side of it, m: along `z × approach` (horizontal, to the left of the approach
+    /// seen from behind; for a vertical approach, the palm's y axis). Default 0: the reach comes straight along
+    /// the approach. The start stays where it is when the goal is shifted (Fig. 6), so this places the arm's
+    /// start pose beside the positions tested, as the paper's was (its Sec. V-C).
+    #[serde(skip_serializing_if = "is_zero")]
+    pub approach_lateral: f64,
     /// DMP integration and IK sample period, s.
     pub plan_dt: f64,
     /// Lift after the grasp, m.
@@ -57,6 +63,7 @@ impl Default for Timing {
             duration: 3.0,
             approach_distance: 0.15,
             approach_height: 0.03,
+            approach_lateral: 0.0,
             plan_dt: 0.01,
             lift_height: 0.10,
             lift_time: 0.4,
@@ -83,6 +90,7 @@ impl Timing {
         for (name, v, lo, hi) in [
             ("approach_distance", self.approach_distance, 0.0, 1.0),
             ("approach_height", self.approach_height, -0.5, 0.5),
+            ("approach_lateral", self.approach_lateral, -1.0, 1.0),
             ("lift_height", self.lift_height, 0.0, 0.5),
             ("hold_time", self.hold_time, 0.0, 10.0),
         ] {
@@ -93,6 +101,28 @@ impl Timing {
             }
         }
         Ok(())
+    }
+}
+
+fn is_zero(v: &f64) -> bool {
+    *v == 0.0
+}
+
+impl Timing {
+    /// Where the reach starts relative to the grasp pose, world frame, for a grasp whose approach axis (the
+    /// palm's z) is `approach` (world frame) and whose palm y axis is `palm_y`.
+    pub fn start_offset(&self, approach: &Vector3<f64>, palm_y: &Vector3<f64>) -> Vector3<f64> {
+        let mut offset = -approach * self.approach_distance + Vector3::z() * self.approach_height;
+        if self.approach_lateral != 0.0 {
+            let side = Vector3::z().cross(approach);
+            let side = if side.norm() > 1e-9 {
+                side.normalize()
+            } else {
+                *palm_y
+            };
+            offset += side * self.approach_lateral;
+        }
+        offset
     }
 }
 
@@ -162,9 +192,9 @@ impl GraspPolicy {
         timing.check()?;
         let goal = object_pose * grasp.palm_in_object.to_isometry();
         let approach = goal.rotation * Vector3::z();
-        let start = Translation3::from(
-            -approach * timing.approach_distance + Vector3::z() * timing.approach_height,
-        ) * goal;
+        let start =
+            Translation3::from(timing.start_offset(&approach, &(goal.rotation * Vector3::y())))
+                * goal;
         let frame = RelativeOrientation::new(goal.rotation);
         let point = |pose: &Isometry3<f64>, hand: &HandPosture| -> DVector<f64> {
             let r = frame.to_rotation_vector(&pose.rotation);
@@ -399,3 +429,40 @@ impl GraspPolicy {
 /// The upper ends of the BarrettHand's joint ranges `[spread, f1, f2, f3]`, rad (barrett.md: spread 0…π,
 /// flex 0…140° = 2.4435 rad); every lower end is 0.
 pub const HAND_RANGE_HIGH: [f64; 4] = [std::f64::consts::PI, 2.4435, 2.4435, 2.4435];
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_reach_starts_behind_above_and_beside_the_grasp_pose() {
+        let straight = Timing::default();
+        let a = Vector3::x();
+        let y = Vector3::y();
+        // Default: 15 cm behind, 3 cm above, nothing to the side.
+        let o = straight.start_offset(&a, &y);
+        assert!((o - Vector3::new(-0.15, 0.0, 0.03)).norm() < 1e-15);
+        let beside = Timing {
+            approach_lateral: 0.2,
+            ..Timing::default()
+        };
+        // To the left of the approach (z × x = +y), whatever the palm's y.
+        let o = beside.start_offset(&a, &-y);
+        assert!((o - Vector3::new(-0.15, 0.2, 0.03)).norm() < 1e-15);
+        // A vertical approach has no horizontal left: the palm's y is used.
+        let down = -Vector3::z();
+        let o = beside.start_offset(&down, &y);
+        assert!((o - Vector3::new(0.0, 0.2, 0.15 + 0.03)).norm() < 1e-15);
+        // Out of range is refused, naming the field; the default is not written.
+        let far = Timing {
+            approach_lateral: 2.0,
+            ..Timing::default()
+        };
+        assert!(far.check().unwrap_err().contains("approach_lateral"));
+        let text = toml::to_string(&straight).unwrap();
+        assert!(!text.contains("approach_lateral"), "{text}");
+        assert!(toml::to_string(&beside)
+            .unwrap()
+            .contains("approach_lateral = 0.2"));
+    }
+}

@@ -806,7 +806,8 @@ fn preshape(
 ) -> Result<Option<(HandPosture, [bool; 3])>, PlanError> {
     let t = &config.timing;
     let a_world = object.scene.object_nominal.rotation * (palm.rotation * Vector3::z());
-    let offset_world = -a_world * t.approach_distance + Vector3::z() * t.approach_height;
+    let y_world = object.scene.object_nominal.rotation * (palm.rotation * Vector3::y());
+    let offset_world = t.start_offset(&a_world, &y_world);
     let offset = object.scene.object_nominal.rotation.inverse() * offset_world;
     let n = (offset.norm() / 0.01).ceil().max(1.0) as usize;
     let path: Vec<Isometry3<f64>> = (0..=n)
@@ -1378,6 +1379,35 @@ pub fn plan_object(
         loaded.scene,
         planned.into_iter().map(|p| p.definition).collect(),
     ))
+}
+
+/// The planner's close preshape for a given grasp (the preshape a planned grasp gets, [`PlannerConfig::
+/// preshape_margin`] clear along the reach of `config.timing`): each finger opened from the grasp's closed
+/// posture until it clears the object by the margin at the grasp pose and along the straight reach. A
+/// GraspIt!-like preshape, "moving very closely past the object" (Stulp et al. 2011, Sec. V-B), for grasps
+/// made by hand, whose own preshape may be wider (the cylinder's power grasp holds its fingers at 0.3 rad).
+pub fn close_preshape(
+    object: &ObjectScene,
+    config: &PlannerConfig,
+    grasp: &GraspDefinition,
+) -> Result<HandPosture, PlanError> {
+    config.check()?;
+    let object_geoms: Vec<usize> = object.shape.geoms.iter().map(|g| g.id).collect();
+    let probe_model = Arc::new(ProbeModel::new(
+        object.compile_model()?,
+        &object.scene,
+        &object_geoms,
+        config.probe,
+    )?);
+    let mut probe = HandProbe::new(probe_model)?;
+    let palm = grasp.palm_in_object.to_isometry();
+    match preshape(&mut probe, object, config, &palm, &grasp.grasp)? {
+        Some((pre, _)) => Ok(pre),
+        None => Err(PlanError::InvalidConfig(format!(
+            "no close preshape for the grasp of '{}': the palm hits the object on its reach",
+            grasp.object
+        ))),
+    }
 }
 
 /// Writes ranked grasp definitions as a JSON array (atomically).

@@ -47,6 +47,23 @@ use crate::scene::embedded::EmbeddedObject;
 use crate::scene::objects::ObjectId;
 use crate::scene::{models_dir, Scene};
 
+/// Which preshape the reach holds (see [`LearnConfig::preshape`]).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Preshape {
+    /// The grasp definition's own preshape.
+    #[default]
+    Grasp,
+    /// The planner's close preshape for the grasp ([`crate::planner::search::close_preshape`]).
+    Planner,
+}
+
+impl Preshape {
+    fn is_grasp(&self) -> bool {
+        *self == Preshape::Grasp
+    }
+}
+
 /// Everything a learning session depends on.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -77,8 +94,13 @@ pub struct LearnConfig {
     pub seed: u64,
     /// Movement timing.
     pub timing: Timing,
-    /// DMP constants (α_z, β_z, α_x, basis functions per dimension, ...).
+    /// DMP constants (α_z, β_z, α_x, basis functions per dimension, the gate of the forcing term, ...).
     pub dmp: DmpParams,
+    /// The hand's preshape during the reach: the grasp's own (`"grasp"`, default) or the planner's close
+    /// preshape for that grasp (`"planner"`: each finger 1 cm clear of the object along the reach, as
+    /// GraspIt!'s preshape "moves very closely past the object"; [`crate::planner::search::close_preshape`]).
+    #[serde(skip_serializing_if = "Preshape::is_grasp")]
+    pub preshape: Preshape,
     /// The parameters PI² varies: `shape` (θ only, as the paper states), `shape_and_goal`, or
     /// `{ shape_and_goals = [dims] }` (θ and the listed goal entries). Default: θ and the palm's goal x, y.
     pub parameters: ParamSelection,
@@ -132,6 +154,7 @@ impl Default for LearnConfig {
             seed: 1,
             timing: Timing::default(),
             dmp: DmpParams::default(),
+            preshape: Preshape::Grasp,
             parameters: ParamSelection::ShapeAndGoals(PALM_GOAL_XY),
             noise: NoiseTargets::default(),
             optimizer: OptimizerConfig {
@@ -1000,6 +1023,16 @@ pub fn initial_policy(config: &LearnConfig, scene: &Scene) -> Result<GraspPolicy
     };
     if !grasp.palm_in_object.is_valid() {
         return Err("grasp pose is not finite".into());
+    }
+    let mut grasp = grasp;
+    if config.preshape == Preshape::Planner {
+        let object = object_scene(config)?;
+        let planner = crate::planner::search::PlannerConfig {
+            timing: config.timing,
+            ..Default::default()
+        };
+        grasp.preshape = crate::planner::search::close_preshape(&object, &planner, &grasp)
+            .map_err(|e| format!("preshape = \"planner\": {e}"))?;
     }
     let grasp = with_measured_reference(scene, &grasp, config.timing.duration / 2.0)?;
     let mut policy =
