@@ -148,9 +148,18 @@ fn rescore_refuses_bad_input_by_name() {
     let (code, out) = pi2grasp(&["rescore", tmp.path().join("none").to_str().unwrap()]);
     assert_ne!(code, 0);
     assert!(out.contains("is not a folder"), "{out}");
-    // A session folder without roll-out files (as the committed results' sessions are).
-    let session =
+    // A session folder without roll-out files (as the committed results' sessions are: `rollouts/` is not
+    // committed), copied without them in case a local run wrote some.
+    let committed =
         Path::new(env!("CARGO_MANIFEST_DIR")).join("results/fig3/sessions/alpha_0_seed_1");
+    let session = tmp.path().join("alpha_0_seed_1");
+    std::fs::create_dir(&session).unwrap();
+    for entry in std::fs::read_dir(&committed).unwrap() {
+        let entry = entry.unwrap();
+        if entry.file_type().unwrap().is_file() && entry.file_name() != "checkpoint.json" {
+            std::fs::copy(entry.path(), session.join(entry.file_name())).unwrap();
+        }
+    }
     let (code, out) = pi2grasp(&["rescore", session.to_str().unwrap()]);
     assert_ne!(code, 0, "{out}");
     assert!(out.contains("rollouts/"), "{out}");
