@@ -891,19 +891,24 @@ pub fn plan_grasps(
     plan_grasps_report(object, config).map(|r| r.grasps)
 }
 
+/// The probe's model of `object`'s scene: its geoms sense the hand within the configured range.
+fn probe_model(object: &ObjectScene, config: &PlannerConfig) -> Result<Arc<ProbeModel>, PlanError> {
+    let object_geoms: Vec<usize> = object.shape.geoms.iter().map(|g| g.id).collect();
+    Ok(Arc::new(ProbeModel::new(
+        object.compile_model()?,
+        &object.scene,
+        &object_geoms,
+        config.probe,
+    )?))
+}
+
 /// [`plan_grasps`] with the account of every candidate ([`PlanReport`]).
 pub fn plan_grasps_report(
     object: &ObjectScene,
     config: &PlannerConfig,
 ) -> Result<PlanReport, PlanError> {
     config.check()?;
-    let object_geoms: Vec<usize> = object.shape.geoms.iter().map(|g| g.id).collect();
-    let probe_model = Arc::new(ProbeModel::new(
-        object.compile_model()?,
-        &object.scene,
-        &object_geoms,
-        config.probe,
-    )?);
+    let probe_model = probe_model(object, config)?;
     let frame =
         WrenchFrame::from_surface_points(object.shape.centre, &object.shape.surface_points())
             .map_err(|e| ObjectError::InvalidObject {
@@ -1381,9 +1386,9 @@ pub fn plan_object(
     ))
 }
 
-/// The planner's close preshape for a given grasp (the preshape a planned grasp gets, [`PlannerConfig::
-/// preshape_margin`] clear along the reach of `config.timing`): each finger opened from the grasp's closed
-/// posture until it clears the object by the margin at the grasp pose and along the straight reach. A
+/// The planner's close preshape for a given grasp, the preshape a planned grasp gets
+/// ([`PlannerConfig::preshape_margin`] clear along the reach of `config.timing`): each finger opened from
+/// the grasp's closed posture until it clears the object by the margin at the grasp pose and along the reach. A
 /// GraspIt!-like preshape, "moving very closely past the object" (Stulp et al. 2011, Sec. V-B), for grasps
 /// made by hand, whose own preshape may be wider (the cylinder's power grasp holds its fingers at 0.3 rad).
 pub fn close_preshape(
@@ -1392,13 +1397,7 @@ pub fn close_preshape(
     grasp: &GraspDefinition,
 ) -> Result<HandPosture, PlanError> {
     config.check()?;
-    let object_geoms: Vec<usize> = object.shape.geoms.iter().map(|g| g.id).collect();
-    let probe_model = Arc::new(ProbeModel::new(
-        object.compile_model()?,
-        &object.scene,
-        &object_geoms,
-        config.probe,
-    )?);
+    let probe_model = probe_model(object, config)?;
     let mut probe = HandProbe::new(probe_model)?;
     let palm = grasp.palm_in_object.to_isometry();
     match preshape(&mut probe, object, config, &palm, &grasp.grasp)? {
