@@ -383,14 +383,17 @@ pub(crate) fn summary(dir: &Path) -> Result<Vec<String>> {
         .count();
     let left_out = config.cells().len().saturating_sub(tested);
     if left_out > 0 {
+        let mut why = Vec::new();
+        if let Some(d) = config.skip_near_start_m {
+            why.push(format!("the object within {d:.2} m of the palm's start"));
+        }
+        if config.skip_unreachable {
+            why.push("outside the workspace of a policy".to_string());
+        }
         lines.push(format!(
-            "Not tested: {left_out} of the grid's {} cells (near the palm's start, within {}, or outside the \
-             workspace of a policy{}), as the paper left out its own.",
+            "Not tested: {left_out} of the grid's {} cells ({}), as the paper left out its own.",
             config.cells().len(),
-            config
-                .skip_near_start_m
-                .map_or("—".to_string(), |d| format!("{d:.2} m")),
-            if config.skip_unreachable { "" } else { " (not skipped: refused)" }
+            why.join(", or ")
         ));
     }
     lines.push(String::new());
