@@ -294,14 +294,14 @@ pub(crate) fn summary(dir: &Path) -> Result<Vec<String>> {
         format!("{more_open} (mean F2 − F1 flex {:+.3} rad; paper: the fingers differ, the one grasping lower opening more in its discussion).", mean(&open)),
         "Span: thumb (F3) tip to the farther of the F1/F2 tips, from the commanded posture.".into(),
     ]);
-    lines.extend(when(dir, &flex)?);
+    lines.extend(when(dir, &summary, &flex)?);
     Ok(lines)
 }
 
-/// When the span and the finger difference arise, from `span.csv` and `flex.csv`: the time of each learned
-/// policy's maximum span, the span's change at T/2 (the end of the reach), and the mean F2 − F1 during the
-/// reach (t < T/2), during the close, and at t = 2.0 s (where the paper's fingers differ).
-fn when(dir: &Path, flex: &[FlexRow]) -> Result<Vec<String>> {
+/// When the span and the finger difference arise, from `span.csv`, `span_summary.csv` and `flex.csv`: the
+/// time of each learned policy's maximum span, the span's change at T/2 (the end of the reach), and the mean
+/// F2 − F1 during the reach (t < T/2), during the close, and at t = 2.0 s (where the paper's fingers differ).
+fn when(dir: &Path, summary: &[SpanSummaryRow], flex: &[FlexRow]) -> Result<Vec<String>> {
     let spans: Vec<SpanRow> = read_csv(&dir.join("span.csv"))?;
     let end = spans.iter().map(|r| r.t).fold(0.0, f64::max);
     let half = end / 2.0;
@@ -311,15 +311,7 @@ fn when(dir: &Path, flex: &[FlexRow]) -> Result<Vec<String>> {
             keys.push((r.alpha_deg, r.seed));
         }
     }
-    let at = |k: (f64, u64), policy: &str, t: f64| {
-        spans
-            .iter()
-            .filter(|r| (r.alpha_deg, r.seed) == k && r.policy == policy)
-            .min_by(|a, b| (a.t - t).abs().total_cmp(&(b.t - t).abs()))
-            .map_or(f64::NAN, |r| r.span_mm)
-    };
     let mut t_max = Vec::new();
-    let mut change_half = Vec::new();
     for &k in &keys {
         let learned = spans
             .iter()
@@ -327,7 +319,6 @@ fn when(dir: &Path, flex: &[FlexRow]) -> Result<Vec<String>> {
         if let Some(m) = learned.max_by(|a, b| a.span_mm.total_cmp(&b.span_mm)) {
             t_max.push(m.t);
         }
-        change_half.push((at(k, "learned", half) / at(k, "initial", half) - 1.0) * 100.0);
     }
     let range = |v: &[f64]| {
         v.iter()
@@ -352,7 +343,7 @@ fn when(dir: &Path, flex: &[FlexRow]) -> Result<Vec<String>> {
         format!(
             "When: the learned maximum span is reached at t = {t0:.2} … {t1:.2} s (during the reach, which ends at \
              T/2 = {half:.2} s); at T/2 the span changed by {:+.2} % on average.",
-            mean(&change_half)
+            mean(&summary.iter().map(|r| r.increase_half_pct).collect::<Vec<_>>())
         ),
         format!(
             "Mean F2 − F1 flex: {:+.3} rad during the reach (t < T/2), {:+.3} rad while closing (t ≥ T/2), {at_two:+.3} \

@@ -73,6 +73,22 @@ impl Default for Timing {
 }
 
 impl Timing {
+    /// Where the reach starts relative to the grasp pose, world frame, for a grasp whose approach axis (the
+    /// palm's z) is `approach` (world frame) and whose palm y axis is `palm_y`.
+    pub fn start_offset(&self, approach: &Vector3<f64>, palm_y: &Vector3<f64>) -> Vector3<f64> {
+        let mut offset = -approach * self.approach_distance + Vector3::z() * self.approach_height;
+        if self.approach_lateral != 0.0 {
+            let side = Vector3::z().cross(approach);
+            let side = if side.norm() > 1e-9 {
+                side.normalize()
+            } else {
+                *palm_y
+            };
+            offset += side * self.approach_lateral;
+        }
+        offset
+    }
+
     /// Checks every field.
     pub fn check(&self) -> Result<(), String> {
         let pos = |name: &str, v: f64, hi: f64| {
@@ -106,24 +122,6 @@ impl Timing {
 
 fn is_zero(v: &f64) -> bool {
     *v == 0.0
-}
-
-impl Timing {
-    /// Where the reach starts relative to the grasp pose, world frame, for a grasp whose approach axis (the
-    /// palm's z) is `approach` (world frame) and whose palm y axis is `palm_y`.
-    pub fn start_offset(&self, approach: &Vector3<f64>, palm_y: &Vector3<f64>) -> Vector3<f64> {
-        let mut offset = -approach * self.approach_distance + Vector3::z() * self.approach_height;
-        if self.approach_lateral != 0.0 {
-            let side = Vector3::z().cross(approach);
-            let side = if side.norm() > 1e-9 {
-                side.normalize()
-            } else {
-                *palm_y
-            };
-            offset += side * self.approach_lateral;
-        }
-        offset
-    }
 }
 
 /// A learned or initial grasp movement, as saved in `policy_*.json`.
