@@ -76,9 +76,7 @@ impl ExperimentConfig for Config {
             ],
             1..=100_000,
         )?;
-        if let Some(learn) = &self.learn {
-            learn.check().map_err(|e| format!("[learn]: {e}"))?;
-        }
+        super::check_learn(&self.learn)?;
         super::check_scales(&self.scale, &self.quick)
     }
 

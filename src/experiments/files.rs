@@ -17,20 +17,115 @@ use crate::session::SESSION_FILES;
 /// Keys whose lists are coordinates, not sets of values.
 const POINT_KEYS: [&str; 1] = ["mean_cm"];
 
-/// Reads, checks and (with `--quick`) scales down experiment `name`'s file.
-pub(super) fn load_config<T: ExperimentConfig>(opts: &RunOptions, name: &str) -> Result<T> {
-    let path = opts.experiments_dir.join(format!("{name}.toml"));
-    // A shipped file comes from the binary; one on disk is read up to the text size limit.
-    let text = if crate::scene::shipped::is_shipped(&path) {
-        crate::scene::shipped::read_to_string(&path).map_err(|e| e.to_string())
+/// The file of session settings every session-running experiment starts from (see [`PROTOCOL_USERS`]).
+pub const PROTOCOL_FILE: &str = "protocol.toml";
+
+/// The experiments whose sessions start from [`PROTOCOL_FILE`]'s settings: its keys are merged under their
+/// own `[learn]` table, which wins where both set a key. The other experiments reuse `fig3`'s sessions.
+pub const PROTOCOL_USERS: &[&str] = &[
+    "fig3",
+    "fig3_literal",
+    "table1",
+    "fig7",
+    "optimizers",
+    "uncertainty",
+    "objects",
+];
+
+/// Reads an experiment folder's file: shipped in the binary, or on disk up to the text size limit.
+fn read_text(path: &Path) -> Result<String> {
+    let text = if crate::scene::shipped::is_shipped(path) {
+        crate::scene::shipped::read_to_string(path).map_err(|e| e.to_string())
     } else {
-        crate::report::read_text_limited(&path, crate::report::TEXT_LIMIT)
-            .map_err(|e| e.to_string())
+        crate::report::read_text_limited(path, crate::report::TEXT_LIMIT).map_err(|e| e.to_string())
+    };
+    text.map_err(|message| ExperimentError::Config {
+        path: path.to_path_buf(),
+        message,
+    })
+}
+
+/// The session settings of the experiment folder `dir` (its [`PROTOCOL_FILE`], a partial `pi2grasp learn
+/// --config` table), or `None` when the folder has none (the task's defaults then).
+pub(super) fn protocol(dir: &Path) -> Result<Option<toml::Table>> {
+    let path = dir.join(PROTOCOL_FILE);
+    let present = if crate::scene::shipped::is_shipped(dir) {
+        crate::scene::shipped::list("experiments").contains(&PROTOCOL_FILE)
+    } else {
+        path.is_file()
+    };
+    if !present {
+        return Ok(None);
     }
-    .map_err(|message| ExperimentError::Config {
+    let table: toml::Table =
+        read_text(&path)?
+            .parse()
+            .map_err(|e: toml::de::Error| ExperimentError::Config {
+                path: path.clone(),
+                message: e.to_string(),
+            })?;
+    // Checked as a learn configuration of its own, so that a bad key is named in this file.
+    let learn: crate::session::LearnConfig =
+        toml::Value::Table(table.clone())
+            .try_into()
+            .map_err(|e: toml::de::Error| ExperimentError::Config {
+                path: path.clone(),
+                message: e.to_string(),
+            })?;
+    learn.check().map_err(|message| ExperimentError::Config {
         path: path.clone(),
         message,
     })?;
+    Ok(Some(table))
+}
+
+/// `over` merged onto `base`: tables key by key, recursively; any other value of `over` replaces `base`'s,
+/// and so does a table with a `kind` key (one variant of a choice, such as `[dmp.gating]`, whose keys
+/// belong to that variant).
+fn merge(mut base: toml::Table, over: toml::Table) -> toml::Table {
+    for (k, v) in over {
+        match (base.remove(&k), v) {
+            (Some(toml::Value::Table(b)), toml::Value::Table(o)) if !o.contains_key("kind") => {
+                base.insert(k, toml::Value::Table(merge(b, o)));
+            }
+            (_, v) => {
+                base.insert(k, v);
+            }
+        }
+    }
+    base
+}
+
+/// Reads, checks and (with `--quick`) scales down experiment `name`'s file; for the [`PROTOCOL_USERS`],
+/// with the folder's [`PROTOCOL_FILE`] under its `[learn]` table.
+pub(super) fn load_config<T: ExperimentConfig>(opts: &RunOptions, name: &str) -> Result<T> {
+    let path = opts.experiments_dir.join(format!("{name}.toml"));
+    let mut text = read_text(&path)?;
+    if PROTOCOL_USERS.contains(&name) {
+        if let Some(protocol) = protocol(&opts.experiments_dir)? {
+            let mut table: toml::Table =
+                text.parse()
+                    .map_err(|e: toml::de::Error| ExperimentError::Config {
+                        path: path.clone(),
+                        message: e.to_string(),
+                    })?;
+            let own = match table.remove("learn") {
+                Some(toml::Value::Table(t)) => t,
+                Some(_) => {
+                    return Err(ExperimentError::Config {
+                        path: path.clone(),
+                        message: "learn: expected a table of session settings".into(),
+                    })
+                }
+                None => toml::Table::new(),
+            };
+            table.insert("learn".into(), toml::Value::Table(merge(protocol, own)));
+            text = toml::to_string(&table).map_err(|e| ExperimentError::Config {
+                path: path.clone(),
+                message: e.to_string(),
+            })?;
+        }
+    }
     let c: T = toml::from_str(&text).map_err(|e| ExperimentError::Config {
         path: path.clone(),
         message: e.to_string(),

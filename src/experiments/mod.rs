@@ -420,6 +420,14 @@ impl Scale {
     }
 }
 
+/// Checks an experiment's `[learn]` table of session settings, if it has one.
+pub(crate) fn check_learn(learn: &Option<LearnConfig>) -> std::result::Result<(), String> {
+    match learn {
+        Some(l) => l.check().map_err(|e| format!("[learn]: {e}")),
+        None => Ok(()),
+    }
+}
+
 /// Checks the paper's Gaussian as an experiment file gives it (`alpha_deg`, `sigma_major_cm`,
 /// `sigma_minor_cm`), naming the first bad key.
 pub(crate) fn check_gaussian(

@@ -77,10 +77,15 @@ pub struct Config {
     pub scale: Scale,
     /// The `--quick` scale.
     pub quick: Scale,
+    /// Session settings that differ from the task's defaults (a partial `pi2grasp learn --config` table):
+    /// `protocol.toml`'s, merged with this file's own `[learn]` (see [`super::files::PROTOCOL_FILE`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub learn: Option<LearnConfig>,
 }
 
 impl ExperimentConfig for Config {
     fn check(&self) -> std::result::Result<(), String> {
+        super::check_learn(&self.learn)?;
         for (key, list) in [
             ("objects", &self.objects),
             ("quick_objects", &self.quick_objects),
@@ -129,7 +134,9 @@ impl Config {
             alpha_deg: self.alpha_deg,
             sigma_major_cm: self.sigma_major_cm,
             sigma_minor_cm: self.sigma_minor_cm,
-            ..self.scale.learn_config(seed)
+            ..self
+                .scale
+                .learn_config_from(self.learn.clone().unwrap_or_default(), seed)
         }
     }
 

@@ -63,10 +63,15 @@ pub struct Config {
     pub scale: Scale,
     /// The `--quick` scale.
     pub quick: Scale,
+    /// Session settings that differ from the task's defaults (a partial `pi2grasp learn --config` table):
+    /// `protocol.toml`'s, merged with this file's own `[learn]` (see [`super::files::PROTOCOL_FILE`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub learn: Option<LearnConfig>,
 }
 
 impl ExperimentConfig for Config {
     fn check(&self) -> std::result::Result<(), String> {
+        super::check_learn(&self.learn)?;
         if self.sigmas_cm.is_empty() || self.sigmas_cm.len() > 16 {
             return Err("sigmas_cm: expected 1 to 16 values".into());
         }
@@ -100,7 +105,9 @@ impl Config {
             alpha_deg: self.alpha_deg,
             sigma_major_cm: sigma_cm,
             sigma_minor_cm: sigma_cm,
-            ..self.scale.learn_config(seed)
+            ..self
+                .scale
+                .learn_config_from(self.learn.clone().unwrap_or_default(), seed)
         }
     }
 }

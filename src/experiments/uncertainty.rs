@@ -79,10 +79,15 @@ pub struct Config {
     pub scale: Scale,
     /// The `--quick` scale.
     pub quick: Scale,
+    /// Session settings that differ from the task's defaults (a partial `pi2grasp learn --config` table):
+    /// `protocol.toml`'s, merged with this file's own `[learn]` (see [`super::files::PROTOCOL_FILE`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub learn: Option<LearnConfig>,
 }
 
 impl ExperimentConfig for Config {
     fn check(&self) -> std::result::Result<(), String> {
+        super::check_learn(&self.learn)?;
         if self.cases.is_empty() || self.cases.len() > 16 {
             return Err("cases: expected 1 to 16 cases".into());
         }
@@ -128,7 +133,9 @@ impl Config {
     ) -> Result<LearnConfig> {
         let mut c = LearnConfig {
             object: case.object.clone(),
-            ..self.scale.learn_config(seed)
+            ..self
+                .scale
+                .learn_config_from(self.learn.clone().unwrap_or_default(), seed)
         };
         if plans_object(&case.object) {
             c.grasp = Some(super::plans::grasp_file(dir, &case.object));
