@@ -66,7 +66,7 @@ fn the_copied_binary_runs_reproduce_all_quick_and_plan_without_the_source_tree()
     // The shared run is the copy's own, in an empty folder with the source tree hidden.
     let q = reproduce_all_quick();
     assert!(q.installed.bin.is_file() && !q.installed.bin.starts_with(SOURCE));
-    for name in pi2grasp::experiments::NAMES {
+    for name in pi2grasp::experiments::names() {
         let summary = q.results.join(name).join("summary.md");
         assert!(summary.is_file(), "{} is missing", summary.display());
     }

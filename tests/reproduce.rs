@@ -4,7 +4,7 @@
 use std::path::Path;
 use std::process::{Command, Output};
 
-use pi2grasp::experiments::{files_of, NAMES};
+use pi2grasp::experiments::{files_of, names};
 
 use crate::common::{copy_tree, reproduce_all_quick};
 
@@ -42,7 +42,7 @@ fn has_columns(path: &Path, cols: &[&str]) {
 }
 
 fn check_folder(root: &Path) {
-    for name in NAMES {
+    for name in names() {
         let dir = root.join(name);
         let summary = std::fs::read_to_string(dir.join("summary.md")).unwrap();
         assert!(summary.trim().len() > 20, "{name}: summary.md is empty");
@@ -231,7 +231,7 @@ fn a_malformed_experiment_file_is_refused() {
     let exp = tmp.path().join("experiments");
     std::fs::create_dir_all(&exp).unwrap();
     let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("experiments");
-    for name in NAMES {
+    for name in names().into_iter().chain(["protocol"]) {
         std::fs::copy(
             src.join(format!("{name}.toml")),
             exp.join(format!("{name}.toml")),
@@ -273,4 +273,26 @@ fn a_malformed_experiment_file_is_refused() {
     std::fs::write(exp.join("table1.toml"), "[[[").unwrap();
     assert_eq!(run().status.code(), Some(1));
     assert!(!out.exists());
+    // The shared protocol: an unknown key, and a gated dimension the DMP does not have, are named in it.
+    std::fs::write(exp.join("table1.toml"), &text).unwrap();
+    let protocol = std::fs::read_to_string(exp.join("protocol.toml")).unwrap();
+    for (from, to, needle) in [
+        ("[timing]", "[timing]\nreach_speed = 2.0", "reach_speed"),
+        (
+            "gated_dims = [6, 7, 8, 9]",
+            "gated_dims = [6, 7, 8, 99]",
+            "99",
+        ),
+    ] {
+        assert!(protocol.contains(from), "protocol.toml has no {from}");
+        std::fs::write(exp.join("protocol.toml"), protocol.replace(from, to)).unwrap();
+        let o = run();
+        assert_eq!(o.status.code(), Some(1));
+        assert!(
+            stderr(&o).contains("protocol.toml") && stderr(&o).contains(needle),
+            "{}",
+            stderr(&o)
+        );
+        assert!(!out.exists());
+    }
 }

@@ -68,7 +68,7 @@ fn csv_row(policy: &str, i: usize, o: &GraspOutcome) -> String {
         o.success,
         o.relative_error_mm,
         o.lift,
-        o.fault.as_deref().unwrap_or("").replace(',', ";")
+        pi2grasp::grasp::Fault::text_of(&o.fault).replace(',', ";")
     )
 }
 
@@ -110,7 +110,7 @@ fn full_rollouts() -> Vec<(&'static str, Vec<GraspOutcome>)> {
             for (i, s) in &short {
                 let o = &out[*i];
                 let before_lift =
-                    |f: &Option<String>| f.clone().filter(|f| !f.starts_with("lift: "));
+                    |f: &Option<pi2grasp::grasp::Fault>| f.clone().filter(|f| !f.in_lift());
                 assert_eq!(
                     (s.success, s.relative_error_mm.to_bits(), &s.fault),
                     (
@@ -213,8 +213,10 @@ fn a_lift_that_cannot_be_planned_fails_only_the_lift() {
     let task = GraspTask::with_eval_offsets(scene, policy, Box::new(d), vec![]).unwrap();
     let full = task.run(&theta, &at);
     let short = task.run_with(&theta, &at, RolloutExtent::Verdict);
-    let fault = full.fault.clone().unwrap_or_default();
-    assert!(fault.starts_with("lift: ik at sample "), "{full:?}");
+    assert!(
+        matches!(&full.fault, Some(pi2grasp::grasp::Fault::Lift(why)) if why.starts_with("ik at sample ")),
+        "{full:?}"
+    );
     assert!(!full.lift && !full.lift_simulated, "{full:?}");
     for o in [&short, &reachable] {
         assert_eq!(

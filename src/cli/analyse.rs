@@ -10,7 +10,7 @@ use clap::Args;
 
 use pi2grasp::experiments::analyse::{experiment_folders, readme_text, summary_text};
 use pi2grasp::experiments::inputs::check_inputs;
-use pi2grasp::experiments::NAMES;
+use pi2grasp::experiments::names;
 use pi2grasp::report::lock::OutputLock;
 
 /// Options of `pi2grasp analyse`.
@@ -33,7 +33,7 @@ pub fn run(a: AnalyseArgs) -> Result<()> {
     let mut root = Some(a.dir.clone());
     if targets.is_empty() {
         let own = a.dir.file_name().and_then(|n| n.to_str()).unwrap_or("");
-        if let Some(n) = NAMES.iter().find(|n| **n == own) {
+        if let Some(n) = names().into_iter().find(|n| *n == own) {
             targets.push((n, a.dir.clone()));
             root = None;
         }
@@ -42,7 +42,7 @@ pub fn run(a: AnalyseArgs) -> Result<()> {
         bail!(
             "{} holds no experiment folder with a config.resolved.toml ({})",
             a.dir.display(),
-            NAMES.join(", ")
+            names().join(", ")
         );
     }
     let mut locks = Vec::new();

@@ -163,7 +163,7 @@ pub fn run(a: EvalArgs) -> Result<()> {
             success: o.success,
             relative_error_mm: o.relative_error_mm,
             lift: o.lift,
-            fault: o.fault.clone().unwrap_or_default(),
+            fault: pi2grasp::grasp::Fault::text_of(&o.fault),
             object_yaw_deg: offsets[i].yaw.to_degrees(),
         })?;
     }

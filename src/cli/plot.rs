@@ -10,7 +10,7 @@ use anyhow::{bail, Context, Result};
 use clap::Args;
 
 use pi2grasp::experiments::inputs::check_inputs;
-use pi2grasp::experiments::{plot, NAMES};
+use pi2grasp::experiments::{names, plot};
 use pi2grasp::report::lock::OutputLock;
 
 /// Options of `pi2grasp plot`.
@@ -26,14 +26,14 @@ pub fn run(a: PlotArgs) -> Result<()> {
     if !a.dir.is_dir() {
         bail!("{} is not a folder", a.dir.display());
     }
-    let mut targets: Vec<(&str, PathBuf)> = NAMES
-        .iter()
-        .map(|n| (*n, a.dir.join(n)))
+    let mut targets: Vec<(&str, PathBuf)> = names()
+        .into_iter()
+        .map(|n| (n, a.dir.join(n)))
         .filter(|(_, d)| d.is_dir())
         .collect();
     if targets.is_empty() {
         let own = a.dir.file_name().and_then(|n| n.to_str()).unwrap_or("");
-        if let Some(n) = NAMES.iter().find(|n| **n == own) {
+        if let Some(n) = names().into_iter().find(|n| *n == own) {
             targets.push((n, a.dir.clone()));
         }
     }
@@ -41,7 +41,7 @@ pub fn run(a: PlotArgs) -> Result<()> {
         bail!(
             "{} holds no experiment folder ({})",
             a.dir.display(),
-            NAMES.join(", ")
+            names().join(", ")
         );
     }
     let mut locks = Vec::new();

@@ -237,7 +237,7 @@ pub fn run(a: RenderArgs) -> Result<()> {
             success: out.success,
             relative_error_mm: out.relative_error_mm,
             lift: out.lift,
-            fault: out.fault.clone().unwrap_or_default(),
+            fault: pi2grasp::grasp::Fault::text_of(&out.fault),
             frame_times: take
                 .frames
                 .iter()

@@ -8,15 +8,19 @@ use anyhow::{bail, Context, Result};
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 
-use pi2grasp::experiments::{experiments_dir, prepare, Progress, RunOptions, NAMES};
+use pi2grasp::experiments::{experiments_dir, names, prepare, Progress, RunOptions};
 use pi2grasp::report::lock::OutputLock;
+
+/// The help line of `reproduce`'s names, from the experiments' registry.
+fn names_help() -> String {
+    format!("Experiments to run ({}), or `all`", names().join(", "))
+}
 
 /// Options of `pi2grasp reproduce`.
 #[derive(Debug, Args)]
 pub struct ReproduceArgs {
-    /// Experiments to run (fig3, fig4, fig5, finger_swap, fig6, table1, fig3_literal, fig7, optimizers,
-    /// uncertainty), or `all`.
-    #[arg(value_name = "NAME", required = true)]
+    /// Experiments to run (any of the registry's, listed by `--help`), or `all`.
+    #[arg(value_name = "NAME", required = true, help = names_help())]
     pub names: Vec<String>,
     /// Smoke-test scale (each experiment file's [quick] values): minutes for `all`, not the paper's numbers.
     #[arg(long)]
@@ -91,9 +95,9 @@ pub fn run(a: ReproduceArgs) -> Result<()> {
     // writer is refused at once; unknown names are refused by `prepare`, and folders created only for the
     // lock are removed again when it fails).
     let mut locks = Vec::new();
-    for name in NAMES
-        .iter()
-        .filter(|n| a.names.iter().any(|x| x == "all" || x == *n))
+    for name in names()
+        .into_iter()
+        .filter(|n| a.names.iter().any(|x| x == "all" || x == n))
     {
         let lock = OutputLock::acquire(&a.out.join(name), 3)?;
         super::note_swept(&lock);

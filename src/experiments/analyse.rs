@@ -17,7 +17,7 @@ use std::path::Path;
 use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
 
-use super::{fig3, io, write_file, ExperimentError, Result, NAMES};
+use super::{fig3, io, registry, write_file, ExperimentError, Result};
 
 /// The file in an experiment folder holding what only the run knew.
 pub const RUN_FILE: &str = "run.toml";
@@ -110,21 +110,11 @@ pub(crate) fn mcnemar(pairs: impl IntoIterator<Item = (bool, bool)>) -> (u64, u6
 
 /// The summary lines of experiment `name` from the files in `dir` (without the run's notes and scale line).
 fn body(name: &str, dir: &Path) -> Result<Vec<String>> {
-    match name {
-        "fig3" | "fig3_literal" => super::fig3::summary(dir),
-        "fig4" => super::fig4::summary(dir),
-        "fig5" => super::fig5::summary(dir),
-        "finger_swap" => super::finger_swap::summary(dir),
-        "fig6" => super::fig6::summary(dir),
-        "table1" => super::table1::summary(dir),
-        "fig7" => super::fig7::summary(dir),
-        "optimizers" => super::optimizers::summary_from(dir),
-        "uncertainty" => super::uncertainty::summary_from(dir),
-        "objects" => super::objects::summary_from(dir),
-        other => Err(ExperimentError::UnknownName {
-            name: other.to_string(),
-        }),
-    }
+    registry::find(name)
+        .ok_or_else(|| ExperimentError::UnknownName {
+            name: name.to_string(),
+        })?
+        .summary(dir)
 }
 
 /// The text of `dir/summary.md` for experiment `name`, from the files in `dir`.
@@ -160,11 +150,12 @@ pub fn write_summary(name: &str, dir: &Path) -> Result<()> {
     write_file(&dir.join("summary.md"), text.as_bytes())
 }
 
-/// The experiment folders under `root` (those of [`NAMES`] that hold a `config.resolved.toml`).
+/// The experiment folders under `root` (those of the [registry](registry::REGISTRY) that hold a
+/// `config.resolved.toml`).
 pub fn experiment_folders(root: &Path) -> Vec<(&'static str, std::path::PathBuf)> {
-    NAMES
-        .iter()
-        .map(|n| (*n, root.join(n)))
+    registry::names()
+        .into_iter()
+        .map(|n| (n, root.join(n)))
         .filter(|(_, d)| d.join("config.resolved.toml").is_file())
         .collect()
 }

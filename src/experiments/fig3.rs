@@ -14,6 +14,7 @@
 //! session, where the learned policy misses on its evaluation positions (from the session's `evaluation.csv`),
 //! in σ along and across the major axis.
 
+use super::registry::{About, Experiment, SessionList};
 use std::path::Path;
 
 use serde::{Deserialize, Serialize};
@@ -100,6 +101,15 @@ impl Config {
         }
     }
 
+    /// The (α, seed) pairs of the sessions, α-major (only α = `only_alpha`, if given).
+    pub fn alpha_seeds(&self, seeds: &[u64], only_alpha: Option<f64>) -> Vec<(f64, u64)> {
+        self.alphas_deg
+            .iter()
+            .filter(|a| only_alpha.is_none_or(|o| o == **a))
+            .flat_map(|&a| seeds.iter().map(move |&s| (a, s)))
+            .collect()
+    }
+
     /// The session configuration for `alpha_deg` and `seed` (everything else the task's defaults, or the
     /// `[learn]` table's).
     pub fn learn_config(&self, alpha_deg: f64, seed: u64) -> LearnConfig {
@@ -136,28 +146,51 @@ pub struct AlphaSession {
 /// Every (α, seed) session, reused from `<out>/fig3/sessions/` when complete there (see the module docs of
 /// [`super`]). `only_alpha` restricts to one α.
 pub fn sessions(ctx: &Ctx, config: &Config, only_alpha: Option<f64>) -> Result<Vec<AlphaSession>> {
-    let own = ctx.dir.join("sessions");
-    let shared: Vec<std::path::PathBuf> = ["fig3", "fig4", "fig5", "finger_swap", "fig6"]
-        .iter()
-        .map(|n| ctx.opts.out.join(n).join("sessions"))
-        .filter(|d| *d != own)
-        .collect();
+    let shared = family_dirs(&ctx.opts.out, &ctx.dir);
     let mut out = Vec::new();
-    for &alpha in &config.alphas_deg {
-        if only_alpha.is_some_and(|a| a != alpha) {
-            continue;
-        }
-        for &seed in &ctx.opts.seeds {
-            let c = config.learn_config(alpha, seed);
-            let session = obtain_session(ctx, &key(alpha, seed), &c, &shared)?;
-            out.push(AlphaSession {
-                alpha_deg: alpha,
-                seed,
-                session,
-            });
-        }
+    for (alpha, seed) in config.alpha_seeds(&ctx.opts.seeds, only_alpha) {
+        let c = config.learn_config(alpha, seed);
+        let session = obtain_session(ctx, &key(alpha, seed), &c, &shared)?;
+        out.push(AlphaSession {
+            alpha_deg: alpha,
+            seed,
+            session,
+        });
     }
     Ok(out)
+}
+
+/// The experiments that share Fig. 3's sessions: each reuses a complete session from the others' folders.
+pub const FAMILY: [&str; 5] = ["fig3", "fig4", "fig5", "finger_swap", "fig6"];
+
+/// The `sessions/` folders of Fig. 3's [`FAMILY`] under the output root `out`, but that of `own` (an
+/// experiment's folder).
+pub fn family_dirs(out: &Path, own: &Path) -> Vec<std::path::PathBuf> {
+    let own = own.join("sessions");
+    FAMILY
+        .iter()
+        .map(|n| out.join(n).join("sessions"))
+        .filter(|d| *d != own)
+        .collect()
+}
+
+/// The sessions of the protocol `learning` (only α = `only_alpha`, if given), as Fig. 3's family runs
+/// them from the experiment folder `dir`.
+pub(crate) fn protocol_sessions(
+    learning: &Config,
+    only_alpha: Option<f64>,
+    dir: &Path,
+    out: &Path,
+    seeds: &[u64],
+) -> SessionList {
+    SessionList {
+        sessions: learning
+            .alpha_seeds(seeds, only_alpha)
+            .into_iter()
+            .map(|(alpha, seed)| (key(alpha, seed), learning.learn_config(alpha, seed)))
+            .collect(),
+        shared: family_dirs(out, dir),
+    }
 }
 
 /// One row of `learning_curves.csv`.
@@ -618,4 +651,48 @@ pub(crate) fn learning_curve_chart(
         },
     )
     .map_err(plot_err(path))
+}
+
+/// Fig. 3 and its paper-literal ablation `fig3_literal`: one module, two experiment files.
+pub struct Fig3 {
+    /// The registry's view of it, under its name (`fig3` or `fig3_literal`).
+    pub about: About,
+}
+
+impl Fig3 {
+    /// The experiment under `name`.
+    pub const fn named(name: &'static str) -> Fig3 {
+        Fig3 {
+            about: About {
+                name,
+                files: FILES,
+                csv_specs: super::inputs::FIG3,
+                plot,
+                summary,
+            },
+        }
+    }
+}
+
+impl Experiment for Fig3 {
+    type Config = Config;
+
+    fn about(&self) -> &About {
+        &self.about
+    }
+
+    fn sessions(
+        &self,
+        config: &Config,
+        _: Option<&Config>,
+        dir: &Path,
+        out: &Path,
+        seeds: &[u64],
+    ) -> SessionList {
+        protocol_sessions(config, None, dir, out, seeds)
+    }
+
+    fn run(&self, ctx: &Ctx, config: &Config, _: Option<&Config>) -> Result<Vec<String>> {
+        run(ctx, config)
+    }
 }

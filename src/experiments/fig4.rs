@@ -14,6 +14,7 @@
 //!
 //! Writes `paths.csv`, `adaptation.csv`, `distributions.csv` and `fig4.png`.
 
+use super::registry::About;
 use std::path::Path;
 
 use nalgebra::Vector3;
@@ -549,6 +550,15 @@ pub(crate) fn p_text(p: f64) -> String {
         format!("p = {p:.3}")
     }
 }
+
+/// This experiment in the registry's terms ([`super::registry`]).
+pub(crate) const ABOUT: About = About {
+    name: "fig4",
+    files: FILES,
+    csv_specs: super::inputs::FIG4,
+    plot,
+    summary: summary,
+};
 
 #[cfg(test)]
 mod tests {

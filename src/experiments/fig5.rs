@@ -15,6 +15,7 @@
 //!
 //! Writes `span.csv`, `span_summary.csv`, `flex.csv` and `fig5.png`.
 
+use super::registry::About;
 use std::path::Path;
 
 use serde::{Deserialize, Serialize};
@@ -475,3 +476,12 @@ pub fn plot(dir: &Path) -> Result<()> {
     )
     .map_err(plot_err(&path))
 }
+
+/// This experiment in the registry's terms ([`super::registry`]).
+pub(crate) const ABOUT: About = About {
+    name: "fig5",
+    files: FILES,
+    csv_specs: super::inputs::FIG5,
+    plot,
+    summary: summary,
+};

@@ -21,6 +21,7 @@
 //!
 //! Writes `cells.csv` and `fig6.png`.
 
+use super::registry::About;
 use std::path::Path;
 
 use serde::{Deserialize, Serialize};
@@ -463,3 +464,12 @@ pub fn plot(dir: &Path) -> Result<()> {
     let path = dir.join("fig6.png");
     grid_charts(&path, &panels).map_err(plot_err(&path))
 }
+
+/// This experiment in the registry's terms ([`super::registry`]).
+pub(crate) const ABOUT: About = About {
+    name: "fig6",
+    files: FILES,
+    csv_specs: super::inputs::FIG6,
+    plot,
+    summary: summary,
+};

@@ -11,6 +11,7 @@
 //! quality with initial and with final success over the grasps, as the paper claims that the volume
 //! predicts both) and `learning_curves.png`; the sessions live in `sessions/<object>_rank<r>_seed<s>/`.
 
+use super::registry::About;
 use std::path::Path;
 
 use serde::{Deserialize, Serialize};
@@ -381,4 +382,35 @@ pub fn plot(dir: &Path) -> Result<()> {
         "success rate (noise-free evaluation)",
         curve_lines(&data, false),
     )
+}
+
+/// This experiment in the registry's terms ([`super::registry`]).
+pub(crate) const ABOUT: About = About {
+    name: "fig7",
+    files: FILES,
+    csv_specs: super::inputs::FIG7,
+    plot,
+    summary: summary,
+};
+
+/// The sessions a run with `seeds` into the experiment folder `dir` learns (`--emit-jobs`).
+pub(crate) fn sessions_of(c: &Config, dir: &Path, seeds: &[u64]) -> Vec<(String, LearnConfig)> {
+    let mut sessions = Vec::new();
+    for g in &c.grasps {
+        for &rank in &g.ranks {
+            for &seed in seeds {
+                let name = crate::scene::objects::object_name(Path::new(&g.object));
+                sessions.push((
+                    format!("{name}_rank{rank}_seed{seed}"),
+                    c.learn_config(dir, &g.object, rank, seed),
+                ));
+            }
+        }
+    }
+    sessions
+}
+
+/// The objects whose grasps are planned before the sessions learn.
+pub(crate) fn planned_objects(config: &Config) -> Vec<String> {
+    config.grasps.iter().map(|g| g.object.clone()).collect()
 }

@@ -381,3 +381,29 @@ pub(crate) fn plot_err(path: &Path) -> impl Fn(String) -> ExperimentError + '_ {
         message: format!("drawing: {message}"),
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::merge;
+
+    fn table(text: &str) -> toml::Table {
+        text.parse().unwrap()
+    }
+
+    #[test]
+    fn a_merge_keeps_the_base_where_over_is_silent_and_replaces_a_chosen_variant_whole() {
+        let base = table(
+            "parameters = \"all\"\n[dmp]\ngated_dims = [6]\nalpha_z = 25.0\n\
+             [dmp.gating]\nkind = \"sigmoid\"\ncentre = 0.9\n[timing]\napproach_distance = 0.3\n",
+        );
+        let over = table(
+            "parameters = \"shape\"\n[dmp]\nalpha_z = 12.5\n[dmp.gating]\nkind = \"phase\"\n",
+        );
+        let want = table(
+            "parameters = \"shape\"\n[dmp]\ngated_dims = [6]\nalpha_z = 12.5\n\
+             [dmp.gating]\nkind = \"phase\"\n[timing]\napproach_distance = 0.3\n",
+        );
+        assert_eq!(merge(base.clone(), over), want);
+        assert_eq!(merge(base.clone(), toml::Table::new()), base);
+    }
+}

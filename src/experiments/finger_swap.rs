@@ -8,6 +8,7 @@
 //!
 //! Writes `failures.csv` (`seed,variant,trials,failures,faults`), `trials.csv` and `finger_swap.png`.
 
+use super::registry::About;
 use std::path::Path;
 
 use serde::{Deserialize, Serialize};
@@ -178,7 +179,7 @@ pub(crate) fn run(ctx: &Ctx, config: &Config, learning: &fig3::Config) -> Result
                 dy_m: o.object_dy,
                 success: o.success,
                 relative_error_mm: o.relative_error_mm,
-                fault: o.fault.clone().unwrap_or_default(),
+                fault: crate::grasp::Fault::text_of(&o.fault),
             }));
         }
     }
@@ -281,3 +282,12 @@ pub fn plot(dir: &Path) -> Result<()> {
     )
     .map_err(plot_err(&path))
 }
+
+/// This experiment in the registry's terms ([`super::registry`]).
+pub(crate) const ABOUT: About = About {
+    name: "finger_swap",
+    files: FILES,
+    csv_specs: super::inputs::FINGER_SWAP,
+    plot,
+    summary: summary,
+};

@@ -12,7 +12,7 @@ use std::path::Path;
 use super::{files_of, ExperimentError, Result};
 use crate::report::validate::{check_csv, Col::*, CsvSpec};
 
-const FIG3: &[CsvSpec] = &[
+pub(crate) const FIG3: &[CsvSpec] = &[
     CsvSpec {
         file: "learning_curves.csv",
         columns: &[
@@ -39,7 +39,7 @@ const FIG3: &[CsvSpec] = &[
     },
 ];
 
-const FIG4: &[CsvSpec] = &[
+pub(crate) const FIG4: &[CsvSpec] = &[
     CsvSpec {
         file: "paths.csv",
         columns: &[
@@ -79,7 +79,7 @@ const FIG4: &[CsvSpec] = &[
     },
 ];
 
-const FIG5: &[CsvSpec] = &[
+pub(crate) const FIG5: &[CsvSpec] = &[
     CsvSpec {
         file: "span.csv",
         columns: &[
@@ -121,7 +121,7 @@ const FIG5: &[CsvSpec] = &[
     },
 ];
 
-const FINGER_SWAP: &[CsvSpec] = &[
+pub(crate) const FINGER_SWAP: &[CsvSpec] = &[
     CsvSpec {
         file: "failures.csv",
         columns: &[
@@ -147,7 +147,7 @@ const FINGER_SWAP: &[CsvSpec] = &[
     },
 ];
 
-const FIG6: &[CsvSpec] = &[CsvSpec {
+pub(crate) const FIG6: &[CsvSpec] = &[CsvSpec {
     file: "cells.csv",
     columns: &[
         ("seed", Count),
@@ -164,7 +164,7 @@ const FIG6: &[CsvSpec] = &[CsvSpec {
     ],
 }];
 
-const TABLE1: &[CsvSpec] = &[
+pub(crate) const TABLE1: &[CsvSpec] = &[
     CsvSpec {
         file: "table1.csv",
         columns: &[
@@ -199,7 +199,7 @@ const TABLE1: &[CsvSpec] = &[
     },
 ];
 
-const FIG7: &[CsvSpec] = &[
+pub(crate) const FIG7: &[CsvSpec] = &[
     CsvSpec {
         file: "grasps.csv",
         columns: &[
@@ -239,7 +239,7 @@ const FIG7: &[CsvSpec] = &[
     },
 ];
 
-const OPTIMIZERS: &[CsvSpec] = &[
+pub(crate) const OPTIMIZERS: &[CsvSpec] = &[
     CsvSpec {
         file: "learning_curves.csv",
         columns: &[
@@ -288,7 +288,7 @@ const OPTIMIZERS: &[CsvSpec] = &[
     },
 ];
 
-const UNCERTAINTY: &[CsvSpec] = &[
+pub(crate) const UNCERTAINTY: &[CsvSpec] = &[
     CsvSpec {
         file: "learning_curves.csv",
         columns: &[
@@ -328,7 +328,7 @@ const UNCERTAINTY: &[CsvSpec] = &[
     },
 ];
 
-const OBJECTS: &[CsvSpec] = &[
+pub(crate) const OBJECTS: &[CsvSpec] = &[
     CsvSpec {
         file: "learning_curves.csv",
         columns: &[
@@ -386,19 +386,9 @@ const OBJECTS: &[CsvSpec] = &[
 
 /// The CSV files of experiment `name`, with their columns.
 pub fn csv_specs(name: &str) -> &'static [CsvSpec] {
-    match name {
-        "fig3" | "fig3_literal" => FIG3,
-        "fig4" => FIG4,
-        "fig5" => FIG5,
-        "finger_swap" => FINGER_SWAP,
-        "fig6" => FIG6,
-        "table1" => TABLE1,
-        "fig7" => FIG7,
-        "optimizers" => OPTIMIZERS,
-        "uncertainty" => UNCERTAINTY,
-        "objects" => OBJECTS,
-        _ => &[],
-    }
+    super::registry::find(name)
+        .map(|e| e.csv_specs())
+        .unwrap_or(&[])
 }
 
 /// Checks every CSV file of experiment `name` in `dir` (every `.csv` among its files, whether its figures

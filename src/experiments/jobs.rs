@@ -16,11 +16,8 @@
 
 use std::path::{Path, PathBuf};
 
-use super::{complete_session, fig3, io, Plan, Prepared, Result, RunOptions};
+use super::{complete_session, io, Prepared, Result, RunOptions};
 use crate::session::LearnConfig;
-
-/// The experiments that share Fig. 3's sessions, in the order `reproduce` runs them.
-const FIG3_FAMILY: [&str; 5] = ["fig3", "fig4", "fig5", "finger_swap", "fig6"];
 
 /// One learning session to run.
 #[derive(Debug, Clone, PartialEq)]
@@ -35,119 +32,24 @@ pub struct SessionJob {
 /// already complete.
 pub fn session_jobs(prepared: &[Prepared], opts: &RunOptions) -> Vec<SessionJob> {
     let mut jobs: Vec<SessionJob> = Vec::new();
-    let mut add = |dir: PathBuf, key: String, config: LearnConfig, shared: &[PathBuf]| {
-        let done = shared
-            .iter()
-            .chain([&dir])
-            .any(|d| complete_session(&d.join(&key), &config).is_some());
-        let dir = dir.join(&key);
-        let emitted = jobs
-            .iter()
-            .any(|j| j.config == config && j.dir.file_name() == dir.file_name());
-        if !done && !emitted {
-            jobs.push(SessionJob { dir, config });
-        }
-    };
     for p in prepared {
         let own = opts.out.join(p.name).join("sessions");
-        let family: Vec<PathBuf> = FIG3_FAMILY
-            .iter()
-            .map(|n| opts.out.join(n).join("sessions"))
-            .filter(|d| *d != own)
-            .collect();
-        let protocol = |l: &fig3::Config, only: Option<f64>| {
-            let mut out = Vec::new();
-            for &alpha in &l.alphas_deg {
-                if only.is_some_and(|a| a != alpha) {
-                    continue;
-                }
-                for &seed in &opts.seeds {
-                    out.push((fig3::key(alpha, seed), l.learn_config(alpha, seed)));
-                }
+        let list = p
+            .plan
+            .sessions(&opts.out.join(p.name), &opts.out, &opts.seeds);
+        for (key, config) in list.sessions {
+            let done = list
+                .shared
+                .iter()
+                .chain([&own])
+                .any(|d| complete_session(&d.join(&key), &config).is_some());
+            let dir = own.join(&key);
+            let emitted = jobs
+                .iter()
+                .any(|j| j.config == config && j.dir.file_name() == dir.file_name());
+            if !done && !emitted {
+                jobs.push(SessionJob { dir, config });
             }
-            out
-        };
-        let (list, shared) = match &p.plan {
-            Plan::Fig3(l) | Plan::Fig4(_, l) | Plan::Fig5(_, l) => (protocol(l, None), family),
-            Plan::FingerSwap(c, l) => (protocol(l, Some(c.alpha_deg)), family),
-            Plan::Fig6(c, l) => (protocol(l, Some(c.alpha_deg)), family),
-            Plan::Table1(c) => {
-                let mut out = Vec::new();
-                for &sigma in &c.sigmas_cm {
-                    for &seed in &opts.seeds {
-                        out.push((
-                            format!("sigma_{sigma}_seed_{seed}"),
-                            c.learn_config(sigma, seed),
-                        ));
-                    }
-                }
-                (out, Vec::new())
-            }
-            Plan::Fig7(c) => {
-                let mut out = Vec::new();
-                for g in &c.grasps {
-                    for &rank in &g.ranks {
-                        for &seed in &opts.seeds {
-                            let name = crate::scene::objects::object_name(Path::new(&g.object));
-                            out.push((
-                                format!("{name}_rank{rank}_seed{seed}"),
-                                c.learn_config(&opts.out.join(p.name), &g.object, rank, seed),
-                            ));
-                        }
-                    }
-                }
-                (out, Vec::new())
-            }
-            Plan::Optimizers(c) => {
-                let mut out = Vec::new();
-                for seed in c.seeds(&opts.seeds) {
-                    for &alpha in &c.alphas_deg {
-                        for e in &c.optimizers {
-                            out.push((
-                                super::optimizers::key(&e.name, alpha, seed),
-                                c.learn_config(e, alpha, seed),
-                            ));
-                        }
-                    }
-                }
-                (out, Vec::new())
-            }
-            Plan::Uncertainty(c) => {
-                let mut out = Vec::new();
-                for case in &c.cases {
-                    for &seed in &opts.seeds {
-                        for (trained_on, gaussian) in [("gaussian", true), ("true", false)] {
-                            // The matched Gaussian was checked when the file was read.
-                            if let Ok(config) =
-                                c.learn_config(&opts.out.join(p.name), case, gaussian, seed)
-                            {
-                                out.push((
-                                    super::uncertainty::key(&case.name, trained_on, seed),
-                                    config,
-                                ));
-                            }
-                        }
-                    }
-                }
-                (out, Vec::new())
-            }
-            Plan::Objects(c) => {
-                let dir = opts.out.join(p.name);
-                let mut out = Vec::new();
-                for object in &c.objects {
-                    let grasps = super::plans::grasp_file(&dir, object);
-                    for &seed in &opts.seeds {
-                        out.push((
-                            super::objects::key(object, seed),
-                            c.learn_config(object, &grasps, seed),
-                        ));
-                    }
-                }
-                (out, Vec::new())
-            }
-        };
-        for (key, config) in list {
-            add(own.clone(), key, config, &shared);
         }
     }
     jobs
@@ -158,19 +60,8 @@ pub fn session_jobs(prepared: &[Prepared], opts: &RunOptions) -> Vec<SessionJob>
 pub fn plan_inputs(prepared: &[Prepared], opts: &RunOptions) -> Result<()> {
     for p in prepared {
         let dir = opts.out.join(p.name);
-        let objects: Vec<&String> = match &p.plan {
-            Plan::Objects(c) => c.objects.iter().collect(),
-            Plan::Fig7(c) => c.grasps.iter().map(|g| &g.object).collect(),
-            Plan::Uncertainty(c) => c
-                .cases
-                .iter()
-                .filter(|case| super::uncertainty::plans_object(&case.object))
-                .map(|case| &case.object)
-                .collect(),
-            _ => Vec::new(),
-        };
-        for object in objects {
-            super::plans::ensure_plan(&dir, object)?;
+        for object in p.plan.planned_objects() {
+            super::plans::ensure_plan(&dir, &object)?;
         }
     }
     Ok(())

@@ -45,6 +45,7 @@ pub mod objects;
 pub mod optimizers;
 pub mod panels;
 pub mod plans;
+pub mod registry;
 mod sessions;
 pub mod table1;
 pub mod uncertainty;
@@ -58,20 +59,10 @@ use serde::{Deserialize, Serialize};
 
 use crate::session::LearnConfig;
 
-/// The experiments, in the order `all` runs them (later ones reuse Fig. 3's sessions).
-pub const NAMES: [&str; 11] = [
-    "fig3",
-    "fig4",
-    "fig5",
-    "finger_swap",
-    "fig6",
-    "table1",
-    "fig3_literal",
-    "fig7",
-    "optimizers",
-    "uncertainty",
-    "objects",
-];
+/// The experiments' names, in the order `all` runs them (later ones reuse Fig. 3's sessions).
+pub fn names() -> Vec<&'static str> {
+    registry::names()
+}
 
 /// The shipped experiment files, `pi2grasp:experiments` (embedded in the binary like the models; see
 /// [`crate::scene::shipped`]); `--experiments DIR` reads a folder on disk instead.
@@ -83,7 +74,7 @@ pub fn experiments_dir() -> PathBuf {
 #[derive(Debug, thiserror::Error)]
 pub enum ExperimentError {
     /// A name that is not an experiment.
-    #[error("unknown experiment '{name}': expected `all` or any of {}", NAMES.join(", "))]
+    #[error("unknown experiment '{name}': expected `all` or any of {}", names().join(", "))]
     UnknownName {
         /// The name given.
         name: String,
@@ -184,20 +175,7 @@ pub struct Prepared {
     pub name: &'static str,
     /// Its folder.
     pub dir: PathBuf,
-    plan: Plan,
-}
-
-enum Plan {
-    Fig3(fig3::Config),
-    Fig4(fig4::Config, fig3::Config),
-    Fig5(fig5::Config, fig3::Config),
-    FingerSwap(finger_swap::Config, fig3::Config),
-    Fig6(fig6::Config, fig3::Config),
-    Table1(table1::Config),
-    Fig7(fig7::Config),
-    Optimizers(optimizers::Config),
-    Uncertainty(uncertainty::Config),
-    Objects(objects::Config),
+    plan: Box<dyn registry::Loaded>,
 }
 
 /// Checks names, reads and checks every experiment file and every output folder, before anything runs.
@@ -205,47 +183,25 @@ pub fn prepare(names: &[String], opts: &RunOptions) -> Result<Vec<Prepared>> {
     let mut chosen: Vec<&'static str> = Vec::new();
     for n in names {
         if n == "all" {
-            chosen.extend(NAMES);
-        } else if let Some(k) = NAMES.iter().find(|k| **k == n.as_str()) {
-            chosen.push(k);
+            chosen.extend(registry::names());
+        } else if let Some(e) = registry::find(n) {
+            chosen.push(e.name());
         } else {
             return Err(ExperimentError::UnknownName { name: n.clone() });
         }
     }
-    // Keep the canonical order (later experiments reuse fig3's sessions) and drop repeats.
-    let chosen: Vec<&'static str> = NAMES.into_iter().filter(|n| chosen.contains(n)).collect();
     if opts.seeds.is_empty() {
         return Err(ExperimentError::Setup("at least one seed is needed".into()));
     }
-    let dir = |n: &str| opts.out.join(n);
-    let learning = || -> Result<fig3::Config> { load_config(opts, "fig3") };
+    // The registry's order (later experiments reuse fig3's sessions), without repeats.
     let mut out = Vec::new();
-    for name in chosen {
-        let plan = match name {
-            "fig3" | "fig3_literal" => Plan::Fig3(load_config(opts, name)?),
-            "fig4" => Plan::Fig4(load_config(opts, name)?, learning()?),
-            "fig5" => Plan::Fig5(load_config(opts, name)?, learning()?),
-            "finger_swap" => Plan::FingerSwap(load_config(opts, name)?, learning()?),
-            "fig6" => Plan::Fig6(load_config(opts, name)?, learning()?),
-            "fig7" => Plan::Fig7(load_config(opts, name)?),
-            "optimizers" => Plan::Optimizers(load_config(opts, name)?),
-            "uncertainty" => Plan::Uncertainty(load_config(opts, name)?),
-            "objects" => Plan::Objects(load_config(opts, name)?),
-            _ => Plan::Table1(load_config(opts, name)?),
-        };
-        let against_protocol = match &plan {
-            Plan::FingerSwap(c, l) => c.check_against(l),
-            Plan::Fig6(c, l) => c.check_against(l),
-            _ => Ok(()),
-        };
-        against_protocol.map_err(|message| ExperimentError::Config {
-            path: opts.experiments_dir.join(format!("{name}.toml")),
-            message,
-        })?;
-        check_ours(&dir(name), files_of(name), opts.force)?;
+    for e in REGISTRY.iter().filter(|e| chosen.contains(&e.name())) {
+        let plan = e.load(opts)?;
+        let dir = opts.out.join(e.name());
+        check_ours(&dir, e.files(), opts.force)?;
         out.push(Prepared {
-            name,
-            dir: dir(name),
+            name: e.name(),
+            dir,
             plan,
         });
     }
@@ -269,48 +225,7 @@ impl Prepared {
             reused_sessions: Default::default(),
         };
         // The run's own notes (e.g. whether its pictures could be drawn); its numbers come from its files.
-        let notes = match &self.plan {
-            Plan::Fig3(c) => {
-                write_resolved(&ctx, self.name, c, None)?;
-                fig3::run(&ctx, c)?
-            }
-            Plan::Fig4(c, l) => {
-                write_resolved(&ctx, "fig4", c, Some(l))?;
-                fig4::run(&ctx, c, l)?
-            }
-            Plan::Fig5(c, l) => {
-                write_resolved(&ctx, "fig5", c, Some(l))?;
-                fig5::run(&ctx, c, l)?
-            }
-            Plan::FingerSwap(c, l) => {
-                write_resolved(&ctx, "finger_swap", c, Some(l))?;
-                finger_swap::run(&ctx, c, l)?
-            }
-            Plan::Fig6(c, l) => {
-                write_resolved(&ctx, "fig6", c, Some(l))?;
-                fig6::run(&ctx, c, l)?
-            }
-            Plan::Table1(c) => {
-                write_resolved(&ctx, "table1", c, None)?;
-                table1::run(&ctx, c)?
-            }
-            Plan::Fig7(c) => {
-                write_resolved(&ctx, "fig7", c, None)?;
-                fig7::run(&ctx, c)?
-            }
-            Plan::Optimizers(c) => {
-                write_resolved(&ctx, "optimizers", c, None)?;
-                optimizers::run(&ctx, c)?
-            }
-            Plan::Uncertainty(c) => {
-                write_resolved(&ctx, "uncertainty", c, None)?;
-                uncertainty::run(&ctx, c)?
-            }
-            Plan::Objects(c) => {
-                write_resolved(&ctx, "objects", c, None)?;
-                objects::run(&ctx, c)?
-            }
-        };
+        let notes = self.plan.run(&ctx)?;
         analyse::RunRecord {
             wall_time_s: start.elapsed().as_secs_f64(),
             reused_sessions: ctx.reused_sessions.load(Ordering::Relaxed),
@@ -322,41 +237,21 @@ impl Prepared {
     }
 }
 
+fn entry(name: &str) -> Result<&'static (dyn registry::Entry + 'static)> {
+    registry::find(name).ok_or_else(|| ExperimentError::UnknownName {
+        name: name.to_string(),
+    })
+}
+
 /// Redraws the figures of experiment `name` from the CSVs in its folder `dir`.
 pub fn plot(name: &str, dir: &Path) -> Result<()> {
-    match name {
-        "fig3" | "fig3_literal" => fig3::plot(dir),
-        "fig4" => fig4::plot(dir),
-        "fig5" => fig5::plot(dir),
-        "finger_swap" => finger_swap::plot(dir),
-        "fig6" => fig6::plot(dir),
-        "table1" => table1::plot(dir),
-        "fig7" => fig7::plot(dir),
-        "optimizers" => optimizers::plot(dir),
-        "uncertainty" => uncertainty::plot(dir),
-        "objects" => objects::plot(dir),
-        other => Err(ExperimentError::UnknownName {
-            name: other.to_string(),
-        }),
-    }
+    entry(name)?.plot(dir)
 }
 
 /// The files experiment `name` writes in its folder (besides `config.resolved.toml`, `run.toml`,
-/// `summary.md` and `sessions/`).
+/// `summary.md` and `sessions/`); none for a name that is not an experiment.
 pub fn files_of(name: &str) -> &'static [&'static str] {
-    match name {
-        "fig3" | "fig3_literal" => fig3::FILES,
-        "fig4" => fig4::FILES,
-        "fig5" => fig5::FILES,
-        "finger_swap" => finger_swap::FILES,
-        "fig6" => fig6::FILES,
-        "table1" => table1::FILES,
-        "fig7" => fig7::FILES,
-        "optimizers" => optimizers::FILES,
-        "uncertainty" => uncertainty::FILES,
-        "objects" => objects::FILES,
-        _ => &[],
-    }
+    registry::find(name).map(|e| e.files()).unwrap_or(&[])
 }
 
 /// What an experiment's code sees while it runs.
@@ -536,6 +431,6 @@ impl Scale {
 
 pub use files::check_ours;
 pub(crate) use files::{create_dir, io, plot_err, read_csv, write_csv, write_file};
-use files::{load_config, write_resolved};
+pub use registry::{About, Experiment, OnFig3, Own, SessionList, REGISTRY};
 pub(crate) use sessions::{ci, complete_session, evaluate, positions, session_scene, task_for};
 pub use sessions::{obtain_session, SessionResult};

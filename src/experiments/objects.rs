@@ -19,6 +19,7 @@
 //! - `grasps.png`: each object's first grasp closed on it (rendered), when OpenGL is there;
 //! - `learning_curves.png`: one panel per object.
 
+use super::registry::About;
 use std::path::Path;
 
 use serde::{Deserialize, Serialize};
@@ -345,7 +346,7 @@ pub(crate) fn run(ctx: &Ctx, config: &Config) -> Result<Vec<String>> {
                             dy_cm: o.dy * 100.0,
                             success: r.success,
                             lift: r.lift,
-                            fault: r.fault.clone().unwrap_or_default(),
+                            fault: crate::grasp::Fault::text_of(&r.fault),
                         }),
                 );
             }
@@ -636,6 +637,32 @@ pub fn plot(dir: &Path) -> Result<()> {
         .collect();
     let path = dir.join("learning_curves.png");
     stacked_line_charts(&path, &panels).map_err(plot_err(&path))
+}
+
+/// This experiment in the registry's terms ([`super::registry`]).
+pub(crate) const ABOUT: About = About {
+    name: "objects",
+    files: FILES,
+    csv_specs: super::inputs::OBJECTS,
+    plot,
+    summary: summary_from,
+};
+
+/// The sessions a run with `seeds` into the experiment folder `dir` learns (`--emit-jobs`).
+pub(crate) fn sessions_of(c: &Config, dir: &Path, seeds: &[u64]) -> Vec<(String, LearnConfig)> {
+    let mut sessions = Vec::new();
+    for object in &c.objects {
+        let grasps = super::plans::grasp_file(dir, object);
+        for &seed in seeds {
+            sessions.push((key(object, seed), c.learn_config(object, &grasps, seed)));
+        }
+    }
+    sessions
+}
+
+/// The objects whose grasps are planned before the sessions learn.
+pub(crate) fn planned_objects(config: &Config) -> Vec<String> {
+    config.objects.clone()
 }
 
 #[cfg(test)]

@@ -26,6 +26,7 @@
 //!   paired t-test of the per-seed final success against the `reference` optimiser (same seeds).
 //! - `learning_curves.png`: one panel per α, the mean curve of each optimiser with its 95 % band.
 
+use super::registry::About;
 use std::path::Path;
 
 use serde::{Deserialize, Serialize};
@@ -563,4 +564,26 @@ pub fn plot(dir: &Path) -> Result<()> {
         .collect();
     let path = dir.join("learning_curves.png");
     stacked_line_charts(&path, &panels).map_err(plot_err(&path))
+}
+
+/// This experiment in the registry's terms ([`super::registry`]).
+pub(crate) const ABOUT: About = About {
+    name: "optimizers",
+    files: FILES,
+    csv_specs: super::inputs::OPTIMIZERS,
+    plot,
+    summary: summary_from,
+};
+
+/// The sessions a run with `seeds` into the experiment folder `dir` learns (`--emit-jobs`).
+pub(crate) fn sessions_of(c: &Config, _dir: &Path, seeds: &[u64]) -> Vec<(String, LearnConfig)> {
+    let mut sessions = Vec::new();
+    for seed in c.seeds(seeds) {
+        for &alpha in &c.alphas_deg {
+            for e in &c.optimizers {
+                sessions.push((key(&e.name, alpha, seed), c.learn_config(e, alpha, seed)));
+            }
+        }
+    }
+    sessions
 }

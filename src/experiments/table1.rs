@@ -15,6 +15,7 @@
 //! Writes `table1.csv` (`sigma_train_cm,sigma_test_cm,success_rate,…`, means over seeds),
 //! `table1_per_seed.csv`, `learning_curves.csv`, `table1.png` and `learning_curves.png`.
 
+use super::registry::About;
 use std::path::Path;
 
 use serde::{Deserialize, Serialize};
@@ -332,4 +333,27 @@ pub fn plot(dir: &Path) -> Result<()> {
         "success rate",
         fig3::curve_lines(&data, false),
     )
+}
+
+/// This experiment in the registry's terms ([`super::registry`]).
+pub(crate) const ABOUT: About = About {
+    name: "table1",
+    files: FILES,
+    csv_specs: super::inputs::TABLE1,
+    plot,
+    summary: summary,
+};
+
+/// The sessions a run with `seeds` into the experiment folder `dir` learns (`--emit-jobs`).
+pub(crate) fn sessions_of(c: &Config, _dir: &Path, seeds: &[u64]) -> Vec<(String, LearnConfig)> {
+    let mut sessions = Vec::new();
+    for &sigma in &c.sigmas_cm {
+        for &seed in seeds {
+            sessions.push((
+                format!("sigma_{sigma}_seed_{seed}"),
+                c.learn_config(sigma, seed),
+            ));
+        }
+    }
+    sessions
 }

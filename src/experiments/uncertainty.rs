@@ -23,6 +23,7 @@
 //!   red where it fails;
 //! - `learning_curves.png`: one panel per case, learning on the true distribution vs on the Gaussian.
 
+use super::registry::About;
 use std::path::Path;
 
 use serde::{Deserialize, Serialize};
@@ -509,4 +510,39 @@ pub fn plot(dir: &Path) -> Result<()> {
         .collect();
     let path = dir.join("learning_curves.png");
     stacked_line_charts(&path, &panels).map_err(plot_err(&path))
+}
+
+/// This experiment in the registry's terms ([`super::registry`]).
+pub(crate) const ABOUT: About = About {
+    name: "uncertainty",
+    files: FILES,
+    csv_specs: super::inputs::UNCERTAINTY,
+    plot,
+    summary: summary_from,
+};
+
+/// The sessions a run with `seeds` into the experiment folder `dir` learns (`--emit-jobs`).
+pub(crate) fn sessions_of(c: &Config, dir: &Path, seeds: &[u64]) -> Vec<(String, LearnConfig)> {
+    let mut sessions = Vec::new();
+    for case in &c.cases {
+        for &seed in seeds {
+            for (trained_on, gaussian) in [("gaussian", true), ("true", false)] {
+                // The matched Gaussian was checked when the file was read.
+                if let Ok(config) = c.learn_config(dir, case, gaussian, seed) {
+                    sessions.push((key(&case.name, trained_on, seed), config));
+                }
+            }
+        }
+    }
+    sessions
+}
+
+/// The objects whose grasps are planned before the sessions learn.
+pub(crate) fn planned_objects(config: &Config) -> Vec<String> {
+    config
+        .cases
+        .iter()
+        .filter(|case| plans_object(&case.object))
+        .map(|case| case.object.clone())
+        .collect()
 }

@@ -21,7 +21,8 @@ pub mod uncertainty;
 pub use definition::{GraspDefinition, Pose};
 pub use policy::GraspPolicy;
 pub use task::{
-    closed_grasp_reference, with_measured_reference, GraspOutcome, GraspTask, SUCCESS_TOLERANCE,
+    closed_grasp_reference, with_measured_reference, Fault, GraspOutcome, GraspTask,
+    SUCCESS_TOLERANCE,
 };
 pub use uncertainty::{
     GaussianMixture, ObjectOffset, PoseGaussian, PositionDistribution, RotatedGaussian,

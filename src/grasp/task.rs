@@ -10,7 +10,7 @@
 //! session (`lift_success_rate` of learning_curve.csv) comes from its evaluation roll-outs only.
 //!
 //! The lift only decides the lift: when its path cannot be planned (IK) or simulated, the roll-out's
-//! `lift` fails and its `fault` says why (`lift: …`), but the grasp's verdict, read before, stands. So an
+//! `lift` fails and its `fault` says why ([`Fault::Lift`], `lift: …` in files), but the grasp's verdict, read before, stands. So an
 //! exploration roll-out and an evaluation roll-out of the same θ and position always agree on the verdict
 //! (tests/verdicts.rs), and a grasp near the edge of the arm's workspace is judged as a grasp.
 
@@ -103,9 +103,67 @@ pub struct GraspOutcome {
     #[serde(default = "yes")]
     pub lift_simulated: bool,
     /// Why the roll-out could not be completed (IK failure, MuJoCo error or instability), if it could not.
-    /// A fault before the verdict fails the grasp (`success` false, error NaN); one in the lift, marked
-    /// `lift: …`, fails only the lift and leaves the verdict as it was read.
-    pub fault: Option<String>,
+    /// A [`Fault::Grasp`] fails the grasp (`success` false, error NaN); a [`Fault::Lift`] fails only the
+    /// lift and leaves the verdict as it was read.
+    pub fault: Option<Fault>,
+}
+
+/// Why a roll-out could not be completed, and which part of it that fails. In files (the CSV `fault`
+/// columns, JSON) it is its text: the reason, prefixed by `lift: ` for a fault in the lift.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(into = "String", from = "String")]
+pub enum Fault {
+    /// Before the verdict (the reach and close could not be planned or simulated): the grasp fails.
+    Grasp(String),
+    /// In the lift (its path could not be planned, or its simulation failed): only the lift fails.
+    Lift(String),
+}
+
+impl Fault {
+    const LIFT: &'static str = "lift: ";
+
+    /// Whether the fault is in the lift (the grasp's verdict stands).
+    pub fn in_lift(&self) -> bool {
+        matches!(self, Fault::Lift(_))
+    }
+
+    /// The fault a file's `fault` text names, or `None` for an empty text (no fault).
+    pub fn from_text(text: &str) -> Option<Fault> {
+        if text.is_empty() {
+            None
+        } else {
+            Some(Fault::from(text.to_owned()))
+        }
+    }
+
+    /// The text of an outcome's fault as the CSV files hold it (empty: none).
+    pub fn text_of(fault: &Option<Fault>) -> String {
+        fault.as_ref().map(Fault::to_string).unwrap_or_default()
+    }
+}
+
+impl std::fmt::Display for Fault {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Fault::Grasp(why) => f.write_str(why),
+            Fault::Lift(why) => write!(f, "{}{why}", Fault::LIFT),
+        }
+    }
+}
+
+impl From<String> for Fault {
+    fn from(text: String) -> Fault {
+        match text.strip_prefix(Fault::LIFT) {
+            Some(why) => Fault::Lift(why.to_owned()),
+            None => Fault::Grasp(text),
+        }
+    }
+}
+
+impl From<Fault> for String {
+    fn from(f: Fault) -> String {
+        f.to_string()
+    }
 }
 
 impl GraspOutcome {
@@ -117,7 +175,7 @@ impl GraspOutcome {
             relative_error_mm: f64::NAN,
             lift: false,
             lift_simulated: false,
-            fault: Some(why),
+            fault: Some(Fault::Grasp(why)),
         }
     }
 }
@@ -400,7 +458,7 @@ impl GraspTask {
         // From here on only the lift is decided: a lift that cannot be planned or simulated fails the lift
         // and is reported as the roll-out's fault, but leaves the grasp's verdict as it was read.
         if let Some(why) = lift_error {
-            outcome.fault = Some(format!("lift: {why}"));
+            outcome.fault = Some(Fault::Lift(why));
             return Ok(outcome);
         }
         let z0 = scene.object_pose(data).translation.z;
@@ -426,7 +484,7 @@ impl GraspTask {
         let ran = match ran {
             Ok(r) => r,
             Err(e) => {
-                outcome.fault = Some(format!("lift: {}", sim(e)));
+                outcome.fault = Some(Fault::Lift(sim(e)));
                 return Ok(outcome);
             }
         };
@@ -554,4 +612,29 @@ pub fn closed_grasp_state(
     )
     .map_err(|e| e.to_string())?;
     Ok(data)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Fault;
+
+    #[test]
+    fn a_fault_is_its_text_in_files_and_the_lift_prefix_names_its_part() {
+        for (fault, text) in [
+            (Fault::Grasp("ik: no solution".into()), "ik: no solution"),
+            (
+                Fault::Lift("mujoco: unstable".into()),
+                "lift: mujoco: unstable",
+            ),
+        ] {
+            assert_eq!(fault.to_string(), text);
+            assert_eq!(Fault::from_text(text), Some(fault.clone()));
+            assert_eq!(serde_json::to_string(&fault).unwrap(), format!("{text:?}"));
+            assert_eq!(Fault::text_of(&Some(fault)), text);
+        }
+        assert!(Fault::from_text("lift: x").unwrap().in_lift());
+        assert!(!Fault::from_text("lifted: x").unwrap().in_lift());
+        assert_eq!(Fault::from_text(""), None);
+        assert_eq!(Fault::text_of(&None), "");
+    }
 }

@@ -8,7 +8,8 @@
 //! - [`contacts`]: the kinematic probe that approaches the fixed object and closes the fingers on it.
 //! - [`gws`]: the grasp wrench space of a set of frictional point contacts and its
 //!   Ferrari–Canny ε and volume qualities (the mathematics, no physics).
-//! - [`search`]: the search over approach directions, rolls, spreads and standoffs, the filters (table,
+//! - [`search`] (with its settings in `config`, its candidate poses in `candidates` and the grasp files in
+//!   `grasp_file`, re-exported there): the search over approach directions, rolls, spreads and standoffs, the filters (table,
 //!   reach, collisions, execution, robustness to small object offsets) and the ranking; [`plan_object`] is the one-call entry point.
 //! - [`figure`]: the drawing of the ranked grasps.
 //!
@@ -20,8 +21,11 @@
 //! - C. Ferrari, J. Canny. *Planning optimal grasps.* ICRA 1992, pp. 2290–2295.
 //!   doi:10.1109/ROBOT.1992.219918
 
+mod candidates;
+mod config;
 pub mod contacts;
 pub mod figure;
+mod grasp_file;
 pub mod gws;
 pub mod output;
 pub mod search;

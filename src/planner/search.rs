@@ -61,304 +61,27 @@
 //!   doi:10.1109/ICRA.2011.5979644
 
 use std::collections::BTreeMap;
-use std::path::Path;
 use std::sync::Arc;
 
-use nalgebra::{Isometry3, Matrix3, Point3, Rotation3, Translation3, UnitQuaternion, Vector3};
+use nalgebra::{Isometry3, Point3, Translation3, Vector3};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use super::contacts::{HandLink, HandProbe, ProbeConfig, ProbeContact, ProbeModel, MAX_FLEX};
-use super::gws::{self, GwsConfig, WrenchFrame};
-use super::stability::{
-    offsets_failure, stability, stability_at, symmetric_about_z, Stability, StabilityLimits,
-};
+use super::candidates::candidates;
+pub use super::candidates::{palm_rotation, Approach};
+pub use super::config::{PlannerConfig, RankBy, DEFAULT_MIN_ROBUSTNESS, ROBUSTNESS_POOL};
+use super::contacts::{HandLink, HandProbe, ProbeContact, ProbeModel, MAX_FLEX};
+pub use super::grasp_file::{load_grasps, save_grasps, select_rank};
+use super::gws::{self, WrenchFrame};
+use super::stability::{offsets_failure, stability, stability_at, symmetric_about_z, Stability};
 use super::PlanError;
 use crate::grasp::policy::Timing;
 use crate::grasp::ObjectOffset;
 use crate::grasp::{closed_grasp_reference, GraspDefinition, Pose};
-use crate::mujoco::{Data, GeomKind, ObjType};
+use crate::mujoco::{Data, ObjType};
 use crate::robot::{HandPosture, Ik, WAM_DOF};
 use crate::scene::objects::{load_object_scene, ObjectError, ObjectScene};
 use crate::scene::Scene;
-
-/// Which quality orders the grasps.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum RankBy {
-    /// Ferrari–Canny ε first, volume breaks ties (GraspIt!'s default).
-    #[default]
-    Epsilon,
-    /// GWS volume first, ε breaks ties (the measure of the paper's Fig. 7).
-    Volume,
-    /// The robustness fraction first (the share of the robustness check's object offsets at which the
-    /// initial policy succeeds), then ε and volume: [`ROBUSTNESS_POOL`] × `top` grasps are vetted in ε order
-    /// and the most robust `top` of them are kept.
-    Robustness,
-}
-
-/// With [`RankBy::Robustness`], how many times `top` grasps are vetted (in ε order) before the most robust
-/// `top` of them are kept.
-pub const ROBUSTNESS_POOL: usize = 3;
-
-/// All tunables of the planner.
-#[derive(Debug, Clone, PartialEq)]
-pub struct PlannerConfig {
-    /// Azimuths of the approach direction about world z, degrees (0 = world +x, away from the robot).
-    pub azimuths_deg: Vec<f64>,
-    /// Downward elevations of the approach direction, degrees (0 horizontal, 90 from above).
-    pub elevations_deg: Vec<f64>,
-    /// Rolls of the palm about the approach direction, degrees.
-    pub rolls_deg: Vec<f64>,
-    /// Finger spreads, rad (0 … π).
-    pub spreads: Vec<f64>,
-    /// Standoffs added to the approach-to-contact pose, m (0 = touching).
-    pub backoffs: Vec<f64>,
-    /// Spacing of extra target points along each geom's longest axis, m (0 = centres only).
-    pub target_spacing: f64,
-    /// How many grasps to return (≥ 1).
-    pub top: usize,
-    /// Clearance of the preshape's fingers from the object, m.
-    pub preshape_margin: f64,
-    /// Flexion added to the contact posture in the commanded grasp posture, rad.
-    pub squeeze: f64,
-    /// Two grasps with the same spread closer than this (m) and [`Self::min_separation_deg`] are duplicates.
-    pub min_separation: f64,
-    /// See [`Self::min_separation`], degrees.
-    pub min_separation_deg: f64,
-    /// Contacts needed at the closed grasp.
-    pub min_contacts: usize,
-    /// The ordering quality.
-    pub rank_by: RankBy,
-    /// Roll out the initial policy of each accepted grasp (object at its nominal pose) and require success.
-    pub validate: bool,
-    /// With [`Self::validate`], also require that the roll-out lifts the object (the paper's criterion is the
-    /// 3 mm one only, so this is off by default).
-    pub require_lift: bool,
-    /// With [`Self::validate`], the robustness check's object offsets, m: each is applied once along and once
-    /// across the approach direction (projected on the table), so 2 × len roll-outs per grasp.
-    pub robustness_offsets: Vec<f64>,
-    /// With [`Self::validate`], the smallest robustness fraction (of the offsets at which the initial policy
-    /// still succeeds) that a grasp needs to be kept; 0 keeps every grasp and only reports the fraction.
-    pub min_robustness: f64,
-    /// With [`Self::validate`], reject grasps whose object turns or slides in the hand
-    /// ([`super::stability`]); the measurements are reported either way.
-    pub check_stability: bool,
-    /// The stability check's thresholds.
-    pub stability: StabilityLimits,
-    /// Only approaches whose azimuth lies in this range (degrees, inclusive) are tried; the approach from
-    /// above has azimuth 0.
-    pub azimuth_range_deg: Option<(f64, f64)>,
-    /// Only approaches whose elevation lies in this range (degrees, inclusive) are tried.
-    pub elevation_range_deg: Option<(f64, f64)>,
-    /// Timing of the initial policy (reach start, closing time) used for the preshape sweep, the reference
-    /// and the validation.
-    pub timing: Timing,
-    /// The contact probe's tolerances.
-    pub probe: ProbeConfig,
-    /// The wrench-space settings.
-    pub gws: GwsConfig,
-}
-
-impl Default for PlannerConfig {
-    /// Horizontal and tilted approaches from the robot's side within ±60° of world +x (every 20°), plus from
-    /// above; rolls every 90°; spreads 0 and π/2; standoffs 0, 1 and 2 cm; top 5; preshape margin 1 cm;
-    /// robustness offsets ±0.5 and ±1 cm along and across the approach, of which a grasp must survive
-    /// [`DEFAULT_MIN_ROBUSTNESS`].
-    fn default() -> Self {
-        PlannerConfig {
-            azimuths_deg: vec![-60.0, -40.0, -20.0, 0.0, 20.0, 40.0, 60.0],
-            elevations_deg: vec![0.0, 30.0, 60.0, 90.0],
-            rolls_deg: vec![0.0, 90.0, 180.0, 270.0],
-            spreads: vec![0.0, std::f64::consts::FRAC_PI_2],
-            backoffs: vec![0.0, 0.01, 0.02],
-            target_spacing: 0.04,
-            top: 5,
-            preshape_margin: 0.01,
-            squeeze: 0.6,
-            min_separation: 0.01,
-            min_separation_deg: 15.0,
-            min_contacts: 3,
-            rank_by: RankBy::Epsilon,
-            validate: true,
-            require_lift: false,
-            robustness_offsets: vec![-0.01, -0.005, 0.005, 0.01],
-            min_robustness: DEFAULT_MIN_ROBUSTNESS,
-            check_stability: true,
-            stability: StabilityLimits::default(),
-            azimuth_range_deg: None,
-            elevation_range_deg: None,
-            timing: Timing::default(),
-            probe: ProbeConfig::default(),
-            gws: GwsConfig::default(),
-        }
-    }
-}
-
-impl PlannerConfig {
-    /// The (azimuth, elevation) pairs of the grid inside the approach filters, degrees: every azimuth for
-    /// each elevation below 90°, and azimuth 0 alone for the approach from above.
-    pub fn approach_directions(&self) -> Vec<(f64, f64)> {
-        let inside =
-            |v: f64, r: Option<(f64, f64)>| r.is_none_or(|(a, b)| a - 1e-9 <= v && v <= b + 1e-9);
-        let mut out = Vec::new();
-        for &el in &self.elevations_deg {
-            let azimuths: &[f64] = if el >= 89.999 {
-                &[0.0]
-            } else {
-                &self.azimuths_deg
-            };
-            for &az in azimuths {
-                if inside(az, self.azimuth_range_deg) && inside(el, self.elevation_range_deg) {
-                    out.push((az, el));
-                }
-            }
-        }
-        out
-    }
-
-    /// A finer search: azimuths every 15°, rolls every 45°, spreads 0, π/4 and π/2 (about 4× the candidates
-    /// of the default, 15–35 s per object on 2 cores instead of 3–10 s). It finds slightly better grasps
-    /// (e.g. on the cylinder a power grasp at the centre with spread π/4, ε 0.175 against 0.160).
-    pub fn fine() -> PlannerConfig {
-        PlannerConfig {
-            azimuths_deg: (-4..=4).map(|k| 15.0 * k as f64).collect(),
-            rolls_deg: (0..8).map(|k| 45.0 * k as f64).collect(),
-            spreads: vec![
-                0.0,
-                std::f64::consts::FRAC_PI_4,
-                std::f64::consts::FRAC_PI_2,
-            ],
-            ..PlannerConfig::default()
-        }
-    }
-
-    /// Checks every field.
-    pub fn check(&self) -> Result<(), PlanError> {
-        let bad = |m: String| Err(PlanError::InvalidConfig(m));
-        if self.top == 0 {
-            return bad("top must be at least 1 (how many grasps to return)".into());
-        }
-        for (name, list) in [
-            ("azimuths_deg", &self.azimuths_deg),
-            ("elevations_deg", &self.elevations_deg),
-            ("rolls_deg", &self.rolls_deg),
-            ("spreads", &self.spreads),
-            ("backoffs", &self.backoffs),
-        ] {
-            if list.is_empty() {
-                return bad(format!("{name} is empty"));
-            }
-            if list.iter().any(|v| !v.is_finite()) {
-                return bad(format!("{name} holds a non-finite value"));
-            }
-        }
-        if self
-            .elevations_deg
-            .iter()
-            .any(|e| !(-30.0..=90.0).contains(e))
-        {
-            return bad("elevations_deg must lie in [-30, 90]".into());
-        }
-        if self
-            .spreads
-            .iter()
-            .any(|s| !(0.0..=std::f64::consts::PI).contains(s))
-        {
-            return bad("spreads must lie in [0, π]".into());
-        }
-        if self.backoffs.iter().any(|b| !(0.0..=0.1).contains(b)) {
-            return bad("backoffs must lie in [0, 0.1] m".into());
-        }
-        for (name, v, hi) in [
-            ("preshape_margin", self.preshape_margin, 0.05),
-            ("squeeze", self.squeeze, MAX_FLEX),
-            ("min_separation", self.min_separation, 1.0),
-            ("target_spacing", self.target_spacing, 1.0),
-            ("min_separation_deg", self.min_separation_deg, 180.0),
-        ] {
-            if !(v.is_finite() && (0.0..=hi).contains(&v)) {
-                return bad(format!("{name} = {v}: expected a number in [0, {hi}]"));
-            }
-        }
-        let p = &self.probe;
-        for (name, v) in [
-            ("probe.touch_tolerance", p.touch_tolerance),
-            ("probe.sensing_range", p.sensing_range),
-            ("probe.approach_step", p.approach_step),
-            ("probe.flex_step", p.flex_step),
-        ] {
-            if !(v.is_finite() && v > 0.0 && v < 0.5) {
-                return bad(format!(
-                    "{name} = {v}: expected a positive number below 0.5"
-                ));
-            }
-        }
-        if !(p.table_clearance.is_finite() && p.table_clearance >= 0.0) {
-            return bad("probe.table_clearance must be >= 0".into());
-        }
-        if self
-            .robustness_offsets
-            .iter()
-            .any(|d| !(d.is_finite() && d.abs() <= 0.1))
-        {
-            return bad("robustness_offsets must be finite offsets within ±0.1 m".into());
-        }
-        if !(self.min_robustness.is_finite() && (0.0..=1.0).contains(&self.min_robustness)) {
-            return bad(format!(
-                "min_robustness = {}: expected a fraction in [0, 1]",
-                self.min_robustness
-            ));
-        }
-        if self.min_robustness > 0.0 && self.validate && self.robustness_offsets.is_empty() {
-            return bad("min_robustness > 0 needs at least one robustness offset".into());
-        }
-        if p.sensing_range < self.preshape_margin {
-            return bad("probe.sensing_range must be at least preshape_margin".into());
-        }
-        for (name, range, lo, hi) in [
-            ("azimuth", self.azimuth_range_deg, -180.0, 180.0),
-            ("elevation", self.elevation_range_deg, -30.0, 90.0),
-        ] {
-            if let Some((a, b)) = range {
-                if !(a.is_finite() && b.is_finite() && lo <= a && a <= b && b <= hi) {
-                    return bad(format!(
-                        "{name} range {a},{b}: expected MIN,MAX with {lo} <= MIN <= MAX <= {hi} degrees"
-                    ));
-                }
-            }
-        }
-        if self.azimuth_range_deg.is_some() || self.elevation_range_deg.is_some() {
-            let kept = self.approach_directions().len();
-            if kept == 0 {
-                return bad(format!(
-                    "no approach direction of the grid lies in the azimuth/elevation ranges (azimuths {:?}, \
-                     elevations {:?} degrees)",
-                    self.azimuths_deg, self.elevations_deg
-                ));
-            }
-        }
-        self.stability.check()?;
-        self.timing.check().map_err(PlanError::InvalidConfig)
-    }
-}
-
-/// How a candidate was generated.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct Approach {
-    /// The target point on the approach line, object frame (m).
-    pub target: [f64; 3],
-    /// Azimuth of the approach direction, degrees.
-    pub azimuth_deg: f64,
-    /// Downward elevation of the approach direction, degrees.
-    pub elevation_deg: f64,
-    /// Roll of the palm about it, degrees.
-    pub roll_deg: f64,
-    /// Finger spread, rad.
-    pub spread: f64,
-    /// Standoff added to the touching pose, m.
-    pub backoff: f64,
-}
 
 /// One planned grasp with everything the planner knows about it.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -425,9 +148,6 @@ pub struct RobustnessTrial {
 fn nan() -> f64 {
     f64::NAN
 }
-
-/// The default [`PlannerConfig::min_robustness`]: a grasp must survive at least 5 of the 8 default offsets.
-pub const DEFAULT_MIN_ROBUSTNESS: f64 = 0.6;
 
 impl PlannedGrasp {
     /// The hand links that touch the object.
@@ -545,86 +265,6 @@ impl PlanReport {
             parts.join(", ")
         )
     }
-}
-
-/// The palm orientation (world) of an approach: z = approach direction, x = rolled reference.
-pub fn palm_rotation(azimuth_deg: f64, elevation_deg: f64, roll_deg: f64) -> UnitQuaternion<f64> {
-    let (az, el) = (azimuth_deg.to_radians(), elevation_deg.to_radians());
-    let a = Vector3::new(el.cos() * az.cos(), el.cos() * az.sin(), -el.sin());
-    let down = -Vector3::z();
-    let proj = down - a * down.dot(&a);
-    let x0 = if proj.norm() > 1e-6 {
-        proj.normalize()
-    } else {
-        Vector3::new(-az.cos(), -az.sin(), 0.0)
-    };
-    let x =
-        UnitQuaternion::from_axis_angle(&nalgebra::Unit::new_normalize(a), roll_deg.to_radians())
-            * x0;
-    let y = a.cross(&x);
-    let m = Matrix3::from_columns(&[x, y, a]);
-    UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(m))
-}
-
-/// Target points: the centre of mass, every geom's centre, and points every `spacing` along each geom's
-/// longest axis while they stay 2 cm inside its ends; without near-duplicates (1 cm).
-fn targets(object: &ObjectScene, spacing: f64) -> Vec<Point3<f64>> {
-    let mut out = vec![object.shape.centre];
-    let mut push = |c: Point3<f64>| {
-        if out.iter().all(|p| (p - c).norm() > 0.01) {
-            out.push(c);
-        }
-    };
-    for g in &object.shape.geoms {
-        push(Point3::from(g.pose.translation.vector));
-    }
-    if spacing > 0.0 {
-        for g in &object.shape.geoms {
-            let [a, b, c] = g.size;
-            let (axis, half) = match g.kind {
-                GeomKind::Box => {
-                    let (i, h) = [a, b, c]
-                        .into_iter()
-                        .enumerate()
-                        .fold((0, 0.0), |m, (i, h)| if h > m.1 { (i, h) } else { m });
-                    (Vector3::ith(i, 1.0), h)
-                }
-                GeomKind::Cylinder | GeomKind::Capsule => (Vector3::z(), b),
-                _ => continue,
-            };
-            let dir = g.pose.rotation * axis;
-            let centre = Point3::from(g.pose.translation.vector);
-            let mut k = 1.0;
-            while k * spacing <= half - 0.02 {
-                push(centre + dir * (k * spacing));
-                push(centre - dir * (k * spacing));
-                k += 1.0;
-            }
-        }
-    }
-    out
-}
-
-fn candidates(object: &ObjectScene, config: &PlannerConfig) -> Vec<Approach> {
-    let mut out = Vec::new();
-    let directions = config.approach_directions();
-    for t in targets(object, config.target_spacing) {
-        for &(az, el) in &directions {
-            for &roll in &config.rolls_deg {
-                for &spread in &config.spreads {
-                    out.push(Approach {
-                        target: [t.x, t.y, t.z],
-                        azimuth_deg: az,
-                        elevation_deg: el,
-                        roll_deg: roll,
-                        spread,
-                        backoff: 0.0,
-                    });
-                }
-            }
-        }
-    }
-    out
 }
 
 /// Phase 1 of one approach line: approach, back off, close, score. One entry per backoff that survives.
@@ -1407,55 +1047,4 @@ pub fn close_preshape(
             grasp.object
         ))),
     }
-}
-
-/// Writes ranked grasp definitions as a JSON array (atomically).
-pub fn save_grasps(path: &Path, grasps: &[GraspDefinition]) -> Result<(), PlanError> {
-    let text = serde_json::to_string_pretty(grasps).map_err(|e| PlanError::Io {
-        path: path.display().to_string(),
-        message: e.to_string(),
-    })?;
-    crate::report::write_atomic(path, text.as_bytes()).map_err(|e| PlanError::Io {
-        path: path.display().to_string(),
-        message: e.to_string(),
-    })
-}
-
-/// Reads grasp definitions: a JSON array as written by [`save_grasps`], or a single definition.
-pub fn load_grasps(path: &Path) -> Result<Vec<GraspDefinition>, PlanError> {
-    let text = std::fs::read_to_string(path).map_err(|e| PlanError::Io {
-        path: path.display().to_string(),
-        message: e.to_string(),
-    })?;
-    let bad = |e: serde_json::Error| PlanError::BadGraspFile {
-        path: path.display().to_string(),
-        message: e.to_string(),
-    };
-    let grasps: Vec<GraspDefinition> = match serde_json::from_str::<Vec<GraspDefinition>>(&text) {
-        Ok(v) => v,
-        Err(e) => match serde_json::from_str::<GraspDefinition>(&text) {
-            Ok(g) => vec![g],
-            Err(_) => return Err(bad(e)),
-        },
-    };
-    if let Some(g) = grasps.iter().find(|g| !g.palm_in_object.is_valid()) {
-        return Err(PlanError::BadGraspFile {
-            path: path.display().to_string(),
-            message: format!("grasp of rank {} has a non-finite pose", g.rank),
-        });
-    }
-    Ok(grasps)
-}
-
-/// The grasp of rank `rank` (1 = best) from a ranked list.
-pub fn select_rank(grasps: &[GraspDefinition], rank: usize) -> Result<&GraspDefinition, PlanError> {
-    grasps
-        .iter()
-        .find(|g| g.rank == rank)
-        .or_else(|| (rank >= 1).then(|| grasps.get(rank - 1)).flatten())
-        .filter(|_| rank >= 1)
-        .ok_or(PlanError::NoSuchRank {
-            rank,
-            available: grasps.len(),
-        })
 }

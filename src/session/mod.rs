@@ -511,7 +511,7 @@ impl EvaluationRow {
                 success: e.outcome.success,
                 relative_error_mm: e.outcome.relative_error_mm,
                 lift: e.outcome.lift,
-                fault: e.outcome.fault.clone().unwrap_or_default(),
+                fault: crate::grasp::Fault::text_of(&e.outcome.fault),
             })
             .collect()
     }

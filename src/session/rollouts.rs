@@ -85,7 +85,7 @@ pub fn rows_of(report: &UpdateReport<GraspOutcome>) -> Vec<RolloutRow> {
             object_dy: r.outcome.object_dy,
             success: r.outcome.success,
             relative_error_mm: r.outcome.relative_error_mm,
-            fault: r.outcome.fault.clone().unwrap_or_default(),
+            fault: crate::grasp::Fault::text_of(&r.outcome.fault),
             cost: r.cost.total(),
             weight: weights.and_then(|w| w.get(k).copied()),
             theta: r
