@@ -557,7 +557,7 @@ pub(crate) const ABOUT: About = About {
     files: FILES,
     csv_specs: super::inputs::FIG4,
     plot,
-    summary: summary,
+    summary,
 };
 
 #[cfg(test)]

@@ -483,5 +483,5 @@ pub(crate) const ABOUT: About = About {
     files: FILES,
     csv_specs: super::inputs::FIG5,
     plot,
-    summary: summary,
+    summary,
 };

@@ -471,5 +471,5 @@ pub(crate) const ABOUT: About = About {
     files: FILES,
     csv_specs: super::inputs::FIG6,
     plot,
-    summary: summary,
+    summary,
 };

@@ -390,7 +390,7 @@ pub(crate) const ABOUT: About = About {
     files: FILES,
     csv_specs: super::inputs::FIG7,
     plot,
-    summary: summary,
+    summary,
 };
 
 /// The sessions a run with `seeds` into the experiment folder `dir` learns (`--emit-jobs`).

@@ -289,5 +289,5 @@ pub(crate) const ABOUT: About = About {
     files: FILES,
     csv_specs: super::inputs::FINGER_SWAP,
     plot,
-    summary: summary,
+    summary,
 };

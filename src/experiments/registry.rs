@@ -21,11 +21,14 @@ use crate::session::LearnConfig;
 #[derive(Default)]
 pub struct SessionList {
     /// The sessions, in the order the experiment learns them.
-    pub sessions: Vec<(String, LearnConfig)>,
+    pub sessions: Sessions,
     /// Session folders of other experiments where a complete session with the same key and configuration
     /// is reused (Fig. 3's family shares its sessions).
     pub shared: Vec<PathBuf>,
 }
+
+/// A list of learning sessions: `(key, configuration)`.
+pub type Sessions = Vec<(String, LearnConfig)>;
 
 /// What the registry knows of an experiment without its configuration type: its name (the stem of its
 /// experiment file and the name of its output folder), the files it writes in its folder (besides
@@ -99,7 +102,7 @@ pub struct Own<C> {
     /// Its name, files, figures and summary.
     pub about: About,
     /// Its sessions `(key, configuration)` for a run with these seeds into this folder.
-    pub sessions: fn(&C, &Path, &[u64]) -> Vec<(String, LearnConfig)>,
+    pub sessions: fn(&C, &Path, &[u64]) -> Sessions,
     /// The objects it plans grasps for.
     pub planned_objects: fn(&C) -> Vec<String>,
     /// Runs it.

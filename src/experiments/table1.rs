@@ -341,7 +341,7 @@ pub(crate) const ABOUT: About = About {
     files: FILES,
     csv_specs: super::inputs::TABLE1,
     plot,
-    summary: summary,
+    summary,
 };
 
 /// The sessions a run with `seeds` into the experiment folder `dir` learns (`--emit-jobs`).
