@@ -1,5 +1,7 @@
 #!/usr/bin/env bash
-# Installs what pi2grasp needs on Debian 12 when it is missing, then builds the release binary.
+# Installs what pi2grasp needs on Debian 12 when it is missing, then builds the release binary (not with
+# --no-build: scripts/test.sh lets `cargo test --release` build it, with the features its dev-dependencies
+# add, instead of building every dependency twice).
 # Debian packages: libmujoco-dev (MuJoCo 2.2.2, linked by build.rs), libclang1-14 and libclang-common-14-dev
 # (the qhull crate's build), libosmesa6-dev (Mesa's off-screen OpenGL, linked for `pi2grasp render`),
 # libmujoco-samples (mujoco-simulate, mujoco-testspeed; optional).
@@ -17,4 +19,4 @@ if [ ${#need[@]} -gt 0 ]; then
   DEBIAN_FRONTEND=noninteractive $sudo_cmd apt-get install -y -qq --no-install-recommends "${need[@]}" >&2
 fi
 command -v cargo >/dev/null || { echo "pi2grasp setup: cargo not found; install Rust (rustup) first" >&2; exit 1; }
-cargo build --release --quiet
+[ "${1:-}" = "--no-build" ] || cargo build --release --quiet

@@ -6,7 +6,7 @@
 # objects, the one `reproduce all --quick`). Per-test times: cargo-nextest (docs/testing.md).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-bash scripts/setup.sh
+bash scripts/setup.sh --no-build # the packages; the build is cargo test's
 cargo fmt --all -- --check
 cargo clippy --all-targets --quiet -- -D warnings
 cargo test --release -- --include-ignored # unit, integration and doctests, both tiers

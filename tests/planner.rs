@@ -660,6 +660,8 @@ fn planner_fig7_correlates_qualities_with_success() {
         robustness,
         initial_success: i,
         final_success: f,
+        fresh_initial_success: i,
+        fresh_final_success: f,
     };
     // Volume orders initial success exactly (ρ = 1, p = 2/120), ε reverses it (ρ = −1), robustness is tied
     // for three grasps; final success is constant (ρ undefined).

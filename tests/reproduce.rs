@@ -96,7 +96,13 @@ fn check_folder(root: &Path) {
             "robustness",
             "initial_success",
             "final_success",
+            "fresh_initial_success",
+            "fresh_final_success",
         ],
+    );
+    has_columns(
+        &root.join("fig7/fresh.csv"),
+        &["grasp", "seed", "policy", "index", "success", "lift"],
     );
     has_columns(
         &root.join("fig7/correlations.csv"),

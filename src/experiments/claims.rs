@@ -799,18 +799,30 @@ fn table1_rows(dir: &Path) -> Result<Vec<[String; 5]>> {
     ])
 }
 
-/// Fig. 7: per grasp, initial → learned on the session's evaluation positions (McNemar, Holm over the
-/// grasps), and the learned levels against the paper's.
+/// Fig. 7: per grasp, initial → learned on the same fresh positions of every session (`fresh.csv`; McNemar,
+/// Holm over the grasps), and the learned levels against the paper's.
 fn fig7_row(dir: &Path) -> Result<[String; 5]> {
-    use super::fig7::GraspRow;
+    use super::fig7::{FreshRow, GraspRow};
     let grasps: Vec<GraspRow> = read_csv(&dir.join("grasps.csv"))?;
+    let fresh: Vec<FreshRow> = read_csv(&dir.join("fresh.csv"))?;
+    // Trials per session: the initial policy's, over the (grasp, seed) pairs.
+    let sessions: std::collections::BTreeSet<(&str, u64)> =
+        fresh.iter().map(|t| (t.grasp.as_str(), t.seed)).collect();
+    let per_session =
+        fresh.iter().filter(|t| t.policy == "initial").count() / sessions.len().max(1);
     let mut tests = Vec::new();
     for g in &grasps {
-        let name = crate::scene::objects::object_name(Path::new(&g.object));
-        let mut pairs = Vec::new();
-        for s in sessions_named(dir, &format!("{name}_rank{}_seed", g.rank))? {
-            pairs.extend(first_last(&s)?);
-        }
+        let trials: Vec<&FreshRow> = fresh.iter().filter(|t| t.grasp == g.grasp).collect();
+        let pairs: Vec<(bool, bool)> = trials
+            .iter()
+            .filter(|t| t.policy == "initial")
+            .filter_map(|i| {
+                trials
+                    .iter()
+                    .find(|l| l.policy == "learned" && l.seed == i.seed && l.index == i.index)
+                    .map(|l| (i.success, l.success))
+            })
+            .collect();
         tests.push((g.grasp.clone(), Paired::of(&pairs)));
     }
     let holm_p = holm(&tests.iter().map(|x| x.1.p).collect::<Vec<_>>());
@@ -841,11 +853,14 @@ fn fig7_row(dir: &Path) -> Result<[String; 5]> {
     Ok([
         "Fig. 7: planner grasps of the H and T, initial → learned".into(),
         "0.40–0.75 → three ≈ 0.95, two ≈ 0.6".into(),
-        tests
-            .iter()
-            .map(|(g, t)| format!("{g} {:.2} → {:.2}", t.before, t.after))
-            .collect::<Vec<_>>()
-            .join(", "),
+        format!(
+            "{} ({per_session} fresh positions per session)",
+            tests
+                .iter()
+                .map(|(g, t)| format!("{g} {:.2} → {:.2}", t.before, t.after))
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
         format!(
             "McNemar per grasp, Holm over {}: {learns} learn, {backwards} end below their start; ends against \
              the paper's sorted levels (Fisher at n = {PAPER_EVAL_N}): {lower} lower; {high} of {} end ≥ 0.85",

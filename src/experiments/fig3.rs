@@ -35,8 +35,7 @@ pub const FILES: &[&str] = &[
     super::panels::FILE,
 ];
 
-/// The stream of the fresh evaluation positions (session streams never reach it).
-const FRESH_STREAM: u64 = 1 << 42;
+use super::sessions::FRESH_STREAM;
 
 /// `experiments/fig3.toml`: the learning protocol of Sec. V-A, shared by Fig. 4–6 and the finger swap.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

@@ -9,7 +9,10 @@
 //! (one row per grasp: volume, ε, the planner's robustness fraction, initial and final success, mean over
 //! seeds), `correlations.csv` (`quality,success,spearman_rho,p,n`: Spearman's rank correlation of each
 //! quality with initial and with final success over the grasps, as the paper claims that the volume
-//! predicts both) and `learning_curves.png`; the sessions live in `sessions/<object>_rank<r>_seed<s>/`.
+//! predicts both), `fresh.csv` (`object,grasp,rank,seed,policy,index,dx_cm,dy_cm,success,lift,fault`: the
+//! initial and the learned policy of every session on the same `fresh_positions` new draws, the paired
+//! design in which the ends are judged; 20 evaluation positions per session are too few to tell 0.82 from
+//! 0.85) and `learning_curves.png`; the sessions live in `sessions/<object>_rank<r>_seed<s>/`.
 
 use super::registry::About;
 use std::path::Path;
@@ -17,7 +20,10 @@ use std::path::Path;
 use serde::{Deserialize, Serialize};
 
 use super::analyse::Resolved;
-use super::{obtain_session, read_csv, write_csv, Ctx, ExperimentConfig, Result, Scale};
+use super::sessions::fresh_trials;
+use super::{
+    obtain_session, read_csv, write_csv, Ctx, ExperimentConfig, ExperimentError, Result, Scale,
+};
 use crate::experiments::fig3::{curve_lines, learning_curve_chart};
 use crate::report::stats::spearman;
 use crate::session::LearnConfig;
@@ -27,6 +33,7 @@ pub const FILES: &[&str] = &[
     "learning_curves.csv",
     "grasps.csv",
     "correlations.csv",
+    "fresh.csv",
     "learning_curves.png",
     super::panels::FILE,
 ];
@@ -53,6 +60,10 @@ pub struct Config {
     pub sigma_minor_cm: f64,
     /// Objects and their grasps.
     pub grasps: Vec<ObjectGrasps>,
+    /// New draws on which the initial and the learned policy of each session are evaluated.
+    pub fresh_positions: usize,
+    /// `fresh_positions` under `--quick`.
+    pub quick_fresh_positions: usize,
     /// The paper's scale.
     pub scale: Scale,
     /// The `--quick` scale.
@@ -80,11 +91,19 @@ impl ExperimentConfig for Config {
                 ));
             }
         }
+        super::check_counts(
+            &[
+                ("fresh_positions", self.fresh_positions),
+                ("quick_fresh_positions", self.quick_fresh_positions),
+            ],
+            1..=100_000,
+        )?;
         super::check_scales(&self.scale, &self.quick)
     }
 
     fn quick(mut self) -> Self {
         self.scale = self.quick;
+        self.fresh_positions = self.quick_fresh_positions;
         self
     }
 }
@@ -165,6 +184,37 @@ pub struct GraspRow {
     pub initial_success: f64,
     /// Success after the last update, mean over seeds.
     pub final_success: f64,
+    /// Success of the initial policy on the fresh positions, over seeds.
+    pub fresh_initial_success: f64,
+    /// Success of the learned policy on the same fresh positions, over seeds.
+    pub fresh_final_success: f64,
+}
+
+/// One row of `fresh.csv`: one fresh trial of a session's initial or learned policy.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct FreshRow {
+    /// Object.
+    pub object: String,
+    /// Grasp label.
+    pub grasp: String,
+    /// Planner rank.
+    pub rank: usize,
+    /// Seed of the session.
+    pub seed: u64,
+    /// `initial` or `learned`.
+    pub policy: String,
+    /// Index of the fresh draw (the same draws for both policies of a session).
+    pub index: usize,
+    /// Offset along world x, cm.
+    pub dx_cm: f64,
+    /// Offset along world y, cm.
+    pub dy_cm: f64,
+    /// The 3 mm verdict.
+    pub success: bool,
+    /// Held through the lift.
+    pub lift: bool,
+    /// Why the roll-out faulted, if it did.
+    pub fault: String,
 }
 
 /// One row of `correlations.csv`.
@@ -213,8 +263,17 @@ pub fn correlations(grasps: &[GraspRow]) -> Vec<CorrelationRow> {
 pub(crate) fn run(ctx: &Ctx, config: &Config) -> Result<Vec<String>> {
     let n_sessions: usize =
         config.grasps.iter().map(|g| g.ranks.len()).sum::<usize>() * ctx.opts.seeds.len();
-    ctx.progress
-        .set_total(config.scale.rollouts_per_session() * n_sessions as u64);
+    ctx.progress.set_total(
+        (config.scale.rollouts_per_session() + 2 * config.fresh_positions as u64)
+            * n_sessions as u64,
+    );
+    let dist = crate::grasp::RotatedGaussian::new(
+        config.sigma_major_cm / 100.0,
+        config.sigma_minor_cm / 100.0,
+        config.alpha_deg.to_radians(),
+    )
+    .map_err(|e| ExperimentError::Setup(e.to_string()))?;
+    let mut fresh = Vec::new();
     let mut rows = Vec::new();
     let mut grasps = Vec::new();
     let mut pictured = Vec::new();
@@ -225,6 +284,7 @@ pub(crate) fn run(ctx: &Ctx, config: &Config) -> Result<Vec<String>> {
             let name = label(&g.object, rank);
             let (mut first, mut last, mut quality) =
                 (Vec::new(), Vec::new(), (f64::NAN, f64::NAN, f64::NAN));
+            let (mut fresh_first, mut fresh_last) = (Vec::new(), Vec::new());
             for &seed in &ctx.opts.seeds {
                 let key = format!(
                     "{}_rank{rank}_seed{seed}",
@@ -250,6 +310,28 @@ pub(crate) fn run(ctx: &Ctx, config: &Config) -> Result<Vec<String>> {
                     update: r.update,
                     success_rate: r.success_rate,
                 }));
+                let trials = fresh_trials(ctx, &s, dist, config.fresh_positions, seed, &name)?;
+                for t in &trials {
+                    let side = if t.policy == "initial" {
+                        &mut fresh_first
+                    } else {
+                        &mut fresh_last
+                    };
+                    side.push(if t.outcome.success { 1.0 } else { 0.0 });
+                }
+                fresh.extend(trials.into_iter().map(|t| FreshRow {
+                    object: g.object.clone(),
+                    grasp: name.clone(),
+                    rank,
+                    seed,
+                    policy: t.policy.into(),
+                    index: t.index,
+                    dx_cm: t.offset.dx * 100.0,
+                    dy_cm: t.offset.dy * 100.0,
+                    success: t.outcome.success,
+                    lift: t.outcome.lift,
+                    fault: crate::grasp::Fault::text_of(&t.outcome.fault),
+                }));
                 if Some(&seed) == ctx.opts.seeds.first() {
                     pictured.push((format!("{name}, seed {seed}"), s));
                 }
@@ -264,11 +346,14 @@ pub(crate) fn run(ctx: &Ctx, config: &Config) -> Result<Vec<String>> {
                 robustness: quality.2,
                 initial_success: mean(&first),
                 final_success: mean(&last),
+                fresh_initial_success: mean(&fresh_first),
+                fresh_final_success: mean(&fresh_last),
             });
         }
     }
     write_csv(&ctx.dir.join("learning_curves.csv"), &rows)?;
     write_csv(&ctx.dir.join("grasps.csv"), &grasps)?;
+    write_csv(&ctx.dir.join("fresh.csv"), &fresh)?;
     let corr = correlations(&grasps);
     write_csv(&ctx.dir.join("correlations.csv"), &corr)?;
     let shown: Vec<super::panels::Shown> = pictured
@@ -297,13 +382,24 @@ pub(crate) fn summary(dir: &Path) -> Result<Vec<String>> {
             config.alpha_deg, config.sigma_major_cm, config.sigma_minor_cm
         ),
         String::new(),
-        "| grasp | volume | ε | robustness | initial success | final success |".to_string(),
-        "|---|---|---|---|---|---|".to_string(),
+        format!(
+            "| grasp | volume | ε | robustness | initial success | final success | on {} fresh positions \
+             per session: initial → learned |",
+            config.fresh_positions
+        ),
+        "|---|---|---|---|---|---|---|".to_string(),
     ];
     for g in &grasps {
         lines.push(format!(
-            "| {} | {:.3} | {:.3} | {:.2} | {:.2} | {:.2} |",
-            g.grasp, g.volume, g.epsilon, g.robustness, g.initial_success, g.final_success
+            "| {} | {:.3} | {:.3} | {:.2} | {:.2} | {:.2} | {:.2} → {:.2} |",
+            g.grasp,
+            g.volume,
+            g.epsilon,
+            g.robustness,
+            g.initial_success,
+            g.final_success,
+            g.fresh_initial_success,
+            g.fresh_final_success
         ));
     }
     lines.push(String::new());
@@ -344,7 +440,8 @@ pub(crate) fn summary(dir: &Path) -> Result<Vec<String>> {
         .map(|g| g.grasp.as_str())
         .collect();
     lines.push(format!(
-        "Initial success in the paper's {low:.2}–{high:.2}: {} of {} grasps ({}); final success ≥ 0.85: {} of {}.",
+        "Initial success in the paper's {low:.2}–{high:.2}: {} of {} grasps ({}); final success ≥ 0.85: {} of {} \
+         on the evaluation positions, {} of {} on the fresh positions.",
         inside.len(),
         grasps.len(),
         if inside.is_empty() {
@@ -353,6 +450,11 @@ pub(crate) fn summary(dir: &Path) -> Result<Vec<String>> {
             inside.join(", ")
         },
         grasps.iter().filter(|g| g.final_success >= 0.85).count(),
+        grasps.len(),
+        grasps
+            .iter()
+            .filter(|g| g.fresh_final_success >= 0.85)
+            .count(),
         grasps.len()
     ));
     Ok(lines)

@@ -17,20 +17,11 @@ use crate::session::SESSION_FILES;
 /// Keys whose lists are coordinates, not sets of values.
 const POINT_KEYS: [&str; 1] = ["mean_cm"];
 
-/// The file of session settings every session-running experiment starts from (see [`PROTOCOL_USERS`]).
+/// The file of session settings every session-running experiment starts from: its keys are merged under
+/// the experiment's own `[learn]` table, which wins where both set a key. Which experiments run sessions
+/// of their own is the registry's to say (those that do not [reuse Fig. 3's
+/// sessions](super::registry::Experiment::reuses_fig3)).
 pub const PROTOCOL_FILE: &str = "protocol.toml";
-
-/// The experiments whose sessions start from [`PROTOCOL_FILE`]'s settings: its keys are merged under their
-/// own `[learn]` table, which wins where both set a key. The other experiments reuse `fig3`'s sessions.
-pub const PROTOCOL_USERS: &[&str] = &[
-    "fig3",
-    "fig3_literal",
-    "table1",
-    "fig7",
-    "optimizers",
-    "uncertainty",
-    "objects",
-];
 
 /// Reads an experiment folder's file: shipped in the binary, or on disk up to the text size limit.
 fn read_text(path: &Path) -> Result<String> {
@@ -96,12 +87,16 @@ fn merge(mut base: toml::Table, over: toml::Table) -> toml::Table {
     base
 }
 
-/// Reads, checks and (with `--quick`) scales down experiment `name`'s file; for the [`PROTOCOL_USERS`],
-/// with the folder's [`PROTOCOL_FILE`] under its `[learn]` table.
-pub(super) fn load_config<T: ExperimentConfig>(opts: &RunOptions, name: &str) -> Result<T> {
+/// Reads, checks and (with `--quick`) scales down experiment `name`'s file; with `runs_sessions` (an
+/// experiment with sessions of its own), with the folder's [`PROTOCOL_FILE`] under its `[learn]` table.
+pub(super) fn load_config<T: ExperimentConfig>(
+    opts: &RunOptions,
+    name: &str,
+    runs_sessions: bool,
+) -> Result<T> {
     let path = opts.experiments_dir.join(format!("{name}.toml"));
     let mut text = read_text(&path)?;
-    if PROTOCOL_USERS.contains(&name) {
+    if runs_sessions {
         if let Some(protocol) = protocol(&opts.experiments_dir)? {
             let mut table: toml::Table =
                 text.parse()

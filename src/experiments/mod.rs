@@ -298,11 +298,6 @@ pub struct Scale {
 }
 
 impl Scale {
-    /// The paper-default session at this scale with `seed` (callers set the rest).
-    pub fn learn_config(&self, seed: u64) -> LearnConfig {
-        self.learn_config_from(LearnConfig::default(), seed)
-    }
-
     /// `base` at this scale with `seed`.
     pub fn learn_config_from(&self, base: LearnConfig, seed: u64) -> LearnConfig {
         LearnConfig {

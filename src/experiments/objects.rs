@@ -26,10 +26,11 @@ use serde::{Deserialize, Serialize};
 
 use super::analyse::Resolved;
 use super::fig3::curve_lines;
+use super::sessions::fresh_trials;
 use super::uncertainty::p_short as p_text;
 use super::{
-    evaluate, obtain_session, plot_err, positions, read_csv, task_for, write_csv, Ctx,
-    ExperimentConfig, ExperimentError, Result, Scale,
+    obtain_session, plot_err, read_csv, write_csv, Ctx, ExperimentConfig, ExperimentError, Result,
+    Scale,
 };
 use crate::grasp::RotatedGaussian;
 use crate::report::charts::{stacked_line_charts, LinePanel};
@@ -45,9 +46,6 @@ pub const FILES: &[&str] = &[
     "grasps.csv",
     "grasps.png",
 ];
-
-/// The stream of the fresh evaluation positions (session streams never reach it).
-const FRESH_STREAM: u64 = 1 << 42;
 
 /// The gain that counts as learning (in success rate, over seeds and fresh positions).
 pub const GAIN: f64 = 0.15;
@@ -78,8 +76,8 @@ pub struct Config {
     pub scale: Scale,
     /// The `--quick` scale.
     pub quick: Scale,
-    /// Session settings that differ from the task's defaults (a partial `pi2grasp learn --config` table):
-    /// `protocol.toml`'s, merged with this file's own `[learn]` (see [`super::files::PROTOCOL_FILE`]).
+    /// Session settings that differ from the task's defaults (a partial `pi2grasp learn --config` table).
+    /// The benchmark does not start from `protocol.toml` (see `experiments/objects.toml`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub learn: Option<LearnConfig>,
 }
@@ -317,12 +315,13 @@ pub(crate) fn run(ctx: &Ctx, config: &Config) -> Result<Vec<String>> {
                 lift_success_rate: r.lift_success_rate,
                 skipped_updates: r.skipped_updates,
             }));
-            let offsets = positions(&dist, config.fresh_positions, seed, FRESH_STREAM);
-            let scene = super::session_scene(&s.config)?;
-            for (name, policy) in [("initial", &s.initial), ("learned", &s.learned)] {
-                ctx.progress
-                    .note(&format!("{object} on fresh positions, {name}, seed {seed}"));
-                let out = evaluate(ctx, &task_for(&scene, policy, dist, offsets.clone())?)?;
+            let fresh = fresh_trials(ctx, &s, dist, config.fresh_positions, seed, object)?;
+            for name in ["initial", "learned"] {
+                let out: Vec<_> = fresh
+                    .iter()
+                    .filter(|t| t.policy == name)
+                    .map(|t| t.outcome.clone())
+                    .collect();
                 let (success_rate, lift_success_rate) = super::sessions::rates(&out);
                 results.push(ResultRow {
                     object: object.clone(),
@@ -332,25 +331,20 @@ pub(crate) fn run(ctx: &Ctx, config: &Config) -> Result<Vec<String>> {
                     success_rate,
                     lift_success_rate,
                 });
-                trials.extend(
-                    offsets
-                        .iter()
-                        .zip(&out)
-                        .enumerate()
-                        .map(|(i, (o, r))| TrialRow {
-                            object: object.clone(),
-                            seed,
-                            policy: name.into(),
-                            index: i,
-                            dx_cm: o.dx * 100.0,
-                            dy_cm: o.dy * 100.0,
-                            success: r.success,
-                            lift: r.lift,
-                            fault: crate::grasp::Fault::text_of(&r.fault),
-                        }),
-                );
             }
+            trials.extend(fresh.iter().map(|t| TrialRow {
+                object: object.clone(),
+                seed,
+                policy: t.policy.into(),
+                index: t.index,
+                dx_cm: t.offset.dx * 100.0,
+                dy_cm: t.offset.dy * 100.0,
+                success: t.outcome.success,
+                lift: t.outcome.lift,
+                fault: crate::grasp::Fault::text_of(&t.outcome.fault),
+            }));
             if Some(&seed) == seeds.first() {
+                let scene = super::session_scene(&s.config)?;
                 pictured.push((object.clone(), scene, s.initial.grasp.clone()));
             }
         }

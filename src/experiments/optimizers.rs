@@ -50,8 +50,7 @@ pub const FILES: &[&str] = &[
     "comparison.csv",
 ];
 
-/// The stream of the fresh evaluation positions (the same as Fig. 3's: session streams never reach it).
-const FRESH_STREAM: u64 = 1 << 42;
+use super::sessions::FRESH_STREAM;
 
 /// The success rates whose first crossing by the mean curve is reported.
 pub const THRESHOLDS: [f64; 2] = [0.9, 0.95];

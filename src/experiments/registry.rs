@@ -58,9 +58,17 @@ pub trait Experiment: Sync {
     fn about(&self) -> &About;
 
     /// Whether it analyses the sessions of Fig. 3's protocol (it is then given `fig3.toml`'s configuration,
-    /// checked against its own by [`Experiment::check_against`]).
+    /// checked against its own by [`Experiment::check_against`]). One that does not runs sessions of its
+    /// own.
     fn reuses_fig3(&self) -> bool {
         false
+    }
+
+    /// Whether its own sessions start from the experiment folder's
+    /// [`protocol.toml`](super::files::PROTOCOL_FILE) (merged under its file's `[learn]`), or from the
+    /// task's defaults, as `pi2grasp learn` does.
+    fn takes_protocol(&self) -> bool {
+        !self.reuses_fig3()
     }
 
     /// Checks its configuration against Fig. 3's (only called when [`Experiment::reuses_fig3`]).
@@ -107,6 +115,8 @@ pub struct Own<C> {
     pub planned_objects: fn(&C) -> Vec<String>,
     /// Runs it.
     pub run: fn(&Ctx, &C) -> Result<Vec<String>>,
+    /// Whether its sessions start from the paper's protocol ([`Experiment::takes_protocol`]).
+    pub protocol: bool,
 }
 
 /// For an [`Own`] that plans no object.
@@ -137,6 +147,10 @@ impl<C: ExperimentConfig + Send + Sync + 'static> Experiment for Own<C> {
 
     fn planned_objects(&self, c: &C) -> Vec<String> {
         (self.planned_objects)(c)
+    }
+
+    fn takes_protocol(&self) -> bool {
+        self.protocol
     }
 
     fn run(&self, ctx: &Ctx, c: &C, _: Option<&fig3::Config>) -> Result<Vec<String>> {
@@ -263,9 +277,9 @@ impl<E: Experiment + 'static> Entry for E {
 
     fn load(&'static self, opts: &RunOptions) -> Result<Box<dyn Loaded>> {
         let name = self.about().name;
-        let config: E::Config = load_config(opts, name)?;
+        let config: E::Config = load_config(opts, name, self.takes_protocol())?;
         let learning = if self.reuses_fig3() {
-            let learning: fig3::Config = load_config(opts, "fig3")?;
+            let learning: fig3::Config = load_config(opts, "fig3", true)?;
             self.check_against(&config, &learning)
                 .map_err(|message| ExperimentError::Config {
                     path: opts.experiments_dir.join(format!("{name}.toml")),
@@ -319,6 +333,7 @@ pub static REGISTRY: &[&(dyn Entry + 'static)] = &[
         sessions: table1::sessions_of,
         planned_objects: no_objects,
         run: table1::run,
+        protocol: true,
     },
     &fig3::Fig3::named("fig3_literal"),
     &Own::<fig7::Config> {
@@ -326,24 +341,30 @@ pub static REGISTRY: &[&(dyn Entry + 'static)] = &[
         sessions: fig7::sessions_of,
         planned_objects: fig7::planned_objects,
         run: fig7::run,
+        protocol: true,
     },
     &Own::<optimizers::Config> {
         about: optimizers::ABOUT,
         sessions: optimizers::sessions_of,
         planned_objects: no_objects,
         run: optimizers::run,
+        protocol: true,
     },
     &Own::<uncertainty::Config> {
         about: uncertainty::ABOUT,
         sessions: uncertainty::sessions_of,
         planned_objects: uncertainty::planned_objects,
         run: uncertainty::run,
+        protocol: true,
     },
     &Own::<objects::Config> {
         about: objects::ABOUT,
         sessions: objects::sessions_of,
         planned_objects: objects::planned_objects,
         run: objects::run,
+        // The benchmark asks what a user who brings an object gets from `pi2grasp learn`: the task's
+        // defaults (measured under the protocol: results/README.md, "Beyond the paper: objects").
+        protocol: false,
     },
 ];
 

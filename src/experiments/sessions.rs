@@ -175,6 +175,54 @@ pub(crate) fn evaluate(
     Ok(out)
 }
 
+/// The stream of the fresh evaluation positions every experiment draws (session streams never reach it).
+pub(crate) const FRESH_STREAM: u64 = 1 << 42;
+
+/// One fresh trial of a session's policy.
+pub(crate) struct FreshTrial {
+    /// `initial` or `learned`.
+    pub policy: &'static str,
+    /// Index of the draw (the same draws for both policies).
+    pub index: usize,
+    /// The object's offset from its nominal position.
+    pub offset: crate::grasp::ObjectOffset,
+    /// The roll-out's outcome.
+    pub outcome: crate::grasp::GraspOutcome,
+}
+
+/// The initial and then the learned policy of session `s`, learned with `seed`, on the same `n` fresh
+/// draws from `dist` (a paired design); `what` names the session in progress notes.
+pub(crate) fn fresh_trials(
+    ctx: &Ctx,
+    s: &SessionResult,
+    dist: crate::grasp::RotatedGaussian,
+    n: usize,
+    seed: u64,
+    what: &str,
+) -> Result<Vec<FreshTrial>> {
+    let offsets = positions(&dist, n, seed, FRESH_STREAM);
+    let scene = session_scene(&s.config)?;
+    let mut trials = Vec::with_capacity(2 * n);
+    for (policy, p) in [("initial", &s.initial), ("learned", &s.learned)] {
+        ctx.progress
+            .note(&format!("{what} on fresh positions, {policy}, seed {seed}"));
+        let out = evaluate(ctx, &task_for(&scene, p, dist, offsets.clone())?)?;
+        trials.extend(
+            offsets
+                .iter()
+                .zip(out)
+                .enumerate()
+                .map(|(index, (offset, outcome))| FreshTrial {
+                    policy,
+                    index,
+                    offset: *offset,
+                    outcome,
+                }),
+        );
+    }
+    Ok(trials)
+}
+
 /// `n` positions drawn from `distribution` with `seed` on a stream of their own (`stream`).
 pub(crate) fn positions(
     distribution: &dyn crate::grasp::PositionDistribution,

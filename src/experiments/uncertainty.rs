@@ -48,8 +48,7 @@ pub const FILES: &[&str] = &[
     "scatter.png",
 ];
 
-/// The stream of the fresh evaluation positions (session streams never reach it).
-const FRESH_STREAM: u64 = 1 << 42;
+use super::sessions::FRESH_STREAM;
 
 /// The policies compared on each case.
 const POLICIES: [&str; 3] = ["initial", "gaussian", "true"];

@@ -1,0 +1,320 @@
+//! A session's `checkpoint.json`: the whole optimiser state and the curve so far, with a format tag, a
+//! checksum of its payload, and the digests of the configuration and the initial policy it belongs to.
+
+use std::path::Path;
+
+use serde::{Deserialize, Serialize};
+
+use super::config::{fnv1a, without_optimizer_rollouts, LearnConfig};
+use super::rows::{CurveRow, EvaluationRow};
+use crate::optim::Optimizer;
+use crate::report::write_atomic;
+
+/// The `format` tag of checkpoints.
+pub const CHECKPOINT_FORMAT: &str = "pi2grasp-checkpoint-v3";
+
+#[derive(Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Checkpoint {
+    format: String,
+    /// FNV-1a 64 of `payload`, hex.
+    checksum: String,
+    /// The serialised [`CheckpointPayload`] (a JSON string).
+    payload: String,
+}
+
+#[derive(Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct CheckpointPayload {
+    /// [`LearnConfig::digest`] of the session's configuration.
+    config_digest: String,
+    /// The configuration's TOML text, `updates` left out (to name what differs when the digests disagree).
+    config: String,
+    /// FNV-1a 64 of `policy_initial.json` (as [`GraspPolicy::to_json`] writes it).
+    policy_digest: String,
+    optimizer: Optimizer,
+    rows: Vec<CurveRow>,
+    evaluations: Vec<EvaluationRow>,
+}
+
+/// What binds a checkpoint to its session folder.
+pub(super) struct Binding {
+    config_digest: String,
+    config: String,
+    policy_digest: String,
+}
+
+impl Binding {
+    pub(super) fn new(config: &LearnConfig, policy_json: &str) -> Result<Binding, String> {
+        let text = config.identity_toml()?;
+        Ok(Binding {
+            config_digest: fnv1a(text.as_bytes()),
+            config: text,
+            policy_digest: fnv1a(policy_json.as_bytes()),
+        })
+    }
+}
+
+pub(super) fn save_checkpoint(
+    dir: &Path,
+    binding: &Binding,
+    optimizer: &Optimizer,
+    rows: &[CurveRow],
+    evaluations: &[EvaluationRow],
+) -> Result<(), String> {
+    let payload = crate::report::json::to_string(&CheckpointPayload {
+        config_digest: binding.config_digest.clone(),
+        config: binding.config.clone(),
+        policy_digest: binding.policy_digest.clone(),
+        optimizer: optimizer.clone(),
+        rows: rows.to_vec(),
+        evaluations: evaluations.to_vec(),
+    })
+    .map_err(|e| format!("serialising the checkpoint: {e}"))?;
+    let ck = Checkpoint {
+        format: CHECKPOINT_FORMAT.into(),
+        checksum: fnv1a(payload.as_bytes()),
+        payload,
+    };
+    let text = serde_json::to_string(&ck).map_err(|e| e.to_string())?;
+    write_atomic(&dir.join("checkpoint.json"), text.as_bytes())
+        .map_err(|e| format!("checkpoint: {e}"))
+}
+
+/// The dotted keys whose values differ between two TOML texts (at most 6, for a message).
+fn toml_differences(a: &str, b: &str) -> String {
+    fn flat(prefix: &str, v: &toml::Value, out: &mut Vec<(String, String)>) {
+        match v {
+            toml::Value::Table(t) => {
+                for (k, x) in t {
+                    let key = if prefix.is_empty() {
+                        k.clone()
+                    } else {
+                        format!("{prefix}.{k}")
+                    };
+                    flat(&key, x, out);
+                }
+            }
+            // Arrays by element (`uncertainty.components[0].weight`), so a nested setting is named.
+            toml::Value::Array(xs) if !xs.is_empty() => {
+                for (i, x) in xs.iter().enumerate() {
+                    flat(&format!("{prefix}[{i}]"), x, out);
+                }
+            }
+            other => out.push((prefix.to_string(), other.to_string())),
+        }
+    }
+    // Long values are clipped for the message only (they are compared whole).
+    let clip = |text: String| {
+        if text.chars().count() > 40 {
+            text.chars().take(40).collect::<String>() + "…"
+        } else {
+            text
+        }
+    };
+    let parse = |t: &str| {
+        let mut out = Vec::new();
+        if let Ok(v) = t.parse::<toml::Table>() {
+            flat("", &toml::Value::Table(v), &mut out);
+        }
+        out
+    };
+    let (fa, fb) = (parse(a), parse(b));
+    let get = |f: &[(String, String)], k: &str| {
+        f.iter()
+            .find(|(x, _)| x == k)
+            .map(|(_, v)| v.clone())
+            .unwrap_or_else(|| "(absent)".into())
+    };
+    let mut keys: Vec<&String> = fa.iter().chain(&fb).map(|(k, _)| k).collect();
+    keys.sort();
+    keys.dedup();
+    let diffs: Vec<String> = keys
+        .into_iter()
+        .filter(|k| get(&fa, k) != get(&fb, k))
+        .map(|k| {
+            format!(
+                "{k} = {} in the checkpoint, {} in the folder",
+                clip(get(&fa, k)),
+                clip(get(&fb, k))
+            )
+        })
+        .collect();
+    let n = diffs.len();
+    let mut shown: Vec<String> = diffs.into_iter().take(6).collect();
+    if n > 6 {
+        shown.push(format!("and {} more", n - 6));
+    }
+    shown.join("; ")
+}
+
+/// Checks that a loaded checkpoint belongs to `config` and `policy` and is consistent in itself.
+fn check_checkpoint(
+    path: &Path,
+    p: &CheckpointPayload,
+    config: &LearnConfig,
+    binding: &Binding,
+    n_params: usize,
+) -> Result<(), String> {
+    let dir = path.parent().unwrap_or(Path::new("."));
+    // A checkpoint of an earlier version recorded `optimizer.n_rollouts` in its configuration text.
+    let legacy = fnv1a(without_optimizer_rollouts(&p.config).as_bytes()) == binding.config_digest;
+    if p.config_digest != binding.config_digest && !legacy {
+        return Err(format!(
+            "{} belongs to another configuration (digest {}) than {} (digest {}): {}; refusing to mix \
+             two sessions (start over with --force, or resume the session the checkpoint came from)",
+            path.display(),
+            p.config_digest,
+            dir.join("config.resolved.toml").display(),
+            binding.config_digest,
+            toml_differences(&p.config, &binding.config)
+        ));
+    }
+    if p.policy_digest != binding.policy_digest {
+        return Err(format!(
+            "{} belongs to another initial policy (digest {}) than {} (digest {}); refusing to mix two sessions",
+            path.display(),
+            p.policy_digest,
+            dir.join("policy_initial.json").display(),
+            binding.policy_digest
+        ));
+    }
+    let bad = |what: String| {
+        Err(format!(
+            "{}: inconsistent checkpoint: {what}",
+            path.display()
+        ))
+    };
+    let (k, e) = (config.rollouts, config.eval_positions);
+    let o = &p.optimizer;
+    if o.config().n_rollouts != k {
+        return bad(format!(
+            "its optimiser draws {} roll-outs per update, the configuration {k}",
+            o.config().n_rollouts
+        ));
+    }
+    if o.seed() != config.seed {
+        return bad(format!(
+            "its optimiser's seed is {}, the configuration's {}",
+            o.seed(),
+            config.seed
+        ));
+    }
+    if o.n_params() != n_params || o.mean().len() != n_params {
+        return bad(format!(
+            "{} parameters, the initial policy has {n_params}",
+            o.mean().len()
+        ));
+    }
+    if p.rows.is_empty() {
+        return bad("no learning-curve rows".into());
+    }
+    if p.rows.len() > config.updates + 1 {
+        return bad(format!(
+            "{} learning-curve rows, more than the {} updates + 1 of the configuration",
+            p.rows.len(),
+            config.updates
+        ));
+    }
+    let last = p.rows.len() - 1;
+    if o.update_index() != last {
+        return bad(format!(
+            "its optimiser has applied {} updates, its learning curve has {} rows",
+            o.update_index(),
+            p.rows.len()
+        ));
+    }
+    let rate_ok = |x: f64| (0.0..=1.0).contains(&x);
+    for (i, r) in p.rows.iter().enumerate() {
+        if r.update != i {
+            return bad(format!(
+                "learning-curve row {i} is numbered update {}",
+                r.update
+            ));
+        }
+        if r.rollouts != i * k {
+            return bad(format!(
+                "update {i} counts {} roll-outs, expected {i} × {k}",
+                r.rollouts
+            ));
+        }
+        let expl_ok = match r.exploration_success_rate {
+            None => i == 0,
+            Some(x) => i > 0 && rate_ok(x),
+        };
+        if !(rate_ok(r.success_rate) && rate_ok(r.lift_success_rate) && expl_ok) {
+            return bad(format!(
+                "update {i} has a success rate outside [0, 1] or misplaced"
+            ));
+        }
+        if r.faulted_rollouts > e + k {
+            return bad(format!(
+                "update {i} has {} faulted roll-outs, more than E + K = {}",
+                r.faulted_rollouts,
+                e + k
+            ));
+        }
+    }
+    if o.n_rollouts() != p.rows[last].rollouts {
+        return bad(format!(
+            "its optimiser used {} roll-outs, its learning curve {}",
+            o.n_rollouts(),
+            p.rows[last].rollouts
+        ));
+    }
+    if p.evaluations.len() != p.rows.len() * e {
+        return bad(format!(
+            "{} evaluation rows, expected {} updates × E = {e}",
+            p.evaluations.len(),
+            p.rows.len()
+        ));
+    }
+    for (j, ev) in p.evaluations.iter().enumerate() {
+        if ev.update != j / e || ev.position != j % e {
+            return bad(format!(
+                "evaluation row {j} is (update {}, position {}), expected ({}, {})",
+                ev.update,
+                ev.position,
+                j / e,
+                j % e
+            ));
+        }
+    }
+    Ok(())
+}
+
+type Restored = (Optimizer, Vec<CurveRow>, Vec<EvaluationRow>);
+
+pub(super) fn load_checkpoint(
+    dir: &Path,
+    config: &LearnConfig,
+    binding: &Binding,
+    n_params: usize,
+) -> Result<Restored, String> {
+    let path = dir.join("checkpoint.json");
+    let text = crate::report::read_text_limited(&path, crate::report::TEXT_LIMIT)
+        .map_err(|e| format!("checkpoint: {e}"))?;
+    let ck: Checkpoint = serde_json::from_str(&text)
+        .map_err(|e| format!("{} is not a valid checkpoint: {e}", path.display()))?;
+    if ck.format != CHECKPOINT_FORMAT {
+        let mut shown: String = ck.format.chars().take(40).collect();
+        if shown.len() < ck.format.len() {
+            shown.push('…');
+        }
+        return Err(format!(
+            "{}: checkpoint format '{shown}', expected '{CHECKPOINT_FORMAT}' (a checkpoint of another \
+             pi2grasp version cannot be resumed; start over with --force)",
+            path.display(),
+        ));
+    }
+    if fnv1a(ck.payload.as_bytes()) != ck.checksum {
+        return Err(format!(
+            "{}: checksum mismatch, the checkpoint is corrupted",
+            path.display()
+        ));
+    }
+    let p: CheckpointPayload = crate::report::json::from_str(&ck.payload)
+        .map_err(|e| format!("{}: bad checkpoint payload: {e}", path.display()))?;
+    check_checkpoint(&path, &p, config, binding, n_params)?;
+    Ok((p.optimizer, p.rows, p.evaluations))
+}

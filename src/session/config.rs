@@ -1,0 +1,401 @@
+//! The configuration of a learning session (`pi2grasp learn --config`): every setting with the paper's
+//! defaults, its checks, and the digest that binds a checkpoint to it.
+
+use std::path::{Path, PathBuf};
+
+use serde::{Deserialize, Serialize};
+
+use crate::dmp::{DmpParams, ParamSelection};
+use crate::grasp::exploration::NoiseTargets;
+use crate::grasp::policy::{Timing, PALM_GOAL_XY};
+use crate::grasp::uncertainty::{PositionDistribution, RotatedGaussian, UncertaintySpec};
+use crate::optim::{CovarianceUpdate, OptimizerConfig, TiePolicy};
+use crate::scene::embedded::EmbeddedObject;
+use crate::scene::models_dir;
+use crate::scene::objects::ObjectId;
+
+/// Which preshape the reach holds (see [`LearnConfig::preshape`]).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Preshape {
+    /// The grasp definition's own preshape.
+    #[default]
+    Grasp,
+    /// The planner's close preshape for the grasp ([`crate::planner::search::close_preshape`]).
+    Planner,
+}
+
+impl Preshape {
+    fn is_grasp(&self) -> bool {
+        *self == Preshape::Grasp
+    }
+}
+
+/// Everything a learning session depends on.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct LearnConfig {
+    /// Scene MJCF file.
+    pub model: PathBuf,
+    /// Object: `cylinder` (the scene `model`), or a name (`h-shape`, `t-shape`) or MJCF path of an object
+    /// file, whose scene is generated around it (`model` is then not used).
+    pub object: String,
+    /// A grasp definition JSON file (one definition, or the planner's ranked list: see `grasp_rank`).
+    pub grasp: Option<PathBuf>,
+    /// Which of the planner's grasps to learn from (1 = best). Default: the planner's best for objects other
+    /// than the cylinder; for the cylinder, the hand-made power grasp unless a rank is given.
+    pub grasp_rank: Option<usize>,
+    /// Orientation of the uncertainty's major axis about z, degrees.
+    pub alpha_deg: f64,
+    /// Standard deviation along the major axis, cm.
+    pub sigma_major_cm: f64,
+    /// Standard deviation along the minor axis, cm.
+    pub sigma_minor_cm: f64,
+    /// PI² updates.
+    pub updates: usize,
+    /// Exploration roll-outs per update (K).
+    pub rollouts: usize,
+    /// Noise-free evaluation positions (E), sampled once per session.
+    pub eval_positions: usize,
+    /// Master seed.
+    pub seed: u64,
+    /// Movement timing.
+    pub timing: Timing,
+    /// DMP constants (α_z, β_z, α_x, basis functions per dimension, the gate of the forcing term, ...).
+    pub dmp: DmpParams,
+    /// The hand's preshape during the reach: the grasp's own (`"grasp"`, default) or the planner's close
+    /// preshape for that grasp (`"planner"`: each finger 1 cm clear of the object along the reach, as
+    /// GraspIt!'s preshape "moves very closely past the object"; [`crate::planner::search::close_preshape`]).
+    #[serde(skip_serializing_if = "Preshape::is_grasp")]
+    pub preshape: Preshape,
+    /// The parameters PI² varies: `shape` (θ only, as the paper states), `shape_and_goal`, or
+    /// `{ shape_and_goals = [dims] }` (θ and the listed goal entries). Default: θ and the palm's goal x, y.
+    pub parameters: ParamSelection,
+    /// Exploration noise targets (mean maximum deviation per group).
+    pub noise: NoiseTargets,
+    /// The update rule and its settings (`n_rollouts` is taken from `rollouts`).
+    pub optimizer: OptimizerConfig,
+    /// Another distribution of the object's pose than the paper's Gaussian (`[uncertainty] kind = "mixture"`,
+    /// `"pose"`, `"uniform"` or `"gaussian"`: see [`UncertaintySpec`]). When given, it replaces `alpha_deg`,
+    /// `sigma_major_cm` and `sigma_minor_cm`, which are then not used.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub uncertainty: Option<UncertaintySpec>,
+    /// The object itself when it is an object file rather than a shipped object (`object` is then its name):
+    /// its MJCF text, meshes and digest ([`crate::scene::embedded`]), recorded when the session starts, so
+    /// that the session resumes and its configuration runs again from any folder, also after the file moved
+    /// or was deleted. Absent for shipped objects.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub object_file: Option<EmbeddedObject>,
+}
+
+impl Default for LearnConfig {
+    /// The paper's protocol: α = 45°, σ 5 × 0.5 cm, K = 20, E = 20, 30 updates, PI² with h = 10, noise
+    /// calibrated to 1.4 cm / 0.5° / 6.4°. Ties (all K roll-outs succeed, or all fail) skip the update rather
+    /// than take the reference implementation's uniform average, which with a boolean cost is a random step of
+    /// size σ/√K (algorithms.md).
+    ///
+    /// Two choices go beyond the paper, because with θ alone learning does not move the success rate here
+    /// (results/README.md): PI² also varies the palm's goal x, y — the table plane, since the object's height
+    /// is known (Sec. IV; Fig. 6 moves the same two goal entries) — so that the pose in which the hand closes
+    /// can move by centimetres (with the phase-gated forcing term, θ noise moves it 3–4 mm), explored at a
+    /// mean shift of 2.8 cm (`noise.goal`, see [`NoiseTargets::default`]), as the authors' own follow-ups
+    /// on this task learn goals beside shapes (Stulp, Theodorou, Kalakrishnan, Pastor, Righetti, Schaal,
+    /// *Learning motion primitive goals for robust manipulation*, IROS 2011; Stulp, Theodorou, Schaal,
+    /// *Reinforcement learning with sequences of motion primitives for robust manipulation*, IEEE T-RO
+    /// 28(6), 2012); and the exploration covariance
+    /// adapts (PI²-CMA, Stulp & Sigaud 2012: diagonal, rate 0.5, never below half the
+    /// calibrated variances). The paper's literal set-up (θ only, constant covariance, the spring of the
+    /// PI² release the paper links) is the `[learn]` table of `experiments/fig3_literal.toml`.
+    fn default() -> Self {
+        LearnConfig {
+            model: models_dir().join("scene_cylinder.xml"),
+            object: "cylinder".into(),
+            grasp: None,
+            grasp_rank: None,
+            alpha_deg: 45.0,
+            sigma_major_cm: 5.0,
+            sigma_minor_cm: 0.5,
+            updates: 30,
+            rollouts: 20,
+            eval_positions: 20,
+            seed: 1,
+            timing: Timing::default(),
+            dmp: DmpParams::default(),
+            preshape: Preshape::Grasp,
+            parameters: ParamSelection::ShapeAndGoals(PALM_GOAL_XY),
+            noise: NoiseTargets::default(),
+            optimizer: OptimizerConfig {
+                ties: TiePolicy::Skip,
+                covariance: CovarianceUpdate::Adaptation {
+                    learning_rate: 0.5,
+                    lower_bound: 0.5,
+                    diagonal_only: true,
+                },
+                ..OptimizerConfig::default()
+            },
+            uncertainty: None,
+            object_file: None,
+        }
+    }
+}
+
+impl LearnConfig {
+    /// Checks every setting, naming the option and its accepted range.
+    pub fn check(&self) -> Result<(), String> {
+        if !crate::grasp::uncertainty::is_alpha_deg(self.alpha_deg) {
+            return Err(format!(
+                "alpha-deg = {}: expected a finite angle in [-360, 360] degrees",
+                self.alpha_deg
+            ));
+        }
+        for (name, v) in [
+            ("sigma-major-cm", self.sigma_major_cm),
+            ("sigma-minor-cm", self.sigma_minor_cm),
+        ] {
+            if !crate::grasp::uncertainty::is_sigma_cm(v) {
+                return Err(format!(
+                    "{name} = {v}: expected a finite standard deviation in [0, 50] cm"
+                ));
+            }
+        }
+        self.parameters
+            .check(crate::grasp::policy::N_DIMS)
+            .map_err(|e| format!("parameters: {e}"))?;
+        if !(1..=10_000).contains(&self.updates) {
+            return Err(format!(
+                "updates = {}: expected an integer in 1..=10000",
+                self.updates
+            ));
+        }
+        if !(2..=10_000).contains(&self.rollouts) {
+            return Err(format!(
+                "rollouts = {}: expected an integer in 2..=10000 (K >= 2)",
+                self.rollouts
+            ));
+        }
+        if !(1..=100_000).contains(&self.eval_positions) {
+            return Err(format!(
+                "eval-positions = {}: expected an integer in 1..=100000",
+                self.eval_positions
+            ));
+        }
+        for (name, v) in [
+            ("noise.position", self.noise.position),
+            ("noise.orientation", self.noise.orientation),
+            ("noise.hand", self.noise.hand),
+            ("noise.goal", self.noise.goal),
+        ] {
+            if !(v.is_finite() && (0.0..=1.0).contains(&v)) {
+                return Err(format!("{name} = {v}: expected a finite number in [0, 1]"));
+            }
+        }
+        if self.seed > i64::MAX as u64 {
+            return Err(format!(
+                "seed = {}: expected an integer in 0..={} (TOML's integer range: config.resolved.toml must hold it)",
+                self.seed,
+                i64::MAX
+            ));
+        }
+        if self.grasp_rank == Some(0) {
+            return Err("grasp-rank = 0: expected a rank of 1 or more (1 = best)".into());
+        }
+        if let Some(u) = &self.uncertainty {
+            u.check()?;
+        }
+        if let Some(o) = &self.object_file {
+            if o.name != self.object {
+                return Err(format!(
+                    "object = \"{}\" but [object_file] holds the object '{}': expected its name",
+                    self.object, o.name
+                ));
+            }
+            o.check().map_err(|e| format!("object_file: {e}"))?;
+        }
+        self.timing.check()?;
+        self.dmp.check().map_err(|e| match e {
+            crate::dmp::DmpError::InvalidParameter {
+                field,
+                value,
+                expected,
+            } => format!("dmp.{field} = {value}: expected {expected}"),
+            other => format!("dmp: {other}"),
+        })?;
+        if self.uncertainty.is_some() {
+            let paper = LearnConfig::default();
+            for (name, v, default) in [
+                ("alpha_deg", self.alpha_deg, paper.alpha_deg),
+                ("sigma_major_cm", self.sigma_major_cm, paper.sigma_major_cm),
+                ("sigma_minor_cm", self.sigma_minor_cm, paper.sigma_minor_cm),
+            ] {
+                if v != default {
+                    return Err(format!(
+                        "{name} = {v} beside an [uncertainty] table: the table gives the distribution and \
+                         {name} would not be used; set it in the table (or drop the table)"
+                    ));
+                }
+            }
+        }
+        self.check_n_rollouts()?;
+        let mut o = self.optimizer;
+        o.n_rollouts = self.rollouts;
+        o.check().map_err(|e| {
+            let key = match e.field {
+                "n_rollouts" => "rollouts".to_string(),
+                f => format!("optimizer.{f}"),
+            };
+            format!("{key} = {}: expected {}", e.value, e.expected)
+        })?;
+        Ok(())
+    }
+
+    /// `optimizer.n_rollouts` is not a setting of a session (K is `rollouts`): it may only hold the value
+    /// earlier versions recorded (20, the optimiser's default) or `rollouts`' own.
+    fn check_n_rollouts(&self) -> Result<(), String> {
+        let n = self.optimizer.n_rollouts;
+        if n != OptimizerConfig::default().n_rollouts && n != self.rollouts {
+            return Err(format!(
+                "optimizer.n_rollouts = {n}: K is set by `rollouts` (here {}) alone; remove \
+                 optimizer.n_rollouts (earlier versions recorded 20 there, which is still read)",
+                self.rollouts
+            ));
+        }
+        Ok(())
+    }
+
+    /// Reads a TOML configuration (unknown keys are errors). `optimizer.n_rollouts`, which earlier versions
+    /// recorded (always 20, beside the `rollouts` that was used), is read and checked
+    /// ([`LearnConfig::check`]) but not kept: K is `rollouts`.
+    pub fn from_toml_file(path: &Path) -> Result<LearnConfig, String> {
+        let text = crate::report::read_text_limited(path, crate::report::TEXT_LIMIT)
+            .map_err(|e| format!("config: {e}"))?;
+        let mut c: LearnConfig =
+            toml::from_str(&text).map_err(|e| format!("config {}: {e}", path.display()))?;
+        c.check_n_rollouts()
+            .map_err(|e| format!("config {}: {e}", path.display()))?;
+        c.optimizer.n_rollouts = OptimizerConfig::default().n_rollouts;
+        Ok(c)
+    }
+
+    /// The resolved configuration as `config.resolved.toml` holds it: every setting once, so without
+    /// `optimizer.n_rollouts` (K is `rollouts`).
+    pub fn to_toml(&self) -> Result<String, String> {
+        let text = toml::to_string_pretty(self)
+            .map_err(|e| format!("serialising the configuration: {e}"))?;
+        Ok(without_optimizer_rollouts(&text))
+    }
+
+    /// The configuration with its object recorded as a session records it: an object file (not a shipped
+    /// object) by its name and its embedded copy ([`LearnConfig::object_file`]); anything else unchanged.
+    pub fn with_object_recorded(&self) -> Result<LearnConfig, String> {
+        if self.object_file.is_some() || uses_scene_file(self) {
+            return Ok(self.clone());
+        }
+        let (object, object_file) = crate::scene::objects::record_object(&self.object)
+            .map_err(|e| format!("object: {e}"))?;
+        Ok(LearnConfig {
+            object,
+            object_file,
+            ..self.clone()
+        })
+    }
+
+    /// The identity (name, digest) of the session's object.
+    pub fn object_id(&self) -> ObjectId {
+        if uses_scene_file(self) {
+            ObjectId::of("cylinder", None)
+        } else {
+            ObjectId::of(&self.object, self.object_file.as_ref())
+        }
+    }
+
+    /// The configuration's identity as a checkpoint records it: [`LearnConfig::to_toml`] of every setting
+    /// but `updates`, which only says when to stop (a session may be extended by raising it, and the first
+    /// N updates do not depend on it).
+    pub(super) fn identity_toml(&self) -> Result<String, String> {
+        LearnConfig {
+            updates: 0,
+            ..self.clone()
+        }
+        .to_toml()
+    }
+
+    /// The digest that binds a checkpoint to this configuration: FNV-1a 64 of the TOML text of every
+    /// setting but `updates` (new settings are covered as soon as they are serialised).
+    pub fn digest(&self) -> Result<String, String> {
+        Ok(fnv1a(self.identity_toml()?.as_bytes()))
+    }
+
+    /// The paper's rotated Gaussian of `alpha_deg`, `sigma_major_cm`, `sigma_minor_cm` (the analyses of
+    /// Fig. 3–6 and Table I are defined on it). Refused when an `[uncertainty]` table of another kind
+    /// replaces it; [`LearnConfig::position_distribution`] gives the session's distribution of any kind.
+    pub fn distribution(&self) -> Result<RotatedGaussian, String> {
+        match &self.uncertainty {
+            None => {}
+            Some(UncertaintySpec::Gaussian {
+                alpha_deg,
+                sigma_major_cm,
+                sigma_minor_cm,
+            }) => {
+                return RotatedGaussian::new(
+                    sigma_major_cm / 100.0,
+                    sigma_minor_cm / 100.0,
+                    alpha_deg.to_radians(),
+                )
+                .map_err(|e| e.to_string())
+            }
+            Some(u) => {
+                return Err(format!(
+                    "this analysis needs the paper's Gaussian uncertainty, but the session's [uncertainty] is of kind {}",
+                    u.kind()
+                ))
+            }
+        }
+        RotatedGaussian::new(
+            self.sigma_major_cm / 100.0,
+            self.sigma_minor_cm / 100.0,
+            self.alpha_deg.to_radians(),
+        )
+        .map_err(|e| e.to_string())
+    }
+
+    /// The distribution the session draws the object's pose from: the `[uncertainty]` table's, or the
+    /// paper's Gaussian.
+    pub fn position_distribution(&self) -> Result<Box<dyn PositionDistribution>, String> {
+        match &self.uncertainty {
+            Some(u) => Ok(u.build()?.distribution),
+            None => Ok(Box::new(self.distribution()?)),
+        }
+    }
+}
+
+/// `text` (a configuration as [`toml::to_string_pretty`] writes it) without the `n_rollouts` line of its
+/// `[optimizer]` table: the number of roll-outs is `rollouts`, recorded once. Applied to a checkpoint's
+/// configuration text of an earlier version, it gives the text this version records.
+pub(super) fn without_optimizer_rollouts(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    let mut in_optimizer = false;
+    for line in text.split_inclusive('\n') {
+        let trimmed = line.trim();
+        if trimmed.starts_with('[') {
+            in_optimizer = trimmed == "[optimizer]";
+        } else if in_optimizer && trimmed.starts_with("n_rollouts =") {
+            continue;
+        }
+        out.push_str(line);
+    }
+    out
+}
+
+pub(super) fn uses_scene_file(config: &LearnConfig) -> bool {
+    config.object == "cylinder" && config.grasp_rank.is_none() && config.object_file.is_none()
+}
+
+/// FNV-1a 64 of `bytes`, hex (the digests of a configuration and of an initial policy).
+pub(super) fn fnv1a(bytes: &[u8]) -> String {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for b in bytes {
+        h ^= *b as u64;
+        h = h.wrapping_mul(0x0000_0100_0000_01b3);
+    }
+    format!("{h:016x}")
+}

@@ -1,0 +1,116 @@
+//! The rows of a session's `learning_curve.csv` and `evaluation.csv`, made from the runner's reports.
+
+use serde::{Deserialize, Serialize};
+
+use crate::grasp::task::GraspOutcome;
+use crate::optim::UpdateReport;
+
+/// One row of `learning_curve.csv`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CurveRow {
+    /// Updates applied (0 = before learning).
+    pub update: usize,
+    /// Cumulative exploration roll-outs.
+    pub rollouts: usize,
+    /// Noise-free evaluation success rate (the paper's learning curve).
+    pub success_rate: f64,
+    /// Success rate of this update's exploration roll-outs (empty for update 0).
+    pub exploration_success_rate: Option<f64>,
+    /// Noise-free evaluation: the object stayed in the hand through the lift.
+    pub lift_success_rate: f64,
+    /// Mean distance from the planned place in the palm over the evaluation, mm (finite roll-outs only).
+    pub mean_error_mm: f64,
+    /// Roll-outs of this update (exploration and evaluation) that faulted (IK, MuJoCo error, instability).
+    pub faulted_rollouts: usize,
+    /// Updates so far (this one included) that changed nothing because every exploration roll-out had the
+    /// same cost (all failed or all succeeded: with the boolean cost there is then nothing to learn from,
+    /// and the optimiser skips the update, `TiePolicy::Skip`). Absent in sessions written before this
+    /// column existed (read as 0).
+    #[serde(default)]
+    pub skipped_updates: usize,
+}
+
+impl CurveRow {
+    pub(super) fn from_report(r: &UpdateReport<GraspOutcome>, skipped_before: usize) -> CurveRow {
+        let rate = |xs: &[&GraspOutcome], f: fn(&GraspOutcome) -> bool| {
+            xs.iter().filter(|o| f(o)).count() as f64 / xs.len().max(1) as f64
+        };
+        let eval: Vec<&GraspOutcome> = r.evaluation.iter().map(|x| &x.outcome).collect();
+        let expl: Vec<&GraspOutcome> = r.exploration.iter().map(|x| &x.outcome).collect();
+        let errs: Vec<f64> = eval
+            .iter()
+            .map(|o| o.relative_error_mm)
+            .filter(|e| e.is_finite())
+            .collect();
+        CurveRow {
+            update: r.update,
+            rollouts: r.n_rollouts,
+            success_rate: rate(&eval, |o| o.success),
+            exploration_success_rate: (!expl.is_empty()).then(|| rate(&expl, |o| o.success)),
+            lift_success_rate: rate(&eval, |o| o.lift),
+            mean_error_mm: if errs.is_empty() {
+                f64::NAN
+            } else {
+                errs.iter().sum::<f64>() / errs.len() as f64
+            },
+            faulted_rollouts: eval
+                .iter()
+                .chain(&expl)
+                .filter(|o| o.fault.is_some())
+                .count(),
+            skipped_updates: skipped_before
+                + usize::from(r.update_info.as_ref().is_some_and(|i| i.weights.is_none())),
+        }
+    }
+}
+
+/// One row of `evaluation.csv`: one noise-free evaluation roll-out.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct EvaluationRow {
+    /// Updates applied to the evaluated mean (0 = before learning).
+    pub update: usize,
+    /// Index of the evaluation position (the same E positions in every update).
+    pub position: usize,
+    /// Object position on the table (world x), m.
+    pub object_x: f64,
+    /// Object position on the table (world y), m.
+    pub object_y: f64,
+    /// The paper's 3 mm criterion.
+    pub success: bool,
+    /// Distance from the planned place in the palm after closing, mm (NaN if the roll-out faulted).
+    pub relative_error_mm: f64,
+    /// The object stayed in the hand through the lift.
+    pub lift: bool,
+    /// Why the roll-out faulted (empty if it did not).
+    pub fault: String,
+}
+
+impl EvaluationRow {
+    pub(super) fn from_report(
+        r: &UpdateReport<GraspOutcome>,
+        nominal: [f64; 2],
+    ) -> Vec<EvaluationRow> {
+        r.evaluation
+            .iter()
+            .map(|e| EvaluationRow {
+                update: r.update,
+                position: e.index,
+                object_x: nominal[0] + e.outcome.object_dx,
+                object_y: nominal[1] + e.outcome.object_dy,
+                success: e.outcome.success,
+                relative_error_mm: e.outcome.relative_error_mm,
+                lift: e.outcome.lift,
+                fault: crate::grasp::Fault::text_of(&e.outcome.fault),
+            })
+            .collect()
+    }
+}
+
+/// `rows` as CSV bytes, header first.
+pub(super) fn csv_bytes<R: Serialize>(rows: &[R]) -> Result<Vec<u8>, String> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    for r in rows {
+        w.serialize(r).map_err(|e| e.to_string())?;
+    }
+    w.into_inner().map_err(|e| e.to_string())
+}
