@@ -40,7 +40,7 @@ fn main() -> Result<()> {
             }
         }
     }
-    config.check().map_err(|e| anyhow!(e))?;
+    let config = config.check().map_err(|e| anyhow!(e))?;
     let scene = load_scene(&config).map_err(|e| anyhow!(e))?;
     let policy = initial_policy(&config, &scene).map_err(|e| anyhow!(e))?;
     let (_, sigmas) =

@@ -8,6 +8,6 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh --no-build # the packages; the build is cargo test's
 cargo fmt --all -- --check
-cargo clippy --all-targets --quiet -- -D warnings
+cargo clippy --release --all-targets --quiet -- -D warnings # release: its build scripts (and their outputs) are the tests'
 cargo test --release -- --include-ignored # unit, integration and doctests, both tiers
 cargo test --release --benches            # each benchmark once (criterion's test mode)

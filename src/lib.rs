@@ -14,6 +14,7 @@
 //!
 //! | concern | module |
 //! |---|---|
+//! | one error type for every refused setting, shared by every layer's checks | [`config`] |
 //! | MuJoCo 2.2.2 through FFI (the only `unsafe` code) | [`mujoco`] |
 //! | WAM and BarrettHand handles, PD control, inverse kinematics | [`robot`] |
 //! | the grasp scene: loading objects and generating scenes, placing the object, reading it relative to the palm | [`scene`] |
@@ -26,8 +27,8 @@
 //! | CSV, plots and statistics; atomic writes, NaN-safe JSON, the output-folder lock, input checks | [`report`] |
 //! | the paper's figures and tables, one module each (composes the rest) | [`experiments`] |
 //!
-//! Each module depends only on those above it in this table (the foundations `dmp`, `optim` and `report`
-//! on none of the simulation modules): `scene` on `mujoco` and `robot`; `grasp` on `scene`; `render` on
+//! Each module depends only on those above it in this table (the foundations `config`, `dmp`, `optim` and
+//! `report` on none of the simulation modules): `scene` on `mujoco` and `robot`; `grasp` on `scene`; `render` on
 //! `grasp`; `planner` on `grasp` and `render` (it draws the grasps it writes); `session` on `planner` (it asks for a grasp when none is given); `experiments` on `session`.
 //!
 //! ## References
@@ -40,6 +41,7 @@
 #![warn(missing_docs)]
 
 pub mod check;
+pub mod config;
 pub mod dmp;
 pub mod experiments;
 pub mod grasp;

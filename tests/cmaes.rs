@@ -186,7 +186,7 @@ fn cmaes_refuses_settings_that_do_not_apply_and_edited_checkpoints() {
     ];
     for (c, field) in cases {
         let e = c.check().unwrap_err();
-        assert_eq!(e.field, field, "{e}");
+        assert_eq!(e.key(), Some(field), "{e}");
         assert!(e.to_string().contains("CMA-ES"), "{e}");
     }
     // A checkpoint whose CMA-ES history disagrees with its update counter is refused.

@@ -252,7 +252,11 @@ fn a_goal_subset_is_laid_out_after_theta_in_dimension_order() {
     let twice = serde_json::from_str::<ParamSelection>(r#"{"shape_and_goals":[1,1]}"#);
     assert!(twice.unwrap_err().to_string().contains("listed twice"));
     let big = ParamSelection::ShapeAndGoals(DimSet::new(&[12]).unwrap());
-    assert!(big.check(10).unwrap_err().contains("dimension 12"));
+    assert!(big
+        .check(10)
+        .unwrap_err()
+        .to_string()
+        .contains("dimension 12"));
     assert!(DimSet::new(&[64]).is_err());
 }
 
@@ -365,7 +369,7 @@ fn a_gate_on_some_dimensions_leaves_the_others_phase_gated() {
         ..all
     };
     match Dmp::train(bad, &demo) {
-        Err(DmpError::InvalidParameter { field, .. }) => assert_eq!(field, "gated_dims"),
+        Err(DmpError::InvalidParameter(e)) => assert_eq!(e.key(), Some("gated_dims")),
         other => panic!("expected an invalid gated_dims, got {other:?}"),
     }
 }
@@ -392,7 +396,7 @@ fn invalid_parameters_are_errors() {
         ..DmpParams::default()
     };
     match Dmp::new(p, &[0.0], &[1.0], 1.0) {
-        Err(DmpError::InvalidParameter { field, .. }) => assert_eq!(field, "alpha_z"),
+        Err(DmpError::InvalidParameter(e)) => assert_eq!(e.key(), Some("alpha_z")),
         other => panic!("{other:?}"),
     }
     assert!(Dmp::new(

@@ -24,7 +24,8 @@ fn run_in_pool(c: &LearnConfig, dir: &Path, resume: bool, threads: usize) -> Str
         .num_threads(threads)
         .build()
         .unwrap();
-    pool.install(|| run_session(c, dir, resume, Arc::new(AtomicBool::new(false)), |_| {}))
+    let c = c.clone().check().unwrap();
+    pool.install(|| run_session(&c, dir, resume, Arc::new(AtomicBool::new(false)), |_| {}))
         .unwrap();
     std::fs::read_to_string(dir.join("learning_curve.csv")).unwrap()
 }

@@ -735,7 +735,7 @@ fn covariance_adaptation_respects_its_lower_bound() {
 
 #[test]
 fn invalid_configurations_are_errors_naming_the_field() {
-    let field = |c: OptimizerConfig| c.check().unwrap_err().field;
+    let field = |c: OptimizerConfig| c.check().unwrap_err().key().unwrap().to_string();
     let d = OptimizerConfig::default();
     assert_eq!(field(OptimizerConfig { n_rollouts: 1, ..d }), "n_rollouts");
     assert_eq!(

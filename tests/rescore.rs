@@ -25,7 +25,8 @@ fn run(c: &LearnConfig, dir: &Path, resume: bool, threads: usize) {
         .num_threads(threads)
         .build()
         .unwrap();
-    pool.install(|| run_session(c, dir, resume, Arc::new(AtomicBool::new(false)), |_| {}))
+    let c = c.clone().check().unwrap();
+    pool.install(|| run_session(&c, dir, resume, Arc::new(AtomicBool::new(false)), |_| {}))
         .unwrap();
 }
 

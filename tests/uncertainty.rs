@@ -212,7 +212,7 @@ fn bad_uncertainty_tables_are_refused_naming_the_key() {
     for (text, key) in bad {
         let msg = match toml::from_str::<UncertaintySpec>(text) {
             Err(e) => e.to_string(),
-            Ok(s) => s.check().unwrap_err(),
+            Ok(s) => s.check().unwrap_err().to_string(),
         };
         assert!(msg.contains(key), "{text:?}: {msg}");
     }
@@ -227,15 +227,14 @@ fn a_learn_config_takes_an_uncertainty_table_and_checks_it() {
         "seed = 4\n[uncertainty]\nkind = \"uniform\"\nalpha_deg = 45.0\nhalf_major_cm = 8.0\nhalf_minor_cm = 1.0\n",
     )
     .unwrap();
-    let c = LearnConfig::from_toml_file(&path).unwrap();
-    c.check().unwrap();
+    let c = LearnConfig::from_toml_file(&path).unwrap().check().unwrap();
     assert_eq!(c.uncertainty.as_ref().unwrap().kind(), "uniform");
     // The analyses defined on the paper's Gaussian refuse it rather than use the unused α, σ.
     assert!(c.distribution().unwrap_err().contains("uniform"));
     c.position_distribution().unwrap();
     // It survives config.resolved.toml.
     let back: LearnConfig = toml::from_str(&c.to_toml().unwrap()).unwrap();
-    assert_eq!(back, c);
+    assert_eq!(back, *c);
     // Without the table, the resolved configuration is as before (no `uncertainty` key).
     assert!(!LearnConfig::default()
         .to_toml()
@@ -250,7 +249,7 @@ fn a_learn_config_takes_an_uncertainty_table_and_checks_it() {
         .unwrap()
         .check()
         .unwrap_err();
-    assert!(e.contains("uncertainty.half_minor_cm"), "{e}");
+    assert_eq!(e.key(), Some("uncertainty.half_minor_cm"), "{e}");
 }
 
 /// `eval --uncertainty FILE` draws its trials from the file's `[uncertainty]` table: the Gaussian kind gives

@@ -326,7 +326,8 @@ pub fn run(a: BenchArgs) -> Result<()> {
                 let c = LearnConfig {
                     updates: a.session_updates as usize,
                     ..LearnConfig::default()
-                };
+                }
+                .check()?;
                 let pool = rayon::ThreadPoolBuilder::new()
                     .num_threads(threads)
                     .build()?;

@@ -9,7 +9,9 @@ use clap::Args;
 
 use pi2grasp::optim::StopReason;
 use pi2grasp::report::lock::OutputLock;
-use pi2grasp::session::{check_output_dir, remove_session_files, run_session, LearnConfig};
+use pi2grasp::session::{
+    check_output_dir, remove_session_files, run_session, LearnConfig, ValidLearnConfig,
+};
 
 /// Options of `pi2grasp learn`; each overrides the config file, which overrides the paper's defaults.
 #[derive(Debug, Args)]
@@ -67,7 +69,7 @@ pub struct LearnArgs {
     pub force: bool,
 }
 
-fn resolve(a: &LearnArgs) -> Result<LearnConfig> {
+fn resolve(a: &LearnArgs) -> Result<ValidLearnConfig> {
     let mut c = match &a.config {
         Some(p) => LearnConfig::from_toml_file(p).map_err(anyhow::Error::msg)?,
         None => LearnConfig::default(),
@@ -121,8 +123,7 @@ fn resolve(a: &LearnArgs) -> Result<LearnConfig> {
         eval_positions,
         seed
     );
-    c.check().map_err(anyhow::Error::msg)?;
-    Ok(c)
+    Ok(c.check()?)
 }
 
 /// Runs it.
@@ -139,7 +140,8 @@ pub fn run(a: LearnArgs) -> Result<()> {
             super::note_swept(&lock);
             let path = dir.join("config.resolved.toml");
             let c = LearnConfig::from_toml_file(&path).map_err(anyhow::Error::msg)?;
-            c.check()
+            let c = c
+                .check()
                 .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
             (c, dir.clone(), true, lock)
         }

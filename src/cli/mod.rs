@@ -92,17 +92,10 @@ fn gaussian_from_args(
     sigma_major_cm: f64,
     sigma_minor_cm: f64,
 ) -> Result<pi2grasp::grasp::RotatedGaussian> {
-    for (name, v) in [
-        ("--sigma-major-cm", sigma_major_cm),
-        ("--sigma-minor-cm", sigma_minor_cm),
-    ] {
-        if !pi2grasp::grasp::uncertainty::is_sigma_cm(v) {
-            bail!("{name} = {v}: expected a finite standard deviation in [0, 50] cm");
-        }
-    }
-    if !pi2grasp::grasp::uncertainty::is_alpha_deg(alpha_deg) {
-        bail!("--alpha-deg = {alpha_deg}: expected a finite angle in [-360, 360]");
-    }
+    use pi2grasp::grasp::uncertainty::{check_alpha_deg, check_sigma_cm};
+    check_sigma_cm("--sigma-major-cm", sigma_major_cm)?;
+    check_sigma_cm("--sigma-minor-cm", sigma_minor_cm)?;
+    check_alpha_deg("--alpha-deg", alpha_deg)?;
     Ok(pi2grasp::grasp::RotatedGaussian::new(
         sigma_major_cm / 100.0,
         sigma_minor_cm / 100.0,

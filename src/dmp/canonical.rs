@@ -21,6 +21,8 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::config::{require, ConfigError};
+
 /// The exponentially decaying phase `x(t) = exp(−α_x t / τ)`.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct CanonicalSystem {
@@ -71,18 +73,20 @@ impl Gating {
     }
 
     /// Checks the parameters, naming the first bad one.
-    pub fn check(&self) -> Result<(), String> {
+    pub fn check(&self) -> Result<(), ConfigError> {
         if let Gating::Sigmoid { centre, steepness } = *self {
-            if !(centre.is_finite() && centre > 0.0 && centre <= 10.0) {
-                return Err(format!(
-                    "gating.centre = {centre}: expected a number in (0, 10]"
-                ));
-            }
-            if !(steepness.is_finite() && steepness > 0.0 && steepness <= 1e3) {
-                return Err(format!(
-                    "gating.steepness = {steepness}: expected a number in (0, 1000]"
-                ));
-            }
+            require(
+                "gating.centre",
+                centre,
+                centre.is_finite() && centre > 0.0 && centre <= 10.0,
+                "a number in (0, 10]",
+            )?;
+            require(
+                "gating.steepness",
+                steepness,
+                steepness.is_finite() && steepness > 0.0 && steepness <= 1e3,
+                "a number in (0, 1000]",
+            )?;
         }
         Ok(())
     }

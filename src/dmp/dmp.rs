@@ -35,6 +35,7 @@ use super::basis::GaussianBasis;
 use super::canonical::{CanonicalSystem, Gating};
 use super::error::{all_finite, positive, same_size, DmpError};
 use super::trajectory::Trajectory;
+use crate::config::ConfigError;
 use crate::optim::{ParamBlock, PolicyStructure};
 
 /// The tunables of a DMP, shared by all its dimensions. Defaults follow DFKI's `movement_primitives`
@@ -83,30 +84,24 @@ impl DmpParams {
         positive("alpha_z", self.alpha_z)?;
         positive("beta_z", self.beta_z)?;
         positive("alpha_x", self.alpha_x)?;
-        if let Err(why) = self.gating.check() {
-            return Err(DmpError::InvalidParameter {
-                field: "gating",
-                value: why,
-                expected: "a sigmoid with centre in (0, 10] and steepness in (0, 1000]",
-            });
-        }
+        self.gating.check()?;
         if self.n_basis == 0 || self.n_basis > 10_000 {
-            return Err(DmpError::InvalidParameter {
-                field: "n_basis",
-                value: self.n_basis.to_string(),
-                expected: "an integer in 1..=10000",
-            });
+            return Err(DmpError::InvalidParameter(ConfigError::range(
+                "n_basis",
+                self.n_basis.to_string(),
+                "an integer in 1..=10000",
+            )));
         }
         for (field, v) in [
             ("min_amplitude", self.min_amplitude),
             ("regularisation", self.regularisation),
         ] {
             if !(v.is_finite() && v >= 0.0) {
-                return Err(DmpError::InvalidParameter {
+                return Err(DmpError::InvalidParameter(ConfigError::range(
                     field,
-                    value: v.to_string(),
-                    expected: "a finite number >= 0",
-                });
+                    v.to_string(),
+                    "a finite number >= 0",
+                )));
             }
         }
         Ok(())
@@ -223,12 +218,12 @@ impl ParamSelection {
     }
 
     /// Checks the selection against a DMP of `n_dims` dimensions.
-    pub fn check(&self, n_dims: usize) -> Result<(), String> {
+    pub fn check(&self, n_dims: usize) -> Result<(), ConfigError> {
         if let ParamSelection::ShapeAndGoals(set) = *self {
             if let Some(d) = set.indices().find(|&d| d >= n_dims) {
-                return Err(format!(
+                return Err(ConfigError::rule(format!(
                     "shape_and_goals lists dimension {d}, but the DMP has {n_dims} dimensions (0..{n_dims})"
-                ));
+                )));
             }
         }
         Ok(())
@@ -313,20 +308,20 @@ impl Dmp {
         params.check()?;
         positive("tau", tau)?;
         if y0.is_empty() {
-            return Err(DmpError::InvalidParameter {
-                field: "y0",
-                value: "[]".into(),
-                expected: "at least one dimension",
-            });
+            return Err(DmpError::InvalidParameter(ConfigError::range(
+                "y0",
+                "[]",
+                "at least one dimension",
+            )));
         }
         same_size("goal", y0.len(), goal.len())?;
         if let Some(dims) = params.gated_dims {
             if let Some(d) = dims.indices().find(|&d| d >= y0.len()) {
-                return Err(DmpError::InvalidParameter {
-                    field: "gated_dims",
-                    value: d.to_string(),
-                    expected: "dimension indices below the DMP's number of dimensions",
-                });
+                return Err(DmpError::InvalidParameter(ConfigError::range(
+                    "gated_dims",
+                    d.to_string(),
+                    "dimension indices below the DMP's number of dimensions",
+                )));
             }
         }
         all_finite("y0", y0)?;
@@ -521,11 +516,11 @@ impl Dmp {
             if new == ForcingScaling::GoalOffset
                 && (self.goal[d] - self.y0[d]).abs() <= f64::MIN_POSITIVE
             {
-                return Err(DmpError::InvalidParameter {
-                    field: "scaling",
-                    value: format!("goal_offset for dimension {d} with g = y0"),
-                    expected: "unit scaling for dimensions whose goal equals their start",
-                });
+                return Err(DmpError::InvalidParameter(ConfigError::range(
+                    "scaling",
+                    format!("goal_offset for dimension {d} with g = y0"),
+                    "unit scaling for dimensions whose goal equals their start",
+                )));
             }
         }
         let nb = self.params.n_basis;
@@ -699,11 +694,11 @@ impl Dmp {
     ) -> Result<Trajectory, DmpError> {
         positive("dt", dt)?;
         if !(duration.is_finite() && duration >= 0.0 && duration / dt < 1e8) {
-            return Err(DmpError::InvalidParameter {
-                field: "duration",
-                value: duration.to_string(),
-                expected: "a finite duration >= 0 giving at most 1e8 samples",
-            });
+            return Err(DmpError::InvalidParameter(ConfigError::range(
+                "duration",
+                duration.to_string(),
+                "a finite duration >= 0 giving at most 1e8 samples",
+            )));
         }
         self.integrate(dt, (duration / dt).round() as usize + 1, integrator)
     }
@@ -755,11 +750,11 @@ impl Dmp {
             })
             .collect();
         PolicyStructure::new(self.n_params(sel), n_steps, blocks).map_err(|e| {
-            DmpError::InvalidParameter {
-                field: "policy structure",
-                value: e.to_string(),
-                expected: "consistent parameter blocks",
-            }
+            DmpError::InvalidParameter(ConfigError::range(
+                "policy structure",
+                e.to_string(),
+                "consistent parameter blocks",
+            ))
         })
     }
 

@@ -5,19 +5,15 @@
 
 use thiserror::Error;
 
+use crate::config::ConfigError;
+
 /// What went wrong while building, training, integrating or (de)serialising a DMP or a trajectory.
 #[derive(Debug, Error)]
 pub enum DmpError {
-    /// A parameter is outside its accepted range.
-    #[error("invalid parameter `{field}` = {value}: expected {expected}")]
-    InvalidParameter {
-        /// The parameter's name.
-        field: &'static str,
-        /// The offending value, printed.
-        value: String,
-        /// The accepted range, in words.
-        expected: &'static str,
-    },
+    /// A parameter is outside its accepted range (the crate's [`ConfigError`], keyed by the parameter's
+    /// name).
+    #[error("invalid parameter {0}")]
+    InvalidParameter(#[from] ConfigError),
     /// Two sizes that must agree do not.
     #[error("size mismatch for {what}: expected {expected}, found {found}")]
     SizeMismatch {
@@ -58,11 +54,11 @@ pub(crate) fn positive(field: &'static str, value: f64) -> Result<f64, DmpError>
     if value.is_finite() && value > 0.0 {
         Ok(value)
     } else {
-        Err(DmpError::InvalidParameter {
+        Err(DmpError::InvalidParameter(ConfigError::range(
             field,
-            value: value.to_string(),
-            expected: "a finite number > 0",
-        })
+            value.to_string(),
+            "a finite number > 0",
+        )))
     }
 }
 

@@ -34,6 +34,7 @@ use serde::{Deserialize, Serialize};
 
 use super::error::{all_finite, positive, same_size, DmpError};
 use super::trajectory::Trajectory;
+use crate::config::ConfigError;
 
 /// Position, velocity and acceleration of a 1-D minimum-jerk segment from `y0` to `g` of duration `t_end`, at
 /// time `t` (clamped to `[0, t_end]`).
@@ -151,11 +152,11 @@ impl PiecewiseMinJerk {
         positive("dt", dt)?;
         let steps = (self.duration() / dt).round();
         if !(steps.is_finite() && steps < 1e8) {
-            return Err(DmpError::InvalidParameter {
-                field: "dt",
-                value: dt.to_string(),
-                expected: "a time step giving at most 1e8 samples",
-            });
+            return Err(DmpError::InvalidParameter(ConfigError::range(
+                "dt",
+                dt.to_string(),
+                "a time step giving at most 1e8 samples",
+            )));
         }
         let n = steps as usize + 1;
         let d = self.n_dims();

@@ -8,6 +8,7 @@ use nalgebra::{DMatrix, DVector};
 use serde::{Deserialize, Serialize};
 
 use super::error::{all_finite, same_size, DmpError};
+use crate::config::ConfigError;
 
 /// Positions, velocities and accelerations sampled at the times `ts` (rows = time steps, columns = dimensions).
 /// The fields are public for reading and for building matrices in place; [`Trajectory::new`] and
@@ -65,11 +66,11 @@ impl Trajectory {
         all_finite("trajectory velocities", yds.as_slice())?;
         all_finite("trajectory accelerations", ydds.as_slice())?;
         if ts.as_slice().windows(2).any(|w| w[1] <= w[0]) {
-            return Err(DmpError::InvalidParameter {
-                field: "ts",
-                value: "non-increasing times".into(),
-                expected: "strictly increasing sample times",
-            });
+            return Err(DmpError::InvalidParameter(ConfigError::range(
+                "ts",
+                "non-increasing times",
+                "strictly increasing sample times",
+            )));
         }
         Ok(Self { ts, ys, yds, ydds })
     }

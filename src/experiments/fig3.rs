@@ -19,6 +19,8 @@ use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
+use crate::config::ConfigError;
+
 use super::analyse::Resolved;
 use super::{
     ci, evaluate, obtain_session, plot_err, positions, read_csv, session_scene, task_for,
@@ -63,7 +65,7 @@ pub struct Config {
 }
 
 impl ExperimentConfig for Config {
-    fn check(&self) -> std::result::Result<(), String> {
+    fn check(&self) -> std::result::Result<(), ConfigError> {
         super::check_alphas_deg(&self.alphas_deg, 64)?;
         super::check_sigmas_cm(&[
             ("sigma_major_cm", self.sigma_major_cm),

@@ -20,6 +20,8 @@ use std::path::Path;
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
+use crate::config::{require, ConfigError};
+
 use super::{fig3, plot_err, read_csv, write_csv, Ctx, ExperimentConfig, Result};
 use crate::grasp::GraspPolicy;
 use crate::report::charts::{paths_and_scatters, Ellipse, Line, PathPanel, ScatterPanel};
@@ -48,20 +50,19 @@ pub struct Config {
 }
 
 impl ExperimentConfig for Config {
-    fn check(&self) -> std::result::Result<(), String> {
-        if !(self.path_until > 0.0 && self.path_until <= 1.0) {
-            return Err(format!(
-                "path_until = {}: expected a fraction of T in (0, 1]",
-                self.path_until
-            ));
-        }
-        if !(self.object_radius_m.is_finite() && (0.0..=1.0).contains(&self.object_radius_m)) {
-            return Err(format!(
-                "object_radius_m = {}: expected [0, 1] m",
-                self.object_radius_m
-            ));
-        }
-        Ok(())
+    fn check(&self) -> std::result::Result<(), ConfigError> {
+        require(
+            "path_until",
+            self.path_until,
+            self.path_until > 0.0 && self.path_until <= 1.0,
+            "a fraction of T in (0, 1]",
+        )?;
+        require(
+            "object_radius_m",
+            self.object_radius_m,
+            self.object_radius_m.is_finite() && (0.0..=1.0).contains(&self.object_radius_m),
+            "[0, 1] m",
+        )
     }
 
     fn quick(self) -> Self {

@@ -20,6 +20,8 @@ use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
+use crate::config::{require, ConfigError};
+
 use super::analyse::Resolved;
 use super::{fig3, plot_err, read_csv, write_csv, Ctx, ExperimentConfig, ExperimentError, Result};
 use crate::grasp::GraspPolicy;
@@ -40,14 +42,13 @@ pub struct Config {
 }
 
 impl ExperimentConfig for Config {
-    fn check(&self) -> std::result::Result<(), String> {
-        if !(self.significance > 0.0 && self.significance < 1.0) {
-            return Err(format!(
-                "significance = {}: expected a level in (0, 1)",
-                self.significance
-            ));
-        }
-        Ok(())
+    fn check(&self) -> std::result::Result<(), ConfigError> {
+        require(
+            "significance",
+            self.significance,
+            self.significance > 0.0 && self.significance < 1.0,
+            "a level in (0, 1)",
+        )
     }
 
     fn quick(self) -> Self {

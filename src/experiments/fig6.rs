@@ -26,6 +26,8 @@ use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
+use crate::config::{require, ConfigError};
+
 use super::analyse::Resolved;
 use super::{
     evaluate, fig3, plot_err, positions, read_csv, session_scene, task_for, write_csv, Ctx,
@@ -79,32 +81,40 @@ pub struct Config {
 }
 
 impl ExperimentConfig for Config {
-    fn check(&self) -> std::result::Result<(), String> {
+    fn check(&self) -> std::result::Result<(), ConfigError> {
         for (k, r) in [("x_range_m", self.x_range_m), ("y_range_m", self.y_range_m)] {
             if !(r.iter().all(|v| v.is_finite() && v.abs() <= 1.0) && r[0] <= r[1]) {
-                return Err(format!("{k} = {r:?}: expected [low, high] within ±1 m"));
+                return Err(ConfigError::range(
+                    k,
+                    format!("{r:?}"),
+                    "[low, high] within ±1 m",
+                ));
             }
         }
         if let Some(d) = self.skip_near_start_m {
-            if !(d.is_finite() && (0.0..=1.0).contains(&d)) {
-                return Err(format!(
-                    "skip_near_start_m = {d}: expected a distance in [0, 1] m"
-                ));
-            }
+            require(
+                "skip_near_start_m",
+                d,
+                d.is_finite() && (0.0..=1.0).contains(&d),
+                "a distance in [0, 1] m",
+            )?;
         }
-        if !(self.good_rate > 0.0 && self.good_rate <= 1.0) {
-            return Err(format!("good_rate = {}: expected (0, 1]", self.good_rate));
-        }
+        require(
+            "good_rate",
+            self.good_rate,
+            self.good_rate > 0.0 && self.good_rate <= 1.0,
+            "(0, 1]",
+        )?;
         for (k, g) in [("grid", self.grid), ("quick", self.quick)] {
-            if !(1..=100).contains(&g.nx) || !(1..=100).contains(&g.ny) {
-                return Err(format!(
-                    "{k}: nx, ny = {}, {}: expected 1..=100",
-                    g.nx, g.ny
-                ));
+            for (n, v) in [("nx", g.nx), ("ny", g.ny)] {
+                require(&format!("{k}.{n}"), v, (1..=100).contains(&v), "1..=100")?;
             }
-            if !(1..=10_000).contains(&g.trials) {
-                return Err(format!("{k}.trials = {}: expected 1..=10000", g.trials));
-            }
+            require(
+                &format!("{k}.trials"),
+                g.trials,
+                (1..=10_000).contains(&g.trials),
+                "1..=10000",
+            )?;
         }
         Ok(())
     }

@@ -19,6 +19,8 @@ use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
+use crate::config::ConfigError;
+
 use super::analyse::Resolved;
 use super::sessions::fresh_trials;
 use super::{
@@ -75,20 +77,24 @@ pub struct Config {
 }
 
 impl ExperimentConfig for Config {
-    fn check(&self) -> std::result::Result<(), String> {
+    fn check(&self) -> std::result::Result<(), ConfigError> {
         super::check_learn(&self.learn)?;
         super::check_gaussian(self.alpha_deg, self.sigma_major_cm, self.sigma_minor_cm)?;
         if self.grasps.is_empty() || self.grasps.len() > 16 {
-            return Err("grasps: expected 1 to 16 objects".into());
+            return Err(ConfigError::range(
+                "grasps",
+                format!("{} entries", self.grasps.len()),
+                "1 to 16 objects",
+            ));
         }
         for g in &self.grasps {
             crate::scene::objects::resolve_object(&g.object)
-                .map_err(|e| format!("grasps.object: {e}"))?;
+                .map_err(|e| ConfigError::rule(e.to_string()).within("grasps.object"))?;
             if g.ranks.is_empty() || g.ranks.iter().any(|&r| !(1..=100).contains(&r)) {
-                return Err(format!(
+                return Err(ConfigError::rule(format!(
                     "grasps.ranks of {}: expected 1 to 100 ranks in 1..=100",
                     g.object
-                ));
+                )));
             }
         }
         super::check_counts(

@@ -63,10 +63,12 @@ pub(super) fn protocol(dir: &Path) -> Result<Option<toml::Table>> {
                 path: path.clone(),
                 message: e.to_string(),
             })?;
-    learn.check().map_err(|message| ExperimentError::Config {
-        path: path.clone(),
-        message,
-    })?;
+    learn
+        .validate()
+        .map_err(|source| ExperimentError::Setting {
+            path: path.clone(),
+            source,
+        })?;
     Ok(Some(table))
 }
 
@@ -129,14 +131,14 @@ pub(super) fn load_config<T: ExperimentConfig>(
         path: path.clone(),
         message,
     })?;
-    c.check().map_err(|message| ExperimentError::Config {
+    c.check().map_err(|source| ExperimentError::Setting {
         path: path.clone(),
-        message,
+        source,
     })?;
     let c = if opts.quick { c.quick() } else { c };
-    c.check().map_err(|message| ExperimentError::Config {
+    c.check().map_err(|e| ExperimentError::Setting {
         path: path.clone(),
-        message: format!("[quick]: {message}"),
+        source: e.within("[quick]"),
     })?;
     Ok(c)
 }

@@ -13,6 +13,8 @@ use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
+use crate::config::{require, ConfigError};
+
 use super::analyse::Resolved;
 use super::{
     evaluate, fig3, plot_err, positions, read_csv, session_scene, task_for, write_csv, Ctx,
@@ -45,14 +47,12 @@ pub struct Config {
 }
 
 impl ExperimentConfig for Config {
-    fn check(&self) -> std::result::Result<(), String> {
+    fn check(&self) -> std::result::Result<(), ConfigError> {
         for (k, v) in [
             ("positions", self.positions),
             ("quick_positions", self.quick_positions),
         ] {
-            if !(1..=100_000).contains(&v) {
-                return Err(format!("{k} = {v}: expected 1..=100000"));
-            }
+            require(k, v, (1..=100_000).contains(&v), "1..=100000")?;
         }
         Ok(())
     }

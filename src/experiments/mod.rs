@@ -57,6 +57,8 @@ use std::sync::Arc;
 use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
 
+use crate::config::{require, ConfigError};
+use crate::grasp::uncertainty::{check_alpha_deg, check_sigma_cm};
 use crate::session::LearnConfig;
 
 /// The experiments' names, in the order `all` runs them (later ones reuse Fig. 3's sessions).
@@ -78,6 +80,14 @@ pub enum ExperimentError {
     UnknownName {
         /// The name given.
         name: String,
+    },
+    /// A setting of an experiment file that is refused.
+    #[error("experiment file {}: {source}", path.display())]
+    Setting {
+        /// The file.
+        path: PathBuf,
+        /// The setting and what it must be.
+        source: ConfigError,
     },
     /// An experiment file that cannot be read or is malformed.
     #[error("experiment file {}: {message}", path.display())]
@@ -280,7 +290,7 @@ impl Ctx<'_> {
 /// An experiment file's contents: checked, and scaled down by `--quick`.
 pub trait ExperimentConfig: DeserializeOwned + Serialize {
     /// Checks every value, naming the key and its accepted range.
-    fn check(&self) -> std::result::Result<(), String>;
+    fn check(&self) -> std::result::Result<(), ConfigError>;
     /// The configuration with its `[quick]` values applied.
     fn quick(self) -> Self;
 }
@@ -311,9 +321,9 @@ impl Scale {
 }
 
 /// Checks an experiment's `[learn]` table of session settings, if it has one.
-pub(crate) fn check_learn(learn: &Option<LearnConfig>) -> std::result::Result<(), String> {
+pub(crate) fn check_learn(learn: &Option<LearnConfig>) -> std::result::Result<(), ConfigError> {
     match learn {
-        Some(l) => l.check().map_err(|e| format!("[learn]: {e}")),
+        Some(l) => l.validate().map_err(|e| e.within("[learn]")),
         None => Ok(()),
     }
 }
@@ -324,12 +334,8 @@ pub(crate) fn check_gaussian(
     alpha_deg: f64,
     sigma_major_cm: f64,
     sigma_minor_cm: f64,
-) -> std::result::Result<(), String> {
-    if !crate::grasp::uncertainty::is_alpha_deg(alpha_deg) {
-        return Err(format!(
-            "alpha_deg = {alpha_deg}: expected an angle in [-360, 360]"
-        ));
-    }
+) -> std::result::Result<(), ConfigError> {
+    check_alpha_deg("alpha_deg", alpha_deg)?;
     check_sigmas_cm(&[
         ("sigma_major_cm", sigma_major_cm),
         ("sigma_minor_cm", sigma_minor_cm),
@@ -337,85 +343,77 @@ pub(crate) fn check_gaussian(
 }
 
 /// Checks standard deviations given in cm (finite, in [0, 50]), naming the key of the first bad one.
-pub(crate) fn check_sigmas_cm(keys: &[(&str, f64)]) -> std::result::Result<(), String> {
-    match keys
-        .iter()
-        .find(|(_, v)| !crate::grasp::uncertainty::is_sigma_cm(*v))
-    {
-        Some((k, v)) => Err(format!(
-            "{k} = {v}: expected a standard deviation in [0, 50] cm"
-        )),
-        None => Ok(()),
-    }
+pub(crate) fn check_sigmas_cm(keys: &[(&str, f64)]) -> std::result::Result<(), ConfigError> {
+    keys.iter().try_for_each(|(k, v)| check_sigma_cm(k, *v))
 }
 
 /// Checks a list of angles `alphas_deg` (1 to `max` finite angles in [-360, 360] degrees).
-pub(crate) fn check_alphas_deg(alphas: &[f64], max: usize) -> std::result::Result<(), String> {
+pub(crate) fn check_alphas_deg(alphas: &[f64], max: usize) -> std::result::Result<(), ConfigError> {
     if alphas.is_empty() || alphas.len() > max {
-        return Err(format!("alphas_deg: expected 1 to {max} angles"));
+        return Err(ConfigError::range(
+            "alphas_deg",
+            format!("{} entries", alphas.len()),
+            format!("1 to {max} angles"),
+        ));
     }
-    match alphas
+    alphas
         .iter()
-        .find(|a| !crate::grasp::uncertainty::is_alpha_deg(**a))
-    {
-        Some(a) => Err(format!("alphas_deg: {a} is not an angle in [-360, 360]")),
-        None => Ok(()),
-    }
+        .enumerate()
+        .try_for_each(|(i, a)| check_alpha_deg(&format!("alphas_deg[{i}]"), *a))
 }
 
 /// Checks counts (`fresh_positions`, `min_seeds`, …) against `range`, naming the key of the first bad one.
 pub(crate) fn check_counts(
     keys: &[(&str, usize)],
     range: std::ops::RangeInclusive<usize>,
-) -> std::result::Result<(), String> {
-    match keys.iter().find(|(_, n)| !range.contains(n)) {
-        Some((k, n)) => Err(format!(
-            "{k} = {n}: expected an integer in {}..={}",
-            range.start(),
-            range.end()
-        )),
-        None => Ok(()),
-    }
+) -> std::result::Result<(), ConfigError> {
+    let expected = format!("an integer in {}..={}", range.start(), range.end());
+    keys.iter()
+        .try_for_each(|(k, n)| require(k, n, range.contains(n), &expected))
 }
 
 /// Checks a label that names folders and CSV rows (`optimizers.name`, `cases.name`): 1 to 32 ASCII
 /// letters, digits, '-' or '_'.
-pub(crate) fn check_label(key: &str, label: &str) -> std::result::Result<(), String> {
+pub(crate) fn check_label(key: &str, label: &str) -> std::result::Result<(), ConfigError> {
     let ok = !label.is_empty()
         && label.len() <= 32
         && label
             .chars()
             .all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_');
-    if ok {
-        Ok(())
-    } else {
-        Err(format!(
-            "{key} = {label:?}: expected 1 to 32 letters, digits, '-' or '_'"
-        ))
-    }
+    require(
+        key,
+        format!("{label:?}"),
+        ok,
+        "1 to 32 letters, digits, '-' or '_'",
+    )
 }
 
 /// Checks an experiment's `scale` and `[quick]` tables.
-pub(crate) fn check_scales(scale: &Scale, quick: &Scale) -> std::result::Result<(), String> {
-    scale.check().map_err(|e| format!("scale.{e}"))?;
-    quick.check().map_err(|e| format!("quick.{e}"))
+pub(crate) fn check_scales(scale: &Scale, quick: &Scale) -> std::result::Result<(), ConfigError> {
+    scale.check().map_err(|e| e.under("scale"))?;
+    quick.check().map_err(|e| e.under("quick"))
 }
 
 impl Scale {
-    fn check(&self) -> std::result::Result<(), String> {
-        if !(1..=10_000).contains(&self.updates) {
-            return Err(format!("updates = {}: expected 1..=10000", self.updates));
-        }
-        if !(2..=10_000).contains(&self.rollouts) {
-            return Err(format!("rollouts = {}: expected 2..=10000", self.rollouts));
-        }
-        if !(1..=100_000).contains(&self.eval_positions) {
-            return Err(format!(
-                "eval_positions = {}: expected 1..=100000",
-                self.eval_positions
-            ));
-        }
-        Ok(())
+    fn check(&self) -> std::result::Result<(), ConfigError> {
+        require(
+            "updates",
+            self.updates,
+            (1..=10_000).contains(&self.updates),
+            "1..=10000",
+        )?;
+        require(
+            "rollouts",
+            self.rollouts,
+            (2..=10_000).contains(&self.rollouts),
+            "2..=10000",
+        )?;
+        require(
+            "eval_positions",
+            self.eval_positions,
+            (1..=100_000).contains(&self.eval_positions),
+            "1..=100000",
+        )
     }
 
     /// Roll-outs of one session at this scale (for progress).

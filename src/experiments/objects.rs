@@ -24,6 +24,8 @@ use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
+use crate::config::ConfigError;
+
 use super::analyse::Resolved;
 use super::fig3::curve_lines;
 use super::sessions::fresh_trials;
@@ -83,23 +85,28 @@ pub struct Config {
 }
 
 impl ExperimentConfig for Config {
-    fn check(&self) -> std::result::Result<(), String> {
+    fn check(&self) -> std::result::Result<(), ConfigError> {
         super::check_learn(&self.learn)?;
         for (key, list) in [
             ("objects", &self.objects),
             ("quick_objects", &self.quick_objects),
         ] {
             if list.is_empty() || list.len() > 32 {
-                return Err(format!("{key}: expected 1 to 32 objects"));
+                return Err(ConfigError::range(
+                    key,
+                    format!("{} entries", list.len()),
+                    "1 to 32 objects",
+                ));
             }
             let mut names = Vec::new();
             for o in list {
-                crate::scene::objects::resolve_object(o).map_err(|e| format!("{key}: {e}"))?;
+                crate::scene::objects::resolve_object(o)
+                    .map_err(|e| ConfigError::rule(e.to_string()).within(key))?;
                 let name = crate::scene::objects::object_name(Path::new(o));
                 if names.contains(&name) {
-                    return Err(format!(
+                    return Err(ConfigError::rule(format!(
                         "{key}: two objects are named '{name}' (their plans and sessions would share folders)"
-                    ));
+                    )));
                 }
                 names.push(name);
             }

@@ -31,6 +31,8 @@ use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
+use crate::config::ConfigError;
+
 use super::analyse::Resolved;
 use super::fig3::curve_lines;
 use super::{
@@ -98,7 +100,7 @@ pub struct Config {
 }
 
 impl ExperimentConfig for Config {
-    fn check(&self) -> std::result::Result<(), String> {
+    fn check(&self) -> std::result::Result<(), ConfigError> {
         super::check_learn(&self.learn)?;
         super::check_alphas_deg(&self.alphas_deg, 16)?;
         super::check_sigmas_cm(&[
@@ -120,30 +122,33 @@ impl ExperimentConfig for Config {
             1..=100_000,
         )?;
         if self.optimizers.is_empty() || self.optimizers.len() > 16 {
-            return Err("optimizers: expected 1 to 16 optimisers".into());
+            return Err(ConfigError::range(
+                "optimizers",
+                format!("{} entries", self.optimizers.len()),
+                "1 to 16 optimisers",
+            ));
         }
         for e in &self.optimizers {
             super::check_label("optimizers.name", &e.name)?;
             if e.name == "initial" {
-                return Err(
-                    "optimizers.name = \"initial\": the name of the initial policy's rows".into(),
-                );
+                return Err(ConfigError::range(
+                    "optimizers.name",
+                    "\"initial\"",
+                    "another name than that of the initial policy's rows",
+                ));
             }
             for k in [self.scale.rollouts, self.quick.rollouts] {
                 let mut o = e.optimizer;
                 o.n_rollouts = k;
-                o.check().map_err(|err| {
-                    format!(
-                        "optimizers ({}).optimizer.{} = {}: expected {}",
-                        e.name, err.field, err.value, err.expected
-                    )
-                })?;
+                o.check()
+                    .map_err(|err| err.under(&format!("optimizers ({}).optimizer", e.name)))?;
             }
         }
         if !self.optimizers.iter().any(|e| e.name == self.reference) {
-            return Err(format!(
-                "reference = {:?}: expected one of the optimizers' names",
-                self.reference
+            return Err(ConfigError::range(
+                "reference",
+                format!("{:?}", self.reference),
+                "one of the optimizers' names",
             ));
         }
         super::check_scales(&self.scale, &self.quick)

@@ -98,7 +98,12 @@ pub fn obtain_session(
         dir: own.clone(),
         message,
     };
-    let summary = run_session(config, &own, resumable, ctx.opts.stop.clone(), |row| {
+    // Checked here, once: the experiment's file was, and this session's settings derive from it.
+    let valid = config
+        .clone()
+        .check()
+        .map_err(|e| session_err(e.to_string()))?;
+    let summary = run_session(&valid, &own, resumable, ctx.opts.stop.clone(), |row| {
         let n = if row.update == 0 {
             config.eval_positions
         } else {

@@ -20,6 +20,9 @@ use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
+use crate::config::ConfigError;
+use crate::grasp::uncertainty::{check_alpha_deg, check_sigma_cm};
+
 use super::analyse::Resolved;
 use super::{
     ci, evaluate, fig3, obtain_session, plot_err, read_csv, write_csv, Ctx, ExperimentConfig,
@@ -71,26 +74,19 @@ pub struct Config {
 }
 
 impl ExperimentConfig for Config {
-    fn check(&self) -> std::result::Result<(), String> {
+    fn check(&self) -> std::result::Result<(), ConfigError> {
         super::check_learn(&self.learn)?;
         if self.sigmas_cm.is_empty() || self.sigmas_cm.len() > 16 {
-            return Err("sigmas_cm: expected 1 to 16 values".into());
-        }
-        if let Some(s) = self
-            .sigmas_cm
-            .iter()
-            .find(|s| !crate::grasp::uncertainty::is_sigma_cm(**s))
-        {
-            return Err(format!(
-                "sigmas_cm: {s} is not a standard deviation in [0, 50] cm"
+            return Err(ConfigError::range(
+                "sigmas_cm",
+                format!("{} entries", self.sigmas_cm.len()),
+                "1 to 16 values",
             ));
         }
-        if !crate::grasp::uncertainty::is_alpha_deg(self.alpha_deg) {
-            return Err(format!(
-                "alpha_deg = {}: expected [-360, 360]",
-                self.alpha_deg
-            ));
+        for (i, s) in self.sigmas_cm.iter().enumerate() {
+            check_sigma_cm(&format!("sigmas_cm[{i}]"), *s)?;
         }
+        check_alpha_deg("alpha_deg", self.alpha_deg)?;
         super::check_scales(&self.scale, &self.quick)
     }
 

@@ -28,6 +28,8 @@ use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
+use crate::config::ConfigError;
+
 use super::analyse::Resolved;
 use super::fig3::curve_lines;
 use super::{
@@ -86,21 +88,24 @@ pub struct Config {
 }
 
 impl ExperimentConfig for Config {
-    fn check(&self) -> std::result::Result<(), String> {
+    fn check(&self) -> std::result::Result<(), ConfigError> {
         super::check_learn(&self.learn)?;
         if self.cases.is_empty() || self.cases.len() > 16 {
-            return Err("cases: expected 1 to 16 cases".into());
+            return Err(ConfigError::range(
+                "cases",
+                format!("{} entries", self.cases.len()),
+                "1 to 16 cases",
+            ));
         }
         for c in &self.cases {
             super::check_label("cases.name", &c.name)?;
-            c.uncertainty
-                .check()
-                .map_err(|e| format!("cases ({}).{e}", c.name))?;
+            let case = format!("cases ({})", c.name);
+            c.uncertainty.check().map_err(|e| e.under(&case))?;
             c.uncertainty
                 .matched_gaussian()
-                .map_err(|e| format!("cases ({}): its matched Gaussian: {e}", c.name))?;
+                .map_err(|e| ConfigError::rule(format!("{case}: its matched Gaussian: {e}")))?;
             crate::scene::objects::resolve_object(&c.object)
-                .map_err(|e| format!("cases ({}).object: {e}", c.name))?;
+                .map_err(|e| ConfigError::rule(e.to_string()).within(format!("{case}.object")))?;
         }
         super::check_counts(
             &[
@@ -243,7 +248,10 @@ pub(crate) fn run(ctx: &Ctx, config: &Config) -> Result<Vec<String>> {
             ctx.progress.note(&format!("planning {}", case.object));
             super::plans::ensure_plan(&ctx.dir, &case.object)?;
         }
-        let built = case.uncertainty.build().map_err(ExperimentError::Setup)?;
+        let built = case
+            .uncertainty
+            .build()
+            .map_err(|e| ExperimentError::Setup(e.to_string()))?;
         for &seed in seeds {
             let mut learned: Vec<(&str, SessionResult)> = Vec::new();
             for (trained_on, gaussian) in [("gaussian", true), ("true", false)] {
@@ -280,7 +288,7 @@ pub(crate) fn run(ctx: &Ctx, config: &Config) -> Result<Vec<String>> {
                 let dist = case
                     .uncertainty
                     .build()
-                    .map_err(ExperimentError::Setup)?
+                    .map_err(|e| ExperimentError::Setup(e.to_string()))?
                     .distribution;
                 let out = evaluate(ctx, &task_for(&scene, policy, dist, offsets.clone())?)?;
                 let (success_rate, lift_success_rate) = super::sessions::rates(&out);

@@ -10,6 +10,7 @@ use nalgebra::{DVector, Isometry3, Translation3, Vector3};
 use serde::{Deserialize, Serialize};
 
 use super::definition::GraspDefinition;
+use crate::config::{require, ConfigError};
 use crate::dmp::{
     DimSet, Dmp, DmpParams, ForcingScaling, Integrator, ParamSelection, PiecewiseMinJerk,
     RelativeOrientation, Trajectory,
@@ -89,16 +90,15 @@ impl Timing {
         offset
     }
 
-    /// Checks every field.
-    pub fn check(&self) -> Result<(), String> {
+    /// Checks every field, naming it as the configuration spells it (`timing.duration`).
+    pub fn check(&self) -> Result<(), ConfigError> {
         let pos = |name: &str, v: f64, hi: f64| {
-            if v.is_finite() && v > 0.0 && v <= hi {
-                Ok(())
-            } else {
-                Err(format!(
-                    "timing.{name} = {v}: expected a number in (0, {hi}]"
-                ))
-            }
+            require(
+                &format!("timing.{name}"),
+                v,
+                v.is_finite() && v > 0.0 && v <= hi,
+                &format!("a number in (0, {hi}]"),
+            )
         };
         pos("duration", self.duration, 60.0)?;
         pos("plan_dt", self.plan_dt, self.duration / 10.0)?;
@@ -110,11 +110,12 @@ impl Timing {
             ("lift_height", self.lift_height, 0.0, 0.5),
             ("hold_time", self.hold_time, 0.0, 10.0),
         ] {
-            if !(v.is_finite() && (lo..=hi).contains(&v)) {
-                return Err(format!(
-                    "timing.{name} = {v}: expected a number in [{lo}, {hi}]"
-                ));
-            }
+            require(
+                &format!("timing.{name}"),
+                v,
+                v.is_finite() && (lo..=hi).contains(&v),
+                &format!("a number in [{lo}, {hi}]"),
+            )?;
         }
         Ok(())
     }
@@ -456,7 +457,10 @@ mod tests {
             approach_lateral: 2.0,
             ..Timing::default()
         };
-        assert!(far.check().unwrap_err().contains("approach_lateral"));
+        assert_eq!(
+            far.check().unwrap_err().key(),
+            Some("timing.approach_lateral")
+        );
         let text = toml::to_string(&straight).unwrap();
         assert!(!text.contains("approach_lateral"), "{text}");
         assert!(toml::to_string(&beside)

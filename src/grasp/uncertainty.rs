@@ -8,6 +8,7 @@
 //! with its `[uncertainty]` table ([`UncertaintySpec`]), and [`UncertaintySpec::matched_gaussian`] gives the
 //! single Gaussian with the same position covariance, the model a learner that assumes one Gaussian would use.
 
+use crate::config::{require, ConfigError};
 use rand::Rng;
 use rand_distr::{Distribution, StandardNormal};
 use serde::{Deserialize, Serialize};
@@ -489,9 +490,30 @@ pub fn is_sigma_cm(cm: f64) -> bool {
     cm.is_finite() && (0.0..=50.0).contains(&cm)
 }
 
+/// What [`is_alpha_deg`] accepts, in the words of a refusal.
+pub const ALPHA_DEG_EXPECTED: &str = "a finite angle in [-360, 360] degrees";
+/// What [`is_sigma_cm`] accepts, in the words of a refusal.
+pub const SIGMA_CM_EXPECTED: &str = "a finite standard deviation in [0, 50] cm";
+
+/// Refuses an orientation [`is_alpha_deg`] does not accept, naming it `key` (every check of an α, in a
+/// session's configuration, an experiment's file or on the command line, goes through here).
+pub fn check_alpha_deg(key: &str, deg: f64) -> Result<(), ConfigError> {
+    require(key, deg, is_alpha_deg(deg), ALPHA_DEG_EXPECTED)
+}
+
+/// Refuses a standard deviation [`is_sigma_cm`] does not accept, naming it `key` (every check of a σ).
+pub fn check_sigma_cm(key: &str, cm: f64) -> Result<(), ConfigError> {
+    require(key, cm, is_sigma_cm(cm), SIGMA_CM_EXPECTED)
+}
+
 /// Why an `[uncertainty]` table was refused: the key (`uncertainty.<key>`) and what it must be.
-fn spec_error(key: &str, value: impl std::fmt::Display, expected: &str) -> String {
-    format!("uncertainty.{key} = {value}: expected {expected}")
+fn spec_error(key: &str, value: impl std::fmt::Display, expected: &str) -> ConfigError {
+    ConfigError::range(format!("uncertainty.{key}"), value, expected)
+}
+
+/// A distribution's own refusal, as a rule of the `[uncertainty]` table.
+fn spec_rule(e: impl std::fmt::Display) -> ConfigError {
+    ConfigError::rule(format!("uncertainty: {e}"))
 }
 
 fn gaussian_cm(
@@ -499,37 +521,22 @@ fn gaussian_cm(
     alpha_deg: f64,
     sigma_major_cm: f64,
     sigma_minor_cm: f64,
-) -> Result<RotatedGaussian, String> {
-    for (k, v) in [
-        ("sigma_major_cm", sigma_major_cm),
-        ("sigma_minor_cm", sigma_minor_cm),
-    ] {
-        if !is_sigma_cm(v) {
-            return Err(spec_error(
-                &format!("{prefix}{k}"),
-                v,
-                "a finite standard deviation in [0, 50] cm",
-            ));
-        }
-    }
-    if !is_alpha_deg(alpha_deg) {
-        return Err(spec_error(
-            &format!("{prefix}alpha_deg"),
-            alpha_deg,
-            "a finite angle in [-360, 360] degrees",
-        ));
-    }
+) -> Result<RotatedGaussian, ConfigError> {
+    let key = |k: &str| format!("uncertainty.{prefix}{k}");
+    check_sigma_cm(&key("sigma_major_cm"), sigma_major_cm)?;
+    check_sigma_cm(&key("sigma_minor_cm"), sigma_minor_cm)?;
+    check_alpha_deg(&key("alpha_deg"), alpha_deg)?;
     RotatedGaussian::new(
         sigma_major_cm / 100.0,
         sigma_minor_cm / 100.0,
         alpha_deg.to_radians(),
     )
-    .map_err(|e| e.to_string())
+    .map_err(spec_rule)
 }
 
 impl UncertaintySpec {
     /// The distribution, checking every value and naming the first bad key.
-    pub fn build(&self) -> Result<BuiltDistribution, String> {
+    pub fn build(&self) -> Result<BuiltDistribution, ConfigError> {
         match self {
             UncertaintySpec::Gaussian {
                 alpha_deg,
@@ -557,8 +564,7 @@ impl UncertaintySpec {
                         "a finite standard deviation in [0, 90] degrees",
                     ));
                 }
-                let p =
-                    PoseGaussian::new(g, yaw_sigma_deg.to_radians()).map_err(|e| e.to_string())?;
+                let p = PoseGaussian::new(g, yaw_sigma_deg.to_radians()).map_err(spec_rule)?;
                 Ok(BuiltDistribution {
                     covariance: g.covariance(),
                     yaw_sigma: p.yaw_sigma,
@@ -578,19 +584,13 @@ impl UncertaintySpec {
                         return Err(spec_error(k, v, "a finite half-side in [0, 100] cm"));
                     }
                 }
-                if !is_alpha_deg(*alpha_deg) {
-                    return Err(spec_error(
-                        "alpha_deg",
-                        alpha_deg,
-                        "a finite angle in [-360, 360] degrees",
-                    ));
-                }
+                check_alpha_deg("uncertainty.alpha_deg", *alpha_deg)?;
                 let u = UniformRectangle::new(
                     half_major_cm / 100.0,
                     half_minor_cm / 100.0,
                     alpha_deg.to_radians(),
                 )
-                .map_err(|e| e.to_string())?;
+                .map_err(spec_rule)?;
                 Ok(BuiltDistribution {
                     covariance: u.covariance(),
                     distribution: Box::new(u),
@@ -637,7 +637,7 @@ impl UncertaintySpec {
                         )?,
                     });
                 }
-                let m = GaussianMixture::new(parts).map_err(|e| e.to_string())?;
+                let m = GaussianMixture::new(parts).map_err(spec_rule)?;
                 let mu = m.mean();
                 if mu.iter().any(|x| x.abs() > 1e-6) {
                     return Err(spec_error(
@@ -660,7 +660,7 @@ impl UncertaintySpec {
     }
 
     /// Checks every value (see [`UncertaintySpec::build`]).
-    pub fn check(&self) -> Result<(), String> {
+    pub fn check(&self) -> Result<(), ConfigError> {
         self.build().map(|_| ())
     }
 

@@ -71,7 +71,7 @@ impl CmaEsState {
     ) -> Result<Self, OptimError> {
         if lambda < 4 {
             // The crate's default μ = λ/2 needs at least two parents.
-            return Err(ConfigError::new("n_rollouts", lambda, "at least 4 for CMA-ES").into());
+            return Err(ConfigError::range("n_rollouts", lambda, "at least 4 for CMA-ES").into());
         }
         if !scales.iter().any(|s| *s > 0.0) {
             return Err(OptimError::Covariance(
@@ -153,7 +153,7 @@ impl CmaEsState {
     pub fn tell(&mut self, costs: Vec<f64>) -> Result<(), OptimError> {
         if costs.len() != self.lambda {
             return Err(
-                ConfigError::new("costs", costs.len(), "one cost per CMA-ES sample").into(),
+                ConfigError::range("costs", costs.len(), "one cost per CMA-ES sample").into(),
             );
         }
         self.history.push(costs);
@@ -168,7 +168,7 @@ impl CmaEsState {
     /// Checks a deserialised state against the optimiser it belongs to.
     pub(crate) fn check(&self, n_params: usize, lambda: usize) -> Result<(), OptimError> {
         if self.origin.len() != n_params || self.scales.len() != n_params {
-            return Err(ConfigError::new(
+            return Err(ConfigError::range(
                 "cmaes",
                 "dimension",
                 "one origin and scale per parameter",
@@ -176,7 +176,7 @@ impl CmaEsState {
             .into());
         }
         if self.lambda != lambda || self.history.iter().any(|h| h.len() != lambda) {
-            return Err(ConfigError::new(
+            return Err(ConfigError::range(
                 "cmaes.history",
                 "row length",
                 "n_rollouts costs per generation",
@@ -190,7 +190,7 @@ impl CmaEsState {
                 .chain(&self.scales)
                 .any(|v| !v.is_finite())
         {
-            return Err(ConfigError::new("cmaes", "non-finite", "finite values").into());
+            return Err(ConfigError::range("cmaes", "non-finite", "finite values").into());
         }
         Ok(())
     }

@@ -142,28 +142,28 @@ impl OptimizerConfig {
     /// Checks every field, naming the first bad one and its accepted range.
     pub fn check(&self) -> Result<(), ConfigError> {
         if !(2..=MAX_ROLLOUTS / 2).contains(&self.n_rollouts) {
-            return Err(ConfigError::new(
+            return Err(ConfigError::range(
                 "n_rollouts",
                 self.n_rollouts,
                 "an integer in 2..=524288",
             ));
         }
         if !(self.eliteness.is_finite() && self.eliteness > 0.0) {
-            return Err(ConfigError::new(
+            return Err(ConfigError::range(
                 "eliteness",
                 self.eliteness,
                 "a finite number > 0",
             ));
         }
         if self.n_reuse > self.n_rollouts {
-            return Err(ConfigError::new(
+            return Err(ConfigError::range(
                 "n_reuse",
                 self.n_reuse,
                 "an integer in 0..=n_rollouts",
             ));
         }
         if !(self.control_cost.is_finite() && self.control_cost >= 0.0) {
-            return Err(ConfigError::new(
+            return Err(ConfigError::range(
                 "control_cost",
                 self.control_cost,
                 "a finite number >= 0",
@@ -189,14 +189,14 @@ impl OptimizerConfig {
                     "n_rollouts" => self.n_rollouts.to_string(),
                     _ => format!("{:?}", self.covariance),
                 };
-                return Err(ConfigError::new(field, value, expected));
+                return Err(ConfigError::range(*field, value, *expected));
             }
         }
         match self.covariance {
             CovarianceUpdate::Constant => {}
             CovarianceUpdate::Decay { factor } => {
                 if !(factor > 0.0 && factor <= 1.0) {
-                    return Err(ConfigError::new(
+                    return Err(ConfigError::range(
                         "covariance.factor",
                         factor,
                         "a number in (0, 1]",
@@ -209,14 +209,14 @@ impl OptimizerConfig {
                 ..
             } => {
                 if !(learning_rate > 0.0 && learning_rate <= 1.0) {
-                    return Err(ConfigError::new(
+                    return Err(ConfigError::range(
                         "covariance.learning_rate",
                         learning_rate,
                         "a number in (0, 1]",
                     ));
                 }
                 if !(lower_bound.is_finite() && lower_bound >= 0.0) {
-                    return Err(ConfigError::new(
+                    return Err(ConfigError::range(
                         "covariance.lower_bound",
                         lower_bound,
                         "a finite number >= 0",

@@ -49,7 +49,7 @@ impl Covariance {
     /// A diagonal covariance from per-parameter standard deviations (finite, ≥ 0).
     pub fn from_std_devs(sigmas: &[f64]) -> Result<Self, OptimError> {
         if let Some(s) = sigmas.iter().find(|s| !(s.is_finite() && **s >= 0.0)) {
-            return Err(ConfigError::new("sigma", s, "finite standard deviations >= 0").into());
+            return Err(ConfigError::range("sigma", s, "finite standard deviations >= 0").into());
         }
         Self::diagonal(sigmas.iter().map(|s| s * s).collect())
     }
@@ -74,7 +74,7 @@ impl Covariance {
                     return Err(OptimError::Covariance("no parameters"));
                 }
                 if let Some(v) = variances.iter().find(|v| !(v.is_finite() && **v >= 0.0)) {
-                    return Err(ConfigError::new("variances", v, "finite variances >= 0").into());
+                    return Err(ConfigError::range("variances", v, "finite variances >= 0").into());
                 }
             }
             Covariance::Full { matrix } => {

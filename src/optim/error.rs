@@ -1,31 +1,14 @@
 //! # Optimiser errors
 //!
-//! [`ConfigError`] names a bad configuration field and its accepted range; [`OptimError`] wraps it with the
-//! errors of a running optimisation (mismatched sizes, non-finite costs, a failing observer).
+//! [`ConfigError`] (the crate's, [`crate::config`]) names a bad configuration field and its accepted
+//! range; [`OptimError`] wraps it with the errors of a running optimisation (mismatched sizes, non-finite
+//! costs, a failing observer).
 
 use thiserror::Error;
 
-/// A configuration or construction parameter outside its accepted range.
-#[derive(Clone, Debug, Error, PartialEq)]
-#[error("invalid `{field}` = {value}: expected {expected}")]
-pub struct ConfigError {
-    /// The field's name (as in the serialised config).
-    pub field: &'static str,
-    /// The offending value, printed.
-    pub value: String,
-    /// The accepted range, in words.
-    pub expected: &'static str,
-}
-
-impl ConfigError {
-    pub(crate) fn new(field: &'static str, value: impl ToString, expected: &'static str) -> Self {
-        Self {
-            field,
-            value: value.to_string(),
-            expected,
-        }
-    }
-}
+/// A configuration or construction parameter outside its accepted range: the crate's one
+/// [`crate::config::ConfigError`], its key the field's name as the serialised configuration spells it.
+pub use crate::config::ConfigError;
 
 /// Anything that can stop an optimisation.
 #[derive(Debug, Error)]

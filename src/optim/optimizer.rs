@@ -89,19 +89,22 @@ impl TryFrom<OptimizerData> for Optimizer {
             .iter()
             .any(|v| !(v.is_finite() && *v >= 0.0))
         {
-            return Err(
-                ConfigError::new("initial_variances", "invalid", "finite variances >= 0").into(),
-            );
+            return Err(ConfigError::range(
+                "initial_variances",
+                "invalid",
+                "finite variances >= 0",
+            )
+            .into());
         }
         if d.reused.len() > o.config.n_reuse {
             return Err(
-                ConfigError::new("reused", d.reused.len(), "at most n_reuse vectors").into(),
+                ConfigError::range("reused", d.reused.len(), "at most n_reuse vectors").into(),
             );
         }
         for r in &d.reused {
             same_size("reused parameter vector", o.mean.len(), r.len())?;
             if r.iter().any(|v| !v.is_finite()) {
-                return Err(ConfigError::new("reused", "non-finite", "finite parameters").into());
+                return Err(ConfigError::range("reused", "non-finite", "finite parameters").into());
             }
         }
         o.update = d.update;
@@ -114,7 +117,7 @@ impl TryFrom<OptimizerData> for Optimizer {
             (UpdateRule::CmaEs, Some(c)) => {
                 c.check(o.mean.len(), o.config.n_rollouts)?;
                 if c.generations() != o.update {
-                    return Err(ConfigError::new(
+                    return Err(ConfigError::range(
                         "cmaes.history",
                         c.generations(),
                         "one generation per update",
@@ -124,11 +127,11 @@ impl TryFrom<OptimizerData> for Optimizer {
                 o.cmaes = Some(c);
             }
             (UpdateRule::CmaEs, None) => {
-                return Err(ConfigError::new("cmaes", "missing", "the CMA-ES state").into())
+                return Err(ConfigError::range("cmaes", "missing", "the CMA-ES state").into())
             }
             (_, Some(_)) => {
                 return Err(
-                    ConfigError::new("cmaes", "present", "no CMA-ES state for this rule").into(),
+                    ConfigError::range("cmaes", "present", "no CMA-ES state for this rule").into(),
                 )
             }
             (_, None) => {}
@@ -149,10 +152,10 @@ impl Optimizer {
         config.check()?;
         covariance.check()?;
         if mean.is_empty() {
-            return Err(ConfigError::new("mean", "[]", "at least one parameter").into());
+            return Err(ConfigError::range("mean", "[]", "at least one parameter").into());
         }
         if mean.iter().any(|v| !v.is_finite()) {
-            return Err(ConfigError::new("mean", "non-finite", "finite parameters").into());
+            return Err(ConfigError::range("mean", "non-finite", "finite parameters").into());
         }
         same_size("covariance dimension", mean.len(), covariance.dim())?;
         let cmaes = match config.rule {
@@ -286,7 +289,7 @@ impl Optimizer {
     ) -> Result<UpdateInfo, OptimError> {
         same_size("costs (one per sample)", thetas.len(), costs.len())?;
         if thetas.len() < 2 {
-            return Err(ConfigError::new("samples", thetas.len(), "at least 2 samples").into());
+            return Err(ConfigError::range("samples", thetas.len(), "at least 2 samples").into());
         }
         for (k, (t, c)) in thetas.iter().zip(costs).enumerate() {
             same_size("sample parameter vector", self.mean.len(), t.len())?;
@@ -301,7 +304,7 @@ impl Optimizer {
         let totals: Vec<f64> = costs.iter().map(Cost::total).collect();
         if let Some(c) = &mut self.cmaes {
             if c.ask()? != thetas {
-                return Err(ConfigError::new(
+                return Err(ConfigError::range(
                     "samples",
                     "other parameters",
                     "the CMA-ES generation that sample() returned",

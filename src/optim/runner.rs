@@ -161,7 +161,7 @@ impl<'a, T: Task> Runner<'a, T> {
     pub fn run(&mut self) -> Result<StopReason, OptimError> {
         let n_eval = self.task.n_evaluations();
         if n_eval >= 1 << 24 {
-            return Err(ConfigError::new("n_evaluations", n_eval, "fewer than 2^24").into());
+            return Err(ConfigError::range("n_evaluations", n_eval, "fewer than 2^24").into());
         }
         if self.optimizer.config().rule == UpdateRule::Pi2 && self.structure.is_none() {
             return Err(OptimError::MissingPolicyStructure);

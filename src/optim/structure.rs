@@ -43,7 +43,7 @@ impl PolicyStructure {
         blocks: Vec<ParamBlock>,
     ) -> Result<Self, OptimError> {
         if n_steps == 0 {
-            return Err(ConfigError::new("n_steps", 0, "at least one time step").into());
+            return Err(ConfigError::range("n_steps", 0, "at least one time step").into());
         }
         let mut covered = vec![false; n_params];
         for b in &blocks {
@@ -60,7 +60,7 @@ impl PolicyStructure {
             )?;
             super::error::same_size("activation columns", width, b.activations.ncols())?;
             if b.offset + width > n_params {
-                return Err(ConfigError::new(
+                return Err(ConfigError::range(
                     "block offset",
                     b.offset,
                     "a block inside 0..n_params",
@@ -69,7 +69,7 @@ impl PolicyStructure {
             }
             for c in &mut covered[b.offset..b.offset + width] {
                 if *c {
-                    return Err(ConfigError::new(
+                    return Err(ConfigError::range(
                         "block offset",
                         b.offset,
                         "non-overlapping blocks",
@@ -81,7 +81,7 @@ impl PolicyStructure {
             if !b.basis_vectors.iter().all(|v| v.is_finite())
                 || !b.activations.iter().all(|v| v.is_finite() && *v >= 0.0)
             {
-                return Err(ConfigError::new(
+                return Err(ConfigError::range(
                     "policy structure",
                     "non-finite values",
                     "finite basis vectors and non-negative activations",

@@ -10,6 +10,7 @@ use super::contacts::{ProbeConfig, MAX_FLEX};
 use super::gws::GwsConfig;
 use super::stability::StabilityLimits;
 use super::PlanError;
+use crate::config::ConfigError;
 use crate::grasp::policy::Timing;
 
 /// Which quality orders the grasps.
@@ -165,7 +166,7 @@ impl PlannerConfig {
 
     /// Checks every field.
     pub fn check(&self) -> Result<(), PlanError> {
-        let bad = |m: String| Err(PlanError::InvalidConfig(m));
+        let bad = |m: String| Err(PlanError::InvalidConfig(ConfigError::rule(m)));
         if self.top == 0 {
             return bad("top must be at least 1 (how many grasps to return)".into());
         }
@@ -269,7 +270,7 @@ impl PlannerConfig {
             }
         }
         self.stability.check()?;
-        self.timing.check().map_err(PlanError::InvalidConfig)
+        Ok(self.timing.check()?)
     }
 }
 

@@ -50,7 +50,7 @@ pub enum PlanError {
     },
     /// A planner setting is out of range.
     #[error("invalid planner setting: {0}")]
-    InvalidConfig(String),
+    InvalidConfig(#[from] crate::config::ConfigError),
     /// No candidate passed every filter.
     #[error("no graspable pose found for object '{object}' ({summary});\n{hint}")]
     NoGraspablePose {

@@ -75,6 +75,7 @@ pub use super::grasp_file::{load_grasps, save_grasps, select_rank};
 use super::gws::{self, WrenchFrame};
 use super::stability::{offsets_failure, stability, stability_at, symmetric_about_z, Stability};
 use super::PlanError;
+use crate::config::ConfigError;
 use crate::grasp::policy::Timing;
 use crate::grasp::ObjectOffset;
 use crate::grasp::{closed_grasp_reference, GraspDefinition, Pose};
@@ -1042,9 +1043,9 @@ pub fn close_preshape(
     let palm = grasp.palm_in_object.to_isometry();
     match preshape(&mut probe, object, config, &palm, &grasp.grasp)? {
         Some((pre, _)) => Ok(pre),
-        None => Err(PlanError::InvalidConfig(format!(
+        None => Err(PlanError::InvalidConfig(ConfigError::rule(format!(
             "no close preshape for the grasp of '{}': the palm hits the object on its reach",
             grasp.object
-        ))),
+        )))),
     }
 }

@@ -33,6 +33,7 @@ use nalgebra::{Isometry3, Vector3};
 use serde::{Deserialize, Serialize};
 
 use super::PlanError;
+use crate::config::{require, ConfigError};
 use crate::grasp::policy::Timing;
 use crate::grasp::task::SETTLE_TIME;
 use crate::grasp::RotatedGaussian;
@@ -77,11 +78,12 @@ impl StabilityLimits {
             ("max_lift_turn_deg", self.max_lift_turn_deg, 180.0),
             ("max_lift_shift_mm", self.max_lift_shift_mm, 1000.0),
         ] {
-            if !(v.is_finite() && v > 0.0 && v <= hi) {
-                return Err(PlanError::InvalidConfig(format!(
-                    "stability.{name} = {v}: expected a number in (0, {hi}]"
-                )));
-            }
+            require(
+                &format!("stability.{name}"),
+                v,
+                v.is_finite() && v > 0.0 && v <= hi,
+                &format!("a number in (0, {hi}]"),
+            )?;
         }
         Ok(())
     }
@@ -224,10 +226,10 @@ pub fn stability_at(
 ) -> Result<Vec<Stability>, PlanError> {
     use rayon::prelude::*;
     let policy = GraspPolicy::initial(grasp, &scene.object_nominal, timing)
-        .map_err(PlanError::InvalidConfig)?;
+        .map_err(|e| PlanError::InvalidConfig(ConfigError::rule(e)))?;
     let theta = policy.dmp.theta().to_vec();
-    let none =
-        RotatedGaussian::new(0.0, 0.0, 0.0).map_err(|e| PlanError::InvalidConfig(e.to_string()))?;
+    let none = RotatedGaussian::new(0.0, 0.0, 0.0)
+        .map_err(|e| PlanError::InvalidConfig(ConfigError::rule(e.to_string())))?;
     let task =
         GraspTask::with_eval_offsets(scene.clone(), policy, Box::new(none), offsets.to_vec())?;
     Ok(offsets

@@ -5,10 +5,13 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
+use crate::config::{require, ConfigError};
 use crate::dmp::{DmpParams, ParamSelection};
 use crate::grasp::exploration::NoiseTargets;
 use crate::grasp::policy::{Timing, PALM_GOAL_XY};
-use crate::grasp::uncertainty::{PositionDistribution, RotatedGaussian, UncertaintySpec};
+use crate::grasp::uncertainty::{
+    check_alpha_deg, check_sigma_cm, PositionDistribution, RotatedGaussian, UncertaintySpec,
+};
 use crate::optim::{CovarianceUpdate, OptimizerConfig, TiePolicy};
 use crate::scene::embedded::EmbeddedObject;
 use crate::scene::models_dir;
@@ -139,86 +142,111 @@ impl Default for LearnConfig {
     }
 }
 
+/// A [`LearnConfig`] every setting of which passed [`LearnConfig::check`]: the only kind a session runs
+/// ([`crate::session::run_session`]). Made once, where a configuration enters (the command line, a
+/// `--config` file, an experiment's sessions), and read through [`std::ops::Deref`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct ValidLearnConfig(LearnConfig);
+
+impl std::ops::Deref for ValidLearnConfig {
+    type Target = LearnConfig;
+
+    fn deref(&self) -> &LearnConfig {
+        &self.0
+    }
+}
+
+impl ValidLearnConfig {
+    /// The configuration itself.
+    pub fn into_inner(self) -> LearnConfig {
+        self.0
+    }
+
+    /// [`LearnConfig::with_object_recorded`]; still valid: the object embedded is the one the
+    /// configuration named, and its embedded copy is checked.
+    pub fn with_object_recorded(&self) -> Result<ValidLearnConfig, String> {
+        let recorded = self.0.with_object_recorded()?;
+        if let Some(o) = &recorded.object_file {
+            o.check().map_err(|e| format!("object_file: {e}"))?;
+        }
+        Ok(ValidLearnConfig(recorded))
+    }
+}
+
 impl LearnConfig {
-    /// Checks every setting, naming the option and its accepted range.
-    pub fn check(&self) -> Result<(), String> {
-        if !crate::grasp::uncertainty::is_alpha_deg(self.alpha_deg) {
-            return Err(format!(
-                "alpha-deg = {}: expected a finite angle in [-360, 360] degrees",
-                self.alpha_deg
-            ));
-        }
-        for (name, v) in [
-            ("sigma-major-cm", self.sigma_major_cm),
-            ("sigma-minor-cm", self.sigma_minor_cm),
-        ] {
-            if !crate::grasp::uncertainty::is_sigma_cm(v) {
-                return Err(format!(
-                    "{name} = {v}: expected a finite standard deviation in [0, 50] cm"
-                ));
-            }
-        }
+    /// Checks every setting, naming it as the configuration file spells it and its accepted range, and
+    /// gives the configuration as one a session runs.
+    pub fn check(self) -> Result<ValidLearnConfig, ConfigError> {
+        self.validate()?;
+        Ok(ValidLearnConfig(self))
+    }
+
+    /// [`LearnConfig::check`] without taking the configuration (a `[learn]` table of an experiment, which
+    /// is not run as it stands).
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        check_alpha_deg("alpha-deg", self.alpha_deg)?;
+        check_sigma_cm("sigma-major-cm", self.sigma_major_cm)?;
+        check_sigma_cm("sigma-minor-cm", self.sigma_minor_cm)?;
         self.parameters
             .check(crate::grasp::policy::N_DIMS)
-            .map_err(|e| format!("parameters: {e}"))?;
-        if !(1..=10_000).contains(&self.updates) {
-            return Err(format!(
-                "updates = {}: expected an integer in 1..=10000",
-                self.updates
-            ));
-        }
-        if !(2..=10_000).contains(&self.rollouts) {
-            return Err(format!(
-                "rollouts = {}: expected an integer in 2..=10000 (K >= 2)",
-                self.rollouts
-            ));
-        }
-        if !(1..=100_000).contains(&self.eval_positions) {
-            return Err(format!(
-                "eval-positions = {}: expected an integer in 1..=100000",
-                self.eval_positions
-            ));
-        }
+            .map_err(|e| e.within("parameters"))?;
+        let count = |key: &str, n: usize, range: std::ops::RangeInclusive<usize>, note: &str| {
+            require(
+                key,
+                n,
+                range.contains(&n),
+                &format!("an integer in {}..={}{note}", range.start(), range.end()),
+            )
+        };
+        count("updates", self.updates, 1..=10_000, "")?;
+        count("rollouts", self.rollouts, 2..=10_000, " (K >= 2)")?;
+        count("eval-positions", self.eval_positions, 1..=100_000, "")?;
         for (name, v) in [
             ("noise.position", self.noise.position),
             ("noise.orientation", self.noise.orientation),
             ("noise.hand", self.noise.hand),
             ("noise.goal", self.noise.goal),
         ] {
-            if !(v.is_finite() && (0.0..=1.0).contains(&v)) {
-                return Err(format!("{name} = {v}: expected a finite number in [0, 1]"));
-            }
+            require(
+                name,
+                v,
+                v.is_finite() && (0.0..=1.0).contains(&v),
+                "a finite number in [0, 1]",
+            )?;
         }
-        if self.seed > i64::MAX as u64 {
-            return Err(format!(
-                "seed = {}: expected an integer in 0..={} (TOML's integer range: config.resolved.toml must hold it)",
-                self.seed,
+        require(
+            "seed",
+            self.seed,
+            self.seed <= i64::MAX as u64,
+            &format!(
+                "an integer in 0..={} (TOML's integer range: config.resolved.toml must hold it)",
                 i64::MAX
-            ));
-        }
+            ),
+        )?;
         if self.grasp_rank == Some(0) {
-            return Err("grasp-rank = 0: expected a rank of 1 or more (1 = best)".into());
+            return Err(ConfigError::range(
+                "grasp-rank",
+                0,
+                "a rank of 1 or more (1 = best)",
+            ));
         }
         if let Some(u) = &self.uncertainty {
             u.check()?;
         }
         if let Some(o) = &self.object_file {
             if o.name != self.object {
-                return Err(format!(
+                return Err(ConfigError::rule(format!(
                     "object = \"{}\" but [object_file] holds the object '{}': expected its name",
                     self.object, o.name
-                ));
+                )));
             }
-            o.check().map_err(|e| format!("object_file: {e}"))?;
+            o.check()
+                .map_err(|e| ConfigError::rule(e).within("object_file"))?;
         }
         self.timing.check()?;
         self.dmp.check().map_err(|e| match e {
-            crate::dmp::DmpError::InvalidParameter {
-                field,
-                value,
-                expected,
-            } => format!("dmp.{field} = {value}: expected {expected}"),
-            other => format!("dmp: {other}"),
+            crate::dmp::DmpError::InvalidParameter(e) => e.under("dmp"),
+            other => ConfigError::rule(other.to_string()).within("dmp"),
         })?;
         if self.uncertainty.is_some() {
             let paper = LearnConfig::default();
@@ -228,36 +256,43 @@ impl LearnConfig {
                 ("sigma_minor_cm", self.sigma_minor_cm, paper.sigma_minor_cm),
             ] {
                 if v != default {
-                    return Err(format!(
+                    return Err(ConfigError::rule(format!(
                         "{name} = {v} beside an [uncertainty] table: the table gives the distribution and \
                          {name} would not be used; set it in the table (or drop the table)"
-                    ));
+                    )));
                 }
             }
         }
         self.check_n_rollouts()?;
         let mut o = self.optimizer;
         o.n_rollouts = self.rollouts;
-        o.check().map_err(|e| {
-            let key = match e.field {
-                "n_rollouts" => "rollouts".to_string(),
-                f => format!("optimizer.{f}"),
-            };
-            format!("{key} = {}: expected {}", e.value, e.expected)
+        o.check().map_err(|e| match e.key() {
+            // K is the session's `rollouts`.
+            Some("n_rollouts") => match e {
+                ConfigError::Range {
+                    value, expected, ..
+                } => ConfigError::Range {
+                    key: "rollouts".into(),
+                    value,
+                    expected,
+                },
+                other => other,
+            },
+            _ => e.under("optimizer"),
         })?;
         Ok(())
     }
 
     /// `optimizer.n_rollouts` is not a setting of a session (K is `rollouts`): it may only hold the value
     /// earlier versions recorded (20, the optimiser's default) or `rollouts`' own.
-    fn check_n_rollouts(&self) -> Result<(), String> {
+    fn check_n_rollouts(&self) -> Result<(), ConfigError> {
         let n = self.optimizer.n_rollouts;
         if n != OptimizerConfig::default().n_rollouts && n != self.rollouts {
-            return Err(format!(
+            return Err(ConfigError::rule(format!(
                 "optimizer.n_rollouts = {n}: K is set by `rollouts` (here {}) alone; remove \
                  optimizer.n_rollouts (earlier versions recorded 20 there, which is still read)",
                 self.rollouts
-            ));
+            )));
         }
         Ok(())
     }

@@ -24,7 +24,7 @@
 //! ([`crate::report::TEXT_LIMIT`]).
 //!
 //! ```text
-//! config.rs      LearnConfig (every setting, its checks, its digest), Preshape
+//! config.rs      LearnConfig (every setting, its checks, its digest), ValidLearnConfig, Preshape
 //! setup.rs       the scene, the grasp, the initial policy and optimiser a session starts from
 //! rows.rs        CurveRow, EvaluationRow (learning_curve.csv, evaluation.csv)
 //! recorder.rs    SessionRecorder, the observer that writes the folder after every update
@@ -49,7 +49,7 @@ use std::sync::Arc;
 
 pub use checkpoint::CHECKPOINT_FORMAT;
 use checkpoint::{load_checkpoint, Binding};
-pub use config::{LearnConfig, Preshape};
+pub use config::{LearnConfig, Preshape, ValidLearnConfig};
 pub use output::{check_output_dir, is_session_entry, remove_session_files, SESSION_FILES};
 use recorder::SessionRecorder;
 pub use rows::{CurveRow, EvaluationRow};
@@ -73,13 +73,12 @@ pub struct SessionSummary {
 
 /// Runs (or, with `resume`, continues) a session in `dir`, calling `progress` after every update.
 pub fn run_session(
-    config: &LearnConfig,
+    config: &ValidLearnConfig,
     dir: &Path,
     resume: bool,
     stop: Arc<AtomicBool>,
     progress: impl FnMut(&CurveRow),
 ) -> Result<SessionSummary, String> {
-    config.check()?;
     // A session killed before its first checkpoint resumes by starting again (from the same folder's config).
     let resume = resume && dir.join("checkpoint.json").exists();
     let recorded;
