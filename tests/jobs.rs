@@ -2,11 +2,17 @@
 //! `xargs -P 2` (as a cluster would run them), then `reproduce` analyses: every CSV and TOML file is
 //! byte-identical to a plain `reproduce` of the same experiments (the suite's shared run,
 //! `common::reproduce_all_quick`).
+//!
+//! What is the plain run's already is not computed twice: its plans are copied in before the jobs are
+//! emitted (a plan whose record matches is reused, as by any `reproduce`), and of the emitted sessions
+//! whose `config.resolved.toml` is byte-identical to the plain run's, the first of each experiment runs
+//! through xargs and the others are copied from the plain run. Every session whose configuration differs
+//! (those that record their plan's path under `--out`) runs.
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
 
-use crate::common::{reproduce_all_quick, BIN};
+use crate::common::{copy_tree, reproduce_all_quick, BIN};
 
 fn run(cwd: &Path, args: &[&str]) -> Output {
     let o = Command::new(BIN)
@@ -43,10 +49,20 @@ fn data_files(root: &Path) -> Vec<PathBuf> {
 }
 
 #[test]
-#[ignore = "slow: runs the 34 sessions of reproduce all --quick through xargs (~2 min on 2 cores); full suite: scripts/test.sh"]
+#[ignore = "slow: runs sessions of reproduce all --quick through xargs and analyses them (~1 min on 2 cores); full suite: scripts/test.sh"]
 fn emitted_jobs_run_through_xargs_give_the_files_of_a_plain_reproduce() {
     let tmp = tempfile::tempdir().unwrap();
     let w = tmp.path();
+    // The plain run: the shared one (`reproduce all --quick --threads 2`, `--out results` in its folder).
+    let plain = &reproduce_all_quick().results;
+    for e in std::fs::read_dir(plain).unwrap() {
+        let plans = e.unwrap().path().join("plans");
+        if plans.is_dir() {
+            let to = w.join("jobs").join(plans.strip_prefix(plain).unwrap());
+            std::fs::create_dir_all(to.parent().unwrap()).unwrap();
+            copy_tree(&plans, &to);
+        }
+    }
     let o = run(
         w,
         &[
@@ -79,10 +95,39 @@ fn emitted_jobs_run_through_xargs_give_the_files_of_a_plain_reproduce() {
             .count(),
         4
     );
+    // Which jobs run: see the module docs.
+    let jobs_root = w.join("jobs");
+    let mut to_run = Vec::new();
+    let mut ran_of = std::collections::BTreeSet::new();
+    for l in &lines {
+        let out = Path::new(
+            l.split(" --out ")
+                .nth(1)
+                .unwrap()
+                .split(' ')
+                .next()
+                .unwrap(),
+        );
+        let rel = out.strip_prefix(&jobs_root).unwrap();
+        let experiment = rel.components().next().unwrap().as_os_str().to_owned();
+        let config =
+            |root: &Path| std::fs::read(root.join(rel).join("config.resolved.toml")).unwrap();
+        if config(&jobs_root) != config(plain) || ran_of.insert(experiment) {
+            to_run.push(l.as_str());
+        } else {
+            std::fs::remove_dir_all(out).unwrap();
+            copy_tree(&plain.join(rel), out);
+        }
+    }
+    assert!(
+        to_run.len() >= 6 && to_run.len() < lines.len(),
+        "{to_run:?}"
+    );
+    std::fs::write(w.join("run.txt"), to_run.join("\n") + "\n").unwrap();
     let status = Command::new("xargs")
         .args(["-d", "\n", "-P", "2", "-n", "1", "sh", "-c"])
         .current_dir(w)
-        .stdin(std::fs::File::open(w.join("jobs.txt")).unwrap())
+        .stdin(std::fs::File::open(w.join("run.txt")).unwrap())
         .stdout(Stdio::null())
         .stderr(Stdio::null())
         .status()
@@ -131,8 +176,6 @@ fn emitted_jobs_run_through_xargs_give_the_files_of_a_plain_reproduce() {
             "{name}: {s}"
         );
     }
-    // The plain run: the shared one (`reproduce all --quick --threads 2`, `--out results` in its folder).
-    let plain = &reproduce_all_quick().results;
     let files = data_files(&w.join("jobs"));
     assert_eq!(files, data_files(plain));
     assert!(files.len() > 40, "{files:?}");
