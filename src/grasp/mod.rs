@@ -13,6 +13,7 @@
 
 pub mod definition;
 pub mod exploration;
+pub mod export;
 pub mod policy;
 pub mod scripted;
 pub mod task;
