@@ -29,7 +29,7 @@ const fn limit(lower: f64, upper: f64, velocity: f64) -> JointLimit {
 }
 
 /// The WAM's joint position limits (checked by `pi2grasp export` on every sample of a trajectory) (barrett.md: "J1 ±2.6, J2 ±1.985, J3 ±2.8, J4 −0.9…π, J5 −4.8…1.3,
-/// J6 ±1.5707, J7 ±2.95 [JHU]") and velocity limits ([JHU] `<limit velocity>`), J1 … J7.
+/// J6 ±1.5707, J7 ±2.95 \[JHU\]") and velocity limits (\[JHU\] `<limit velocity>`), J1 … J7.
 #[allow(clippy::approx_constant)] // J6's ±1.5707 is the source's number, not π/2
 pub const WAM_LIMITS: [JointLimit; WAM_DOF] = [
     limit(-2.6, 2.6, 0.5),
