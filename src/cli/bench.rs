@@ -18,7 +18,6 @@
 //!   their ratio `session_speedup`;
 //! - `peak_rss_mb`: the process's peak resident memory (Linux `VmHWM`) at the end.
 
-use std::io::Write;
 use std::path::PathBuf;
 use std::time::Instant;
 
@@ -34,6 +33,7 @@ use std::sync::Arc;
 use pi2grasp::grasp::task::{RolloutExtent, SETTLE_TIME};
 use pi2grasp::grasp::{GraspDefinition, GraspTask, ObjectOffset, PositionDistribution};
 use pi2grasp::mujoco::{Data, Timer};
+use pi2grasp::report::write_atomic;
 use pi2grasp::robot::{ArmController, ArmGains};
 use pi2grasp::scene::sim::run_plan;
 use pi2grasp::scene::{models_dir, Scene};
@@ -296,75 +296,83 @@ pub fn run(a: BenchArgs) -> Result<()> {
         let mut rng = ChaCha8Rng::seed_from_u64(17);
         (0..PROFILE_POSITIONS).map(|_| d.sample(&mut rng)).collect()
     };
-    let p = profile(&task, &theta, &offsets)?;
-    let total = p.planning + p.reach + p.close + p.settle + p.lift + p.verdict;
-    let sim = p.reach + p.close + p.settle + p.lift;
-    rows.extend([
-        ("share_planning", p.planning / total),
-        ("share_reach", p.reach / total),
-        ("share_close", p.close / total),
-        ("share_settle", p.settle / total),
-        ("share_lift", p.lift / total),
-        ("share_verdict", p.verdict / total),
-        ("share_physics_collision", p.collision / total),
-        ("share_physics_constraint_setup", p.make / total),
-        ("share_physics_solver", p.solver / total),
-        (
-            "share_physics_other",
-            (p.step - p.collision - p.make - p.solver) / total,
-        ),
-        ("share_harness_loop", (sim - p.step) / total),
-        ("solver_iterations_per_step", p.solver_iterations / p.steps),
-        ("contacts_per_step", p.contacts / p.steps),
-    ]);
+    rows.extend(profile(&task, &theta, &offsets)?.shares());
     if a.session_updates > 0 {
-        let tmp = std::env::temp_dir().join(format!("pi2grasp-bench-{}", std::process::id()));
-        let mut times = [Vec::new(), Vec::new()];
-        for r in 0..a.session_repeats {
-            for (i, threads) in [1, 2].into_iter().enumerate() {
-                let dir = tmp.join(format!("r{r}t{threads}"));
-                let c = LearnConfig {
-                    updates: a.session_updates as usize,
-                    ..LearnConfig::default()
-                }
-                .check()?;
-                let pool = rayon::ThreadPoolBuilder::new()
-                    .num_threads(threads)
-                    .build()?;
-                let t = Instant::now();
-                pool.install(|| {
-                    run_session(&c, &dir, false, Arc::new(AtomicBool::new(false)), |_| {})
-                })
-                .map_err(anyhow::Error::msg)?;
-                times[i].push(t.elapsed().as_secs_f64());
-                let _ = std::fs::remove_dir_all(&dir);
-            }
-        }
-        let _ = std::fs::remove_dir_all(&tmp);
-        let [one, two] = times.map(median);
-        rows.push(("session_updates", a.session_updates as f64));
-        rows.push(("session_repeats", a.session_repeats as f64));
-        rows.push(("session_s_1thread", one));
-        rows.push(("session_s_2threads", two));
-        rows.push(("session_speedup", one / two));
+        rows.extend(session_rows(&a)?);
     }
     rows.push(("peak_rss_mb", peak_rss_mb()));
     std::fs::create_dir_all(&a.out).with_context(|| format!("creating {}", a.out.display()))?;
     let path = a.out.join("bench.csv");
-    let tmp = a.out.join(".bench.csv.tmp");
-    {
-        let mut f =
-            std::fs::File::create(&tmp).with_context(|| format!("writing {}", tmp.display()))?;
-        writeln!(f, "metric,value")?;
-        for &(k, v) in &rows {
-            writeln!(f, "{k},{v}")?;
-        }
-        f.sync_all()?;
+    let mut text = String::from("metric,value\n");
+    for &(k, v) in &rows {
+        text.push_str(&format!("{k},{v}\n"));
     }
-    std::fs::rename(&tmp, &path).with_context(|| format!("writing {}", path.display()))?;
+    write_atomic(&path, text.as_bytes()).with_context(|| format!("writing {}", path.display()))?;
     for &(k, v) in &rows {
         println!("{k:<32} {v:.4}");
     }
     println!("wrote {}", path.display());
     Ok(())
+}
+
+impl Profile {
+    /// The rows of `bench.csv` the profile gives: each stage's and each physics stage's share of a full
+    /// roll-out's time, the solver's iterations and the contacts per step.
+    fn shares(&self) -> Vec<(&'static str, f64)> {
+        let p = self;
+        let total = p.planning + p.reach + p.close + p.settle + p.lift + p.verdict;
+        let sim = p.reach + p.close + p.settle + p.lift;
+        vec![
+            ("share_planning", p.planning / total),
+            ("share_reach", p.reach / total),
+            ("share_close", p.close / total),
+            ("share_settle", p.settle / total),
+            ("share_lift", p.lift / total),
+            ("share_verdict", p.verdict / total),
+            ("share_physics_collision", p.collision / total),
+            ("share_physics_constraint_setup", p.make / total),
+            ("share_physics_solver", p.solver / total),
+            (
+                "share_physics_other",
+                (p.step - p.collision - p.make - p.solver) / total,
+            ),
+            ("share_harness_loop", (sim - p.step) / total),
+            ("solver_iterations_per_step", p.solver_iterations / p.steps),
+            ("contacts_per_step", p.contacts / p.steps),
+        ]
+    }
+}
+
+/// The rows of `bench.csv` of the session timing: a paper-default session of `--session-updates` updates
+/// with 1 and 2 threads, `--session-repeats` runs each (medians), in a temporary folder.
+fn session_rows(a: &BenchArgs) -> Result<Vec<(&'static str, f64)>> {
+    let tmp = std::env::temp_dir().join(format!("pi2grasp-bench-{}", std::process::id()));
+    let mut times = [Vec::new(), Vec::new()];
+    let c = LearnConfig {
+        updates: a.session_updates as usize,
+        ..LearnConfig::default()
+    }
+    .check()?;
+    for r in 0..a.session_repeats {
+        for (i, threads) in [1, 2].into_iter().enumerate() {
+            let dir = tmp.join(format!("r{r}t{threads}"));
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()?;
+            let t = Instant::now();
+            pool.install(|| run_session(&c, &dir, false, Arc::new(AtomicBool::new(false)), |_| {}))
+                .map_err(anyhow::Error::msg)?;
+            times[i].push(t.elapsed().as_secs_f64());
+            let _ = std::fs::remove_dir_all(&dir);
+        }
+    }
+    let _ = std::fs::remove_dir_all(&tmp);
+    let [one, two] = times.map(median);
+    Ok(vec![
+        ("session_updates", a.session_updates as f64),
+        ("session_repeats", a.session_repeats as f64),
+        ("session_s_1thread", one),
+        ("session_s_2threads", two),
+        ("session_speedup", one / two),
+    ])
 }

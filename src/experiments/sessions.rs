@@ -111,7 +111,7 @@ pub fn obtain_session(
         };
         ctx.progress.advance(n as u64);
     })
-    .map_err(session_err)?;
+    .map_err(|e| session_err(e.to_string()))?;
     if summary.stop == StopReason::Stopped {
         return Err(ExperimentError::Interrupted);
     }

@@ -31,11 +31,13 @@
 //! checkpoint.rs  checkpoint.json: format, checksum, binding to the folder, consistency checks
 //! output.rs      SESSION_FILES, which folders may be written, --force's removal
 //! rollouts.rs    rollouts/update_<u>.csv;  rescore.rs: replaying them under another criterion
+//! error.rs       SessionError: why a session could not run, by kind
 //! mod.rs         run_session (the loop), draw_curve
 //! ```
 
 mod checkpoint;
 mod config;
+mod error;
 mod output;
 mod recorder;
 pub mod rescore;
@@ -50,6 +52,7 @@ use std::sync::Arc;
 pub use checkpoint::CHECKPOINT_FORMAT;
 use checkpoint::{load_checkpoint, Binding};
 pub use config::{LearnConfig, Preshape, ValidLearnConfig};
+pub use error::SessionError;
 pub use output::{check_output_dir, is_session_entry, remove_session_files, SESSION_FILES};
 use recorder::SessionRecorder;
 pub use rows::{CurveRow, EvaluationRow};
@@ -78,53 +81,54 @@ pub fn run_session(
     resume: bool,
     stop: Arc<AtomicBool>,
     progress: impl FnMut(&CurveRow),
-) -> Result<SessionSummary, String> {
+) -> Result<SessionSummary, SessionError> {
+    use SessionError::{Checkpoint, File, Run, Setup};
     // A session killed before its first checkpoint resumes by starting again (from the same folder's config).
     let resume = resume && dir.join("checkpoint.json").exists();
     let recorded;
     let config = if resume {
         config
     } else {
-        recorded = config.with_object_recorded()?;
+        recorded = config.with_object_recorded().map_err(Setup)?;
         &recorded
     };
-    let scene = load_scene(config)?;
+    let scene = load_scene(config).map_err(Setup)?;
     let (policy, binding, optimizer, rows, evaluations) = if resume {
         let path = dir.join("policy_initial.json");
         let text = crate::report::read_text_limited(&path, crate::report::TEXT_LIMIT)
-            .map_err(|e| format!("initial policy: {e}"))?;
+            .map_err(|e| File(format!("initial policy: {e}")))?;
         let policy =
-            GraspPolicy::from_json(&text).map_err(|e| format!("{}: {e}", path.display()))?;
+            GraspPolicy::from_json(&text).map_err(|e| File(format!("{}: {e}", path.display())))?;
         // The digest is of the policy as this version writes it, so a re-indented file still matches.
-        let binding = Binding::new(config, &policy.to_json()?)?;
+        let binding = Binding::new(config, &policy.to_json().map_err(File)?).map_err(Setup)?;
         let (optimizer, rows, evaluations) =
-            load_checkpoint(dir, config, &binding, policy.params().len())?;
+            load_checkpoint(dir, config, &binding, policy.params().len()).map_err(Checkpoint)?;
         (policy, binding, optimizer, rows, evaluations)
     } else {
         std::fs::create_dir_all(dir)
-            .map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
-        let policy = initial_policy(config, &scene)?;
-        let optimizer = initial_optimizer(config, &policy)?;
-        let toml = config.to_toml()?;
+            .map_err(|e| File(format!("cannot create {}: {e}", dir.display())))?;
+        let policy = initial_policy(config, &scene).map_err(Setup)?;
+        let optimizer = initial_optimizer(config, &policy).map_err(Setup)?;
+        let toml = config.to_toml().map_err(Setup)?;
         write_atomic(&dir.join("config.resolved.toml"), toml.as_bytes())
-            .map_err(|e| e.to_string())?;
-        let policy_json = policy.to_json()?;
+            .map_err(|e| File(e.to_string()))?;
+        let policy_json = policy.to_json().map_err(Setup)?;
         write_atomic(&dir.join("policy_initial.json"), policy_json.as_bytes())
-            .map_err(|e| e.to_string())?;
-        let binding = Binding::new(config, &policy_json)?;
+            .map_err(|e| File(e.to_string()))?;
+        let binding = Binding::new(config, &policy_json).map_err(Setup)?;
         (policy, binding, optimizer, Vec::new(), Vec::new())
     };
     let nominal = scene.object_nominal.translation.vector;
     let nominal = [nominal.x, nominal.y];
-    let structure = policy_structure(&policy)?;
+    let structure = policy_structure(&policy).map_err(Setup)?;
     let task = GraspTask::new(
         scene,
         policy.clone(),
-        config.position_distribution()?,
+        config.position_distribution().map_err(Setup)?,
         config.eval_positions,
         config.seed,
     )
-    .map_err(|e| e.to_string())?;
+    .map_err(|e| Setup(e.to_string()))?;
 
     let mut recorder = SessionRecorder::new(dir, &binding, nominal, rows, evaluations, progress);
     let mut runner = Runner::new(&task, optimizer)
@@ -135,17 +139,17 @@ pub fn run_session(
     let result = runner.run();
     let final_mean = runner.optimizer().mean().to_vec();
     drop(runner);
-    let stop_reason = result.map_err(recorder::message_of)?;
+    let stop_reason = result.map_err(recorder::error_of)?;
     let rows = recorder.rows;
     if stop_reason != StopReason::Stopped {
         let mut final_policy = policy.clone();
-        final_policy.set_params(&final_mean)?;
+        final_policy.set_params(&final_mean).map_err(Run)?;
         write_atomic(
             &dir.join("policy_final.json"),
-            final_policy.to_json()?.as_bytes(),
+            final_policy.to_json().map_err(Run)?.as_bytes(),
         )
-        .map_err(|e| e.to_string())?;
-        draw_curve(dir, &rows, config)?;
+        .map_err(|e| File(e.to_string()))?;
+        draw_curve(dir, &rows, config).map_err(File)?;
     }
     Ok(SessionSummary {
         rows,

@@ -17,11 +17,12 @@ use crate::report::write_atomic;
 #[error("{0}")]
 pub(super) struct RecordError(String);
 
-/// The message of a runner's error: a [`RecordError`] as it was written, anything else as the runner's.
-pub(super) fn message_of(e: OptimError) -> String {
+/// A runner's error as a session's: the recorder's own (a [`RecordError`]: a file) as it was written,
+/// anything else as the optimisation's.
+pub(super) fn error_of(e: OptimError) -> super::SessionError {
     match e {
-        OptimError::Observer(inner) => inner.to_string(),
-        other => other.to_string(),
+        OptimError::Observer(inner) => super::SessionError::File(inner.to_string()),
+        other => super::SessionError::Run(other.to_string()),
     }
 }
 
