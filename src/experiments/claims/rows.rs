@@ -1,344 +1,16 @@
-//! # The generated tables of results/README.md
-//!
-//! Each table is a pure function of the experiment folders under a results root (see [`super::analyse`]):
-//! `pi2grasp analyse DIR` writes it between the README's `<!-- analyse:KEY begin -->` and
-//! `<!-- analyse:KEY end -->` lines, and a test checks that the committed README holds what the committed
-//! files give. Verdicts follow one rule ([`verdict`]), written at the top of results/README.md.
-//!
-//! Tables: `fig4` (Fig. 4B and 4C with tests fit for axial data), `objects` (the object benchmark).
-//!
-//! ## References
-//! - F. Stulp, E. Theodorou, J. Buchli, S. Schaal. *Learning to grasp under uncertainty.* ICRA 2011.
-//!   doi:10.1109/ICRA.2011.5979644
+//! The summary table's rows: one function per experiment, each row a claim of the paper (or of an
+//! experiment beyond it) with our measurement, its test and the verdict ([`super::verdict`]).
 
 use std::path::Path;
 
-use super::fig4::p_text;
-use super::{read_csv, Result};
+use super::*;
+use crate::experiments::fig4::p_text;
+use crate::experiments::{read_csv, Result};
 use crate::report::stats::{cohen_h, fisher_exact, holm};
 
-/// The significance level of every verdict.
-pub const LEVEL: f64 = 0.05;
-
-/// The smallest effect that counts as having the paper's direction: a correlation coefficient (or the mean
-/// resultant's component along the expected direction) of 0.3, a moderate effect (Cohen 1988).
-pub const MIN_EFFECT: f64 = 0.3;
-
-/// A claim's verdict by the rule of results/README.md, from our test's p and its effect in the paper's
-/// direction (a correlation, or the mean resultant length along the expected angle): **reproduced** when the
-/// test of the same question (the same kind of test, or the one fit for the data where the paper's is not)
-/// at a comparable n is significant at [`LEVEL`] with an effect of at least [`MIN_EFFECT`] in the paper's
-/// direction; **direction only** when the effect reaches [`MIN_EFFECT`] but is not significant; **not
-/// reproduced** otherwise.
-pub fn verdict(p: f64, effect: f64) -> &'static str {
-    let same_direction = effect >= MIN_EFFECT;
-    if same_direction && p < LEVEL {
-        "**reproduced**"
-    } else if same_direction {
-        "direction only"
-    } else {
-        "not reproduced"
-    }
-}
-
-/// The tables, by marker key, for the experiment folders under `root` that exist.
-pub(crate) fn tables(root: &Path) -> Result<Vec<(String, String)>> {
-    let mut out = vec![("summary".to_string(), summary_table(root)?)];
-    let fig4 = root.join("fig4");
-    if fig4.join("adaptation.csv").is_file() {
-        out.push(("fig4".to_string(), fig4_table(&fig4)?));
-    }
-    let objects = root.join("objects");
-    if objects.join("objects.csv").is_file() {
-        out.push(("objects".to_string(), objects_table(&objects)?));
-    }
-    // `table:NAME:K`: the K-th table of experiment NAME's summary, as `summary.md` has it.
-    for (name, dir) in super::analyse::experiment_folders(root) {
-        for (k, table) in summary_tables(&super::analyse::summary_text(name, &dir)?)
-            .into_iter()
-            .enumerate()
-        {
-            out.push((format!("table:{name}:{}", k + 1), table));
-        }
-    }
-    Ok(out)
-}
-
-/// The markdown tables of a text (runs of lines that start with `|`), in order.
-fn summary_tables(text: &str) -> Vec<String> {
-    let mut out: Vec<String> = Vec::new();
-    let mut current = String::new();
-    for line in text.lines() {
-        if line.starts_with('|') {
-            current.push_str(line);
-            current.push('\n');
-        } else if !current.is_empty() {
-            out.push(std::mem::take(&mut current));
-        }
-    }
-    if !current.is_empty() {
-        out.push(current);
-    }
-    out
-}
-
-/// Fig. 4B and 4C: the paper's Pearson R beside the axial tests, at n = 12 (sessions) and n = 4 (per α).
-fn fig4_table(dir: &Path) -> Result<String> {
-    use super::fig4::{fig4_points, fig4_tests, AdaptationRow};
-    let adapt: Vec<AdaptationRow> = read_csv(&dir.join("adaptation.csv"))?;
-    let (all, per_alpha) = fig4_points(&adapt);
-    let (t12, t4) = (fig4_tests(&all), fig4_tests(&per_alpha));
-    let mut s = String::new();
-    s.push_str(
-        "| claim (paper) | paper (n = 4) | ours, n = 12 sessions | ours, n = 4 (per α) | verdict |\n",
-    );
-    s.push_str("|---|---|---|---|---|\n");
-    // 4B: the yaw at T/2 follows α; α is an axis, so the fit test is the circular correlation with 2α.
-    s.push_str(&format!(
-        "| Fig. 4B: EE yaw at T/2 correlates with α | R = 0.998, p = 0.002 | Pearson R = {:.3}, {}; \
-         circular ρ (yaw, 2α) = {:.2}, permutation {} | Pearson R = {:.3}, {}; ρ = {:.2}, {} | {} |\n",
-        t12.yaw_pearson.r,
-        p_text(t12.yaw_pearson.p),
-        t12.yaw_circular.0,
-        p_text(t12.yaw_circular.1),
-        t4.yaw_pearson.r,
-        p_text(t4.yaw_pearson.p),
-        t4.yaw_circular.0,
-        p_text(t4.yaw_circular.1),
-        verdict(t12.yaw_circular.1, t12.yaw_circular.0)
-    ));
-    // 4C: the displacement lies along α; a displacement is a line, so the V-test of the doubled
-    // direction − α against 0 asks it, and the old Pearson on directions written near α cannot fail.
-    s.push_str(&format!(
-        "| Fig. 4C: preshape displacement direction follows α | R = 0.992, p = 0.008 | V-test along α u = \
-         {:.2}, {}; circular ρ (2·direction, 2α) = {:.2}, permutation {} (the old Pearson R = {:.2} on \
-         directions written near α: shuffled α give {:.2} on average) | u = {:.2}, {}; ρ = {:.2}, {} | {} |\n",
-        t12.along_alpha.statistic,
-        p_text(t12.along_alpha.p),
-        t12.circular.0,
-        p_text(t12.circular.1),
-        t12.pearson_near.r,
-        t12.pearson_near_permuted.1,
-        t4.along_alpha.statistic,
-        p_text(t4.along_alpha.p),
-        t4.circular.0,
-        p_text(t4.circular.1),
-        // The V-test's u = r̄ cos(mean − 0) √(2n): the mean resultant's component along α.
-        verdict(
-            t12.along_alpha.p,
-            t12.along_alpha.statistic / (2.0 * t12.n as f64).sqrt()
-        )
-    ));
-    Ok(s)
-}
-
-/// The object benchmark: per object, the planner's first grasp, initial → learned on fresh positions, the
-/// paired test; then the targets.
-fn objects_table(dir: &Path) -> Result<String> {
-    use super::objects::{compare, GraspRow, ResultRow, TrialRow, BACKWARDS, GAIN, GOOD_END};
-    let results: Vec<ResultRow> = read_csv(&dir.join("objects.csv"))?;
-    let trials: Vec<TrialRow> = read_csv(&dir.join("fresh.csv"))?;
-    let grasps: Vec<GraspRow> = read_csv(&dir.join("grasps.csv"))?;
-    let compared = compare(&results, &trials);
-    let mut s = String::new();
-    s.push_str(
-        "| object | first grasp (azimuth / elevation / roll) | initial | learned | change | McNemar p (Holm) | \
-         verdict |\n",
-    );
-    s.push_str("|---|---|---|---|---|---|---|\n");
-    for r in &compared {
-        let pose = grasps
-            .iter()
-            .find(|g| g.object == r.object)
-            .map_or("?".into(), |g| {
-                format!(
-                    "{:.0}° / {:.0}° / {:.0}°",
-                    g.azimuth_deg, g.elevation_deg, g.roll_deg
-                )
-            });
-        let word = if r.backwards() {
-            "went backwards"
-        } else if r.p_holm < LEVEL && r.learned > r.initial {
-            "learns"
-        } else if r.learned_enough() {
-            "good, not significant"
-        } else {
-            "no significant change"
-        };
-        s.push_str(&format!(
-            "| {} | {pose} | {:.2} | {:.2} | {:+.2} | {} ({}) | {word} |\n",
-            r.object,
-            r.initial,
-            r.learned,
-            r.learned - r.initial,
-            p_text(r.p),
-            p_text(r.p_holm)
-        ));
-    }
-    let enough = compared.iter().filter(|r| r.learned_enough()).count();
-    let backwards = compared.iter().filter(|r| r.backwards()).count();
-    let lift = grasps.iter().filter(|g| g.validation_lift).count();
-    s.push_str(&format!(
-        "\nTargets: {enough} of {} objects gain ≥ {GAIN} or end ≥ {GOOD_END} (goal: 5 of 8); {backwards} \
-         learned below initial by more than {BACKWARDS} (goal: none); {lift} of {} first grasps pass the \
-         planner's lift check (goal: all; every accepted grasp passed the stability check).\n",
-        compared.len(),
-        grasps.len()
-    ));
-    Ok(s)
-}
-
-/// The success of each evaluation position before learning (update 0) and after it (the last update) in
-/// a session's `evaluation.csv`: pairs on the same positions.
-fn first_last(session: &Path) -> Result<Vec<(bool, bool)>> {
-    let rows: Vec<crate::session::EvaluationRow> = read_csv(&session.join("evaluation.csv"))?;
-    let last = rows.iter().map(|r| r.update).max().unwrap_or(0);
-    let at = |u: usize| -> Vec<(usize, bool)> {
-        rows.iter()
-            .filter(|r| r.update == u)
-            .map(|r| (r.position, r.success))
-            .collect()
-    };
-    let after = at(last);
-    Ok(at(0)
-        .into_iter()
-        .filter_map(|(i, s)| after.iter().find(|a| a.0 == i).map(|a| (s, a.1)))
-        .collect())
-}
-
-/// The sessions under `dir/sessions` whose folder name starts with `prefix`, sorted by name.
-fn sessions_named(dir: &Path, prefix: &str) -> Result<Vec<std::path::PathBuf>> {
-    let root = dir.join("sessions");
-    let mut out: Vec<std::path::PathBuf> = std::fs::read_dir(&root)
-        .map_err(|e| super::io(&root, e))?
-        .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| {
-            p.join("evaluation.csv").is_file()
-                && p.file_name()
-                    .and_then(|n| n.to_str())
-                    .is_some_and(|n| n.starts_with(prefix))
-        })
-        .collect();
-    out.sort();
-    Ok(out)
-}
-
-/// Paired outcomes before → after: the two rates, McNemar's (b: only before succeeds, c: only after) and
-/// Cohen's h of after against before.
-struct Paired {
-    n: usize,
-    before: f64,
-    after: f64,
-    only_before: u64,
-    only_after: u64,
-    p: f64,
-}
-
-impl Paired {
-    fn of(pairs: &[(bool, bool)]) -> Paired {
-        let n = pairs.len();
-        let rate = |f: fn(&(bool, bool)) -> bool| {
-            pairs.iter().filter(|x| f(x)).count() as f64 / n.max(1) as f64
-        };
-        let (b, c, p) = super::analyse::mcnemar(pairs.iter().copied());
-        Paired {
-            n,
-            before: rate(|x| x.0),
-            after: rate(|x| x.1),
-            only_before: b,
-            only_after: c,
-            p,
-        }
-    }
-
-    /// Cohen's h of the second rate against the first (positive: the second is higher).
-    fn h(&self) -> f64 {
-        cohen_h(self.after, self.before)
-    }
-
-    /// "b only `first`, c only `second`, McNemar p, h".
-    fn text(&self, first: &str, second: &str) -> String {
-        format!(
-            "{} only {first}, {} only {second}, McNemar {}, h = {:+.2}",
-            self.only_before,
-            self.only_after,
-            p_text(self.p),
-            self.h()
-        )
-    }
-}
-
-/// A level the paper reports (a rate of `paper_n` trials) against ours (`k` of `n`): Fisher's exact test at
-/// the paper's n. **consistent** when the two do not differ at [`LEVEL`]; else higher or lower.
-fn level_word(k: u64, n: u64, paper_rate: f64, paper_n: u64) -> String {
-    let paper_k = (paper_rate * paper_n as f64).round() as u64;
-    let p = fisher_exact(k, n, paper_k, paper_n);
-    let ours = k as f64 / n.max(1) as f64;
-    let word = if p >= LEVEL {
-        "consistent with the paper's level"
-    } else if ours > paper_rate {
-        "higher than the paper's"
-    } else {
-        "lower than the paper's"
-    };
-    format!(
-        "{word} ({k}/{n} vs {paper_k}/{paper_n}, Fisher {})",
-        p_text(p)
-    )
-}
-
-/// `k` of `n` as "0.97".
-fn rate_of(pairs: &[(bool, bool)], after: bool) -> (u64, u64) {
-    let k = pairs
-        .iter()
-        .filter(|x| if after { x.1 } else { x.0 })
-        .count() as u64;
-    (k, pairs.len() as u64)
-}
-
-/// The Summary table: one row per claim of the paper (and our own "beyond" rows) for which the experiment
-/// folders exist, each number from the files, each verdict by the rules of results/README.md.
-fn summary_table(root: &Path) -> Result<String> {
-    let mut s =
-        String::from("| claim (paper) | paper | ours | test | verdict |\n|---|---|---|---|---|\n");
-    let mut push = |cells: [String; 5]| {
-        s.push_str(&format!("| {} |\n", cells.join(" | ")));
-    };
-    type Rows = fn(&Path) -> Result<Vec<[String; 5]>>;
-    fn one(row: fn(&Path) -> Result<[String; 5]>, dir: &Path) -> Result<Vec<[String; 5]>> {
-        Ok(vec![row(dir)?])
-    }
-    // Each claim's folder, the file that says it ran, and its rows, in the order of the paper.
-    let claims: [(&str, &str, Rows); 11] = [
-        ("fig3", "learning_curves.csv", |d| fig3_rows(d, false)),
-        ("fig3_literal", "learning_curves.csv", |d| {
-            fig3_rows(d, true)
-        }),
-        ("fig4", "adaptation.csv", |d| one(fig4_row, d)),
-        ("fig5", "span_summary.csv", fig5_rows),
-        ("finger_swap", "trials.csv", |d| one(finger_swap_row, d)),
-        ("fig6", "cells.csv", |d| one(fig6_row, d)),
-        ("table1", "table1_per_seed.csv", table1_rows),
-        ("fig7", "grasps.csv", |d| one(fig7_row, d)),
-        ("optimizers", "comparison.csv", |d| one(optimizers_row, d)),
-        ("uncertainty", "positions.csv", |d| one(uncertainty_row, d)),
-        ("objects", "objects.csv", |d| one(objects_row, d)),
-    ];
-    for (name, file, rows) in claims {
-        let dir = root.join(name);
-        if dir.join(file).is_file() {
-            for row in rows(&dir)? {
-                push(row);
-            }
-        }
-    }
-    Ok(s)
-}
-
-/// Fig. 3 (or its literal ablation): initial level, learned level with the paired test, fresh positions.
-fn fig3_rows(dir: &Path, literal: bool) -> Result<Vec<[String; 5]>> {
-    use super::fig3::{Config, FreshRow};
-    let config = super::analyse::Resolved::<Config>::read(dir)?.config;
+pub(super) fn fig3_rows(dir: &Path, literal: bool) -> Result<Vec<[String; 5]>> {
+    use crate::experiments::fig3::{Config, FreshRow};
+    let config = crate::experiments::analyse::Resolved::<Config>::read(dir)?.config;
     let fresh: Vec<FreshRow> = read_csv(&dir.join("fresh.csv"))?;
     let mut pooled = Vec::new();
     let mut per_alpha = Vec::new();
@@ -477,14 +149,16 @@ const FRESH_TARGET: f64 = 0.95;
 
 /// The number of seeds of the run in `dir`.
 fn config_seeds(dir: &Path) -> Result<usize> {
-    Ok(super::analyse::Resolved::<toml::Value>::read(dir)?
-        .seeds
-        .len())
+    Ok(
+        crate::experiments::analyse::Resolved::<toml::Value>::read(dir)?
+            .seeds
+            .len(),
+    )
 }
 
 /// Fig. 4B and 4C in one row: the verdicts of the table below.
-fn fig4_row(dir: &Path) -> Result<[String; 5]> {
-    use super::fig4::{fig4_points, fig4_tests, AdaptationRow};
+pub(super) fn fig4_row(dir: &Path) -> Result<[String; 5]> {
+    use crate::experiments::fig4::{fig4_points, fig4_tests, AdaptationRow};
     let adapt: Vec<AdaptationRow> = read_csv(&dir.join("adaptation.csv"))?;
     let (all, _) = fig4_points(&adapt);
     let t = fig4_tests(&all);
@@ -511,8 +185,8 @@ fn fig4_row(dir: &Path) -> Result<[String; 5]> {
 
 /// Fig. 5: the span's growth (a one-sample t-test over sessions, and against the paper's size) and the
 /// F1/F2 difference per time step (Welch, Holm over the steps).
-fn fig5_rows(dir: &Path) -> Result<Vec<[String; 5]>> {
-    use super::fig5::{FlexRow, SpanSummaryRow};
+pub(super) fn fig5_rows(dir: &Path) -> Result<Vec<[String; 5]>> {
+    use crate::experiments::fig5::{FlexRow, SpanSummaryRow};
     use crate::report::stats::{mean, two_sided_p, variance};
     let summary: Vec<SpanSummaryRow> = read_csv(&dir.join("span_summary.csv"))?;
     let flex: Vec<FlexRow> = read_csv(&dir.join("flex.csv"))?;
@@ -594,8 +268,8 @@ fn fig5_rows(dir: &Path) -> Result<Vec<[String; 5]>> {
 const PAPER_SPAN_PCT: f64 = 31.0;
 
 /// The finger swap: each swapped policy against the learned one on the same positions.
-fn finger_swap_row(dir: &Path) -> Result<[String; 5]> {
-    use super::finger_swap::TrialRow;
+pub(super) fn finger_swap_row(dir: &Path) -> Result<[String; 5]> {
+    use crate::experiments::finger_swap::TrialRow;
     let trials: Vec<TrialRow> = read_csv(&dir.join("trials.csv"))?;
     let mut variants: Vec<&str> = Vec::new();
     for t in &trials {
@@ -675,8 +349,8 @@ fn finger_swap_row(dir: &Path) -> Result<[String; 5]> {
 /// The paper's good area in Fig. 6: positions with success ≥ 0.95.
 const PAPER_FIG6_GOOD: usize = 13;
 
-fn fig6_row(dir: &Path) -> Result<[String; 5]> {
-    use super::fig6::CellRow;
+pub(super) fn fig6_row(dir: &Path) -> Result<[String; 5]> {
+    use crate::experiments::fig6::CellRow;
     let cells: Vec<CellRow> = read_csv(&dir.join("cells.csv"))?;
     let mut seeds: Vec<u64> = cells.iter().map(|c| c.seed).collect();
     seeds.sort_unstable();
@@ -748,8 +422,8 @@ const PAPER_FIG6_INITIAL: usize = 1;
 
 /// Table I: the ordering at the widest test σ (trained wide against trained narrow, pooled over seeds) and
 /// the level of the widest diagonal cell.
-fn table1_rows(dir: &Path) -> Result<Vec<[String; 5]>> {
-    use super::table1::SeedRow;
+pub(super) fn table1_rows(dir: &Path) -> Result<Vec<[String; 5]>> {
+    use crate::experiments::table1::SeedRow;
     let rows: Vec<SeedRow> = read_csv(&dir.join("table1_per_seed.csv"))?;
     let mut sigmas: Vec<f64> = rows.iter().map(|r| r.sigma_train_cm).collect();
     sigmas.sort_by(f64::total_cmp);
@@ -801,8 +475,8 @@ fn table1_rows(dir: &Path) -> Result<Vec<[String; 5]>> {
 
 /// Fig. 7: per grasp, initial → learned on the same fresh positions of every session (`fresh.csv`; McNemar,
 /// Holm over the grasps), and the learned levels against the paper's.
-fn fig7_row(dir: &Path) -> Result<[String; 5]> {
-    use super::fig7::{FreshRow, GraspRow};
+pub(super) fn fig7_row(dir: &Path) -> Result<[String; 5]> {
+    use crate::experiments::fig7::{FreshRow, GraspRow};
     let grasps: Vec<GraspRow> = read_csv(&dir.join("grasps.csv"))?;
     let fresh: Vec<FreshRow> = read_csv(&dir.join("fresh.csv"))?;
     // Trials per session: the initial policy's, over the (grasp, seed) pairs.
@@ -887,8 +561,8 @@ fn rate_of_paired(t: &Paired) -> (u64, u64) {
 
 /// Beyond the paper: the optimisers' final success on fresh positions, paired by seed against the
 /// reference (Holm over every comparison, as `comparison.csv` gives).
-fn optimizers_row(dir: &Path) -> Result<[String; 5]> {
-    use super::optimizers::ComparisonRow;
+pub(super) fn optimizers_row(dir: &Path) -> Result<[String; 5]> {
+    use crate::experiments::optimizers::ComparisonRow;
     let rows: Vec<ComparisonRow> = read_csv(&dir.join("comparison.csv"))?;
     let seeds = rows.first().map_or(0, |r| r.seeds);
     let tested: Vec<&ComparisonRow> = rows.iter().filter(|r| !r.paired_p.is_nan()).collect();
@@ -961,8 +635,8 @@ fn optimizers_row(dir: &Path) -> Result<[String; 5]> {
 
 /// Beyond the paper: learning for the true uncertainty against learning for one Gaussian, on the same
 /// fresh draws (McNemar, Holm over the cases).
-fn uncertainty_row(dir: &Path) -> Result<[String; 5]> {
-    use super::uncertainty::PositionRow;
+pub(super) fn uncertainty_row(dir: &Path) -> Result<[String; 5]> {
+    use crate::experiments::uncertainty::PositionRow;
     let rows: Vec<PositionRow> = read_csv(&dir.join("positions.csv"))?;
     let mut cases: Vec<&str> = Vec::new();
     for r in &rows {
@@ -1025,8 +699,8 @@ fn uncertainty_row(dir: &Path) -> Result<[String; 5]> {
 }
 
 /// Beyond the paper: the object benchmark in one row (the generated table has the objects).
-fn objects_row(dir: &Path) -> Result<[String; 5]> {
-    use super::objects::{compare, ResultRow, TrialRow, GAIN, GOOD_END};
+pub(super) fn objects_row(dir: &Path) -> Result<[String; 5]> {
+    use crate::experiments::objects::{compare, ResultRow, TrialRow, GAIN, GOOD_END};
     let results: Vec<ResultRow> = read_csv(&dir.join("objects.csv"))?;
     let trials: Vec<TrialRow> = read_csv(&dir.join("fresh.csv"))?;
     let compared = compare(&results, &trials);
@@ -1057,53 +731,4 @@ fn objects_row(dir: &Path) -> Result<[String; 5]> {
             compared.len()
         ),
     ])
-}
-
-#[cfg(test)]
-mod tests {
-    use super::{level_word, verdict, Paired};
-
-    #[test]
-    fn the_verdict_rule() {
-        assert_eq!(verdict(0.01, 0.9), "**reproduced**");
-        assert_eq!(verdict(0.2, 0.5), "direction only");
-        assert_eq!(verdict(0.01, -0.9), "not reproduced");
-        assert_eq!(verdict(0.01, 0.1), "not reproduced", "too small an effect");
-        assert_eq!(verdict(f64::NAN, 0.5), "direction only");
-    }
-
-    #[test]
-    fn a_level_is_judged_at_the_papers_n() {
-        // 233 of 240 against the paper's 20 of 20: not distinguishable; 120 of 240 is.
-        assert!(level_word(233, 240, 1.0, 20).starts_with("consistent"));
-        assert!(level_word(120, 240, 1.0, 20).starts_with("lower"));
-        assert!(level_word(240, 240, 0.5, 20).starts_with("higher"));
-    }
-
-    #[test]
-    fn the_paired_test_finds_learning_and_not_shuffled_labels() {
-        // 60 positions: 40 grasped before, 58 after, the 18 gained ones among the 20 missed before.
-        let pairs: Vec<(bool, bool)> = (0..60).map(|i| (i < 40, i < 58)).collect();
-        let learned = Paired::of(&pairs);
-        assert!(learned.p < 1e-4 && learned.h() > 0.3);
-        assert_eq!(verdict(learned.p, learned.h()), "**reproduced**");
-        // The same outcomes with before/after swapped at random for each position: no direction left.
-        let mut state = 12345u64;
-        let shuffled: Vec<(bool, bool)> = pairs
-            .iter()
-            .map(|&(a, b)| {
-                state = state
-                    .wrapping_mul(6364136223846793005)
-                    .wrapping_add(1442695040888963407);
-                if state >> 63 == 1 {
-                    (b, a)
-                } else {
-                    (a, b)
-                }
-            })
-            .collect();
-        let s = Paired::of(&shuffled);
-        assert!(s.p > 0.05, "shuffled labels: p = {}", s.p);
-        assert_ne!(verdict(s.p, s.h()), "**reproduced**");
-    }
 }

@@ -1,0 +1,115 @@
+//! The generated tables of results/README.md besides the summary: Fig. 4B and 4C, the object benchmark.
+
+use std::path::Path;
+
+use super::*;
+use crate::experiments::fig4::p_text;
+use crate::experiments::{read_csv, Result};
+
+/// Fig. 4B and 4C: the paper's Pearson R beside the axial tests, at n = 12 (sessions) and n = 4 (per α).
+pub(super) fn fig4_table(dir: &Path) -> Result<String> {
+    use crate::experiments::fig4::{fig4_points, fig4_tests, AdaptationRow};
+    let adapt: Vec<AdaptationRow> = read_csv(&dir.join("adaptation.csv"))?;
+    let (all, per_alpha) = fig4_points(&adapt);
+    let (t12, t4) = (fig4_tests(&all), fig4_tests(&per_alpha));
+    let mut s = String::new();
+    s.push_str(
+        "| claim (paper) | paper (n = 4) | ours, n = 12 sessions | ours, n = 4 (per α) | verdict |\n",
+    );
+    s.push_str("|---|---|---|---|---|\n");
+    // 4B: the yaw at T/2 follows α; α is an axis, so the fit test is the circular correlation with 2α.
+    s.push_str(&format!(
+        "| Fig. 4B: EE yaw at T/2 correlates with α | R = 0.998, p = 0.002 | Pearson R = {:.3}, {}; \
+         circular ρ (yaw, 2α) = {:.2}, permutation {} | Pearson R = {:.3}, {}; ρ = {:.2}, {} | {} |\n",
+        t12.yaw_pearson.r,
+        p_text(t12.yaw_pearson.p),
+        t12.yaw_circular.0,
+        p_text(t12.yaw_circular.1),
+        t4.yaw_pearson.r,
+        p_text(t4.yaw_pearson.p),
+        t4.yaw_circular.0,
+        p_text(t4.yaw_circular.1),
+        verdict(t12.yaw_circular.1, t12.yaw_circular.0)
+    ));
+    // 4C: the displacement lies along α; a displacement is a line, so the V-test of the doubled
+    // direction − α against 0 asks it, and the old Pearson on directions written near α cannot fail.
+    s.push_str(&format!(
+        "| Fig. 4C: preshape displacement direction follows α | R = 0.992, p = 0.008 | V-test along α u = \
+         {:.2}, {}; circular ρ (2·direction, 2α) = {:.2}, permutation {} (the old Pearson R = {:.2} on \
+         directions written near α: shuffled α give {:.2} on average) | u = {:.2}, {}; ρ = {:.2}, {} | {} |\n",
+        t12.along_alpha.statistic,
+        p_text(t12.along_alpha.p),
+        t12.circular.0,
+        p_text(t12.circular.1),
+        t12.pearson_near.r,
+        t12.pearson_near_permuted.1,
+        t4.along_alpha.statistic,
+        p_text(t4.along_alpha.p),
+        t4.circular.0,
+        p_text(t4.circular.1),
+        // The V-test's u = r̄ cos(mean − 0) √(2n): the mean resultant's component along α.
+        verdict(
+            t12.along_alpha.p,
+            t12.along_alpha.statistic / (2.0 * t12.n as f64).sqrt()
+        )
+    ));
+    Ok(s)
+}
+
+/// The object benchmark: per object, the planner's first grasp, initial → learned on fresh positions, the
+/// paired test; then the targets.
+pub(super) fn objects_table(dir: &Path) -> Result<String> {
+    use crate::experiments::objects::{
+        compare, GraspRow, ResultRow, TrialRow, BACKWARDS, GAIN, GOOD_END,
+    };
+    let results: Vec<ResultRow> = read_csv(&dir.join("objects.csv"))?;
+    let trials: Vec<TrialRow> = read_csv(&dir.join("fresh.csv"))?;
+    let grasps: Vec<GraspRow> = read_csv(&dir.join("grasps.csv"))?;
+    let compared = compare(&results, &trials);
+    let mut s = String::new();
+    s.push_str(
+        "| object | first grasp (azimuth / elevation / roll) | initial | learned | change | McNemar p (Holm) | \
+         verdict |\n",
+    );
+    s.push_str("|---|---|---|---|---|---|---|\n");
+    for r in &compared {
+        let pose = grasps
+            .iter()
+            .find(|g| g.object == r.object)
+            .map_or("?".into(), |g| {
+                format!(
+                    "{:.0}° / {:.0}° / {:.0}°",
+                    g.azimuth_deg, g.elevation_deg, g.roll_deg
+                )
+            });
+        let word = if r.backwards() {
+            "went backwards"
+        } else if r.p_holm < LEVEL && r.learned > r.initial {
+            "learns"
+        } else if r.learned_enough() {
+            "good, not significant"
+        } else {
+            "no significant change"
+        };
+        s.push_str(&format!(
+            "| {} | {pose} | {:.2} | {:.2} | {:+.2} | {} ({}) | {word} |\n",
+            r.object,
+            r.initial,
+            r.learned,
+            r.learned - r.initial,
+            p_text(r.p),
+            p_text(r.p_holm)
+        ));
+    }
+    let enough = compared.iter().filter(|r| r.learned_enough()).count();
+    let backwards = compared.iter().filter(|r| r.backwards()).count();
+    let lift = grasps.iter().filter(|g| g.validation_lift).count();
+    s.push_str(&format!(
+        "\nTargets: {enough} of {} objects gain ≥ {GAIN} or end ≥ {GOOD_END} (goal: 5 of 8); {backwards} \
+         learned below initial by more than {BACKWARDS} (goal: none); {lift} of {} first grasps pass the \
+         planner's lift check (goal: all; every accepted grasp passed the stability check).\n",
+        compared.len(),
+        grasps.len()
+    ));
+    Ok(s)
+}
