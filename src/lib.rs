@@ -24,11 +24,13 @@
 //! | pictures: keyframes of a roll-out rendered headless (OSMesa) into labelled filmstrips | [`render`] |
 //! | the grasp planner with grasp-wrench-space quality (validates grasps with the task's initial policy) | [`planner`] |
 //! | a learning session on disk: configuration, the grasp (planned if needed), checkpoints, curve | [`session`] |
-//! | CSV, plots and statistics; atomic writes, NaN-safe JSON, the output-folder lock, input checks | [`report`] |
+//! | files: atomic writes, bounded reads, NaN-safe JSON, the output-folder lock, the CSV checks | [`report`] |
+//! | the paper's statistics and those its data call for (t-tests, correlations, circular, exact tests, Holm) | [`stats`] |
+//! | the figures: line plots and the paper's figure types, headless with an embedded font | [`charts`] |
 //! | the paper's figures and tables, one module each (composes the rest) | [`experiments`] |
 //!
-//! Each module depends only on those above it in this table (the foundations `config`, `dmp`, `optim` and
-//! `report` on none of the simulation modules): `scene` on `mujoco` and `robot`; `grasp` on `scene`; `render` on
+//! Each module depends only on those above it in this table (the foundations `config`, `dmp`, `optim`,
+//! `report`, `stats` and `charts` on none of the simulation modules): `scene` on `mujoco` and `robot`; `grasp` on `scene`; `render` on
 //! `grasp`; `planner` on `grasp` and `render` (it draws the grasps it writes); `session` on `planner` (it asks for a grasp when none is given); `experiments` on `session`.
 //!
 //! ## References
@@ -40,6 +42,7 @@
 //!   learning attractor models for motor behaviors.* Neural Computation 25(2), 2013. doi:10.1162/NECO_a_00393
 #![warn(missing_docs)]
 
+pub mod charts;
 pub mod check;
 pub mod config;
 pub mod dmp;
@@ -53,3 +56,4 @@ pub mod report;
 pub mod robot;
 pub mod scene;
 pub mod session;
+pub mod stats;

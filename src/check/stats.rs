@@ -23,7 +23,7 @@
 //! - R. A. Fisher. *Statistical Methods for Research Workers*, 1934, §21.02 (the exact test of a 2 × 2 table).
 //! - S. Holm. *A simple sequentially rejective multiple test procedure.* Scand. J. Statistics 6(2), 1979.
 
-use crate::report::stats::ln_choose;
+use crate::stats::ln_choose;
 
 /// `Σ exp(terms)` computed around its largest term, so that many tiny terms do not underflow to 0.
 fn sum_exp(terms: impl Iterator<Item = f64>) -> f64 {

@@ -105,7 +105,7 @@ pub(crate) fn mcnemar(pairs: impl IntoIterator<Item = (bool, bool)>) -> (u64, u6
             _ => {}
         }
     }
-    (b, c, crate::report::stats::mcnemar_exact(b, c))
+    (b, c, crate::stats::mcnemar_exact(b, c))
 }
 
 /// The summary lines of experiment `name` from the files in `dir` (without the run's notes and scale line).

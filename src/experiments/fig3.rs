@@ -26,7 +26,7 @@ use super::{
     ci, evaluate, obtain_session, plot_err, positions, read_csv, session_scene, task_for,
     write_csv, Ctx, ExperimentConfig, ExperimentError, Result, Scale, SessionResult,
 };
-use crate::report::charts::{line_chart, Line, LinePanel};
+use crate::charts::{line_chart, Line, LinePanel};
 use crate::session::{EvaluationRow, LearnConfig};
 
 /// The files Fig. 3 writes.

@@ -23,13 +23,13 @@ use serde::{Deserialize, Serialize};
 use crate::config::{require, ConfigError};
 
 use super::{fig3, plot_err, read_csv, write_csv, Ctx, ExperimentConfig, Result};
+use crate::charts::{paths_and_scatters, Ellipse, Line, PathPanel, ScatterPanel};
 use crate::grasp::GraspPolicy;
-use crate::report::charts::{paths_and_scatters, Ellipse, Line, PathPanel, ScatterPanel};
-use crate::report::stats::{
+use crate::scene::Scene;
+use crate::stats::{
     axial_mean, circular_mean, fisher_lee, pearson, permutation_p, rayleigh, v_test, CircularTest,
     Correlation,
 };
-use crate::scene::Scene;
 
 /// The files Fig. 4 writes.
 pub const FILES: &[&str] = &[

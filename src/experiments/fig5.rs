@@ -24,11 +24,11 @@ use crate::config::{require, ConfigError};
 
 use super::analyse::Resolved;
 use super::{fig3, plot_err, read_csv, write_csv, Ctx, ExperimentConfig, ExperimentError, Result};
+use crate::charts::{stacked_line_charts, Line, LinePanel};
 use crate::grasp::GraspPolicy;
-use crate::report::charts::{stacked_line_charts, Line, LinePanel};
-use crate::report::stats::{mean, welch_t_test};
 use crate::robot::HandPosture;
 use crate::scene::Scene;
+use crate::stats::{mean, welch_t_test};
 
 /// The files Fig. 5 writes.
 pub const FILES: &[&str] = &["span.csv", "span_summary.csv", "flex.csv", "fig5.png"];

@@ -33,8 +33,8 @@ use super::{
     evaluate, fig3, plot_err, positions, read_csv, session_scene, task_for, write_csv, Ctx,
     ExperimentConfig, ExperimentError, Result,
 };
+use crate::charts::{grid_charts, GridCell, GridPanel};
 use crate::grasp::{GraspPolicy, ObjectOffset};
-use crate::report::charts::{grid_charts, GridCell, GridPanel};
 
 /// The files Fig. 6 writes.
 pub const FILES: &[&str] = &["cells.csv", "fig6.png"];
@@ -375,7 +375,7 @@ pub(crate) fn summary(dir: &Path) -> Result<Vec<String>> {
             .filter(|r| r.policy == name)
             .map(|r| r.success_rate)
             .collect();
-        crate::report::stats::mean(&v)
+        crate::stats::mean(&v)
     };
     let best_initial = rows
         .iter()

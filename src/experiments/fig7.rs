@@ -27,8 +27,8 @@ use super::{
     obtain_session, read_csv, write_csv, Ctx, ExperimentConfig, ExperimentError, Result, Scale,
 };
 use crate::experiments::fig3::{curve_lines, learning_curve_chart};
-use crate::report::stats::spearman;
 use crate::session::LearnConfig;
+use crate::stats::spearman;
 
 /// The files Fig. 7 writes.
 pub const FILES: &[&str] = &[

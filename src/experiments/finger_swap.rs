@@ -20,8 +20,8 @@ use super::{
     evaluate, fig3, plot_err, positions, read_csv, session_scene, task_for, write_csv, Ctx,
     ExperimentConfig, ExperimentError, Result,
 };
+use crate::charts::table_chart;
 use crate::grasp::GraspPolicy;
-use crate::report::charts::table_chart;
 
 /// The files the finger swap writes.
 pub const FILES: &[&str] = &["failures.csv", "trials.csv", "finger_swap.png"];
@@ -228,7 +228,7 @@ pub(crate) fn summary(dir: &Path) -> Result<Vec<String>> {
             (*label, super::analyse::mcnemar(pairs))
         })
         .collect();
-    let holm = crate::report::stats::holm(&tests.iter().map(|t| t.1 .2).collect::<Vec<_>>());
+    let holm = crate::stats::holm(&tests.iter().map(|t| t.1 .2).collect::<Vec<_>>());
     lines.push(String::new());
     lines.push(format!(
         "Against the learned policy on the same positions (McNemar, exact, pooled over seeds; Holm over the {} \

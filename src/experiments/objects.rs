@@ -34,10 +34,10 @@ use super::{
     obtain_session, plot_err, read_csv, write_csv, Ctx, ExperimentConfig, ExperimentError, Result,
     Scale,
 };
+use crate::charts::{stacked_line_charts, LinePanel};
 use crate::grasp::RotatedGaussian;
-use crate::report::charts::{stacked_line_charts, LinePanel};
-use crate::report::stats::holm;
 use crate::session::LearnConfig;
+use crate::stats::holm;
 
 /// The files this experiment writes (besides `plans/`).
 pub const FILES: &[&str] = &[

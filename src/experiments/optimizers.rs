@@ -39,10 +39,10 @@ use super::{
     ci, evaluate, obtain_session, plot_err, positions, read_csv, session_scene, task_for,
     write_csv, Ctx, ExperimentConfig, ExperimentError, Result, Scale, SessionResult,
 };
+use crate::charts::{stacked_line_charts, LinePanel};
 use crate::optim::OptimizerConfig;
-use crate::report::charts::{stacked_line_charts, LinePanel};
-use crate::report::stats::paired_t_test;
 use crate::session::LearnConfig;
+use crate::stats::paired_t_test;
 
 /// The files this experiment writes.
 pub const FILES: &[&str] = &[
@@ -422,14 +422,14 @@ fn compare(config: &Config, curves: &[CurveCsvRow], fresh: &[FreshRow]) -> Vec<C
                 optimizer: e.name.clone(),
                 alpha_deg: alpha,
                 seeds: finals.len(),
-                initial_success: crate::report::stats::mean(&initial),
+                initial_success: crate::stats::mean(&initial),
                 final_success: m,
                 final_low: lo,
                 final_high: hi,
                 rollouts_to_90: reach(THRESHOLDS[0]),
                 rollouts_to_95: reach(THRESHOLDS[1]),
                 best_curve: curve.iter().map(|c| c.1).fold(f64::NAN, f64::max),
-                diff_vs_reference: crate::report::stats::mean(
+                diff_vs_reference: crate::stats::mean(
                     &pairs.iter().map(|(a, b)| a - b).collect::<Vec<_>>(),
                 ),
                 // ±∞ (every pair differs by the same amount) is written as NaN; its p of 0 says it.
@@ -474,7 +474,7 @@ fn summary(config: &Config, seeds: &[u64], rows: &[ComparisonRow]) -> Vec<String
         "|---|---|---|---|---|---|---|---|---|---|---|".into(),
     ];
     // Every comparison against the reference is one of several: Holm over all of them.
-    let holm = crate::report::stats::holm(&rows.iter().map(|r| r.paired_p).collect::<Vec<_>>());
+    let holm = crate::stats::holm(&rows.iter().map(|r| r.paired_p).collect::<Vec<_>>());
     let show = |r: Option<usize>| r.map_or(format!("> {budget}"), |r| r.to_string());
     for (r, h) in rows.iter().zip(&holm) {
         lines.push(format!(

@@ -123,7 +123,7 @@ pub fn obtain_session(
 
 /// `(mean, low, high)` of the values, 95 % t-interval.
 pub(crate) fn ci(xs: &[f64]) -> (f64, f64, f64) {
-    let m = crate::report::stats::mean_ci95(xs);
+    let m = crate::stats::mean_ci95(xs);
     (m.mean, m.low, m.high)
 }
 

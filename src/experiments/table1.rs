@@ -28,8 +28,8 @@ use super::{
     ci, evaluate, fig3, obtain_session, plot_err, read_csv, write_csv, Ctx, ExperimentConfig,
     ExperimentError, Result, Scale,
 };
+use crate::charts::table_chart;
 use crate::grasp::GraspTask;
-use crate::report::charts::table_chart;
 use crate::scene::Scene;
 use crate::session::LearnConfig;
 

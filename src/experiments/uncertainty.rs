@@ -36,10 +36,10 @@ use super::{
     evaluate, obtain_session, plot_err, positions, read_csv, session_scene, task_for, write_csv,
     Ctx, ExperimentConfig, ExperimentError, Result, Scale, SessionResult,
 };
+use crate::charts::{scatter_grid, stacked_line_charts, LinePanel, ScatterPanel};
 use crate::grasp::UncertaintySpec;
-use crate::report::charts::{scatter_grid, stacked_line_charts, LinePanel, ScatterPanel};
-use crate::report::stats::{mean, paired_t_test};
 use crate::session::LearnConfig;
+use crate::stats::{mean, paired_t_test};
 
 /// The files this experiment writes.
 pub const FILES: &[&str] = &[
@@ -355,7 +355,7 @@ pub(crate) fn summary_from(dir: &Path) -> Result<Vec<String>> {
             (case.name.as_str(), super::analyse::mcnemar(pairs))
         })
         .collect();
-    let holm = crate::report::stats::holm(&tests.iter().map(|t| t.1 .2).collect::<Vec<_>>());
+    let holm = crate::stats::holm(&tests.iter().map(|t| t.1 .2).collect::<Vec<_>>());
     lines.push(String::new());
     lines.push(
         "Paired on the draws (the same fresh positions for both learned policies, pooled over seeds): McNemar, exact, \

@@ -216,7 +216,7 @@ pub fn draw_grasps(
     if grasps.is_empty() {
         return Err("no grasps to draw".into());
     }
-    crate::report::plot::register_font();
+    crate::charts::plot::register_font();
     let span = shape.radius_about(&shape.centre) + 0.10;
     let tmp = path.with_extension("tmp.png");
     {

@@ -2,7 +2,7 @@
 //! panels (each grasp of a plan, initial vs learned policy).
 //!
 //! Frames come from [`Renderer`]; labels are drawn with plotters and the vendored DejaVu Sans
-//! ([`crate::report::plot::register_font`]), so the same input gives the same bytes on the same machine.
+//! ([`crate::charts::plot::register_font`]), so the same input gives the same bytes on the same machine.
 //! Files are written atomically (a hidden temporary file, renamed).
 
 use std::path::Path;
@@ -345,7 +345,7 @@ fn layout_of(path: &Path, rows: &[(String, Vec<Tile>)]) -> Result<GridLayout, Re
 /// grasp of a plan, or filmstrip rows). Every tile of a picture must have one size.
 pub fn compose(path: &Path, title: &str, rows: &[(String, Vec<Tile>)]) -> Result<(), RenderError> {
     let layout = layout_of(path, rows)?;
-    crate::report::plot::register_font();
+    crate::charts::plot::register_font();
     let tmp = crate::report::temp_path(path);
     let drawn = (|| {
         let root = BitMapBackend::new(&tmp, (layout.width as u32, layout.height as u32))
@@ -373,7 +373,7 @@ pub fn compose_rgb(
             "an animation frame differs in layout from the first".into(),
         ));
     }
-    crate::report::plot::register_font();
+    crate::charts::plot::register_font();
     let mut buf = vec![0u8; layout.width * layout.height * 3];
     {
         let root =

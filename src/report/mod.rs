@@ -1,20 +1,17 @@
-//! # Reports: files and figures
+//! # Reports: the crate's files
 //!
 //! Atomic file writes (a hidden temporary file beside the target, synced, then renamed, so nothing
 //! half-written is ever presented as a result; the temporary is removed on every error path, and
 //! [`sweep_temporaries`] removes those a killed run left behind), bounded reads of input files
 //! ([`read_text_limited`]), JSON that keeps NaN and infinity ([`json`]), the output-folder lock ([`lock`]),
-//! and PNG figures drawn with plotters and an embedded font (DejaVu Sans, vendored in `assets/`), so that
-//! figures render on a headless machine without fontconfig; the paper's statistics ([`stats`]), its figure
-//! types ([`charts`]) and the checks `plot` applies to the CSVs it reads ([`validate`]).
+//! and the checks `plot` applies to the CSVs it reads ([`validate`]). The figures are [`crate::charts`]'
+//! and the statistics [`crate::stats`]'; both write their PNGs through [`temp_path`] and
+//! [`finish_temporary`].
 //!
 //! Every error of these functions names the file and what was being done with it.
 
-pub mod charts;
 pub mod json;
 pub mod lock;
-pub mod plot;
-pub mod stats;
 pub mod validate;
 
 use std::io::{Read, Write};

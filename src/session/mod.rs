@@ -160,7 +160,7 @@ pub fn run_session(
 
 /// Draws `learning_curve.png` from the curve rows.
 pub fn draw_curve(dir: &Path, rows: &[CurveRow], config: &LearnConfig) -> Result<(), String> {
-    use crate::report::plot::{line_plot, Series};
+    use crate::charts::plot::{line_plot, Series};
     let series = vec![
         Series {
             label: "evaluation success (3 mm)".into(),

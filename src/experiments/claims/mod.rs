@@ -20,7 +20,7 @@ use std::path::Path;
 
 use super::fig4::p_text;
 use super::{read_csv, Result};
-use crate::report::stats::{cohen_h, fisher_exact};
+use crate::stats::{cohen_h, fisher_exact};
 use rows::*;
 use tables::*;
 

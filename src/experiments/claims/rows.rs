@@ -6,7 +6,7 @@ use std::path::Path;
 use super::*;
 use crate::experiments::fig4::p_text;
 use crate::experiments::{read_csv, Result};
-use crate::report::stats::{cohen_h, fisher_exact, holm};
+use crate::stats::{cohen_h, fisher_exact, holm};
 
 pub(super) fn fig3_rows(dir: &Path, literal: bool) -> Result<Vec<[String; 5]>> {
     use crate::experiments::fig3::{Config, FreshRow};
@@ -187,7 +187,7 @@ pub(super) fn fig4_row(dir: &Path) -> Result<[String; 5]> {
 /// F1/F2 difference per time step (Welch, Holm over the steps).
 pub(super) fn fig5_rows(dir: &Path) -> Result<Vec<[String; 5]>> {
     use crate::experiments::fig5::{FlexRow, SpanSummaryRow};
-    use crate::report::stats::{mean, two_sided_p, variance};
+    use crate::stats::{mean, two_sided_p, variance};
     let summary: Vec<SpanSummaryRow> = read_csv(&dir.join("span_summary.csv"))?;
     let flex: Vec<FlexRow> = read_csv(&dir.join("flex.csv"))?;
     let inc: Vec<f64> = summary.iter().map(|r| r.increase_pct).collect();

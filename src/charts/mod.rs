@@ -1,6 +1,6 @@
 //! # Charts for the paper's figures
 //!
-//! Figure types beyond [`line_plot`](super::plot::line_plot), drawn from plain data (the experiments turn
+//! Figure types beyond [`line_plot`](plot::line_plot), drawn from plain data (the experiments turn
 //! their CSV rows into these): lines with confidence bands (learning curves, Fig. 3 and 7), stacked line
 //! panels (Fig. 5), x–y paths with covariance ellipses beside scatter plots with a fitted line (Fig. 4), grids
 //! of labelled cells (Fig. 6) and a table (Table I). Every PNG is written to a hidden temporary file first and
@@ -11,7 +11,9 @@ use std::path::Path;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::plot::register_font;
+pub mod plot;
+
+use plot::register_font;
 
 type Area<'a> = DrawingArea<BitMapBackend<'a>, Shift>;
 
@@ -218,14 +220,14 @@ fn render(
     draw: impl FnOnce(&Area) -> Result<(), String>,
 ) -> Result<(), String> {
     register_font();
-    let tmp = super::temp_path(path);
+    let tmp = crate::report::temp_path(path);
     let drawn = (|| {
         let root = BitMapBackend::new(&tmp, size).into_drawing_area();
         root.fill(&WHITE).map_err(err)?;
         draw(&root)?;
         root.present().map_err(err)
     })();
-    super::finish_temporary(&tmp, path, drawn)
+    crate::report::finish_temporary(&tmp, path, drawn)
 }
 
 fn padded(lo: f64, hi: f64) -> (f64, f64) {

@@ -37,7 +37,7 @@ pub fn line_plot(
     series: &[Series],
 ) -> Result<(), String> {
     register_font();
-    let tmp = super::temp_path(path);
+    let tmp = crate::report::temp_path(path);
     let drawn = (|| {
         let root = BitMapBackend::new(&tmp, (900, 600)).into_drawing_area();
         root.fill(&WHITE).map_err(|e| e.to_string())?;
@@ -87,5 +87,5 @@ pub fn line_plot(
             .map_err(|e| e.to_string())?;
         root.present().map_err(|e| e.to_string())
     })();
-    super::finish_temporary(&tmp, path, drawn)
+    crate::report::finish_temporary(&tmp, path, drawn)
 }
