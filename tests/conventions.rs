@@ -1,6 +1,7 @@
 //! The command line's conventions: `--version` with the git commit, completions and the man page from the
 //! clap definitions, no colour codes in logs when `NO_COLOR` is set or stderr is not a terminal, no
-//! progress bar when the output is piped.
+//! progress bar when the output is piped, and `--help` as the option reference that docs/commands.md
+//! cannot contradict.
 
 use std::process::{Command, Stdio};
 
@@ -131,4 +132,87 @@ fn logs_have_colour_only_on_a_terminal_without_no_color() {
     let plain = logged_plan(tmp.path(), true, true);
     assert!(plain.contains("INFO"), "{plain}");
     assert!(!coloured(&plain), "NO_COLOR=1 on a terminal: {plain:?}");
+}
+
+/// The option tokens (`--name`) of `text`.
+fn options_in(text: &str) -> Vec<String> {
+    let b = text.as_bytes();
+    let mut out = Vec::new();
+    let mut i = 0;
+    while let Some(k) = text[i..].find("--") {
+        let start = i + k;
+        let before_ok =
+            start == 0 || !(b[start - 1].is_ascii_alphanumeric() || b[start - 1] == b'-');
+        let mut end = start + 2;
+        while end < b.len()
+            && (b[end].is_ascii_lowercase() || b[end].is_ascii_digit() || b[end] == b'-')
+        {
+            end += 1;
+        }
+        if before_ok && end > start + 2 && b[start + 2].is_ascii_lowercase() {
+            out.push(text[start..end].to_string());
+        }
+        i = end.max(start + 2);
+    }
+    out
+}
+
+/// `--help` is the option reference (docs/commands.md says so); the page that says what each subcommand
+/// does names options too, and every one it names is an option of the subcommand it is written for: the
+/// row's own, or, inside a span `` `learn --grasp` `` or `` `pi2grasp learn --config …` ``, that span's.
+/// So the page cannot keep an option that was renamed or removed.
+#[test]
+fn every_option_docs_commands_names_is_in_its_subcommands_help() {
+    let page =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/docs/commands.md")).unwrap();
+    let (code, top) = pi2grasp(&["--help"]);
+    assert_eq!(code, 0);
+    let mut helps = std::collections::BTreeMap::new();
+    let mut help_of = |sub: &str| -> String {
+        helps
+            .entry(sub.to_string())
+            .or_insert_with(|| {
+                let (code, text) = pi2grasp(&[sub, "--help"]);
+                assert_eq!(code, 0, "pi2grasp {sub} --help: {text}");
+                options_in(&text).join(" ") + " "
+            })
+            .clone()
+    };
+    let is_sub = |w: &str| {
+        top.lines()
+            .any(|l| l.trim_start().split_whitespace().next() == Some(w))
+    };
+    let mut checked = 0;
+    for row in page.lines().filter(|l| l.starts_with("| `pi2grasp ")) {
+        let own = row["| `pi2grasp ".len()..]
+            .split(|c: char| c.is_whitespace() || c == '`')
+            .next()
+            .unwrap();
+        assert!(
+            is_sub(own),
+            "docs/commands.md names `{own}`, which `pi2grasp --help` does not list"
+        );
+        // Backtick spans alternate with text: odd pieces are spans.
+        for (k, piece) in row.split('`').enumerate() {
+            let mut words = piece.split_whitespace();
+            let first = words.next().unwrap_or("");
+            let span_sub = match first {
+                "pi2grasp" => words.next().filter(|w| is_sub(w)),
+                w if k % 2 == 1 && is_sub(w) && w != "check" => Some(w),
+                _ => None,
+            };
+            let sub = span_sub.unwrap_or(own);
+            for opt in options_in(piece) {
+                assert!(
+                    help_of(sub).contains(&format!("{opt} ")),
+                    "docs/commands.md names {opt} for `pi2grasp {sub}`, which its --help does not list"
+                );
+                checked += 1;
+            }
+        }
+    }
+    assert!(
+        checked > 80,
+        "only {checked} options found in docs/commands.md"
+    );
 }
