@@ -178,10 +178,7 @@ fn every_option_docs_commands_names_is_in_its_subcommands_help() {
             })
             .clone()
     };
-    let is_sub = |w: &str| {
-        top.lines()
-            .any(|l| l.trim_start().split_whitespace().next() == Some(w))
-    };
+    let is_sub = |w: &str| top.lines().any(|l| l.split_whitespace().next() == Some(w));
     let mut checked = 0;
     for row in page.lines().filter(|l| l.starts_with("| `pi2grasp ")) {
         let own = row["| `pi2grasp ".len()..]
