@@ -360,46 +360,45 @@ impl LearnConfig {
         Ok(fnv1a(self.identity_toml()?.as_bytes()))
     }
 
-    /// The paper's rotated Gaussian of `alpha_deg`, `sigma_major_cm`, `sigma_minor_cm` (the analyses of
-    /// Fig. 3–6 and Table I are defined on it). Refused when an `[uncertainty]` table of another kind
-    /// replaces it; [`LearnConfig::position_distribution`] gives the session's distribution of any kind.
-    pub fn distribution(&self) -> Result<RotatedGaussian, String> {
+    /// The session's distribution of the object's pose as one setting: the `[uncertainty]` table's, or the
+    /// paper's Gaussian of `alpha_deg`, `sigma_major_cm`, `sigma_minor_cm` (the file keeps those flat keys,
+    /// so that every recorded `config.resolved.toml` reads and digests as it did).
+    pub fn uncertainty_spec(&self) -> UncertaintySpec {
         match &self.uncertainty {
-            None => {}
-            Some(UncertaintySpec::Gaussian {
+            Some(u) => u.clone(),
+            None => UncertaintySpec::Gaussian {
+                alpha_deg: self.alpha_deg,
+                sigma_major_cm: self.sigma_major_cm,
+                sigma_minor_cm: self.sigma_minor_cm,
+            },
+        }
+    }
+
+    /// The paper's rotated Gaussian (the analyses of Fig. 3–6 and Table I are defined on it). Refused when
+    /// the session's uncertainty ([`LearnConfig::uncertainty_spec`]) is of another kind;
+    /// [`LearnConfig::position_distribution`] gives the session's distribution of any kind.
+    pub fn distribution(&self) -> Result<RotatedGaussian, String> {
+        match self.uncertainty_spec() {
+            UncertaintySpec::Gaussian {
                 alpha_deg,
                 sigma_major_cm,
                 sigma_minor_cm,
-            }) => {
-                return RotatedGaussian::new(
-                    sigma_major_cm / 100.0,
-                    sigma_minor_cm / 100.0,
-                    alpha_deg.to_radians(),
-                )
-                .map_err(|e| e.to_string())
-            }
-            Some(u) => {
-                return Err(format!(
-                    "this analysis needs the paper's Gaussian uncertainty, but the session's [uncertainty] is of kind {}",
-                    u.kind()
-                ))
-            }
+            } => RotatedGaussian::new(
+                sigma_major_cm / 100.0,
+                sigma_minor_cm / 100.0,
+                alpha_deg.to_radians(),
+            )
+            .map_err(|e| e.to_string()),
+            u => Err(format!(
+                "this analysis needs the paper's Gaussian uncertainty, but the session's [uncertainty] is of kind {}",
+                u.kind()
+            )),
         }
-        RotatedGaussian::new(
-            self.sigma_major_cm / 100.0,
-            self.sigma_minor_cm / 100.0,
-            self.alpha_deg.to_radians(),
-        )
-        .map_err(|e| e.to_string())
     }
 
-    /// The distribution the session draws the object's pose from: the `[uncertainty]` table's, or the
-    /// paper's Gaussian.
+    /// The distribution the session draws the object's pose from ([`LearnConfig::uncertainty_spec`]'s).
     pub fn position_distribution(&self) -> Result<Box<dyn PositionDistribution>, String> {
-        match &self.uncertainty {
-            Some(u) => Ok(u.build()?.distribution),
-            None => Ok(Box::new(self.distribution()?)),
-        }
+        Ok(self.uncertainty_spec().build()?.distribution)
     }
 }
 
