@@ -62,7 +62,7 @@ const MEASUREMENT_COLUMNS: [&str; 13] = [
 pub struct Trial {
     /// Its id within the cell (the value of the trial id column).
     pub id: String,
-    /// The object's place (the place columns present, in [`PLACE_COLUMNS`] order).
+    /// The object's place (the place columns present, in `PLACE_COLUMNS` order).
     pub place: Vec<f64>,
     /// The outcome.
     pub success: bool,

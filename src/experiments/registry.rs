@@ -65,7 +65,7 @@ pub trait Experiment: Sync {
     }
 
     /// Whether its own sessions start from the experiment folder's
-    /// [`protocol.toml`](super::files::PROTOCOL_FILE) (merged under its file's `[learn]`), or from the
+    /// `protocol.toml` (`files::PROTOCOL_FILE`) (merged under its file's `[learn]`), or from the
     /// task's defaults, as `pi2grasp learn` does.
     fn takes_protocol(&self) -> bool {
         !self.reuses_fig3()

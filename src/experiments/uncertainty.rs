@@ -82,7 +82,7 @@ pub struct Config {
     /// The `--quick` scale.
     pub quick: Scale,
     /// Session settings that differ from the task's defaults (a partial `pi2grasp learn --config` table):
-    /// `protocol.toml`'s, merged with this file's own `[learn]` (see [`super::files::PROTOCOL_FILE`]).
+    /// `protocol.toml`'s, merged with this file's own `[learn]` (see `files::PROTOCOL_FILE`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub learn: Option<LearnConfig>,
 }

@@ -5,7 +5,7 @@
 //! is loaded:
 //! - the error hook turns the message into a Rust unwind (with `resume_unwind`, so no panic message is
 //!   printed), which crosses MuJoCo's C frames (the bindings are declared `C-unwind`) back to the
-//!   `catch_unwind` in [`guard`], where it becomes [`Error::Mujoco`]. The process never exits from C.
+//!   `catch_unwind` in `guard`, where it becomes [`Error::Mujoco`]. The process never exits from C.
 //! - the warning hook routes the text to `tracing` (target `mujoco`) and counts it. The per-`Data` counters
 //!   (`mjData.warning`, e.g. bad qacc, contact buffer full) are read with [`crate::mujoco::Data::warnings`].
 

@@ -18,7 +18,7 @@
 //! closer than it, with its signed distance: "touching" is a distance below [`ProbeConfig::touch_tolerance`],
 //! "clear" a distance above a margin (the preshape). Contact points, normals (into the object) and
 //! friction coefficients (MuJoCo's combination of the two geoms', i.e. the model's) become the
-//! [`gws::Contact`](super::gws::Contact)s of the grasp-wrench-space quality.
+//! [`gws::Contact`]s of the grasp-wrench-space quality.
 //!
 //! ## References
 //! - A. T. Miller, P. K. Allen. *GraspIt! A versatile simulator for robotic grasping.* IEEE Robotics

@@ -4,7 +4,7 @@
 //! Sec. IV and V-E): candidate hand poses around the object are brought into contact, the fingers closed,
 //! and the grasps ranked by the quality of the contacts they make.
 //!
-//! - [`objects`]: object files (`models/objects/*.xml` or any path) and the scenes built around them.
+//! - [`objects`](crate::scene::objects): object files (`models/objects/*.xml` or any path) and the scenes built around them.
 //! - [`contacts`]: the kinematic probe that approaches the fixed object and closes the fingers on it.
 //! - [`gws`]: the grasp wrench space of a set of frictional point contacts and its
 //!   Ferrari–Canny ε and volume qualities (the mathematics, no physics).
