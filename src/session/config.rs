@@ -163,13 +163,9 @@ impl ValidLearnConfig {
     }
 
     /// [`LearnConfig::with_object_recorded`]; still valid: the object embedded is the one the
-    /// configuration named, and its embedded copy is checked.
+    /// configuration named, with the digest of the text and meshes just read.
     pub fn with_object_recorded(&self) -> Result<ValidLearnConfig, String> {
-        let recorded = self.0.with_object_recorded()?;
-        if let Some(o) = &recorded.object_file {
-            o.check().map_err(|e| format!("object_file: {e}"))?;
-        }
-        Ok(ValidLearnConfig(recorded))
+        Ok(ValidLearnConfig(self.0.with_object_recorded()?))
     }
 }
 
