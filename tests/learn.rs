@@ -6,8 +6,8 @@ use std::sync::atomic::AtomicBool;
 use std::sync::Arc;
 
 use crate::common::pi2grasp;
-use pi2grasp::grasp::GraspPolicy;
-use pi2grasp::session::{run_session, LearnConfig};
+use pi2grasp::grasp::{GraspPolicy, UncertaintySpec};
+use pi2grasp::session::{run_session, CheckpointEvery, LearnConfig};
 
 fn small(seed: u64, updates: usize) -> LearnConfig {
     LearnConfig {
@@ -25,8 +25,17 @@ fn run_in_pool(c: &LearnConfig, dir: &Path, resume: bool, threads: usize) -> Str
         .build()
         .unwrap();
     let c = c.clone().check().unwrap();
-    pool.install(|| run_session(&c, dir, resume, Arc::new(AtomicBool::new(false)), |_| {}))
-        .unwrap();
+    pool.install(|| {
+        run_session(
+            &c,
+            dir,
+            resume,
+            Arc::new(AtomicBool::new(false)),
+            CheckpointEvery::UPDATE,
+            |_| {},
+        )
+    })
+    .unwrap();
     std::fs::read_to_string(dir.join("learning_curve.csv")).unwrap()
 }
 
@@ -79,6 +88,63 @@ fn same_seed_same_curve_with_1_or_2_threads_and_after_resume() {
     }
 }
 
+/// The files of every update a session writes, by name: the curve, the evaluations, the checkpoint and
+/// the exploration roll-outs.
+fn session_files(dir: &Path) -> Vec<(String, Vec<u8>)> {
+    let mut files = Vec::new();
+    for name in ["learning_curve.csv", "evaluation.csv", "checkpoint.json"] {
+        files.push((name.to_string(), std::fs::read(dir.join(name)).unwrap()));
+    }
+    let mut rollouts: Vec<_> = std::fs::read_dir(dir.join("rollouts"))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .collect();
+    rollouts.sort();
+    for p in rollouts {
+        let name = p.file_name().unwrap().to_string_lossy().into_owned();
+        files.push((name, std::fs::read(&p).unwrap()));
+    }
+    files
+}
+
+/// `checkpoint.json` every N updates: a session that dies after writing update 3's files but before its
+/// checkpoint (N = 2: the last save was update 2) resumes from update 2, computes update 3 again and leaves
+/// the folder byte-identical to a session checkpointed after every update that never stopped.
+#[test]
+fn a_session_checkpointed_every_2_updates_resumes_byte_identical_after_a_crash() {
+    let tmp = tempfile::tempdir().unwrap();
+    let c = small(3, 3);
+    let straight = tmp.path().join("straight");
+    run_in_pool(&c, &straight, false, 2);
+    let dir = tmp.path().join("crashed");
+    let every = CheckpointEvery(std::num::NonZeroUsize::new(2).unwrap());
+    let valid = c.clone().check().unwrap();
+    let stop = Arc::new(AtomicBool::new(false));
+    // The progress callback runs once an update's files are written, before its checkpoint: dying there is a
+    // kill between the two.
+    let crash = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+        run_session(&valid, &dir, false, stop.clone(), every, |row| {
+            if row.update == 3 {
+                panic!("simulated kill after update 3's files");
+            }
+        })
+    }));
+    assert!(crash.is_err());
+    let curve = std::fs::read_to_string(dir.join("learning_curve.csv")).unwrap();
+    assert_eq!(curve.lines().count(), 1 + 4, "the files hold updates 0..=3");
+    let checkpoint: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(dir.join("checkpoint.json")).unwrap()).unwrap();
+    let payload: serde_json::Value =
+        serde_json::from_str(checkpoint["payload"].as_str().unwrap()).unwrap();
+    assert_eq!(
+        payload["rows"].as_array().unwrap().len(),
+        3,
+        "the checkpoint holds updates 0..=2"
+    );
+    run_session(&valid, &dir, true, stop, every, |_| {}).unwrap();
+    assert_eq!(session_files(&dir), session_files(&straight));
+}
+
 /// The committed baseline (tests/baselines/learn_alpha0_seed3/: learning_curve.csv and evaluation.csv) was
 /// produced by this configuration with this code: the first 6 updates of the paper-scale α = 0° session of
 /// seed 3 (results/fig3), in which the success rate climbs. It is compared with `pi2grasp check`'s code: no
@@ -92,7 +158,7 @@ fn same_seed_same_curve_with_1_or_2_threads_and_after_resume() {
 fn short_session_matches_committed_baseline() {
     let tmp = tempfile::tempdir().unwrap();
     let c = LearnConfig {
-        alpha_deg: 0.0,
+        uncertainty: UncertaintySpec::gaussian(0.0, 5.0, 0.5),
         updates: 6,
         rollouts: 20,
         eval_positions: 20,

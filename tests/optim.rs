@@ -7,9 +7,9 @@ use std::sync::{Arc, Mutex};
 use nalgebra::{DMatrix, DVector};
 use pi2grasp::dmp::{Dmp, DmpParams, Integrator, ParamSelection, PiecewiseMinJerk};
 use pi2grasp::optim::{
-    Cost, Covariance, CovarianceUpdate, CsvObserver, OptimError, Optimizer, OptimizerConfig,
-    PolicyStructure, RolloutCtx, RolloutKind, Runner, StopReason, Task, TiePolicy, UpdateReport,
-    UpdateRule,
+    CheckpointEvery, Checkpointer, Cost, Covariance, CovarianceUpdate, CsvObserver,
+    MemoryCheckpoint, OptimError, Optimizer, OptimizerConfig, PolicyStructure, RolloutCtx,
+    RolloutKind, Runner, StopReason, Task, TiePolicy, UpdateReport, UpdateRule,
 };
 use rand::Rng;
 use rand_distr::{Distribution, Normal};
@@ -362,6 +362,77 @@ fn checkpoint_resume_is_bit_identical() {
     assert_eq!(straight, resumed); // and the whole state (covariance, RNG, reuse set, counters)
     assert_eq!(csv_straight, format!("{csv_first}{csv_second}")); // the learning curve, byte for byte
     assert_eq!(csv_straight.lines().count(), 12); // header + updates 0..=10
+}
+
+/// The runner saves through its checkpointer every N-th update and when it stops. A run that dies after
+/// update 5 with N = 3 has its state of update 3 saved; resumed from it, it computes updates 4 and 5 again
+/// and ends bit-identical to a run that never stopped, with the same curve from update 4 on.
+#[test]
+fn a_run_checkpointed_every_3_updates_resumes_bit_identical_after_a_crash() {
+    let task = BooleanToy::new(20);
+    let structure = || {
+        task.dmp
+            .policy_structure(ParamSelection::Shape, DT, TOY_STEPS)
+            .unwrap()
+    };
+    let every = CheckpointEvery(std::num::NonZeroUsize::new(3).unwrap());
+    let means = |log: &Mutex<Vec<(usize, Vec<f64>)>>| log.lock().unwrap().clone();
+    // Uninterrupted: saved at 0, 3, 6 and at the end (8).
+    let straight_log = Mutex::new(Vec::new());
+    let mut straight_ck = MemoryCheckpoint::default();
+    let mut straight = Runner::new(&task, toy_optimizer(5))
+        .policy_structure(structure())
+        .max_updates(8)
+        .observer(|r: &UpdateReport<Landing>, _: &Optimizer| {
+            straight_log
+                .lock()
+                .unwrap()
+                .push((r.update, r.mean.clone()));
+            Ok(())
+        })
+        .checkpoint(&mut straight_ck, every);
+    assert_eq!(straight.run().unwrap(), StopReason::MaxUpdates);
+    let straight_end = straight.into_optimizer();
+    assert_eq!(straight_ck.saved_updates, [0, 3, 6, 8]);
+    // A crash in update 5 (an observer fails, as a killed process would stop): the last save is update 3.
+    let mut crashed_ck = MemoryCheckpoint::default();
+    let mut crashed = Runner::new(&task, toy_optimizer(5))
+        .policy_structure(structure())
+        .max_updates(8)
+        .observer(|r: &UpdateReport<Landing>, _: &Optimizer| {
+            if r.update == 5 {
+                return Err("simulated crash".into());
+            }
+            Ok(())
+        })
+        .checkpoint(&mut crashed_ck, every);
+    let err = crashed.run().unwrap_err();
+    assert!(err.to_string().contains("simulated crash"), "{err}");
+    drop(crashed);
+    assert_eq!(crashed_ck.saved_updates, [0, 3]);
+    let restored = Checkpointer::<Landing>::load(&mut crashed_ck)
+        .unwrap()
+        .unwrap();
+    assert_eq!(restored.update_index(), 3);
+    let resumed_log = Mutex::new(Vec::new());
+    let mut resumed = Runner::new(&task, restored)
+        .policy_structure(structure())
+        .max_updates(8)
+        .observer(|r: &UpdateReport<Landing>, _: &Optimizer| {
+            resumed_log.lock().unwrap().push((r.update, r.mean.clone()));
+            Ok(())
+        })
+        .checkpoint(&mut crashed_ck, every);
+    assert_eq!(resumed.run().unwrap(), StopReason::MaxUpdates);
+    assert_eq!(resumed.into_optimizer(), straight_end);
+    assert_eq!(crashed_ck.saved_updates, [0, 3, 6, 8]);
+    let straight_means = means(&straight_log);
+    assert_eq!(means(&resumed_log), straight_means[4..]);
+    // The saved state is the whole state: loading the last save gives the end of the uninterrupted run.
+    let last = Checkpointer::<Landing>::load(&mut crashed_ck)
+        .unwrap()
+        .unwrap();
+    assert_eq!(last, straight_end);
 }
 
 #[test]

@@ -491,18 +491,41 @@ fn resume_names_a_changed_nested_setting() {
 #[test]
 fn options_that_would_be_ignored_are_refused() {
     let tmp = tempfile::tempdir().unwrap();
-    let gaussian = "[uncertainty]\nkind = \"gaussian\"\nalpha_deg = 90.0\nsigma_major_cm = 3.0\nsigma_minor_cm = 1.0\n";
-    let config = small_config(tmp.path(), gaussian);
+    let pose = "[uncertainty]\nkind = \"pose\"\nalpha_deg = 90.0\nsigma_major_cm = 3.0\nsigma_minor_cm = 1.0\nyaw_sigma_deg = 5.0\n";
+    let config = small_config(tmp.path(), pose);
     let out = tmp.path().join("ignored");
     for opt in ["--alpha-deg", "--sigma-major-cm"] {
         let (code, text) = run(&["learn", "--config", s(&config), opt, "7", "--out", s(&out)]);
         assert_eq!(code, 1, "{opt}: {text}");
         assert!(
-            text.contains(opt) && text.contains("[uncertainty]"),
+            text.contains(opt) && text.contains("[uncertainty]") && text.contains("\"pose\""),
             "{text}"
         );
         assert!(!out.exists());
     }
+    // Beside a table of kind "gaussian", the paper's Gaussian itself, the options are used: a bad value is
+    // refused by its range, not as ignored.
+    let gaussian_dir = tmp.path().join("gaussian");
+    std::fs::create_dir(&gaussian_dir).unwrap();
+    let gaussian = small_config(
+        &gaussian_dir,
+        "[uncertainty]\nkind = \"gaussian\"\nalpha_deg = 90.0\nsigma_major_cm = 3.0\nsigma_minor_cm = 1.0\n",
+    );
+    let (code, text) = run(&[
+        "learn",
+        "--config",
+        s(&gaussian),
+        "--sigma-major-cm",
+        "99",
+        "--out",
+        s(&out),
+    ]);
+    assert_eq!(code, 1, "{text}");
+    assert!(
+        text.contains("sigma-major-cm = 99") && !text.contains("would not be used"),
+        "{text}"
+    );
+    assert!(!out.exists());
     // optimizer.n_rollouts is not K: a value other than `rollouts` (here one CMA-ES would refuse) is an error.
     let cma = tmp.path().join("cma");
     std::fs::create_dir(&cma).unwrap();
@@ -546,7 +569,7 @@ fn options_that_would_be_ignored_are_refused() {
         .find(|l| l.starts_with("pi2grasp learn:"))
         .unwrap_or_default();
     assert!(
-        first.contains("uncertainty gaussian alpha 90 deg, sigma 3 x 1 cm")
+        first.contains("uncertainty pose: alpha 90 deg, sigma 3 x 1 cm, yaw sigma 5 deg")
             && !first.contains("alpha 45"),
         "{first}"
     );

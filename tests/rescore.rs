@@ -8,7 +8,7 @@ use std::sync::Arc;
 
 use crate::common::pi2grasp;
 use pi2grasp::session::rescore::replay;
-use pi2grasp::session::{rollouts, run_session, LearnConfig};
+use pi2grasp::session::{rollouts, run_session, CheckpointEvery, LearnConfig};
 
 fn small(seed: u64, updates: usize) -> LearnConfig {
     LearnConfig {
@@ -26,8 +26,17 @@ fn run(c: &LearnConfig, dir: &Path, resume: bool, threads: usize) {
         .build()
         .unwrap();
     let c = c.clone().check().unwrap();
-    pool.install(|| run_session(&c, dir, resume, Arc::new(AtomicBool::new(false)), |_| {}))
-        .unwrap();
+    pool.install(|| {
+        run_session(
+            &c,
+            dir,
+            resume,
+            Arc::new(AtomicBool::new(false)),
+            CheckpointEvery::UPDATE,
+            |_| {},
+        )
+    })
+    .unwrap();
 }
 
 fn rollout_files(dir: &Path) -> Vec<(String, String)> {

@@ -228,7 +228,7 @@ fn a_learn_config_takes_an_uncertainty_table_and_checks_it() {
     )
     .unwrap();
     let c = LearnConfig::from_toml_file(&path).unwrap().check().unwrap();
-    assert_eq!(c.uncertainty.as_ref().unwrap().kind(), "uniform");
+    assert_eq!(c.uncertainty.kind(), "uniform");
     // The analyses defined on the paper's Gaussian refuse it rather than use the unused α, σ.
     assert!(c.distribution().unwrap_err().contains("uniform"));
     c.position_distribution().unwrap();
@@ -250,6 +250,33 @@ fn a_learn_config_takes_an_uncertainty_table_and_checks_it() {
         .check()
         .unwrap_err();
     assert_eq!(e.key(), Some("uncertainty.half_minor_cm"), "{e}");
+    // The uncertainty is one setting: a table of kind "gaussian" is the paper's Gaussian of the flat keys,
+    // and is written as those keys.
+    let table = LearnConfig::from_toml_str(
+        "[uncertainty]\nkind = \"gaussian\"\nalpha_deg = 90.0\nsigma_major_cm = 3.0\nsigma_minor_cm = 1.0\n",
+    )
+    .unwrap();
+    let flat = LearnConfig::from_toml_str(
+        "alpha_deg = 90.0\nsigma_major_cm = 3.0\nsigma_minor_cm = 1.0\n",
+    )
+    .unwrap();
+    assert_eq!(table, flat);
+    assert_eq!(flat.uncertainty, UncertaintySpec::gaussian(90.0, 3.0, 1.0));
+    let text = table.to_toml().unwrap();
+    assert!(
+        text.contains("alpha_deg = 90.0\n") && !text.contains("[uncertainty]"),
+        "{text}"
+    );
+    assert_eq!(LearnConfig::default().uncertainty, UncertaintySpec::PAPER);
+    // A flat key beside a table would not be used: refused, naming it.
+    let e = LearnConfig::from_toml_str(
+        "sigma_major_cm = 2.0\n[uncertainty]\nkind = \"uniform\"\nalpha_deg = 45.0\nhalf_major_cm = 8.0\nhalf_minor_cm = 1.0\n",
+    )
+    .unwrap_err();
+    assert!(
+        e.contains("sigma_major_cm = 2 beside an [uncertainty] table"),
+        "{e}"
+    );
 }
 
 /// `eval --uncertainty FILE` draws its trials from the file's `[uncertainty]` table: the Gaussian kind gives

@@ -37,7 +37,7 @@ use pi2grasp::report::write_atomic;
 use pi2grasp::robot::{ArmController, ArmGains};
 use pi2grasp::scene::sim::run_plan;
 use pi2grasp::scene::{models_dir, Scene};
-use pi2grasp::session::{initial_policy, run_session, LearnConfig};
+use pi2grasp::session::{initial_policy, run_session, CheckpointEvery, LearnConfig};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
@@ -360,8 +360,17 @@ fn session_rows(a: &BenchArgs) -> Result<Vec<(&'static str, f64)>> {
                 .num_threads(threads)
                 .build()?;
             let t = Instant::now();
-            pool.install(|| run_session(&c, &dir, false, Arc::new(AtomicBool::new(false)), |_| {}))
-                .map_err(anyhow::Error::msg)?;
+            pool.install(|| {
+                run_session(
+                    &c,
+                    &dir,
+                    false,
+                    Arc::new(AtomicBool::new(false)),
+                    CheckpointEvery::UPDATE,
+                    |_| {},
+                )
+            })
+            .map_err(anyhow::Error::msg)?;
             times[i].push(t.elapsed().as_secs_f64());
             let _ = std::fs::remove_dir_all(&dir);
         }

@@ -75,7 +75,9 @@ fn uncertainty_from(path: &std::path::Path) -> Result<Box<dyn PositionDistributi
         // A learn configuration without the table (a paper-default session's config.resolved.toml): its
         // Gaussian, as the session learned on it.
         None if learn_keys.iter().any(|k| doc.contains_key(*k)) => {
-            let defaults = pi2grasp::session::LearnConfig::default();
+            use pi2grasp::grasp::uncertainty::{
+                PAPER_ALPHA_DEG, PAPER_SIGMA_MAJOR_CM, PAPER_SIGMA_MINOR_CM,
+            };
             let get = |key: &str, default: f64| -> Result<f64> {
                 match doc.get(key) {
                     None => Ok(default),
@@ -85,9 +87,9 @@ fn uncertainty_from(path: &std::path::Path) -> Result<Box<dyn PositionDistributi
                 }
             };
             return Ok(Box::new(super::gaussian_from_args(
-                get("alpha_deg", defaults.alpha_deg)?,
-                get("sigma_major_cm", defaults.sigma_major_cm)?,
-                get("sigma_minor_cm", defaults.sigma_minor_cm)?,
+                get("alpha_deg", PAPER_ALPHA_DEG)?,
+                get("sigma_major_cm", PAPER_SIGMA_MAJOR_CM)?,
+                get("sigma_minor_cm", PAPER_SIGMA_MINOR_CM)?,
             )?));
         }
         None => bail!(

@@ -1,5 +1,6 @@
 //! `pi2grasp learn`: a PI² learning session (the paper's Sec. IV–V), or `--resume DIR` to continue one.
 
+use std::num::NonZeroUsize;
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
@@ -7,10 +8,12 @@ use std::sync::Arc;
 use anyhow::{bail, Context, Result};
 use clap::Args;
 
+use pi2grasp::grasp::UncertaintySpec;
 use pi2grasp::optim::StopReason;
 use pi2grasp::report::lock::OutputLock;
 use pi2grasp::session::{
-    check_output_dir, remove_session_files, run_session, LearnConfig, ValidLearnConfig,
+    check_output_dir, remove_session_files, run_session, CheckpointEvery, LearnConfig,
+    ValidLearnConfig,
 };
 
 /// Options of `pi2grasp learn`; each overrides the config file, which overrides the paper's defaults.
@@ -63,6 +66,11 @@ pub struct LearnArgs {
     /// Continue the session in this folder from its last checkpoint.
     #[arg(long, conflicts_with_all = ["config", "model", "object", "grasp", "grasp_rank", "alpha_deg", "sigma_major_cm", "sigma_minor_cm", "updates", "rollouts", "eval_positions", "seed", "out"])]
     pub resume: Option<PathBuf>,
+    /// Save checkpoint.json every N updates (default 1: after every update) and always when the run stops.
+    /// A killed run loses at most N − 1 updates, which --resume computes again to the bit; results do not
+    /// depend on it.
+    #[arg(long, value_name = "N", default_value_t = NonZeroUsize::MIN)]
+    pub checkpoint_every: NonZeroUsize,
     /// Start over in an output folder that already holds a session or other files: the old session's files
     /// are removed before the new run writes anything (other files are left alone).
     #[arg(long)]
@@ -97,32 +105,44 @@ fn resolve(a: &LearnArgs) -> Result<ValidLearnConfig> {
             c.object_file = g.object_file.clone();
         }
     }
-    if c.uncertainty.is_some() {
-        for (name, given) in [
-            ("--alpha-deg", a.alpha_deg.is_some()),
-            ("--sigma-major-cm", a.sigma_major_cm.is_some()),
-            ("--sigma-minor-cm", a.sigma_minor_cm.is_some()),
-        ] {
-            if given {
-                bail!(
-                    "{name}: the configuration's [uncertainty] table gives the distribution, so {name} would \
-                     not be used; set the value in the table (or drop the table)"
-                );
+    // The options set the paper's Gaussian, from a configuration's flat keys or its `[uncertainty]` table of
+    // kind "gaussian" alike; beside another kind they would not be used.
+    match &mut c.uncertainty {
+        UncertaintySpec::Gaussian {
+            alpha_deg,
+            sigma_major_cm,
+            sigma_minor_cm,
+        } => {
+            for (value, given) in [
+                (alpha_deg, a.alpha_deg),
+                (sigma_major_cm, a.sigma_major_cm),
+                (sigma_minor_cm, a.sigma_minor_cm),
+            ] {
+                if let Some(v) = given {
+                    *value = v;
+                }
+            }
+        }
+        other => {
+            for (name, given) in [
+                ("--alpha-deg", a.alpha_deg.is_some()),
+                ("--sigma-major-cm", a.sigma_major_cm.is_some()),
+                ("--sigma-minor-cm", a.sigma_minor_cm.is_some()),
+            ] {
+                if given {
+                    bail!(
+                        "{name}: the configuration's [uncertainty] table (kind \"{}\") gives the distribution, \
+                         so {name} would not be used; set the value in the table (or drop the table)",
+                        other.kind()
+                    );
+                }
             }
         }
     }
     macro_rules! set {
         ($($f:ident),*) => { $( if let Some(v) = a.$f { c.$f = v; } )* };
     }
-    set!(
-        alpha_deg,
-        sigma_major_cm,
-        sigma_minor_cm,
-        updates,
-        rollouts,
-        eval_positions,
-        seed
-    );
+    set!(updates, rollouts, eval_positions, seed);
     Ok(c.check()?)
 }
 
@@ -166,11 +186,12 @@ pub fn run(a: LearnArgs) -> Result<()> {
         }
     };
     let distribution = match &config.uncertainty {
-        Some(u) => format!("uncertainty {}", u.summary()),
-        None => format!(
-            "alpha {} deg, sigma {} x {} cm",
-            config.alpha_deg, config.sigma_major_cm, config.sigma_minor_cm
-        ),
+        UncertaintySpec::Gaussian {
+            alpha_deg,
+            sigma_major_cm,
+            sigma_minor_cm,
+        } => format!("alpha {alpha_deg} deg, sigma {sigma_major_cm} x {sigma_minor_cm} cm"),
+        u => format!("uncertainty {}", u.summary()),
     };
     eprintln!(
         "pi2grasp learn: {distribution}, K = {}, E = {}, {} updates, seed {}, {} threads -> {}",
@@ -201,9 +222,10 @@ pub fn run(a: LearnArgs) -> Result<()> {
         .num_threads(threads)
         .build()
         .context("starting worker threads")?;
+    let every = CheckpointEvery(a.checkpoint_every);
     let summary = pool
         .install(|| {
-            run_session(&config, &dir, resume, stop.clone(), |row| {
+            run_session(&config, &dir, resume, stop.clone(), every, |row| {
                 bar.set_position(row.update as u64 + 1);
                 bar.set_message(format!("success {:.2}", row.success_rate));
             })

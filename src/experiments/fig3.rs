@@ -20,6 +20,7 @@ use std::path::Path;
 use serde::{Deserialize, Serialize};
 
 use crate::config::ConfigError;
+use crate::grasp::UncertaintySpec;
 
 use super::analyse::Resolved;
 use super::{
@@ -116,9 +117,11 @@ impl Config {
     pub fn learn_config(&self, alpha_deg: f64, seed: u64) -> LearnConfig {
         let base = self.learn.clone().unwrap_or_default();
         LearnConfig {
-            alpha_deg,
-            sigma_major_cm: self.sigma_major_cm,
-            sigma_minor_cm: self.sigma_minor_cm,
+            uncertainty: UncertaintySpec::gaussian(
+                alpha_deg,
+                self.sigma_major_cm,
+                self.sigma_minor_cm,
+            ),
             ..self.scale.learn_config_from(base, seed)
         }
     }
@@ -472,12 +475,18 @@ fn misses(dir: &Path, keys: &[(f64, u64)]) -> Result<Vec<String>> {
             }
         })?;
         let nominal = session_scene(c)?.object_nominal.translation.vector;
-        let (sin, cos) = c.alpha_deg.to_radians().sin_cos();
+        let g = c
+            .distribution()
+            .map_err(|message| ExperimentError::BadResult {
+                path: config_path.clone(),
+                message,
+            })?;
+        let (sin, cos) = g.alpha.sin_cos();
         let uv = |r: &EvaluationRow| {
             let (dx, dy) = (r.object_x - nominal.x, r.object_y - nominal.y);
             (
-                (dx * cos + dy * sin) / (c.sigma_major_cm / 100.0),
-                (-dx * sin + dy * cos) / (c.sigma_minor_cm / 100.0),
+                (dx * cos + dy * sin) / g.sigma_major,
+                (-dx * sin + dy * cos) / g.sigma_minor,
             )
         };
         // (u, v, success) of the final evaluation, each position once.

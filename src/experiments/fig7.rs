@@ -20,6 +20,7 @@ use std::path::Path;
 use serde::{Deserialize, Serialize};
 
 use crate::config::ConfigError;
+use crate::grasp::UncertaintySpec;
 
 use super::analyse::Resolved;
 use super::sessions::fresh_trials;
@@ -128,9 +129,11 @@ impl Config {
             object: object.to_owned(),
             grasp: Some(super::plans::grasp_file(dir, object)),
             grasp_rank: Some(rank),
-            alpha_deg: self.alpha_deg,
-            sigma_major_cm: self.sigma_major_cm,
-            sigma_minor_cm: self.sigma_minor_cm,
+            uncertainty: UncertaintySpec::gaussian(
+                self.alpha_deg,
+                self.sigma_major_cm,
+                self.sigma_minor_cm,
+            ),
             ..self
                 .scale
                 .learn_config_from(self.learn.clone().unwrap_or_default(), seed)

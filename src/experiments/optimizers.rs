@@ -32,6 +32,7 @@ use std::path::Path;
 use serde::{Deserialize, Serialize};
 
 use crate::config::ConfigError;
+use crate::grasp::UncertaintySpec;
 
 use super::analyse::Resolved;
 use super::fig3::curve_lines;
@@ -180,9 +181,11 @@ impl Config {
     /// scale and uncertainty, and the entry's update rule.
     pub fn learn_config(&self, entry: &Entry, alpha_deg: f64, seed: u64) -> LearnConfig {
         let mut c = LearnConfig {
-            alpha_deg,
-            sigma_major_cm: self.sigma_major_cm,
-            sigma_minor_cm: self.sigma_minor_cm,
+            uncertainty: UncertaintySpec::gaussian(
+                alpha_deg,
+                self.sigma_major_cm,
+                self.sigma_minor_cm,
+            ),
             ..self
                 .scale
                 .learn_config_from(self.learn.clone().unwrap_or_default(), seed)

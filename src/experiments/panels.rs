@@ -20,7 +20,7 @@
 use std::path::Path;
 
 use super::SessionResult;
-use crate::grasp::{GraspTask, ObjectOffset};
+use crate::grasp::{GraspTask, ObjectOffset, UncertaintySpec};
 use crate::mujoco::render::{Camera, Renderer};
 use crate::mujoco::ObjType;
 use crate::render::{compose, keyframe_times, record, take_tiles, RenderError, Tile};
@@ -53,14 +53,25 @@ pub fn object_camera(scene: &Scene) -> Camera {
 }
 
 /// The point at `k` σ along the major axis of a session's distribution.
-fn on_major_axis(session: &SessionResult, k: f64) -> ObjectOffset {
-    let c = &session.config;
-    let (s, a) = (k * c.sigma_major_cm / 100.0, c.alpha_deg.to_radians());
-    ObjectOffset {
+fn on_major_axis(session: &SessionResult, k: f64) -> Result<ObjectOffset, RenderError> {
+    let UncertaintySpec::Gaussian {
+        alpha_deg,
+        sigma_major_cm,
+        ..
+    } = session.config.uncertainty
+    else {
+        return Err(RenderError::Draw(format!(
+            "the panels show positions along the paper's Gaussian's major axis, but the session's uncertainty \
+             is of kind {}",
+            session.config.uncertainty.kind()
+        )));
+    };
+    let (s, a) = (k * sigma_major_cm / 100.0, alpha_deg.to_radians());
+    Ok(ObjectOffset {
         dx: s * a.cos(),
         dy: s * a.sin(),
         yaw: 0.0,
-    }
+    })
 }
 
 /// One session to show: its label and the multiples of σ along the major axis to show it at.
@@ -82,7 +93,7 @@ fn rows_of(shown: &Shown) -> Result<Vec<(String, Vec<Tile>)>, RenderError> {
     let times = keyframe_times(&s.initial.timing, 4).map_err(RenderError::Draw)?;
     let mut rows = Vec::new();
     for &k in &shown.at_sigma {
-        let offset = on_major_axis(s, k);
+        let offset = on_major_axis(s, k)?;
         for (name, policy) in [("initial", &s.initial), ("learned", &s.learned)] {
             let dist = crate::grasp::RotatedGaussian::new(0.0, 0.0, 0.0)
                 .map_err(|e| RenderError::Draw(e.to_string()))?;

@@ -11,7 +11,7 @@ use std::sync::atomic::Ordering;
 use super::{read_csv, Ctx, ExperimentError, Result};
 use crate::grasp::GraspPolicy;
 use crate::optim::StopReason;
-use crate::session::{run_session, CurveRow, LearnConfig};
+use crate::session::{run_session, CheckpointEvery, CurveRow, LearnConfig};
 
 /// A finished learning session: its curve and its policies.
 pub struct SessionResult {
@@ -103,14 +103,21 @@ pub fn obtain_session(
         .clone()
         .check()
         .map_err(|e| session_err(e.to_string()))?;
-    let summary = run_session(&valid, &own, resumable, ctx.opts.stop.clone(), |row| {
-        let n = if row.update == 0 {
-            config.eval_positions
-        } else {
-            config.eval_positions + config.rollouts
-        };
-        ctx.progress.advance(n as u64);
-    })
+    let summary = run_session(
+        &valid,
+        &own,
+        resumable,
+        ctx.opts.stop.clone(),
+        CheckpointEvery::UPDATE,
+        |row| {
+            let n = if row.update == 0 {
+                config.eval_positions
+            } else {
+                config.eval_positions + config.rollouts
+            };
+            ctx.progress.advance(n as u64);
+        },
+    )
     .map_err(|e| session_err(e.to_string()))?;
     if summary.stop == StopReason::Stopped {
         return Err(ExperimentError::Interrupted);

@@ -21,7 +21,7 @@ use std::path::Path;
 use serde::{Deserialize, Serialize};
 
 use crate::config::ConfigError;
-use crate::grasp::uncertainty::{check_alpha_deg, check_sigma_cm};
+use crate::grasp::uncertainty::{check_alpha_deg, check_sigma_cm, UncertaintySpec};
 
 use super::analyse::Resolved;
 use super::{
@@ -99,9 +99,7 @@ impl ExperimentConfig for Config {
 impl Config {
     pub(crate) fn learn_config(&self, sigma_cm: f64, seed: u64) -> LearnConfig {
         LearnConfig {
-            alpha_deg: self.alpha_deg,
-            sigma_major_cm: sigma_cm,
-            sigma_minor_cm: sigma_cm,
+            uncertainty: UncertaintySpec::gaussian(self.alpha_deg, sigma_cm, sigma_cm),
             ..self
                 .scale
                 .learn_config_from(self.learn.clone().unwrap_or_default(), seed)

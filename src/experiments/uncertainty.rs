@@ -151,11 +151,13 @@ impl Config {
                 .uncertainty
                 .matched_gaussian()
                 .map_err(ExperimentError::Setup)?;
-            c.alpha_deg = g.alpha.to_degrees();
-            c.sigma_major_cm = g.sigma_major * 100.0;
-            c.sigma_minor_cm = g.sigma_minor * 100.0;
+            c.uncertainty = UncertaintySpec::gaussian(
+                g.alpha.to_degrees(),
+                g.sigma_major * 100.0,
+                g.sigma_minor * 100.0,
+            );
         } else {
-            c.uncertainty = Some(case.uncertainty.clone());
+            c.uncertainty = case.uncertainty.clone();
         }
         Ok(c)
     }

@@ -401,9 +401,11 @@ pub fn gaussian_with_covariance(cov: [[f64; 2]; 2]) -> Result<RotatedGaussian, U
     RotatedGaussian::new(l1.max(0.0).sqrt(), l2.sqrt(), alpha)
 }
 
-/// The `[uncertainty]` table of a learning configuration: which distribution the object's position is drawn
-/// from (lengths in cm, angles in degrees, as the command line takes them). Absent, the session uses the
-/// paper's rotated Gaussian from `alpha_deg`, `sigma_major_cm`, `sigma_minor_cm`.
+/// Which distribution the object's position is drawn from (lengths in cm, angles in degrees, as the command
+/// line takes them): a learning configuration's one uncertainty setting ([`crate::session::LearnConfig`]).
+/// Its default is the paper's rotated Gaussian ([`UncertaintySpec::PAPER`]). A configuration file writes the
+/// Gaussian as the flat keys `alpha_deg`, `sigma_major_cm`, `sigma_minor_cm` (as every session has recorded
+/// it) and any other kind as an `[uncertainty]` table, which may also hold `kind = "gaussian"`.
 ///
 /// ```
 /// use pi2grasp::grasp::uncertainty::UncertaintySpec;
@@ -450,6 +452,20 @@ pub enum UncertaintySpec {
         /// Half the side across α, cm.
         half_minor_cm: f64,
     },
+}
+
+/// The paper's α: the major axis 45° from the approach (Stulp et al. 2011, Sec. V-A).
+pub const PAPER_ALPHA_DEG: f64 = 45.0;
+/// The paper's σ along the major axis, cm.
+pub const PAPER_SIGMA_MAJOR_CM: f64 = 5.0;
+/// The paper's σ across it, cm.
+pub const PAPER_SIGMA_MINOR_CM: f64 = 0.5;
+
+impl Default for UncertaintySpec {
+    /// [`UncertaintySpec::PAPER`].
+    fn default() -> Self {
+        UncertaintySpec::PAPER
+    }
 }
 
 /// One component of `kind = "mixture"`.
@@ -535,6 +551,22 @@ fn gaussian_cm(
 }
 
 impl UncertaintySpec {
+    /// The paper's distribution: α = 45°, σ 5 × 0.5 cm (Stulp et al. 2011, Sec. V-A).
+    pub const PAPER: UncertaintySpec = UncertaintySpec::Gaussian {
+        alpha_deg: PAPER_ALPHA_DEG,
+        sigma_major_cm: PAPER_SIGMA_MAJOR_CM,
+        sigma_minor_cm: PAPER_SIGMA_MINOR_CM,
+    };
+
+    /// The paper's rotated Gaussian with these values.
+    pub fn gaussian(alpha_deg: f64, sigma_major_cm: f64, sigma_minor_cm: f64) -> Self {
+        UncertaintySpec::Gaussian {
+            alpha_deg,
+            sigma_major_cm,
+            sigma_minor_cm,
+        }
+    }
+
     /// The distribution, checking every value and naming the first bad key.
     pub fn build(&self) -> Result<BuiltDistribution, ConfigError> {
         match self {

@@ -55,6 +55,9 @@ pub enum OptimError {
     /// An observer failed.
     #[error("observer failed: {0}")]
     Observer(Box<dyn std::error::Error + Send + Sync>),
+    /// The checkpointer could not record or save the state.
+    #[error("checkpoint failed: {0}")]
+    Checkpoint(Box<dyn std::error::Error + Send + Sync>),
     /// JSON (de)serialisation failed.
     #[error("JSON: {0}")]
     Json(#[from] serde_json::Error),

@@ -22,6 +22,7 @@
 //! rng.rs         master seed → one ChaCha8Rng stream per roll-out
 //! runner.rs      Runner: the loop; one rayon choke point for all roll-outs; stop flag, target, max updates
 //! observer.rs    Observer (closures too), CsvObserver, LogObserver
+//! checkpoint.rs  Checkpointer (record, save, load), CheckpointEvery: what the runner saves, and how often
 //! ```
 //!
 //! Determinism: exploration noise is drawn sequentially from the optimiser's own stream, and each roll-out
@@ -64,6 +65,7 @@
 //! - F. Stulp, O. Sigaud. *Robot skill learning: from reinforcement learning to evolution strategies.* Paladyn,
 //!   Journal of Behavioral Robotics 4(1):49–61, 2013. doi:10.2478/pjbr-2013-0003
 
+mod checkpoint;
 pub mod cmaes;
 mod config;
 mod covariance;
@@ -78,6 +80,7 @@ mod structure;
 mod task;
 mod weights;
 
+pub use checkpoint::{CheckpointEvery, Checkpointer, MemoryCheckpoint};
 pub use config::{CovarianceUpdate, OptimizerConfig, TiePolicy, UpdateRule, MAX_ROLLOUTS};
 pub use covariance::Covariance;
 pub use error::{ConfigError, OptimError};

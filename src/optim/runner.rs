@@ -5,8 +5,9 @@
 //! task's `E` fixed conditions. Every roll-out goes through one parallel choke point (a rayon `par_iter`), each
 //! with its own random stream, so results do not depend on the number of threads; the evaluation of a mean and
 //! the exploration of the next update share one batch. After every evaluation the
-//! observers see an [`UpdateReport`] and the optimiser state (a complete checkpoint); the loop then stops on the
-//! maximum number of updates, a stop flag (e.g. set by Ctrl-C) or a target predicate on the report.
+//! observers see an [`UpdateReport`] and the optimiser state; then the [`Checkpointer`], if any, records the
+//! report and saves the state when it is due ([`CheckpointEvery`]) or the run is about to stop; the loop
+//! stops on the maximum number of updates, a stop flag (e.g. set by Ctrl-C) or a target predicate on the report.
 //!
 //! ## References
 //! - argmin's `Executor` (a runner owns the loop, a solver does one step, observers watch).
@@ -19,6 +20,7 @@ use std::sync::Arc;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
+use super::checkpoint::{CheckpointEvery, Checkpointer};
 use super::config::UpdateRule;
 use super::error::{same_size, ConfigError, OptimError};
 use super::observer::Observer;
@@ -91,6 +93,9 @@ pub enum StopReason {
 
 type TargetFn<'a, O> = Box<dyn FnMut(&UpdateReport<O>) -> bool + 'a>;
 
+/// A runner's checkpointer and how often it saves.
+type Saving<'a, O> = (Box<dyn Checkpointer<O> + 'a>, CheckpointEvery);
+
 /// The loop around an [`Optimizer`] (see the module documentation).
 pub struct Runner<'a, T: Task> {
     task: &'a T,
@@ -100,6 +105,7 @@ pub struct Runner<'a, T: Task> {
     stop: Option<Arc<AtomicBool>>,
     target: Option<TargetFn<'a, T::Outcome>>,
     observers: Vec<Box<dyn Observer<T::Outcome> + 'a>>,
+    checkpoint: Option<Saving<'a, T::Outcome>>,
 }
 
 impl<'a, T: Task> Runner<'a, T> {
@@ -113,6 +119,7 @@ impl<'a, T: Task> Runner<'a, T> {
             stop: None,
             target: None,
             observers: Vec::new(),
+            checkpoint: None,
         }
     }
 
@@ -146,6 +153,16 @@ impl<'a, T: Task> Runner<'a, T> {
         self
     }
 
+    /// Saves the run through `c` every `every` updates and whenever it stops (after the observers).
+    pub fn checkpoint(
+        mut self,
+        c: impl Checkpointer<T::Outcome> + 'a,
+        every: CheckpointEvery,
+    ) -> Self {
+        self.checkpoint = Some((Box::new(c), every));
+        self
+    }
+
     /// The optimiser (its state after the last completed update).
     pub fn optimizer(&self) -> &Optimizer {
         &self.optimizer
@@ -176,6 +193,8 @@ impl<'a, T: Task> Runner<'a, T> {
         let mut exploration = Vec::new();
         let mut update_info = None;
         let mut pending = None;
+        // Whether the state after the last evaluated update is still to be saved.
+        let mut unsaved = false;
         loop {
             if !self.optimizer.is_evaluated() {
                 // The mean's evaluation and the next update's exploration both start from this mean, so they
@@ -194,16 +213,27 @@ impl<'a, T: Task> Runner<'a, T> {
                     o.observe(&report, &self.optimizer)
                         .map_err(OptimError::Observer)?;
                 }
+                if let Some((c, every)) = &mut self.checkpoint {
+                    c.record(&report).map_err(OptimError::Checkpoint)?;
+                    unsaved = true;
+                    if every.is_due(report.update) {
+                        c.save(&self.optimizer).map_err(OptimError::Checkpoint)?;
+                        unsaved = false;
+                    }
+                }
                 if let Some(t) = &mut self.target {
                     if t(&report) {
+                        self.save_if(unsaved)?;
                         return Ok(StopReason::Target);
                     }
                 }
             }
             if self.optimizer.update_index() >= self.max_updates {
+                self.save_if(unsaved)?;
                 return Ok(StopReason::MaxUpdates);
             }
             if self.stop.as_ref().is_some_and(|f| f.load(Ordering::SeqCst)) {
+                self.save_if(unsaved)?;
                 return Ok(StopReason::Stopped);
             }
             let explored = match pending.take() {
@@ -213,6 +243,14 @@ impl<'a, T: Task> Runner<'a, T> {
             let (records, info) = self.update(explored)?;
             exploration = records;
             update_info = Some(info);
+        }
+    }
+
+    /// Saves the state through the checkpointer if `unsaved` (the run stops: its last update is kept).
+    fn save_if(&mut self, unsaved: bool) -> Result<(), OptimError> {
+        match &mut self.checkpoint {
+            Some((c, _)) if unsaved => c.save(&self.optimizer).map_err(OptimError::Checkpoint),
+            _ => Ok(()),
         }
     }
 

@@ -1,13 +1,17 @@
 //! A session's `checkpoint.json`: the whole optimiser state and the curve so far, with a format tag, a
 //! checksum of its payload, and the digests of the configuration and the initial policy it belongs to.
+//! [`SessionCheckpoint`] is the session's [`Checkpointer`]: the runner saves through it, by default after
+//! every update (`learn --checkpoint-every N` saves every N-th update and always the last).
 
 use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
-use super::config::{fnv1a, without_optimizer_rollouts, LearnConfig};
-use super::rows::{CurveRow, EvaluationRow};
-use crate::optim::Optimizer;
+use super::config::{fnv1a, LearnConfig};
+use super::recorder::RecordError;
+use super::rows::{CurveRow, EvaluationRow, SessionRows};
+use crate::grasp::task::GraspOutcome;
+use crate::optim::{Checkpointer, ObserverError, Optimizer, UpdateReport};
 use crate::report::write_atomic;
 
 /// The `format` tag of checkpoints.
@@ -55,7 +59,7 @@ impl Binding {
     }
 }
 
-pub(super) fn save_checkpoint(
+fn save_checkpoint(
     dir: &Path,
     binding: &Binding,
     optimizer: &Optimizer,
@@ -157,8 +161,11 @@ fn check_checkpoint(
     n_params: usize,
 ) -> Result<(), String> {
     let dir = path.parent().unwrap_or(Path::new("."));
-    // A checkpoint of an earlier version recorded `optimizer.n_rollouts` in its configuration text.
-    let legacy = fnv1a(without_optimizer_rollouts(&p.config).as_bytes()) == binding.config_digest;
+    // A checkpoint of an earlier version may spell the same configuration otherwise (it recorded
+    // `optimizer.n_rollouts`, or a Gaussian as an `[uncertainty]` table): its text as this version writes it.
+    let legacy = LearnConfig::from_toml_str(&p.config)
+        .and_then(|c| c.identity_toml())
+        .is_ok_and(|text| fnv1a(text.as_bytes()) == binding.config_digest);
     if p.config_digest != binding.config_digest && !legacy {
         return Err(format!(
             "{} belongs to another configuration (digest {}) than {} (digest {}): {}; refusing to mix \
@@ -285,7 +292,7 @@ fn check_checkpoint(
 
 type Restored = (Optimizer, Vec<CurveRow>, Vec<EvaluationRow>);
 
-pub(super) fn load_checkpoint(
+fn load_checkpoint(
     dir: &Path,
     config: &LearnConfig,
     binding: &Binding,
@@ -317,4 +324,67 @@ pub(super) fn load_checkpoint(
         .map_err(|e| format!("{}: bad checkpoint payload: {e}", path.display()))?;
     check_checkpoint(&path, &p, config, binding, n_params)?;
     Ok((p.optimizer, p.rows, p.evaluations))
+}
+
+/// The session's checkpointer: `checkpoint.json` in the session folder, holding the optimiser and the rows it
+/// has recorded (the same rows the folder's CSV files hold, up to the saved update).
+pub(super) struct SessionCheckpoint<'a> {
+    dir: &'a Path,
+    config: &'a LearnConfig,
+    binding: &'a Binding,
+    /// The initial policy's number of parameters (a loaded optimiser must have as many).
+    n_params: usize,
+    /// The rows recorded so far (after [`Checkpointer::load`], those of the checkpoint).
+    pub(super) rows: SessionRows,
+}
+
+impl<'a> SessionCheckpoint<'a> {
+    /// The checkpoint of the session in `dir`, whose recorded rows start as `rows`.
+    pub(super) fn new(
+        dir: &'a Path,
+        config: &'a LearnConfig,
+        binding: &'a Binding,
+        n_params: usize,
+        rows: SessionRows,
+    ) -> Self {
+        SessionCheckpoint {
+            dir,
+            config,
+            binding,
+            n_params,
+            rows,
+        }
+    }
+}
+
+impl Checkpointer<GraspOutcome> for SessionCheckpoint<'_> {
+    fn record(&mut self, report: &UpdateReport<GraspOutcome>) -> Result<(), ObserverError> {
+        self.rows.push(report);
+        Ok(())
+    }
+
+    fn save(&mut self, optimizer: &Optimizer) -> Result<(), ObserverError> {
+        save_checkpoint(
+            self.dir,
+            self.binding,
+            optimizer,
+            &self.rows.curve,
+            &self.rows.evaluations,
+        )
+        .map_err(|e| Box::new(RecordError(e)) as ObserverError)
+    }
+
+    /// The folder's checkpoint, checked against the session ([`load_checkpoint`]); its rows replace the
+    /// recorded ones. `None` when the folder has none.
+    fn load(&mut self) -> Result<Option<Optimizer>, ObserverError> {
+        if !self.dir.join("checkpoint.json").exists() {
+            return Ok(None);
+        }
+        let (optimizer, curve, evaluations) =
+            load_checkpoint(self.dir, self.config, self.binding, self.n_params)
+                .map_err(|e| Box::new(RecordError(e)) as ObserverError)?;
+        self.rows.curve = curve;
+        self.rows.evaluations = evaluations;
+        Ok(Some(optimizer))
+    }
 }

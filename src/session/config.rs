@@ -11,6 +11,7 @@ use crate::grasp::exploration::NoiseTargets;
 use crate::grasp::policy::{Timing, PALM_GOAL_XY};
 use crate::grasp::uncertainty::{
     check_alpha_deg, check_sigma_cm, PositionDistribution, RotatedGaussian, UncertaintySpec,
+    PAPER_ALPHA_DEG, PAPER_SIGMA_MAJOR_CM, PAPER_SIGMA_MINOR_CM,
 };
 use crate::optim::{CovarianceUpdate, OptimizerConfig, TiePolicy};
 use crate::scene::embedded::EmbeddedObject;
@@ -35,8 +36,12 @@ impl Preshape {
 }
 
 /// Everything a learning session depends on.
+///
+/// Read and written through [`LearnConfigFile`], the form of a configuration file: the uncertainty, one
+/// setting here, is the flat keys `alpha_deg`, `sigma_major_cm`, `sigma_minor_cm` there when it is the paper's
+/// Gaussian, and an `[uncertainty]` table otherwise.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
+#[serde(try_from = "LearnConfigFile", into = "LearnConfigFile")]
 pub struct LearnConfig {
     /// Scene MJCF file.
     pub model: PathBuf,
@@ -48,12 +53,10 @@ pub struct LearnConfig {
     /// Which of the planner's grasps to learn from (1 = best). Default: the planner's best for objects other
     /// than the cylinder; for the cylinder, the hand-made power grasp unless a rank is given.
     pub grasp_rank: Option<usize>,
-    /// Orientation of the uncertainty's major axis about z, degrees.
-    pub alpha_deg: f64,
-    /// Standard deviation along the major axis, cm.
-    pub sigma_major_cm: f64,
-    /// Standard deviation along the minor axis, cm.
-    pub sigma_minor_cm: f64,
+    /// The distribution the object's pose is drawn from in every roll-out, while the robot assumes its
+    /// mean. Default: the paper's rotated Gaussian, α = 45°, σ 5 × 0.5 cm ([`UncertaintySpec::PAPER`]); beyond
+    /// the paper, a mixture, a pose with yaw or a uniform rectangle ([`UncertaintySpec`]).
+    pub uncertainty: UncertaintySpec,
     /// PI² updates.
     pub updates: usize,
     /// Exploration roll-outs per update (K).
@@ -69,7 +72,6 @@ pub struct LearnConfig {
     /// The hand's preshape during the reach: the grasp's own (`"grasp"`, default) or the planner's close
     /// preshape for that grasp (`"planner"`: each finger 1 cm clear of the object along the reach, as
     /// GraspIt!'s preshape "moves very closely past the object"; [`crate::planner::search::close_preshape`]).
-    #[serde(skip_serializing_if = "Preshape::is_grasp")]
     pub preshape: Preshape,
     /// The parameters PI² varies: `shape` (θ only, as the paper states), `shape_and_goal`, or
     /// `{ shape_and_goals = [dims] }` (θ and the listed goal entries). Default: θ and the palm's goal x, y.
@@ -78,17 +80,152 @@ pub struct LearnConfig {
     pub noise: NoiseTargets,
     /// The update rule and its settings (`n_rollouts` is taken from `rollouts`).
     pub optimizer: OptimizerConfig,
-    /// Another distribution of the object's pose than the paper's Gaussian (`[uncertainty] kind = "mixture"`,
-    /// `"pose"`, `"uniform"` or `"gaussian"`: see [`UncertaintySpec`]). When given, it replaces `alpha_deg`,
-    /// `sigma_major_cm` and `sigma_minor_cm`, which are then not used.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub uncertainty: Option<UncertaintySpec>,
     /// The object itself when it is an object file rather than a shipped object (`object` is then its name):
     /// its MJCF text, meshes and digest ([`crate::scene::embedded`]), recorded when the session starts, so
     /// that the session resumes and its configuration runs again from any folder, also after the file moved
     /// or was deleted. Absent for shipped objects.
+    pub object_file: Option<EmbeddedObject>,
+}
+
+/// A [`LearnConfig`] as a configuration file (and `config.resolved.toml`) spells it, key for key in the
+/// order written. Unknown keys are errors.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct LearnConfigFile {
+    /// [`LearnConfig::model`].
+    pub model: PathBuf,
+    /// [`LearnConfig::object`].
+    pub object: String,
+    /// [`LearnConfig::grasp`].
+    pub grasp: Option<PathBuf>,
+    /// [`LearnConfig::grasp_rank`].
+    pub grasp_rank: Option<usize>,
+    /// Orientation of the paper's Gaussian's major axis about z, degrees.
+    pub alpha_deg: f64,
+    /// Its standard deviation along the major axis, cm.
+    pub sigma_major_cm: f64,
+    /// Its standard deviation across it, cm.
+    pub sigma_minor_cm: f64,
+    /// [`LearnConfig::updates`].
+    pub updates: usize,
+    /// [`LearnConfig::rollouts`].
+    pub rollouts: usize,
+    /// [`LearnConfig::eval_positions`].
+    pub eval_positions: usize,
+    /// [`LearnConfig::seed`].
+    pub seed: u64,
+    /// [`LearnConfig::timing`].
+    pub timing: Timing,
+    /// [`LearnConfig::dmp`].
+    pub dmp: DmpParams,
+    /// [`LearnConfig::preshape`] (written only when not the default).
+    #[serde(skip_serializing_if = "Preshape::is_grasp")]
+    pub preshape: Preshape,
+    /// [`LearnConfig::parameters`].
+    pub parameters: ParamSelection,
+    /// [`LearnConfig::noise`].
+    pub noise: NoiseTargets,
+    /// [`LearnConfig::optimizer`].
+    pub optimizer: OptimizerConfig,
+    /// Another distribution than the paper's Gaussian (`[uncertainty] kind = "mixture"`, `"pose"`,
+    /// `"uniform"` or `"gaussian"`). When given, `alpha_deg`, `sigma_major_cm` and `sigma_minor_cm` must be
+    /// left at their defaults (they would not be used).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub uncertainty: Option<UncertaintySpec>,
+    /// [`LearnConfig::object_file`].
     #[serde(skip_serializing_if = "Option::is_none")]
     pub object_file: Option<EmbeddedObject>,
+}
+
+impl Default for LearnConfigFile {
+    fn default() -> Self {
+        LearnConfig::default().into()
+    }
+}
+
+impl From<LearnConfig> for LearnConfigFile {
+    fn from(c: LearnConfig) -> Self {
+        let (gaussian, table) = match c.uncertainty {
+            UncertaintySpec::Gaussian {
+                alpha_deg,
+                sigma_major_cm,
+                sigma_minor_cm,
+            } => ((alpha_deg, sigma_major_cm, sigma_minor_cm), None),
+            other => (paper_gaussian(), Some(other)),
+        };
+        LearnConfigFile {
+            model: c.model,
+            object: c.object,
+            grasp: c.grasp,
+            grasp_rank: c.grasp_rank,
+            alpha_deg: gaussian.0,
+            sigma_major_cm: gaussian.1,
+            sigma_minor_cm: gaussian.2,
+            updates: c.updates,
+            rollouts: c.rollouts,
+            eval_positions: c.eval_positions,
+            seed: c.seed,
+            timing: c.timing,
+            dmp: c.dmp,
+            preshape: c.preshape,
+            parameters: c.parameters,
+            noise: c.noise,
+            optimizer: c.optimizer,
+            uncertainty: table,
+            object_file: c.object_file,
+        }
+    }
+}
+
+impl TryFrom<LearnConfigFile> for LearnConfig {
+    type Error = ConfigError;
+
+    /// Refuses flat Gaussian keys beside an `[uncertainty]` table, which would not be used.
+    fn try_from(f: LearnConfigFile) -> Result<Self, ConfigError> {
+        let flat = (f.alpha_deg, f.sigma_major_cm, f.sigma_minor_cm);
+        let uncertainty = match f.uncertainty {
+            None => UncertaintySpec::gaussian(flat.0, flat.1, flat.2),
+            Some(table) => {
+                let paper = paper_gaussian();
+                for (name, v, default) in [
+                    ("alpha_deg", flat.0, paper.0),
+                    ("sigma_major_cm", flat.1, paper.1),
+                    ("sigma_minor_cm", flat.2, paper.2),
+                ] {
+                    if v != default {
+                        return Err(ConfigError::rule(format!(
+                            "{name} = {v} beside an [uncertainty] table: the table gives the distribution and \
+                             {name} would not be used; set it in the table (or drop the table)"
+                        )));
+                    }
+                }
+                table
+            }
+        };
+        Ok(LearnConfig {
+            model: f.model,
+            object: f.object,
+            grasp: f.grasp,
+            grasp_rank: f.grasp_rank,
+            uncertainty,
+            updates: f.updates,
+            rollouts: f.rollouts,
+            eval_positions: f.eval_positions,
+            seed: f.seed,
+            timing: f.timing,
+            dmp: f.dmp,
+            preshape: f.preshape,
+            parameters: f.parameters,
+            noise: f.noise,
+            optimizer: f.optimizer,
+            object_file: f.object_file,
+        })
+    }
+}
+
+/// The paper's Gaussian's (α°, σ_major cm, σ_minor cm).
+fn paper_gaussian() -> (f64, f64, f64) {
+    (PAPER_ALPHA_DEG, PAPER_SIGMA_MAJOR_CM, PAPER_SIGMA_MINOR_CM)
 }
 
 impl Default for LearnConfig {
@@ -115,9 +252,7 @@ impl Default for LearnConfig {
             object: "cylinder".into(),
             grasp: None,
             grasp_rank: None,
-            alpha_deg: 45.0,
-            sigma_major_cm: 5.0,
-            sigma_minor_cm: 0.5,
+            uncertainty: UncertaintySpec::PAPER,
             updates: 30,
             rollouts: 20,
             eval_positions: 20,
@@ -136,7 +271,6 @@ impl Default for LearnConfig {
                 },
                 ..OptimizerConfig::default()
             },
-            uncertainty: None,
             object_file: None,
         }
     }
@@ -180,9 +314,19 @@ impl LearnConfig {
     /// [`LearnConfig::check`] without taking the configuration (a `[learn]` table of an experiment, which
     /// is not run as it stands).
     pub fn validate(&self) -> Result<(), ConfigError> {
-        check_alpha_deg("alpha-deg", self.alpha_deg)?;
-        check_sigma_cm("sigma-major-cm", self.sigma_major_cm)?;
-        check_sigma_cm("sigma-minor-cm", self.sigma_minor_cm)?;
+        match &self.uncertainty {
+            // The paper's Gaussian is named as the command line spells its options.
+            UncertaintySpec::Gaussian {
+                alpha_deg,
+                sigma_major_cm,
+                sigma_minor_cm,
+            } => {
+                check_alpha_deg("alpha-deg", *alpha_deg)?;
+                check_sigma_cm("sigma-major-cm", *sigma_major_cm)?;
+                check_sigma_cm("sigma-minor-cm", *sigma_minor_cm)?;
+            }
+            other => other.check()?,
+        }
         self.parameters
             .check(crate::grasp::policy::N_DIMS)
             .map_err(|e| e.within("parameters"))?;
@@ -226,9 +370,6 @@ impl LearnConfig {
                 "a rank of 1 or more (1 = best)",
             ));
         }
-        if let Some(u) = &self.uncertainty {
-            u.check()?;
-        }
         if let Some(o) = &self.object_file {
             if o.name != self.object {
                 return Err(ConfigError::rule(format!(
@@ -244,21 +385,6 @@ impl LearnConfig {
             crate::dmp::DmpError::InvalidParameter(e) => e.under("dmp"),
             other => ConfigError::rule(other.to_string()).within("dmp"),
         })?;
-        if self.uncertainty.is_some() {
-            let paper = LearnConfig::default();
-            for (name, v, default) in [
-                ("alpha_deg", self.alpha_deg, paper.alpha_deg),
-                ("sigma_major_cm", self.sigma_major_cm, paper.sigma_major_cm),
-                ("sigma_minor_cm", self.sigma_minor_cm, paper.sigma_minor_cm),
-            ] {
-                if v != default {
-                    return Err(ConfigError::rule(format!(
-                        "{name} = {v} beside an [uncertainty] table: the table gives the distribution and \
-                         {name} would not be used; set it in the table (or drop the table)"
-                    )));
-                }
-            }
-        }
         self.check_n_rollouts()?;
         let mut o = self.optimizer;
         o.n_rollouts = self.rollouts;
@@ -299,10 +425,13 @@ impl LearnConfig {
     pub fn from_toml_file(path: &Path) -> Result<LearnConfig, String> {
         let text = crate::report::read_text_limited(path, crate::report::TEXT_LIMIT)
             .map_err(|e| format!("config: {e}"))?;
-        let mut c: LearnConfig =
-            toml::from_str(&text).map_err(|e| format!("config {}: {e}", path.display()))?;
-        c.check_n_rollouts()
-            .map_err(|e| format!("config {}: {e}", path.display()))?;
+        LearnConfig::from_toml_str(&text).map_err(|e| format!("config {}: {e}", path.display()))
+    }
+
+    /// [`LearnConfig::from_toml_file`] of a text.
+    pub fn from_toml_str(text: &str) -> Result<LearnConfig, String> {
+        let mut c: LearnConfig = toml::from_str(text).map_err(|e| e.to_string())?;
+        c.check_n_rollouts().map_err(|e| e.to_string())?;
         c.optimizer.n_rollouts = OptimizerConfig::default().n_rollouts;
         Ok(c)
     }
@@ -356,25 +485,11 @@ impl LearnConfig {
         Ok(fnv1a(self.identity_toml()?.as_bytes()))
     }
 
-    /// The session's distribution of the object's pose as one setting: the `[uncertainty]` table's, or the
-    /// paper's Gaussian of `alpha_deg`, `sigma_major_cm`, `sigma_minor_cm` (the file keeps those flat keys,
-    /// so that every recorded `config.resolved.toml` reads and digests as it did).
-    pub fn uncertainty_spec(&self) -> UncertaintySpec {
-        match &self.uncertainty {
-            Some(u) => u.clone(),
-            None => UncertaintySpec::Gaussian {
-                alpha_deg: self.alpha_deg,
-                sigma_major_cm: self.sigma_major_cm,
-                sigma_minor_cm: self.sigma_minor_cm,
-            },
-        }
-    }
-
     /// The paper's rotated Gaussian (the analyses of Fig. 3–6 and Table I are defined on it). Refused when
-    /// the session's uncertainty ([`LearnConfig::uncertainty_spec`]) is of another kind;
+    /// the session's uncertainty is of another kind;
     /// [`LearnConfig::position_distribution`] gives the session's distribution of any kind.
     pub fn distribution(&self) -> Result<RotatedGaussian, String> {
-        match self.uncertainty_spec() {
+        match &self.uncertainty {
             UncertaintySpec::Gaussian {
                 alpha_deg,
                 sigma_major_cm,
@@ -392,16 +507,15 @@ impl LearnConfig {
         }
     }
 
-    /// The distribution the session draws the object's pose from ([`LearnConfig::uncertainty_spec`]'s).
+    /// The distribution the session draws the object's pose from.
     pub fn position_distribution(&self) -> Result<Box<dyn PositionDistribution>, String> {
-        Ok(self.uncertainty_spec().build()?.distribution)
+        Ok(self.uncertainty.build()?.distribution)
     }
 }
 
 /// `text` (a configuration as [`toml::to_string_pretty`] writes it) without the `n_rollouts` line of its
-/// `[optimizer]` table: the number of roll-outs is `rollouts`, recorded once. Applied to a checkpoint's
-/// configuration text of an earlier version, it gives the text this version records.
-pub(super) fn without_optimizer_rollouts(text: &str) -> String {
+/// `[optimizer]` table: the number of roll-outs is `rollouts`, recorded once.
+fn without_optimizer_rollouts(text: &str) -> String {
     let mut out = String::with_capacity(text.len());
     let mut in_optimizer = false;
     for line in text.split_inclusive('\n') {

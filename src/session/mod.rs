@@ -1,6 +1,6 @@
 //! A learning session on disk (the paper's protocol, Sec. IV–V): configuration, initial policy, one PI²
 //! update after another with a noise-free evaluation on E fixed positions, the learning curve, a checkpoint
-//! after every update, and the final policy. A session folder holds:
+//! after every update (or every N-th: [`CheckpointEvery`]), and the final policy. A session folder holds:
 //!
 //! | file | what |
 //! |---|---|
@@ -9,7 +9,7 @@
 //! | `learning_curve.csv` | one row per update: a pure function of the configuration and seed |
 //! | `learning_curve.png` | the same, drawn |
 //! | `evaluation.csv` | every evaluation roll-out of every update: which of the E positions succeed |
-//! | `checkpoint.json` | the whole optimiser state and the curve so far; `--resume` continues from it |
+//! | `checkpoint.json` | the whole optimiser state and the curve up to its update; `--resume` continues from it |
 //! | `rollouts/update_<u>.csv` | every exploration roll-out of update u: θ, outcome, cost, weight ([`rollouts`]; `pi2grasp rescore` replays them) |
 //!
 //! Every file is written atomically; the checkpoint carries a format tag and a checksum of its payload, so a
@@ -26,9 +26,10 @@
 //! ```text
 //! config.rs      LearnConfig (every setting, its checks, its digest), ValidLearnConfig, Preshape
 //! setup.rs       the scene, the grasp, the initial policy and optimiser a session starts from
-//! rows.rs        CurveRow, EvaluationRow (learning_curve.csv, evaluation.csv)
+//! rows.rs        CurveRow, EvaluationRow (learning_curve.csv, evaluation.csv), SessionRows (the rows so far)
 //! recorder.rs    SessionRecorder, the observer that writes the folder after every update
-//! checkpoint.rs  checkpoint.json: format, checksum, binding to the folder, consistency checks
+//! checkpoint.rs  checkpoint.json: format, checksum, binding to the folder, consistency checks;
+//!                SessionCheckpoint, the Checkpointer the runner saves through
 //! output.rs      SESSION_FILES, which folders may be written, --force's removal
 //! rollouts.rs    rollouts/update_<u>.csv;  rescore.rs: replaying them under another criterion
 //! error.rs       SessionError: why a session could not run, by kind
@@ -50,17 +51,20 @@ use std::sync::atomic::AtomicBool;
 use std::sync::Arc;
 
 pub use checkpoint::CHECKPOINT_FORMAT;
-use checkpoint::{load_checkpoint, Binding};
+use checkpoint::{Binding, SessionCheckpoint};
 pub use config::{LearnConfig, Preshape, ValidLearnConfig};
 pub use error::SessionError;
 pub use output::{check_output_dir, is_session_entry, remove_session_files, SESSION_FILES};
 use recorder::SessionRecorder;
+use rows::SessionRows;
 pub use rows::{CurveRow, EvaluationRow};
 pub use setup::{grasp_from_file, initial_optimizer, initial_policy, load_scene, policy_structure};
 
 use crate::grasp::policy::GraspPolicy;
 use crate::grasp::task::GraspTask;
-use crate::optim::{Runner, StopReason};
+use crate::grasp::UncertaintySpec;
+pub use crate::optim::CheckpointEvery;
+use crate::optim::{Checkpointer, Runner, StopReason};
 use crate::report::write_atomic;
 
 /// How a session ended.
@@ -74,12 +78,16 @@ pub struct SessionSummary {
     pub dir: PathBuf,
 }
 
-/// Runs (or, with `resume`, continues) a session in `dir`, calling `progress` after every update.
+/// Runs (or, with `resume`, continues) a session in `dir`, calling `progress` after every update and saving
+/// `checkpoint.json` as `every` says ([`CheckpointEvery::UPDATE`]: after every update; in any case when the run
+/// stops). A resume continues from the last checkpoint: the updates after it are computed again, to the bit,
+/// and their files rewritten.
 pub fn run_session(
     config: &ValidLearnConfig,
     dir: &Path,
     resume: bool,
     stop: Arc<AtomicBool>,
+    every: CheckpointEvery,
     progress: impl FnMut(&CurveRow),
 ) -> Result<SessionSummary, SessionError> {
     use SessionError::{Checkpoint, File, Run, Setup};
@@ -93,7 +101,9 @@ pub fn run_session(
         &recorded
     };
     let scene = load_scene(config).map_err(Setup)?;
-    let (policy, binding, optimizer, rows, evaluations) = if resume {
+    let nominal = scene.object_nominal.translation.vector;
+    let nominal = [nominal.x, nominal.y];
+    let (policy, binding, initial) = if resume {
         let path = dir.join("policy_initial.json");
         let text = crate::report::read_text_limited(&path, crate::report::TEXT_LIMIT)
             .map_err(|e| File(format!("initial policy: {e}")))?;
@@ -101,9 +111,7 @@ pub fn run_session(
             GraspPolicy::from_json(&text).map_err(|e| File(format!("{}: {e}", path.display())))?;
         // The digest is of the policy as this version writes it, so a re-indented file still matches.
         let binding = Binding::new(config, &policy.to_json().map_err(File)?).map_err(Setup)?;
-        let (optimizer, rows, evaluations) =
-            load_checkpoint(dir, config, &binding, policy.params().len()).map_err(Checkpoint)?;
-        (policy, binding, optimizer, rows, evaluations)
+        (policy, binding, None)
     } else {
         std::fs::create_dir_all(dir)
             .map_err(|e| File(format!("cannot create {}: {e}", dir.display())))?;
@@ -116,10 +124,17 @@ pub fn run_session(
         write_atomic(&dir.join("policy_initial.json"), policy_json.as_bytes())
             .map_err(|e| File(e.to_string()))?;
         let binding = Binding::new(config, &policy_json).map_err(Setup)?;
-        (policy, binding, optimizer, Vec::new(), Vec::new())
+        (policy, binding, Some(optimizer))
     };
-    let nominal = scene.object_nominal.translation.vector;
-    let nominal = [nominal.x, nominal.y];
+    let rows = SessionRows::new(nominal, Vec::new(), Vec::new());
+    let mut checkpoint = SessionCheckpoint::new(dir, config, &binding, policy.params().len(), rows);
+    let optimizer = match initial {
+        Some(o) => o,
+        None => checkpoint
+            .load()
+            .map_err(|e| Checkpoint(e.to_string()))?
+            .ok_or_else(|| Checkpoint(format!("{}: no checkpoint", dir.display())))?,
+    };
     let structure = policy_structure(&policy).map_err(Setup)?;
     let task = GraspTask::new(
         scene,
@@ -130,17 +145,18 @@ pub fn run_session(
     )
     .map_err(|e| Setup(e.to_string()))?;
 
-    let mut recorder = SessionRecorder::new(dir, &binding, nominal, rows, evaluations, progress);
+    let mut recorder = SessionRecorder::new(dir, checkpoint.rows.clone(), progress);
     let mut runner = Runner::new(&task, optimizer)
         .policy_structure(structure)
         .max_updates(config.updates)
         .stop_flag(stop)
-        .observer(&mut recorder);
+        .observer(&mut recorder)
+        .checkpoint(&mut checkpoint, every);
     let result = runner.run();
     let final_mean = runner.optimizer().mean().to_vec();
     drop(runner);
     let stop_reason = result.map_err(recorder::error_of)?;
-    let rows = recorder.rows;
+    let rows = recorder.rows.curve;
     if stop_reason != StopReason::Stopped {
         let mut final_policy = policy.clone();
         final_policy.set_params(&final_mean).map_err(Run)?;
@@ -188,14 +204,18 @@ pub fn draw_curve(dir: &Path, rows: &[CurveRow], config: &LearnConfig) -> Result
         },
     ];
     let title = match &config.uncertainty {
-        Some(u) => format!(
+        UncertaintySpec::Gaussian {
+            alpha_deg,
+            sigma_major_cm,
+            sigma_minor_cm,
+        } => format!(
+            "PI2 learning, alpha = {alpha_deg} deg, sigma {sigma_major_cm} x {sigma_minor_cm} cm, seed {}",
+            config.seed
+        ),
+        u => format!(
             "PI2 learning, uncertainty: {}, seed {}",
             u.kind(),
             config.seed
-        ),
-        None => format!(
-            "PI2 learning, alpha = {} deg, sigma {} x {} cm, seed {}",
-            config.alpha_deg, config.sigma_major_cm, config.sigma_minor_cm, config.seed
         ),
     };
     line_plot(

@@ -114,3 +114,49 @@ pub(super) fn csv_bytes<R: Serialize>(rows: &[R]) -> Result<Vec<u8>, String> {
     }
     w.into_inner().map_err(|e| e.to_string())
 }
+
+/// A session's rows so far, as its files and its checkpoint hold them: the learning curve and every
+/// evaluation roll-out.
+#[derive(Debug, Clone, PartialEq)]
+pub(super) struct SessionRows {
+    /// The object's nominal position (x, y), from which `evaluation.csv` measures the offsets.
+    nominal: [f64; 2],
+    /// One row per update.
+    pub(super) curve: Vec<CurveRow>,
+    /// E rows per update.
+    pub(super) evaluations: Vec<EvaluationRow>,
+}
+
+impl SessionRows {
+    /// The rows of a new session (empty), or of a resumed checkpoint.
+    pub(super) fn new(
+        nominal: [f64; 2],
+        curve: Vec<CurveRow>,
+        evaluations: Vec<EvaluationRow>,
+    ) -> Self {
+        SessionRows {
+            nominal,
+            curve,
+            evaluations,
+        }
+    }
+
+    /// Adds the rows of the update `r` reports and gives its curve row. Rows of that update or later ones are
+    /// replaced, not repeated: a session resumed from an earlier checkpoint reports them again.
+    pub(super) fn push(&mut self, r: &UpdateReport<GraspOutcome>) -> CurveRow {
+        let skipped_before = self
+            .curve
+            .iter()
+            .filter(|x| x.update < r.update)
+            .map(|x| x.skipped_updates)
+            .max()
+            .unwrap_or(0);
+        let row = CurveRow::from_report(r, skipped_before);
+        self.curve.retain(|x| x.update < row.update);
+        self.curve.push(row.clone());
+        self.evaluations.retain(|x| x.update < row.update);
+        self.evaluations
+            .extend(EvaluationRow::from_report(r, self.nominal));
+        row
+    }
+}
