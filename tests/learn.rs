@@ -145,6 +145,79 @@ fn a_session_checkpointed_every_2_updates_resumes_byte_identical_after_a_crash()
     assert_eq!(session_files(&dir), session_files(&straight));
 }
 
+/// FNV-1a 64, hex: the checkpoint's checksum and digests (`session::config::fnv1a`), written again here.
+fn fnv1a(bytes: &[u8]) -> String {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for b in bytes {
+        h ^= *b as u64;
+        h = h.wrapping_mul(0x0000_0100_0000_01b3);
+    }
+    format!("{h:016x}")
+}
+
+/// `dir`'s checkpoint with its recorded configuration text replaced by `edit` of it, its digest and checksum
+/// recomputed: the checkpoint an earlier version, which spelled the configuration so, would have written.
+fn respell_checkpoint(dir: &Path, edit: impl Fn(&str) -> String) {
+    let path = dir.join("checkpoint.json");
+    let mut ck: serde_json::Value = serde_json::from_slice(&std::fs::read(&path).unwrap()).unwrap();
+    let mut payload: serde_json::Value =
+        serde_json::from_str(ck["payload"].as_str().unwrap()).unwrap();
+    let config = edit(payload["config"].as_str().unwrap());
+    payload["config_digest"] = fnv1a(config.as_bytes()).into();
+    payload["config"] = config.into();
+    let text = serde_json::to_string(&payload).unwrap();
+    ck["checksum"] = fnv1a(text.as_bytes()).into();
+    ck["payload"] = text.into();
+    std::fs::write(&path, serde_json::to_string(&ck).unwrap()).unwrap();
+}
+
+/// A checkpoint whose configuration text spells the same settings as an earlier version did (the Gaussian
+/// as an `[uncertainty]` table of kind "gaussian", `optimizer.n_rollouts = 20`) resumes, and the session ends
+/// as one that never stopped; the same spelling of another setting is refused, naming it.
+#[test]
+fn a_checkpoint_spelled_by_an_earlier_version_resumes_and_another_setting_is_refused() {
+    let tmp = tempfile::tempdir().unwrap();
+    let straight = tmp.path().join("straight");
+    let one = run_in_pool(&small(4, 2), &straight, false, 2);
+    let as_table = |alpha: f64| {
+        move |text: &str| {
+            let flat = [
+                "alpha_deg = 45.0\n",
+                "sigma_major_cm = 5.0\n",
+                "sigma_minor_cm = 0.5\n",
+            ];
+            assert!(flat.iter().all(|k| text.contains(k)), "{text}");
+            let mut t = flat.iter().fold(text.to_string(), |t, k| t.replace(k, ""));
+            t = t.replace("[optimizer]\n", "[optimizer]\nn_rollouts = 20\n");
+            t + &format!(
+                "\n[uncertainty]\nkind = \"gaussian\"\nalpha_deg = {alpha:?}\nsigma_major_cm = 5.0\nsigma_minor_cm = 0.5\n"
+            )
+        }
+    };
+    for (alpha, resumes) in [(45.0, true), (46.0, false)] {
+        let dir = tmp.path().join(format!("alpha{alpha}"));
+        run_in_pool(&small(4, 1), &dir, false, 2);
+        respell_checkpoint(&dir, as_table(alpha));
+        let resolved = std::fs::read_to_string(dir.join("config.resolved.toml"))
+            .unwrap()
+            .replace("updates = 1", "updates = 2");
+        std::fs::write(dir.join("config.resolved.toml"), resolved).unwrap();
+        let (code, text) = pi2grasp(&["learn", "--resume", dir.to_str().unwrap()]);
+        if resumes {
+            assert_eq!(code, 0, "{text}");
+            let curve = std::fs::read_to_string(dir.join("learning_curve.csv")).unwrap();
+            assert_eq!(curve, one, "the resumed curve");
+        } else {
+            assert_eq!(code, 1, "{text}");
+            assert!(
+                text.contains("another configuration")
+                    && text.contains("alpha_deg = 46.0 in the checkpoint, 45.0 in the folder"),
+                "{text}"
+            );
+        }
+    }
+}
+
 /// The committed baseline (tests/baselines/learn_alpha0_seed3/: learning_curve.csv and evaluation.csv) was
 /// produced by this configuration with this code: the first 6 updates of the paper-scale α = 0° session of
 /// seed 3 (results/fig3), in which the success rate climbs. It is compared with `pi2grasp check`'s code: no

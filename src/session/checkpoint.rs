@@ -163,10 +163,13 @@ fn check_checkpoint(
     let dir = path.parent().unwrap_or(Path::new("."));
     // A checkpoint of an earlier version may spell the same configuration otherwise (it recorded
     // `optimizer.n_rollouts`, or a Gaussian as an `[uncertainty]` table): its text as this version writes it.
-    let legacy = LearnConfig::from_toml_str(&p.config)
-        .and_then(|c| c.identity_toml())
+    let respelled = LearnConfig::from_toml_str(&p.config).and_then(|c| c.identity_toml());
+    let legacy = respelled
+        .as_ref()
         .is_ok_and(|text| fnv1a(text.as_bytes()) == binding.config_digest);
     if p.config_digest != binding.config_digest && !legacy {
+        // The settings that differ, each as this version spells it.
+        let recorded = respelled.as_deref().unwrap_or(&p.config);
         return Err(format!(
             "{} belongs to another configuration (digest {}) than {} (digest {}): {}; refusing to mix \
              two sessions (start over with --force, or resume the session the checkpoint came from)",
@@ -174,7 +177,7 @@ fn check_checkpoint(
             p.config_digest,
             dir.join("config.resolved.toml").display(),
             binding.config_digest,
-            toml_differences(&p.config, &binding.config)
+            toml_differences(recorded, &binding.config)
         ));
     }
     if p.policy_digest != binding.policy_digest {
