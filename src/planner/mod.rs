@@ -8,9 +8,11 @@
 //! - [`contacts`]: the kinematic probe that approaches the fixed object and closes the fingers on it.
 //! - [`gws`]: the grasp wrench space of a set of frictional point contacts and its
 //!   Ferrari–Canny ε and volume qualities (the mathematics, no physics).
-//! - [`search`] (with its settings in `config`, its candidate poses in `candidates` and the grasp files in
-//!   `grasp_file`, re-exported there): the search over approach directions, rolls, spreads and standoffs, the filters (table,
-//!   reach, collisions, execution, robustness to small object offsets) and the ranking; [`plan_object`] is the one-call entry point.
+//! - [`search`]: the search over approach directions, rolls, spreads and standoffs, the filters (table,
+//!   reach, collisions, execution, robustness to small object offsets) and the ranking; [`plan_object`] is
+//!   the one-call entry point. Its parts, re-exported there: the settings (`config`), the candidate poses
+//!   (`candidates`), the probe phase (`probe`), the vetting in rank order (`vet`), the robustness trials
+//!   (`robustness`), the account of rejected candidates (`report`) and the grasp files (`grasp_file`).
 //! - [`figure`]: the drawing of the ranked grasps.
 //!
 //! ## References
@@ -28,8 +30,12 @@ pub mod figure;
 mod grasp_file;
 pub mod gws;
 pub mod output;
+mod probe;
+mod report;
+mod robustness;
 pub mod search;
 pub mod stability;
+mod vet;
 
 pub use search::{
     failed_offsets, load_grasps, plan_grasps, plan_grasps_report, plan_object, robustness_fraction,

@@ -52,7 +52,7 @@ use std::sync::Arc;
 
 pub use checkpoint::CHECKPOINT_FORMAT;
 use checkpoint::{Binding, SessionCheckpoint};
-pub use config::{LearnConfig, Preshape, ValidLearnConfig};
+pub use config::{LearnConfig, LearnConfigFile, Preshape, ValidLearnConfig};
 pub use error::SessionError;
 pub use output::{check_output_dir, is_session_entry, remove_session_files, SESSION_FILES};
 use recorder::SessionRecorder;
