@@ -142,9 +142,7 @@ struct AtHalf {
 }
 
 fn at_half(policy: &GraspPolicy, until: f64) -> Result<AtHalf> {
-    let mv = policy
-        .movement(&policy.params())
-        .map_err(super::ExperimentError::Setup)?;
+    let mv = policy.movement(&policy.params())?;
     let dt = policy.timing.plan_dt;
     let k_end = ((until * policy.timing.duration / dt).round() as usize).min(mv.palm.len() - 1);
     let path = mv.palm[..=k_end]

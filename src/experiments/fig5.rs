@@ -151,10 +151,7 @@ impl SpanMeter {
 }
 
 fn hand_of(policy: &GraspPolicy) -> Result<Vec<HandPosture>> {
-    Ok(policy
-        .movement(&policy.params())
-        .map_err(ExperimentError::Setup)?
-        .hand)
+    Ok(policy.movement(&policy.params())?.hand)
 }
 
 pub(crate) fn run(ctx: &Ctx, config: &Config, learning: &fig3::Config) -> Result<Vec<String>> {

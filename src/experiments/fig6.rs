@@ -155,9 +155,7 @@ impl Config {
 
 /// `policy` with the x and y of its goal shifted by `(dx, dy)` ([`GraspPolicy::with_goal_shift`]).
 fn shifted(policy: &GraspPolicy, dx: f64, dy: f64) -> Result<GraspPolicy> {
-    policy
-        .with_goal_shift(dx, dy)
-        .map_err(ExperimentError::Setup)
+    Ok(policy.with_goal_shift(dx, dy)?)
 }
 
 /// One row of `cells.csv`.

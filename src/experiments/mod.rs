@@ -132,6 +132,9 @@ pub enum ExperimentError {
     /// Something else an experiment needs failed (scene, policy, roll-out set-up).
     #[error("{0}")]
     Setup(String),
+    /// A policy could not be built, moved or run.
+    #[error(transparent)]
+    Policy(#[from] crate::grasp::PolicyError),
     /// A CSV file a figure is drawn from does not hold what it should.
     #[error("{0}")]
     Input(crate::report::validate::CsvProblem),

@@ -475,8 +475,10 @@ fn session_diagnosis(dir: &Path, object: &str, seed: u64) -> Result<(f64, f64)> 
         let path = session.join(name);
         let text = crate::report::read_text_limited(&path, crate::report::TEXT_LIMIT)
             .map_err(|e| super::io(&path, e))?;
-        crate::grasp::GraspPolicy::from_json(&text)
-            .map_err(|message| ExperimentError::BadResult { path, message })
+        crate::grasp::GraspPolicy::from_json(&text).map_err(|e| ExperimentError::BadResult {
+            path,
+            message: e.to_string(),
+        })
     };
     let (a, b) = (read("policy_initial.json")?, read("policy_final.json")?);
     let (ga, gb) = (a.dmp.goal(), b.dmp.goal());

@@ -30,9 +30,9 @@ pub struct SessionResult {
 fn read_policy(path: &Path) -> Result<GraspPolicy> {
     let text = crate::report::read_text_limited(path, crate::report::TEXT_LIMIT)
         .map_err(|e| ExperimentError::Setup(e.to_string()))?;
-    GraspPolicy::from_json(&text).map_err(|message| ExperimentError::BadResult {
+    GraspPolicy::from_json(&text).map_err(|e| ExperimentError::BadResult {
         path: path.to_path_buf(),
-        message,
+        message: e.to_string(),
     })
 }
 

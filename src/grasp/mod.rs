@@ -20,7 +20,7 @@ pub mod task;
 pub mod uncertainty;
 
 pub use definition::{GraspDefinition, Pose};
-pub use policy::GraspPolicy;
+pub use policy::{GraspPolicy, PolicyError};
 pub use task::{
     closed_grasp_reference, with_measured_reference, Fault, GraspOutcome, GraspTask,
     SUCCESS_TOLERANCE,

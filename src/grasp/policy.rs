@@ -12,7 +12,7 @@ use serde::{Deserialize, Serialize};
 use super::definition::GraspDefinition;
 use crate::config::{require, ConfigError};
 use crate::dmp::{
-    DimSet, Dmp, DmpParams, ForcingScaling, Integrator, ParamSelection, PiecewiseMinJerk,
+    DimSet, Dmp, DmpError, DmpParams, ForcingScaling, Integrator, ParamSelection, PiecewiseMinJerk,
     RelativeOrientation, Trajectory,
 };
 use crate::robot::HandPosture;
@@ -151,6 +151,36 @@ fn shape_only() -> ParamSelection {
 /// The `format` tag of policy files.
 pub const POLICY_FORMAT: &str = "pi2grasp-policy-v1";
 
+/// Why a policy could not be built, changed, run or read.
+#[derive(Debug, thiserror::Error)]
+pub enum PolicyError {
+    /// A setting or a number of the policy is out of range, named as a policy file spells it
+    /// (`dmp.tau`, `grasp.object_in_palm[2]`, `timing.duration`, …).
+    #[error(transparent)]
+    Invalid(#[from] ConfigError),
+    /// The DMP refused the parameters, the goal or the integration.
+    #[error(transparent)]
+    Dmp(#[from] DmpError),
+    /// A step of building the initial policy failed.
+    #[error("{step}: {source}")]
+    Build {
+        /// Which step (`initial trajectory`, `training the DMP`, `DMP scaling`).
+        step: &'static str,
+        /// The DMP's error.
+        source: DmpError,
+    },
+    /// The text is not a policy file of this version (not JSON of a policy, another format tag, another
+    /// number of dimensions).
+    #[error("{0}")]
+    Format(String),
+}
+
+impl From<PolicyError> for String {
+    fn from(e: PolicyError) -> String {
+        e.to_string()
+    }
+}
+
 /// A sampled movement: palm poses and hand targets every `plan_dt`.
 #[derive(Debug, Clone)]
 pub struct Movement {
@@ -163,12 +193,12 @@ pub struct Movement {
 impl GraspPolicy {
     /// This policy with the x and y of its palm goal moved by `(dx, dy)` m: the DMP's goal generalises to a
     /// new object position (the paper's Sec. V-C, Fig. 6), every other dimension as learned.
-    pub fn with_goal_shift(&self, dx: f64, dy: f64) -> Result<GraspPolicy, String> {
+    pub fn with_goal_shift(&self, dx: f64, dy: f64) -> Result<GraspPolicy, PolicyError> {
         let mut p = self.clone();
         let mut g = p.dmp.goal().to_vec();
         g[0] += dx;
         g[1] += dy;
-        p.dmp.set_goal(&g).map_err(|e| e.to_string())?;
+        p.dmp.set_goal(&g)?;
         Ok(p)
     }
 
@@ -177,7 +207,7 @@ impl GraspPolicy {
         grasp: &GraspDefinition,
         object_pose: &Isometry3<f64>,
         timing: Timing,
-    ) -> Result<GraspPolicy, String> {
+    ) -> Result<GraspPolicy, PolicyError> {
         Self::initial_with(grasp, object_pose, timing, DmpParams::default())
     }
 
@@ -187,7 +217,7 @@ impl GraspPolicy {
         object_pose: &Isometry3<f64>,
         timing: Timing,
         dmp_params: DmpParams,
-    ) -> Result<GraspPolicy, String> {
+    ) -> Result<GraspPolicy, PolicyError> {
         timing.check()?;
         let goal = object_pose * grasp.palm_in_object.to_isometry();
         let approach = goal.rotation * Vector3::z();
@@ -213,14 +243,23 @@ impl GraspPolicy {
         ];
         let demo = PiecewiseMinJerk::new(via, vec![half, half])
             .and_then(|m| m.sample(timing.plan_dt))
-            .map_err(|e| format!("initial trajectory: {e}"))?;
+            .map_err(|source| PolicyError::Build {
+                step: "initial trajectory",
+                source,
+            })?;
         let (mut dmp, _report) =
-            Dmp::train(dmp_params, &demo).map_err(|e| format!("training the DMP: {e}"))?;
+            Dmp::train(dmp_params, &demo).map_err(|source| PolicyError::Build {
+                step: "training the DMP",
+                source,
+            })?;
         // Unscaled forcing terms everywhere: θ is then in the same units across a dimension group, so one
         // calibrated σ per group explores every dimension alike (with g − y0 scaling, the approach axis would
         // get 5× the noise of the vertical one, and the lateral axis, whose g = y0, is unscaled anyway).
         dmp.set_scaling(&[ForcingScaling::Unit; N_DIMS])
-            .map_err(|e| format!("DMP scaling: {e}"))?;
+            .map_err(|source| PolicyError::Build {
+                step: "DMP scaling",
+                source,
+            })?;
         Ok(GraspPolicy {
             format: POLICY_FORMAT.into(),
             dmp,
@@ -237,24 +276,18 @@ impl GraspPolicy {
     }
 
     /// Sets the optimised parameters.
-    pub fn set_params(&mut self, v: &[f64]) -> Result<(), String> {
-        self.dmp
-            .set_params_vector(self.parameters, v)
-            .map_err(|e| e.to_string())
+    pub fn set_params(&mut self, v: &[f64]) -> Result<(), PolicyError> {
+        Ok(self.dmp.set_params_vector(self.parameters, v)?)
     }
 
     /// Integrates the DMP with parameters `theta` (shape, or shape then goal) over [0, T].
-    pub fn trajectory(&self, theta: &[f64]) -> Result<Trajectory, String> {
-        let dmp = self
-            .dmp
-            .with_params(self.parameters, theta)
-            .map_err(|e| e.to_string())?;
-        dmp.integrate_for(self.timing.plan_dt, self.timing.duration, Integrator::Rk4)
-            .map_err(|e| e.to_string())
+    pub fn trajectory(&self, theta: &[f64]) -> Result<Trajectory, PolicyError> {
+        let dmp = self.dmp.with_params(self.parameters, theta)?;
+        Ok(dmp.integrate_for(self.timing.plan_dt, self.timing.duration, Integrator::Rk4)?)
     }
 
     /// The movement the DMP with `theta` produces.
-    pub fn movement(&self, theta: &[f64]) -> Result<Movement, String> {
+    pub fn movement(&self, theta: &[f64]) -> Result<Movement, PolicyError> {
         let traj = self.trajectory(theta)?;
         Ok(self.movement_of(&traj))
     }
@@ -278,25 +311,25 @@ impl GraspPolicy {
     }
 
     /// Saves as pretty JSON.
-    pub fn to_json(&self) -> Result<String, String> {
-        crate::report::json::to_string_pretty(self).map_err(|e| e.to_string())
+    pub fn to_json(&self) -> Result<String, PolicyError> {
+        crate::report::json::to_string_pretty(self).map_err(|e| PolicyError::Format(e.to_string()))
     }
 
     /// Loads from JSON, checking the format tag and the dimensions.
-    pub fn from_json(text: &str) -> Result<GraspPolicy, String> {
+    pub fn from_json(text: &str) -> Result<GraspPolicy, PolicyError> {
         let p: GraspPolicy = crate::report::json::from_str(text)
-            .map_err(|e| format!("not a pi2grasp policy: {e}"))?;
+            .map_err(|e| PolicyError::Format(format!("not a pi2grasp policy: {e}")))?;
         if p.format != POLICY_FORMAT {
-            return Err(format!(
+            return Err(PolicyError::Format(format!(
                 "unknown policy format '{}' (expected {POLICY_FORMAT})",
                 p.format
-            ));
+            )));
         }
         if p.dmp.n_dims() != N_DIMS {
-            return Err(format!(
+            return Err(PolicyError::Format(format!(
                 "policy DMP has {} dimensions, expected {N_DIMS}",
                 p.dmp.n_dims()
-            ));
+            )));
         }
         p.check()?;
         Ok(p)
@@ -311,9 +344,13 @@ impl GraspPolicy {
     /// postures within the BarrettHand's range (spread 0…π, flexion 0…2.4435 rad: barrett.md), the object
     /// within 0.5 m of the palm, ε and the volume finite and ≥ 0, the robustness in [0, 1]; the parameter
     /// selection valid for 10 dimensions.
-    pub fn check(&self) -> Result<(), String> {
-        fn bad(field: &str, value: impl std::fmt::Display, expected: &str) -> Result<(), String> {
-            Err(format!("{field} = {value}: expected {expected}"))
+    pub fn check(&self) -> Result<(), ConfigError> {
+        fn bad(
+            field: &str,
+            value: impl std::fmt::Display,
+            expected: &str,
+        ) -> Result<(), ConfigError> {
+            Err(ConfigError::range(field, value, expected))
         }
         let within = |field: &str, xs: &[f64], lo: f64, hi: f64, expected: &str| match xs
             .iter()
@@ -421,7 +458,7 @@ impl GraspPolicy {
         }
         self.parameters
             .check(N_DIMS)
-            .map_err(|e| format!("parameters: {e}"))
+            .map_err(|e| e.within("parameters"))
     }
 }
 

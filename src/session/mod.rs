@@ -110,7 +110,8 @@ pub fn run_session(
         let policy =
             GraspPolicy::from_json(&text).map_err(|e| File(format!("{}: {e}", path.display())))?;
         // The digest is of the policy as this version writes it, so a re-indented file still matches.
-        let binding = Binding::new(config, &policy.to_json().map_err(File)?).map_err(Setup)?;
+        let json = policy.to_json().map_err(|e| File(e.to_string()))?;
+        let binding = Binding::new(config, &json).map_err(Setup)?;
         (policy, binding, None)
     } else {
         std::fs::create_dir_all(dir)
@@ -120,7 +121,7 @@ pub fn run_session(
         let toml = config.to_toml().map_err(Setup)?;
         write_atomic(&dir.join("config.resolved.toml"), toml.as_bytes())
             .map_err(|e| File(e.to_string()))?;
-        let policy_json = policy.to_json().map_err(Setup)?;
+        let policy_json = policy.to_json().map_err(|e| Setup(e.to_string()))?;
         write_atomic(&dir.join("policy_initial.json"), policy_json.as_bytes())
             .map_err(|e| File(e.to_string()))?;
         let binding = Binding::new(config, &policy_json).map_err(Setup)?;
@@ -159,10 +160,15 @@ pub fn run_session(
     let rows = recorder.rows.curve;
     if stop_reason != StopReason::Stopped {
         let mut final_policy = policy.clone();
-        final_policy.set_params(&final_mean).map_err(Run)?;
+        final_policy
+            .set_params(&final_mean)
+            .map_err(|e| Run(e.to_string()))?;
         write_atomic(
             &dir.join("policy_final.json"),
-            final_policy.to_json().map_err(Run)?.as_bytes(),
+            final_policy
+                .to_json()
+                .map_err(|e| Run(e.to_string()))?
+                .as_bytes(),
         )
         .map_err(|e| File(e.to_string()))?;
         draw_curve(dir, &rows, config).map_err(File)?;
