@@ -2,19 +2,21 @@
 //! `--beside` the first) as a GIF or MP4 (`pi2grasp::render::animate`). Sizes are checked before anything
 //! is simulated; an existing FILE is refused without `--force`.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use anyhow::{bail, Context, Result};
 
-use pi2grasp::grasp::{GraspPolicy, GraspTask, RotatedGaussian};
+use pi2grasp::grasp::{GraspPolicy, GraspTask, ObjectOffset, RotatedGaussian};
 use pi2grasp::mujoco::render::Renderer;
 use pi2grasp::render::animate::{
     animation_times, encode_gif, encode_mp4, ffmpeg_available, AnimationSize,
 };
 use pi2grasp::render::{
-    compose_rgb, record, render_qpos, verdict_lines, GridLayout, Tile, Tone, MAX_CAPTION_LINES,
+    compose_rgb, record, render_qpos, verdict_lines, GridLayout, KeyTime, Take, Tile, Tone,
+    MAX_CAPTION_LINES,
 };
 use pi2grasp::report::{read_text_limited, write_atomic, TEXT_LIMIT};
+use pi2grasp::scene::Scene;
 
 use super::render::RenderArgs;
 
@@ -41,45 +43,9 @@ fn label_of(path: &Path) -> String {
 
 /// Runs `render --animate file`.
 pub fn run(a: &RenderArgs, file: &Path) -> Result<()> {
-    let format = match file.extension().and_then(|e| e.to_str()) {
-        Some(e) if e.eq_ignore_ascii_case("gif") => Format::Gif,
-        Some(e) if e.eq_ignore_ascii_case("mp4") => Format::Mp4,
-        _ => bail!(
-            "--animate {}: expected a .gif or .mp4 file name",
-            file.display()
-        ),
-    };
-    if format == Format::Mp4 && !ffmpeg_available() {
-        bail!(
-            "--animate {}: an MP4 needs ffmpeg, which is not installed (Debian: apt-get install ffmpeg); write a .gif instead",
-            file.display()
-        );
-    }
-    if file.is_dir() {
-        bail!("--animate {}: is a folder", file.display());
-    }
-    if file.exists() && !a.force {
-        bail!(
-            "{} exists; choose another file or pass --force to replace it",
-            file.display()
-        );
-    }
+    let format = target_format(file, a.force)?;
     let offsets = super::render::offsets(a)?;
-    let mut paths = vec![a.policy.clone()];
-    paths.extend(a.beside.clone());
-    let policies: Vec<GraspPolicy> = paths
-        .iter()
-        .map(|p| read_policy(p))
-        .collect::<Result<_>>()?;
-    if let Some(p) = policies.get(1) {
-        if p.timing != policies[0].timing || p.grasp.object != policies[0].grasp.object {
-            bail!(
-                "--beside {}: its object or timing differs from --policy {}; the two are drawn in one scene, frame by frame",
-                paths[1].display(),
-                paths[0].display()
-            );
-        }
-    }
+    let (paths, policies) = read_policies(a)?;
     let times =
         animation_times(&policies[0].timing, a.fps).map_err(|e| anyhow::anyhow!("--{e}"))?;
     let layout = GridLayout::new(
@@ -104,25 +70,8 @@ pub fn run(a: &RenderArgs, file: &Path) -> Result<()> {
             .with_context(|| format!("creating {}", parent.display()))?;
     }
 
-    let dist = RotatedGaussian::new(0.0, 0.0, 0.0)?;
     let labels: Vec<String> = paths.iter().map(|p| label_of(p)).collect();
-    let bar = super::conventions::progress_bar(
-        (offsets.len() * policies.len()) as u64,
-        "{bar:30} roll-out {pos}/{len} [{elapsed} < {eta}]",
-    );
-    // takes[row][column]: the recorded roll-outs.
-    let mut takes = Vec::with_capacity(offsets.len());
-    for o in &offsets {
-        let mut row = Vec::with_capacity(policies.len());
-        for p in &policies {
-            let task =
-                GraspTask::with_eval_offsets(scene.clone(), p.clone(), Box::new(dist), vec![*o])?;
-            row.push(record(&task, &p.params(), o, &times));
-            bar.inc(1);
-        }
-        takes.push(row);
-    }
-    bar.finish_and_clear();
+    let takes = record_takes(&scene, &policies, &offsets, &times)?;
     let title = format!(
         "{}, {}, {} fps",
         labels.join(" beside "),
@@ -136,21 +85,12 @@ pub fn run(a: &RenderArgs, file: &Path) -> Result<()> {
     let mut data = scene.new_data()?;
     let mut frames = Vec::with_capacity(times.len());
     for k in 0..times.len() {
-        let last = k + 1 == times.len();
         let mut grid = Vec::with_capacity(takes.len());
         for (o, row) in offsets.iter().zip(&takes) {
             let mut tiles = Vec::with_capacity(row.len());
             for (take, label) in row.iter().zip(&labels) {
-                let s = &take.frames[k];
-                let image = render_qpos(&mut renderer, &mut data, &s.qpos, &camera)?;
-                let stopped = if s.reached { "" } else { " (stopped)" };
-                let mut lines = vec![(
-                    format!("{label}, t = {:.2} s{stopped}", s.time),
-                    Tone::Plain,
-                )];
-                if last {
-                    lines.extend(verdict_lines(take));
-                }
+                let image = render_qpos(&mut renderer, &mut data, &take.frames[k].qpos, &camera)?;
+                let lines = caption(take, k, label, k + 1 == times.len());
                 tiles.push(Tile { image, lines });
             }
             let header = format!(
@@ -170,19 +110,7 @@ pub fn run(a: &RenderArgs, file: &Path) -> Result<()> {
         Format::Mp4 => encode_mp4(file, &frames, layout.width, layout.height, a.fps)?,
     }
     let bytes = std::fs::metadata(file).map(|m| m.len()).unwrap_or(0);
-    for (o, row) in offsets.iter().zip(&takes) {
-        for (take, label) in row.iter().zip(&labels) {
-            let v = &take.outcome;
-            println!(
-                "{label} at dx = {:+.1} cm, dy = {:+.1} cm: {} ({:.1} mm), lift {}",
-                o.dx * 100.0,
-                o.dy * 100.0,
-                if v.success { "success" } else { "miss" },
-                v.relative_error_mm,
-                if v.lift { "held" } else { "failed" }
-            );
-        }
-    }
+    print_outcomes(&offsets, &takes, &labels);
     println!(
         "{} frames at {} fps, {} × {} px, {} bytes (estimated at most {}) -> {}",
         size.frames,
@@ -194,4 +122,112 @@ pub fn run(a: &RenderArgs, file: &Path) -> Result<()> {
         file.display()
     );
     Ok(())
+}
+
+/// The animation's format from `file`'s extension, checked before any work: MP4 needs ffmpeg, a folder is
+/// refused, and an existing file without `--force`.
+fn target_format(file: &Path, force: bool) -> Result<Format> {
+    let format = match file.extension().and_then(|e| e.to_str()) {
+        Some(e) if e.eq_ignore_ascii_case("gif") => Format::Gif,
+        Some(e) if e.eq_ignore_ascii_case("mp4") => Format::Mp4,
+        _ => bail!(
+            "--animate {}: expected a .gif or .mp4 file name",
+            file.display()
+        ),
+    };
+    if format == Format::Mp4 && !ffmpeg_available() {
+        bail!(
+            "--animate {}: an MP4 needs ffmpeg, which is not installed (Debian: apt-get install ffmpeg); write a .gif instead",
+            file.display()
+        );
+    }
+    if file.is_dir() {
+        bail!("--animate {}: is a folder", file.display());
+    }
+    if file.exists() && !force {
+        bail!(
+            "{} exists; choose another file or pass --force to replace it",
+            file.display()
+        );
+    }
+    Ok(format)
+}
+
+/// `--policy` and the `--beside` policy, with their paths; the two must share object and timing, since
+/// they are drawn in one scene, frame by frame.
+fn read_policies(a: &RenderArgs) -> Result<(Vec<PathBuf>, Vec<GraspPolicy>)> {
+    let mut paths = vec![a.policy.clone()];
+    paths.extend(a.beside.clone());
+    let policies: Vec<GraspPolicy> = paths
+        .iter()
+        .map(|p| read_policy(p))
+        .collect::<Result<_>>()?;
+    if let Some(p) = policies.get(1) {
+        if p.timing != policies[0].timing || p.grasp.object != policies[0].grasp.object {
+            bail!(
+                "--beside {}: its object or timing differs from --policy {}; the two are drawn in one scene, frame by frame",
+                paths[1].display(),
+                paths[0].display()
+            );
+        }
+    }
+    Ok((paths, policies))
+}
+
+/// Every policy rolled out at every offset, recorded at `times`: `takes[row][column]`, one row per offset.
+fn record_takes(
+    scene: &Scene,
+    policies: &[GraspPolicy],
+    offsets: &[ObjectOffset],
+    times: &[KeyTime],
+) -> Result<Vec<Vec<Take>>> {
+    let dist = RotatedGaussian::new(0.0, 0.0, 0.0)?;
+    let bar = super::conventions::progress_bar(
+        (offsets.len() * policies.len()) as u64,
+        "{bar:30} roll-out {pos}/{len} [{elapsed} < {eta}]",
+    );
+    let mut takes = Vec::with_capacity(offsets.len());
+    for o in offsets {
+        let mut row = Vec::with_capacity(policies.len());
+        for p in policies {
+            let task =
+                GraspTask::with_eval_offsets(scene.clone(), p.clone(), Box::new(dist), vec![*o])?;
+            row.push(record(&task, &p.params(), o, times));
+            bar.inc(1);
+        }
+        takes.push(row);
+    }
+    bar.finish_and_clear();
+    Ok(takes)
+}
+
+/// The caption of frame `k` of a take: label and time, and on the last frame the verdict.
+fn caption(take: &Take, k: usize, label: &str, last: bool) -> Vec<(String, Tone)> {
+    let s = &take.frames[k];
+    let stopped = if s.reached { "" } else { " (stopped)" };
+    let mut lines = vec![(
+        format!("{label}, t = {:.2} s{stopped}", s.time),
+        Tone::Plain,
+    )];
+    if last {
+        lines.extend(verdict_lines(take));
+    }
+    lines
+}
+
+/// One line per roll-out: where the object was, and how the grasp went.
+fn print_outcomes(offsets: &[ObjectOffset], takes: &[Vec<Take>], labels: &[String]) {
+    for (o, row) in offsets.iter().zip(takes) {
+        for (take, label) in row.iter().zip(labels) {
+            let v = &take.outcome;
+            println!(
+                "{label} at dx = {:+.1} cm, dy = {:+.1} cm: {} ({:.1} mm), lift {}",
+                o.dx * 100.0,
+                o.dy * 100.0,
+                if v.success { "success" } else { "miss" },
+                v.relative_error_mm,
+                if v.lift { "held" } else { "failed" }
+            );
+        }
+    }
 }
