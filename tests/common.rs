@@ -161,10 +161,57 @@ pub fn reproduce_all_quick() -> &'static QuickReproduce {
     }
 }
 
-fn fnv1a(text: &str) -> u64 {
-    text.bytes().fold(0xcbf2_9ce4_8422_2325, |h, b| {
+fn fnv1a(bytes: &[u8]) -> u64 {
+    bytes.iter().fold(0xcbf2_9ce4_8422_2325, |h, &b| {
         (h ^ u64::from(b)).wrapping_mul(0x100_0000_01b3)
     })
+}
+
+/// FNV-1a 64 of `bytes`, hex: the checkpoint's checksum and digests (`session::config::fnv1a`), written
+/// again here.
+pub fn fnv1a_hex(bytes: &[u8]) -> String {
+    format!("{:016x}", fnv1a(bytes))
+}
+
+/// Rewrites the payload of `dir`'s checkpoint with `edit` and recomputes its checksum (a careful hand edit,
+/// or what another version would have written).
+pub fn edit_checkpoint(dir: &Path, edit: impl Fn(&mut serde_json::Value)) {
+    let path = dir.join("checkpoint.json");
+    let mut ck: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+    let mut payload: serde_json::Value =
+        serde_json::from_str(ck["payload"].as_str().unwrap()).unwrap();
+    edit(&mut payload);
+    let text = serde_json::to_string(&payload).unwrap();
+    ck["checksum"] = serde_json::Value::String(fnv1a_hex(text.as_bytes()));
+    ck["payload"] = serde_json::Value::String(text);
+    std::fs::write(&path, serde_json::to_string(&ck).unwrap()).unwrap();
+}
+
+/// Runs the session of `c` in `dir` (a new one, or with `resume` its continuation) on `threads` worker
+/// threads, checkpointed after every update.
+pub fn run_session_in_pool(
+    c: &pi2grasp::session::LearnConfig,
+    dir: &Path,
+    resume: bool,
+    threads: usize,
+) {
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .unwrap();
+    let c = c.clone().check().unwrap();
+    pool.install(|| {
+        pi2grasp::session::run_session(
+            &c,
+            dir,
+            resume,
+            std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false)),
+            pi2grasp::session::CheckpointEvery::UPDATE,
+            |_| {},
+        )
+    })
+    .unwrap();
 }
 
 fn flock(file: &File, op: libc::c_int) -> bool {
@@ -182,7 +229,7 @@ extern "C" fn remove_quick_at_exit() {
 
 fn make_quick() -> Result<QuickReproduce, String> {
     let base = std::env::temp_dir();
-    let prefix = format!("pi2grasp-quick-{:016x}-", fnv1a(BIN));
+    let prefix = format!("pi2grasp-quick-{:016x}-", fnv1a(BIN.as_bytes()));
     let run =
         std::env::var("NEXTEST_RUN_ID").unwrap_or_else(|_| format!("pid{}", std::process::id()));
     let dir = base.join(format!("{prefix}{run}"));

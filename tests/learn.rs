@@ -5,7 +5,7 @@ use std::path::Path;
 use std::sync::atomic::AtomicBool;
 use std::sync::Arc;
 
-use crate::common::pi2grasp;
+use crate::common::{edit_checkpoint, fnv1a_hex, pi2grasp, run_session_in_pool};
 use pi2grasp::grasp::{GraspPolicy, UncertaintySpec};
 use pi2grasp::session::{run_session, CheckpointEvery, LearnConfig};
 
@@ -20,22 +20,7 @@ fn small(seed: u64, updates: usize) -> LearnConfig {
 }
 
 fn run_in_pool(c: &LearnConfig, dir: &Path, resume: bool, threads: usize) -> String {
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .build()
-        .unwrap();
-    let c = c.clone().check().unwrap();
-    pool.install(|| {
-        run_session(
-            &c,
-            dir,
-            resume,
-            Arc::new(AtomicBool::new(false)),
-            CheckpointEvery::UPDATE,
-            |_| {},
-        )
-    })
-    .unwrap();
+    run_session_in_pool(c, dir, resume, threads);
     std::fs::read_to_string(dir.join("learning_curve.csv")).unwrap()
 }
 
@@ -145,30 +130,14 @@ fn a_session_checkpointed_every_2_updates_resumes_byte_identical_after_a_crash()
     assert_eq!(session_files(&dir), session_files(&straight));
 }
 
-/// FNV-1a 64, hex: the checkpoint's checksum and digests (`session::config::fnv1a`), written again here.
-fn fnv1a(bytes: &[u8]) -> String {
-    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-    for b in bytes {
-        h ^= *b as u64;
-        h = h.wrapping_mul(0x0000_0100_0000_01b3);
-    }
-    format!("{h:016x}")
-}
-
 /// `dir`'s checkpoint with its recorded configuration text replaced by `edit` of it, its digest and checksum
 /// recomputed: the checkpoint an earlier version, which spelled the configuration so, would have written.
 fn respell_checkpoint(dir: &Path, edit: impl Fn(&str) -> String) {
-    let path = dir.join("checkpoint.json");
-    let mut ck: serde_json::Value = serde_json::from_slice(&std::fs::read(&path).unwrap()).unwrap();
-    let mut payload: serde_json::Value =
-        serde_json::from_str(ck["payload"].as_str().unwrap()).unwrap();
-    let config = edit(payload["config"].as_str().unwrap());
-    payload["config_digest"] = fnv1a(config.as_bytes()).into();
-    payload["config"] = config.into();
-    let text = serde_json::to_string(&payload).unwrap();
-    ck["checksum"] = fnv1a(text.as_bytes()).into();
-    ck["payload"] = text.into();
-    std::fs::write(&path, serde_json::to_string(&ck).unwrap()).unwrap();
+    edit_checkpoint(dir, |payload| {
+        let config = edit(payload["config"].as_str().unwrap());
+        payload["config_digest"] = fnv1a_hex(config.as_bytes()).into();
+        payload["config"] = config.into();
+    });
 }
 
 /// A checkpoint whose configuration text spells the same settings as an earlier version did (the Gaussian

@@ -10,6 +10,7 @@ use pi2grasp::scene::{models_dir, Scene};
 
 const BIN: &str = env!("CARGO_BIN_EXE_pi2grasp");
 
+use crate::common::edit_checkpoint;
 use crate::common::pi2grasp as run;
 
 /// A reader that goes away (`pi2grasp … | head`) ends the run quietly (SIGPIPE's default action, as any
@@ -757,30 +758,6 @@ fn write_errors_name_the_file() {
         assert_eq!(code, 1, "{args:?}: {text}");
         assert!(text.contains(file.to_str().unwrap()), "{args:?}: {text}");
     }
-}
-
-/// FNV-1a 64, as the checkpoint's checksum.
-fn fnv1a(bytes: &[u8]) -> String {
-    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-    for b in bytes {
-        h ^= *b as u64;
-        h = h.wrapping_mul(0x0000_0100_0000_01b3);
-    }
-    format!("{h:016x}")
-}
-
-/// Rewrites a checkpoint's payload with `edit` and recomputes its checksum (a careful hand edit).
-fn edit_checkpoint(dir: &Path, edit: impl Fn(&mut serde_json::Value)) {
-    let path = dir.join("checkpoint.json");
-    let mut ck: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
-    let mut payload: serde_json::Value =
-        serde_json::from_str(ck["payload"].as_str().unwrap()).unwrap();
-    edit(&mut payload);
-    let text = serde_json::to_string(&payload).unwrap();
-    ck["checksum"] = serde_json::Value::String(fnv1a(text.as_bytes()));
-    ck["payload"] = serde_json::Value::String(text);
-    std::fs::write(&path, serde_json::to_string(&ck).unwrap()).unwrap();
 }
 
 /// Runs the binary under a 4 GB address-space limit (so that an unbounded read fails instead of filling

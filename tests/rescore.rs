@@ -3,12 +3,11 @@
 //! not the session's.
 
 use std::path::Path;
-use std::sync::atomic::AtomicBool;
-use std::sync::Arc;
 
 use crate::common::pi2grasp;
+use crate::common::run_session_in_pool as run;
 use pi2grasp::session::rescore::replay;
-use pi2grasp::session::{rollouts, run_session, CheckpointEvery, LearnConfig};
+use pi2grasp::session::{rollouts, LearnConfig};
 
 fn small(seed: u64, updates: usize) -> LearnConfig {
     LearnConfig {
@@ -18,25 +17,6 @@ fn small(seed: u64, updates: usize) -> LearnConfig {
         seed,
         ..LearnConfig::default()
     }
-}
-
-fn run(c: &LearnConfig, dir: &Path, resume: bool, threads: usize) {
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .build()
-        .unwrap();
-    let c = c.clone().check().unwrap();
-    pool.install(|| {
-        run_session(
-            &c,
-            dir,
-            resume,
-            Arc::new(AtomicBool::new(false)),
-            CheckpointEvery::UPDATE,
-            |_| {},
-        )
-    })
-    .unwrap();
 }
 
 fn rollout_files(dir: &Path) -> Vec<(String, String)> {
