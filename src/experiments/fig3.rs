@@ -23,11 +23,11 @@ use crate::config::ConfigError;
 use crate::grasp::UncertaintySpec;
 
 use super::analyse::Resolved;
+use super::curves::{curve_lines, learning_curve_chart};
 use super::{
-    ci, evaluate, obtain_session, plot_err, positions, read_csv, session_scene, task_for,
-    write_csv, Ctx, ExperimentConfig, ExperimentError, Result, Scale, SessionResult,
+    evaluate, obtain_session, positions, read_csv, session_scene, task_for, write_csv, Ctx,
+    ExperimentConfig, ExperimentError, Result, Scale, SessionResult,
 };
-use crate::charts::{line_chart, Line, LinePanel};
 use crate::session::{EvaluationRow, LearnConfig};
 
 /// The files Fig. 3 writes.
@@ -534,78 +534,6 @@ fn mean_curve(rows: &[CurveCsvRow], pick: impl Fn(&CurveCsvRow) -> bool) -> Vec<
         .collect()
 }
 
-/// Learning-curve lines from `(group, seed, update, success)` rows: one line per group (mean over seeds,
-/// 95 % band when there are several) and their average (per seed averaged over groups, then over seeds).
-pub(crate) fn curve_lines(rows: &[(String, u64, usize, f64)], average: bool) -> Vec<Line> {
-    let mut groups: Vec<String> = Vec::new();
-    for r in rows {
-        if !groups.contains(&r.0) {
-            groups.push(r.0.clone());
-        }
-    }
-    let mut seeds: Vec<u64> = rows.iter().map(|r| r.1).collect();
-    seeds.sort_unstable();
-    seeds.dedup();
-    let max = rows.iter().map(|r| r.2).max().unwrap_or(0);
-    let line_of = |values_at: &dyn Fn(usize) -> Vec<f64>| {
-        let mut points = Vec::new();
-        let mut band = Vec::new();
-        for u in 0..=max {
-            let v = values_at(u);
-            if v.is_empty() {
-                continue;
-            }
-            let (m, lo, hi) = ci(&v);
-            points.push((u as f64, m));
-            if v.len() > 1 {
-                band.push((u as f64, lo.max(0.0), hi.min(1.0)));
-            }
-        }
-        (points, band)
-    };
-    let mut lines = Vec::new();
-    for (i, g) in groups.iter().enumerate() {
-        let (points, band) = line_of(&|u| {
-            rows.iter()
-                .filter(|r| &r.0 == g && r.2 == u)
-                .map(|r| r.3)
-                .collect()
-        });
-        lines.push(Line {
-            label: g.clone(),
-            points,
-            band,
-            color: Some(i),
-            width: 2,
-            dashed: false,
-        });
-    }
-    if average && groups.len() > 1 {
-        let (points, band) = line_of(&|u| {
-            seeds
-                .iter()
-                .filter_map(|s| {
-                    let v: Vec<f64> = rows
-                        .iter()
-                        .filter(|r| r.1 == *s && r.2 == u)
-                        .map(|r| r.3)
-                        .collect();
-                    (v.len() == groups.len()).then(|| v.iter().sum::<f64>() / v.len() as f64)
-                })
-                .collect()
-        });
-        lines.push(Line {
-            label: "average".into(),
-            points,
-            band,
-            color: None,
-            width: 4,
-            dashed: true,
-        });
-    }
-    lines
-}
-
 /// Redraws `learning_curves.png` from `learning_curves.csv`.
 pub fn plot(dir: &Path) -> Result<()> {
     let rows: Vec<CurveCsvRow> = read_csv(&dir.join("learning_curves.csv"))?;
@@ -640,27 +568,6 @@ pub fn plot(dir: &Path) -> Result<()> {
         "success rate (noise-free evaluation)",
         curve_lines(&data, true),
     )
-}
-
-/// Draws success-rate learning curves over PI² updates (Fig. 3, Fig. 7, Table I's sessions).
-pub(crate) fn learning_curve_chart(
-    path: &Path,
-    title: String,
-    y_label: &str,
-    lines: Vec<Line>,
-) -> Result<()> {
-    line_chart(
-        path,
-        &LinePanel {
-            title,
-            x_label: "PI2 update".into(),
-            y_label: y_label.into(),
-            x_range: None,
-            y_range: Some((0.0, 1.02)),
-            lines,
-        },
-    )
-    .map_err(plot_err(path))
 }
 
 /// Fig. 3 and its paper-literal ablation `fig3_literal`: one module, two experiment files.

@@ -27,7 +27,7 @@ use super::sessions::fresh_trials;
 use super::{
     obtain_session, read_csv, write_csv, Ctx, ExperimentConfig, ExperimentError, Result, Scale,
 };
-use crate::experiments::fig3::{curve_lines, learning_curve_chart};
+use crate::experiments::curves::{curve_lines, learning_curve_chart};
 use crate::session::LearnConfig;
 use crate::stats::spearman;
 

@@ -32,6 +32,7 @@
 
 pub mod analyse;
 mod claims;
+mod curves;
 pub mod fig3;
 pub mod fig4;
 pub mod fig5;

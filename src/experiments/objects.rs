@@ -28,7 +28,7 @@ use crate::config::ConfigError;
 use crate::grasp::UncertaintySpec;
 
 use super::analyse::Resolved;
-use super::fig3::curve_lines;
+use super::curves::{curve_lines, success_panel};
 use super::sessions::fresh_trials;
 use super::uncertainty::p_short as p_text;
 use super::{
@@ -631,14 +631,12 @@ pub fn plot(dir: &Path) -> Result<()> {
                 .filter(|r| r.object == o)
                 .map(|r| ("success".to_string(), r.seed, r.update, r.success_rate))
                 .collect();
-            LinePanel {
-                title: format!("{o}: success on the session's own evaluation positions"),
-                x_label: "PI2 update".into(),
-                y_label: "success rate".into(),
-                x_range: None,
-                y_range: Some((0.0, 1.02)),
-                lines: curve_lines(&data, false),
-            }
+            success_panel(
+                format!("{o}: success on the session's own evaluation positions"),
+                "PI2 update",
+                "success rate",
+                curve_lines(&data, false),
+            )
         })
         .collect();
     let path = dir.join("learning_curves.png");

@@ -35,7 +35,7 @@ use crate::config::ConfigError;
 use crate::grasp::UncertaintySpec;
 
 use super::analyse::Resolved;
-use super::fig3::curve_lines;
+use super::curves::{curve_lines, success_panel};
 use super::{
     ci, evaluate, obtain_session, plot_err, positions, read_csv, session_scene, task_for,
     write_csv, Ctx, ExperimentConfig, ExperimentError, Result, Scale, SessionResult,
@@ -556,17 +556,15 @@ pub fn plot(dir: &Path) -> Result<()> {
                 s.dedup();
                 s.len()
             };
-            LinePanel {
-                title: format!(
+            success_panel(
+                format!(
                     "alpha = {alpha} deg: mean over {n_seeds} seed{} (95% CI)",
                     if n_seeds == 1 { "" } else { "s" }
                 ),
-                x_label: "update (K roll-outs each)".into(),
-                y_label: "success rate (noise-free evaluation)".into(),
-                x_range: None,
-                y_range: Some((0.0, 1.02)),
-                lines: curve_lines(&data, false),
-            }
+                "update (K roll-outs each)",
+                "success rate (noise-free evaluation)",
+                curve_lines(&data, false),
+            )
         })
         .collect();
     let path = dir.join("learning_curves.png");

@@ -25,7 +25,7 @@ use crate::grasp::uncertainty::{check_alpha_deg, check_sigma_cm, UncertaintySpec
 
 use super::analyse::Resolved;
 use super::{
-    ci, evaluate, fig3, obtain_session, plot_err, read_csv, write_csv, Ctx, ExperimentConfig,
+    ci, evaluate, obtain_session, plot_err, read_csv, write_csv, Ctx, ExperimentConfig,
     ExperimentError, Result, Scale,
 };
 use crate::charts::table_chart;
@@ -321,11 +321,11 @@ pub fn plot(dir: &Path) -> Result<()> {
         })
         .collect();
     let path = dir.join("learning_curves.png");
-    fig3::learning_curve_chart(
+    super::curves::learning_curve_chart(
         &path,
         "Table I sessions: learning curves, circular sigma".into(),
         "success rate",
-        fig3::curve_lines(&data, false),
+        super::curves::curve_lines(&data, false),
     )
 }
 

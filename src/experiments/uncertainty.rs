@@ -31,7 +31,7 @@ use serde::{Deserialize, Serialize};
 use crate::config::ConfigError;
 
 use super::analyse::Resolved;
-use super::fig3::curve_lines;
+use super::curves::{curve_lines, success_panel};
 use super::{
     evaluate, obtain_session, plot_err, positions, read_csv, session_scene, task_for, write_csv,
     Ctx, ExperimentConfig, ExperimentError, Result, Scale, SessionResult,
@@ -507,14 +507,12 @@ pub fn plot(dir: &Path) -> Result<()> {
                     )
                 })
                 .collect();
-            LinePanel {
-                title: format!("{case}: success on the session's own evaluation draws"),
-                x_label: "PI2 update".into(),
-                y_label: "success rate".into(),
-                x_range: None,
-                y_range: Some((0.0, 1.02)),
-                lines: curve_lines(&data, false),
-            }
+            success_panel(
+                format!("{case}: success on the session's own evaluation draws"),
+                "PI2 update",
+                "success rate",
+                curve_lines(&data, false),
+            )
         })
         .collect();
     let path = dir.join("learning_curves.png");
