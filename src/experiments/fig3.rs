@@ -197,42 +197,46 @@ pub(crate) fn protocol_sessions(
     }
 }
 
-/// One row of `learning_curves.csv`.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct CurveCsvRow {
-    /// α, degrees.
-    pub alpha_deg: f64,
-    /// Seed.
-    pub seed: u64,
-    /// Updates applied.
-    pub update: usize,
-    /// Cumulative exploration roll-outs.
-    pub rollouts: usize,
-    /// Noise-free evaluation success rate.
-    pub success_rate: f64,
-    /// Evaluation: object held through the lift.
-    pub lift_success_rate: f64,
-    /// Exploration success rate of the update.
-    pub exploration_success_rate: Option<f64>,
-    /// Faulted roll-outs of the update.
-    pub faulted_rollouts: usize,
+csv_row! {
+    /// One row of `learning_curves.csv`.
+    #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+    pub struct CurveCsvRow {
+        /// α, degrees.
+        pub alpha_deg: f64 => Real,
+        /// Seed.
+        pub seed: u64 => Count,
+        /// Updates applied.
+        pub update: usize => Count,
+        /// Cumulative exploration roll-outs.
+        pub rollouts: usize => Count,
+        /// Noise-free evaluation success rate.
+        pub success_rate: f64 => Rate,
+        /// Evaluation: object held through the lift.
+        pub lift_success_rate: f64 => Rate,
+        /// Exploration success rate of the update.
+        pub exploration_success_rate: Option<f64> => OptRate,
+        /// Faulted roll-outs of the update.
+        pub faulted_rollouts: usize => Count,
+    }
 }
 
-/// One row of `fresh.csv`.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct FreshRow {
-    /// α, degrees.
-    pub alpha_deg: f64,
-    /// Seed.
-    pub seed: u64,
-    /// `initial` or `learned`.
-    pub policy: String,
-    /// Positions.
-    pub trials: usize,
-    /// Success rate (3 mm criterion).
-    pub success_rate: f64,
-    /// Lift success rate.
-    pub lift_success_rate: f64,
+csv_row! {
+    /// One row of `fresh.csv`.
+    #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+    pub struct FreshRow {
+        /// α, degrees.
+        pub alpha_deg: f64 => Real,
+        /// Seed.
+        pub seed: u64 => Count,
+        /// `initial` or `learned`.
+        pub policy: String => Text,
+        /// Positions.
+        pub trials: usize => Count,
+        /// Success rate (3 mm criterion).
+        pub success_rate: f64 => Rate,
+        /// Lift success rate.
+        pub lift_success_rate: f64 => Rate,
+    }
 }
 
 /// The initial and learned policy of every session on `n` fresh positions.

@@ -70,63 +70,69 @@ impl ExperimentConfig for Config {
     }
 }
 
-/// One row of `paths.csv`: the palm position at one time.
-#[derive(Debug, Clone, Serialize, Deserialize)]
-pub struct PathRow {
-    /// α, degrees.
-    pub alpha_deg: f64,
-    /// Seed.
-    pub seed: u64,
-    /// `initial` or `learned`.
-    pub policy: String,
-    /// Time, s.
-    pub t: f64,
-    /// Palm x, m.
-    pub x: f64,
-    /// Palm y, m.
-    pub y: f64,
+csv_row! {
+    /// One row of `paths.csv`: the palm position at one time.
+    #[derive(Debug, Clone, Serialize, Deserialize)]
+    pub struct PathRow {
+        /// α, degrees.
+        pub alpha_deg: f64 => Real,
+        /// Seed.
+        pub seed: u64 => Count,
+        /// `initial` or `learned`.
+        pub policy: String => Text,
+        /// Time, s.
+        pub t: f64 => NonNeg,
+        /// Palm x, m.
+        pub x: f64 => Real,
+        /// Palm y, m.
+        pub y: f64 => Real,
+    }
 }
 
-/// One row of `adaptation.csv`: the end of the reach (t = T/2), initial and learned.
-#[derive(Debug, Clone, Serialize, Deserialize)]
-pub struct AdaptationRow {
-    /// α, degrees.
-    pub alpha_deg: f64,
-    /// Seed.
-    pub seed: u64,
-    /// Initial policy's end-effector yaw at T/2, rad.
-    pub yaw_initial_rad: f64,
-    /// Learned policy's end-effector yaw at T/2, rad.
-    pub yaw_rad: f64,
-    /// Initial preshape position x, m.
-    pub initial_x: f64,
-    /// Initial preshape position y, m.
-    pub initial_y: f64,
-    /// Learned preshape position x, m.
-    pub preshape_x: f64,
-    /// Learned preshape position y, m.
-    pub preshape_y: f64,
-    /// Distance between them in the x–y plane, mm.
-    pub displacement_mm: f64,
-    /// Direction of the displacement line, degrees, within ±90° of α.
-    pub direction_deg: f64,
+csv_row! {
+    /// One row of `adaptation.csv`: the end of the reach (t = T/2), initial and learned.
+    #[derive(Debug, Clone, Serialize, Deserialize)]
+    pub struct AdaptationRow {
+        /// α, degrees.
+        pub alpha_deg: f64 => Real,
+        /// Seed.
+        pub seed: u64 => Count,
+        /// Initial policy's end-effector yaw at T/2, rad.
+        pub yaw_initial_rad: f64 => Real,
+        /// Learned policy's end-effector yaw at T/2, rad.
+        pub yaw_rad: f64 => Real,
+        /// Initial preshape position x, m.
+        pub initial_x: f64 => Real,
+        /// Initial preshape position y, m.
+        pub initial_y: f64 => Real,
+        /// Learned preshape position x, m.
+        pub preshape_x: f64 => Real,
+        /// Learned preshape position y, m.
+        pub preshape_y: f64 => Real,
+        /// Distance between them in the x–y plane, mm.
+        pub displacement_mm: f64 => NonNeg,
+        /// Direction of the displacement line, degrees, within ±90° of α.
+        pub direction_deg: f64 => Real,
+    }
 }
 
-/// One row of `distributions.csv`.
-#[derive(Debug, Clone, Serialize, Deserialize)]
-pub struct DistributionRow {
-    /// α, degrees.
-    pub alpha_deg: f64,
-    /// σ along the major axis, m.
-    pub sigma_major_m: f64,
-    /// σ along the minor axis, m.
-    pub sigma_minor_m: f64,
-    /// The object's nominal x, m.
-    pub center_x: f64,
-    /// The object's nominal y, m.
-    pub center_y: f64,
-    /// The object's radius, m.
-    pub object_radius_m: f64,
+csv_row! {
+    /// One row of `distributions.csv`.
+    #[derive(Debug, Clone, Serialize, Deserialize)]
+    pub struct DistributionRow {
+        /// α, degrees.
+        pub alpha_deg: f64 => Real,
+        /// σ along the major axis, m.
+        pub sigma_major_m: f64 => NonNeg,
+        /// σ along the minor axis, m.
+        pub sigma_minor_m: f64 => NonNeg,
+        /// The object's nominal x, m.
+        pub center_x: f64 => Real,
+        /// The object's nominal y, m.
+        pub center_y: f64 => Real,
+        /// The object's radius, m.
+        pub object_radius_m: f64 => NonNeg,
+    }
 }
 
 /// The direction of a line (degrees, modulo 180°) expressed within ±90° of `reference`.

@@ -56,67 +56,73 @@ impl ExperimentConfig for Config {
     }
 }
 
-/// One row of `span.csv`.
-#[derive(Debug, Clone, Serialize, Deserialize)]
-pub struct SpanRow {
-    /// α, degrees.
-    pub alpha_deg: f64,
-    /// Seed.
-    pub seed: u64,
-    /// `initial` or `learned`.
-    pub policy: String,
-    /// Time, s.
-    pub t: f64,
-    /// Finger span, mm.
-    pub span_mm: f64,
+csv_row! {
+    /// One row of `span.csv`.
+    #[derive(Debug, Clone, Serialize, Deserialize)]
+    pub struct SpanRow {
+        /// α, degrees.
+        pub alpha_deg: f64 => Real,
+        /// Seed.
+        pub seed: u64 => Count,
+        /// `initial` or `learned`.
+        pub policy: String => Text,
+        /// Time, s.
+        pub t: f64 => NonNeg,
+        /// Finger span, mm.
+        pub span_mm: f64 => NonNeg,
+    }
 }
 
-/// One row of `span_summary.csv`.
-#[derive(Debug, Clone, Serialize, Deserialize)]
-pub struct SpanSummaryRow {
-    /// α, degrees.
-    pub alpha_deg: f64,
-    /// Seed.
-    pub seed: u64,
-    /// Largest span of the initial policy, mm.
-    pub max_span_initial_mm: f64,
-    /// Largest span of the learned policy, mm.
-    pub max_span_learned_mm: f64,
-    /// Relative increase, %.
-    pub increase_pct: f64,
-    /// Span of the initial policy at T/2 (the end of the reach, where the hand starts closing), mm.
-    pub span_half_initial_mm: f64,
-    /// Span of the learned policy at T/2, mm.
-    pub span_half_learned_mm: f64,
-    /// Relative change at T/2, %.
-    pub increase_half_pct: f64,
+csv_row! {
+    /// One row of `span_summary.csv`.
+    #[derive(Debug, Clone, Serialize, Deserialize)]
+    pub struct SpanSummaryRow {
+        /// α, degrees.
+        pub alpha_deg: f64 => Real,
+        /// Seed.
+        pub seed: u64 => Count,
+        /// Largest span of the initial policy, mm.
+        pub max_span_initial_mm: f64 => NonNeg,
+        /// Largest span of the learned policy, mm.
+        pub max_span_learned_mm: f64 => NonNeg,
+        /// Relative increase, %.
+        pub increase_pct: f64 => Real,
+        /// Span of the initial policy at T/2 (the end of the reach, where the hand starts closing), mm.
+        pub span_half_initial_mm: f64 => NonNeg,
+        /// Span of the learned policy at T/2, mm.
+        pub span_half_learned_mm: f64 => NonNeg,
+        /// Relative change at T/2, %.
+        pub increase_half_pct: f64 => Real,
+    }
 }
 
-/// One row of `flex.csv`: flex angles (rad) at one time, initial and mean learned, and the F1–F2 test.
-#[derive(Debug, Clone, Serialize, Deserialize)]
-pub struct FlexRow {
-    /// Time, s.
-    pub t: f64,
-    /// Initial F1 flex.
-    pub f1_initial: f64,
-    /// Initial F2 flex.
-    pub f2_initial: f64,
-    /// Initial F3 flex.
-    pub f3_initial: f64,
-    /// Learned F1 flex, mean over sessions.
-    pub f1_mean: f64,
-    /// Learned F2 flex, mean over sessions.
-    pub f2_mean: f64,
-    /// Learned F3 flex, mean over sessions.
-    pub f3_mean: f64,
-    /// Welch's t of F1 vs F2 over the sessions.
-    pub welch_t: f64,
-    /// Its degrees of freedom.
-    pub welch_df: f64,
-    /// Its two-sided p-value (NaN when both samples are constant).
-    pub p: f64,
-    /// p below the significance level.
-    pub significant: bool,
+csv_row! {
+    /// One row of `flex.csv`: flex angles (rad) at one time, initial and mean learned, and the F1–F2 test.
+    #[derive(Debug, Clone, Serialize, Deserialize)]
+    pub struct FlexRow {
+        /// Time, s.
+        pub t: f64 => NonNeg,
+        /// Initial F1 flex.
+        pub f1_initial: f64 => Real,
+        /// Initial F2 flex.
+        pub f2_initial: f64 => Real,
+        /// Initial F3 flex.
+        pub f3_initial: f64 => Real,
+        /// Learned F1 flex, mean over sessions.
+        pub f1_mean: f64 => Real,
+        /// Learned F2 flex, mean over sessions.
+        pub f2_mean: f64 => Real,
+        /// Learned F3 flex, mean over sessions.
+        pub f3_mean: f64 => Real,
+        /// Welch's t of F1 vs F2 over the sessions.
+        pub welch_t: f64 => RealOrNaN,
+        /// Its degrees of freedom.
+        pub welch_df: f64 => RealOrNaN,
+        /// Its two-sided p-value (NaN when both samples are constant).
+        pub p: f64 => RateOrNaN,
+        /// p below the significance level.
+        pub significant: bool => Bool,
+    }
 }
 
 /// Fingertip distances of the hand in one posture: thumb to the farther spread finger, m.

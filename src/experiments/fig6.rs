@@ -158,31 +158,33 @@ fn shifted(policy: &GraspPolicy, dx: f64, dy: f64) -> Result<GraspPolicy> {
     Ok(policy.with_goal_shift(dx, dy)?)
 }
 
-/// One row of `cells.csv`.
-#[derive(Debug, Clone, Serialize, Deserialize)]
-pub struct CellRow {
-    /// Seed of the session (and of the trial positions).
-    pub seed: u64,
-    /// `learned` or `initial`.
-    pub policy: String,
-    /// Offset of the cell from the trained object position, x, m.
-    pub cell_dx_m: f64,
-    /// ... y, m.
-    pub cell_dy_m: f64,
-    /// The cell's object position, world x, m.
-    pub object_x: f64,
-    /// ... world y, m.
-    pub object_y: f64,
-    /// Trials.
-    pub trials: usize,
-    /// Failed grasps, faults included.
-    pub failures: usize,
-    /// Faulted roll-outs (IK out of reach, simulation).
-    pub faults: usize,
-    /// Success rate.
-    pub success_rate: f64,
-    /// The threshold of a good cell (shaded in the figure).
-    pub good_rate: f64,
+csv_row! {
+    /// One row of `cells.csv`.
+    #[derive(Debug, Clone, Serialize, Deserialize)]
+    pub struct CellRow {
+        /// Seed of the session (and of the trial positions).
+        pub seed: u64 => Count,
+        /// `learned` or `initial`.
+        pub policy: String => Text,
+        /// Offset of the cell from the trained object position, x, m.
+        pub cell_dx_m: f64 => Real,
+        /// ... y, m.
+        pub cell_dy_m: f64 => Real,
+        /// The cell's object position, world x, m.
+        pub object_x: f64 => Real,
+        /// ... world y, m.
+        pub object_y: f64 => Real,
+        /// Trials.
+        pub trials: usize => Count,
+        /// Failed grasps, faults included.
+        pub failures: usize => Count,
+        /// Faulted roll-outs (IK out of reach, simulation).
+        pub faults: usize => Count,
+        /// Success rate.
+        pub success_rate: f64 => Rate,
+        /// The threshold of a good cell (shaded in the figure).
+        pub good_rate: f64 => Rate,
+    }
 }
 
 /// The cells (offsets) where `policy`, shifted there, has no IK solution along its plan.

@@ -152,93 +152,101 @@ pub fn label(object: &str, rank: usize) -> String {
     format!("{letter}{rank}")
 }
 
-/// One row of `learning_curves.csv`.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct CurveRow {
-    /// Object.
-    pub object: String,
-    /// Grasp label (`H1`, ...).
-    pub grasp: String,
-    /// Planner rank.
-    pub rank: usize,
-    /// Grasp wrench space volume.
-    pub volume: f64,
-    /// Ferrari–Canny ε.
-    pub epsilon: f64,
-    /// Seed.
-    pub seed: u64,
-    /// Updates applied.
-    pub update: usize,
-    /// Noise-free evaluation success rate.
-    pub success_rate: f64,
+csv_row! {
+    /// One row of `learning_curves.csv`.
+    #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+    pub struct CurveRow {
+        /// Object.
+        pub object: String => Text,
+        /// Grasp label (`H1`, ...).
+        pub grasp: String => Text,
+        /// Planner rank.
+        pub rank: usize => Count,
+        /// Grasp wrench space volume.
+        pub volume: f64 => NonNeg,
+        /// Ferrari–Canny ε.
+        pub epsilon: f64 => Real,
+        /// Seed.
+        pub seed: u64 => Count,
+        /// Updates applied.
+        pub update: usize => Count,
+        /// Noise-free evaluation success rate.
+        pub success_rate: f64 => Rate,
+    }
 }
 
-/// One row of `grasps.csv`.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct GraspRow {
-    /// Object.
-    pub object: String,
-    /// Grasp label.
-    pub grasp: String,
-    /// Planner rank.
-    pub rank: usize,
-    /// Grasp wrench space volume.
-    pub volume: f64,
-    /// Ferrari–Canny ε.
-    pub epsilon: f64,
-    /// The planner's robustness: the fraction of small object offsets at which the grasp's initial policy
-    /// succeeds (NaN if the grasp has none).
-    pub robustness: f64,
-    /// Success before learning, mean over seeds.
-    pub initial_success: f64,
-    /// Success after the last update, mean over seeds.
-    pub final_success: f64,
-    /// Success of the initial policy on the fresh positions, over seeds.
-    pub fresh_initial_success: f64,
-    /// Success of the learned policy on the same fresh positions, over seeds.
-    pub fresh_final_success: f64,
+csv_row! {
+    /// One row of `grasps.csv`.
+    #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+    pub struct GraspRow {
+        /// Object.
+        pub object: String => Text,
+        /// Grasp label.
+        pub grasp: String => Text,
+        /// Planner rank.
+        pub rank: usize => Count,
+        /// Grasp wrench space volume.
+        pub volume: f64 => NonNeg,
+        /// Ferrari–Canny ε.
+        pub epsilon: f64 => Real,
+        /// The planner's robustness: the fraction of small object offsets at which the grasp's initial policy
+        /// succeeds (NaN if the grasp has none).
+        pub robustness: f64 => Rate,
+        /// Success before learning, mean over seeds.
+        pub initial_success: f64 => Rate,
+        /// Success after the last update, mean over seeds.
+        pub final_success: f64 => Rate,
+        /// Success of the initial policy on the fresh positions, over seeds.
+        pub fresh_initial_success: f64 => Rate,
+        /// Success of the learned policy on the same fresh positions, over seeds.
+        pub fresh_final_success: f64 => Rate,
+    }
 }
 
-/// One row of `fresh.csv`: one fresh trial of a session's initial or learned policy.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct FreshRow {
-    /// Object.
-    pub object: String,
-    /// Grasp label.
-    pub grasp: String,
-    /// Planner rank.
-    pub rank: usize,
-    /// Seed of the session.
-    pub seed: u64,
-    /// `initial` or `learned`.
-    pub policy: String,
-    /// Index of the fresh draw (the same draws for both policies of a session).
-    pub index: usize,
-    /// Offset along world x, cm.
-    pub dx_cm: f64,
-    /// Offset along world y, cm.
-    pub dy_cm: f64,
-    /// The 3 mm verdict.
-    pub success: bool,
-    /// Held through the lift.
-    pub lift: bool,
-    /// Why the roll-out faulted, if it did.
-    pub fault: String,
+csv_row! {
+    /// One row of `fresh.csv`: one fresh trial of a session's initial or learned policy.
+    #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+    pub struct FreshRow {
+        /// Object.
+        pub object: String => Text,
+        /// Grasp label.
+        pub grasp: String => Text,
+        /// Planner rank.
+        pub rank: usize => Count,
+        /// Seed of the session.
+        pub seed: u64 => Count,
+        /// `initial` or `learned`.
+        pub policy: String => Text,
+        /// Index of the fresh draw (the same draws for both policies of a session).
+        pub index: usize => Count,
+        /// Offset along world x, cm.
+        pub dx_cm: f64 => Real,
+        /// Offset along world y, cm.
+        pub dy_cm: f64 => Real,
+        /// The 3 mm verdict.
+        pub success: bool => Bool,
+        /// Held through the lift.
+        pub lift: bool => Bool,
+        /// Why the roll-out faulted, if it did.
+        pub fault: String => Text,
+    }
 }
 
-/// One row of `correlations.csv`.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct CorrelationRow {
-    /// The grasp quality: `volume`, `epsilon` or `robustness`.
-    pub quality: String,
-    /// Which success: `initial` or `final`.
-    pub success: String,
-    /// Spearman's ρ over the grasps (NaN when either side is constant).
-    pub spearman_rho: f64,
-    /// Its two-sided p-value (exact permutation p for up to 8 grasps).
-    pub p: f64,
-    /// Number of grasps.
-    pub n: usize,
+csv_row! {
+    /// One row of `correlations.csv`.
+    #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+    pub struct CorrelationRow {
+        /// The grasp quality: `volume`, `epsilon` or `robustness`.
+        pub quality: String => Text,
+        /// Which success: `initial` or `final`.
+        pub success: String => Text,
+        /// Spearman's ρ over the grasps (NaN when either side is constant).
+        pub spearman_rho: f64 => RealOrNaN,
+        /// Its two-sided p-value (exact permutation p for up to 8 grasps).
+        pub p: f64 => RateOrNaN,
+        /// Number of grasps.
+        pub n: usize => Count,
+    }
 }
 
 /// Spearman's ρ of volume, ε and robustness against initial and final success over `grasps`.

@@ -98,40 +98,44 @@ pub fn copy_dimension(policy: &GraspPolicy, from: usize, to: usize) -> Result<Gr
     Ok(p)
 }
 
-/// One row of `failures.csv`.
-#[derive(Debug, Clone, Serialize, Deserialize)]
-pub struct FailureRow {
-    /// Seed of the session (and of the test positions).
-    pub seed: u64,
-    /// `learned`, `both_f1` or `both_f2`.
-    pub variant: String,
-    /// Test positions.
-    pub trials: usize,
-    /// Failed grasps (3 mm criterion), faults included.
-    pub failures: usize,
-    /// Roll-outs that faulted (IK, simulation).
-    pub faults: usize,
+csv_row! {
+    /// One row of `failures.csv`.
+    #[derive(Debug, Clone, Serialize, Deserialize)]
+    pub struct FailureRow {
+        /// Seed of the session (and of the test positions).
+        pub seed: u64 => Count,
+        /// `learned`, `both_f1` or `both_f2`.
+        pub variant: String => Text,
+        /// Test positions.
+        pub trials: usize => Count,
+        /// Failed grasps (3 mm criterion), faults included.
+        pub failures: usize => Count,
+        /// Roll-outs that faulted (IK, simulation).
+        pub faults: usize => Count,
+    }
 }
 
-/// One row of `trials.csv`.
-#[derive(Debug, Clone, Serialize, Deserialize)]
-pub struct TrialRow {
-    /// Seed.
-    pub seed: u64,
-    /// Variant.
-    pub variant: String,
-    /// Trial index.
-    pub trial: usize,
-    /// Object offset x, m.
-    pub dx_m: f64,
-    /// Object offset y, m.
-    pub dy_m: f64,
-    /// Success (3 mm).
-    pub success: bool,
-    /// Distance from the planned place in the palm, mm.
-    pub relative_error_mm: f64,
-    /// Fault, if any.
-    pub fault: String,
+csv_row! {
+    /// One row of `trials.csv`.
+    #[derive(Debug, Clone, Serialize, Deserialize)]
+    pub struct TrialRow {
+        /// Seed.
+        pub seed: u64 => Count,
+        /// Variant.
+        pub variant: String => Text,
+        /// Trial index.
+        pub trial: usize => Count,
+        /// Object offset x, m.
+        pub dx_m: f64 => Real,
+        /// Object offset y, m.
+        pub dy_m: f64 => Real,
+        /// Success (3 mm).
+        pub success: bool => Bool,
+        /// Distance from the planned place in the palm, mm.
+        pub relative_error_mm: f64 => NonNegOrNaN,
+        /// Fault, if any.
+        pub fault: String => Text,
+    }
 }
 
 /// The variants and the paper's failure counts out of 100.

@@ -10,395 +10,145 @@
 use std::path::Path;
 
 use super::{files_of, ExperimentError, Result};
-use crate::report::validate::{check_csv, Col::*, CsvSpec};
+use crate::report::validate::{check_csv, CsvSpec};
 
 pub(crate) const FIG3: &[CsvSpec] = &[
     CsvSpec {
         file: "learning_curves.csv",
-        columns: &[
-            ("alpha_deg", Real),
-            ("seed", Count),
-            ("update", Count),
-            ("rollouts", Count),
-            ("success_rate", Rate),
-            ("lift_success_rate", Rate),
-            ("exploration_success_rate", OptRate),
-            ("faulted_rollouts", Count),
-        ],
+        columns: super::fig3::CurveCsvRow::COLUMNS,
     },
     CsvSpec {
         file: "fresh.csv",
-        columns: &[
-            ("alpha_deg", Real),
-            ("seed", Count),
-            ("policy", Text),
-            ("trials", Count),
-            ("success_rate", Rate),
-            ("lift_success_rate", Rate),
-        ],
+        columns: super::fig3::FreshRow::COLUMNS,
     },
 ];
 
 pub(crate) const FIG4: &[CsvSpec] = &[
     CsvSpec {
         file: "paths.csv",
-        columns: &[
-            ("alpha_deg", Real),
-            ("seed", Count),
-            ("policy", Text),
-            ("t", NonNeg),
-            ("x", Real),
-            ("y", Real),
-        ],
+        columns: super::fig4::PathRow::COLUMNS,
     },
     CsvSpec {
         file: "adaptation.csv",
-        columns: &[
-            ("alpha_deg", Real),
-            ("seed", Count),
-            ("yaw_initial_rad", Real),
-            ("yaw_rad", Real),
-            ("initial_x", Real),
-            ("initial_y", Real),
-            ("preshape_x", Real),
-            ("preshape_y", Real),
-            ("displacement_mm", NonNeg),
-            ("direction_deg", Real),
-        ],
+        columns: super::fig4::AdaptationRow::COLUMNS,
     },
     CsvSpec {
         file: "distributions.csv",
-        columns: &[
-            ("alpha_deg", Real),
-            ("sigma_major_m", NonNeg),
-            ("sigma_minor_m", NonNeg),
-            ("center_x", Real),
-            ("center_y", Real),
-            ("object_radius_m", NonNeg),
-        ],
+        columns: super::fig4::DistributionRow::COLUMNS,
     },
 ];
 
 pub(crate) const FIG5: &[CsvSpec] = &[
     CsvSpec {
         file: "span.csv",
-        columns: &[
-            ("alpha_deg", Real),
-            ("seed", Count),
-            ("policy", Text),
-            ("t", NonNeg),
-            ("span_mm", NonNeg),
-        ],
+        columns: super::fig5::SpanRow::COLUMNS,
     },
     CsvSpec {
         file: "span_summary.csv",
-        columns: &[
-            ("alpha_deg", Real),
-            ("seed", Count),
-            ("max_span_initial_mm", NonNeg),
-            ("max_span_learned_mm", NonNeg),
-            ("increase_pct", Real),
-            ("span_half_initial_mm", NonNeg),
-            ("span_half_learned_mm", NonNeg),
-            ("increase_half_pct", Real),
-        ],
+        columns: super::fig5::SpanSummaryRow::COLUMNS,
     },
     CsvSpec {
         file: "flex.csv",
-        columns: &[
-            ("t", NonNeg),
-            ("f1_initial", Real),
-            ("f2_initial", Real),
-            ("f3_initial", Real),
-            ("f1_mean", Real),
-            ("f2_mean", Real),
-            ("f3_mean", Real),
-            ("welch_t", RealOrNaN),
-            ("welch_df", RealOrNaN),
-            ("p", RateOrNaN),
-            ("significant", Bool),
-        ],
+        columns: super::fig5::FlexRow::COLUMNS,
     },
 ];
 
 pub(crate) const FINGER_SWAP: &[CsvSpec] = &[
     CsvSpec {
         file: "failures.csv",
-        columns: &[
-            ("seed", Count),
-            ("variant", Text),
-            ("trials", Count),
-            ("failures", Count),
-            ("faults", Count),
-        ],
+        columns: super::finger_swap::FailureRow::COLUMNS,
     },
     CsvSpec {
         file: "trials.csv",
-        columns: &[
-            ("seed", Count),
-            ("variant", Text),
-            ("trial", Count),
-            ("dx_m", Real),
-            ("dy_m", Real),
-            ("success", Bool),
-            ("relative_error_mm", NonNegOrNaN),
-            ("fault", Text),
-        ],
+        columns: super::finger_swap::TrialRow::COLUMNS,
     },
 ];
 
 pub(crate) const FIG6: &[CsvSpec] = &[CsvSpec {
     file: "cells.csv",
-    columns: &[
-        ("seed", Count),
-        ("policy", Text),
-        ("cell_dx_m", Real),
-        ("cell_dy_m", Real),
-        ("object_x", Real),
-        ("object_y", Real),
-        ("trials", Count),
-        ("failures", Count),
-        ("faults", Count),
-        ("success_rate", Rate),
-        ("good_rate", Rate),
-    ],
+    columns: super::fig6::CellRow::COLUMNS,
 }];
 
 pub(crate) const TABLE1: &[CsvSpec] = &[
     CsvSpec {
         file: "table1.csv",
-        columns: &[
-            ("sigma_train_cm", NonNeg),
-            ("sigma_test_cm", NonNeg),
-            ("success_rate", Rate),
-            ("n_seeds", Count),
-            ("ci95_low", RealOrNaN),
-            ("ci95_high", RealOrNaN),
-            ("paper", RateOrNaN),
-        ],
+        columns: super::table1::TableRow::COLUMNS,
     },
     CsvSpec {
         file: "table1_per_seed.csv",
-        columns: &[
-            ("sigma_train_cm", NonNeg),
-            ("sigma_test_cm", NonNeg),
-            ("seed", Count),
-            ("trials", Count),
-            ("success_rate", Rate),
-            ("faults", Count),
-        ],
+        columns: super::table1::SeedRow::COLUMNS,
     },
     CsvSpec {
         file: "learning_curves.csv",
-        columns: &[
-            ("sigma_cm", NonNeg),
-            ("seed", Count),
-            ("update", Count),
-            ("success_rate", Rate),
-        ],
+        columns: super::table1::CurveRow::COLUMNS,
     },
 ];
 
 pub(crate) const FIG7: &[CsvSpec] = &[
     CsvSpec {
         file: "grasps.csv",
-        columns: &[
-            ("object", Text),
-            ("grasp", Text),
-            ("rank", Count),
-            ("volume", NonNeg),
-            ("epsilon", Real),
-            ("robustness", Rate),
-            ("initial_success", Rate),
-            ("final_success", Rate),
-            ("fresh_initial_success", Rate),
-            ("fresh_final_success", Rate),
-        ],
+        columns: super::fig7::GraspRow::COLUMNS,
     },
     CsvSpec {
         file: "fresh.csv",
-        columns: &[
-            ("object", Text),
-            ("grasp", Text),
-            ("rank", Count),
-            ("seed", Count),
-            ("policy", Text),
-            ("index", Count),
-            ("dx_cm", Real),
-            ("dy_cm", Real),
-            ("success", Bool),
-            ("lift", Bool),
-            ("fault", Text),
-        ],
+        columns: super::fig7::FreshRow::COLUMNS,
     },
     CsvSpec {
         file: "correlations.csv",
-        columns: &[
-            ("quality", Text),
-            ("success", Text),
-            // NaN when either side is constant over the grasps.
-            ("spearman_rho", RealOrNaN),
-            ("p", RateOrNaN),
-            ("n", Count),
-        ],
+        columns: super::fig7::CorrelationRow::COLUMNS,
     },
     CsvSpec {
         file: "learning_curves.csv",
-        columns: &[
-            ("object", Text),
-            ("grasp", Text),
-            ("rank", Count),
-            ("volume", NonNeg),
-            ("epsilon", Real),
-            ("seed", Count),
-            ("update", Count),
-            ("success_rate", Rate),
-        ],
+        columns: super::fig7::CurveRow::COLUMNS,
     },
 ];
 
 pub(crate) const OPTIMIZERS: &[CsvSpec] = &[
     CsvSpec {
         file: "learning_curves.csv",
-        columns: &[
-            ("optimizer", Text),
-            ("alpha_deg", Real),
-            ("seed", Count),
-            ("update", Count),
-            ("rollouts", Count),
-            ("success_rate", Rate),
-            ("lift_success_rate", Rate),
-            ("exploration_success_rate", OptRate),
-        ],
+        columns: super::optimizers::CurveCsvRow::COLUMNS,
     },
     CsvSpec {
         file: "fresh.csv",
-        columns: &[
-            ("optimizer", Text),
-            ("alpha_deg", Real),
-            ("seed", Count),
-            ("trials", Count),
-            ("success_rate", Rate),
-            ("lift_success_rate", Rate),
-        ],
+        columns: super::optimizers::FreshRow::COLUMNS,
     },
     CsvSpec {
         file: "comparison.csv",
-        columns: &[
-            ("optimizer", Text),
-            ("alpha_deg", Real),
-            ("seeds", Count),
-            ("initial_success", Rate),
-            ("final_success", Rate),
-            // A single seed has no interval; the reference has no test against itself.
-            ("final_low", RealOrNaN),
-            ("final_high", RealOrNaN),
-            ("rollouts_to_90", OptCount),
-            ("rollouts_to_95", OptCount),
-            ("best_curve", Rate),
-            ("diff_vs_reference", Real),
-            ("paired_t", RealOrNaN),
-            ("paired_p", RateOrNaN),
-            ("better", Count),
-            ("equal", Count),
-            ("worse", Count),
-        ],
+        columns: super::optimizers::ComparisonRow::COLUMNS,
     },
 ];
 
 pub(crate) const UNCERTAINTY: &[CsvSpec] = &[
     CsvSpec {
         file: "learning_curves.csv",
-        columns: &[
-            ("case", Text),
-            ("trained_on", Text),
-            ("seed", Count),
-            ("update", Count),
-            ("rollouts", Count),
-            ("success_rate", Rate),
-            ("lift_success_rate", Rate),
-        ],
+        columns: super::uncertainty::CurveCsvRow::COLUMNS,
     },
     CsvSpec {
         file: "results.csv",
-        columns: &[
-            ("case", Text),
-            ("kind", Text),
-            ("seed", Count),
-            ("policy", Text),
-            ("trials", Count),
-            ("success_rate", Rate),
-            ("lift_success_rate", Rate),
-        ],
+        columns: super::uncertainty::ResultRow::COLUMNS,
     },
     CsvSpec {
         file: "positions.csv",
-        columns: &[
-            ("case", Text),
-            ("seed", Count),
-            ("policy", Text),
-            ("index", Count),
-            ("dx_cm", Real),
-            ("dy_cm", Real),
-            ("yaw_deg", Real),
-            ("success", Bool),
-        ],
+        columns: super::uncertainty::PositionRow::COLUMNS,
     },
 ];
 
 pub(crate) const OBJECTS: &[CsvSpec] = &[
     CsvSpec {
         file: "learning_curves.csv",
-        columns: &[
-            ("object", Text),
-            ("seed", Count),
-            ("update", Count),
-            ("rollouts", Count),
-            ("success_rate", Rate),
-            ("lift_success_rate", Rate),
-            ("skipped_updates", Count),
-        ],
+        columns: super::objects::CurveCsvRow::COLUMNS,
     },
     CsvSpec {
         file: "objects.csv",
-        columns: &[
-            ("object", Text),
-            ("seed", Count),
-            ("policy", Text),
-            ("trials", Count),
-            ("success_rate", Rate),
-            ("lift_success_rate", Rate),
-        ],
+        columns: super::objects::ResultRow::COLUMNS,
     },
     CsvSpec {
         file: "fresh.csv",
-        columns: &[
-            ("object", Text),
-            ("seed", Count),
-            ("policy", Text),
-            ("index", Count),
-            ("dx_cm", Real),
-            ("dy_cm", Real),
-            ("success", Bool),
-            ("lift", Bool),
-            ("fault", Text),
-        ],
+        columns: super::objects::TrialRow::COLUMNS,
     },
     CsvSpec {
         file: "grasps.csv",
-        columns: &[
-            ("object", Text),
-            ("azimuth_deg", Real),
-            ("elevation_deg", Real),
-            ("roll_deg", Real),
-            ("epsilon", NonNeg),
-            ("robustness", RateOrNaN),
-            ("robustness_failed", Text),
-            ("validation_lift", Bool),
-            ("close_turn_deg", NonNegOrNaN),
-            ("lift_turn_deg", NonNegOrNaN),
-            ("lift_shift_mm", NonNegOrNaN),
-        ],
+        columns: super::objects::GraspRow::COLUMNS,
     },
 ];
 

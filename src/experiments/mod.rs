@@ -30,6 +30,30 @@
 //! - F. Stulp, E. Theodorou, J. Buchli, S. Schaal. *Learning to grasp under uncertainty.* ICRA 2011.
 //!   doi:10.1109/ICRA.2011.5979644
 
+/// Defines the row type of an experiment's CSV file and its columns in one place: the struct (one field
+/// per column, in order, as serde writes them) and its `COLUMNS`, each field's name with the kind of value
+/// `pi2grasp plot` accepts in it ([`crate::report::validate::Col`]), which [`inputs`] lists per file.
+/// A field is written `name: Type => Kind`.
+macro_rules! csv_row {
+    (
+        $(#[$meta:meta])*
+        $vis:vis struct $name:ident {
+            $( $(#[$field_meta:meta])* $field_vis:vis $field:ident : $ty:ty => $kind:ident ),* $(,)?
+        }
+    ) => {
+        $(#[$meta])*
+        $vis struct $name {
+            $( $(#[$field_meta])* $field_vis $field: $ty ),*
+        }
+
+        impl $name {
+            /// The file's columns, in order, and what each may hold.
+            pub(crate) const COLUMNS: &'static [(&'static str, crate::report::validate::Col)] =
+                &[$((stringify!($field), crate::report::validate::Col::$kind)),*];
+        }
+    };
+}
+
 pub mod analyse;
 mod claims;
 mod curves;

@@ -164,90 +164,98 @@ pub fn key(object: &str, seed: u64) -> String {
     )
 }
 
-/// One row of `learning_curves.csv`.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct CurveCsvRow {
-    /// The object.
-    pub object: String,
-    /// Seed.
-    pub seed: u64,
-    /// Updates applied.
-    pub update: usize,
-    /// Cumulative exploration roll-outs.
-    pub rollouts: usize,
-    /// Noise-free evaluation success rate on the session's E positions.
-    pub success_rate: f64,
-    /// Evaluation: object held through the lift.
-    pub lift_success_rate: f64,
-    /// Updates skipped so far (every exploration roll-out of the update had the same cost).
-    pub skipped_updates: usize,
+csv_row! {
+    /// One row of `learning_curves.csv`.
+    #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+    pub struct CurveCsvRow {
+        /// The object.
+        pub object: String => Text,
+        /// Seed.
+        pub seed: u64 => Count,
+        /// Updates applied.
+        pub update: usize => Count,
+        /// Cumulative exploration roll-outs.
+        pub rollouts: usize => Count,
+        /// Noise-free evaluation success rate on the session's E positions.
+        pub success_rate: f64 => Rate,
+        /// Evaluation: object held through the lift.
+        pub lift_success_rate: f64 => Rate,
+        /// Updates skipped so far (every exploration roll-out of the update had the same cost).
+        pub skipped_updates: usize => Count,
+    }
 }
 
-/// One row of `objects.csv`.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct ResultRow {
-    /// The object.
-    pub object: String,
-    /// Seed.
-    pub seed: u64,
-    /// `initial` or `learned`.
-    pub policy: String,
-    /// Fresh positions.
-    pub trials: usize,
-    /// Success rate (3 mm criterion).
-    pub success_rate: f64,
-    /// Lift success rate.
-    pub lift_success_rate: f64,
+csv_row! {
+    /// One row of `objects.csv`.
+    #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+    pub struct ResultRow {
+        /// The object.
+        pub object: String => Text,
+        /// Seed.
+        pub seed: u64 => Count,
+        /// `initial` or `learned`.
+        pub policy: String => Text,
+        /// Fresh positions.
+        pub trials: usize => Count,
+        /// Success rate (3 mm criterion).
+        pub success_rate: f64 => Rate,
+        /// Lift success rate.
+        pub lift_success_rate: f64 => Rate,
+    }
 }
 
-/// One row of `fresh.csv`.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct TrialRow {
-    /// The object.
-    pub object: String,
-    /// Seed.
-    pub seed: u64,
-    /// `initial` or `learned`.
-    pub policy: String,
-    /// Index of the fresh draw (the same draws for both policies of a session).
-    pub index: usize,
-    /// Offset along world x, cm.
-    pub dx_cm: f64,
-    /// Offset along world y, cm.
-    pub dy_cm: f64,
-    /// The 3 mm verdict.
-    pub success: bool,
-    /// Held through the lift.
-    pub lift: bool,
-    /// Why the roll-out faulted, if it did.
-    pub fault: String,
+csv_row! {
+    /// One row of `fresh.csv`.
+    #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+    pub struct TrialRow {
+        /// The object.
+        pub object: String => Text,
+        /// Seed.
+        pub seed: u64 => Count,
+        /// `initial` or `learned`.
+        pub policy: String => Text,
+        /// Index of the fresh draw (the same draws for both policies of a session).
+        pub index: usize => Count,
+        /// Offset along world x, cm.
+        pub dx_cm: f64 => Real,
+        /// Offset along world y, cm.
+        pub dy_cm: f64 => Real,
+        /// The 3 mm verdict.
+        pub success: bool => Bool,
+        /// Held through the lift.
+        pub lift: bool => Bool,
+        /// Why the roll-out faulted, if it did.
+        pub fault: String => Text,
+    }
 }
 
-/// One row of `grasps.csv`: an object's planned first grasp.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct GraspRow {
-    /// The object.
-    pub object: String,
-    /// Approach azimuth, degrees.
-    pub azimuth_deg: f64,
-    /// Approach elevation, degrees.
-    pub elevation_deg: f64,
-    /// Roll about the approach, degrees.
-    pub roll_deg: f64,
-    /// GWS ε.
-    pub epsilon: f64,
-    /// Fraction of the robustness offsets at which the grasp succeeds.
-    pub robustness: f64,
-    /// The robustness offsets that failed.
-    pub robustness_failed: String,
-    /// Whether the planner's own lift check held.
-    pub validation_lift: bool,
-    /// How far the object turned in the closing hand, degrees.
-    pub close_turn_deg: f64,
-    /// How far it turned in the hand during the lift, degrees.
-    pub lift_turn_deg: f64,
-    /// How far it moved in the hand during the lift, mm.
-    pub lift_shift_mm: f64,
+csv_row! {
+    /// One row of `grasps.csv`: an object's planned first grasp.
+    #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+    pub struct GraspRow {
+        /// The object.
+        pub object: String => Text,
+        /// Approach azimuth, degrees.
+        pub azimuth_deg: f64 => Real,
+        /// Approach elevation, degrees.
+        pub elevation_deg: f64 => Real,
+        /// Roll about the approach, degrees.
+        pub roll_deg: f64 => Real,
+        /// GWS ε.
+        pub epsilon: f64 => NonNeg,
+        /// Fraction of the robustness offsets at which the grasp succeeds.
+        pub robustness: f64 => RateOrNaN,
+        /// The robustness offsets that failed.
+        pub robustness_failed: String => Text,
+        /// Whether the planner's own lift check held.
+        pub validation_lift: bool => Bool,
+        /// How far the object turned in the closing hand, degrees.
+        pub close_turn_deg: f64 => NonNegOrNaN,
+        /// How far it turned in the hand during the lift, degrees.
+        pub lift_turn_deg: f64 => NonNegOrNaN,
+        /// How far it moved in the hand during the lift, mm.
+        pub lift_shift_mm: f64 => NonNegOrNaN,
+    }
 }
 
 /// The row of the planner's `grasps.csv` for one grasp, as the columns this experiment reads.

@@ -207,79 +207,85 @@ pub fn key(optimizer: &str, alpha_deg: f64, seed: u64) -> String {
     format!("{optimizer}_alpha_{alpha_deg}_seed_{seed}")
 }
 
-/// One row of `learning_curves.csv`.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct CurveCsvRow {
-    /// The optimiser's name.
-    pub optimizer: String,
-    /// α, degrees.
-    pub alpha_deg: f64,
-    /// Seed.
-    pub seed: u64,
-    /// Updates applied.
-    pub update: usize,
-    /// Cumulative exploration roll-outs.
-    pub rollouts: usize,
-    /// Noise-free evaluation success rate on the session's E positions.
-    pub success_rate: f64,
-    /// Evaluation: object held through the lift.
-    pub lift_success_rate: f64,
-    /// Exploration success rate of the update.
-    pub exploration_success_rate: Option<f64>,
+csv_row! {
+    /// One row of `learning_curves.csv`.
+    #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+    pub struct CurveCsvRow {
+        /// The optimiser's name.
+        pub optimizer: String => Text,
+        /// α, degrees.
+        pub alpha_deg: f64 => Real,
+        /// Seed.
+        pub seed: u64 => Count,
+        /// Updates applied.
+        pub update: usize => Count,
+        /// Cumulative exploration roll-outs.
+        pub rollouts: usize => Count,
+        /// Noise-free evaluation success rate on the session's E positions.
+        pub success_rate: f64 => Rate,
+        /// Evaluation: object held through the lift.
+        pub lift_success_rate: f64 => Rate,
+        /// Exploration success rate of the update.
+        pub exploration_success_rate: Option<f64> => OptRate,
+    }
 }
 
-/// One row of `fresh.csv`.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct FreshRow {
-    /// The optimiser whose learned policy this is, or `initial`.
-    pub optimizer: String,
-    /// α, degrees.
-    pub alpha_deg: f64,
-    /// Seed.
-    pub seed: u64,
-    /// Positions.
-    pub trials: usize,
-    /// Success rate (3 mm criterion).
-    pub success_rate: f64,
-    /// Lift success rate.
-    pub lift_success_rate: f64,
+csv_row! {
+    /// One row of `fresh.csv`.
+    #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+    pub struct FreshRow {
+        /// The optimiser whose learned policy this is, or `initial`.
+        pub optimizer: String => Text,
+        /// α, degrees.
+        pub alpha_deg: f64 => Real,
+        /// Seed.
+        pub seed: u64 => Count,
+        /// Positions.
+        pub trials: usize => Count,
+        /// Success rate (3 mm criterion).
+        pub success_rate: f64 => Rate,
+        /// Lift success rate.
+        pub lift_success_rate: f64 => Rate,
+    }
 }
 
-/// One row of `comparison.csv`.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct ComparisonRow {
-    /// The optimiser.
-    pub optimizer: String,
-    /// α, degrees.
-    pub alpha_deg: f64,
-    /// Seeds (sessions).
-    pub seeds: usize,
-    /// The initial policy on the fresh positions, mean over seeds.
-    pub initial_success: f64,
-    /// The learned policy on the fresh positions, mean over seeds.
-    pub final_success: f64,
-    /// Its 95 % t-interval, low end.
-    pub final_low: f64,
-    /// Its 95 % t-interval, high end.
-    pub final_high: f64,
-    /// Exploration roll-outs after which the mean curve first reaches 0.9 (empty: never).
-    pub rollouts_to_90: Option<usize>,
-    /// ... 0.95.
-    pub rollouts_to_95: Option<usize>,
-    /// The highest value of the mean curve.
-    pub best_curve: f64,
-    /// Mean over seeds of (this − reference) final success on the fresh positions.
-    pub diff_vs_reference: f64,
-    /// Paired t statistic against the reference (NaN for the reference itself).
-    pub paired_t: f64,
-    /// Its two-sided p-value.
-    pub paired_p: f64,
-    /// Seeds on which this optimiser's final success is higher than the reference's.
-    pub better: usize,
-    /// ... equal.
-    pub equal: usize,
-    /// ... lower.
-    pub worse: usize,
+csv_row! {
+    /// One row of `comparison.csv`.
+    #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+    pub struct ComparisonRow {
+        /// The optimiser.
+        pub optimizer: String => Text,
+        /// α, degrees.
+        pub alpha_deg: f64 => Real,
+        /// Seeds (sessions).
+        pub seeds: usize => Count,
+        /// The initial policy on the fresh positions, mean over seeds.
+        pub initial_success: f64 => Rate,
+        /// The learned policy on the fresh positions, mean over seeds.
+        pub final_success: f64 => Rate,
+        /// Its 95 % t-interval, low end.
+        pub final_low: f64 => RealOrNaN,
+        /// Its 95 % t-interval, high end.
+        pub final_high: f64 => RealOrNaN,
+        /// Exploration roll-outs after which the mean curve first reaches 0.9 (empty: never).
+        pub rollouts_to_90: Option<usize> => OptCount,
+        /// ... 0.95.
+        pub rollouts_to_95: Option<usize> => OptCount,
+        /// The highest value of the mean curve.
+        pub best_curve: f64 => Rate,
+        /// Mean over seeds of (this − reference) final success on the fresh positions.
+        pub diff_vs_reference: f64 => Real,
+        /// Paired t statistic against the reference (NaN for the reference itself).
+        pub paired_t: f64 => RealOrNaN,
+        /// Its two-sided p-value.
+        pub paired_p: f64 => RateOrNaN,
+        /// Seeds on which this optimiser's final success is higher than the reference's.
+        pub better: usize => Count,
+        /// ... equal.
+        pub equal: usize => Count,
+        /// ... lower.
+        pub worse: usize => Count,
+    }
 }
 
 /// One learned session.

@@ -107,53 +107,59 @@ impl Config {
     }
 }
 
-/// One row of `table1.csv`.
-#[derive(Debug, Clone, Serialize, Deserialize)]
-pub struct TableRow {
-    /// σ the policy was trained with, cm.
-    pub sigma_train_cm: f64,
-    /// σ it was tested on, cm.
-    pub sigma_test_cm: f64,
-    /// Success rate, mean over seeds.
-    pub success_rate: f64,
-    /// Seeds.
-    pub n_seeds: usize,
-    /// 95 % t-interval, low.
-    pub ci95_low: f64,
-    /// 95 % t-interval, high.
-    pub ci95_high: f64,
-    /// The paper's value (NaN if the cell is not in the paper).
-    pub paper: f64,
+csv_row! {
+    /// One row of `table1.csv`.
+    #[derive(Debug, Clone, Serialize, Deserialize)]
+    pub struct TableRow {
+        /// σ the policy was trained with, cm.
+        pub sigma_train_cm: f64 => NonNeg,
+        /// σ it was tested on, cm.
+        pub sigma_test_cm: f64 => NonNeg,
+        /// Success rate, mean over seeds.
+        pub success_rate: f64 => Rate,
+        /// Seeds.
+        pub n_seeds: usize => Count,
+        /// 95 % t-interval, low.
+        pub ci95_low: f64 => RealOrNaN,
+        /// 95 % t-interval, high.
+        pub ci95_high: f64 => RealOrNaN,
+        /// The paper's value (NaN if the cell is not in the paper).
+        pub paper: f64 => RateOrNaN,
+    }
 }
 
-/// One row of `table1_per_seed.csv`.
-#[derive(Debug, Clone, Serialize, Deserialize)]
-pub struct SeedRow {
-    /// σ_train, cm.
-    pub sigma_train_cm: f64,
-    /// σ_test, cm.
-    pub sigma_test_cm: f64,
-    /// Seed.
-    pub seed: u64,
-    /// Test positions.
-    pub trials: usize,
-    /// Success rate.
-    pub success_rate: f64,
-    /// Faulted roll-outs.
-    pub faults: usize,
+csv_row! {
+    /// One row of `table1_per_seed.csv`.
+    #[derive(Debug, Clone, Serialize, Deserialize)]
+    pub struct SeedRow {
+        /// σ_train, cm.
+        pub sigma_train_cm: f64 => NonNeg,
+        /// σ_test, cm.
+        pub sigma_test_cm: f64 => NonNeg,
+        /// Seed.
+        pub seed: u64 => Count,
+        /// Test positions.
+        pub trials: usize => Count,
+        /// Success rate.
+        pub success_rate: f64 => Rate,
+        /// Faulted roll-outs.
+        pub faults: usize => Count,
+    }
 }
 
-/// One row of `learning_curves.csv`.
-#[derive(Debug, Clone, Serialize, Deserialize)]
-pub struct CurveRow {
-    /// σ, cm.
-    pub sigma_cm: f64,
-    /// Seed.
-    pub seed: u64,
-    /// Updates applied.
-    pub update: usize,
-    /// Evaluation success rate.
-    pub success_rate: f64,
+csv_row! {
+    /// One row of `learning_curves.csv`.
+    #[derive(Debug, Clone, Serialize, Deserialize)]
+    pub struct CurveRow {
+        /// σ, cm.
+        pub sigma_cm: f64 => NonNeg,
+        /// Seed.
+        pub seed: u64 => Count,
+        /// Updates applied.
+        pub update: usize => Count,
+        /// Evaluation success rate.
+        pub success_rate: f64 => Rate,
+    }
 }
 
 fn paper_value(train: f64, test: f64) -> f64 {

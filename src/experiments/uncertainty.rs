@@ -180,63 +180,69 @@ pub fn key(case: &str, trained_on: &str, seed: u64) -> String {
     format!("{case}_{trained_on}_seed_{seed}")
 }
 
-/// One row of `learning_curves.csv`.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct CurveCsvRow {
-    /// The case.
-    pub case: String,
-    /// `true` or `gaussian`.
-    pub trained_on: String,
-    /// Seed.
-    pub seed: u64,
-    /// Updates applied.
-    pub update: usize,
-    /// Cumulative exploration roll-outs.
-    pub rollouts: usize,
-    /// Noise-free evaluation success rate on the session's E positions (drawn from what it trains on).
-    pub success_rate: f64,
-    /// Evaluation: object held through the lift.
-    pub lift_success_rate: f64,
+csv_row! {
+    /// One row of `learning_curves.csv`.
+    #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+    pub struct CurveCsvRow {
+        /// The case.
+        pub case: String => Text,
+        /// `true` or `gaussian`.
+        pub trained_on: String => Text,
+        /// Seed.
+        pub seed: u64 => Count,
+        /// Updates applied.
+        pub update: usize => Count,
+        /// Cumulative exploration roll-outs.
+        pub rollouts: usize => Count,
+        /// Noise-free evaluation success rate on the session's E positions (drawn from what it trains on).
+        pub success_rate: f64 => Rate,
+        /// Evaluation: object held through the lift.
+        pub lift_success_rate: f64 => Rate,
+    }
 }
 
-/// One row of `results.csv`.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct ResultRow {
-    /// The case.
-    pub case: String,
-    /// Its distribution's kind.
-    pub kind: String,
-    /// Seed.
-    pub seed: u64,
-    /// `initial`, `gaussian` (learned on the matched Gaussian) or `true` (learned on the case's distribution).
-    pub policy: String,
-    /// Fresh draws from the true distribution.
-    pub trials: usize,
-    /// Success rate (3 mm criterion).
-    pub success_rate: f64,
-    /// Lift success rate.
-    pub lift_success_rate: f64,
+csv_row! {
+    /// One row of `results.csv`.
+    #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+    pub struct ResultRow {
+        /// The case.
+        pub case: String => Text,
+        /// Its distribution's kind.
+        pub kind: String => Text,
+        /// Seed.
+        pub seed: u64 => Count,
+        /// `initial`, `gaussian` (learned on the matched Gaussian) or `true` (learned on the case's distribution).
+        pub policy: String => Text,
+        /// Fresh draws from the true distribution.
+        pub trials: usize => Count,
+        /// Success rate (3 mm criterion).
+        pub success_rate: f64 => Rate,
+        /// Lift success rate.
+        pub lift_success_rate: f64 => Rate,
+    }
 }
 
-/// One row of `positions.csv`.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct PositionRow {
-    /// The case.
-    pub case: String,
-    /// Seed.
-    pub seed: u64,
-    /// The policy (as in `results.csv`).
-    pub policy: String,
-    /// Index of the draw.
-    pub index: usize,
-    /// Offset along world x, cm.
-    pub dx_cm: f64,
-    /// Offset along world y, cm.
-    pub dy_cm: f64,
-    /// Yaw offset, degrees.
-    pub yaw_deg: f64,
-    /// The 3 mm verdict.
-    pub success: bool,
+csv_row! {
+    /// One row of `positions.csv`.
+    #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+    pub struct PositionRow {
+        /// The case.
+        pub case: String => Text,
+        /// Seed.
+        pub seed: u64 => Count,
+        /// The policy (as in `results.csv`).
+        pub policy: String => Text,
+        /// Index of the draw.
+        pub index: usize => Count,
+        /// Offset along world x, cm.
+        pub dx_cm: f64 => Real,
+        /// Offset along world y, cm.
+        pub dy_cm: f64 => Real,
+        /// Yaw offset, degrees.
+        pub yaw_deg: f64 => Real,
+        /// The 3 mm verdict.
+        pub success: bool => Bool,
+    }
 }
 
 pub(crate) fn run(ctx: &Ctx, config: &Config) -> Result<Vec<String>> {
