@@ -127,7 +127,12 @@ fn a_session_checkpointed_every_2_updates_resumes_byte_identical_after_a_crash()
         "the checkpoint holds updates 0..=2"
     );
     run_session(&valid, &dir, true, stop, every, |_| {}).unwrap();
-    assert_eq!(session_files(&dir), session_files(&straight));
+    let (resumed, uninterrupted) = (session_files(&dir), session_files(&straight));
+    let names = |f: &[(String, Vec<u8>)]| f.iter().map(|(n, _)| n.clone()).collect::<Vec<_>>();
+    assert_eq!(names(&resumed), names(&uninterrupted));
+    for ((name, a), (_, b)) in resumed.iter().zip(&uninterrupted) {
+        assert!(a == b, "{name} differs from the uninterrupted session's");
+    }
 }
 
 /// `dir`'s checkpoint with its recorded configuration text replaced by `edit` of it, its digest and checksum
