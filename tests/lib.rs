@@ -14,6 +14,7 @@ mod learn;
 mod mujoco;
 mod objects;
 mod optim;
+mod pickup;
 mod plan_holds;
 mod planner;
 mod planner_gws;

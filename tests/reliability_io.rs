@@ -101,6 +101,7 @@ fn session_csv_rows_round_trip_non_finite_values() {
         mean_error_mm: f64::NAN,
         faulted_rollouts: 2,
         skipped_updates: 1,
+        lift_faults: None,
     }];
     let evals = vec![EvaluationRow {
         update: 0,

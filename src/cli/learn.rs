@@ -8,7 +8,7 @@ use std::sync::Arc;
 use anyhow::{bail, Context, Result};
 use clap::Args;
 
-use pi2grasp::grasp::UncertaintySpec;
+use pi2grasp::grasp::{SuccessCriterion, UncertaintySpec};
 use pi2grasp::optim::StopReason;
 use pi2grasp::report::lock::OutputLock;
 use pi2grasp::session::{
@@ -54,6 +54,11 @@ pub struct LearnArgs {
     /// Evaluation positions, E (default 20).
     #[arg(long)]
     pub eval_positions: Option<usize>,
+    /// What the boolean cost rewards: `planned` (the paper's: within 3 mm of the planned pose after closing)
+    /// or `pickup` (lifted 10 cm and held, < 1 cm of slip in the palm; every roll-out then lifts). Default:
+    /// the configuration's, else `planned` for the paper's cylinder and `pickup` for any other object.
+    #[arg(long, value_name = "planned|pickup")]
+    pub success: Option<pi2grasp::grasp::SuccessCriterion>,
     /// Master seed (default 1).
     #[arg(long)]
     pub seed: Option<u64>,
@@ -64,23 +69,56 @@ pub struct LearnArgs {
     #[arg(long)]
     pub out: Option<PathBuf>,
     /// Continue the session in this folder from its last checkpoint.
-    #[arg(long, conflicts_with_all = ["config", "model", "object", "grasp", "grasp_rank", "alpha_deg", "sigma_major_cm", "sigma_minor_cm", "updates", "rollouts", "eval_positions", "seed", "out"])]
+    #[arg(long, conflicts_with_all = ["config", "model", "object", "grasp", "grasp_rank", "alpha_deg", "sigma_major_cm", "sigma_minor_cm", "updates", "rollouts", "eval_positions", "success", "seed", "out"])]
     pub resume: Option<PathBuf>,
     /// Save checkpoint.json every N updates (default 1: after every update) and always when the run stops.
     /// A killed run loses at most N − 1 updates, which --resume computes again to the bit; results do not
     /// depend on it.
     #[arg(long, value_name = "N", default_value_t = NonZeroUsize::MIN)]
     pub checkpoint_every: NonZeroUsize,
+    /// After the session, roll out its initial and its final policy at N fresh positions drawn from its
+    /// uncertainty (a stream of their own, paired by position) and warn when learning went backwards there
+    /// (McNemar, 5 %); 0 skips it. Printed only, no file. Default: 100 for a session of at least
+    /// 5 updates, else 0 (a smoke test).
+    #[arg(long, value_name = "N")]
+    pub fresh: Option<usize>,
     /// Start over in an output folder that already holds a session or other files: the old session's files
     /// are removed before the new run writes anything (other files are left alone).
     #[arg(long)]
     pub force: bool,
 }
 
-fn resolve(a: &LearnArgs) -> Result<ValidLearnConfig> {
+/// `--fresh`'s default: positions of the closing check on fresh positions ...
+const FRESH_TRIALS: usize = 100;
+/// ... for a session of at least this many updates (shorter ones are smoke tests).
+const FRESH_MIN_UPDATES: usize = 5;
+
+/// How the session's success criterion was chosen, for the start-up line.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum SuccessSource {
+    /// `--success` or the configuration's `success` key.
+    Given,
+    /// Not given: the object's default (`pickup` for objects other than the paper's cylinder).
+    ObjectDefault,
+}
+
+/// Whether the configuration file at `path` sets `key` itself (not by default).
+fn config_sets(path: &std::path::Path, key: &str) -> Result<bool> {
+    let text = pi2grasp::report::read_text_limited(path, pi2grasp::report::TEXT_LIMIT)
+        .map_err(|e| anyhow::anyhow!("config: {e}"))?;
+    let table: toml::Table =
+        toml::from_str(&text).map_err(|e| anyhow::anyhow!("config {}: {e}", path.display()))?;
+    Ok(table.contains_key(key))
+}
+
+fn resolve(a: &LearnArgs) -> Result<(ValidLearnConfig, SuccessSource)> {
     let mut c = match &a.config {
         Some(p) => LearnConfig::from_toml_file(p).map_err(anyhow::Error::msg)?,
         None => LearnConfig::default(),
+    };
+    let success_given = match &a.config {
+        Some(p) => a.success.is_some() || config_sets(p, "success")?,
+        None => a.success.is_some(),
     };
     if let Some(v) = &a.model {
         c.model = v.clone();
@@ -143,7 +181,19 @@ fn resolve(a: &LearnArgs) -> Result<ValidLearnConfig> {
         ($($f:ident),*) => { $( if let Some(v) = a.$f { c.$f = v; } )* };
     }
     set!(updates, rollouts, eval_positions, seed);
-    Ok(c.check()?)
+    if let Some(v) = a.success {
+        c.success = v;
+    }
+    // A user who brings an object wants it picked up; the paper's criterion stays the cylinder's default.
+    let source = if success_given {
+        SuccessSource::Given
+    } else {
+        if !c.is_paper_cylinder() {
+            c.success = SuccessCriterion::Pickup;
+        }
+        SuccessSource::ObjectDefault
+    };
+    Ok((c.check()?, source))
 }
 
 /// Runs it.
@@ -151,7 +201,7 @@ pub fn run(a: LearnArgs) -> Result<()> {
     let threads = super::worker_threads(a.threads)?;
     // The folder is locked for the whole run (a second writer is refused at once), before its contents are
     // checked, so that two runs cannot both pass the checks.
-    let (config, dir, resume, _lock) = match &a.resume {
+    let (config, dir, resume, _lock, success_source) = match &a.resume {
         Some(dir) => {
             if !dir.is_dir() {
                 bail!("--resume {}: no such session folder", dir.display());
@@ -163,10 +213,10 @@ pub fn run(a: LearnArgs) -> Result<()> {
             let c = c
                 .check()
                 .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
-            (c, dir.clone(), true, lock)
+            (c, dir.clone(), true, lock, SuccessSource::Given)
         }
         None => {
-            let c = resolve(&a)?;
+            let (c, source) = resolve(&a)?;
             let dir = a
                 .out
                 .clone()
@@ -182,7 +232,7 @@ pub fn run(a: LearnArgs) -> Result<()> {
                     eprintln!("--force: removed the old session's {}", p.display());
                 }
             }
-            (c, dir, false, lock)
+            (c, dir, false, lock, source)
         }
     };
     let distribution = match &config.uncertainty {
@@ -193,8 +243,16 @@ pub fn run(a: LearnArgs) -> Result<()> {
         } => format!("alpha {alpha_deg} deg, sigma {sigma_major_cm} x {sigma_minor_cm} cm"),
         u => format!("uncertainty {}", u.summary()),
     };
+    let success = match (config.success, success_source) {
+        (SuccessCriterion::Pickup, SuccessSource::ObjectDefault) => {
+            "success pickup (lifted and held: the default for objects other than the paper's cylinder; \
+             --success planned for the paper's 3 mm)"
+        }
+        (SuccessCriterion::Pickup, _) => "success pickup (lifted and held)",
+        (SuccessCriterion::Planned, _) => "success planned (3 mm of the planned pose)",
+    };
     eprintln!(
-        "pi2grasp learn: {distribution}, K = {}, E = {}, {} updates, seed {}, {} threads -> {}",
+        "pi2grasp learn: {distribution}, {success}, K = {}, E = {}, {} updates, seed {}, {} threads -> {}",
         config.rollouts,
         config.eval_positions,
         config.updates,
@@ -245,17 +303,48 @@ pub fn run(a: LearnArgs) -> Result<()> {
             ""
         };
         skipped_before = r.skipped_updates;
+        let lift_faults = match r.lift_fault_count() {
+            0 => String::new(),
+            n => format!(" ({n} lift fault(s))"),
+        };
         println!(
-            "update {:>3}  roll-outs {:>4}  success {:.2}  lift {:.2}{}{}",
-            r.update, r.rollouts, r.success_rate, r.lift_success_rate, faulted, skipped
+            "update {:>3}  roll-outs {:>4}  success {:.2}  lift {:.2}{}{}{}",
+            r.update,
+            r.rollouts,
+            r.success_rate,
+            r.lift_success_rate,
+            faulted,
+            lift_faults,
+            skipped
         );
     }
     let faulted: usize = summary.rows.iter().map(|r| r.faulted_rollouts).sum();
     println!(
         "{faulted} roll-out(s) faulted (IK failure, MuJoCo error or unstable simulation; counted as failed grasps, or as failed lifts when only the lift faulted)"
     );
-    if let Some(line) = verdict_line(&summary.rows, config.eval_positions) {
+    if let Some(line) = verdict_line(&summary.rows, config.eval_positions, config.success) {
         println!("{line}");
+    }
+    if let Some(line) = lift_fault_warning(&summary.rows, config.eval_positions) {
+        println!("{line}");
+    }
+    let fresh = a.fresh.unwrap_or(if config.updates >= FRESH_MIN_UPDATES {
+        FRESH_TRIALS
+    } else {
+        0
+    });
+    if summary.stop != StopReason::Stopped && fresh > 0 {
+        let load = |name: &str| -> Result<pi2grasp::grasp::GraspPolicy> {
+            let path = dir.join(name);
+            let text = pi2grasp::report::read_text_limited(&path, pi2grasp::report::TEXT_LIMIT)?;
+            pi2grasp::grasp::GraspPolicy::from_json(&text)
+                .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))
+        };
+        let (initial, last) = (load("policy_initial.json")?, load("policy_final.json")?);
+        let check = pool
+            .install(|| pi2grasp::session::fresh_check(&config, &initial, &last, fresh))
+            .map_err(anyhow::Error::msg)?;
+        println!("{}", check.line());
     }
     if summary.stop == StopReason::Stopped {
         bail!("interrupted; the last checkpoint is in {0}: continue with `pi2grasp learn --resume {0}`", dir.display());
@@ -265,31 +354,62 @@ pub fn run(a: LearnArgs) -> Result<()> {
 }
 
 /// The session's closing line: its skipped updates, and a warning when its final policy evaluates below its
-/// initial one on the session's own evaluation positions.
-fn verdict_line(rows: &[pi2grasp::session::CurveRow], eval_positions: usize) -> Option<String> {
+/// initial one on the session's own evaluation positions, by the session's criterion (`success`: the 3 mm
+/// `success_rate`, or the pick-up `lift_success_rate`).
+fn verdict_line(
+    rows: &[pi2grasp::session::CurveRow],
+    eval_positions: usize,
+    success: SuccessCriterion,
+) -> Option<String> {
     let (first, last) = (rows.first()?, rows.last()?);
     let updates = rows.len() - 1;
+    let rate = |r: &pi2grasp::session::CurveRow| match success {
+        SuccessCriterion::Planned => r.success_rate,
+        SuccessCriterion::Pickup => r.lift_success_rate,
+    };
     let mut line = format!(
         "{} of {updates} update(s) skipped (every exploration roll-out of the update had the same cost, so PI² \
          had nothing to weigh; learning_curve.csv counts them in skipped_updates)",
         last.skipped_updates
     );
-    if last.success_rate < first.success_rate {
+    if rate(last) < rate(first) {
         line.push_str(&format!(
-            "\nwarning: the final policy evaluates below the initial one ({:.2} < {:.2} on the session's {} \
+            "\nwarning: the final policy evaluates below the initial one ({:.2} < {:.2} {} on the session's {} \
              evaluation positions): learning went backwards; evaluate both on fresh positions \
              (`pi2grasp eval --trials 100`) before using it",
-            last.success_rate,
-            first.success_rate,
+            rate(last),
+            rate(first),
+            match success {
+                SuccessCriterion::Planned => "success",
+                SuccessCriterion::Pickup => "pick-up",
+            },
             eval_positions
         ));
     }
     Some(line)
 }
 
+/// A warning when the final policy's lift faults on some evaluation positions (the arm cannot follow the
+/// lift from where the learned grasp ends): such a policy cannot pick the object up there, whatever its 3 mm
+/// verdict; learning_curve.csv counts them in `lift_faults`.
+fn lift_fault_warning(
+    rows: &[pi2grasp::session::CurveRow],
+    eval_positions: usize,
+) -> Option<String> {
+    let last = rows.last()?;
+    let n = last.lift_fault_count();
+    (n > 0).then(|| {
+        format!(
+            "warning: the final policy's lift faults on {n} of its {eval_positions} evaluation positions (the \
+             lift's path cannot be planned or simulated: evaluation.csv's fault column says why): it cannot \
+             pick the object up there; learn with --success pickup, whose cost sees the lift"
+        )
+    })
+}
+
 #[cfg(test)]
 mod tests {
-    use super::verdict_line;
+    use super::{lift_fault_warning, verdict_line, SuccessCriterion};
     use pi2grasp::session::CurveRow;
 
     fn row(update: usize, success_rate: f64, skipped_updates: usize) -> CurveRow {
@@ -302,16 +422,37 @@ mod tests {
             mean_error_mm: 1.0,
             faulted_rollouts: 0,
             skipped_updates,
+            lift_faults: None,
         }
     }
 
     #[test]
     fn the_closing_line_warns_when_learning_went_backwards() {
-        let worse = verdict_line(&[row(0, 0.35, 0), row(1, 0.30, 1), row(2, 0.10, 1)], 20).unwrap();
+        let planned = SuccessCriterion::Planned;
+        let worse = verdict_line(
+            &[row(0, 0.35, 0), row(1, 0.30, 1), row(2, 0.10, 1)],
+            20,
+            planned,
+        )
+        .unwrap();
         assert!(worse.starts_with("1 of 2 update(s) skipped"), "{worse}");
-        assert!(worse.contains("warning: the final policy evaluates below the initial one (0.10 < 0.35 on the session's 20"), "{worse}");
-        let better = verdict_line(&[row(0, 0.35, 0), row(1, 0.50, 0)], 20).unwrap();
+        assert!(worse.contains("warning: the final policy evaluates below the initial one (0.10 < 0.35 success on the session's 20"), "{worse}");
+        let better = verdict_line(&[row(0, 0.35, 0), row(1, 0.50, 0)], 20, planned).unwrap();
         assert!(!better.contains("warning"), "{better}");
-        assert!(verdict_line(&[], 20).is_none());
+        assert!(verdict_line(&[], 20, planned).is_none());
+        // Under pick-up the lift rate decides.
+        let mut up = row(1, 0.10, 0);
+        up.lift_success_rate = 0.9;
+        let pickup = verdict_line(&[row(0, 0.35, 0), up], 20, SuccessCriterion::Pickup).unwrap();
+        assert!(!pickup.contains("warning"), "{pickup}");
+    }
+
+    #[test]
+    fn the_closing_line_warns_when_the_final_lift_faults() {
+        let mut faulted = row(1, 0.5, 0);
+        faulted.lift_faults = Some(3);
+        let line = lift_fault_warning(&[row(0, 0.4, 0), faulted], 20).unwrap();
+        assert!(line.contains("lift faults on 3 of its 20"), "{line}");
+        assert!(lift_fault_warning(&[row(0, 0.4, 0), row(1, 0.5, 0)], 20).is_none());
     }
 }

@@ -23,7 +23,7 @@ pub use definition::{GraspDefinition, Pose};
 pub use policy::{GraspPolicy, PolicyError};
 pub use task::{
     closed_grasp_reference, with_measured_reference, Fault, GraspOutcome, GraspTask,
-    SUCCESS_TOLERANCE,
+    SuccessCriterion, SUCCESS_TOLERANCE,
 };
 pub use uncertainty::{
     GaussianMixture, ObjectOffset, PoseGaussian, PositionDistribution, RotatedGaussian,

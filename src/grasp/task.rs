@@ -2,12 +2,14 @@
 //! DMP → palm poses and hand targets → IK → joint plan → MuJoCo, with the object placed at a position drawn
 //! from the uncertainty distribution while the robot plans for the mean → outcome → boolean cost.
 //!
-//! How much is simulated depends on what the roll-out is for ([`RolloutExtent`]): the boolean cost needs
-//! only the 3 mm verdict, which is read when the hand has closed and settled, so exploration roll-outs stop
-//! there (no lift planned or simulated: their `lift` is not measured, and a fault the lift would have hit
+//! What counts as success is [`SuccessCriterion`]: the paper's 3 mm of the planned pose (`planned`), or
+//! the object picked up and held (`pickup`). How much is simulated depends on what the roll-out is for
+//! ([`RolloutExtent`]): under `planned` the boolean cost needs only the 3 mm verdict, which is read when the
+//! hand has closed and settled, so exploration roll-outs stop there (no lift planned or simulated: their `lift` is not measured, and a fault the lift would have hit
 //! is not counted); evaluation roll-outs also lift and hold, for the lift success rate, and end that phase
 //! early once the object is clearly out of the hand ([`LIFT_LOST_DISTANCE`]). So the lift success rate of a
-//! session (`lift_success_rate` of learning_curve.csv) comes from its evaluation roll-outs only.
+//! session (`lift_success_rate` of learning_curve.csv) comes from its evaluation roll-outs only. Under
+//! `pickup` every roll-out lifts and holds: the cost sees the lift.
 //!
 //! The lift only decides the lift: when its path cannot be planned (IK) or simulated, the roll-out's
 //! `lift` fails and its `fault` says why ([`Fault::Lift`], `lift: …` in files), but the grasp's verdict, read before, stands. So an
@@ -44,6 +46,60 @@ pub const LIFT_LOST_DISTANCE: f64 = 0.03;
 
 /// How often (physics steps) the lift phase checks whether the object is lost.
 const LIFT_CHECK_EVERY: usize = 10;
+
+/// What counts as a successful roll-out: what the boolean cost rewards (`success` in a configuration,
+/// `learn --success`).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum SuccessCriterion {
+    /// The paper's (Sec. IV): after closing, the object within [`SUCCESS_TOLERANCE`] of its planned place
+    /// in the palm. Exploration roll-outs stop at that verdict.
+    #[default]
+    Planned,
+    /// Picked up: the object lifted with the hand (it rises at least 80 % of the lift, `lift_height`, 10 cm
+    /// by default) and held, moving less than 1 cm in the palm from where it was when the hand had closed
+    /// through the lift and the hold — the criterion of the human grasping experiments the paper cites
+    /// (Christopoulos & Schrater 2009). Every roll-out, exploration included, then lifts; a roll-out whose
+    /// lift faults (its path cannot be planned or simulated) is never a pick-up. The `lift` columns of the
+    /// files hold this verdict whatever the criterion.
+    Pickup,
+}
+
+impl SuccessCriterion {
+    /// Whether this is the paper's criterion (the configuration files leave it out then).
+    pub fn is_planned(&self) -> bool {
+        *self == SuccessCriterion::Planned
+    }
+
+    /// The name a configuration and the command line give it.
+    pub fn name(&self) -> &'static str {
+        match self {
+            SuccessCriterion::Planned => "planned",
+            SuccessCriterion::Pickup => "pickup",
+        }
+    }
+}
+
+impl std::fmt::Display for SuccessCriterion {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl std::str::FromStr for SuccessCriterion {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "planned" => Ok(SuccessCriterion::Planned),
+            "pickup" => Ok(SuccessCriterion::Pickup),
+            other => Err(format!(
+                "unknown success criterion '{other}': expected planned (the paper's 3 mm of the planned \
+                 pose) or pickup (lifted 10 cm and held)"
+            )),
+        }
+    }
+}
 
 /// How much of a roll-out is simulated (see the module documentation).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -167,6 +223,21 @@ impl From<Fault> for String {
 }
 
 impl GraspOutcome {
+    /// Whether the roll-out succeeded by `criterion`.
+    pub fn succeeded(&self, criterion: SuccessCriterion) -> bool {
+        match criterion {
+            SuccessCriterion::Planned => self.success,
+            // A lift that faulted is `lift == false` (see `fault`).
+            SuccessCriterion::Pickup => self.lift,
+        }
+    }
+
+    /// Whether the lift faulted (its path could not be planned or simulated): the policy cannot pick the
+    /// object up from here.
+    pub fn lift_faulted(&self) -> bool {
+        self.fault.as_ref().is_some_and(Fault::in_lift)
+    }
+
     fn faulted(offset: &ObjectOffset, why: String) -> Self {
         GraspOutcome {
             object_dx: offset.dx,
@@ -200,6 +271,7 @@ pub struct GraspTask {
     posture: [f64; WAM_DOF],
     controller: ArmController,
     options: RolloutOptions,
+    success: SuccessCriterion,
     pool: Mutex<Vec<Workspace>>,
 }
 
@@ -239,6 +311,7 @@ impl GraspTask {
             posture,
             controller: ArmController::new(ArmGains::default()),
             options: RolloutOptions::default(),
+            success: SuccessCriterion::Planned,
             pool: Mutex::new(Vec::new()),
         })
     }
@@ -252,6 +325,17 @@ impl GraspTask {
     /// The early-end switches.
     pub fn options(&self) -> RolloutOptions {
         self.options
+    }
+
+    /// The same task rewarding `success` (default: the paper's [`SuccessCriterion::Planned`]).
+    pub fn with_success(mut self, success: SuccessCriterion) -> Self {
+        self.success = success;
+        self
+    }
+
+    /// What the cost rewards.
+    pub fn success(&self) -> SuccessCriterion {
+        self.success
     }
 
     /// The scene.
@@ -507,7 +591,11 @@ impl Task for GraspTask {
                 self.distribution.sample(&mut ctx.rng())
             }
         };
-        let extent = if ctx.is_exploration() && self.options.exploration_until_verdict {
+        // Under the pick-up criterion the verdict is read after the hold, so every roll-out lifts.
+        let extent = if ctx.is_exploration()
+            && self.options.exploration_until_verdict
+            && self.success == SuccessCriterion::Planned
+        {
             RolloutExtent::Verdict
         } else {
             RolloutExtent::Full
@@ -515,9 +603,14 @@ impl Task for GraspTask {
         self.run_with(theta, &offset, extent)
     }
 
-    /// The paper's boolean cost: 0 for a successful grasp, 1 otherwise (faulted roll-outs included).
+    /// The paper's boolean cost: 0 for a roll-out that succeeds by the task's criterion, 1 otherwise
+    /// (faulted roll-outs included).
     fn cost(&self, outcome: &GraspOutcome) -> Cost {
-        Cost::terminal(if outcome.success { 0.0 } else { 1.0 })
+        Cost::terminal(if outcome.succeeded(self.success) {
+            0.0
+        } else {
+            1.0
+        })
     }
 
     fn n_evaluations(&self) -> usize {

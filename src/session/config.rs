@@ -9,6 +9,7 @@ use crate::config::{require, ConfigError};
 use crate::dmp::{DmpParams, ParamSelection};
 use crate::grasp::exploration::NoiseTargets;
 use crate::grasp::policy::{Timing, PALM_GOAL_XY};
+use crate::grasp::task::SuccessCriterion;
 use crate::grasp::uncertainty::{
     check_alpha_deg, check_sigma_cm, PositionDistribution, RotatedGaussian, UncertaintySpec,
     PAPER_ALPHA_DEG, PAPER_SIGMA_MAJOR_CM, PAPER_SIGMA_MINOR_CM,
@@ -73,6 +74,11 @@ pub struct LearnConfig {
     /// preshape for that grasp (`"planner"`: each finger 1 cm clear of the object along the reach, as
     /// GraspIt!'s preshape "moves very closely past the object"; [`crate::planner::search::close_preshape`]).
     pub preshape: Preshape,
+    /// What the boolean cost rewards: `"planned"` (default, the paper's: within 3 mm of the planned pose
+    /// after closing) or `"pickup"` (lifted and held; [`SuccessCriterion`]). `pi2grasp learn` on an object
+    /// other than the paper's cylinder defaults to `"pickup"` when neither `--success` nor the configuration
+    /// says.
+    pub success: SuccessCriterion,
     /// The parameters PI² varies: `shape` (θ only, as the paper states), `shape_and_goal`, or
     /// `{ shape_and_goals = [dims] }` (θ and the listed goal entries). Default: θ and the palm's goal x, y.
     pub parameters: ParamSelection,
@@ -121,6 +127,9 @@ pub struct LearnConfigFile {
     /// [`LearnConfig::preshape`] (written only when not the default).
     #[serde(skip_serializing_if = "Preshape::is_grasp")]
     pub preshape: Preshape,
+    /// [`LearnConfig::success`] (written only when not the default, `"planned"`).
+    #[serde(skip_serializing_if = "SuccessCriterion::is_planned")]
+    pub success: SuccessCriterion,
     /// [`LearnConfig::parameters`].
     pub parameters: ParamSelection,
     /// [`LearnConfig::noise`].
@@ -168,6 +177,7 @@ impl From<LearnConfig> for LearnConfigFile {
             timing: c.timing,
             dmp: c.dmp,
             preshape: c.preshape,
+            success: c.success,
             parameters: c.parameters,
             noise: c.noise,
             optimizer: c.optimizer,
@@ -215,6 +225,7 @@ impl TryFrom<LearnConfigFile> for LearnConfig {
             timing: f.timing,
             dmp: f.dmp,
             preshape: f.preshape,
+            success: f.success,
             parameters: f.parameters,
             noise: f.noise,
             optimizer: f.optimizer,
@@ -260,6 +271,7 @@ impl Default for LearnConfig {
             timing: Timing::default(),
             dmp: DmpParams::default(),
             preshape: Preshape::Grasp,
+            success: SuccessCriterion::Planned,
             parameters: ParamSelection::ShapeAndGoals(PALM_GOAL_XY),
             noise: NoiseTargets::default(),
             optimizer: OptimizerConfig {
@@ -457,6 +469,11 @@ impl LearnConfig {
             object_file,
             ..self.clone()
         })
+    }
+
+    /// Whether the session learns on the paper's cylinder (the shipped `cylinder`, whatever its grasp).
+    pub fn is_paper_cylinder(&self) -> bool {
+        self.object == "cylinder" && self.object_file.is_none()
     }
 
     /// The identity (name, digest) of the session's object.

@@ -33,12 +33,14 @@
 //! output.rs      SESSION_FILES, which folders may be written, --force's removal
 //! rollouts.rs    rollouts/update_<u>.csv;  rescore.rs: replaying them under another criterion
 //! error.rs       SessionError: why a session could not run, by kind
+//! fresh.rs       the initial and final policy on fresh positions (learn's backwards check)
 //! mod.rs         run_session (the loop), draw_curve
 //! ```
 
 mod checkpoint;
 mod config;
 mod error;
+mod fresh;
 mod output;
 mod recorder;
 pub mod rescore;
@@ -54,6 +56,7 @@ pub use checkpoint::CHECKPOINT_FORMAT;
 use checkpoint::{Binding, SessionCheckpoint};
 pub use config::{LearnConfig, LearnConfigFile, Preshape, ValidLearnConfig};
 pub use error::SessionError;
+pub use fresh::{fresh_check, FreshCheck, FRESH_STREAM};
 pub use output::{check_output_dir, is_session_entry, remove_session_files, SESSION_FILES};
 use recorder::SessionRecorder;
 use rows::SessionRows;
@@ -144,7 +147,8 @@ pub fn run_session(
         config.eval_positions,
         config.seed,
     )
-    .map_err(|e| Setup(e.to_string()))?;
+    .map_err(|e| Setup(e.to_string()))?
+    .with_success(config.success);
 
     let mut recorder = SessionRecorder::new(dir, checkpoint.rows.clone(), progress);
     let mut runner = Runner::new(&task, optimizer)

@@ -7,7 +7,7 @@
 use std::path::Path;
 
 use super::rollouts;
-use super::rows::{csv_bytes, CurveRow, SessionRows};
+use super::rows::{csv_bytes, curve_for_csv, CurveRow, SessionRows};
 use crate::grasp::task::GraspOutcome;
 use crate::optim::{Observer, ObserverError, OptimError, Optimizer, UpdateReport};
 use crate::report::write_atomic;
@@ -50,7 +50,10 @@ impl<'a, P: FnMut(&CurveRow)> SessionRecorder<'a, P> {
     fn record(&mut self, r: &UpdateReport<GraspOutcome>) -> Result<(), String> {
         let row = self.rows.push(r);
         rollouts::write(self.dir, r)?;
-        self.write_csv("learning_curve.csv", csv_bytes(&self.rows.curve))?;
+        self.write_csv(
+            "learning_curve.csv",
+            csv_bytes(&curve_for_csv(&self.rows.curve)),
+        )?;
         self.write_csv("evaluation.csv", csv_bytes(&self.rows.evaluations))?;
         (self.progress)(&row);
         Ok(())

@@ -28,6 +28,12 @@ pub struct CurveRow {
     /// column existed (read as 0).
     #[serde(default)]
     pub skipped_updates: usize,
+    /// Evaluation roll-outs of this update whose lift faulted (its path could not be planned, typically
+    /// the arm's reach, or simulated): the evaluated policy cannot pick the object up from there, whatever
+    /// the 3 mm verdict says. The column is written only when some update has a lift fault (every row then
+    /// holds its count); absent, it reads as none.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub lift_faults: Option<usize>,
 }
 
 impl CurveRow {
@@ -60,8 +66,26 @@ impl CurveRow {
                 .count(),
             skipped_updates: skipped_before
                 + usize::from(r.update_info.as_ref().is_some_and(|i| i.weights.is_none())),
+            lift_faults: Some(eval.iter().filter(|o| o.lift_faulted()).count()).filter(|&n| n > 0),
         }
     }
+
+    /// The evaluation roll-outs whose lift faulted (0 when the column is absent).
+    pub fn lift_fault_count(&self) -> usize {
+        self.lift_faults.unwrap_or(0)
+    }
+}
+
+/// `rows` as `learning_curve.csv` holds them: with a `lift_faults` count in every row when any row has
+/// one, else without the column (the files of sessions without lift faults keep the columns they had).
+pub(super) fn curve_for_csv(rows: &[CurveRow]) -> Vec<CurveRow> {
+    let any = rows.iter().any(|r| r.lift_faults.is_some());
+    rows.iter()
+        .map(|r| CurveRow {
+            lift_faults: any.then(|| r.lift_fault_count()),
+            ..r.clone()
+        })
+        .collect()
 }
 
 /// One row of `evaluation.csv`: one noise-free evaluation roll-out.

@@ -68,11 +68,8 @@ pub fn initial_policy(config: &LearnConfig, scene: &Scene) -> Result<GraspPolicy
         None if uses_scene_file(config) => GraspDefinition::cylinder_power_grasp(),
         None => {
             let object = object_scene(config)?;
-            let list = crate::planner::search::plan_grasps(
-                &object,
-                &crate::planner::search::PlannerConfig::default(),
-            )
-            .map_err(|e| e.to_string())?;
+            let list = crate::planner::search::plan_grasps(&object, &session_planner(config))
+                .map_err(|e| e.to_string())?;
             crate::planner::search::select_rank(
                 &list.into_iter().map(|p| p.definition).collect::<Vec<_>>(),
                 rank,
@@ -99,6 +96,17 @@ pub fn initial_policy(config: &LearnConfig, scene: &Scene) -> Result<GraspPolicy
         GraspPolicy::initial_with(&grasp, &scene.object_nominal, config.timing, config.dmp)?;
     policy.parameters = config.parameters;
     Ok(policy)
+}
+
+/// The planner as a session asks for its grasp: vetted with the session's own timing (reach distance and
+/// height, closing time, lift) and, under the pick-up criterion, only grasps whose nominal roll-out also
+/// lifts the object.
+pub fn session_planner(config: &LearnConfig) -> crate::planner::search::PlannerConfig {
+    crate::planner::search::PlannerConfig {
+        timing: config.timing,
+        require_lift: config.success == crate::grasp::SuccessCriterion::Pickup,
+        ..Default::default()
+    }
 }
 
 /// The optimiser a session starts from: `policy`'s parameters as the mean, the exploration calibrated to
