@@ -164,3 +164,60 @@ fn learn_says_which_criterion_and_warns_when_the_final_lift_faults() {
     assert_eq!(code, 2, "{text}");
     assert!(text.contains("unknown success criterion 'held'"), "{text}");
 }
+
+#[test]
+#[ignore = "slow: plans the box twice with the capture check; full suite: scripts/test.sh"]
+fn plan_ranks_by_capture_and_reports_it_per_grasp() {
+    let tmp = tempfile::tempdir().unwrap();
+    let plan = |out: &str, threads: &str| {
+        let dir = tmp.path().join(out);
+        let mut c = std::process::Command::new(super::common::BIN);
+        c.args([
+            "plan",
+            "--object",
+            "box",
+            "--top",
+            "2",
+            "--rank-by",
+            "capture",
+            "--capture-trials",
+            "6",
+            "--azimuth-deg",
+            "20,40",
+            "--elevation-deg",
+            "0,0",
+            "--out",
+            dir.to_str().unwrap(),
+        ])
+        .env("RAYON_NUM_THREADS", threads);
+        let o = c.output().unwrap();
+        let text =
+            String::from_utf8_lossy(&o.stdout).into_owned() + &String::from_utf8_lossy(&o.stderr);
+        assert!(o.status.success(), "{text}");
+        (
+            std::fs::read_to_string(dir.join("grasps.csv")).unwrap(),
+            text,
+        )
+    };
+    let (csv, text) = plan("a", "2");
+    assert!(text.contains("capture "), "{text}");
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let rate = header.iter().position(|h| *h == "capture_rate").unwrap();
+    let trials = header.iter().position(|h| *h == "capture_trials").unwrap();
+    let rates: Vec<f64> = lines
+        .map(|l| {
+            let f: Vec<&str> = l.split(',').collect();
+            assert_eq!(f[trials], "6", "{l}");
+            f[rate].parse().unwrap()
+        })
+        .collect();
+    assert!(
+        !rates.is_empty() && rates.iter().all(|r| (0.0..=1.0).contains(r)),
+        "{csv}"
+    );
+    // Ranked by capture first.
+    assert!(rates.windows(2).all(|w| w[0] >= w[1]), "{csv}");
+    // Its own deterministic stream: the same file whatever the thread count.
+    assert_eq!(plan("b", "1").0, csv);
+}

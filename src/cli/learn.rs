@@ -322,18 +322,24 @@ pub fn run(a: LearnArgs) -> Result<()> {
     println!(
         "{faulted} roll-out(s) faulted (IK failure, MuJoCo error or unstable simulation; counted as failed grasps, or as failed lifts when only the lift faulted)"
     );
-    if let Some(line) = verdict_line(&summary.rows, config.eval_positions, config.success) {
-        println!("{line}");
-    }
-    if let Some(line) = lift_fault_warning(&summary.rows, config.eval_positions) {
-        println!("{line}");
-    }
     let fresh = a.fresh.unwrap_or(if config.updates >= FRESH_MIN_UPDATES {
         FRESH_TRIALS
     } else {
         0
     });
-    if summary.stop != StopReason::Stopped && fresh > 0 {
+    let fresh = (summary.stop != StopReason::Stopped && fresh > 0).then_some(fresh);
+    if let Some(line) = verdict_line(
+        &summary.rows,
+        config.eval_positions,
+        config.success,
+        fresh.is_some(),
+    ) {
+        println!("{line}");
+    }
+    if let Some(line) = lift_fault_warning(&summary.rows, config.eval_positions) {
+        println!("{line}");
+    }
+    if let Some(trials) = fresh {
         let load = |name: &str| -> Result<pi2grasp::grasp::GraspPolicy> {
             let path = dir.join(name);
             let text = pi2grasp::report::read_text_limited(&path, pi2grasp::report::TEXT_LIMIT)?;
@@ -342,7 +348,7 @@ pub fn run(a: LearnArgs) -> Result<()> {
         };
         let (initial, last) = (load("policy_initial.json")?, load("policy_final.json")?);
         let check = pool
-            .install(|| pi2grasp::session::fresh_check(&config, &initial, &last, fresh))
+            .install(|| pi2grasp::session::fresh_check(&config, &initial, &last, trials))
             .map_err(anyhow::Error::msg)?;
         println!("{}", check.line());
     }
@@ -355,11 +361,13 @@ pub fn run(a: LearnArgs) -> Result<()> {
 
 /// The session's closing line: its skipped updates, and a warning when its final policy evaluates below its
 /// initial one on the session's own evaluation positions, by the session's criterion (`success`: the 3 mm
-/// `success_rate`, or the pick-up `lift_success_rate`).
+/// `success_rate`, or the pick-up `lift_success_rate`) — unless the check on fresh positions follows
+/// (`fresh`), which judges on positions learning did not watch.
 fn verdict_line(
     rows: &[pi2grasp::session::CurveRow],
     eval_positions: usize,
     success: SuccessCriterion,
+    fresh: bool,
 ) -> Option<String> {
     let (first, last) = (rows.first()?, rows.last()?);
     let updates = rows.len() - 1;
@@ -372,7 +380,7 @@ fn verdict_line(
          had nothing to weigh; learning_curve.csv counts them in skipped_updates)",
         last.skipped_updates
     );
-    if rate(last) < rate(first) {
+    if rate(last) < rate(first) && !fresh {
         line.push_str(&format!(
             "\nwarning: the final policy evaluates below the initial one ({:.2} < {:.2} {} on the session's {} \
              evaluation positions): learning went backwards; evaluate both on fresh positions \
@@ -437,13 +445,17 @@ mod tests {
         .unwrap();
         assert!(worse.starts_with("1 of 2 update(s) skipped"), "{worse}");
         assert!(worse.contains("warning: the final policy evaluates below the initial one (0.10 < 0.35 success on the session's 20"), "{worse}");
-        let better = verdict_line(&[row(0, 0.35, 0), row(1, 0.50, 0)], 20, planned).unwrap();
+        let better = verdict_line(&[row(0, 0.35, 0), row(1, 0.50, 0)], 20, planned, false).unwrap();
         assert!(!better.contains("warning"), "{better}");
-        assert!(verdict_line(&[], 20, planned).is_none());
+        assert!(verdict_line(&[], 20, planned, false).is_none());
+        // With the check on fresh positions to follow, the E positions do not judge.
+        let judged = verdict_line(&[row(0, 0.35, 0), row(1, 0.10, 0)], 20, planned, true).unwrap();
+        assert!(!judged.contains("warning"), "{judged}");
         // Under pick-up the lift rate decides.
         let mut up = row(1, 0.10, 0);
         up.lift_success_rate = 0.9;
-        let pickup = verdict_line(&[row(0, 0.35, 0), up], 20, SuccessCriterion::Pickup).unwrap();
+        let pickup =
+            verdict_line(&[row(0, 0.35, 0), up], 20, SuccessCriterion::Pickup, false).unwrap();
         assert!(!pickup.contains("warning"), "{pickup}");
     }
 

@@ -27,6 +27,10 @@ pub enum RankArg {
     Volume,
     /// The robustness check's success fraction, then ε (3 × top grasps are vetted, the most robust kept).
     Robustness,
+    /// The capture rate: the initial policy's pick-ups over --capture-trials draws from the uncertainty
+    /// (--alpha-deg, --sigma-major-cm, --sigma-minor-cm), then ε (3 × top grasps are vetted, the `top`
+    /// that capture most often kept); grasps.csv gains capture_rate and capture_trials.
+    Capture,
 }
 
 /// Options of `pi2grasp plan`.
@@ -78,6 +82,18 @@ pub struct PlanArgs {
     /// Stability check: the largest move of the object's centre in the palm during the lift and hold, mm.
     #[arg(long, default_value_t = StabilityLimits::default().max_lift_shift_mm, conflicts_with = "no_validate")]
     pub max_lift_shift_mm: f64,
+    /// With --rank-by capture: draws per grasp.
+    #[arg(long, default_value_t = pi2grasp::planner::capture::DEFAULT_CAPTURE_TRIALS)]
+    pub capture_trials: usize,
+    /// With --rank-by capture: orientation α of the uncertainty's major axis, degrees.
+    #[arg(long, default_value_t = 45.0, allow_negative_numbers = true)]
+    pub alpha_deg: f64,
+    /// With --rank-by capture: σ along the major axis, cm.
+    #[arg(long, default_value_t = 5.0, allow_negative_numbers = true)]
+    pub sigma_major_cm: f64,
+    /// With --rank-by capture: σ along the minor axis, cm.
+    #[arg(long, default_value_t = 0.5, allow_negative_numbers = true)]
+    pub sigma_minor_cm: f64,
     /// Report the stability check's measurements without rejecting unstable grasps.
     #[arg(long, conflicts_with = "no_validate")]
     pub no_stability_check: bool,
@@ -131,6 +147,16 @@ pub fn run(a: PlanArgs) -> Result<()> {
             RankArg::Epsilon => RankBy::Epsilon,
             RankArg::Volume => RankBy::Volume,
             RankArg::Robustness => RankBy::Robustness,
+            RankArg::Capture => RankBy::Capture,
+        },
+        capture: pi2grasp::planner::capture::CaptureConfig {
+            uncertainty: pi2grasp::grasp::UncertaintySpec::gaussian(
+                a.alpha_deg,
+                a.sigma_major_cm,
+                a.sigma_minor_cm,
+            ),
+            trials: a.capture_trials,
+            ..Default::default()
         },
         preshape_margin: a.preshape_margin_cm / 100.0,
         validate: !a.no_validate,
@@ -151,8 +177,15 @@ pub fn run(a: PlanArgs) -> Result<()> {
         }
     };
     config.check()?;
-    if a.rank_by == RankArg::Robustness && a.no_validate {
-        anyhow::bail!("--rank-by robustness needs the validation roll-outs (drop --no-validate)");
+    if matches!(a.rank_by, RankArg::Robustness | RankArg::Capture) && a.no_validate {
+        anyhow::bail!(
+            "--rank-by {} needs the validation roll-outs (drop --no-validate)",
+            if a.rank_by == RankArg::Capture {
+                "capture"
+            } else {
+                "robustness"
+            }
+        );
     }
     if std::path::Path::new(&a.object).is_file() {
         pi2grasp::report::check_file_size(
@@ -233,6 +266,14 @@ pub fn run(a: PlanArgs) -> Result<()> {
             p.approach.spread,
             p.approach.backoff * 100.0
         );
+        if let Some(c) = p.capture {
+            println!(
+                "      capture {:.2}: the initial policy picks the object up in {} of {} draws from the uncertainty",
+                c.rate,
+                (c.rate * c.trials as f64).round(),
+                c.trials
+            );
+        }
     }
     if planned.len() < a.top {
         eprintln!(

@@ -6,6 +6,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use super::capture::CaptureConfig;
 use super::contacts::{ProbeConfig, MAX_FLEX};
 use super::gws::GwsConfig;
 use super::stability::StabilityLimits;
@@ -26,6 +27,10 @@ pub enum RankBy {
     /// initial policy succeeds), then ε and volume: [`ROBUSTNESS_POOL`] × `top` grasps are vetted in ε order
     /// and the most robust `top` of them are kept.
     Robustness,
+    /// The capture rate first (the share of draws from the session's uncertainty at which the initial
+    /// policy picks the object up, [`super::capture`]), then ε and volume: [`ROBUSTNESS_POOL`] × `top`
+    /// grasps are vetted in ε order and the `top` that capture most often are kept. Needs the validation.
+    Capture,
 }
 
 /// With [`RankBy::Robustness`], how many times `top` grasps are vetted (in ε order) before the most robust
@@ -89,6 +94,8 @@ pub struct PlannerConfig {
     pub probe: ProbeConfig,
     /// The wrench-space settings.
     pub gws: GwsConfig,
+    /// With [`RankBy::Capture`], the capture check's uncertainty, draws and DMP.
+    pub capture: CaptureConfig,
 }
 
 impl Default for PlannerConfig {
@@ -122,6 +129,7 @@ impl Default for PlannerConfig {
             timing: Timing::default(),
             probe: ProbeConfig::default(),
             gws: GwsConfig::default(),
+            capture: CaptureConfig::default(),
         }
     }
 }
@@ -268,6 +276,12 @@ impl PlannerConfig {
                     self.azimuths_deg, self.elevations_deg
                 ));
             }
+        }
+        if self.rank_by == RankBy::Capture {
+            if !self.validate {
+                return bad("rank_by = capture needs the validation roll-outs (validate)".into());
+            }
+            self.capture.check()?;
         }
         self.stability.check()?;
         Ok(self.timing.check()?)

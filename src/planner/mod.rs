@@ -24,6 +24,7 @@
 //!   doi:10.1109/ROBOT.1992.219918
 
 mod candidates;
+pub mod capture;
 mod config;
 pub mod contacts;
 pub mod figure;

@@ -73,6 +73,7 @@ pub fn write_plan_files(
             RankBy::Epsilon => "epsilon",
             RankBy::Volume => "volume",
             RankBy::Robustness => "robustness",
+            RankBy::Capture => "capture",
         }
     );
     let png = dir.join("grasps.png");
@@ -90,10 +91,12 @@ pub fn write_plan_files(
     Ok(())
 }
 
-/// `grasps.csv`: one row per planned grasp.
+/// `grasps.csv`: one row per planned grasp; with the capture check ([`RankBy::Capture`]) also its
+/// `capture_rate` and `capture_trials` (the columns are written only then).
 fn write_grasps_csv(path: &std::path::Path, planned: &[PlannedGrasp]) -> Result<(), PlanError> {
+    let captured = planned.iter().any(|p| p.capture.is_some());
     let mut w = csv::Writer::from_writer(Vec::new());
-    w.write_record([
+    let mut header = vec![
         "rank",
         "epsilon",
         "volume",
@@ -130,8 +133,11 @@ fn write_grasps_csv(path: &std::path::Path, planned: &[PlannedGrasp]) -> Result<
         "lift_turn_deg",
         "lift_shift_mm",
         "max_offset_turn_deg",
-    ])
-    .map_err(|e| io(path, e))?;
+    ];
+    if captured {
+        header.extend(["capture_rate", "capture_trials"]);
+    }
+    w.write_record(&header).map_err(|e| io(path, e))?;
     for p in planned {
         let d = &p.definition;
         let links: Vec<String> = p.touching_links().iter().map(|l| l.label()).collect();
@@ -178,6 +184,10 @@ fn write_grasps_csv(path: &std::path::Path, planned: &[PlannedGrasp]) -> Result<
             .map(|t| t.close_turn_deg)
             .fold(None, |m: Option<f64>, t| Some(m.map_or(t, |m| m.max(t))));
         row.push(opt(max_turn.map(|v| format!("{v:.3}"))));
+        if captured {
+            row.push(opt(p.capture.map(|c| format!("{:.3}", c.rate))));
+            row.push(opt(p.capture.map(|c| c.trials.to_string())));
+        }
         w.write_record(&row).map_err(|e| io(path, e))?;
     }
     let bytes = w.into_inner().map_err(|e| io(path, e))?;

@@ -197,7 +197,9 @@ pub(super) fn probe_all(
 fn rank_key(s: &Scored, rank_by: RankBy) -> (i64, i64, i64, i64, usize) {
     let q = |x: f64, res: f64| -> i64 { -((x / res).round() as i64) };
     let (first, second) = match rank_by {
-        RankBy::Epsilon | RankBy::Robustness => (q(s.epsilon, 1e-3), q(s.volume, 1e-4)),
+        RankBy::Epsilon | RankBy::Robustness | RankBy::Capture => {
+            (q(s.epsilon, 1e-3), q(s.volume, 1e-4))
+        }
         RankBy::Volume => (q(s.volume, 1e-4), q(s.epsilon, 1e-3)),
     };
     let a = &s.approach;

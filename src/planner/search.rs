@@ -117,6 +117,9 @@ pub struct PlannedGrasp {
     pub robustness_trials: Vec<RobustnessTrial>,
     /// The stability check's measurements, when validated ([`super::stability`]).
     pub stability: Option<Stability>,
+    /// The capture check ([`super::capture`]), with [`RankBy::Capture`].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub capture: Option<super::capture::Capture>,
 }
 
 impl PlannedGrasp {

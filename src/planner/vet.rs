@@ -8,6 +8,7 @@ use std::sync::Arc;
 
 use nalgebra::{Isometry3, Translation3, Vector3};
 
+use super::capture::capture;
 use super::config::{PlannerConfig, RankBy, ROBUSTNESS_POOL};
 use super::contacts::{HandLink, HandProbe, ProbeModel, MAX_FLEX};
 use super::probe::Scored;
@@ -221,7 +222,7 @@ pub(super) fn accept_in_rank_order(
         symmetric: symmetric_about_z(&object.shape),
     };
     let wanted = match config.rank_by {
-        RankBy::Robustness => config.top.saturating_mul(ROBUSTNESS_POOL),
+        RankBy::Robustness | RankBy::Capture => config.top.saturating_mul(ROBUSTNESS_POOL),
         _ => config.top,
     };
     let mut accepted: Vec<(usize, PlannedGrasp)> = Vec::new();
@@ -249,9 +250,22 @@ pub(super) fn accept_in_rank_order(
             Err((why, detail)) => rejections.add_detail(s.index, &s.approach, why, detail),
         }
     }
+    if config.rank_by == RankBy::Capture {
+        for (_, g) in accepted.iter_mut() {
+            g.capture = Some(capture(
+                scene,
+                &g.definition,
+                config.timing,
+                &config.capture,
+            )?);
+        }
+    }
+    let capture_rate = |g: &PlannedGrasp| g.capture.map_or(0.0, |c| c.rate);
     // Quality order is the order of acceptance; sort_by_key is stable.
     let fails_lift = |g: &PlannedGrasp| g.validation_lift == Some(false);
     match config.rank_by {
+        RankBy::Capture => accepted
+            .sort_by_key(|(_, g)| (fails_lift(g), -((capture_rate(g) * 1e6).round() as i64))),
         RankBy::Robustness => accepted.sort_by_key(|(_, g)| {
             let r = g.definition.robustness.unwrap_or(0.0);
             (fails_lift(g), -((r * 1e6).round() as i64))
@@ -259,12 +273,20 @@ pub(super) fn accept_in_rank_order(
         _ => accepted.sort_by_key(|(_, g)| fails_lift(g)),
     }
     for (index, g) in accepted.drain(config.top.min(accepted.len())..) {
-        rejections.add_detail(
-            index,
-            &g.approach,
-            "less robust than the kept grasps",
-            format!("robustness {:.3}", g.definition.robustness.unwrap_or(0.0)),
-        );
+        match g.capture {
+            Some(c) => rejections.add_detail(
+                index,
+                &g.approach,
+                "captures less often than the kept grasps",
+                format!("capture {:.3} of {}", c.rate, c.trials),
+            ),
+            None => rejections.add_detail(
+                index,
+                &g.approach,
+                "less robust than the kept grasps",
+                format!("robustness {:.3}", g.definition.robustness.unwrap_or(0.0)),
+            ),
+        }
     }
     Ok(accepted
         .into_iter()
@@ -391,5 +413,6 @@ fn vet(
         validation_lift: lift,
         robustness_trials: trials,
         stability: held,
+        capture: None,
     }))
 }

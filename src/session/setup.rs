@@ -99,12 +99,20 @@ pub fn initial_policy(config: &LearnConfig, scene: &Scene) -> Result<GraspPolicy
 }
 
 /// The planner as a session asks for its grasp: vetted with the session's own timing (reach distance and
-/// height, closing time, lift) and, under the pick-up criterion, only grasps whose nominal roll-out also
-/// lifts the object.
+/// height, closing time, lift); under the pick-up criterion only grasps whose nominal roll-out also lifts
+/// the object; ranked by capture ([`crate::planner::RankBy::Capture`]): how often the initial policy, with
+/// the session's DMP, picks the object up under the session's own uncertainty.
 pub fn session_planner(config: &LearnConfig) -> crate::planner::search::PlannerConfig {
+    use crate::planner::capture::CaptureConfig;
     crate::planner::search::PlannerConfig {
         timing: config.timing,
         require_lift: config.success == crate::grasp::SuccessCriterion::Pickup,
+        rank_by: crate::planner::RankBy::Capture,
+        capture: CaptureConfig {
+            uncertainty: config.uncertainty.clone(),
+            dmp: config.dmp,
+            ..CaptureConfig::default()
+        },
         ..Default::default()
     }
 }
