@@ -441,6 +441,7 @@ mod tests {
             &[row(0, 0.35, 0), row(1, 0.30, 1), row(2, 0.10, 1)],
             20,
             planned,
+            false,
         )
         .unwrap();
         assert!(worse.starts_with("1 of 2 update(s) skipped"), "{worse}");
