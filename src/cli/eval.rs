@@ -179,7 +179,7 @@ pub fn run(a: EvalArgs) -> Result<()> {
     let s = outcomes.iter().filter(|o| o.success).count() as f64 / n;
     let l = outcomes.iter().filter(|o| o.lift).count() as f64 / n;
     println!(
-        "success rate {s:.3} (3 mm criterion), lift success rate {l:.3}, {} trials -> {}",
+        "success rate {s:.3} (3 mm criterion), lift success rate {l:.3} (pick-up: lifted and held), {} trials -> {}",
         outcomes.len(),
         path.display()
     );

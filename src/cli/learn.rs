@@ -59,6 +59,11 @@ pub struct LearnArgs {
     /// the configuration's, else `planned` for the paper's cylinder and `pickup` for any other object.
     #[arg(long, value_name = "planned|pickup")]
     pub success: Option<pi2grasp::grasp::SuccessCriterion>,
+    /// A graded tie-break among failed roll-outs: a failure costs 1 − W·q, q how close it came (the lift's
+    /// progress under pickup, 3 mm over the error under planned). Default: the configuration's, else 0.1
+    /// under pickup and 0 (the paper's boolean cost) under planned.
+    #[arg(long, value_name = "W", allow_negative_numbers = true)]
+    pub failure_grade: Option<f64>,
     /// Master seed (default 1).
     #[arg(long)]
     pub seed: Option<u64>,
@@ -69,7 +74,7 @@ pub struct LearnArgs {
     #[arg(long)]
     pub out: Option<PathBuf>,
     /// Continue the session in this folder from its last checkpoint.
-    #[arg(long, conflicts_with_all = ["config", "model", "object", "grasp", "grasp_rank", "alpha_deg", "sigma_major_cm", "sigma_minor_cm", "updates", "rollouts", "eval_positions", "success", "seed", "out"])]
+    #[arg(long, conflicts_with_all = ["config", "model", "object", "grasp", "grasp_rank", "alpha_deg", "sigma_major_cm", "sigma_minor_cm", "updates", "rollouts", "eval_positions", "success", "failure_grade", "seed", "out"])]
     pub resume: Option<PathBuf>,
     /// Save checkpoint.json every N updates (default 1: after every update) and always when the run stops.
     /// A killed run loses at most N − 1 updates, which --resume computes again to the bit; results do not
@@ -183,6 +188,9 @@ fn resolve(a: &LearnArgs) -> Result<(ValidLearnConfig, SuccessSource)> {
     set!(updates, rollouts, eval_positions, seed);
     if let Some(v) = a.success {
         c.success = v;
+    }
+    if let Some(v) = a.failure_grade {
+        c.failure_grade = v;
     }
     // A user who brings an object wants it picked up; the paper's criterion stays the cylinder's default.
     let source = if success_given {

@@ -19,6 +19,8 @@ use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
+use crate::planner::search::PlannerConfig;
+
 use crate::config::ConfigError;
 use crate::grasp::UncertaintySpec;
 
@@ -296,7 +298,7 @@ pub(crate) fn run(ctx: &Ctx, config: &Config) -> Result<Vec<String>> {
     let mut pictured = Vec::new();
     for g in &config.grasps {
         ctx.progress.note(&format!("planning {}", g.object));
-        super::plans::ensure_plan(&ctx.dir, &g.object)?;
+        super::plans::ensure_plan(&ctx.dir, &g.object, &PlannerConfig::default())?;
         for &rank in &g.ranks {
             let name = label(&g.object, rank);
             let (mut first, mut last, mut quality) =
@@ -530,6 +532,10 @@ pub(crate) fn sessions_of(c: &Config, dir: &Path, seeds: &[u64]) -> Vec<(String,
 }
 
 /// The objects whose grasps are planned before the sessions learn.
-pub(crate) fn planned_objects(config: &Config) -> Vec<String> {
-    config.grasps.iter().map(|g| g.object.clone()).collect()
+pub(crate) fn planned_objects(config: &Config) -> Vec<(String, PlannerConfig)> {
+    config
+        .grasps
+        .iter()
+        .map(|g| (g.object.clone(), PlannerConfig::default()))
+        .collect()
 }

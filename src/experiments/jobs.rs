@@ -60,8 +60,8 @@ pub fn session_jobs(prepared: &[Prepared], opts: &RunOptions) -> Vec<SessionJob>
 pub fn plan_inputs(prepared: &[Prepared], opts: &RunOptions) -> Result<()> {
     for p in prepared {
         let dir = opts.out.join(p.name);
-        for object in p.plan.planned_objects() {
-            super::plans::ensure_plan(&dir, &object)?;
+        for (object, planner) in p.plan.planned_objects() {
+            super::plans::ensure_plan(&dir, &object, &planner)?;
         }
     }
     Ok(())

@@ -25,7 +25,8 @@ use std::path::Path;
 use serde::{Deserialize, Serialize};
 
 use crate::config::ConfigError;
-use crate::grasp::UncertaintySpec;
+use crate::grasp::{SuccessCriterion, UncertaintySpec};
+use crate::planner::search::PlannerConfig;
 
 use super::analyse::Resolved;
 use super::curves::{curve_lines, success_panel};
@@ -57,6 +58,10 @@ pub const GOOD_END: f64 = 0.85;
 /// How far a learned mean may fall below its initial one and still count as not going backwards.
 pub const BACKWARDS: f64 = 0.03;
 
+fn default_capture_trials() -> usize {
+    crate::planner::capture::DEFAULT_CAPTURE_TRIALS
+}
+
 /// `experiments/objects.toml`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -75,6 +80,12 @@ pub struct Config {
     pub fresh_positions: usize,
     /// `fresh_positions` under `--quick`.
     pub quick_fresh_positions: usize,
+    /// Under `success = "pickup"`, the capture check's draws per grasp ([`PlannerConfig::capture`]).
+    #[serde(default = "default_capture_trials")]
+    pub capture_trials: usize,
+    /// `capture_trials` under `--quick`.
+    #[serde(default = "default_capture_trials")]
+    pub quick_capture_trials: usize,
     /// The scale of every session.
     pub scale: Scale,
     /// The `--quick` scale.
@@ -127,6 +138,7 @@ impl ExperimentConfig for Config {
         self.scale = self.quick;
         self.objects = self.quick_objects.clone();
         self.fresh_positions = self.quick_fresh_positions;
+        self.capture_trials = self.quick_capture_trials;
         self
     }
 }
@@ -147,6 +159,33 @@ impl Config {
                 .scale
                 .learn_config_from(self.learn.clone().unwrap_or_default(), seed)
         }
+    }
+
+    /// The planner's settings for the objects: the defaults under the paper's criterion; under `pickup`
+    /// those a `learn --object` session plans with (only grasps that lift, ranked by capture under the
+    /// benchmark's Gaussian, with `capture_trials` draws).
+    pub fn planner(&self) -> PlannerConfig {
+        let learn = self.learn.clone().unwrap_or_default();
+        if learn.success == SuccessCriterion::Planned {
+            return PlannerConfig::default();
+        }
+        let mut planner = crate::session::session_planner(&LearnConfig {
+            uncertainty: UncertaintySpec::gaussian(
+                self.alpha_deg,
+                self.sigma_major_cm,
+                self.sigma_minor_cm,
+            ),
+            ..learn
+        });
+        planner.capture.trials = self.capture_trials;
+        planner
+    }
+
+    /// What the sessions learn for (the `[learn]` table's `success`; the paper's by default).
+    pub fn criterion(&self) -> SuccessCriterion {
+        self.learn
+            .as_ref()
+            .map_or(SuccessCriterion::Planned, |l| l.success)
     }
 
     /// Roll-outs of the whole experiment with `n_seeds` seeds (for progress).
@@ -316,7 +355,7 @@ pub(crate) fn run(ctx: &Ctx, config: &Config) -> Result<Vec<String>> {
     for object in &config.objects {
         ctx.check_stop()?;
         ctx.progress.note(&format!("planning {object}"));
-        let (grasp_file, _) = super::plans::ensure_plan(&ctx.dir, object)?;
+        let (grasp_file, _) = super::plans::ensure_plan(&ctx.dir, object, &config.planner())?;
         grasps.push(first_grasp(
             object,
             &super::plans::plan_dir(&ctx.dir, object),
@@ -412,6 +451,8 @@ pub struct ObjectResult {
     pub p: f64,
     /// Holm-corrected over the objects.
     pub p_holm: f64,
+    /// The per-seed paired t-test's two-sided p (NaN with fewer than two seeds).
+    pub p_seeds: f64,
 }
 
 impl ObjectResult {
@@ -426,8 +467,21 @@ impl ObjectResult {
     }
 }
 
-/// Per object (in file order): the means over seeds and McNemar on the paired fresh trials.
-pub fn compare(results: &[ResultRow], trials: &[TrialRow]) -> Vec<ObjectResult> {
+/// Per object (in file order): the means over seeds and McNemar on the paired fresh trials, by `criterion`
+/// (the 3 mm `success`, or the pick-up `lift`), with the per-seed test beside it.
+pub fn compare(
+    results: &[ResultRow],
+    trials: &[TrialRow],
+    criterion: SuccessCriterion,
+) -> Vec<ObjectResult> {
+    let rate_of = |r: &ResultRow| match criterion {
+        SuccessCriterion::Planned => r.success_rate,
+        SuccessCriterion::Pickup => r.lift_success_rate,
+    };
+    let verdict_of = |t: &TrialRow| match criterion {
+        SuccessCriterion::Planned => t.success,
+        SuccessCriterion::Pickup => t.lift,
+    };
     let mut objects: Vec<&str> = Vec::new();
     for r in results {
         if !objects.contains(&r.object.as_str()) {
@@ -438,9 +492,34 @@ pub fn compare(results: &[ResultRow], trials: &[TrialRow]) -> Vec<ObjectResult> 
         let v: Vec<f64> = results
             .iter()
             .filter(|r| r.object == o && r.policy == policy)
-            .map(|r| r.success_rate)
+            .map(rate_of)
             .collect();
         v.iter().sum::<f64>() / v.len().max(1) as f64
+    };
+    // Per seed: the learned rate minus the initial one, by a paired t-test over the seeds (the seed is the
+    // unit the policies are independent in; the pooled McNemar treats every trial as one).
+    let per_seed = |o: &str| {
+        let of = |policy: &str| -> Vec<(u64, f64)> {
+            results
+                .iter()
+                .filter(|r| r.object == o && r.policy == policy)
+                .map(|r| (r.seed, rate_of(r)))
+                .collect()
+        };
+        let (a, b): (Vec<f64>, Vec<f64>) = of("initial")
+            .into_iter()
+            .filter_map(|(s, i)| {
+                of("learned")
+                    .into_iter()
+                    .find(|(t, _)| *t == s)
+                    .map(|(_, l)| (i, l))
+            })
+            .unzip();
+        if a.len() >= 2 {
+            crate::stats::paired_t_test(&b, &a).p
+        } else {
+            f64::NAN
+        }
     };
     let mut out: Vec<ObjectResult> = objects
         .iter()
@@ -453,7 +532,7 @@ pub fn compare(results: &[ResultRow], trials: &[TrialRow]) -> Vec<ObjectResult> 
             let pairs = of("initial").filter_map(|t| {
                 of("learned")
                     .find(|u| u.seed == t.seed && u.index == t.index)
-                    .map(|u| (t.success, u.success))
+                    .map(|u| (verdict_of(t), verdict_of(u)))
             });
             let (b, c, p) = super::analyse::mcnemar(pairs);
             ObjectResult {
@@ -464,6 +543,7 @@ pub fn compare(results: &[ResultRow], trials: &[TrialRow]) -> Vec<ObjectResult> 
                 only_learned: c,
                 p,
                 p_holm: f64::NAN,
+                p_seeds: per_seed(o),
             }
         })
         .collect();
@@ -507,7 +587,11 @@ pub(crate) fn summary_from(dir: &Path) -> Result<Vec<String>> {
     let trials: Vec<TrialRow> = read_csv(&dir.join("fresh.csv"))?;
     let grasps: Vec<GraspRow> = read_csv(&dir.join("grasps.csv"))?;
     let curves: Vec<CurveCsvRow> = read_csv(&dir.join("learning_curves.csv"))?;
-    let compared = compare(&results, &trials);
+    let criterion = config.criterion();
+    let pickup = criterion == SuccessCriterion::Pickup;
+    let compared = compare(&results, &trials, criterion);
+    // Under pick-up the 3 mm rates stand beside (the paper's criterion, not learned on).
+    let planned = pickup.then(|| compare(&results, &trials, SuccessCriterion::Planned));
     let n_fresh = results.first().map_or(0, |r| r.trials);
     let mut lines = vec![
         format!(
@@ -528,12 +612,25 @@ pub(crate) fn summary_from(dir: &Path) -> Result<Vec<String>> {
             compared.len()
         ),
         String::new(),
-        "| object | grasp (azimuth / elevation / roll) | lift check | turn closing | initial | learned | \
-         change | only initial / only learned | McNemar p | Holm p | skipped updates | exploration success | \
-         goal moved (cm) |"
-            .into(),
-        "|---|---|---|---|---|---|---|---|---|---|---|---|---|".into(),
     ];
+    if pickup {
+        lines[0] = lines[0].replace("learned at", "learned for pick-up (lifted and held) at");
+        lines.push(
+            "| object | grasp (azimuth / elevation / roll) | lift check | turn closing | pick-up initial | \
+             learned | change | only initial / only learned | McNemar p | Holm p | per-seed p | 3 mm initial | \
+             3 mm learned | skipped updates | exploration success | goal moved (cm) |"
+                .into(),
+        );
+        lines.push("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|".into());
+    } else {
+        lines.push(
+            "| object | grasp (azimuth / elevation / roll) | lift check | turn closing | initial | learned | \
+             change | only initial / only learned | McNemar p | Holm p | skipped updates | exploration success | \
+             goal moved (cm) |"
+                .into(),
+        );
+        lines.push("|---|---|---|---|---|---|---|---|---|---|---|---|---|".into());
+    }
     for r in &compared {
         let g = grasps.iter().find(|g| g.object == r.object);
         let pose = g.map_or("?".into(), |g| {
@@ -564,8 +661,24 @@ pub(crate) fn summary_from(dir: &Path) -> Result<Vec<String>> {
         let n = diagnosis.len().max(1) as f64;
         let moved = diagnosis.iter().map(|d| d.0).sum::<f64>() / n;
         let explored = diagnosis.iter().map(|d| d.1).sum::<f64>() / n;
+        let beside = match planned
+            .as_ref()
+            .and_then(|c| c.iter().find(|x| x.object == r.object))
+        {
+            Some(mm) => format!(
+                " {} | {:.2} | {:.2} |",
+                if r.p_seeds.is_finite() {
+                    p_text(r.p_seeds)
+                } else {
+                    "–".into()
+                },
+                mm.initial,
+                mm.learned
+            ),
+            None => String::new(),
+        };
         lines.push(format!(
-            "| {} | {pose} | {lift} | {turn} | {:.2} | {:.2} | {:+.2} | {} / {} | {} | {} | {skipped} | \
+            "| {} | {pose} | {lift} | {turn} | {:.2} | {:.2} | {:+.2} | {} / {} | {} | {} |{beside} {skipped} | \
              {explored:.2} | {moved:.1} |",
             r.object,
             r.initial,
@@ -585,6 +698,33 @@ pub(crate) fn summary_from(dir: &Path) -> Result<Vec<String>> {
          policy, mean over seeds."
             .into(),
     );
+    if pickup {
+        let good = compared
+            .iter()
+            .filter(|r| r.learned >= GOOD_END - 1e-12)
+            .count();
+        let mean = compared.iter().map(|r| r.learned).sum::<f64>() / compared.len().max(1) as f64;
+        let below: Vec<&str> = compared
+            .iter()
+            .filter(|r| r.learned < r.initial && r.p_holm < 0.05)
+            .map(|r| r.object.as_str())
+            .collect();
+        lines.push(String::new());
+        lines.push(format!(
+            "- {good} of {} objects end ≥ {GOOD_END} pick-up on the fresh positions, mean {mean:.2} \
+             (target: at least 12 of 14, mean ≥ 0.9).",
+            compared.len()
+        ));
+        lines.push(if below.is_empty() {
+            "- No object's learned pick-up is below its initial one after Holm.".into()
+        } else {
+            format!(
+                "- Learned pick-up below initial after Holm: {}.",
+                below.join(", ")
+            )
+        });
+        return Ok(lines);
+    }
     let enough = compared.iter().filter(|r| r.learned_enough()).count();
     let backwards: Vec<&str> = compared
         .iter()
@@ -673,8 +813,12 @@ pub(crate) fn sessions_of(c: &Config, dir: &Path, seeds: &[u64]) -> Vec<(String,
 }
 
 /// The objects whose grasps are planned before the sessions learn.
-pub(crate) fn planned_objects(config: &Config) -> Vec<String> {
-    config.objects.clone()
+pub(crate) fn planned_objects(config: &Config) -> Vec<(String, PlannerConfig)> {
+    config
+        .objects
+        .iter()
+        .map(|o| (o.clone(), config.planner()))
+        .collect()
 }
 
 #[cfg(test)]
@@ -716,7 +860,7 @@ mod tests {
             trials.push(trial("box", "learned", i, (1..9).contains(&i)));
         }
         let results = [result("box", "initial", 0.3), result("box", "learned", 0.8)];
-        let r = &compare(&results, &trials)[0];
+        let r = &compare(&results, &trials, SuccessCriterion::Planned)[0];
         assert_eq!((r.only_initial, r.only_learned), (1, 6));
         // Two-sided exact: 2 P(X <= 1), X ~ Bin(7, 1/2) = 2 (1 + 7) / 128.
         assert!((r.p - 0.125).abs() < 1e-12, "{}", r.p);
@@ -726,7 +870,7 @@ mod tests {
         for t in shuffled.iter_mut().filter(|t| t.policy == "learned") {
             t.index = (t.index + 5) % 10;
         }
-        let s = &compare(&results, &shuffled)[0];
+        let s = &compare(&results, &shuffled, SuccessCriterion::Planned)[0];
         assert_ne!((s.only_initial, s.only_learned), (1, 6));
     }
 

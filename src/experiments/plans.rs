@@ -49,9 +49,18 @@ pub fn grasp_file(dir: &Path, object: &str) -> PathBuf {
     plan_dir(dir, object).join("grasps.json")
 }
 
-/// The fingerprint of a planner configuration.
+/// The fingerprint of a planner configuration: SHA-256 of its `{:?}`, where the capture check's settings
+/// (the last field) count only when the grasps are ranked by capture, so that plans recorded before the
+/// setting existed still match.
 fn fingerprint(config: &PlannerConfig) -> String {
-    let hash = crate::scene::embedded::sha256(format!("{config:?}").as_bytes());
+    let mut text = format!("{config:?}");
+    if config.rank_by != crate::planner::RankBy::Capture {
+        if let Some(at) = text.rfind(", capture: CaptureConfig {") {
+            text.truncate(at);
+            text.push_str(" }");
+        }
+    }
+    let hash = crate::scene::embedded::sha256(text.as_bytes());
     hash.iter().map(|b| format!("{b:02x}")).collect()
 }
 
@@ -64,18 +73,17 @@ fn record_of(object: &str, scene: &ObjectScene, config: &PlannerConfig, n: usize
     }
 }
 
-/// Plans `object` with the planner's defaults into its folder under `dir`, unless a plan made from the same
-/// object and settings is there; returns the grasp file. Returns whether it planned.
-pub fn ensure_plan(dir: &Path, object: &str) -> Result<(PathBuf, bool)> {
+/// Plans `object` with the planner's settings `config` into its folder under `dir`, unless a plan made from
+/// the same object and settings is there; returns the grasp file. Returns whether it planned.
+pub fn ensure_plan(dir: &Path, object: &str, config: &PlannerConfig) -> Result<(PathBuf, bool)> {
     let folder = plan_dir(dir, object);
     let scene = load_object_scene(object)
         .map_err(|e| ExperimentError::Setup(format!("object {object}: {e}")))?;
-    let config = PlannerConfig::default();
     let record_path = folder.join(PLAN_RECORD);
     let grasps = folder.join("grasps.json");
     if let Ok(text) = std::fs::read_to_string(&record_path) {
         if let Ok(old) = toml::from_str::<PlanRecord>(&text) {
-            if old == record_of(object, &scene, &config, old.grasps) && grasps.is_file() {
+            if old == record_of(object, &scene, config, old.grasps) && grasps.is_file() {
                 return Ok((grasps, false));
             }
         }
@@ -84,7 +92,7 @@ pub fn ensure_plan(dir: &Path, object: &str) -> Result<(PathBuf, bool)> {
     if record_path.exists() {
         std::fs::remove_file(&record_path).map_err(|e| io(&record_path, e))?;
     }
-    let report = plan_grasps_report(&scene, &config)
+    let report = plan_grasps_report(&scene, config)
         .map_err(|e| ExperimentError::Setup(format!("planning {object}: {e}")))?;
     if folder.exists() {
         for e in std::fs::read_dir(&folder).map_err(|e| io(&folder, e))? {
@@ -94,9 +102,9 @@ pub fn ensure_plan(dir: &Path, object: &str) -> Result<(PathBuf, bool)> {
             }
         }
     }
-    write_plan_files(&folder, &scene, &config, &report)
+    write_plan_files(&folder, &scene, config, &report)
         .map_err(|e| ExperimentError::Setup(format!("writing the plan of {object}: {e}")))?;
-    let record = record_of(object, &scene, &config, report.grasps.len());
+    let record = record_of(object, &scene, config, report.grasps.len());
     let text = toml::to_string(&record).map_err(|e| io(&record_path, e))?;
     super::write_file(&record_path, text.as_bytes())?;
     Ok((grasps, true))

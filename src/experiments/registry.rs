@@ -91,8 +91,12 @@ pub trait Experiment: Sync {
         seeds: &[u64],
     ) -> SessionList;
 
-    /// The objects it plans grasps for before its sessions learn (they read the grasp files).
-    fn planned_objects(&self, _config: &Self::Config) -> Vec<String> {
+    /// The objects it plans grasps for before its sessions learn (they read the grasp files), each with the
+    /// planner's settings it plans with.
+    fn planned_objects(
+        &self,
+        _config: &Self::Config,
+    ) -> Vec<(String, crate::planner::search::PlannerConfig)> {
         Vec::new()
     }
 
@@ -112,7 +116,7 @@ pub struct Own<C> {
     /// Its sessions `(key, configuration)` for a run with these seeds into this folder.
     pub sessions: fn(&C, &Path, &[u64]) -> Sessions,
     /// The objects it plans grasps for.
-    pub planned_objects: fn(&C) -> Vec<String>,
+    pub planned_objects: fn(&C) -> Vec<(String, crate::planner::search::PlannerConfig)>,
     /// Runs it.
     pub run: fn(&Ctx, &C) -> Result<Vec<String>>,
     /// Whether its sessions start from the paper's protocol ([`Experiment::takes_protocol`]).
@@ -120,7 +124,7 @@ pub struct Own<C> {
 }
 
 /// For an [`Own`] that plans no object.
-pub fn no_objects<C>(_: &C) -> Vec<String> {
+pub fn no_objects<C>(_: &C) -> Vec<(String, crate::planner::search::PlannerConfig)> {
     Vec::new()
 }
 
@@ -145,7 +149,7 @@ impl<C: ExperimentConfig + Send + Sync + 'static> Experiment for Own<C> {
         }
     }
 
-    fn planned_objects(&self, c: &C) -> Vec<String> {
+    fn planned_objects(&self, c: &C) -> Vec<(String, crate::planner::search::PlannerConfig)> {
         (self.planned_objects)(c)
     }
 
@@ -235,7 +239,7 @@ pub trait Loaded: Send + Sync {
     /// See [`Experiment::sessions`].
     fn sessions(&self, dir: &Path, out: &Path, seeds: &[u64]) -> SessionList;
     /// See [`Experiment::planned_objects`].
-    fn planned_objects(&self) -> Vec<String>;
+    fn planned_objects(&self) -> Vec<(String, crate::planner::search::PlannerConfig)>;
 }
 
 struct LoadedOf<E: Experiment + 'static> {
@@ -257,7 +261,7 @@ impl<E: Experiment + 'static> Loaded for LoadedOf<E> {
             .sessions(&self.config, self.learning.as_ref(), dir, out, seeds)
     }
 
-    fn planned_objects(&self) -> Vec<String> {
+    fn planned_objects(&self) -> Vec<(String, crate::planner::search::PlannerConfig)> {
         self.experiment.planned_objects(&self.config)
     }
 }

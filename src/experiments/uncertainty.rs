@@ -28,6 +28,8 @@ use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
+use crate::planner::search::PlannerConfig;
+
 use crate::config::ConfigError;
 
 use super::analyse::Resolved;
@@ -254,7 +256,7 @@ pub(crate) fn run(ctx: &Ctx, config: &Config) -> Result<Vec<String>> {
     for case in &config.cases {
         if plans_object(&case.object) {
             ctx.progress.note(&format!("planning {}", case.object));
-            super::plans::ensure_plan(&ctx.dir, &case.object)?;
+            super::plans::ensure_plan(&ctx.dir, &case.object, &PlannerConfig::default())?;
         }
         let built = case
             .uncertainty
@@ -551,11 +553,11 @@ pub(crate) fn sessions_of(c: &Config, dir: &Path, seeds: &[u64]) -> Vec<(String,
 }
 
 /// The objects whose grasps are planned before the sessions learn.
-pub(crate) fn planned_objects(config: &Config) -> Vec<String> {
+pub(crate) fn planned_objects(config: &Config) -> Vec<(String, PlannerConfig)> {
     config
         .cases
         .iter()
         .filter(|case| plans_object(&case.object))
-        .map(|case| case.object.clone())
+        .map(|case| (case.object.clone(), PlannerConfig::default()))
         .collect()
 }

@@ -158,6 +158,12 @@ pub struct GraspOutcome {
     /// ([`RolloutExtent::Verdict`]) or faulted before the lift.
     #[serde(default = "yes")]
     pub lift_simulated: bool,
+    /// How far towards a pick-up the lift got, in [0, 1]: the object's rise as a share of the lift (capped
+    /// at 1) times how well it stayed in the palm (1 − its move / [`LIFT_LOST_DISTANCE`], floored at 0); 0
+    /// when the lift was not simulated or faulted. The graded part of a failure's cost
+    /// ([`GraspTask::with_failure_grade`]); not written to files.
+    #[serde(skip)]
+    pub lift_progress: f64,
     /// Why the roll-out could not be completed (IK failure, MuJoCo error or instability), if it could not.
     /// A [`Fault::Grasp`] fails the grasp (`success` false, error NaN); a [`Fault::Lift`] fails only the
     /// lift and leaves the verdict as it was read.
@@ -232,6 +238,19 @@ impl GraspOutcome {
         }
     }
 
+    /// How close a failed roll-out came to success by `criterion`, in [0, 1]: under `planned` the 3 mm
+    /// threshold over the error (1 at the threshold, ½ at twice it), under `pickup` the lift's progress
+    /// ([`GraspOutcome::lift_progress`]); 0 for a faulted grasp.
+    pub fn closeness(&self, criterion: SuccessCriterion) -> f64 {
+        match criterion {
+            SuccessCriterion::Planned if self.relative_error_mm.is_finite() => {
+                (SUCCESS_TOLERANCE * 1e3 / self.relative_error_mm.max(1e-9)).min(1.0)
+            }
+            SuccessCriterion::Planned => 0.0,
+            SuccessCriterion::Pickup => self.lift_progress,
+        }
+    }
+
     /// Whether the lift faulted (its path could not be planned or simulated): the policy cannot pick the
     /// object up from here.
     pub fn lift_faulted(&self) -> bool {
@@ -246,6 +265,7 @@ impl GraspOutcome {
             relative_error_mm: f64::NAN,
             lift: false,
             lift_simulated: false,
+            lift_progress: 0.0,
             fault: Some(Fault::Grasp(why)),
         }
     }
@@ -272,6 +292,7 @@ pub struct GraspTask {
     controller: ArmController,
     options: RolloutOptions,
     success: SuccessCriterion,
+    failure_grade: f64,
     pool: Mutex<Vec<Workspace>>,
 }
 
@@ -312,6 +333,7 @@ impl GraspTask {
             controller: ArmController::new(ArmGains::default()),
             options: RolloutOptions::default(),
             success: SuccessCriterion::Planned,
+            failure_grade: 0.0,
             pool: Mutex::new(Vec::new()),
         })
     }
@@ -336,6 +358,16 @@ impl GraspTask {
     /// What the cost rewards.
     pub fn success(&self) -> SuccessCriterion {
         self.success
+    }
+
+    /// The same task with a graded tie-break among failures: a failed roll-out costs `1 − w·q` instead of 1,
+    /// with `q` ∈ [0, 1] how close it came ([`GraspOutcome::closeness`]); `w` = 0 is the paper's boolean cost.
+    /// With PI²'s normalised costs a small `w` changes little while some roll-outs succeed (their cost 0
+    /// still dominates the weights) but orders the roll-outs of an update in which all fail, which the
+    /// boolean cost cannot weigh (algorithms.md, "the traps of a boolean cost").
+    pub fn with_failure_grade(mut self, w: f64) -> Self {
+        self.failure_grade = w;
+        self
     }
 
     /// The scene.
@@ -534,6 +566,7 @@ impl GraspTask {
             relative_error_mm: error * 1e3,
             lift: false,
             lift_simulated: false,
+            lift_progress: 0.0,
             fault: None,
         };
         if extent == RolloutExtent::Verdict {
@@ -575,6 +608,8 @@ impl GraspTask {
         let rise = scene.object_pose(data).translation.z - z0;
         let moved = (scene.object_in_palm(data) - closed).norm();
         outcome.lift = ran.completed && rise >= 0.8 * t.lift_height && moved < 0.01;
+        outcome.lift_progress = (rise / t.lift_height).clamp(0.0, 1.0)
+            * (1.0 - moved / LIFT_LOST_DISTANCE).clamp(0.0, 1.0);
         Ok(outcome)
     }
 }
@@ -608,6 +643,8 @@ impl Task for GraspTask {
     fn cost(&self, outcome: &GraspOutcome) -> Cost {
         Cost::terminal(if outcome.succeeded(self.success) {
             0.0
+        } else if self.failure_grade > 0.0 {
+            1.0 - self.failure_grade * outcome.closeness(self.success)
         } else {
             1.0
         })

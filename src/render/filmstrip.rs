@@ -102,9 +102,9 @@ pub fn verdict_lines(take: &Take) -> Vec<(String, Tone)> {
     }
     lines.push((
         if o.lift {
-            "lift held".to_string()
+            "picked up (lift held)".to_string()
         } else {
-            "lift failed".to_string()
+            "not picked up (lift failed)".to_string()
         },
         if o.lift { Tone::Good } else { Tone::Bad },
     ));

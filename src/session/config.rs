@@ -79,6 +79,10 @@ pub struct LearnConfig {
     /// other than the paper's cylinder defaults to `"pickup"` when neither `--success` nor the configuration
     /// says.
     pub success: SuccessCriterion,
+    /// The graded tie-break among failed roll-outs, `w` in [0, 1]: a failure costs `1 − w·q`, `q` how close
+    /// it came (the lift's progress under `pickup`, 3 mm over the error under `planned`;
+    /// [`crate::grasp::GraspTask::with_failure_grade`]). 0 (default): the paper's boolean cost.
+    pub failure_grade: f64,
     /// The parameters PI² varies: `shape` (θ only, as the paper states), `shape_and_goal`, or
     /// `{ shape_and_goals = [dims] }` (θ and the listed goal entries). Default: θ and the palm's goal x, y.
     pub parameters: ParamSelection,
@@ -130,6 +134,9 @@ pub struct LearnConfigFile {
     /// [`LearnConfig::success`] (written only when not the default, `"planned"`).
     #[serde(skip_serializing_if = "SuccessCriterion::is_planned")]
     pub success: SuccessCriterion,
+    /// [`LearnConfig::failure_grade`] (written only when not 0).
+    #[serde(skip_serializing_if = "is_zero")]
+    pub failure_grade: f64,
     /// [`LearnConfig::parameters`].
     pub parameters: ParamSelection,
     /// [`LearnConfig::noise`].
@@ -178,6 +185,7 @@ impl From<LearnConfig> for LearnConfigFile {
             dmp: c.dmp,
             preshape: c.preshape,
             success: c.success,
+            failure_grade: c.failure_grade,
             parameters: c.parameters,
             noise: c.noise,
             optimizer: c.optimizer,
@@ -226,12 +234,17 @@ impl TryFrom<LearnConfigFile> for LearnConfig {
             dmp: f.dmp,
             preshape: f.preshape,
             success: f.success,
+            failure_grade: f.failure_grade,
             parameters: f.parameters,
             noise: f.noise,
             optimizer: f.optimizer,
             object_file: f.object_file,
         })
     }
+}
+
+fn is_zero(v: &f64) -> bool {
+    *v == 0.0
 }
 
 /// The paper's Gaussian's (α°, σ_major cm, σ_minor cm).
@@ -272,6 +285,7 @@ impl Default for LearnConfig {
             dmp: DmpParams::default(),
             preshape: Preshape::Grasp,
             success: SuccessCriterion::Planned,
+            failure_grade: 0.0,
             parameters: ParamSelection::ShapeAndGoals(PALM_GOAL_XY),
             noise: NoiseTargets::default(),
             optimizer: OptimizerConfig {
@@ -350,6 +364,12 @@ impl LearnConfig {
                 &format!("an integer in {}..={}{note}", range.start(), range.end()),
             )
         };
+        require(
+            "failure_grade",
+            self.failure_grade,
+            self.failure_grade.is_finite() && (0.0..=1.0).contains(&self.failure_grade),
+            "a number in [0, 1] (0: the paper's boolean cost)",
+        )?;
         count("updates", self.updates, 1..=10_000, "")?;
         count("rollouts", self.rollouts, 2..=10_000, " (K >= 2)")?;
         count("eval-positions", self.eval_positions, 1..=100_000, "")?;

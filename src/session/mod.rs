@@ -61,7 +61,10 @@ pub use output::{check_output_dir, is_session_entry, remove_session_files, SESSI
 use recorder::SessionRecorder;
 use rows::SessionRows;
 pub use rows::{CurveRow, EvaluationRow};
-pub use setup::{grasp_from_file, initial_optimizer, initial_policy, load_scene, policy_structure};
+pub use setup::{
+    grasp_from_file, initial_optimizer, initial_policy, load_scene, policy_structure,
+    session_planner,
+};
 
 use crate::grasp::policy::GraspPolicy;
 use crate::grasp::task::GraspTask;
@@ -148,7 +151,8 @@ pub fn run_session(
         config.seed,
     )
     .map_err(|e| Setup(e.to_string()))?
-    .with_success(config.success);
+    .with_success(config.success)
+    .with_failure_grade(config.failure_grade);
 
     let mut recorder = SessionRecorder::new(dir, checkpoint.rows.clone(), progress);
     let mut runner = Runner::new(&task, optimizer)

@@ -703,7 +703,11 @@ pub(super) fn objects_row(dir: &Path) -> Result<[String; 5]> {
     use crate::experiments::objects::{compare, ResultRow, TrialRow, GAIN, GOOD_END};
     let results: Vec<ResultRow> = read_csv(&dir.join("objects.csv"))?;
     let trials: Vec<TrialRow> = read_csv(&dir.join("fresh.csv"))?;
-    let compared = compare(&results, &trials);
+    let criterion =
+        crate::experiments::analyse::Resolved::<crate::experiments::objects::Config>::read(dir)?
+            .config
+            .criterion();
+    let compared = compare(&results, &trials, criterion);
     let enough = compared.iter().filter(|r| r.learned_enough()).count();
     let learns = compared
         .iter()

@@ -65,7 +65,11 @@ pub(super) fn objects_table(dir: &Path) -> Result<String> {
     let results: Vec<ResultRow> = read_csv(&dir.join("objects.csv"))?;
     let trials: Vec<TrialRow> = read_csv(&dir.join("fresh.csv"))?;
     let grasps: Vec<GraspRow> = read_csv(&dir.join("grasps.csv"))?;
-    let compared = compare(&results, &trials);
+    let criterion =
+        crate::experiments::analyse::Resolved::<crate::experiments::objects::Config>::read(dir)?
+            .config
+            .criterion();
+    let compared = compare(&results, &trials, criterion);
     let mut s = String::new();
     s.push_str(
         "| object | first grasp (azimuth / elevation / roll) | initial | learned | change | McNemar p (Holm) | \
