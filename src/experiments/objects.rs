@@ -884,6 +884,7 @@ mod tests {
             only_learned: 0,
             p: 1.0,
             p_holm: 1.0,
+            p_seeds: 1.0,
         };
         assert!(r(0.5, 0.46).backwards());
         assert!(!r(0.5, 0.48).backwards());
