@@ -17,6 +17,7 @@ mod optim;
 mod plan_holds;
 mod planner;
 mod planner_gws;
+mod prose;
 mod reliability;
 mod reliability3;
 mod reliability_io;

@@ -1,6 +1,7 @@
 //! `pi2grasp analyse DIR`: rewrites every `summary.md` and the generated tables of `DIR/README.md` from the
 //! files of the experiment folders under DIR (or of DIR itself), with the same code `reproduce` runs after
-//! its experiments. Nothing is simulated. Every CSV is checked first (as `plot` does); each folder is locked
+//! its experiments, and the inline values and tables of the README and `docs/*.md` of the folder above DIR
+//! that hold any (the project's own, when DIR is its `results/`). Nothing is simulated. Every CSV is checked first (as `plot` does); each folder is locked
 //! while it is analysed. `--check` writes nothing and fails, naming the files, if any would change.
 
 use std::path::PathBuf;
@@ -8,7 +9,9 @@ use std::path::PathBuf;
 use anyhow::{bail, Context, Result};
 use clap::Args;
 
-use pi2grasp::experiments::analyse::{experiment_folders, readme_text, summary_text};
+use pi2grasp::experiments::analyse::{
+    companion_texts, experiment_folders, readme_text, summary_text,
+};
 use pi2grasp::experiments::inputs::check_inputs;
 use pi2grasp::experiments::names;
 use pi2grasp::report::lock::OutputLock;
@@ -67,6 +70,7 @@ pub fn run(a: AnalyseArgs) -> Result<()> {
     if let Some(root) = root.filter(|r| r.join("README.md").is_file()) {
         let text = readme_text(&root).context("rewriting the generated tables")?;
         texts.push((root.join("README.md"), text));
+        texts.extend(companion_texts(&root).context("rewriting the values beside the results")?);
     }
     let mut changed = Vec::new();
     for (path, text) in &texts {

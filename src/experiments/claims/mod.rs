@@ -7,7 +7,8 @@
 //!
 //! Tables: `fig4` (Fig. 4B and 4C with tests fit for axial data), `objects` (the object benchmark)
 //! (`claims/tables.rs`); the summary table's rows, one claim each, one function per experiment
-//! (`claims/rows.rs`).
+//! (`claims/rows.rs`); `protocol` (each experiment's gate and start, from its resolved file) and
+//! `runtime` (each run's wall time), with the prose's inline values (`claims/values.rs`).
 //!
 //! ## References
 //! - F. Stulp, E. Theodorou, J. Buchli, S. Schaal. *Learning to grasp under uncertainty.* ICRA 2011.
@@ -15,6 +16,7 @@
 
 mod rows;
 mod tables;
+mod values;
 
 use std::path::Path;
 
@@ -23,6 +25,8 @@ use super::{read_csv, Result};
 use crate::stats::{cohen_h, fisher_exact};
 use rows::*;
 use tables::*;
+pub(crate) use values::values;
+use values::{ordering_text, protocol_table, runtime_table};
 
 /// The significance level of every verdict.
 pub const LEVEL: f64 = 0.05;
@@ -48,9 +52,32 @@ pub fn verdict(p: f64, effect: f64) -> &'static str {
     }
 }
 
+/// A claim's verdict when the paper gives its effect's size in the units of ours (`size` against
+/// `paper_size`, both in the paper's direction): as [`verdict`], except that a significant effect smaller
+/// than half the paper's is **direction only, far smaller** rather than reproduced.
+pub fn verdict_sized(p: f64, effect: f64, size: f64, paper_size: f64) -> &'static str {
+    match verdict(p, effect) {
+        "**reproduced**" if size < paper_size / 2.0 => "direction only, far smaller",
+        v => v,
+    }
+}
+
+/// The paired comparison of two quantities measured on the same policies (Fig. 5's F1 and F2 at one time
+/// step): the paired t-test of `a − b` against 0, and Cohen's d of the differences (positive: `a` larger).
+pub(crate) fn paired_difference(a: &[f64], b: &[f64]) -> (f64, f64) {
+    let d: Vec<f64> = a.iter().zip(b).map(|(x, y)| x - y).collect();
+    let t = crate::stats::paired_t_test(a, b);
+    let sd = crate::stats::variance(&d).sqrt();
+    (t.p, crate::stats::mean(&d) / sd)
+}
+
 /// The tables, by marker key, for the experiment folders under `root` that exist.
 pub(crate) fn tables(root: &Path) -> Result<Vec<(String, String)>> {
-    let mut out = vec![("summary".to_string(), summary_table(root)?)];
+    let mut out = vec![
+        ("summary".to_string(), summary_table(root)?),
+        ("protocol".to_string(), protocol_table(root)?),
+        ("runtime".to_string(), runtime_table(root)?),
+    ];
     let fig4 = root.join("fig4");
     if fig4.join("adaptation.csv").is_file() {
         out.push(("fig4".to_string(), fig4_table(&fig4)?));
@@ -169,6 +196,48 @@ impl Paired {
     }
 }
 
+/// The cluster-level test beside a pooled McNemar: the outcomes of one session (or seed) share a policy, so
+/// pooling them over sessions treats them as independent. Here each cluster gives its two success rates, and
+/// the paired t-test over the clusters asks whether the second is higher than the first.
+pub(crate) struct Clustered {
+    /// Clusters.
+    n: usize,
+    /// The paired t-test's two-sided p (NaN with fewer than two clusters).
+    p: f64,
+    /// Clusters whose second rate is higher, and lower.
+    higher: usize,
+    lower: usize,
+}
+
+impl Clustered {
+    pub(crate) fn of(groups: &[Vec<(bool, bool)>]) -> Clustered {
+        let rate = |g: &[(bool, bool)], second: bool| {
+            g.iter().filter(|x| if second { x.1 } else { x.0 }).count() as f64
+                / g.len().max(1) as f64
+        };
+        let a: Vec<f64> = groups.iter().map(|g| rate(g, false)).collect();
+        let b: Vec<f64> = groups.iter().map(|g| rate(g, true)).collect();
+        let t = crate::stats::paired_t_test(&b, &a);
+        Clustered {
+            n: groups.len(),
+            p: if t.p.is_nan() { 1.0 } else { t.p },
+            higher: a.iter().zip(&b).filter(|(x, y)| y > x).count(),
+            lower: a.iter().zip(&b).filter(|(x, y)| y < x).count(),
+        }
+    }
+
+    /// "per session (paired t over 12): p = 0.480, 5 higher, 6 lower".
+    fn text(&self, cluster: &str) -> String {
+        format!(
+            "per {cluster} (paired t over {}): {}, {} higher, {} lower",
+            self.n,
+            p_text(self.p),
+            self.higher,
+            self.lower
+        )
+    }
+}
+
 /// A level the paper reports (a rate of `paper_n` trials) against ours (`k` of `n`): Fisher's exact test at
 /// the paper's n. **consistent** when the two do not differ at [`LEVEL`]; else higher or lower.
 fn level_word(k: u64, n: u64, paper_rate: f64, paper_n: u64) -> String {
@@ -248,6 +317,123 @@ mod tests {
         assert_eq!(verdict(0.01, -0.9), "not reproduced");
         assert_eq!(verdict(0.01, 0.1), "not reproduced", "too small an effect");
         assert_eq!(verdict(f64::NAN, 0.5), "direction only");
+    }
+
+    #[test]
+    fn the_cluster_test_finds_learning_in_every_session_and_not_one_seeds() {
+        use super::Clustered;
+        // 12 sessions of 20 positions, each learning 4 positions and losing 1: every session gains.
+        let session = |gain: usize, loss: usize| -> Vec<(bool, bool)> {
+            (0..20)
+                .map(|i| match i {
+                    i if i < gain => (false, true),
+                    i if i < gain + loss => (true, false),
+                    i => (i % 2 == 0, i % 2 == 0),
+                })
+                .collect()
+        };
+        let learning: Vec<Vec<(bool, bool)>> = (0..12).map(|_| session(4, 1)).collect();
+        let c = Clustered::of(&learning);
+        assert!(c.p < 1e-6 && c.higher == 12, "p {}", c.p);
+        // One session gains 18 and the others, shuffled, gain or lose alike: pooled McNemar sees the one
+        // session's gain, the cluster test does not.
+        let mut one: Vec<Vec<(bool, bool)>> = (0..11)
+            .map(|i| {
+                if i % 2 == 0 {
+                    session(2, 0)
+                } else {
+                    session(0, 2)
+                }
+            })
+            .collect();
+        one.push(session(18, 0));
+        let pooled = Paired::of(&one.concat());
+        assert!(pooled.p < 0.05, "pooled p {}", pooled.p);
+        let c = Clustered::of(&one);
+        assert!(c.p > 0.05, "cluster p {}", c.p);
+    }
+
+    #[test]
+    fn a_far_smaller_effect_is_direction_only() {
+        use super::verdict_sized;
+        // Fig. 5's span: significant, d 0.79, but +1.1 % against the paper's +31 %.
+        assert_eq!(
+            verdict_sized(0.019, 0.79, 1.1, 31.0),
+            "direction only, far smaller"
+        );
+        assert_eq!(verdict_sized(0.019, 0.79, 16.0, 31.0), "**reproduced**");
+        assert_eq!(verdict_sized(0.2, 0.79, 16.0, 31.0), "direction only");
+        assert_eq!(verdict_sized(0.01, -0.9, 16.0, 31.0), "not reproduced");
+    }
+
+    /// A stream of uniform numbers in [0, 1) for the synthetic data (a fixed LCG).
+    fn uniform(state: &mut u64) -> f64 {
+        *state = state
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (*state >> 11) as f64 / (1u64 << 53) as f64
+    }
+
+    #[test]
+    fn the_paired_finger_test_finds_a_lead_the_unpaired_one_misses() {
+        use super::paired_difference;
+        // 12 policies whose fingers differ a lot between policies (SD 0.1 rad) but F1 leads F2 by 0.03 rad
+        // in each (± 0.01): paired, the lead is found; Welch, it drowns in the spread between policies.
+        let mut s = 7u64;
+        let base: Vec<f64> = (0..12)
+            .map(|_| 1.0 + 0.35 * (uniform(&mut s) - 0.5))
+            .collect();
+        let f2: Vec<f64> = base
+            .iter()
+            .map(|b| b + 0.03 + 0.02 * (uniform(&mut s) - 0.5))
+            .collect();
+        let (p, d) = paired_difference(&f2, &base);
+        assert!(p < 1e-4 && d > 1.0, "paired p {p}, d {d}");
+        assert_eq!(verdict(p, d), "**reproduced**");
+        assert!(crate::stats::welch_t_test(&f2, &base).p > 0.05);
+        // The same fingers with F1 and F2 swapped at random in each policy: no lead left.
+        let (mut a, mut b) = (Vec::new(), Vec::new());
+        for (i, (x, y)) in f2.iter().zip(&base).enumerate() {
+            if [0, 2, 3, 6, 9, 11].contains(&i) {
+                a.push(*y);
+                b.push(*x);
+            } else {
+                a.push(*x);
+                b.push(*y);
+            }
+        }
+        let (p, d) = paired_difference(&a, &b);
+        assert!(p > 0.05, "shuffled: p {p}, d {d}");
+        assert_ne!(verdict(p, d), "**reproduced**");
+    }
+
+    #[test]
+    fn the_yaw_trend_test_finds_yaw_proportional_to_alpha() {
+        use crate::stats::pearson;
+        // Fig. 4B's design: α ∈ {0, 45, 90, 135}°, 3 seeds; yaw = k α plus noise a tenth of the range.
+        let mut s = 11u64;
+        let alpha: Vec<f64> = (0..12).map(|i| [0.0, 45.0, 90.0, 135.0][i % 4]).collect();
+        let yaw: Vec<f64> = alpha
+            .iter()
+            .map(|a| 0.004 * a + 0.05 * (uniform(&mut s) - 0.5))
+            .collect();
+        let c = pearson(&alpha, &yaw);
+        assert!(c.p < 1e-4 && c.r > 0.9, "{c:?}");
+        assert_eq!(super::verdict_sized(c.p, c.r, c.r, 0.998), "**reproduced**");
+        // The doubled-angle correlation of the old test cannot see it: 2α of 0° and 180° are one axis.
+        let rho = crate::stats::fisher_lee(
+            &yaw,
+            &alpha
+                .iter()
+                .map(|a| (2.0 * a).to_radians())
+                .collect::<Vec<_>>(),
+        );
+        assert!(rho.abs() < 0.5 * c.r, "ρ {rho} against R {}", c.r);
+        // The same yaws with α shuffled over the sessions: no trend.
+        let order = [5, 2, 9, 0, 11, 7, 3, 10, 1, 8, 4, 6];
+        let shuffled: Vec<f64> = order.iter().map(|&i| alpha[i]).collect();
+        let c = pearson(&shuffled, &yaw);
+        assert!(c.p > 0.05, "shuffled: {c:?}");
     }
 
     #[test]

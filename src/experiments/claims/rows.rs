@@ -14,10 +14,13 @@ pub(super) fn fig3_rows(dir: &Path, literal: bool) -> Result<Vec<[String; 5]>> {
     let fresh: Vec<FreshRow> = read_csv(&dir.join("fresh.csv"))?;
     let mut pooled = Vec::new();
     let mut per_alpha = Vec::new();
+    let mut per_session = Vec::new();
     for &alpha in &config.alphas_deg {
         let mut pairs = Vec::new();
         for session in sessions_named(dir, &format!("alpha_{alpha}_seed_"))? {
-            pairs.extend(first_last(&session)?);
+            let own = first_last(&session)?;
+            pairs.extend(own.iter().copied());
+            per_session.push(own);
         }
         pooled.extend(pairs.iter().copied());
         per_alpha.push((alpha, Paired::of(&pairs)));
@@ -44,6 +47,9 @@ pub(super) fn fig3_rows(dir: &Path, literal: bool) -> Result<Vec<[String; 5]>> {
         .collect::<Vec<_>>()
         .join(", ");
     let all = Paired::of(&pooled);
+    // The claim is about learning: the verdict is the sessions' (each has its own policy), McNemar pooled
+    // over their positions beside it.
+    let sessions = Clustered::of(&per_session);
     let holm_p = holm(&per_alpha.iter().map(|x| x.1.p).collect::<Vec<_>>());
     let gains = per_alpha
         .iter()
@@ -76,12 +82,13 @@ pub(super) fn fig3_rows(dir: &Path, literal: bool) -> Result<Vec<[String; 5]>> {
         .collect();
     let learn_test = format!(
         "initial → learned on the same {} positions per α, pooled: {}; per α (Holm over the {} α): {} of {} \
-         learn",
+         learn; {}",
         all.n / config.alphas_deg.len().max(1),
         all.text("initial", "learned"),
         config.alphas_deg.len(),
         gains,
         config.alphas_deg.len(),
+        sessions.text("session"),
     );
     if literal {
         return Ok(vec![[
@@ -95,7 +102,7 @@ pub(super) fn fig3_rows(dir: &Path, literal: bool) -> Result<Vec<[String; 5]>> {
             learn_test,
             format!(
                 "learning {}; {}",
-                verdict(all.p, all.h()),
+                verdict(sessions.p, all.h()),
                 level_word(k1, n1, 1.0, PAPER_EVAL_N * config.alphas_deg.len() as u64)
             ),
         ]]);
@@ -123,7 +130,7 @@ pub(super) fn fig3_rows(dir: &Path, literal: bool) -> Result<Vec<[String; 5]>> {
             learn_test,
             format!(
                 "learning {}; {}",
-                verdict(all.p, all.h()),
+                verdict(sessions.p, all.h()),
                 level_word(k1, n1, 1.0, PAPER_EVAL_N * config.alphas_deg.len() as u64)
             ),
         ],
@@ -167,24 +174,29 @@ pub(super) fn fig4_row(dir: &Path) -> Result<[String; 5]> {
         "Fig. 4B (yaw follows α) and 4C (displacement along α)".into(),
         "R = 0.998 and 0.992 (n = 4)".into(),
         format!(
-            "4B: ρ (yaw, 2α) = {:.2}; 4C: mean resultant along α {:.2} (n = {})",
-            t.yaw_circular.0, c, t.n
+            "4B: Pearson R (yaw, α) = {:.2}; 4C: mean resultant along α {:.2} (n = {})",
+            t.yaw_pearson.r, c, t.n
         ),
         format!(
-            "4B: permutation {}; 4C: V-test {} (the table below)",
-            p_text(t.yaw_circular.1),
+            "4B: linear trend of the yaw on α, {}; 4C: V-test {} (the table below)",
+            p_text(t.yaw_pearson.p),
             p_text(t.along_alpha.p)
         ),
         format!(
             "4B {}, 4C {}",
-            verdict(t.yaw_circular.1, t.yaw_circular.0),
+            verdict_sized(
+                t.yaw_pearson.p,
+                t.yaw_pearson.r,
+                t.yaw_pearson.r,
+                PAPER_YAW_R
+            ),
             verdict(t.along_alpha.p, c)
         ),
     ])
 }
 
-/// Fig. 5: the span's growth (a one-sample t-test over sessions, and against the paper's size) and the
-/// F1/F2 difference per time step (Welch, Holm over the steps).
+/// Fig. 5: the span's growth (a one-sample t-test over sessions, its size against the paper's) and the
+/// F1/F2 difference on the same policies (paired).
 pub(super) fn fig5_rows(dir: &Path) -> Result<Vec<[String; 5]>> {
     use crate::experiments::fig5::{FlexRow, SpanSummaryRow};
     use crate::stats::{mean, two_sided_p, variance};
@@ -198,23 +210,6 @@ pub(super) fn fig5_rows(dir: &Path) -> Result<Vec<[String; 5]>> {
     let p31 = two_sided_p(t_of(PAPER_SPAN_PCT), n - 1.0);
     let d = m / sd;
     let wider = inc.iter().filter(|&&x| x > 0.0).count();
-    let holm_p = holm(&flex.iter().map(|r| r.p).collect::<Vec<_>>());
-    let raw = flex.iter().filter(|r| r.p < LEVEL).count();
-    let near_two: Vec<f64> = flex
-        .iter()
-        .zip(&holm_p)
-        .filter(|(r, _)| (r.t - 2.0).abs() <= 0.5)
-        .map(|(_, &p)| p)
-        .collect();
-    let best_near = near_two.iter().cloned().fold(f64::NAN, f64::min);
-    // The paper's direction: the upper finger F1 opens more (is less flexed) than F2 ("the one that grasps
-    // the cylinder at a higher position opens more").
-    let f1_more_open_near_two = flex
-        .iter()
-        .zip(&holm_p)
-        .filter(|(r, &p)| (r.t - 2.0).abs() <= 0.5 && p < LEVEL)
-        .all(|(r, _)| r.f2_mean > r.f1_mean);
-    let corrected = holm_p.iter().filter(|&&p| p < LEVEL).count();
     Ok(vec![
         [
             "Fig. 5: the maximum finger span grows".into(),
@@ -230,37 +225,104 @@ pub(super) fn fig5_rows(dir: &Path) -> Result<Vec<[String; 5]>> {
                 p_text(p0),
                 p_text(p31)
             ),
-            format!(
-                "{} (direction); size {}",
-                verdict(p0, d),
-                if p31 < LEVEL && m < PAPER_SPAN_PCT {
-                    "smaller than the paper's"
-                } else {
-                    "consistent with the paper's"
-                }
-            ),
+            verdict_sized(p0, d, m, PAPER_SPAN_PCT).to_string(),
         ],
-        [
-            "Fig. 5: the spread fingers F1, F2 differ".into(),
-            "Welch p < 0.05 around t = 2.0 s".into(),
-            format!(
-                "{raw} of {} steps with p < {LEVEL} before correction",
-                flex.len()
-            ),
-            format!(
-                "Welch per step, Holm over the {} steps: {corrected} significant; smallest Holm p within 0.5 s of \
-                 t = 2.0 s {}",
-                flex.len(),
-                p_text(best_near)
-            ),
-            if best_near < LEVEL && f1_more_open_near_two {
-                "**reproduced** (F1, the upper finger, more open)".into()
-            } else if best_near < LEVEL {
-                "not reproduced (significant, but F2 more open)".into()
-            } else {
-                "not reproduced".into()
-            },
-        ],
+        fingers_row(dir, &flex)?,
+    ])
+}
+
+/// One policy's F1 and F2 flexion at every time step, rad.
+type Fingers = (Vec<f64>, Vec<f64>);
+
+/// Fig. 5's F1 and F2 flexion of every learned policy (the Fig. 3 sessions that Fig. 5 analyses, from
+/// their `policy_final.json`: the DMP's hand targets, no simulation), per time step.
+fn finger_flex(dir: &Path) -> Result<Option<Vec<Fingers>>> {
+    let sessions = dir.join("..").join("fig3");
+    if !sessions.join("sessions").is_dir() {
+        return Ok(None);
+    }
+    let mut out = Vec::new();
+    for s in sessions_named(&sessions, "alpha_")? {
+        let path = s.join("policy_final.json");
+        let text = std::fs::read_to_string(&path).map_err(|e| crate::experiments::io(&path, e))?;
+        let bad = |message: String| crate::experiments::ExperimentError::BadResult {
+            path: path.clone(),
+            message,
+        };
+        let policy = crate::grasp::GraspPolicy::from_json(&text).map_err(|e| bad(e.to_string()))?;
+        let hand = policy
+            .movement(&policy.params())
+            .map_err(|e| bad(e.to_string()))?
+            .hand;
+        out.push((
+            hand.iter().map(|h| h[1]).collect(),
+            hand.iter().map(|h| h[2]).collect(),
+        ));
+    }
+    Ok(Some(out))
+}
+
+/// Fig. 5: F1 and F2 differ. The same 12 policies give both fingers, so the test is paired: F2 − F1 (positive:
+/// F1, the upper finger, more open, the paper's direction) at the paper's t = 2.0 s, where the paper saw
+/// them differ, and per time step with Holm over the steps.
+fn fingers_row(dir: &Path, flex: &[crate::experiments::fig5::FlexRow]) -> Result<[String; 5]> {
+    let claim = "Fig. 5: the spread fingers F1, F2 differ".to_string();
+    let paper = "p < 0.05 around t = 2.0 s (F1, the upper finger, more open)".to_string();
+    let Some(fingers) = finger_flex(dir)? else {
+        let raw = flex.iter().filter(|r| r.p < LEVEL).count();
+        return Ok([
+            claim,
+            paper,
+            format!("{raw} of {} steps with Welch p < {LEVEL}", flex.len()),
+            "Welch per step (no Fig. 3 sessions to pair)".into(),
+            "not judged".into(),
+        ]);
+    };
+    let steps = fingers.iter().map(|f| f.0.len()).min().unwrap_or(0);
+    let dt = if flex.len() > 1 {
+        flex[1].t - flex[0].t
+    } else {
+        0.01
+    };
+    let at = |k: usize| -> (Vec<f64>, Vec<f64>) {
+        (
+            fingers.iter().map(|f| f.1[k]).collect(),
+            fingers.iter().map(|f| f.0[k]).collect(),
+        )
+    };
+    let tests: Vec<(f64, f64)> = (0..steps)
+        .map(|k| {
+            let (f2, f1) = at(k);
+            paired_difference(&f2, &f1)
+        })
+        .collect();
+    let holm_p = holm(
+        &tests
+            .iter()
+            .map(|t| if t.0.is_nan() { 1.0 } else { t.0 })
+            .collect::<Vec<_>>(),
+    );
+    let significant = (0..steps)
+        .filter(|&k| holm_p[k] < LEVEL && tests[k].1 > 0.0)
+        .count();
+    let k2 = ((2.0 / dt).round() as usize).min(steps.saturating_sub(1));
+    let (f2, f1) = at(k2);
+    let (p2, d2) = tests[k2];
+    let positive = f2.iter().zip(&f1).filter(|(a, b)| a > b).count();
+    let mean_diff = crate::stats::mean(&f2.iter().zip(&f1).map(|(a, b)| a - b).collect::<Vec<_>>());
+    Ok([
+        claim,
+        paper,
+        format!(
+            "at t = 2.0 s F2 − F1 = {mean_diff:+.3} rad, F1 more open in {positive} of {} policies",
+            f1.len()
+        ),
+        format!(
+            "paired t at t = 2.0 s: {}, d = {d2:+.2}; per step (paired, Holm over the {steps} steps): \
+             {significant} with F1 significantly more open",
+            p_text(p2)
+        ),
+        verdict(p2, d2).to_string(),
     ])
 }
 
@@ -297,7 +359,25 @@ pub(super) fn finger_swap_row(dir: &Path) -> Result<[String; 5]> {
                     .map(|u| (t.success, u.success))
             })
             .collect();
-        tests.push((v, Paired::of(&pairs)));
+        let mut seeds: Vec<u64> = trials.iter().map(|t| t.seed).collect();
+        seeds.sort_unstable();
+        seeds.dedup();
+        let by_seed: Vec<Vec<(bool, bool)>> = seeds
+            .iter()
+            .map(|&s| {
+                trials
+                    .iter()
+                    .filter(|t| t.variant == v && t.seed == s)
+                    .filter_map(|t| {
+                        trials
+                            .iter()
+                            .find(|u| u.variant == reference && u.seed == s && u.trial == t.trial)
+                            .map(|u| (t.success, u.success))
+                    })
+                    .collect()
+            })
+            .collect();
+        tests.push((v, Paired::of(&pairs), Clustered::of(&by_seed)));
     }
     let holm_p = holm(&tests.iter().map(|x| x.1.p).collect::<Vec<_>>());
     // The paper's own comparison: 3 failures of 100 (learned) against 10 and 7 (both as F1, both as F2).
@@ -325,11 +405,12 @@ pub(super) fn finger_swap_row(dir: &Path) -> Result<[String; 5]> {
         tests
             .iter()
             .zip(&holm_p)
-            .map(|((v, t), p)| {
+            .map(|((v, t, c), p)| {
                 format!(
-                    "{v}: {} (Holm {})",
+                    "{v}: {} (Holm {}); {}",
                     t.text("the swap", reference),
-                    p_text(*p)
+                    p_text(*p),
+                    c.text("seed")
                 )
             })
             .collect::<Vec<_>>()
@@ -420,39 +501,73 @@ pub(super) fn fig6_row(dir: &Path) -> Result<[String; 5]> {
 /// The paper's Fig. 6: positions where the initial policy succeeds at ≥ 0.9.
 const PAPER_FIG6_INITIAL: usize = 1;
 
+/// Table I's counts: per training σ, the successes and trials at the widest test σ (pooled over seeds).
+struct Table1 {
+    sigmas: Vec<f64>,
+    counts: Vec<(u64, u64)>,
+}
+
+impl Table1 {
+    fn read(dir: &Path) -> Result<Table1> {
+        use crate::experiments::table1::SeedRow;
+        let rows: Vec<SeedRow> = read_csv(&dir.join("table1_per_seed.csv"))?;
+        let mut sigmas: Vec<f64> = rows.iter().map(|r| r.sigma_train_cm).collect();
+        sigmas.sort_by(f64::total_cmp);
+        sigmas.dedup();
+        let hi = sigmas[sigmas.len() - 1];
+        let counts = sigmas
+            .iter()
+            .map(|&train| {
+                rows.iter()
+                    .filter(|r| r.sigma_train_cm == train && r.sigma_test_cm == hi)
+                    .fold((0, 0), |(k, n), r| {
+                        (
+                            k + (r.success_rate * r.trials as f64).round() as u64,
+                            n + r.trials as u64,
+                        )
+                    })
+            })
+            .collect();
+        Ok(Table1 { sigmas, counts })
+    }
+
+    fn rates(&self) -> Vec<f64> {
+        self.counts
+            .iter()
+            .map(|&(k, n)| k as f64 / n.max(1) as f64)
+            .collect()
+    }
+
+    /// Fisher's p and Cohen's h of the widest training σ against the narrowest, at the widest test σ.
+    fn test(&self) -> (f64, f64) {
+        let (wide, narrow) = (self.counts[self.counts.len() - 1], self.counts[0]);
+        let r = self.rates();
+        (
+            fisher_exact(wide.0, wide.1, narrow.0, narrow.1),
+            cohen_h(r[r.len() - 1], r[0]),
+        )
+    }
+}
+
+/// Table I's column at the widest test σ, ordered by training σ with its ties ("0.87 = 0.87 < 0.92"), and
+/// the test's p.
+pub(super) fn table1_column(dir: &Path) -> Result<(String, String)> {
+    let t = Table1::read(dir)?;
+    Ok((ordering_text(&t.rates()), p_text(t.test().0)))
+}
+
 /// Table I: the ordering at the widest test σ (trained wide against trained narrow, pooled over seeds) and
 /// the level of the widest diagonal cell.
 pub(super) fn table1_rows(dir: &Path) -> Result<Vec<[String; 5]>> {
-    use crate::experiments::table1::SeedRow;
-    let rows: Vec<SeedRow> = read_csv(&dir.join("table1_per_seed.csv"))?;
-    let mut sigmas: Vec<f64> = rows.iter().map(|r| r.sigma_train_cm).collect();
-    sigmas.sort_by(f64::total_cmp);
-    sigmas.dedup();
-    let (lo, hi) = (sigmas[0], sigmas[sigmas.len() - 1]);
-    let count = |train: f64, test: f64| -> (u64, u64) {
-        rows.iter()
-            .filter(|r| r.sigma_train_cm == train && r.sigma_test_cm == test)
-            .fold((0, 0), |(k, n), r| {
-                (
-                    k + (r.success_rate * r.trials as f64).round() as u64,
-                    n + r.trials as u64,
-                )
-            })
-    };
-    let rate = |(k, n): (u64, u64)| k as f64 / n.max(1) as f64;
-    let (wide, narrow) = (count(hi, hi), count(lo, hi));
-    let p = fisher_exact(wide.0, wide.1, narrow.0, narrow.1);
-    let h = cohen_h(rate(wide), rate(narrow));
-    let column = sigmas
-        .iter()
-        .map(|&s| format!("{:.2}", rate(count(s, hi))))
-        .collect::<Vec<_>>()
-        .join(" < ");
+    let t = Table1::read(dir)?;
+    let (lo, hi) = (t.sigmas[0], t.sigmas[t.sigmas.len() - 1]);
+    let (wide, narrow) = (t.counts[t.counts.len() - 1], t.counts[0]);
+    let (p, h) = t.test();
     Ok(vec![
         [
             format!("Table I: at test σ {hi} cm, training with more variance generalises better"),
             "0.40 < 0.60 < 0.80 (train σ 0.5 / 1 / 5 cm)".into(),
-            column,
+            ordering_text(&t.rates()),
             format!(
                 "train {hi} against train {lo} cm at test {hi} cm: {}/{} vs {}/{}, Fisher {}, h = {h:+.2}",
                 wide.0,
@@ -466,7 +581,7 @@ pub(super) fn table1_rows(dir: &Path) -> Result<Vec<[String; 5]>> {
         [
             format!("Table I: trained and tested at σ {hi} cm"),
             "0.80 (\"does not go above 0.8\")".into(),
-            format!("{:.2}", rate(wide)),
+            format!("{:.2}", t.rates()[t.rates().len() - 1]),
             "level".into(),
             level_word(wide.0, wide.1, 0.80, PAPER_EVAL_N),
         ],
@@ -644,7 +759,7 @@ pub(super) fn uncertainty_row(dir: &Path) -> Result<[String; 5]> {
             cases.push(&r.case);
         }
     }
-    let tests: Vec<(&str, Paired)> = cases
+    let tests: Vec<(&str, Paired, Clustered)> = cases
         .iter()
         .map(|&c| {
             let of = |policy: &'static str| {
@@ -658,7 +773,23 @@ pub(super) fn uncertainty_row(dir: &Path) -> Result<[String; 5]> {
                         .map(|t| (g.success, t.success))
                 })
                 .collect();
-            (c, Paired::of(&pairs))
+            let mut seeds: Vec<u64> = rows.iter().map(|r| r.seed).collect();
+            seeds.sort_unstable();
+            seeds.dedup();
+            let by_seed: Vec<Vec<(bool, bool)>> = seeds
+                .iter()
+                .map(|&s| {
+                    of("gaussian")
+                        .filter(|g| g.seed == s)
+                        .filter_map(|g| {
+                            of("true")
+                                .find(|t| t.seed == s && t.index == g.index)
+                                .map(|t| (g.success, t.success))
+                        })
+                        .collect()
+                })
+                .collect();
+            (c, Paired::of(&pairs), Clustered::of(&by_seed))
         })
         .collect();
     let holm_p = holm(&tests.iter().map(|x| x.1.p).collect::<Vec<_>>());
@@ -667,7 +798,7 @@ pub(super) fn uncertainty_row(dir: &Path) -> Result<[String; 5]> {
         "—".into(),
         tests
             .iter()
-            .map(|(c, t)| format!("{c} {:.2} / {:.2}", t.after, t.before))
+            .map(|(c, t, _)| format!("{c} {:.2} / {:.2}", t.after, t.before))
             .collect::<Vec<_>>()
             .join(", "),
         format!(
@@ -676,16 +807,26 @@ pub(super) fn uncertainty_row(dir: &Path) -> Result<[String; 5]> {
             tests
                 .iter()
                 .zip(&holm_p)
-                .map(|((c, t), p)| format!("{c} h = {:+.2}, Holm {}", t.h(), p_text(*p)))
+                .map(|((c, t, k), p)| {
+                    format!(
+                        "{c} h = {:+.2}, Holm {}, {}",
+                        t.h(),
+                        p_text(*p),
+                        k.text("seed")
+                    )
+                })
                 .collect::<Vec<_>>()
                 .join("; ")
         ),
         tests
             .iter()
             .zip(&holm_p)
-            .map(|((c, t), &p)| {
+            .map(|((c, t, k), &p)| {
+                // Pooled over seeds the draws share three policies per side: the seeds' test must agree.
                 let word = if p >= LEVEL {
                     "no significant difference"
+                } else if k.p >= LEVEL {
+                    "no significant difference by seed (pooled draws differ)"
                 } else if t.after > t.before {
                     "true better"
                 } else {

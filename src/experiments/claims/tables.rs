@@ -17,9 +17,11 @@ pub(super) fn fig4_table(dir: &Path) -> Result<String> {
         "| claim (paper) | paper (n = 4) | ours, n = 12 sessions | ours, n = 4 (per α) | verdict |\n",
     );
     s.push_str("|---|---|---|---|---|\n");
-    // 4B: the yaw at T/2 follows α; α is an axis, so the fit test is the circular correlation with 2α.
+    // 4B: the yaw at T/2 follows α, a trend over α ∈ [0°, 180°): Pearson's R of yaw on α tests it (a yaw
+    // = kα makes it significant); the circular ρ with 2α, beside it, treats α as an axis, where 0° and
+    // 180° are one, and cannot see such a trend.
     s.push_str(&format!(
-        "| Fig. 4B: EE yaw at T/2 correlates with α | R = 0.998, p = 0.002 | Pearson R = {:.3}, {}; \
+        "| Fig. 4B: EE yaw at T/2 correlates with α | R = 0.998, p = 0.002 | linear trend: Pearson R = {:.3}, {}; \
          circular ρ (yaw, 2α) = {:.2}, permutation {} | Pearson R = {:.3}, {}; ρ = {:.2}, {} | {} |\n",
         t12.yaw_pearson.r,
         p_text(t12.yaw_pearson.p),
@@ -29,7 +31,12 @@ pub(super) fn fig4_table(dir: &Path) -> Result<String> {
         p_text(t4.yaw_pearson.p),
         t4.yaw_circular.0,
         p_text(t4.yaw_circular.1),
-        verdict(t12.yaw_circular.1, t12.yaw_circular.0)
+        verdict_sized(
+            t12.yaw_pearson.p,
+            t12.yaw_pearson.r,
+            t12.yaw_pearson.r,
+            PAPER_YAW_R
+        )
     ));
     // 4C: the displacement lies along α; a displacement is a line, so the V-test of the doubled
     // direction − α against 0 asks it, and the old Pearson on directions written near α cannot fail.
@@ -55,6 +62,9 @@ pub(super) fn fig4_table(dir: &Path) -> Result<String> {
     ));
     Ok(s)
 }
+
+/// The paper's Pearson R of the yaw at T/2 on α (Fig. 4B).
+pub(super) const PAPER_YAW_R: f64 = 0.998;
 
 /// The object benchmark: per object, the planner's first grasp, initial → learned on fresh positions, the
 /// paired test; then the targets.

@@ -1,0 +1,134 @@
+//! The prose that states results: no number typed by hand. README.md, results/README.md and
+//! docs/status.md state every result through a generated table or an inline value that `pi2grasp analyse
+//! results` writes from the committed files; a number outside them fails here, with its line. No
+//! simulation: milliseconds.
+
+use std::path::{Path, PathBuf};
+
+use pi2grasp::experiments::analyse::{companion_texts, hand_typed_numbers, readme_text};
+
+fn repo() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+/// The files whose prose states results.
+const STATING: &[&str] = &["README.md", "results/README.md", "docs/status.md"];
+
+/// Settings, targets and definitions the prose may state by hand: they are what an experiment file or the
+/// task sets, or a goal written before a run, not what a run measured.
+const SETTINGS: &[&str] = &[
+    // The verdict rule's thresholds and the targets written before the runs.
+    "at 0.05",
+    "differ at 0.05",
+    "0.3 or more",
+    "reaches 0.3",
+    "half of +31 %",
+    "half of 0.998",
+    "a level 0.1 lower",
+    "≥ 0.95",
+    "below 0.95",
+    "≥ 0.85",
+    "≥ 0.15",
+    "60 %",
+    // The task's and the experiments' settings.
+    "1.4 cm / 0.5° / 6.4°",
+    "rate 0.5",
+    "flex 0.3",
+    "0.5, 1, 5 cm",
+    "x −0.3 … +0.1, y −0.3 … +0.3 m",
+    "±0.5 and ±1 cm",
+    "5 of 8 offsets (robustness 0.625)",
+    "α_z = 12.5, β_z = 3.125",
+    "α_x = 4.17",
+    "τ = 0.5 / duration; x(T/2) ≈ 0.125",
+    "+1 σ",
+    "±1 σ",
+    "are ±1 update",
+    "±8.66 × ±0.87 cm",
+    "the roll-outs to 0.9 / 0.95",
+    // The paper's numbers, quoted.
+    "0.40 < 0.60 < 0.80",
+    "three ≈ 0.95, two ≈ 0.6",
+    "roll-outs to 1.0",
+    "reaches 1.0",
+    // An example of what 60 positions cannot tell apart.
+    "tell 0.82 from 0.85",
+];
+
+/// Sections left to another issue, by heading: the object benchmark's prose (its owner regenerates its
+/// table and rewrites its paragraphs); skipped until then.
+const LEFT_TO_ANOTHER_ISSUE: &[&str] = &["## Beyond the paper: objects of one's own"];
+
+/// `text` with the sections of [`LEFT_TO_ANOTHER_ISSUE`] blanked (their lines kept, so that line numbers
+/// stay).
+fn without_left_sections(text: &str) -> String {
+    let mut skipping = false;
+    let mut out = String::new();
+    for line in text.lines() {
+        if line.starts_with("## ") {
+            skipping = LEFT_TO_ANOTHER_ISSUE.iter().any(|h| line.starts_with(h));
+        }
+        if !skipping {
+            out.push_str(line);
+        }
+        out.push('\n');
+    }
+    out
+}
+
+/// Every number stated by hand in the files that state results, as "file:line: number (context)".
+fn hand_typed() -> Vec<String> {
+    let mut out = Vec::new();
+    for file in STATING {
+        let text = std::fs::read_to_string(repo().join(file)).unwrap();
+        for h in hand_typed_numbers(&without_left_sections(&text), SETTINGS) {
+            out.push(format!(
+                "{file}:{}: {} ({})",
+                h.line,
+                h.number,
+                h.context.trim()
+            ));
+        }
+    }
+    out
+}
+
+/// The fast test of issue 38: no result number outside a generated table or value.
+#[test]
+fn no_result_number_is_typed_by_hand() {
+    let found = hand_typed();
+    assert!(
+        found.is_empty(),
+        "{} numbers state a result by hand (make each an inline value, `<!-- value:NAME -->…<!-- /value -->`, \
+         or a setting of SETTINGS):\n{}",
+        found.len(),
+        found.join("\n")
+    );
+}
+
+/// The values and tables of README.md, docs/*.md and results/README.md are what `analyse` writes from the
+/// committed files.
+#[test]
+fn the_stated_values_agree_with_the_files() {
+    let results = repo().join("results");
+    let mut stale = Vec::new();
+    let mut texts = companion_texts(&results).unwrap();
+    texts.push((results.join("README.md"), readme_text(&results).unwrap()));
+    for (path, text) in &texts {
+        if std::fs::read_to_string(path).unwrap() != *text {
+            stale.push(path.display().to_string());
+        }
+    }
+    assert!(
+        stale.is_empty(),
+        "run `pi2grasp analyse results`: {stale:?} differ"
+    );
+    // README.md and docs/status.md state their results through values.
+    let names: Vec<&Path> = texts.iter().map(|(p, _)| p.as_path()).collect();
+    for file in ["README.md", "docs/status.md"] {
+        assert!(
+            names.iter().any(|p| p.ends_with(file)),
+            "{file} holds no generated value"
+        );
+    }
+}
