@@ -19,7 +19,8 @@ use pi2grasp::report::lock::OutputLock;
 /// Options of `pi2grasp analyse`.
 #[derive(Debug, Args)]
 pub struct AnalyseArgs {
-    /// A `reproduce` output root (holding fig3/, fig4/, …, and optionally README.md) or one experiment folder.
+    /// A `reproduce` output root (holding fig3/, fig4/, …, and optionally README.md; the README.md and docs/*.md
+    /// of the folder above it are rewritten too where they hold generated values) or one experiment folder.
     #[arg(value_name = "DIR")]
     pub dir: PathBuf,
     /// Write nothing; exit 1 naming every file whose text would change.

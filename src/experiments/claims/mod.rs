@@ -354,6 +354,15 @@ mod tests {
     }
 
     #[test]
+    fn fewer_good_cells_needs_the_seeds_to_agree() {
+        use super::rows::fig6_verdict_for_test as v;
+        assert!(v(&[11, 5, 11], &[0, 0, 0]).starts_with("not distinguishable"));
+        assert!(v(&[9, 8, 9], &[0, 0, 0]).starts_with("fewer than"));
+        assert!(v(&[3, 2, 3], &[0, 0, 0]).starts_with("far fewer"));
+        assert!(v(&[13, 13, 13], &[0, 0, 0]).starts_with("not distinguishable"));
+    }
+
+    #[test]
     fn a_far_smaller_effect_is_direction_only() {
         use super::verdict_sized;
         // Fig. 5's span: significant, d 0.79, but +1.1 % against the paper's +31 %.

@@ -482,20 +482,46 @@ pub(super) fn fig6_row(dir: &Path) -> Result<[String; 5]> {
             "failures inside the good cells: {}",
             level_word((trials - fails) as u64, trials as u64, 257.0 / 260.0, 260)
         ),
-        {
-            let mean_good = learned.iter().sum::<usize>() as f64 / seeds.len() as f64;
-            format!(
-                "{}: {mean_good:.1} vs {PAPER_FIG6_GOOD} good cells per seed; learning adds {:.1} per seed",
-                if mean_good >= PAPER_FIG6_GOOD as f64 {
-                    "as many as the paper's"
-                } else {
-                    "fewer than the paper's"
-                },
-                (learned.iter().sum::<usize>() as f64 - initial.iter().sum::<usize>() as f64)
-                    / seeds.len() as f64
-            )
-        },
+        fig6_verdict(&learned, &initial),
     ])
+}
+
+/// Fig. 6's verdict on the good area: the good cells per seed against the paper's 13 by a one-sample
+/// t-test over the seeds; "fewer" only when that is significant, and far fewer below half the paper's.
+fn fig6_verdict(learned: &[usize], initial: &[usize]) -> String {
+    use crate::stats::{mean, two_sided_p, variance};
+    let good: Vec<f64> = learned.iter().map(|&x| x as f64).collect();
+    let n = good.len() as f64;
+    let (m, sd) = (mean(&good), variance(&good).sqrt());
+    let paper = PAPER_FIG6_GOOD as f64;
+    let p = if sd > 0.0 {
+        two_sided_p((m - paper) / (sd / n.sqrt()), n - 1.0)
+    } else if m == paper {
+        1.0
+    } else {
+        0.0
+    };
+    let word = if p >= LEVEL {
+        "not distinguishable from the paper's"
+    } else if m >= paper {
+        "more than the paper's"
+    } else if m < paper / 2.0 {
+        "far fewer than the paper's"
+    } else {
+        "fewer than the paper's"
+    };
+    let gain = (learned.iter().sum::<usize>() as f64 - initial.iter().sum::<usize>() as f64) / n;
+    format!(
+        "{word}: {m:.1} vs {PAPER_FIG6_GOOD} good cells per seed (t-test over {} seeds, {}); learning adds \
+         {gain:.1} per seed",
+        good.len(),
+        p_text(p)
+    )
+}
+
+#[cfg(test)]
+pub(super) fn fig6_verdict_for_test(learned: &[usize], initial: &[usize]) -> String {
+    fig6_verdict(learned, initial)
 }
 
 /// The paper's Fig. 6: positions where the initial policy succeeds at ≥ 0.9.
@@ -711,10 +737,13 @@ pub(super) fn optimizers_row(dir: &Path) -> Result<[String; 5]> {
         })
         .collect::<Vec<_>>()
         .join(", ");
+    // A difference counts when it is significant after Holm and at least a moderate effect (Cohen's h of the
+    // two final rates ≥ MIN_EFFECT).
+    let h_of = |r: &ComparisonRow| cohen_h(r.final_success, r.final_success - r.diff_vs_reference);
     let significant: Vec<String> = tested
         .iter()
         .zip(&holm_p)
-        .filter(|(_, &p)| p < LEVEL)
+        .filter(|(r, &p)| p < LEVEL && h_of(r).abs() >= MIN_EFFECT)
         .map(|(r, p)| {
             format!(
                 "{} at {}° {:+.3} (Holm {})",
@@ -737,7 +766,8 @@ pub(super) fn optimizers_row(dir: &Path) -> Result<[String; 5]> {
         "—".into(),
         ours,
         format!(
-            "paired t by seed against {reference}, Holm over {} comparisons",
+            "paired t by seed against {reference}, Holm over {} comparisons; a difference counts at Holm p < \
+             {LEVEL} with |h| ≥ {MIN_EFFECT}",
             tested.len()
         ),
         if significant.is_empty() {
