@@ -767,7 +767,7 @@ pub(super) fn optimizers_row(dir: &Path) -> Result<[String; 5]> {
         ours,
         format!(
             "paired t by seed against {reference}, Holm over {} comparisons; a difference counts at Holm p < \
-             {LEVEL} with |h| ≥ {MIN_EFFECT}",
+             {LEVEL} with a Cohen's h of {MIN_EFFECT} or more either way",
             tested.len()
         ),
         if significant.is_empty() {
