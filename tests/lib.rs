@@ -13,6 +13,7 @@ mod jobs;
 mod learn;
 mod mujoco;
 mod objects;
+mod objects_format;
 mod optim;
 mod plan_holds;
 mod planner;

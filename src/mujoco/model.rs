@@ -385,6 +385,18 @@ impl Model {
         })
     }
 
+    /// A body's centre of mass in its own frame (`body_ipos`), as MuJoCo compiled it from its geoms (or its
+    /// `<inertial>`).
+    pub fn body_ipos(&self, body: usize) -> Option<[f64; 3]> {
+        (body < self.nbody()).then(|| {
+            // SAFETY: body < nbody, 3 entries per body.
+            unsafe {
+                let p = self.ffi().body_ipos.add(3 * body);
+                [*p, *p.add(1), *p.add(2)]
+            }
+        })
+    }
+
     /// A geom's sliding/torsional/rolling friction coefficients.
     pub fn geom_friction(&self, geom: usize) -> Option<[f64; 3]> {
         (geom < self.ngeom()).then(|| {

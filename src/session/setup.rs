@@ -35,15 +35,25 @@ pub fn load_scene(config: &LearnConfig) -> Result<Scene, String> {
 pub fn grasp_from_file(path: &Path, rank: usize) -> Result<GraspDefinition, String> {
     let text = crate::report::read_text_limited(path, crate::report::TEXT_LIMIT)
         .map_err(|e| format!("grasp: {e}"))?;
-    match serde_json::from_str::<GraspDefinition>(&text) {
-        Ok(g) => Ok(g),
+    let g = match serde_json::from_str::<GraspDefinition>(&text) {
+        Ok(g) => g,
         Err(_) => {
             let list = crate::planner::search::load_grasps(path).map_err(|e| e.to_string())?;
             crate::planner::search::select_rank(&list, rank)
                 .map_err(|e| e.to_string())
-                .cloned()
+                .cloned()?
         }
+    };
+    // A grasp's object is the one it carries or a shipped one, never a file of its name in the working
+    // folder (as `eval` rules: crate::scene::objects::grasp_scene).
+    if g.object_file.is_none() && crate::scene::objects::shipped_object(&g.object).is_none() {
+        let e = crate::scene::objects::ObjectError::NotCarried {
+            object: g.object.clone(),
+            known: crate::scene::objects::known_objects(),
+        };
+        return Err(format!("grasp file {}: {e}", path.display()));
     }
+    Ok(g)
 }
 
 /// Builds the initial policy of a configuration: the grasp (file or hand-made, its reference measured by

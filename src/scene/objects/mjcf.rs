@@ -79,6 +79,13 @@ pub(super) fn start_tags<'a>(text: &'a str, name: &str) -> Vec<&'a str> {
 /// bare name. Whether it gives a mass is checked once it compiles ([`load_object_source`]).
 pub(super) fn split_object(xml: &str) -> Result<ObjectParts, String> {
     let text = blank_comments(xml);
+    if text.trim().is_empty() {
+        return Err(
+            "the file is empty (or only comments): an object file is a <mujoco> element holding the \
+             object's geoms and its site object_centre (docs/objects.md)"
+                .into(),
+        );
+    }
     let tags = start_tags(&text, "asset");
     let mut fragment = xml.to_owned();
     let mut assets = String::new();
@@ -151,15 +158,226 @@ pub(super) fn split_object(xml: &str) -> Result<ObjectParts, String> {
         }
     }
     let blank = blank_comments(&fragment);
-    let has_mass = blank.contains("mass=")
-        || blank.contains("density=")
-        || !start_tags(&blank, "inertial").is_empty();
+    let has_mass = check_elements(&blank, &mesh_names(&text))?;
     Ok(ObjectParts {
         fragment,
         assets,
         mesh_files,
         has_mass,
     })
+}
+
+/// One element's start tag in a comment-blanked text: its name and the tag's text.
+struct Element<'a> {
+    name: &'a str,
+    tag: &'a str,
+}
+
+impl Element<'_> {
+    /// How a message names it: `geom object_geom`, or `<geom>` when it has no name.
+    fn shown(&self) -> String {
+        match attribute(self.tag, "name") {
+            Some(n) => format!("{} {n}", self.name),
+            None => format!("<{}>", self.name),
+        }
+    }
+}
+
+/// Every element's start tag, in order (declarations `<!…>`, `<?…?>` and end tags skipped).
+fn elements(text: &str) -> Vec<Element<'_>> {
+    let mut out = Vec::new();
+    let mut from = 0;
+    while let Some(i) = text[from..].find('<').map(|i| i + from) {
+        let rest = &text[i + 1..];
+        let name_len = rest
+            .find(|c: char| c.is_ascii_whitespace() || c == '/' || c == '>')
+            .unwrap_or(rest.len());
+        let end = text[i..].find('>').map(|e| i + e + 1).unwrap_or(text.len());
+        let name = &rest[..name_len];
+        if !name.is_empty() && !name.starts_with(['!', '?']) {
+            out.push(Element {
+                name,
+                tag: &text[i..end],
+            });
+        }
+        from = end.max(i + 1);
+    }
+    out
+}
+
+/// The names of an element's attributes, in order.
+fn attribute_names(tag: &str) -> Vec<&str> {
+    let mut out = Vec::new();
+    let body = tag.trim_start_matches('<');
+    let mut rest = body
+        .find(|c: char| c.is_ascii_whitespace())
+        .map(|i| &body[i..])
+        .unwrap_or("");
+    loop {
+        rest = rest.trim_start();
+        let Some(eq) = rest.find('=') else { break };
+        out.push(rest[..eq].trim());
+        let value = rest[eq + 1..].trim_start();
+        let Some(q) = value.chars().next().filter(|c| *c == '"' || *c == '\'') else {
+            break;
+        };
+        match value[1..].find(q) {
+            Some(e) => rest = &value[e + 2..],
+            None => break,
+        }
+    }
+    out
+}
+
+/// The mesh names an object's `<asset>` defines (a `<mesh>` without `name` is named by its file's stem, as
+/// MuJoCo 2.2.2 does), with the file each names.
+fn mesh_names(text: &str) -> Vec<(String, String)> {
+    start_tags(text, "mesh")
+        .into_iter()
+        .map(|m| {
+            let file = attribute(m, "file").unwrap_or_default();
+            let stem = file.rsplit_once('.').map(|(s, _)| s).unwrap_or(&file);
+            (
+                attribute(m, "name").unwrap_or_else(|| stem.to_owned()),
+                file,
+            )
+        })
+        .collect()
+}
+
+/// The largest plausible angle in radians: a turn, with 1 % to spare. MuJoCo 2.2.2 takes any value, so a
+/// `euler="0 90 0"` meant in degrees would silently turn the geom by 90 rad.
+const MAX_RADIANS: f64 = std::f64::consts::TAU * 1.01;
+
+/// The checks of an object's elements that its text shows (the fragment without its `<asset>`, comments
+/// blanked; `meshes` the mesh names and files its `<asset>` defines): no reference to any file (an
+/// `<include>`, a `file…` attribute: only the `<asset>`'s meshes are read, and the digest covers only them),
+/// no `<compiler>`, one rigid body (no child `<body>`, no joint), angles in radians, masses and densities
+/// that are positive finite numbers, no name with the robot's prefixes `bh_`/`wam_`, and every mesh used by
+/// a geom. Returns whether the object gives its mass: an `<inertial>`, or a `mass` or `density` on every geom
+/// (`Ok(false)` if no geom does; an error naming the geom if only some do).
+fn check_elements(text: &str, meshes: &[(String, String)]) -> Result<bool, String> {
+    const DOCS: &str = "docs/objects.md";
+    let all = elements(text);
+    let mut used_meshes = Vec::new();
+    let mut has_inertial = false;
+    let (mut with_mass, mut without_mass) = (0usize, None);
+    for e in &all {
+        match e.name {
+            "include" => {
+                let file = attribute(e.tag, "file").unwrap_or_default();
+                return Err(format!(
+                    "it has an <include file=\"{file}\">: an object file may name no other file but the binary \
+                     STL files of its <mesh> elements (the object is what its file and meshes hold, and their \
+                     digest covers nothing else): put the included elements into the object file ({DOCS})"
+                ));
+            }
+            "compiler" => {
+                return Err(format!(
+                    "it has a <compiler>: the object is compiled with the scene's compiler, which reads euler \
+                     and axisangle in radians (angle=\"radian\"); write the angles in radians and drop the \
+                     <compiler> ({DOCS})"
+                ))
+            }
+            "body" | "joint" | "freejoint" => {
+                return Err(format!(
+                    "it has a <{}> ({}): an object is one rigid body, the scene's body `object` with its free \
+                     joint, so its file holds only geoms, sites and at most an <inertial> (a child body's geoms \
+                     would escape the planner and the checks): put every geom directly into the file, moved \
+                     with pos/quat/euler ({DOCS})",
+                    e.name,
+                    e.shown()
+                ))
+            }
+            "inertial" => has_inertial = true,
+            _ => {}
+        }
+        for key in attribute_names(e.tag) {
+            let value = attribute(e.tag, key).unwrap_or_default();
+            if key.starts_with("file") {
+                return Err(format!(
+                    "its {} has {key}=\"{value}\": an object file may name no other file but the binary STL \
+                     files of the <mesh> elements in its <asset> ({DOCS})",
+                    e.shown()
+                ));
+            }
+            if key == "name" && (value.starts_with("bh_") || value.starts_with("wam_")) {
+                return Err(format!(
+                    "its {} is named '{value}': the names bh_… and wam_… are the robot's (hand and arm); \
+                     name it otherwise ({DOCS})",
+                    e.name
+                ));
+            }
+        }
+        for key in ["euler", "axisangle"] {
+            let Some(value) = attribute(e.tag, key) else {
+                continue;
+            };
+            let numbers: Vec<f64> = value
+                .split_ascii_whitespace()
+                .map(|v| v.parse::<f64>().unwrap_or(f64::NAN))
+                .collect();
+            let angles = if key == "euler" {
+                &numbers[..]
+            } else {
+                &numbers[numbers.len().min(3)..]
+            };
+            if let Some(bad) = angles.iter().find(|a| a.is_nan() || a.abs() > MAX_RADIANS) {
+                return Err(format!(
+                    "its {} has {key}=\"{value}\": angles are read in radians (the scene's <compiler \
+                     angle=\"radian\">), and {bad} is not an angle in radians (more than a turn, 2π); if it \
+                     is in degrees, write it in radians (degrees × π / 180: 90° is 1.5708) ({DOCS})",
+                    e.shown()
+                ));
+            }
+        }
+        if matches!(e.name, "geom" | "inertial") {
+            let mut gives = false;
+            for key in ["mass", "density"] {
+                let Some(value) = attribute(e.tag, key) else {
+                    continue;
+                };
+                let v: f64 = value.trim().parse().unwrap_or(f64::NAN);
+                if !(v.is_finite() && v > 0.0) {
+                    return Err(format!(
+                        "its {} has {key}=\"{value}\": expected a positive finite number ({}; MuJoCo 2.2.2 \
+                         would take a non-number for no {key} and weigh the geom at 1000 kg/m³) ({DOCS})",
+                        e.shown(),
+                        if key == "mass" { "kg" } else { "kg/m³" }
+                    ));
+                }
+                gives = true;
+            }
+            if e.name == "geom" {
+                if gives {
+                    with_mass += 1;
+                } else if without_mass.is_none() {
+                    without_mass = Some(e.shown());
+                }
+                if let Some(m) = attribute(e.tag, "mesh") {
+                    used_meshes.push(m);
+                }
+            }
+        }
+    }
+    for (name, file) in meshes {
+        if !used_meshes.contains(name) {
+            return Err(format!(
+                "its <mesh name=\"{name}\" file=\"{file}\"> is used by no geom: an object's <asset> holds \
+                 only the meshes of its mesh geoms (drop it, or give a geom mesh=\"{name}\") ({DOCS})"
+            ));
+        }
+    }
+    if has_inertial {
+        return Ok(true);
+    }
+    match without_mass {
+        Some(geom) if with_mass > 0 => Err(format!(
+            "its {geom} gives no mass: set mass=\"…\" (kg) or density on every geom, or give the object an \
+             <inertial>; without one MuJoCo weighs that geom at 1000 kg/m³ (water) ({DOCS})"
+        )),
+        _ => Ok(with_mass > 0),
+    }
 }
 
 /// File names the generated scene's virtual file system uses itself.
@@ -213,4 +431,60 @@ pub(super) fn scene_text(
         text = text.replace("<asset>", &format!("<asset>{assets}"));
     }
     Ok(text)
+}
+
+/// Checks a mesh file as MuJoCo 2.2.2 will read it, a binary STL (80-byte header, a triangle count, 50 bytes
+/// per triangle: normal, three vertices as little-endian `f32`, 2 attribute bytes): not empty, the size its
+/// count gives, finite vertices, and facing outwards. MuJoCo 2.2.2 takes an inside-out mesh (every triangle's
+/// vertices in clockwise order seen from outside) without a word and gives it the mass of its hull; its
+/// signed volume, Σ v₀ · (v₁ × v₂) / 6 over the triangles, is then negative, and it is refused here.
+pub(super) fn check_stl(file: &str, bytes: &[u8]) -> Result<(), String> {
+    const EXPECT: &str = "expected a binary STL file (docs/objects.md)";
+    if bytes.is_empty() {
+        return Err(format!("its mesh file {file} is empty: {EXPECT}"));
+    }
+    if bytes.len() < 84 {
+        return Err(format!(
+            "its mesh file {file} has {} bytes, fewer than a binary STL's 84-byte header and count: {EXPECT}",
+            bytes.len()
+        ));
+    }
+    let count = u32::from_le_bytes([bytes[80], bytes[81], bytes[82], bytes[83]]) as u64;
+    if 84 + 50 * count != bytes.len() as u64 || count < 4 {
+        return Err(format!(
+            "its mesh file {file} has {} bytes and says it holds {count} triangles (a closed binary STL has at \
+             least 4 triangles of 50 bytes after its 84-byte header): {EXPECT}",
+            bytes.len()
+        ));
+    }
+    let vertex = |t: &[u8], k: usize| -> [f64; 3] {
+        std::array::from_fn(|j| {
+            let o = 12 + 12 * k + 4 * j;
+            f32::from_le_bytes([t[o], t[o + 1], t[o + 2], t[o + 3]]) as f64
+        })
+    };
+    let mut volume = 0.0;
+    for t in bytes[84..].chunks_exact(50) {
+        let [a, b, c] = [vertex(t, 0), vertex(t, 1), vertex(t, 2)];
+        let cross = [
+            b[1] * c[2] - b[2] * c[1],
+            b[2] * c[0] - b[0] * c[2],
+            b[0] * c[1] - b[1] * c[0],
+        ];
+        volume += (a[0] * cross[0] + a[1] * cross[1] + a[2] * cross[2]) / 6.0;
+    }
+    if !volume.is_finite() {
+        return Err(format!(
+            "its mesh file {file} has vertices that are not finite numbers: {EXPECT}"
+        ));
+    }
+    if volume <= 0.0 {
+        return Err(format!(
+            "its mesh file {file} is turned inside out (signed volume {:.3} cm³): its triangles must face \
+             outwards (their vertices counter-clockwise seen from outside); reverse each triangle's vertex \
+             order (docs/objects.md)",
+            volume * 1e6
+        ));
+    }
+    Ok(())
 }

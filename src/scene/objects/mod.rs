@@ -29,7 +29,7 @@ use std::path::{Path, PathBuf};
 mod mjcf;
 mod shape;
 
-use mjcf::{scene_text, split_object};
+use mjcf::{check_stl, scene_text, split_object};
 use shape::{contype_affinity, shape_difference};
 pub use shape::{ObjectGeom, ObjectShape};
 
@@ -169,13 +169,26 @@ pub fn shipped_object(name: &str) -> Option<PathBuf> {
     .then_some(path)
 }
 
+/// Whether an object given on the command line or in a file is a path (it holds a `/` or `\`, or ends in
+/// `.xml`); anything else is the name of a shipped object, never a file of that name in the working folder.
+pub fn is_object_path(object: &str) -> bool {
+    object.contains(['/', '\\']) || object.to_ascii_lowercase().ends_with(".xml")
+}
+
 /// The object file of a name (`cylinder`, `h-shape`, `t-shape`, …: `models/objects/<name>.xml`) or a path.
 ///
-/// A string that names an existing file is that file; otherwise it must be a known object's name.
+/// A path ([`is_object_path`]: `my_box.xml`, `./box`, `objects/mug.xml`) is that file; anything else is a
+/// shipped object's name, whatever files the working folder holds.
 pub fn resolve_object(object: &str) -> Result<PathBuf, ObjectError> {
     let as_path = Path::new(object);
-    if crate::scene::shipped::is_file(as_path) {
-        return Ok(as_path.to_path_buf());
+    if is_object_path(object) {
+        if crate::scene::shipped::is_file(as_path) {
+            return Ok(as_path.to_path_buf());
+        }
+        return Err(ObjectError::Io {
+            path: object.to_owned(),
+            message: "no such object file".into(),
+        });
     }
     shipped_object(object).ok_or_else(|| ObjectError::UnknownObject {
         object: object.to_owned(),
@@ -183,12 +196,32 @@ pub fn resolve_object(object: &str) -> Result<PathBuf, ObjectError> {
     })
 }
 
-/// The object's name: the file stem of its path.
+/// The object's name: the file stem of its path (`object` where the stem is not a plain name, see
+/// [`check_object_name`]; the loader refuses such a file).
 pub fn object_name(path: &Path) -> String {
     path.file_stem()
         .and_then(|s| s.to_str())
+        .filter(|s| check_object_name(s).is_ok())
         .unwrap_or("object")
         .to_owned()
+}
+
+/// An object's name is a plain name, since folders are named after it (`plan`'s default
+/// `results/plan/<name>`, a benchmark's `plans/<name>/`): not empty, not only dots (`.`, `..`), no `/`, `\`
+/// or control characters.
+pub fn check_object_name(name: &str) -> Result<(), String> {
+    if name.is_empty()
+        || name.chars().all(|c| c == '.')
+        || name.contains(['/', '\\'])
+        || name.chars().any(char::is_control)
+    {
+        return Err(format!(
+            "its name would be '{name}' (the file name without .xml): an object's name must be a plain name, \
+             not empty, '.' or '..', without folders or control characters (folders are named after it): \
+             rename the file, e.g. my_object.xml"
+        ));
+    }
+    Ok(())
 }
 
 fn read(path: &Path) -> Result<String, ObjectError> {
@@ -231,6 +264,11 @@ impl ObjectSource {
             }
         };
         check_size(path)?;
+        let stem = path.file_stem().and_then(|s| s.to_str()).unwrap_or("");
+        check_object_name(stem).map_err(|reason| ObjectError::InvalidObject {
+            path: path.display().to_string(),
+            reason,
+        })?;
         let mjcf = read(path)?;
         let parts = split_object(&mjcf).map_err(|reason| ObjectError::InvalidObject {
             path: path.display().to_string(),
@@ -265,6 +303,7 @@ impl ObjectSource {
             path: path.display().to_string(),
             reason,
         };
+        check_object_name(&e.name).map_err(invalid)?;
         e.check().map_err(invalid)?;
         Ok(ObjectSource {
             name: e.name.clone(),
@@ -343,17 +382,18 @@ pub fn load_embedded(object: &EmbeddedObject) -> Result<ObjectScene, ObjectError
     load_object_source(&ObjectSource::from_embedded(object)?)
 }
 
-/// The object convention that only the compiled model shows: every geom the hand can touch has
-/// contype 8 / conaffinity 16 (touched by arm and hand, resting on the table's support plane only).
-fn check_contact_bits(scene: &Scene, shape: &ObjectShape) -> Result<(), String> {
-    for g in &shape.geoms {
-        let (ct, ca) = contype_affinity(&scene.model, g.id);
-        if (ct, ca) != (8, 16) {
+/// The object convention that only the compiled model shows: every geom of the object has contype 8 /
+/// conaffinity 16 (touched by arm and hand, resting on the table's support plane only), or 0 / 0 (visual
+/// only); no other bits.
+fn check_contact_bits(scene: &Scene) -> Result<(), String> {
+    for id in scene.model.body_geoms(scene.object_body) {
+        let (ct, ca) = contype_affinity(&scene.model, id);
+        if (ct, ca) != (8, 16) && (ct, ca) != (0, 0) {
             let name = scene
                 .model
-                .name(ObjType::Geom, g.id)
+                .name(ObjType::Geom, id)
                 .map(str::to_owned)
-                .unwrap_or_else(|| format!("#{}", g.id));
+                .unwrap_or_else(|| format!("#{id}"));
             let default = if (ct, ca) == (1, 1) {
                 " (MuJoCo's default: the object would rest on the table box, a single rocking contact, \
                  and miss the support plane)"
@@ -371,6 +411,84 @@ fn check_contact_bits(scene: &Scene, shape: &ObjectShape) -> Result<(), String> 
     Ok(())
 }
 
+/// How far the site `object_centre` may lie from MuJoCo's compiled centre of mass, m.
+const CENTRE_TOLERANCE: f64 = 0.005;
+
+/// The widest object the BarrettHand can close around, m: its fingers opened flat span twice (flex axis 0.05 m
+/// from the palm centre + inner link 0.06994 m + distal link 0.05 m at its fixed 45° pre-bend, 0.0354 m) =
+/// 0.31 m (../shared/reference/barrett.md, "BarrettHand BH8-280"). An object wider than that along each of
+/// its axes cannot be grasped.
+pub const HAND_SPAN: f64 = 0.31;
+
+/// The checks of a compiled object that its text cannot show: a positive finite mass, the site
+/// `object_centre` at the compiled centre of mass (to [`CENTRE_TOLERANCE`]; MuJoCo 2.2.2 computes a mesh's
+/// inertia its own way, so for a concave mesh the compiled centre can lie centimetres from the triangles'),
+/// and an extent the hand can span along at least one axis ([`HAND_SPAN`]).
+fn check_compiled(scene: &Scene, shape: &ObjectShape) -> Result<(), String> {
+    let model = &scene.model;
+    let mass = model.body_mass(scene.object_body).unwrap_or(f64::NAN);
+    if !(mass.is_finite() && mass > 0.0) {
+        return Err(format!(
+            "MuJoCo compiles its mass to {mass} kg: expected a positive finite mass (docs/objects.md)"
+        ));
+    }
+    let com = model
+        .body_ipos(scene.object_body)
+        .map(|p| nalgebra::Point3::new(p[0], p[1], p[2]))
+        .ok_or("the scene has no object body")?;
+    let off = (com - shape.centre).norm();
+    if off.is_nan() || off > CENTRE_TOLERANCE {
+        let c = &shape.centre;
+        return Err(format!(
+            "its site object_centre is at pos=\"{}\", {:.1} mm from the centre of mass MuJoCo 2.2.2 \
+             compiles from its geoms, pos=\"{}\": put the site there (<site name=\"object_centre\" \
+             pos=\"{}\" …/>; at most {:.0} mm off) (docs/objects.md)",
+            pos_text(c),
+            off * 1e3,
+            pos_text(&com),
+            pos_text(&com),
+            CENTRE_TOLERANCE * 1e3
+        ));
+    }
+    let points = shape.surface_points();
+    let extent: Vec<f64> = (0..3)
+        .map(|k| {
+            let (lo, hi) = points
+                .iter()
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
+                    (lo.min(p[k]), hi.max(p[k]))
+                });
+            hi - lo
+        })
+        .collect();
+    if !extent.iter().all(|e| e.is_finite()) {
+        return Err("the object's extent is not finite".into());
+    }
+    if extent.iter().all(|e| *e > HAND_SPAN) {
+        return Err(format!(
+            "it measures {:.2} × {:.2} × {:.2} m: the BarrettHand spans at most {HAND_SPAN} m with its fingers \
+             open, so it cannot close around the object along any of its axes (docs/objects.md)",
+            extent[0], extent[1], extent[2]
+        ));
+    }
+    Ok(())
+}
+
+/// A position as MJCF writes it, to 0.1 mm (`0 0 -0.0222`).
+fn pos_text(p: &nalgebra::Point3<f64>) -> String {
+    p.iter()
+        .map(|v| {
+            let t = format!("{v:.4}");
+            let t = t.trim_end_matches('0').trim_end_matches('.');
+            match t {
+                "" | "-" | "-0" => "0".to_owned(),
+                t => t.to_owned(),
+            }
+        })
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
 /// Loads the scene of an object's files.
 pub fn load_object_source(source: &ObjectSource) -> Result<ObjectScene, ObjectError> {
     let path = source.path.as_path();
@@ -380,6 +498,17 @@ pub fn load_object_source(source: &ObjectSource) -> Result<ObjectScene, ObjectEr
         reason,
     };
     let parts = split_object(&source.mjcf).map_err(invalid)?;
+    let carried: Vec<&str> = source.meshes.iter().map(|(f, _)| f.as_str()).collect();
+    if carried != parts.mesh_files {
+        return Err(invalid(format!(
+            "it holds the mesh files {carried:?}, but its <asset> names {:?}: an object carries exactly the \
+             mesh files its <asset> names",
+            parts.mesh_files
+        )));
+    }
+    for (file, bytes) in &source.meshes {
+        check_stl(file, bytes).map_err(invalid)?;
+    }
     let models = models_dir();
     let template = read(&models.join(TEMPLATE_SCENE))?;
     let mut files: Vec<(String, Vec<u8>)> = Vec::new();
@@ -396,8 +525,8 @@ pub fn load_object_source(source: &ObjectSource) -> Result<ObjectScene, ObjectEr
         &files,
         path,
     )?;
+    check_contact_bits(&first).map_err(invalid)?;
     let shape = ObjectShape::from_scene(&first).map_err(invalid)?;
-    check_contact_bits(&first, &shape).map_err(invalid)?;
     if !parts.has_mass {
         return Err(invalid(
             "it gives no mass: set mass=\"…\" (kg) on its geoms (the shipped objects weigh 0.3 kg), or \
@@ -406,6 +535,7 @@ pub fn load_object_source(source: &ObjectSource) -> Result<ObjectScene, ObjectEr
                 .into(),
         ));
     }
+    check_compiled(&first, &shape).map_err(invalid)?;
     let rot = first.object_nominal.rotation;
     let lowest = shape
         .geoms
@@ -458,7 +588,7 @@ impl ObjectId {
             };
         }
         let path = Path::new(object);
-        if crate::scene::shipped::is_file(path) {
+        if is_object_path(object) && crate::scene::shipped::is_file(path) {
             if let Ok(source) = ObjectSource::read(path) {
                 return ObjectId {
                     name: source.name.clone(),
