@@ -386,3 +386,30 @@ fn meshes_face_outwards_are_used_and_names_keep_off_the_robots() {
     );
     contains_all(&refusal(tmp.path(), "bh.xml", &text), &["bh_pad", "bh_"]);
 }
+
+#[test]
+fn an_object_is_no_larger_than_the_files_that_carry_it_read() {
+    let tmp = tempfile::tempdir().unwrap();
+    // 300 kB of comment: over the 256 KiB an object may take, refused before any work.
+    let big = box_object("", &format!("<!-- {} -->", "x".repeat(300_000)));
+    contains_all(
+        &refusal(tmp.path(), "big.xml", &big),
+        &["big.xml", "256 KiB"],
+    );
+    let e = EmbeddedObject::new("big", &big, &[]);
+    contains_all(&embedded_refusal(&e), &["256 KiB"]);
+    // The shipped mesh bottle, carried, is well within it.
+    let bottle = std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("models/objects/bottle-mesh.xml"),
+    )
+    .unwrap();
+    let stl =
+        std::fs::read(Path::new(env!("CARGO_MANIFEST_DIR")).join("models/objects/bottle-mesh.stl"))
+            .unwrap();
+    load_embedded(&EmbeddedObject::new(
+        "bottle-mesh",
+        &bottle,
+        &[("bottle-mesh.stl".into(), stl)],
+    ))
+    .unwrap();
+}

@@ -103,6 +103,15 @@ pub enum ObjectError {
     },
 }
 
+/// The largest object, in bytes, as the files that carry it hold it: the JSON of its [`EmbeddedObject`]
+/// (the file's text escaped, its meshes in base64: 4/3 of their size). One limit for an object and for the
+/// files that carry it, checked at the door (reading an object file, and loading a carried copy): `plan`'s
+/// `grasps.json` holds one copy per grasp (at most 50, `plan --top`), and `checkpoint.json` holds the
+/// configuration's TOML text, the object escaped once more (at most twice its size), so 64 copies fit in the
+/// [`crate::report::TEXT_LIMIT`] (16 MiB) that every grasp file, policy, configuration and checkpoint is read
+/// up to: 256 KiB. An object accepted is one whose carrying files are read back.
+pub const OBJECT_LIMIT: u64 = crate::report::TEXT_LIMIT / 64;
+
 /// Height of the table's support plane (`table_support`) in the template scene, m.
 pub const TABLE_HEIGHT: f64 = 0.70;
 
@@ -253,15 +262,20 @@ impl ObjectSource {
         let shipped = crate::scene::shipped::is_shipped(path);
         let check_size = |p: &Path| {
             if shipped {
-                Ok(())
-            } else {
-                crate::report::check_file_size(p, crate::report::MODEL_LIMIT).map_err(|e| {
-                    ObjectError::Io {
-                        path: p.display().to_string(),
-                        message: e.to_string(),
-                    }
-                })
+                return Ok(());
             }
+            let io = |message: String| ObjectError::Io {
+                path: p.display().to_string(),
+                message,
+            };
+            // A regular file (a named pipe or a device is refused before it is opened), within the limit.
+            crate::report::check_file_size(p, crate::report::MODEL_LIMIT)
+                .map_err(|e| io(e.to_string()))?;
+            let len = std::fs::metadata(p).map_err(|e| io(e.to_string()))?.len();
+            if len > OBJECT_LIMIT {
+                return Err(io(too_large(len)));
+            }
+            Ok(())
         };
         check_size(path)?;
         let stem = path.file_stem().and_then(|s| s.to_str()).unwrap_or("");
@@ -287,13 +301,31 @@ impl ObjectSource {
                 .into_owned();
             meshes.push((file, bytes));
         }
-        Ok(ObjectSource {
+        let source = ObjectSource {
             name: object_name(path),
             path: path.to_path_buf(),
             mjcf,
             meshes,
             shipped,
-        })
+        };
+        if !shipped {
+            source.check_carried_size()?;
+        }
+        Ok(source)
+    }
+
+    /// [`OBJECT_LIMIT`]: the object as the files that carry it hold it.
+    fn check_carried_size(&self) -> Result<(), ObjectError> {
+        let len = serde_json::to_string(&self.embed())
+            .map(|t| t.len() as u64)
+            .unwrap_or(u64::MAX);
+        if len > OBJECT_LIMIT {
+            return Err(ObjectError::InvalidObject {
+                path: self.path.display().to_string(),
+                reason: too_large(len),
+            });
+        }
+        Ok(())
     }
 
     /// The object an embedded copy holds (its digest checked).
@@ -305,13 +337,15 @@ impl ObjectSource {
         };
         check_object_name(&e.name).map_err(invalid)?;
         e.check().map_err(invalid)?;
-        Ok(ObjectSource {
+        let source = ObjectSource {
             name: e.name.clone(),
             mjcf: e.mjcf.clone(),
             meshes: e.mesh_bytes().map_err(invalid)?,
             path,
             shipped: false,
-        })
+        };
+        source.check_carried_size()?;
+        Ok(source)
     }
 
     /// Its digest.
@@ -323,6 +357,17 @@ impl ObjectSource {
     pub fn embed(&self) -> EmbeddedObject {
         EmbeddedObject::new(&self.name, &self.mjcf, &self.meshes)
     }
+}
+
+/// The message of an object over [`OBJECT_LIMIT`].
+fn too_large(len: u64) -> String {
+    format!(
+        "the object takes {} KiB as the files that carry it hold it (its text, its meshes in base64), more \
+         than the {} KiB an object may take, so that every grasp file, policy and checkpoint that carries it \
+         stays readable (docs/guarantees.md, \"Input limits\")",
+        len.div_ceil(1024),
+        OBJECT_LIMIT >> 10
+    )
 }
 
 /// The digest of the shipped object of this name, if there is one.
