@@ -40,8 +40,12 @@ use crate::mujoco::{Model, ObjType};
 /// Why an object or its scene could not be loaded.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum ObjectError {
-    /// Neither an existing file nor a known object name.
-    #[error("unknown object '{object}': not a file, and not one of the shipped objects ({known})")]
+    /// A name (not a path, see [`is_object_path`]) that no shipped object has.
+    #[error(
+        "unknown object '{object}': not one of the shipped objects ({known}); an object file is given by \
+         its path, a value holding a '/' or ending in .xml (e.g. ./{object}.xml), never found by name in \
+         the working folder"
+    )]
     UnknownObject {
         /// What was asked for.
         object: String,
