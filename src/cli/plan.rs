@@ -154,7 +154,9 @@ pub fn run(a: PlanArgs) -> Result<()> {
     if a.rank_by == RankArg::Robustness && a.no_validate {
         anyhow::bail!("--rank-by robustness needs the validation roll-outs (drop --no-validate)");
     }
-    if std::path::Path::new(&a.object).is_file() {
+    if pi2grasp::scene::objects::is_object_path(&a.object)
+        && std::path::Path::new(&a.object).is_file()
+    {
         pi2grasp::report::check_file_size(
             std::path::Path::new(&a.object),
             pi2grasp::report::MODEL_LIMIT,

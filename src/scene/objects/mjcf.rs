@@ -2,6 +2,12 @@
 //! its `<mesh>` assets and the mesh files they name (comments ignored), and the scene MJCF with the
 //! template's object include, nominal pose and model name replaced. MuJoCo 2.2.2 then compiles the result
 //! from memory ([`super`]).
+//!
+//! The checks that the text shows are made here, before MuJoCo reads anything (`check_elements`): no file
+//! but the `<asset>`'s meshes (an `<include>` would be followed on disk, outside the digest), no
+//! `<compiler>`, one rigid body, angles in radians, masses that are positive finite numbers on every geom,
+//! none of the robot's name prefixes, every mesh used; and the mesh files' own (`check_stl`): a non-empty
+//! binary STL that faces outwards.
 
 use super::{
     ObjectError, TEMPLATE_INCLUDE, TEMPLATE_POSE, TEMPLATE_POSE_COUNT, TEMPLATE_SCENE, VFS_OBJECT,

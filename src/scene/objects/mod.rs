@@ -16,6 +16,12 @@
 //! [`grasp_scene`] gives a saved policy the scene of its own object (what `pi2grasp eval` runs it in), and
 //! checks that a scene file given instead holds that object.
 //!
+//! An object is named by a path (a value holding a `/` or ending in `.xml`, [`is_object_path`]) or by a
+//! shipped object's name; nothing is ever found by name in the working folder. What only the compiled model
+//! shows is checked after the first compilation: exact contact bits, a positive mass, `object_centre` at
+//! MuJoCo's compiled centre of mass (to 5 mm), and an extent the hand can span ([`HAND_SPAN`]). An object
+//! and the files that carry it share one size limit ([`OBJECT_LIMIT`]).
+//!
 //! The object's shape is read back from the compiled model ([`ObjectShape`], in `shape.rs`: its geoms as
 //! boxes, cylinders, capsules, spheres or ellipsoids in the object frame) for the planner's torque length,
 //! target points and drawings. The object file's text is split and put into the template in `mjcf.rs`.
