@@ -369,9 +369,9 @@ fn planner_bad_input_is_a_clear_error() {
     assert!(matches!(e, PlanError::BadGraspFile { .. }), "{e}");
 }
 
-/// The one error of `planner_bad_input_is_a_clear_error` found only by searching every candidate.
+/// An object too big to grasp is refused before any search (it was found only by searching every candidate
+/// before the loader sized objects by the hand's span, issue 37).
 #[test]
-#[ignore = "slow: searches every candidate pose of a 1 m cube (~50 s); full suite: scripts/test.sh"]
 fn planner_an_object_too_big_to_grasp_is_a_clear_error() {
     let tmp = tempfile::tempdir().unwrap();
     // A 1 m cube: nothing to wrap the fingers around.
@@ -381,9 +381,17 @@ fn planner_an_object_too_big_to_grasp_is_a_clear_error() {
         r#"<mujoco><geom type="box" size="0.5 0.5 0.5" mass="5" contype="8" conaffinity="16"/>
            <site name="object_centre" pos="0 0 0"/></mujoco>"#,
     );
+    let t0 = std::time::Instant::now();
     let e = plan_object(&cube, &PlannerConfig::default()).err().unwrap();
-    assert!(matches!(e, PlanError::NoGraspablePose { .. }), "{e}");
-    assert!(e.to_string().contains("cube"), "{e}");
+    assert!(
+        e.to_string().contains("cube") && e.to_string().contains("BarrettHand spans"),
+        "{e}"
+    );
+    assert!(
+        t0.elapsed().as_secs() < 5,
+        "refused after {:?}",
+        t0.elapsed()
+    );
 }
 
 #[test]
