@@ -356,6 +356,14 @@ fn meshes_face_outwards_are_used_and_names_keep_off_the_robots() {
         tmp.path().join("bottle-mesh.stl"),
     )
     .unwrap();
+    let mirrored = mesh.replace(
+        r#"file="bottle-mesh.stl"/>"#,
+        r#"file="bottle-mesh.stl" scale="-1 1 1"/>"#,
+    );
+    contains_all(
+        &refusal(tmp.path(), "mirrored.xml", &mirrored),
+        &["scale", "inside out"],
+    );
     std::fs::copy(
         tmp.path().join("bottle-mesh.stl"),
         tmp.path().join("spare.stl"),

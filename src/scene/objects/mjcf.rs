@@ -149,6 +149,18 @@ pub(super) fn split_object(xml: &str) -> Result<ObjectParts, String> {
                          file (NAME.stl, no folders)"
                     ));
                 }
+                if let Some(scale) = attribute(m, "scale") {
+                    // A negative factor mirrors the mesh, which turns it inside out as MuJoCo reads it.
+                    let ok = scale
+                        .split_ascii_whitespace()
+                        .all(|v| v.parse::<f64>().is_ok_and(|v| v.is_finite() && v > 0.0));
+                    if !ok {
+                        return Err(format!(
+                            "its mesh '{file}' has scale=\"{scale}\": expected positive finite factors (a \
+                             negative one mirrors the mesh and turns it inside out; docs/objects.md)"
+                        ));
+                    }
+                }
                 if mesh_files.contains(&file) {
                     return Err(format!("its <asset> names the mesh file '{file}' twice"));
                 }
