@@ -13,6 +13,7 @@ mod jobs;
 mod learn;
 mod mujoco;
 mod objects;
+mod objects_format;
 mod optim;
 mod pickup;
 mod plan_holds;

@@ -16,6 +16,12 @@
 //! [`grasp_scene`] gives a saved policy the scene of its own object (what `pi2grasp eval` runs it in), and
 //! checks that a scene file given instead holds that object.
 //!
+//! An object is named by a path (a value holding a `/` or ending in `.xml`, [`is_object_path`]) or by a
+//! shipped object's name; nothing is ever found by name in the working folder. What only the compiled model
+//! shows is checked after the first compilation: exact contact bits, a positive mass, `object_centre` at
+//! MuJoCo's compiled centre of mass (to 5 mm), and an extent the hand can span ([`HAND_SPAN`]). An object
+//! and the files that carry it share one size limit ([`OBJECT_LIMIT`]).
+//!
 //! The object's shape is read back from the compiled model ([`ObjectShape`], in `shape.rs`: its geoms as
 //! boxes, cylinders, capsules, spheres or ellipsoids in the object frame) for the planner's torque length,
 //! target points and drawings. The object file's text is split and put into the template in `mjcf.rs`.
@@ -29,7 +35,7 @@ use std::path::{Path, PathBuf};
 mod mjcf;
 mod shape;
 
-use mjcf::{scene_text, split_object};
+use mjcf::{check_stl, scene_text, split_object};
 use shape::{contype_affinity, shape_difference};
 pub use shape::{ObjectGeom, ObjectShape};
 
@@ -40,8 +46,12 @@ use crate::mujoco::{Model, ObjType};
 /// Why an object or its scene could not be loaded.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum ObjectError {
-    /// Neither an existing file nor a known object name.
-    #[error("unknown object '{object}': not a file, and not one of the shipped objects ({known})")]
+    /// A name (not a path, see [`is_object_path`]) that no shipped object has.
+    #[error(
+        "unknown object '{object}': not one of the shipped objects ({known}); an object file is given by \
+         its path, a value holding a '/' or ending in .xml (e.g. ./{object}.xml), never found by name in \
+         the working folder"
+    )]
     UnknownObject {
         /// What was asked for.
         object: String,
@@ -102,6 +112,15 @@ pub enum ObjectError {
         reason: String,
     },
 }
+
+/// The largest object, in bytes, as the files that carry it hold it: the JSON of its [`EmbeddedObject`]
+/// (the file's text escaped, its meshes in base64: 4/3 of their size). One limit for an object and for the
+/// files that carry it, checked at the door (reading an object file, and loading a carried copy): `plan`'s
+/// `grasps.json` holds one copy per grasp (at most 50, `plan --top`), and `checkpoint.json` holds the
+/// configuration's TOML text, the object escaped once more (at most twice its size), so 64 copies fit in the
+/// [`crate::report::TEXT_LIMIT`] (16 MiB) that every grasp file, policy, configuration and checkpoint is read
+/// up to: 256 KiB. An object accepted is one whose carrying files are read back.
+pub const OBJECT_LIMIT: u64 = crate::report::TEXT_LIMIT / 64;
 
 /// Height of the table's support plane (`table_support`) in the template scene, m.
 pub const TABLE_HEIGHT: f64 = 0.70;
@@ -169,13 +188,26 @@ pub fn shipped_object(name: &str) -> Option<PathBuf> {
     .then_some(path)
 }
 
+/// Whether an object given on the command line or in a file is a path (it holds a `/` or `\`, or ends in
+/// `.xml`); anything else is the name of a shipped object, never a file of that name in the working folder.
+pub fn is_object_path(object: &str) -> bool {
+    object.contains(['/', '\\']) || object.to_ascii_lowercase().ends_with(".xml")
+}
+
 /// The object file of a name (`cylinder`, `h-shape`, `t-shape`, …: `models/objects/<name>.xml`) or a path.
 ///
-/// A string that names an existing file is that file; otherwise it must be a known object's name.
+/// A path ([`is_object_path`]: `my_box.xml`, `./box`, `objects/mug.xml`) is that file; anything else is a
+/// shipped object's name, whatever files the working folder holds.
 pub fn resolve_object(object: &str) -> Result<PathBuf, ObjectError> {
     let as_path = Path::new(object);
-    if crate::scene::shipped::is_file(as_path) {
-        return Ok(as_path.to_path_buf());
+    if is_object_path(object) {
+        if crate::scene::shipped::is_file(as_path) {
+            return Ok(as_path.to_path_buf());
+        }
+        return Err(ObjectError::Io {
+            path: object.to_owned(),
+            message: "no such object file".into(),
+        });
     }
     shipped_object(object).ok_or_else(|| ObjectError::UnknownObject {
         object: object.to_owned(),
@@ -183,12 +215,32 @@ pub fn resolve_object(object: &str) -> Result<PathBuf, ObjectError> {
     })
 }
 
-/// The object's name: the file stem of its path.
+/// The object's name: the file stem of its path (`object` where the stem is not a plain name, see
+/// [`check_object_name`]; the loader refuses such a file).
 pub fn object_name(path: &Path) -> String {
     path.file_stem()
         .and_then(|s| s.to_str())
+        .filter(|s| check_object_name(s).is_ok())
         .unwrap_or("object")
         .to_owned()
+}
+
+/// An object's name is a plain name, since folders are named after it (`plan`'s default
+/// `results/plan/<name>`, a benchmark's `plans/<name>/`): not empty, not only dots (`.`, `..`), no `/`, `\`
+/// or control characters.
+pub fn check_object_name(name: &str) -> Result<(), String> {
+    if name.is_empty()
+        || name.chars().all(|c| c == '.')
+        || name.contains(['/', '\\'])
+        || name.chars().any(char::is_control)
+    {
+        return Err(format!(
+            "its name would be '{name}' (the file name without .xml): an object's name must be a plain name, \
+             not empty, '.' or '..', without folders or control characters (folders are named after it): \
+             rename the file, e.g. my_object.xml"
+        ));
+    }
+    Ok(())
 }
 
 fn read(path: &Path) -> Result<String, ObjectError> {
@@ -220,17 +272,27 @@ impl ObjectSource {
         let shipped = crate::scene::shipped::is_shipped(path);
         let check_size = |p: &Path| {
             if shipped {
-                Ok(())
-            } else {
-                crate::report::check_file_size(p, crate::report::MODEL_LIMIT).map_err(|e| {
-                    ObjectError::Io {
-                        path: p.display().to_string(),
-                        message: e.to_string(),
-                    }
-                })
+                return Ok(());
             }
+            let io = |message: String| ObjectError::Io {
+                path: p.display().to_string(),
+                message,
+            };
+            // A regular file (a named pipe or a device is refused before it is opened), within the limit.
+            crate::report::check_file_size(p, crate::report::MODEL_LIMIT)
+                .map_err(|e| io(e.to_string()))?;
+            let len = std::fs::metadata(p).map_err(|e| io(e.to_string()))?.len();
+            if len > OBJECT_LIMIT {
+                return Err(io(too_large(len)));
+            }
+            Ok(())
         };
         check_size(path)?;
+        let stem = path.file_stem().and_then(|s| s.to_str()).unwrap_or("");
+        check_object_name(stem).map_err(|reason| ObjectError::InvalidObject {
+            path: path.display().to_string(),
+            reason,
+        })?;
         let mjcf = read(path)?;
         let parts = split_object(&mjcf).map_err(|reason| ObjectError::InvalidObject {
             path: path.display().to_string(),
@@ -249,13 +311,31 @@ impl ObjectSource {
                 .into_owned();
             meshes.push((file, bytes));
         }
-        Ok(ObjectSource {
+        let source = ObjectSource {
             name: object_name(path),
             path: path.to_path_buf(),
             mjcf,
             meshes,
             shipped,
-        })
+        };
+        if !shipped {
+            source.check_carried_size()?;
+        }
+        Ok(source)
+    }
+
+    /// [`OBJECT_LIMIT`]: the object as the files that carry it hold it.
+    fn check_carried_size(&self) -> Result<(), ObjectError> {
+        let len = serde_json::to_string(&self.embed())
+            .map(|t| t.len() as u64)
+            .unwrap_or(u64::MAX);
+        if len > OBJECT_LIMIT {
+            return Err(ObjectError::InvalidObject {
+                path: self.path.display().to_string(),
+                reason: too_large(len),
+            });
+        }
+        Ok(())
     }
 
     /// The object an embedded copy holds (its digest checked).
@@ -265,14 +345,17 @@ impl ObjectSource {
             path: path.display().to_string(),
             reason,
         };
+        check_object_name(&e.name).map_err(invalid)?;
         e.check().map_err(invalid)?;
-        Ok(ObjectSource {
+        let source = ObjectSource {
             name: e.name.clone(),
             mjcf: e.mjcf.clone(),
             meshes: e.mesh_bytes().map_err(invalid)?,
             path,
             shipped: false,
-        })
+        };
+        source.check_carried_size()?;
+        Ok(source)
     }
 
     /// Its digest.
@@ -284,6 +367,17 @@ impl ObjectSource {
     pub fn embed(&self) -> EmbeddedObject {
         EmbeddedObject::new(&self.name, &self.mjcf, &self.meshes)
     }
+}
+
+/// The message of an object over [`OBJECT_LIMIT`].
+fn too_large(len: u64) -> String {
+    format!(
+        "the object takes {} KiB as the files that carry it hold it (its text, its meshes in base64), more \
+         than the {} KiB an object may take, so that every grasp file, policy and checkpoint that carries it \
+         stays readable (docs/guarantees.md, \"Input limits\")",
+        len.div_ceil(1024),
+        OBJECT_LIMIT >> 10
+    )
 }
 
 /// The digest of the shipped object of this name, if there is one.
@@ -343,17 +437,18 @@ pub fn load_embedded(object: &EmbeddedObject) -> Result<ObjectScene, ObjectError
     load_object_source(&ObjectSource::from_embedded(object)?)
 }
 
-/// The object convention that only the compiled model shows: every geom the hand can touch has
-/// contype 8 / conaffinity 16 (touched by arm and hand, resting on the table's support plane only).
-fn check_contact_bits(scene: &Scene, shape: &ObjectShape) -> Result<(), String> {
-    for g in &shape.geoms {
-        let (ct, ca) = contype_affinity(&scene.model, g.id);
-        if (ct, ca) != (8, 16) {
+/// The object convention that only the compiled model shows: every geom of the object has contype 8 /
+/// conaffinity 16 (touched by arm and hand, resting on the table's support plane only), or 0 / 0 (visual
+/// only); no other bits.
+fn check_contact_bits(scene: &Scene) -> Result<(), String> {
+    for id in scene.model.body_geoms(scene.object_body) {
+        let (ct, ca) = contype_affinity(&scene.model, id);
+        if (ct, ca) != (8, 16) && (ct, ca) != (0, 0) {
             let name = scene
                 .model
-                .name(ObjType::Geom, g.id)
+                .name(ObjType::Geom, id)
                 .map(str::to_owned)
-                .unwrap_or_else(|| format!("#{}", g.id));
+                .unwrap_or_else(|| format!("#{id}"));
             let default = if (ct, ca) == (1, 1) {
                 " (MuJoCo's default: the object would rest on the table box, a single rocking contact, \
                  and miss the support plane)"
@@ -371,6 +466,84 @@ fn check_contact_bits(scene: &Scene, shape: &ObjectShape) -> Result<(), String> 
     Ok(())
 }
 
+/// How far the site `object_centre` may lie from MuJoCo's compiled centre of mass, m.
+const CENTRE_TOLERANCE: f64 = 0.005;
+
+/// The widest object the BarrettHand can close around, m: its fingers opened flat span twice (flex axis 0.05 m
+/// from the palm centre + inner link 0.06994 m + distal link 0.05 m at its fixed 45° pre-bend, 0.0354 m) =
+/// 0.31 m (../shared/reference/barrett.md, "BarrettHand BH8-280"). An object wider than that along each of
+/// its axes cannot be grasped.
+pub const HAND_SPAN: f64 = 0.31;
+
+/// The checks of a compiled object that its text cannot show: a positive finite mass, the site
+/// `object_centre` at the compiled centre of mass (to [`CENTRE_TOLERANCE`]; MuJoCo 2.2.2 computes a mesh's
+/// inertia its own way, so for a concave mesh the compiled centre can lie centimetres from the triangles'),
+/// and an extent the hand can span along at least one axis ([`HAND_SPAN`]).
+fn check_compiled(scene: &Scene, shape: &ObjectShape) -> Result<(), String> {
+    let model = &scene.model;
+    let mass = model.body_mass(scene.object_body).unwrap_or(f64::NAN);
+    if !(mass.is_finite() && mass > 0.0) {
+        return Err(format!(
+            "MuJoCo compiles its mass to {mass} kg: expected a positive finite mass (docs/objects.md)"
+        ));
+    }
+    let com = model
+        .body_ipos(scene.object_body)
+        .map(|p| nalgebra::Point3::new(p[0], p[1], p[2]))
+        .ok_or("the scene has no object body")?;
+    let off = (com - shape.centre).norm();
+    if off.is_nan() || off > CENTRE_TOLERANCE {
+        let c = &shape.centre;
+        return Err(format!(
+            "its site object_centre is at pos=\"{}\", {:.1} mm from the centre of mass MuJoCo 2.2.2 \
+             compiles from its geoms, pos=\"{}\": put the site there (<site name=\"object_centre\" \
+             pos=\"{}\" …/>; at most {:.0} mm off) (docs/objects.md)",
+            pos_text(c),
+            off * 1e3,
+            pos_text(&com),
+            pos_text(&com),
+            CENTRE_TOLERANCE * 1e3
+        ));
+    }
+    let points = shape.surface_points();
+    let extent: Vec<f64> = (0..3)
+        .map(|k| {
+            let (lo, hi) = points
+                .iter()
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
+                    (lo.min(p[k]), hi.max(p[k]))
+                });
+            hi - lo
+        })
+        .collect();
+    if !extent.iter().all(|e| e.is_finite()) {
+        return Err("the object's extent is not finite".into());
+    }
+    if extent.iter().all(|e| *e > HAND_SPAN) {
+        return Err(format!(
+            "it measures {:.2} × {:.2} × {:.2} m: the BarrettHand spans at most {HAND_SPAN} m with its fingers \
+             open, so it cannot close around the object along any of its axes (docs/objects.md)",
+            extent[0], extent[1], extent[2]
+        ));
+    }
+    Ok(())
+}
+
+/// A position as MJCF writes it, to 0.1 mm (`0 0 -0.0222`).
+fn pos_text(p: &nalgebra::Point3<f64>) -> String {
+    p.iter()
+        .map(|v| {
+            let t = format!("{v:.4}");
+            let t = t.trim_end_matches('0').trim_end_matches('.');
+            match t {
+                "" | "-" | "-0" => "0".to_owned(),
+                t => t.to_owned(),
+            }
+        })
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
 /// Loads the scene of an object's files.
 pub fn load_object_source(source: &ObjectSource) -> Result<ObjectScene, ObjectError> {
     let path = source.path.as_path();
@@ -380,6 +553,17 @@ pub fn load_object_source(source: &ObjectSource) -> Result<ObjectScene, ObjectEr
         reason,
     };
     let parts = split_object(&source.mjcf).map_err(invalid)?;
+    let carried: Vec<&str> = source.meshes.iter().map(|(f, _)| f.as_str()).collect();
+    if carried != parts.mesh_files {
+        return Err(invalid(format!(
+            "it holds the mesh files {carried:?}, but its <asset> names {:?}: an object carries exactly the \
+             mesh files its <asset> names",
+            parts.mesh_files
+        )));
+    }
+    for (file, bytes) in &source.meshes {
+        check_stl(file, bytes).map_err(invalid)?;
+    }
     let models = models_dir();
     let template = read(&models.join(TEMPLATE_SCENE))?;
     let mut files: Vec<(String, Vec<u8>)> = Vec::new();
@@ -396,8 +580,8 @@ pub fn load_object_source(source: &ObjectSource) -> Result<ObjectScene, ObjectEr
         &files,
         path,
     )?;
+    check_contact_bits(&first).map_err(invalid)?;
     let shape = ObjectShape::from_scene(&first).map_err(invalid)?;
-    check_contact_bits(&first, &shape).map_err(invalid)?;
     if !parts.has_mass {
         return Err(invalid(
             "it gives no mass: set mass=\"…\" (kg) on its geoms (the shipped objects weigh 0.3 kg), or \
@@ -406,6 +590,7 @@ pub fn load_object_source(source: &ObjectSource) -> Result<ObjectScene, ObjectEr
                 .into(),
         ));
     }
+    check_compiled(&first, &shape).map_err(invalid)?;
     let rot = first.object_nominal.rotation;
     let lowest = shape
         .geoms
@@ -458,7 +643,7 @@ impl ObjectId {
             };
         }
         let path = Path::new(object);
-        if crate::scene::shipped::is_file(path) {
+        if is_object_path(object) && crate::scene::shipped::is_file(path) {
             if let Ok(source) = ObjectSource::read(path) {
                 return ObjectId {
                     name: source.name.clone(),
