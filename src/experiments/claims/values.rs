@@ -301,7 +301,11 @@ pub(crate) fn values(root: &Path) -> Result<Vec<(String, String)>> {
         let dir = root.join("objects");
         let results: Vec<ResultRow> = read_csv(&dir.join("objects.csv"))?;
         let trials: Vec<TrialRow> = read_csv(&dir.join("fresh.csv"))?;
-        let c = compare(&results, &trials);
+        let criterion =
+            crate::experiments::analyse::Resolved::<crate::experiments::objects::Config>::read(&dir)?
+                .config
+                .criterion();
+        let c = compare(&results, &trials, criterion);
         put(
             "objects.enough",
             format!(
