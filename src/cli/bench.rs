@@ -15,7 +15,9 @@
 //!   checks) and reading the verdict; with `solver_iterations_per_step` and `contacts_per_step`;
 //! - `session_s_1thread`, `session_s_2threads`: a paper-default learning session (30 updates of 20 + 20
 //!   roll-outs) with 1 and 2 worker threads, the median of `--session-repeats` runs each (alternating), and
-//!   their ratio `session_speedup`;
+//!   their ratio `session_speedup`; and in the same alternating rounds the session under the pick-up
+//!   criterion (`success = "pickup"`: every roll-out lifts) with 2 threads, `session_s_pickup_2threads`, and
+//!   its ratio to the paper's criterion's, `pickup_session_ratio`;
 //! - `peak_rss_mb`: the process's peak resident memory (Linux `VmHWM`) at the end.
 
 use std::path::PathBuf;
@@ -347,22 +349,27 @@ impl Profile {
 /// with 1 and 2 threads, `--session-repeats` runs each (medians), in a temporary folder.
 fn session_rows(a: &BenchArgs) -> Result<Vec<(&'static str, f64)>> {
     let tmp = std::env::temp_dir().join(format!("pi2grasp-bench-{}", std::process::id()));
-    let mut times = [Vec::new(), Vec::new()];
+    let mut times = [Vec::new(), Vec::new(), Vec::new()];
     let c = LearnConfig {
         updates: a.session_updates as usize,
         ..LearnConfig::default()
+    };
+    let pickup = LearnConfig {
+        success: pi2grasp::grasp::SuccessCriterion::Pickup,
+        ..c.clone()
     }
     .check()?;
+    let c = c.check()?;
     for r in 0..a.session_repeats {
-        for (i, threads) in [1, 2].into_iter().enumerate() {
-            let dir = tmp.join(format!("r{r}t{threads}"));
+        for (i, (threads, c)) in [(1, &c), (2, &c), (2, &pickup)].into_iter().enumerate() {
+            let dir = tmp.join(format!("r{r}c{i}"));
             let pool = rayon::ThreadPoolBuilder::new()
                 .num_threads(threads)
                 .build()?;
             let t = Instant::now();
             pool.install(|| {
                 run_session(
-                    &c,
+                    c,
                     &dir,
                     false,
                     Arc::new(AtomicBool::new(false)),
@@ -376,12 +383,14 @@ fn session_rows(a: &BenchArgs) -> Result<Vec<(&'static str, f64)>> {
         }
     }
     let _ = std::fs::remove_dir_all(&tmp);
-    let [one, two] = times.map(median);
+    let [one, two, picked] = times.map(median);
     Ok(vec![
         ("session_updates", a.session_updates as f64),
         ("session_repeats", a.session_repeats as f64),
         ("session_s_1thread", one),
         ("session_s_2threads", two),
         ("session_speedup", one / two),
+        ("session_s_pickup_2threads", picked),
+        ("pickup_session_ratio", picked / two),
     ])
 }

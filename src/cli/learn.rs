@@ -60,8 +60,8 @@ pub struct LearnArgs {
     #[arg(long, value_name = "planned|pickup")]
     pub success: Option<pi2grasp::grasp::SuccessCriterion>,
     /// A graded tie-break among failed roll-outs: a failure costs 1 − W·q, q how close it came (the lift's
-    /// progress under pickup, 3 mm over the error under planned). Default: the configuration's, else 0.1
-    /// under pickup and 0 (the paper's boolean cost) under planned.
+    /// progress under pickup, 3 mm over the error under planned). Default: the configuration's, else 0 (the
+    /// paper's boolean cost).
     #[arg(long, value_name = "W", allow_negative_numbers = true)]
     pub failure_grade: Option<f64>,
     /// Master seed (default 1).

@@ -302,9 +302,11 @@ pub(crate) fn values(root: &Path) -> Result<Vec<(String, String)>> {
         let results: Vec<ResultRow> = read_csv(&dir.join("objects.csv"))?;
         let trials: Vec<TrialRow> = read_csv(&dir.join("fresh.csv"))?;
         let criterion =
-            crate::experiments::analyse::Resolved::<crate::experiments::objects::Config>::read(&dir)?
-                .config
-                .criterion();
+            crate::experiments::analyse::Resolved::<crate::experiments::objects::Config>::read(
+                &dir,
+            )?
+            .config
+            .criterion();
         let c = compare(&results, &trials, criterion);
         put(
             "objects.enough",
