@@ -3,6 +3,7 @@ mod alloc;
 mod analyse;
 mod animate;
 mod check;
+mod check_expect;
 mod cmaes;
 mod common;
 mod conventions;

@@ -25,7 +25,7 @@ use std::path::Path;
 
 use serde::Serialize;
 
-pub use tables::{read_cells, Cell, Outcomes, Trial};
+pub use tables::{input_files, read_cells, Cell, Outcomes, Trial};
 
 /// What can go wrong reading the folders (a drop is not an error: it is a result).
 #[derive(Debug, thiserror::Error)]
@@ -65,13 +65,47 @@ pub enum CheckError {
     Option(String),
 }
 
+/// What a check expects of the candidate, and so which change fails it (`--expect`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Expect {
+    /// A regression test: one-sided tests of a drop; the check fails on any significant drop.
+    #[default]
+    Drop,
+    /// An assertion of improvement: one-sided tests of a gain; the check passes only when at least one
+    /// cell gained significantly (and fails otherwise, also when nothing changed).
+    Gain,
+    /// Two-sided tests; the check fails on any significant change, a drop or a gain.
+    Any,
+}
+
+impl Expect {
+    /// As given on the command line.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Expect::Drop => "drop",
+            Expect::Gain => "gain",
+            Expect::Any => "any",
+        }
+    }
+
+    /// Whether this is the default (`drop`): then the reports are exactly those of a check without
+    /// `--expect`.
+    pub fn is_drop(&self) -> bool {
+        *self == Expect::Drop
+    }
+}
+
 /// Options of a check.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CheckOptions {
     /// The family-wise false-alarm rate, (0, 1).
     pub alpha: f64,
-    /// The practical margin, [0, 1): only a drop larger than this can alarm.
+    /// The practical margin, [0, 1): only a change larger than this can alarm (a drop under `drop`, a
+    /// gain under `gain`, either under `any`).
     pub margin: f64,
+    /// The direction tested.
+    pub expect: Expect,
 }
 
 impl Default for CheckOptions {
@@ -79,6 +113,7 @@ impl Default for CheckOptions {
         CheckOptions {
             alpha: 0.05,
             margin: 0.0,
+            expect: Expect::Drop,
         }
     }
 }
@@ -112,12 +147,16 @@ impl Count {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Verdict {
-    /// Not lower, or lower by no more than the margin.
+    /// No change beyond the margin in the direction tested.
     Ok,
-    /// Lower by more than the margin, but not significantly after the correction.
+    /// Lower by more than the margin, but not significantly after the correction (`drop`, `any`).
     Lower,
-    /// A significant drop: the check fails.
+    /// A significant drop (`drop`, `any`).
     Drop,
+    /// Higher by more than the margin, but not significantly after the correction (`gain`, `any`).
+    Higher,
+    /// A significant gain (`gain`, `any`).
+    Gain,
 }
 
 impl Verdict {
@@ -127,6 +166,8 @@ impl Verdict {
             Verdict::Ok => "ok",
             Verdict::Lower => "lower (n.s.)",
             Verdict::Drop => "DROP",
+            Verdict::Higher => "higher (n.s.)",
+            Verdict::Gain => "GAIN",
         }
     }
 }
@@ -154,9 +195,11 @@ pub struct CellResult {
     /// Paired: trials that succeed in the candidate only.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub candidate_only: Option<u64>,
-    /// The successes the margin credited the candidate with (⌈margin·n⌉).
+    /// The successes the margin credited the candidate with (⌈margin·n⌉; under `gain`, the baseline is
+    /// credited with as many; under `any`, each side in its own one-sided test).
     pub margin_credit: u64,
-    /// The one-sided p value of a drop.
+    /// The p value of the change tested: one-sided of a drop (`drop`), of a gain (`gain`), two-sided
+    /// (`any`: twice the smaller one-sided p, at most 1).
     pub p: f64,
     /// Holm's adjusted p value.
     pub p_holm: f64,
@@ -175,6 +218,9 @@ pub struct Check {
     pub alpha: f64,
     /// The margin.
     pub margin: f64,
+    /// The direction tested (absent for `drop`, the default).
+    #[serde(skip_serializing_if = "Expect::is_drop")]
+    pub expect: Expect,
     /// The multiple-comparison correction (`"holm"`).
     pub correction: &'static str,
     /// Cells compared, in name order.
@@ -185,12 +231,17 @@ pub struct Check {
     pub only_in_candidate: Vec<String>,
     /// Significant drops.
     pub drops: usize,
-    /// No significant drop.
+    /// Significant gains (absent for `drop`, which does not test them).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub gains: Option<usize>,
+    /// The check's result: no significant drop (`drop`); at least one significant gain (`gain`); no
+    /// significant change (`any`).
     pub passed: bool,
 }
 
 /// The paired discordant counts (b: baseline only, c: candidate only) when `a` and `b` hold the same trial
-/// ids with the same object places, else `None`.
+/// ids with the same object places, else `None`. A place that is not a finite number (NaN) matches none,
+/// so a cell holding one is tested unpaired.
 fn paired(a: &Outcomes, b: &Outcomes) -> Option<(u64, u64, u64)> {
     let (Outcomes::Trials(ta), Outcomes::Trials(tb)) = (a, b) else {
         return None;
@@ -203,6 +254,7 @@ fn paired(a: &Outcomes, b: &Outcomes) -> Option<(u64, u64, u64)> {
     for t in ta {
         let u = by_id.get(t.id.as_str())?;
         if t.place.len() != u.place.len()
+            || t.place.iter().chain(&u.place).any(|x| !x.is_finite())
             || t.place
                 .iter()
                 .zip(&u.place)
@@ -219,21 +271,38 @@ fn paired(a: &Outcomes, b: &Outcomes) -> Option<(u64, u64, u64)> {
     Some((only_a, only_b, ta.len() as u64))
 }
 
-/// Tests one cell present in both folders (before the correction: `p_holm` = `p`).
-fn test_cell(name: &str, a: &Cell, b: &Cell, margin: f64) -> CellResult {
+/// Tests one cell present in both folders (before the correction: `p_holm` = `p`). A gain is tested as a
+/// drop with the folders' roles swapped (the margin then credits the baseline); `any` doubles the smaller
+/// one-sided p value.
+fn test_cell(name: &str, a: &Cell, b: &Cell, margin: f64, expect: Expect) -> CellResult {
     let (ka, na) = a.data.counts();
     let (kb, nb) = b.data.counts();
-    let (test, p, credit, bo, co) = match paired(&a.data, &b.data) {
+    let (test, p_drop, p_gain, credit, bo, co) = match paired(&a.data, &b.data) {
         Some((only_a, only_b, n)) => {
             let credit = stats::margin_credit(margin, n);
-            let p = stats::mcnemar_drop(only_a, only_b + credit);
-            ("mcnemar", p, credit, Some(only_a), Some(only_b))
+            let p_drop = stats::mcnemar_drop(only_a, only_b + credit);
+            let p_gain = stats::mcnemar_drop(only_b, only_a + credit);
+            (
+                "mcnemar",
+                p_drop,
+                p_gain,
+                credit,
+                Some(only_a),
+                Some(only_b),
+            )
         }
         None => {
             let credit = stats::margin_credit(margin, nb);
-            let p = stats::fisher_drop(ka, na, (kb + credit).min(nb), nb);
-            ("fisher", p, credit, None, None)
+            let p_drop = stats::fisher_drop(ka, na, (kb + credit).min(nb), nb);
+            let credit_a = stats::margin_credit(margin, na);
+            let p_gain = stats::fisher_drop(kb, nb, (ka + credit_a).min(na), na);
+            ("fisher", p_drop, p_gain, credit, None, None)
         }
+    };
+    let p = match expect {
+        Expect::Drop => p_drop,
+        Expect::Gain => p_gain,
+        Expect::Any => (2.0 * p_drop.min(p_gain)).min(1.0),
     };
     CellResult {
         cell: name.to_string(),
@@ -274,7 +343,10 @@ pub fn compare_cells(
     }
     let mut cells: Vec<CellResult> = a
         .iter()
-        .filter_map(|(name, ca)| b.get(name).map(|cb| test_cell(name, ca, cb, opts.margin)))
+        .filter_map(|(name, ca)| {
+            b.get(name)
+                .map(|cb| test_cell(name, ca, cb, opts.margin, opts.expect))
+        })
         .collect();
     if cells.is_empty() {
         return Err(CheckError::NothingInCommon {
@@ -288,26 +360,43 @@ pub fn compare_cells(
     for (c, p_holm) in cells.iter_mut().zip(adjusted) {
         c.p_holm = p_holm;
         let drop = c.baseline.rate - c.candidate.rate;
-        c.verdict = if p_holm <= opts.alpha {
-            Verdict::Drop
-        } else if drop > opts.margin + 1e-12 {
-            Verdict::Lower
-        } else {
-            Verdict::Ok
+        let significant = p_holm <= opts.alpha;
+        let lower = drop > opts.margin + 1e-12;
+        let higher = -drop > opts.margin + 1e-12;
+        c.verdict = match opts.expect {
+            Expect::Drop if significant => Verdict::Drop,
+            Expect::Drop if lower => Verdict::Lower,
+            Expect::Gain if significant => Verdict::Gain,
+            Expect::Gain if higher => Verdict::Higher,
+            // Two-sided: the direction of a significant change is that of the smaller one-sided p, which
+            // is the side the rates moved to.
+            Expect::Any if significant && drop > 0.0 => Verdict::Drop,
+            Expect::Any if significant => Verdict::Gain,
+            Expect::Any if lower => Verdict::Lower,
+            Expect::Any if higher => Verdict::Higher,
+            _ => Verdict::Ok,
         };
     }
     let drops = cells.iter().filter(|c| c.verdict == Verdict::Drop).count();
+    let gains = cells.iter().filter(|c| c.verdict == Verdict::Gain).count();
+    let passed = match opts.expect {
+        Expect::Drop => drops == 0,
+        Expect::Gain => gains > 0,
+        Expect::Any => drops == 0 && gains == 0,
+    };
     Ok(Check {
         baseline: baseline.to_string(),
         candidate: candidate.to_string(),
         alpha: opts.alpha,
         margin: opts.margin,
+        expect: opts.expect,
         correction: "holm",
         cells,
         only_in_baseline: a.keys().filter(|k| !b.contains_key(*k)).cloned().collect(),
         only_in_candidate: b.keys().filter(|k| !a.contains_key(*k)).cloned().collect(),
         drops,
-        passed: drops == 0,
+        gains: (!opts.expect.is_drop()).then_some(gains),
+        passed,
     })
 }
 
@@ -368,10 +457,20 @@ impl Check {
     }
 
     /// The JUnit XML report: a test suite of one test case per cell (class name: the file, name: key and
-    /// outcome), a `<failure>` for a significant drop, `<skipped>` for a baseline cell the candidate lacks.
+    /// outcome), a `<failure>` for a cell that fails the check (a significant drop under `drop`; a
+    /// significant drop or gain under `any`), `<skipped>` for a baseline cell the candidate lacks. Under
+    /// `gain` the cells do not fail one by one: one more test case, `expect gain`, fails when no cell
+    /// gained significantly.
     pub fn junit(&self) -> String {
-        let failures = self.drops;
-        let tests = self.cells.len() + self.only_in_baseline.len();
+        let failing = |v: Verdict| match self.expect {
+            Expect::Drop => v == Verdict::Drop,
+            Expect::Gain => false,
+            Expect::Any => v == Verdict::Drop || v == Verdict::Gain,
+        };
+        let summary = self.expect == Expect::Gain;
+        let failures = self.cells.iter().filter(|c| failing(c.verdict)).count()
+            + usize::from(summary && !self.passed);
+        let tests = self.cells.len() + self.only_in_baseline.len() + usize::from(summary);
         let mut x = String::from("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
         x.push_str(&format!(
             "<testsuites name=\"pi2grasp check\" tests=\"{tests}\" failures=\"{failures}\" errors=\"0\">\n"
@@ -381,8 +480,16 @@ impl Check {
             xml_escape(&format!("check {} vs {}", self.baseline, self.candidate)),
             self.only_in_baseline.len()
         ));
+        let expect = if self.expect.is_drop() {
+            String::new()
+        } else {
+            format!(
+                "<property name=\"expect\" value=\"{}\"/>",
+                self.expect.as_str()
+            )
+        };
         x.push_str(&format!(
-            "    <properties><property name=\"alpha\" value=\"{}\"/><property name=\"margin\" value=\"{}\"/><property name=\"correction\" value=\"holm\"/></properties>\n",
+            "    <properties><property name=\"alpha\" value=\"{}\"/><property name=\"margin\" value=\"{}\"/><property name=\"correction\" value=\"holm\"/>{expect}</properties>\n",
             self.alpha, self.margin
         ));
         for c in &self.cells {
@@ -396,11 +503,16 @@ impl Check {
                 xml_escape(&c.file),
                 xml_escape(&name)
             ));
-            if c.verdict == Verdict::Drop {
+            if failing(c.verdict) {
+                let (kind, moved) = if c.verdict == Verdict::Drop {
+                    ("drop", "dropped")
+                } else {
+                    ("gain", "rose")
+                };
                 x.push_str(&format!(
-                    "\n      <failure type=\"drop\" message=\"{}\">{}</failure>\n    ",
+                    "\n      <failure type=\"{kind}\" message=\"{}\">{}</failure>\n    ",
                     xml_escape(&format!(
-                        "success rate dropped from {:.3} to {:.3} (Holm p = {:.3e} ≤ α = {})",
+                        "success rate {moved} from {:.3} to {:.3} (Holm p = {:.3e} ≤ α = {})",
                         c.baseline.rate, c.candidate.rate, c.p_holm, self.alpha
                     )),
                     xml_escape(&Check::describe(c))
@@ -409,6 +521,26 @@ impl Check {
                 x.push_str(&format!(
                     "<system-out>{}</system-out>",
                     xml_escape(&Check::describe(c))
+                ));
+            }
+            x.push_str("</testcase>\n");
+        }
+        if summary {
+            x.push_str("    <testcase classname=\"check\" name=\"expect gain\" time=\"0\">");
+            if self.passed {
+                x.push_str(&format!(
+                    "<system-out>{} of {} cells gained significantly</system-out>",
+                    self.gains.unwrap_or(0),
+                    self.cells.len()
+                ));
+            } else {
+                x.push_str(&format!(
+                    "\n      <failure type=\"no-gain\" message=\"{}\"/>\n    ",
+                    xml_escape(&format!(
+                        "no cell of {} gained significantly (one-sided exact tests, Holm α = {})",
+                        self.cells.len(),
+                        self.alpha
+                    ))
                 ));
             }
             x.push_str("</testcase>\n");
@@ -533,11 +665,94 @@ mod tests {
         let lenient = CheckOptions {
             alpha: 0.05,
             margin: 0.55,
+            expect: Expect::Drop,
         };
         let m = compare_cells("a", "b", &a, &one(trials(&bad, 0.0)), lenient).unwrap();
         assert!(m.passed);
         assert_eq!(m.cells[0].verdict, Verdict::Ok);
         assert_eq!(m.cells[0].margin_credit, 22);
+    }
+
+    #[test]
+    fn expect_gain_passes_only_on_a_gain_and_any_fails_on_either_change() {
+        let good: Vec<bool> = (0..40).map(|i| i % 10 != 0).collect();
+        let bad: Vec<bool> = (0..40).map(|i| i % 2 == 0 && i % 10 != 0).collect();
+        let (good, bad) = (one(trials(&good, 0.0)), one(trials(&bad, 0.0)));
+        let with = |expect| CheckOptions {
+            expect,
+            ..CheckOptions::default()
+        };
+        let gain = compare_cells("a", "b", &bad, &good, with(Expect::Gain)).unwrap();
+        assert!(gain.passed);
+        assert_eq!(gain.cells[0].verdict, Verdict::Gain);
+        assert_eq!(gain.gains, Some(1));
+        // The same p as a drop with the folders swapped.
+        let swapped = compare_cells("b", "a", &good, &bad, CheckOptions::default()).unwrap();
+        assert_eq!(gain.cells[0].p, swapped.cells[0].p);
+        // No change, and a drop, are not gains.
+        assert!(
+            !compare_cells("a", "a", &good, &good, with(Expect::Gain))
+                .unwrap()
+                .passed
+        );
+        let dropped = compare_cells("a", "b", &good, &bad, with(Expect::Gain)).unwrap();
+        assert!(!dropped.passed);
+        assert_eq!(dropped.cells[0].verdict, Verdict::Ok);
+        assert!(!dropped.junit().contains("type=\"drop\""));
+        assert_eq!(dropped.junit().matches("type=\"no-gain\"").count(), 1);
+        // Two-sided: twice the one-sided p, both directions fail, no change passes.
+        let any_gain = compare_cells("a", "b", &bad, &good, with(Expect::Any)).unwrap();
+        assert!(!any_gain.passed);
+        assert_eq!(any_gain.cells[0].verdict, Verdict::Gain);
+        assert_eq!(any_gain.cells[0].p, (2.0 * gain.cells[0].p).min(1.0));
+        let any_drop = compare_cells("a", "b", &good, &bad, with(Expect::Any)).unwrap();
+        assert_eq!(any_drop.cells[0].verdict, Verdict::Drop);
+        assert_eq!(
+            any_drop.junit().matches("<failure type=\"drop\"").count(),
+            1
+        );
+        assert!(
+            compare_cells("a", "a", &good, &good, with(Expect::Any))
+                .unwrap()
+                .passed
+        );
+        // Unpaired (positions moved): Fisher's test with the roles swapped.
+        let moved = one(trials(
+            &(0..40).map(|i| i % 10 != 0).collect::<Vec<_>>(),
+            0.01,
+        ));
+        let f = compare_cells("a", "b", &bad, &moved, with(Expect::Gain)).unwrap();
+        assert_eq!(f.cells[0].test, "fisher");
+        assert!((f.cells[0].p - stats::fisher_drop(36, 40, 16, 40)).abs() < 1e-15);
+        // A margin larger than the gain (0.5) cannot pass it.
+        let lenient = CheckOptions {
+            margin: 0.55,
+            ..with(Expect::Gain)
+        };
+        assert!(
+            !compare_cells("a", "b", &bad, &good, lenient)
+                .unwrap()
+                .passed
+        );
+    }
+
+    #[test]
+    fn the_default_expectation_writes_what_a_check_without_it_wrote() {
+        let good: Vec<bool> = (0..40).map(|i| i % 10 != 0).collect();
+        let r = compare_cells(
+            "a",
+            "b",
+            &one(trials(&good, 0.0)),
+            &one(trials(&good, 0.0)),
+            CheckOptions::default(),
+        )
+        .unwrap();
+        let json = crate::report::json::to_string_pretty(&r).unwrap();
+        assert!(
+            !json.contains("expect") && !json.contains("gains"),
+            "{json}"
+        );
+        assert!(!r.junit().contains("expect"));
     }
 
     #[test]
@@ -561,6 +776,7 @@ mod tests {
         let bad_alpha = CheckOptions {
             alpha: 0.0,
             margin: 0.0,
+            expect: Expect::Drop,
         };
         assert!(compare_cells("a", "b", &a, &a, bad_alpha).is_err());
         let e = compare_cells("a", "b", &a, &BTreeMap::new(), CheckOptions::default());

@@ -17,7 +17,7 @@
 //! policy=learned`). A cell is named by its file's path relative to the folder, its key and its outcome.
 
 use std::collections::BTreeMap;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use super::CheckError;
 use crate::report::{read_text_limited, CSV_LIMIT};
@@ -121,29 +121,15 @@ impl Cell {
 
 /// The cells of the result folder `root`, by name, and the CSV files that were not compared.
 pub fn read_cells(root: &Path) -> Result<(BTreeMap<String, Cell>, Vec<String>), CheckError> {
-    let meta = std::fs::metadata(root).map_err(|e| CheckError::Folder {
-        path: root.display().to_string(),
-        reason: e.to_string(),
-    })?;
-    if !meta.is_dir() {
-        return Err(CheckError::Folder {
-            path: root.display().to_string(),
-            reason: "not a folder".into(),
-        });
-    }
-    let mut files = Vec::new();
-    list_csv(root, root, 0, &mut files)?;
-    files.sort();
     let mut cells = BTreeMap::new();
     let mut skipped = Vec::new();
-    for rel in files {
-        let path = root.join(&rel);
+    for (rel, path) in csv_files(root)? {
         let text = read_text_limited(&path, CSV_LIMIT).map_err(|e| CheckError::Folder {
-            path: path.display().to_string(),
+            path: root.join(&rel).display().to_string(),
             reason: e.to_string(),
         })?;
         let found = cells_of(&rel, &text).map_err(|(line, reason)| CheckError::Format {
-            file: path.display().to_string(),
+            file: root.join(&rel).display().to_string(),
             line,
             reason,
         })?;
@@ -157,11 +143,58 @@ pub fn read_cells(root: &Path) -> Result<(BTreeMap<String, Cell>, Vec<String>), 
     Ok((cells, skipped))
 }
 
+/// The files [`read_cells`] reads under `root`, as canonical paths (symbolic links resolved): what a
+/// check's reports must never be written over.
+pub fn input_files(root: &Path) -> Result<Vec<PathBuf>, CheckError> {
+    Ok(csv_files(root)?.into_iter().map(|(_, p)| p).collect())
+}
+
+/// The `.csv` files under `root`, each real file once: as (its path relative to `root`, `/`-separated;
+/// its canonical path), sorted by the relative path. Symbolic links are followed, but a link to a folder
+/// that is being read already (`latest -> .`) is not, and a file reached by several paths is read under
+/// the one with the fewest components (then the first in byte order), so that each success rate is one
+/// cell, whatever links the folder holds.
+fn csv_files(root: &Path) -> Result<Vec<(String, PathBuf)>, CheckError> {
+    let meta = std::fs::metadata(root).map_err(|e| CheckError::Folder {
+        path: root.display().to_string(),
+        reason: e.to_string(),
+    })?;
+    if !meta.is_dir() {
+        return Err(CheckError::Folder {
+            path: root.display().to_string(),
+            reason: "not a folder".into(),
+        });
+    }
+    let canonical = std::fs::canonicalize(root).map_err(|e| CheckError::Folder {
+        path: root.display().to_string(),
+        reason: e.to_string(),
+    })?;
+    let mut found = Vec::new();
+    list_csv(root, &mut vec![canonical], "", 0, &mut found)?;
+    // One relative path per real file: the shortest, then the first.
+    let mut by_file: BTreeMap<PathBuf, String> = BTreeMap::new();
+    let rank = |rel: &str| (rel.matches('/').count(), rel.to_string());
+    for (rel, real) in found {
+        match by_file.get(&real) {
+            Some(kept) if rank(kept) <= rank(&rel) => {}
+            _ => {
+                by_file.insert(real, rel);
+            }
+        }
+    }
+    let mut files: Vec<(String, PathBuf)> = by_file.into_iter().map(|(p, r)| (r, p)).collect();
+    files.sort();
+    Ok(files)
+}
+
+/// Lists the `.csv` files of `dir` (the real folder at the top of `open`, the folders being read, and
+/// `rel` below the root) into `out`, recursing down to [`MAX_DEPTH`].
 fn list_csv(
-    root: &Path,
     dir: &Path,
+    open: &mut Vec<PathBuf>,
+    rel: &str,
     depth: usize,
-    out: &mut Vec<String>,
+    out: &mut Vec<(String, PathBuf)>,
 ) -> Result<(), CheckError> {
     let entries = std::fs::read_dir(dir).map_err(|e| CheckError::Folder {
         path: dir.display().to_string(),
@@ -173,22 +206,33 @@ fn list_csv(
             continue;
         }
         let path = entry.path();
+        let sub = if rel.is_empty() {
+            name.clone()
+        } else {
+            format!("{rel}/{name}")
+        };
         if path.is_dir() {
             // A session's exploration roll-outs are noisy samples, not evaluations of a policy.
-            if name == crate::session::rollouts::ROLLOUTS_DIR {
+            if name == crate::session::rollouts::ROLLOUTS_DIR || depth >= MAX_DEPTH {
                 continue;
             }
-            if depth < MAX_DEPTH {
-                list_csv(root, &path, depth + 1, out)?;
+            let Ok(real) = std::fs::canonicalize(&path) else {
+                continue;
+            };
+            // A link back to a folder being read would count its files again (and again).
+            if open.contains(&real) {
+                continue;
             }
+            open.push(real);
+            let listed = list_csv(&path, open, &sub, depth + 1, out);
+            open.pop();
+            listed?;
         } else if path.is_file() && name.ends_with(".csv") {
-            if let Ok(rel) = path.strip_prefix(root) {
-                let parts: Vec<String> = rel
-                    .components()
-                    .map(|c| c.as_os_str().to_string_lossy().into_owned())
-                    .collect();
-                out.push(parts.join("/"));
-            }
+            let real = std::fs::canonicalize(&path).map_err(|e| CheckError::Folder {
+                path: path.display().to_string(),
+                reason: e.to_string(),
+            })?;
+            out.push((sub, real));
         }
     }
     Ok(())

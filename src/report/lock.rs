@@ -1,6 +1,6 @@
 //! # The output-folder lock
 //!
-//! Every command that writes results (`learn`, `learn --resume`, `eval`, `render`, `export`, `plan`,
+//! Every command that writes results (`learn`, `learn --resume`, `eval`, `render`, `export`, `plan`, `check`,
 //! `reproduce`, `plot`) holds an exclusive lock on its output folder for the whole run, so that two writers can never mix their files
 //! in one folder: the second is refused at once, with the holder's process id. The lock is an advisory
 //! `flock(2)` (std's `File::try_lock`, Rust ≥ 1.89) on the hidden file `.pi2grasp.lock` in the folder, which holds the holder's pid; the kernel
@@ -57,6 +57,17 @@ impl OutputLock {
     /// Locks `dir`, creating it (and its missing parents) if needed; refuses at once if another process
     /// holds the lock. Sweeps leftover temporary files in `dir` down to `sweep_depth` folder levels.
     pub fn acquire(dir: &Path, sweep_depth: usize) -> Result<OutputLock, LockError> {
+        OutputLock::lock(dir, Some(sweep_depth))
+    }
+
+    /// Locks `dir` as [`OutputLock::acquire`] does, but sweeps nothing: for a folder that is not the
+    /// tool's own (`check`'s reports go to the current folder or beside a file the user names, where a
+    /// hidden `*.tmp` file may be another program's).
+    pub fn acquire_without_sweep(dir: &Path) -> Result<OutputLock, LockError> {
+        OutputLock::lock(dir, None)
+    }
+
+    fn lock(dir: &Path, sweep_depth: Option<usize>) -> Result<OutputLock, LockError> {
         let io = |message: String| LockError::Io {
             dir: dir.to_path_buf(),
             message,
@@ -134,7 +145,9 @@ impl OutputLock {
                 .and_then(|_| f.flush())
                 .map_err(|e| io(format!("cannot write {}: {e}", path.display())))?;
             guard.file = Some(f);
-            guard.swept = crate::report::sweep_temporaries(dir, sweep_depth);
+            if let Some(depth) = sweep_depth {
+                guard.swept = crate::report::sweep_temporaries(dir, depth);
+            }
             return Ok(guard);
         }
         Err(io(format!(

@@ -74,6 +74,47 @@ pub fn write_atomic(path: &Path, contents: &[u8]) -> std::io::Result<()> {
     Ok(())
 }
 
+/// A temporary file beside `path` that no other process uses: `.NAME.<pid>-<n>.tmp`, with `n` counting
+/// this process's calls, so that two runs writing the same file at once never share one (what
+/// [`write_atomic_unique`] uses; [`is_temporary`] knows it, so [`sweep_temporaries`] removes it).
+pub fn unique_temp_path(path: &Path) -> PathBuf {
+    static COUNTER: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
+    let n = COUNTER.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "out".into());
+    let tmp = format!(".{name}.{}-{n}.tmp", std::process::id());
+    match path.parent().filter(|p| !p.as_os_str().is_empty()) {
+        Some(dir) => dir.join(tmp),
+        None => PathBuf::from(tmp),
+    }
+}
+
+/// [`write_atomic`] through a [`unique_temp_path`]: for files that two processes may write at once
+/// (`check`'s reports), where a shared temporary name would let one rename the other's half-written file.
+pub fn write_atomic_unique(path: &Path, contents: &[u8]) -> std::io::Result<()> {
+    let tmp = unique_temp_path(path);
+    let result = (|| {
+        let mut f = std::fs::OpenOptions::new()
+            .write(true)
+            .create_new(true)
+            .open(&tmp)?;
+        f.write_all(contents)?;
+        f.sync_all()?;
+        drop(f);
+        std::fs::rename(&tmp, path)
+    })();
+    if let Err(e) = result {
+        let _ = std::fs::remove_file(&tmp);
+        return Err(named(path, "writing", e));
+    }
+    if let Some(dir) = path.parent().filter(|p| !p.as_os_str().is_empty()) {
+        sync_dir(dir);
+    }
+    Ok(())
+}
+
 /// Writes several files as a set: each to its hidden temporary file, all synced, then all renamed; if any
 /// write or rename fails, every temporary file and every file of the set already renamed is removed, so
 /// the folder holds either the whole new set or none of it (the caller removes old files of the set
