@@ -20,6 +20,7 @@ mod planner;
 mod planner_gws;
 mod reliability;
 mod reliability3;
+mod reliability4_outputs;
 mod reliability_io;
 mod render;
 mod reproduce;

@@ -12,7 +12,7 @@ use clap::Args;
 
 use pi2grasp::grasp::export::{max_time_scale, suggest_time_scale, JointTrajectory, HAND_COLUMNS};
 use pi2grasp::grasp::GraspPolicy;
-use pi2grasp::report::lock::OutputLock;
+use pi2grasp::report::lock::{commit_staged, staging_dir, OutputLock};
 use pi2grasp::report::{read_text_limited, write_set_atomic, TEXT_LIMIT};
 use pi2grasp::robot::{WAM_DOF, WAM_LIMITS};
 
@@ -96,7 +96,11 @@ pub fn run(a: ExportArgs) -> Result<()> {
     // Locked for the whole run and checked (foreign files, old exports) before anything is planned.
     let lock = OutputLock::acquire(&a.out, 0)?;
     super::note_swept(&lock);
-    super::check_out_folder(&a.out, "export", &[ARM_FILE, HAND_FILE], a.force)?;
+    // Without --force: other files and old exports refused. With it the old pair stays until the new one
+    // replaces it as a set.
+    if !a.force {
+        super::check_out_folder(&a.out, "export", &[ARM_FILE, HAND_FILE], false)?;
+    }
     let in_policy = |e: pi2grasp::grasp::export::ExportError| {
         anyhow::anyhow!("policy {}: {e}", a.policy.display())
     };
@@ -161,11 +165,25 @@ pub fn run(a: ExportArgs) -> Result<()> {
         row.extend(hk.iter().map(|v| format!("{v:.9}")));
         hand.write_record(&row)?;
     }
-    // Both files or neither: written to temporary files, synced, then renamed.
-    write_set_atomic(&[
-        (a.out.join(ARM_FILE), arm.into_inner()?),
-        (a.out.join(HAND_FILE), hand.into_inner()?),
-    ])?;
+    // Both files or neither: written into a staging folder, then moved in as a set through a commit file
+    // (a kill meanwhile leaves the old pair, or the new one once the next run on the folder completes it).
+    let staging = staging_dir(&a.out, "export");
+    let staged = std::fs::create_dir_all(&staging)
+        .map_err(anyhow::Error::from)
+        .and_then(|()| {
+            write_set_atomic(&[
+                (staging.join(ARM_FILE), arm.into_inner()?),
+                (staging.join(HAND_FILE), hand.into_inner()?),
+            ])?;
+            Ok(())
+        })
+        .with_context(|| format!("writing the trajectory into {}", staging.display()));
+    if let Err(e) = staged {
+        let _ = std::fs::remove_dir_all(&staging);
+        return Err(e);
+    }
+    commit_staged(&a.out, &staging, &[])
+        .with_context(|| format!("moving the trajectory into {}", a.out.display()))?;
     drop(lock);
     println!(
         "{n} samples at {} Hz ({:.3} s) within the WAM's joint limits and the BarrettHand's -> {}/{{{ARM_FILE},{HAND_FILE}}}",

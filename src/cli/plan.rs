@@ -15,7 +15,7 @@ use pi2grasp::planner::output::{is_plan_file, write_plan_files};
 use pi2grasp::planner::search::DEFAULT_MIN_ROBUSTNESS;
 use pi2grasp::planner::stability::StabilityLimits;
 use pi2grasp::planner::{plan_grasps_report, PlannerConfig, RankBy};
-use pi2grasp::report::lock::OutputLock;
+use pi2grasp::report::lock::{commit_staged, staging_dir, OutputLock, COMMIT_FILE};
 use pi2grasp::scene::objects::load_object_scene;
 
 /// The quality that orders the grasps.
@@ -100,23 +100,24 @@ fn parse_range(s: &str) -> std::result::Result<(f64, f64), String> {
 /// picture limit of 20 000 px (checked by a test in `pi2grasp::render::grasps`).
 pub const MAX_TOP: usize = pi2grasp::render::grasps::MAX_ROWS;
 
-/// Removes the files an earlier `plan` wrote in `out` (grasps.*, rejections.csv, grasp_<rank>.json).
-fn remove_plan_files(out: &std::path::Path) -> Result<()> {
+/// The files an earlier `plan` wrote in `out` (grasps.*, rejections.csv, grasp_<rank>.json) that the new
+/// set in `staging` does not have: what the commit removes.
+fn stale_plan_files(out: &std::path::Path, staging: &std::path::Path) -> Result<Vec<String>> {
     let entries = std::fs::read_dir(out).with_context(|| format!("reading {}", out.display()))?;
-    for e in entries.filter_map(|e| e.ok()) {
-        let name = e.file_name().to_string_lossy().into_owned();
-        let ours = is_plan_file(&name);
-        if ours && e.path().is_file() {
-            std::fs::remove_file(e.path())
-                .with_context(|| format!("removing the old {}", e.path().display()))?;
-        }
-    }
-    Ok(())
+    let mut stale: Vec<String> = entries
+        .filter_map(|e| e.ok())
+        .filter(|e| e.path().is_file())
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .filter(|n| is_plan_file(n) && !staging.join(n).exists())
+        .collect();
+    stale.sort();
+    Ok(stale)
 }
 
 /// Runs the planner and writes its files: every file is first written into a staging folder inside DIR,
-/// and only when all are complete do they replace the previous run's set, so a failure leaves the old set
-/// as it was.
+/// and only when all are complete do they replace the previous run's set, through a commit file that the
+/// next run completes if this one is killed while moving them (`pi2grasp::report::lock`), so a failure
+/// leaves the old set as it was and a kill leaves the old set or the new one, never a mix.
 pub fn run(a: PlanArgs) -> Result<()> {
     // Every limit first, before the object is loaded or anything is planned.
     if !(1..=MAX_TOP).contains(&a.top) {
@@ -180,27 +181,22 @@ pub fn run(a: PlanArgs) -> Result<()> {
     let seconds = t0.elapsed().as_secs_f64();
     let planned = &report.grasps;
 
-    let staging = out.join(format!(".plan-staging-{}", std::process::id()));
+    let staging = staging_dir(&out, "plan");
     let written = write_plan_files(&staging, &object, &config, &report);
     if let Err(e) = written {
         let _ = std::fs::remove_dir_all(&staging);
         return Err(anyhow::Error::new(e)
             .context("nothing was replaced: the previous plan's files are as they were"));
     }
-    // The old run's files go first, so that fewer grasps than before leave no stale grasp_<rank>.json.
-    let replaced = remove_plan_files(&out).and_then(|()| {
-        for e in std::fs::read_dir(&staging)?.filter_map(|e| e.ok()) {
-            std::fs::rename(e.path(), out.join(e.file_name()))
-                .with_context(|| format!("moving {} into {}", e.path().display(), out.display()))?;
-        }
-        // The renames durable (best effort, as write_atomic does).
-        if let Ok(d) = std::fs::File::open(&out) {
-            let _ = d.sync_all();
-        }
-        Ok(())
+    // The old run's grasp_<rank>.json beyond the new ranks go with the commit.
+    let committed = stale_plan_files(&out, &staging).and_then(|stale| {
+        commit_staged(&out, &staging, &stale)
+            .with_context(|| format!("moving the new plan into {}", out.display()))
     });
-    let _ = std::fs::remove_dir_all(&staging);
-    replaced?;
+    if committed.is_err() && !out.join(COMMIT_FILE).exists() {
+        let _ = std::fs::remove_dir_all(&staging);
+    }
+    committed?;
 
     println!(
         "{}: {} grasps planned in {seconds:.1} s -> {}",

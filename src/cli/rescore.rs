@@ -1,7 +1,9 @@
 //! `pi2grasp rescore SESSION`: replays a learning session from its persisted roll-outs (`rollouts/`), without
 //! simulating, checks that the replay gives the recorded samples, weights and final policy exactly, and
 //! re-scores every update with another success criterion (`--criterion-mm`, default the paper's 3 mm).
-//! `--out FILE` writes the per-update table as CSV ([`pi2grasp::session::rescore::RescoreRow`]).
+//! `--out FILE` writes the per-update table as CSV ([`pi2grasp::session::rescore::RescoreRow`]): an
+//! existing FILE is replaced only with `--force`, and never when it is a file of the session (what the
+//! replay reads).
 
 use std::path::PathBuf;
 
@@ -20,15 +22,50 @@ pub struct RescoreArgs {
     /// the palm after closing.
     #[arg(long, default_value_t = 3.0, value_name = "MM")]
     pub criterion_mm: f64,
-    /// Write the per-update comparison here as CSV.
+    /// Write the per-update comparison here as CSV (an existing file only with --force; never a file of
+    /// the session).
     #[arg(long, value_name = "FILE")]
     pub out: Option<PathBuf>,
+    /// Replace an existing --out file (never one of the session's files).
+    #[arg(long)]
+    pub force: bool,
+}
+
+/// Refuses `--out` before anything is replayed: a folder, an existing file of the session (its inputs:
+/// configuration, policies, roll-outs; even with `--force`), another existing file without `--force`.
+fn check_out(a: &RescoreArgs, out: &std::path::Path) -> Result<()> {
+    if out.is_dir() {
+        bail!("--out {}: is a folder, not a file", out.display());
+    }
+    if out.symlink_metadata().is_err() {
+        return Ok(());
+    }
+    let real = super::check::real_path(out);
+    if let Ok(session) = std::fs::canonicalize(&a.dir) {
+        if real.starts_with(&session) {
+            bail!(
+                "refusing to write --out {}: it is a file of the session {} (what rescore reads); choose another file",
+                out.display(),
+                a.dir.display()
+            );
+        }
+    }
+    if !a.force {
+        bail!(
+            "--out {}: the file exists; choose another file or pass --force to replace it",
+            out.display()
+        );
+    }
+    Ok(())
 }
 
 /// Runs it.
 pub fn run(a: RescoreArgs) -> Result<()> {
     if !a.dir.is_dir() {
         bail!("{} is not a folder", a.dir.display());
+    }
+    if let Some(out) = &a.out {
+        check_out(&a, out)?;
     }
     let r = replay(&a.dir, a.criterion_mm).map_err(anyhow::Error::msg)?;
     let n = r.rows.len();
@@ -74,7 +111,7 @@ pub fn run(a: RescoreArgs) -> Result<()> {
             w.serialize(row)?;
         }
         let bytes = w.into_inner().context("writing the CSV")?;
-        pi2grasp::report::write_atomic(out, &bytes)
+        pi2grasp::report::write_atomic_unique(out, &bytes)
             .with_context(|| format!("writing {}", out.display()))?;
         println!("wrote {}", out.display());
     }

@@ -12,6 +12,18 @@
 //! that holds nothing but the lock file when the guard is dropped is removed, with the parents it created,
 //! so a failed run leaves no empty output folder behind.
 //!
+//! ## Sets of files, all or none
+//!
+//! A command whose files belong together (`plan`'s, `export`'s two) writes them into a hidden staging
+//! folder inside its output folder, `.NAME-staging-<pid>/` ([`staging_dir`]), and then [`commit_staged`]
+//! writes the commit file [`COMMIT_FILE`] (the staging folder's name and the old files to remove) before
+//! it moves anything: from then on the new set is decided. The moves rename each new file over its old
+//! one (a file of the set is never missing), remove the old files the new set does not have, then the
+//! staging folder and the commit file. A run killed before the commit file leaves the old set as it was;
+//! one killed after it leaves the rest of the moves to the next run that locks the folder, which completes
+//! them ([`recover_staged`], before anything else) and removes every staging folder left without a commit
+//! (a killed run's; under the lock no other run can be writing one).
+//!
 //! ## References
 //! - `flock(2)`, Linux man-pages: locks belong to the open file description and are released on close.
 
@@ -22,6 +34,115 @@ use std::path::{Path, PathBuf};
 
 /// The lock file's name inside a locked folder.
 pub const LOCK_FILE: &str = ".pi2grasp.lock";
+
+/// The commit file of a set of files being moved in from a staging folder (see the module documentation).
+pub const COMMIT_FILE: &str = ".pi2grasp.commit";
+
+/// The staging folder of a set `kind` (`plan`, `export`) inside `dir`, for this process.
+pub fn staging_dir(dir: &Path, kind: &str) -> PathBuf {
+    dir.join(format!(".{kind}-staging-{}", std::process::id()))
+}
+
+/// Whether `name` is a staging folder's name (`.KIND-staging-<pid>`).
+fn is_staging(name: &str) -> bool {
+    name.strip_prefix('.')
+        .and_then(|n| n.split_once("-staging-"))
+        .is_some_and(|(kind, pid)| {
+            !kind.is_empty()
+                && kind.bytes().all(|b| b.is_ascii_lowercase())
+                && !pid.is_empty()
+                && pid.bytes().all(|b| b.is_ascii_digit())
+        })
+}
+
+/// Moves the complete set in `staging` (a folder inside `dir`, see [`staging_dir`]) into `dir`: the
+/// commit file first, then each file renamed over its old one, then the files of `stale` (old files of
+/// the set the new one lacks; never one of the new set) removed, then the staging folder and the commit file. Call it only while
+/// holding `dir`'s lock. An error names the file.
+pub fn commit_staged(dir: &Path, staging: &Path, stale: &[String]) -> std::io::Result<()> {
+    let name = staging
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let mut text = format!("{name}\n");
+    for s in stale {
+        text.push_str(s);
+        text.push('\n');
+    }
+    crate::report::write_atomic(&dir.join(COMMIT_FILE), text.as_bytes())?;
+    apply_commit(dir)
+}
+
+/// Carries out the commit file of `dir` (if any): the moves of [`commit_staged`].
+fn apply_commit(dir: &Path) -> std::io::Result<()> {
+    let commit = dir.join(COMMIT_FILE);
+    let text = match std::fs::read_to_string(&commit) {
+        Ok(t) => t,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(()),
+        Err(e) => {
+            return Err(std::io::Error::new(
+                e.kind(),
+                format!("reading {}: {e}", commit.display()),
+            ))
+        }
+    };
+    let named = |path: &Path, e: std::io::Error| {
+        std::io::Error::new(e.kind(), format!("moving {}: {e}", path.display()))
+    };
+    let mut lines = text.lines();
+    let staged = lines.next().unwrap_or("");
+    // Only a staging folder's name, inside `dir`: never a path elsewhere.
+    if is_staging(staged) {
+        let staging = dir.join(staged);
+        if let Ok(entries) = std::fs::read_dir(&staging) {
+            let mut entries: Vec<_> = entries.filter_map(|e| e.ok()).collect();
+            entries.sort_by_key(|e| e.file_name());
+            for e in entries {
+                let to = dir.join(e.file_name());
+                std::fs::rename(e.path(), &to).map_err(|err| named(&to, err))?;
+            }
+        }
+        for old in lines.filter(|l| !l.is_empty() && !l.contains('/') && !l.starts_with('.')) {
+            let path = dir.join(old);
+            match std::fs::remove_file(&path) {
+                Err(e) if e.kind() != std::io::ErrorKind::NotFound => return Err(named(&path, e)),
+                _ => {}
+            }
+        }
+        if let Ok(d) = std::fs::File::open(dir) {
+            let _ = d.sync_all();
+        }
+        let _ = std::fs::remove_dir_all(&staging);
+    }
+    std::fs::remove_file(&commit).map_err(|e| named(&commit, e))?;
+    if let Ok(d) = std::fs::File::open(dir) {
+        let _ = d.sync_all();
+    }
+    Ok(())
+}
+
+/// Completes a set a killed run had committed in `dir` and removes the staging folders left without a
+/// commit; returns what it removed. Call it only while holding `dir`'s lock.
+pub fn recover_staged(dir: &Path) -> Vec<PathBuf> {
+    if let Err(e) = apply_commit(dir) {
+        tracing::warn!("completing an interrupted set in {}: {e}", dir.display());
+    }
+    let mut removed = Vec::new();
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return removed;
+    };
+    for e in entries.filter_map(|e| e.ok()) {
+        let name = e.file_name().to_string_lossy().into_owned();
+        if is_staging(&name)
+            && e.file_type().is_ok_and(|t| t.is_dir())
+            && std::fs::remove_dir_all(e.path()).is_ok()
+        {
+            removed.push(e.path());
+        }
+    }
+    removed.sort();
+    removed
+}
 
 /// Why an output folder could not be locked.
 #[derive(Debug, thiserror::Error)]
@@ -146,7 +267,10 @@ impl OutputLock {
                 .map_err(|e| io(format!("cannot write {}: {e}", path.display())))?;
             guard.file = Some(f);
             if let Some(depth) = sweep_depth {
-                guard.swept = crate::report::sweep_temporaries(dir, depth);
+                guard.swept = recover_staged(dir);
+                guard
+                    .swept
+                    .extend(crate::report::sweep_temporaries(dir, depth));
             }
             return Ok(guard);
         }
