@@ -206,13 +206,13 @@ fn files(dir: &Path) -> Vec<(String, Vec<u8>)> {
     v
 }
 
-/// Runs the binary under `strace`, killed (SIGKILL) at its `when`-th rename; whether strace ran.
-fn killed_at_rename(when: usize, args: &[&str]) -> bool {
+/// Runs the binary under `strace`, killed (SIGKILL) at its `when`-th call of `syscall` (`rename`, or
+/// `renameat2`, which the folder exchange uses; strace counts each system call on its own); whether
+/// strace ran.
+fn killed_at(syscall: &str, when: usize, args: &[&str]) -> bool {
     let status = Command::new("strace")
         .args(["-f", "-qq", "-o", "/dev/null"])
-        .arg(format!(
-            "-e inject=rename,renameat,renameat2:signal=KILL:when={when}"
-        ))
+        .arg(format!("-e inject={syscall}:signal=KILL:when={when}"))
         .arg(BIN)
         .args(args)
         .stdin(Stdio::null())
@@ -270,16 +270,27 @@ fn export_force_killed_while_moving_its_pair_in_leaves_one_whole_pair() {
     assert_eq!(code, 0, "{text}");
     let new = files(&new_dir);
     assert_ne!(old, new);
-    for when in 1..=5 {
+    for (syscall, when) in [
+        ("rename", 1),
+        ("rename", 2),
+        ("rename", 3),
+        ("renameat2", 1),
+    ] {
         let args = export("1", &out, true);
         let refs: Vec<&str> = args.iter().map(String::as_str).collect();
-        assert!(killed_at_rename(when, &refs));
+        assert!(killed_at(syscall, when, &refs));
+        let now = files(&out);
+        assert!(
+            now == old || now == new,
+            "killed at {syscall} {when}: {:?}",
+            now.iter().map(|f| &f.0).collect::<Vec<_>>()
+        );
         // The next run on the folder (refused here: the pair exists) completes a committed set first.
         let _ = run(export("0", &out, false));
         let now = files(&out);
         assert!(
             now == old || now == new,
-            "killed at rename {when}: {:?}",
+            "killed at {syscall} {when}, after the next run: {:?}",
             now.iter().map(|f| &f.0).collect::<Vec<_>>()
         );
         // Back to the old pair for the next kill.
@@ -317,7 +328,7 @@ fn a_killed_plans_staging_folder_is_removed_by_the_next_plan() {
 }
 
 #[test]
-#[ignore = "slow: four plans of the cylinder (~30 s); full suite: scripts/test.sh"]
+#[ignore = "slow: up to eight plans of the cylinder (~50 s); full suite: scripts/test.sh"]
 fn plan_killed_while_replacing_its_set_leaves_the_old_set_or_the_new_one() {
     if !strace_works() {
         eprintln!("skipped: strace cannot trace here");
@@ -331,33 +342,50 @@ fn plan_killed_while_replacing_its_set_leaves_the_old_set_or_the_new_one() {
     let (code, text) = plan(&reference, "1");
     assert_eq!(code, 0, "{text}");
     let new = files(&reference);
-    // Seven files are written into the staging folder (seven renames) before the set is moved in: the
-    // tenth rename is inside the replace whatever its order.
-    let (o, r) = (s(&out).to_string(), "1".to_string());
-    assert!(killed_at_rename(
-        10,
-        &[
-            "plan",
-            "--object",
-            "cylinder",
-            "--top",
-            &r,
-            "--no-validate",
-            "--out",
-            &o
-        ]
-    ));
-    // The next run on the folder completes a committed set before it plans.
-    let lock = pi2grasp::report::lock::OutputLock::acquire(&out, 0).unwrap();
-    drop(lock);
-    let now = files(&out);
     let names = |v: &[(String, Vec<u8>)]| v.iter().map(|f| f.0.clone()).collect::<Vec<_>>();
-    assert!(
-        names(&now) == names(&old) || names(&now) == names(&new),
-        "{:?}",
-        names(&now)
-    );
     let csv = |v: &[(String, Vec<u8>)]| v.iter().find(|f| f.0 == "grasps.csv").map(|f| f.1.clone());
-    assert!(csv(&now) == csv(&old) || csv(&now) == csv(&new));
-    assert!(csv(&now).is_some());
+    let whole = |now: &[(String, Vec<u8>)]| {
+        (names(now) == names(&old) && csv(now) == csv(&old))
+            || (names(now) == names(&new) && csv(now) == csv(&new))
+    };
+    // Six files are written into the staging folder (six renames) before the set takes the old one's
+    // place: the third rename is in the staging, the tenth would be inside a replace made of renames,
+    // the first `renameat2` is the exchange.
+    let (o, r) = (s(&out).to_string(), "1".to_string());
+    for (syscall, when) in [("rename", 3), ("rename", 10), ("renameat2", 1)] {
+        assert!(killed_at(
+            syscall,
+            when,
+            &[
+                "plan",
+                "--object",
+                "cylinder",
+                "--top",
+                &r,
+                "--no-validate",
+                "--out",
+                &o
+            ]
+        ));
+        let now = files(&out);
+        assert!(whole(&now), "killed at {syscall} {when}: {:?}", names(&now));
+        // The next run on the folder removes what the killed one left.
+        drop(pi2grasp::report::lock::OutputLock::acquire(&out, 0).unwrap());
+        let now = files(&out);
+        assert!(
+            whole(&now),
+            "killed at {syscall} {when}, then locked: {:?}",
+            names(&now)
+        );
+        let left: Vec<String> = std::fs::read_dir(tmp.path())
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .filter(|n| n.contains("staging"))
+            .collect();
+        assert!(left.is_empty(), "{left:?}");
+        if names(&now) != names(&old) {
+            let (code, text) = plan(&out, "2");
+            assert_eq!(code, 0, "{text}");
+        }
+    }
 }

@@ -12,7 +12,7 @@ use clap::Args;
 
 use pi2grasp::grasp::export::{max_time_scale, suggest_time_scale, JointTrajectory, HAND_COLUMNS};
 use pi2grasp::grasp::GraspPolicy;
-use pi2grasp::report::lock::{commit_staged, staging_dir, OutputLock};
+use pi2grasp::report::lock::{install_set, staging_dir, OutputLock, COMMIT_FILE};
 use pi2grasp::report::{read_text_limited, write_set_atomic, TEXT_LIMIT};
 use pi2grasp::robot::{WAM_DOF, WAM_LIMITS};
 
@@ -165,8 +165,8 @@ pub fn run(a: ExportArgs) -> Result<()> {
         row.extend(hk.iter().map(|v| format!("{v:.9}")));
         hand.write_record(&row)?;
     }
-    // Both files or neither: written into a staging folder, then moved in as a set through a commit file
-    // (a kill meanwhile leaves the old pair, or the new one once the next run on the folder completes it).
+    // Both files or neither: written into a staging folder, which then takes the folder's place with its
+    // other files (`pi2grasp::report::lock::install_set`): a reader or a kill sees the old pair or the new.
     let staging = staging_dir(&a.out, "export");
     let staged = std::fs::create_dir_all(&staging)
         .map_err(anyhow::Error::from)
@@ -182,8 +182,12 @@ pub fn run(a: ExportArgs) -> Result<()> {
         let _ = std::fs::remove_dir_all(&staging);
         return Err(e);
     }
-    commit_staged(&a.out, &staging, &[])
-        .with_context(|| format!("moving the trajectory into {}", a.out.display()))?;
+    let installed = install_set(&a.out, &staging, &|n| n == ARM_FILE || n == HAND_FILE)
+        .with_context(|| format!("moving the trajectory into {}", a.out.display()));
+    if installed.is_err() && !a.out.join(COMMIT_FILE).exists() {
+        let _ = std::fs::remove_dir_all(&staging);
+    }
+    installed?;
     drop(lock);
     println!(
         "{n} samples at {} Hz ({:.3} s) within the WAM's joint limits and the BarrettHand's -> {}/{{{ARM_FILE},{HAND_FILE}}}",

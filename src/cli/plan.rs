@@ -15,7 +15,7 @@ use pi2grasp::planner::output::{is_plan_file, write_plan_files};
 use pi2grasp::planner::search::DEFAULT_MIN_ROBUSTNESS;
 use pi2grasp::planner::stability::StabilityLimits;
 use pi2grasp::planner::{plan_grasps_report, PlannerConfig, RankBy};
-use pi2grasp::report::lock::{commit_staged, staging_dir, OutputLock, COMMIT_FILE};
+use pi2grasp::report::lock::{install_set, staging_dir, OutputLock, COMMIT_FILE};
 use pi2grasp::scene::objects::load_object_scene;
 
 /// The quality that orders the grasps.
@@ -100,24 +100,10 @@ fn parse_range(s: &str) -> std::result::Result<(f64, f64), String> {
 /// picture limit of 20 000 px (checked by a test in `pi2grasp::render::grasps`).
 pub const MAX_TOP: usize = pi2grasp::render::grasps::MAX_ROWS;
 
-/// The files an earlier `plan` wrote in `out` (grasps.*, rejections.csv, grasp_<rank>.json) that the new
-/// set in `staging` does not have: what the commit removes.
-fn stale_plan_files(out: &std::path::Path, staging: &std::path::Path) -> Result<Vec<String>> {
-    let entries = std::fs::read_dir(out).with_context(|| format!("reading {}", out.display()))?;
-    let mut stale: Vec<String> = entries
-        .filter_map(|e| e.ok())
-        .filter(|e| e.path().is_file())
-        .map(|e| e.file_name().to_string_lossy().into_owned())
-        .filter(|n| is_plan_file(n) && !staging.join(n).exists())
-        .collect();
-    stale.sort();
-    Ok(stale)
-}
-
-/// Runs the planner and writes its files: every file is first written into a staging folder inside DIR,
-/// and only when all are complete do they replace the previous run's set, through a commit file that the
-/// next run completes if this one is killed while moving them (`pi2grasp::report::lock`), so a failure
-/// leaves the old set as it was and a kill leaves the old set or the new one, never a mix.
+/// Runs the planner and writes its files: every file is first written into a staging folder beside DIR,
+/// and only when all are complete does it take the previous run's set's place, in one exchange of the two
+/// folders (`pi2grasp::report::lock::install_set`), so a failure leaves the old set as it was and a
+/// reader, or a kill, sees the old set or the new one, never a mix.
 pub fn run(a: PlanArgs) -> Result<()> {
     // Every limit first, before the object is loaded or anything is planned.
     if !(1..=MAX_TOP).contains(&a.top) {
@@ -188,15 +174,13 @@ pub fn run(a: PlanArgs) -> Result<()> {
         return Err(anyhow::Error::new(e)
             .context("nothing was replaced: the previous plan's files are as they were"));
     }
-    // The old run's grasp_<rank>.json beyond the new ranks go with the commit.
-    let committed = stale_plan_files(&out, &staging).and_then(|stale| {
-        commit_staged(&out, &staging, &stale)
-            .with_context(|| format!("moving the new plan into {}", out.display()))
-    });
-    if committed.is_err() && !out.join(COMMIT_FILE).exists() {
+    // The old run's files all go, so that fewer grasps than before leave no stale grasp_<rank>.json.
+    let installed = install_set(&out, &staging, &is_plan_file)
+        .with_context(|| format!("moving the new plan into {}", out.display()));
+    if installed.is_err() && !out.join(COMMIT_FILE).exists() {
         let _ = std::fs::remove_dir_all(&staging);
     }
-    committed?;
+    installed?;
 
     println!(
         "{}: {} grasps planned in {seconds:.1} s -> {}",

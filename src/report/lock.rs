@@ -15,14 +15,21 @@
 //! ## Sets of files, all or none
 //!
 //! A command whose files belong together (`plan`'s, `export`'s two) writes them into a hidden staging
-//! folder inside its output folder, `.NAME-staging-<pid>/` ([`staging_dir`]), and then [`commit_staged`]
-//! writes the commit file [`COMMIT_FILE`] (the staging folder's name and the old files to remove) before
-//! it moves anything: from then on the new set is decided. The moves rename each new file over its old
-//! one (a file of the set is never missing), remove the old files the new set does not have, then the
-//! staging folder and the commit file. A run killed before the commit file leaves the old set as it was;
-//! one killed after it leaves the rest of the moves to the next run that locks the folder, which completes
-//! them ([`recover_staged`], before anything else) and removes every staging folder left without a commit
-//! (a killed run's; under the lock no other run can be writing one).
+//! folder beside its output folder DIR, `.DIR.KIND-staging-<pid>/` ([`staging_dir`]), and [`install_set`]
+//! swaps the two folders in one step: the other files of DIR (the lock file among them) are hard-linked
+//! into the staging folder, which then takes DIR's place by `renameat2(RENAME_EXCHANGE)`, and the old
+//! folder is removed. A reader sees the old set or the new one, never a mix, and a run killed at any
+//! moment leaves one of them in DIR; the next run that locks DIR removes the staging folders a killed run
+//! left ([`recover_staged`]; under the lock no other run can be writing one).
+//!
+//! Where the swap cannot be made (DIR holds a subfolder, is a symbolic link, or its file system cannot
+//! exchange), the staging folder is moved into DIR and [`commit_staged`] writes the commit file
+//! [`COMMIT_FILE`] (the staging folder's name and the old files to remove) before it moves anything: from
+//! then on the new set is decided. The moves rename each new file over its old one (a file of the set is
+//! never missing), remove the old files the new set does not have, then the staging folder and the
+//! commit file; a run killed after the commit file leaves the rest of the moves to the next run that
+//! locks the folder, which completes them before anything else. A reader during the moves, or after such
+//! a kill before the next run, can see files of both sets.
 //!
 //! ## References
 //! - `flock(2)`, Linux man-pages: locks belong to the open file description and are released on close.
@@ -38,21 +45,140 @@ pub const LOCK_FILE: &str = ".pi2grasp.lock";
 /// The commit file of a set of files being moved in from a staging folder (see the module documentation).
 pub const COMMIT_FILE: &str = ".pi2grasp.commit";
 
-/// The staging folder of a set `kind` (`plan`, `export`) inside `dir`, for this process.
+/// The staging folder of a set `kind` (`plan`, `export`) for `dir`, for this process: beside it,
+/// `.DIR.KIND-staging-<pid>` (or inside it, `.KIND-staging-<pid>`, when `dir` has no name of its own,
+/// such as `.`).
 pub fn staging_dir(dir: &Path, kind: &str) -> PathBuf {
-    dir.join(format!(".{kind}-staging-{}", std::process::id()))
+    let pid = std::process::id();
+    match (dir.file_name(), dir.parent()) {
+        (Some(name), Some(parent)) if name != ".." => {
+            parent.join(format!(".{}.{kind}-staging-{pid}", name.to_string_lossy()))
+        }
+        _ => dir.join(format!(".{kind}-staging-{pid}")),
+    }
 }
 
-/// Whether `name` is a staging folder's name (`.KIND-staging-<pid>`).
-fn is_staging(name: &str) -> bool {
-    name.strip_prefix('.')
-        .and_then(|n| n.split_once("-staging-"))
+/// Whether `name` is a staging folder's name inside a folder (`.KIND-staging-<pid>`), or, with
+/// `beside = Some(DIR's name)`, beside it (`.DIR.KIND-staging-<pid>`).
+fn is_staging_of(name: &str, beside: Option<&str>) -> bool {
+    let rest = match beside {
+        None => name.strip_prefix('.'),
+        Some(dir) => name
+            .strip_prefix('.')
+            .and_then(|n| n.strip_prefix(dir))
+            .and_then(|n| n.strip_prefix('.')),
+    };
+    rest.and_then(|n| n.split_once("-staging-"))
         .is_some_and(|(kind, pid)| {
             !kind.is_empty()
                 && kind.bytes().all(|b| b.is_ascii_lowercase())
                 && !pid.is_empty()
                 && pid.bytes().all(|b| b.is_ascii_digit())
         })
+}
+
+fn is_staging(name: &str) -> bool {
+    is_staging_of(name, None)
+}
+
+/// Puts the complete set in `staging` (from [`staging_dir`]) in place of the set in `dir`, all or none
+/// (the module documentation): `ours(name)` says which files of `dir` belong to the old set (they go);
+/// every other file stays. Call it only while holding `dir`'s lock. An error names the file.
+pub fn install_set(dir: &Path, staging: &Path, ours: &dyn Fn(&str) -> bool) -> std::io::Result<()> {
+    let named = |path: &Path, what: &str, e: std::io::Error| {
+        std::io::Error::new(e.kind(), format!("{what} {}: {e}", path.display()))
+    };
+    let list = |d: &Path| -> std::io::Result<Vec<(String, std::fs::FileType)>> {
+        let mut v = Vec::new();
+        for e in std::fs::read_dir(d).map_err(|e| named(d, "reading", e))? {
+            let e = e.map_err(|e| named(d, "reading", e))?;
+            v.push((e.file_name().to_string_lossy().into_owned(), e.file_type()?));
+        }
+        v.sort_by(|a, b| a.0.cmp(&b.0));
+        Ok(v)
+    };
+    let inside = staging.parent() == Some(dir);
+    let entries = list(dir)?;
+    let linkable = !inside
+        && !dir.symlink_metadata()?.file_type().is_symlink()
+        && entries.iter().all(|(_, t)| t.is_file() || t.is_symlink());
+    if linkable {
+        let kept = entries
+            .iter()
+            .filter(|(n, _)| !ours(n) && !crate::report::is_temporary(n) && n != COMMIT_FILE);
+        let mut linked = Ok(());
+        for (name, _) in kept {
+            if let Err(e) = std::fs::hard_link(dir.join(name), staging.join(name)) {
+                linked = Err(named(&dir.join(name), "linking", e));
+                break;
+            }
+        }
+        linked?;
+        if exchange(staging, dir).is_ok() {
+            if let Some(parent) = dir.parent().filter(|p| !p.as_os_str().is_empty()) {
+                if let Ok(d) = std::fs::File::open(parent) {
+                    let _ = d.sync_all();
+                }
+            }
+            // `staging` is the old folder now.
+            let _ = std::fs::remove_dir_all(staging);
+            return Ok(());
+        }
+        // No exchange here: the links go again, and the set moves in through a commit file.
+        for (name, _) in list(staging)? {
+            if !ours(&name) {
+                let _ = std::fs::remove_file(staging.join(name));
+            }
+        }
+    }
+    let moved = if inside {
+        staging.to_path_buf()
+    } else {
+        let to = dir.join(format!(
+            ".{}",
+            staging
+                .file_name()
+                .map(|n| n.to_string_lossy().into_owned())
+                .unwrap_or_default()
+                .rsplit_once('.')
+                .map(|(_, k)| k.to_string())
+                .unwrap_or_default()
+        ));
+        std::fs::rename(staging, &to).map_err(|e| named(&to, "moving", e))?;
+        to
+    };
+    let stale: Vec<String> = entries
+        .iter()
+        .map(|(n, _)| n.clone())
+        .filter(|n| ours(n) && !moved.join(n).exists())
+        .collect();
+    commit_staged(dir, &moved, &stale)
+}
+
+/// Exchanges the folders `a` and `b` atomically (`renameat2(2)` with `RENAME_EXCHANGE`).
+fn exchange(a: &Path, b: &Path) -> std::io::Result<()> {
+    use std::os::unix::ffi::OsStrExt;
+    let c = |p: &Path| {
+        std::ffi::CString::new(p.as_os_str().as_bytes())
+            .map_err(|e| std::io::Error::new(std::io::ErrorKind::InvalidInput, e))
+    };
+    let (ca, cb) = (c(a)?, c(b)?);
+    // SAFETY: two NUL-terminated paths that live across the call; no memory is shared with the kernel
+    // beyond it.
+    let r = unsafe {
+        libc::renameat2(
+            libc::AT_FDCWD,
+            ca.as_ptr(),
+            libc::AT_FDCWD,
+            cb.as_ptr(),
+            libc::RENAME_EXCHANGE,
+        )
+    };
+    if r == 0 {
+        Ok(())
+    } else {
+        Err(std::io::Error::last_os_error())
+    }
 }
 
 /// Moves the complete set in `staging` (a folder inside `dir`, see [`staging_dir`]) into `dir`: the
@@ -128,17 +254,29 @@ pub fn recover_staged(dir: &Path) -> Vec<PathBuf> {
         tracing::warn!("completing an interrupted set in {}: {e}", dir.display());
     }
     let mut removed = Vec::new();
-    let Ok(entries) = std::fs::read_dir(dir) else {
-        return removed;
-    };
-    for e in entries.filter_map(|e| e.ok()) {
-        let name = e.file_name().to_string_lossy().into_owned();
-        if is_staging(&name)
-            && e.file_type().is_ok_and(|t| t.is_dir())
-            && std::fs::remove_dir_all(e.path()).is_ok()
-        {
-            removed.push(e.path());
+    let mut sweep = |folder: &Path, beside: Option<&str>| {
+        let Ok(entries) = std::fs::read_dir(folder) else {
+            return;
+        };
+        for e in entries.filter_map(|e| e.ok()) {
+            let name = e.file_name().to_string_lossy().into_owned();
+            if is_staging_of(&name, beside)
+                && e.file_type().is_ok_and(|t| t.is_dir())
+                && std::fs::remove_dir_all(e.path()).is_ok()
+            {
+                removed.push(e.path());
+            }
         }
+    };
+    sweep(dir, None);
+    // Beside the folder: only those of this folder, which only a holder of its lock writes.
+    if let (Some(name), Some(parent)) = (dir.file_name(), dir.parent()) {
+        let parent = if parent.as_os_str().is_empty() {
+            Path::new(".")
+        } else {
+            parent
+        };
+        sweep(parent, Some(&name.to_string_lossy()));
     }
     removed.sort();
     removed
