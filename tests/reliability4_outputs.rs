@@ -73,6 +73,13 @@ fn check_reports_never_replace_a_file_without_force_nor_an_input() {
     eval_csv(&b, 30, None);
     let input = std::fs::read(a.join("eval.csv")).unwrap();
     // An input, named directly or through a link, even with --force.
+    let (code, text) = pi2grasp(&["check", s(&a), s(&b), "--json", s(&a.join("eval.csv"))]);
+    assert_eq!(code, 1, "{text}");
+    assert_eq!(
+        std::fs::read(a.join("eval.csv")).unwrap(),
+        input,
+        "the baseline was overwritten"
+    );
     std::os::unix::fs::symlink(a.join("eval.csv"), t.join("link.json")).unwrap();
     for target in [a.join("eval.csv"), t.join("link.json")] {
         for flag in ["--json", "--junit"] {
@@ -124,6 +131,14 @@ fn rescore_out_never_replaces_a_file_without_force_nor_a_session_file() {
         session.join("policy_initial.json"),
         session.join("rollouts/update_001.csv"),
     ];
+    let before = std::fs::read(&inputs[0]).unwrap();
+    let (code, text) = pi2grasp(&["rescore", s(&session), "--out", s(&inputs[0])]);
+    assert_eq!(code, 1, "{text}");
+    assert_eq!(
+        std::fs::read(&inputs[0]).unwrap(),
+        before,
+        "the configuration was overwritten"
+    );
     for input in &inputs {
         let before = std::fs::read(input).unwrap();
         let (code, text) = pi2grasp(&["rescore", s(&session), "--out", s(input), "--force"]);
@@ -207,19 +222,27 @@ fn files(dir: &Path) -> Vec<(String, Vec<u8>)> {
 }
 
 /// Runs the binary under `strace`, killed (SIGKILL) at its `when`-th call of `syscall` (`rename`, or
-/// `renameat2`, which the folder exchange uses; strace counts each system call on its own); whether
-/// strace ran.
+/// `renameat2`, which the folder exchange uses; strace counts each system call on its own); whether it
+/// was killed (else it ran to its end).
 fn killed_at(syscall: &str, when: usize, args: &[&str]) -> bool {
     let status = Command::new("strace")
-        .args(["-f", "-qq", "-o", "/dev/null"])
-        .arg(format!("-e inject={syscall}:signal=KILL:when={when}"))
+        .args(["-f", "-qq", "-o", "/dev/null", "-e"])
+        .arg(format!("inject={syscall}:signal=KILL:when={when}"))
         .arg(BIN)
         .args(args)
         .stdin(Stdio::null())
         .stdout(Stdio::null())
         .stderr(Stdio::null())
-        .status();
-    status.is_ok()
+        .status()
+        .unwrap();
+    // strace ends as its tracee did: killed by the same signal (or 128 + 9).
+    use std::os::unix::process::ExitStatusExt;
+    let killed = status.signal() == Some(9) || status.code() == Some(137);
+    assert!(
+        killed || status.success(),
+        "strace {syscall} {when}: {status}"
+    );
+    killed
 }
 
 fn strace_works() -> bool {
@@ -278,7 +301,11 @@ fn export_force_killed_while_moving_its_pair_in_leaves_one_whole_pair() {
     ] {
         let args = export("1", &out, true);
         let refs: Vec<&str> = args.iter().map(String::as_str).collect();
-        assert!(killed_at(syscall, when, &refs));
+        let killed = killed_at(syscall, when, &refs);
+        assert!(
+            killed || (syscall, when) != ("rename", 1),
+            "the first rename is always reached"
+        );
         let now = files(&out);
         assert!(
             now == old || now == new,

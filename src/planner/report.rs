@@ -131,8 +131,9 @@ pub(super) fn failure_hint(
             "the object is thinner than 1.5 cm: the fingers cannot find force closure on it".into(),
         );
     }
-    // The hint follows the furthest stage any candidate reached: execution in simulation, then the grasp
-    // wrench space, then the geometry of the approach.
+    // The hint follows where most candidates died (the furthest stage first on a tie), and names the
+    // candidates that reached the simulation as well, the nearest misses. `--fine` is suggested only to a
+    // search whose grid is coarser than it.
     let counts = rejections.counts();
     let count = |reasons: &[&str]| -> usize {
         reasons
@@ -152,33 +153,114 @@ pub(super) fn failure_hint(
     ]);
     let reach = count(&["out of the arm's reach"]);
     let table = count(&["open hand below the table", "closed hand below the table"]);
-    if executed > 0 {
-        tips.push(format!(
-            "{executed} candidates reached the simulation and failed there: try --fine, --min-robustness below \
-             {}, or wider stability limits (--max-close-turn-deg, --max-lift-turn-deg, --max-lift-shift-mm; \
-             --no-stability-check shows the grasps with their turns)",
-            config.min_robustness
-        ));
-    } else if gws > 0 {
-        tips.push(format!(
+    let fine = super::PlannerConfig::fine();
+    let fine_already = config.azimuths_deg.len() >= fine.azimuths_deg.len()
+        && config.rolls_deg.len() >= fine.rolls_deg.len()
+        && config.spreads.len() >= fine.spreads.len();
+    let try_fine = if fine_already { "" } else { "--fine, " };
+    let tip_executed = format!(
+        "{executed} candidates reached the simulation and failed there: try {try_fine}--min-robustness below          {}, or wider stability limits (--max-close-turn-deg, --max-lift-turn-deg, --max-lift-shift-mm;          --no-stability-check shows the grasps with their turns)",
+        config.min_robustness
+    );
+    let tip_gws = if fine_already {
+        format!(
+            "{gws} candidates touched the object without force closure, on --fine's grid already: the hand \
+             finds no opposing contacts on this shape (docs/objects.md: a part the hand can close around)"
+        )
+    } else {
+        format!(
             "{gws} candidates touched the object without force closure: try --fine (a denser grid of approaches)"
-        ));
-    } else if reach >= table && reach > 0 {
-        tips.push(format!(
-            "{reach} candidates are out of the WAM's reach: move the object's nominal place (docs/objects.md)"
-        ));
-    } else if table > 0 {
-        tips.push(format!(
-            "{table} candidates put the hand below the table: raise the object or allow approaches from above \
-             (--elevation-deg)"
-        ));
+        )
+    };
+    let tip_reach = format!(
+        "{reach} candidates are out of the WAM's reach: move the object's nominal place (docs/objects.md)"
+    );
+    let tip_table = format!(
+        "{table} candidates put the hand below the table: raise the object or allow approaches from above \
+         (--elevation-deg)"
+    );
+    // In the order of the pipeline's stages, furthest first, so that a tie keeps the furthest.
+    let stages = [
+        (executed, tip_executed.clone()),
+        (gws, tip_gws),
+        (reach, tip_reach),
+        (table, tip_table),
+    ];
+    let most = stages
+        .iter()
+        .enumerate()
+        .filter(|(_, (n, _))| *n > 0)
+        .max_by(|(i, (a, _)), (j, (b, _))| a.cmp(b).then(j.cmp(i)))
+        .map(|(i, _)| i);
+    if let Some(i) = most {
+        tips.push(stages[i].1.clone());
+        if i != 0 && executed > 0 {
+            tips.push(tip_executed);
+        }
     }
     if config.azimuth_range_deg.is_some() || config.elevation_range_deg.is_some() {
         tips.push("the approach filters (--azimuth-deg, --elevation-deg) leave few directions: widen them".into());
     }
-    if tips.is_empty() {
+    if tips.is_empty() && !fine_already {
         "try --fine".into()
+    } else if tips.is_empty() {
+        "the finer grid (--fine) was searched already: see docs/objects.md for what the planner needs of an \
+         object"
+            .into()
     } else {
         format!("try: {}", tips.join("; "))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn rejected(n: usize, reason: &'static str) -> Vec<Rejection> {
+        (0..n)
+            .map(|candidate| Rejection {
+                candidate,
+                approach: Approach {
+                    target: [0.0; 3],
+                    azimuth_deg: 0.0,
+                    elevation_deg: 0.0,
+                    roll_deg: 0.0,
+                    spread: 0.0,
+                    backoff: 0.0,
+                },
+                reason,
+                detail: String::new(),
+            })
+            .collect()
+    }
+
+    #[test]
+    fn the_hint_follows_where_most_died_and_never_suggests_fine_after_fine() {
+        let object = crate::scene::objects::load_object_scene("cylinder").unwrap();
+        let mut r = rejected(90, "open hand below the table");
+        r.extend(rejected(5, "no force closure"));
+        r.extend(rejected(2, "unstable in the hand"));
+        let r = Rejections(r);
+        let coarse = failure_hint(&object, &PlannerConfig::default(), &r);
+        assert!(
+            coarse.starts_with("try: 90 candidates put the hand below the table"),
+            "{coarse}"
+        );
+        assert!(
+            coarse.contains("2 candidates reached the simulation"),
+            "{coarse}"
+        );
+        assert!(coarse.contains("--fine"), "{coarse}");
+        let fine = failure_hint(&object, &PlannerConfig::fine(), &r);
+        assert!(!fine.contains("--fine"), "{fine}");
+        let gws = Rejections(rejected(40, "no force closure"));
+        assert!(failure_hint(&object, &PlannerConfig::default(), &gws).contains("try --fine"));
+        let after_fine = failure_hint(&object, &PlannerConfig::fine(), &gws);
+        assert!(
+            after_fine.contains("on --fine's grid already"),
+            "{after_fine}"
+        );
+        let none = failure_hint(&object, &PlannerConfig::fine(), &Rejections::default());
+        assert!(!none.starts_with("try --fine"), "{none}");
     }
 }
