@@ -221,3 +221,44 @@ fn plan_ranks_by_capture_and_reports_it_per_grasp() {
     // Its own deterministic stream: the same file whatever the thread count.
     assert_eq!(plan("b", "1").0, csv);
 }
+
+#[test]
+fn a_plan_that_accepts_nothing_still_writes_its_rejections() {
+    // A 1 cm plate: every candidate puts the hand below the table or finds no force closure.
+    let tmp = tempfile::tempdir().unwrap();
+    let object = tmp.path().join("plate.xml");
+    std::fs::write(
+        &object,
+        r#"<mujoco>
+  <geom name="object_geom" type="box" size="0.08 0.08 0.005" mass="0.3" condim="3"
+        friction="0.4 0.005 0.0001" contype="8" conaffinity="16"/>
+  <site name="object_centre" pos="0 0 0" size="0.005"/>
+</mujoco>"#,
+    )
+    .unwrap();
+    let out = tmp.path().join("plan");
+    let (code, text) = pi2grasp(&[
+        "plan",
+        "--object",
+        object.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 1, "{text}");
+    assert!(
+        text.contains("no graspable pose found for object 'plate'"),
+        "{text}"
+    );
+    assert!(text.contains("rejections.csv"), "{text}");
+    // The hint follows from where most candidates died.
+    assert!(text.contains("below the table"), "{text}");
+    let rejections = std::fs::read_to_string(out.join("rejections.csv")).unwrap();
+    let candidates: usize = text
+        .split(" candidates; rejected")
+        .next()
+        .and_then(|head| head.rsplit('(').next())
+        .and_then(|n| n.trim().parse().ok())
+        .unwrap();
+    assert_eq!(rejections.lines().count(), candidates + 1, "{text}");
+    assert!(!out.join("grasps.csv").exists());
+}

@@ -198,7 +198,40 @@ pub fn run(a: PlanArgs) -> Result<()> {
     let spinner = super::conventions::spinner("planning grasps");
     let report = plan_grasps_report(&object, &config);
     spinner.finish_and_clear();
-    let report = report?;
+    let report = match report {
+        Ok(r) => r,
+        Err(pi2grasp::planner::PlanError::NoGraspablePose {
+            object: name,
+            summary,
+            hint,
+            rejections,
+        }) => {
+            // Nothing accepted: the folder's set becomes the account of every candidate, so that the user can
+            // see where they died; the error says so.
+            let staging = staging_dir(&out, "plan");
+            std::fs::create_dir_all(&staging)
+                .with_context(|| format!("creating {}", staging.display()))?;
+            let written = pi2grasp::planner::output::write_rejections_csv(
+                &staging.join("rejections.csv"),
+                &rejections,
+            )
+            .map_err(anyhow::Error::new)
+            .and_then(|()| {
+                install_set(&out, &staging, &is_plan_file)
+                    .with_context(|| format!("moving rejections.csv into {}", out.display()))
+            });
+            if written.is_err() && !out.join(COMMIT_FILE).exists() {
+                let _ = std::fs::remove_dir_all(&staging);
+            }
+            written?;
+            anyhow::bail!(
+                "no graspable pose found for object '{name}' ({summary});\n{hint}\nevery candidate and why it \
+                 was rejected: {}",
+                out.join("rejections.csv").display()
+            );
+        }
+        Err(e) => return Err(e.into()),
+    };
     let seconds = t0.elapsed().as_secs_f64();
     let planned = &report.grasps;
 

@@ -67,6 +67,8 @@ pub enum PlanError {
         summary: String,
         /// What to try.
         hint: String,
+        /// Every candidate and why it was rejected (`plan` writes them to `rejections.csv` all the same).
+        rejections: Box<search::Rejections>,
     },
     /// A requested rank is not among the planned grasps.
     #[error("rank {rank} requested, but there are {available} planned grasps (ranks start at 1)")]

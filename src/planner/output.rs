@@ -195,7 +195,10 @@ fn write_grasps_csv(path: &std::path::Path, planned: &[PlannedGrasp]) -> Result<
 }
 
 /// `rejections.csv`: one row per candidate that was not accepted.
-fn write_rejections_csv(path: &std::path::Path, rejections: &Rejections) -> Result<(), PlanError> {
+pub fn write_rejections_csv(
+    path: &std::path::Path,
+    rejections: &Rejections,
+) -> Result<(), PlanError> {
     let mut w = csv::Writer::from_writer(Vec::new());
     w.write_record([
         "candidate",

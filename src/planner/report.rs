@@ -159,7 +159,9 @@ pub(super) fn failure_hint(
         && config.spreads.len() >= fine.spreads.len();
     let try_fine = if fine_already { "" } else { "--fine, " };
     let tip_executed = format!(
-        "{executed} candidates reached the simulation and failed there: try {try_fine}--min-robustness below          {}, or wider stability limits (--max-close-turn-deg, --max-lift-turn-deg, --max-lift-shift-mm;          --no-stability-check shows the grasps with their turns)",
+        "{executed} candidates reached the simulation and failed there: try {try_fine}--min-robustness below \
+         {}, or wider stability limits (--max-close-turn-deg, --max-lift-turn-deg, --max-lift-shift-mm; \
+         --no-stability-check shows the grasps with their turns)",
         config.min_robustness
     );
     let tip_gws = if fine_already {

@@ -183,6 +183,7 @@ pub fn plan_grasps_report(
             object: object.name.clone(),
             summary: report.rejections.summary(total),
             hint: failure_hint(object, config, &report.rejections),
+            rejections: Box::new(report.rejections),
         });
     }
     Ok(report)
