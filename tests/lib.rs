@@ -18,6 +18,7 @@ mod pickup;
 mod plan_holds;
 mod planner;
 mod planner_gws;
+mod planner_sides;
 mod reliability;
 mod reliability3;
 mod reliability_io;
