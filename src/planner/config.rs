@@ -6,6 +6,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use super::candidates::SidePass;
 use super::capture::CaptureConfig;
 use super::contacts::{ProbeConfig, MAX_FLEX};
 use super::gws::GwsConfig;
@@ -96,6 +97,15 @@ pub struct PlannerConfig {
     pub gws: GwsConfig,
     /// With [`RankBy::Capture`], the capture check's uncertainty, draws and DMP.
     pub capture: CaptureConfig,
+    /// Also aim at the object's upper surface above each target point ([`super::candidates::targets`]);
+    /// off in the grid, on in the side pass.
+    pub surface_targets: bool,
+    /// Close each finger only as far as the hand stays clear of the table top
+    /// ([`super::contacts::HandProbe::close_until`]); off in the grid, on in the side pass.
+    pub fingers_stop_at_table: bool,
+    /// When the grid accepts nothing, the second pass from above and oblique over the object's upper
+    /// surface with standoffs that clear the table ([`SidePass`]); `None` turns it off.
+    pub side_pass: Option<SidePass>,
 }
 
 impl Default for PlannerConfig {
@@ -130,6 +140,9 @@ impl Default for PlannerConfig {
             probe: ProbeConfig::default(),
             gws: GwsConfig::default(),
             capture: CaptureConfig::default(),
+            surface_targets: false,
+            fingers_stop_at_table: false,
+            side_pass: Some(SidePass::default()),
         }
     }
 }

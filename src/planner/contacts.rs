@@ -412,6 +412,18 @@ impl HandProbe {
         palm_in_object: &Isometry3<f64>,
         open: &HandPosture,
     ) -> crate::mujoco::Result<HandPosture> {
+        self.close_until(palm_in_object, open, false)
+    }
+
+    /// [`Self::close`], where with `stop_at_table` a finger also stops at the last flexion step that keeps
+    /// the hand clear of the table top (it comes to rest on the table, as it would in simulation, instead
+    /// of curling through it).
+    pub fn close_until(
+        &mut self,
+        palm_in_object: &Isometry3<f64>,
+        open: &HandPosture,
+        stop_at_table: bool,
+    ) -> crate::mujoco::Result<HandPosture> {
         let mut posture = *open;
         let step = self.shared.config.flex_step;
         for k in 1..=3usize {
@@ -427,6 +439,10 @@ impl HandProbe {
                 let next = (free + step).min(MAX_FLEX);
                 posture[k] = next;
                 self.set(palm_in_object, &posture)?;
+                if stop_at_table && !self.clears_table() {
+                    posture[k] = free;
+                    break;
+                }
                 if self.touches(is) {
                     blocked = Some(next);
                     break;
@@ -434,6 +450,7 @@ impl HandProbe {
                 free = next;
             }
             posture[k] = match blocked {
+                None if posture[k] == free => free,
                 None => MAX_FLEX,
                 Some(hi) => {
                     let (mut lo, mut hi) = (free, hi);

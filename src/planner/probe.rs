@@ -95,7 +95,7 @@ fn probe_candidate(
             reject(rejections, "open hand below the table");
             continue;
         }
-        let closed = probe.close(&palm, &open)?;
+        let closed = probe.close_until(&palm, &open, config.fingers_stop_at_table)?;
         if !probe.clears_table() {
             reject(rejections, "closed hand below the table");
             continue;

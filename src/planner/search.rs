@@ -53,6 +53,10 @@
 //! open when that is not enough. The **grasp posture** commanded to close is the contact posture plus
 //! [`PlannerConfig::squeeze`] (so the servos press), capped at the flexion limit.
 //!
+//! When the grid accepts nothing, the *side pass* ([`super::candidates::SidePass`]) runs steps 1–6 again
+//! on candidates from above and oblique, aimed also at the object's upper surface, with larger standoffs;
+//! an object the grid grasps is planned exactly as without it.
+//!
 //! Ranking is by ε (to 1e-3), ties broken by volume (to 1e-4), then by the most direct approach, the
 //! smallest roll and the candidate order; [`RankBy::Volume`] swaps the two qualities. Everything is
 //! deterministic: candidates are evaluated in parallel but collected in order.
@@ -165,7 +169,31 @@ pub fn plan_grasps_report(
         seconds = started.elapsed().as_secs_f64(),
         "planner: probe phase done"
     );
-    let accepted = accept_in_rank_order(object, config, &probe_model, &scored, &mut rejections)?;
+    let mut accepted =
+        accept_in_rank_order(object, config, &probe_model, &scored, &mut rejections)?;
+    let mut total = total;
+    if let (true, Some(side)) = (accepted.is_empty(), &config.side_pass) {
+        // The side pass ([`super::candidates::SidePass`]), numbered after the grid's candidates.
+        let side = side.config(config);
+        let (mut scored, mut side_rejections) = probe_all(object, &side, &probe_model, &frame)?;
+        for s in &mut scored {
+            s.index += total;
+        }
+        for r in &mut side_rejections.0 {
+            r.candidate += total;
+        }
+        accepted =
+            accept_in_rank_order(object, &side, &probe_model, &scored, &mut side_rejections)?;
+        tracing::info!(
+            object = %object.name,
+            candidates = candidates(object, &side).len() * side.backoffs.len(),
+            accepted = accepted.len(),
+            seconds = started.elapsed().as_secs_f64(),
+            "planner: side pass done (the grid accepted nothing)"
+        );
+        total += candidates(object, &side).len() * side.backoffs.len();
+        rejections.0.extend(side_rejections.0);
+    }
     rejections.0.sort_by_key(|r| r.candidate);
     let report = PlanReport {
         grasps: accepted,
