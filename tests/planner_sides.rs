@@ -46,16 +46,13 @@ fn new_objects_centre_is_the_compiled_centre_of_mass() {
 
 /// The can lying on its side, which the grid cannot grasp (its horizontal approaches put the wrist under the
 /// table, its approaches from above close the fingers into it), gets grasps from the side pass: from above
-/// or oblique, standoffs up to 6 cm, fingers resting on the table. Measured (issue 36): at the default
-/// robustness floor (0.6) none survives; at 0.4 the pass accepts 5 (robustness 0.5, backoff 3–6 cm).
+/// or oblique, standoffs up to 6 cm, fingers resting on the table, the pass's robustness floor 0.4. Measured
+/// (issue 36): the defaults accept 5 (robustness 0.5, elevation 45°, standoffs 3–6 cm), in about 10 s.
 #[test]
 fn lying_can_gets_a_grasp_from_the_side_pass() {
     let scene =
         load_object_file(std::path::Path::new(&path("lying-can"))).expect("the object loads");
-    let config = PlannerConfig {
-        min_robustness: 0.4,
-        ..PlannerConfig::default()
-    };
+    let config = PlannerConfig::default();
     let report = plan_grasps_report(&scene, &config).expect("a grasp of the lying can");
     assert!(!report.grasps.is_empty());
     assert!(report

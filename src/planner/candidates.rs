@@ -97,6 +97,7 @@ impl SidePass {
                 std::f64::consts::FRAC_PI_4,
                 std::f64::consts::FRAC_PI_2,
             ],
+            min_robustness: self.min_robustness.min(base.min_robustness),
             surface_targets: true,
             fingers_stop_at_table: true,
             side_pass: None,
