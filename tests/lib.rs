@@ -20,6 +20,7 @@ mod pickup;
 mod plan_holds;
 mod planner;
 mod planner_gws;
+mod planner_sides;
 mod prose;
 mod reliability;
 mod reliability3;
