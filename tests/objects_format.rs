@@ -421,3 +421,42 @@ fn an_object_is_no_larger_than_the_files_that_carry_it_read() {
     ))
     .unwrap();
 }
+
+/// Issue 37, finding 3: `learn --config C --grasp G` where C names another object than G's is refused,
+/// naming both objects (before, C's object was silently replaced by G's).
+#[test]
+fn a_configurations_object_is_never_replaced_by_the_grasps() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path();
+    let grasp = pi2grasp::grasp::GraspDefinition::cylinder_power_grasp();
+    std::fs::write(
+        dir.join("grasp.json"),
+        serde_json::to_string_pretty(&grasp).unwrap(),
+    )
+    .unwrap();
+    std::fs::write(dir.join("box.toml"), "object = \"box\"\nupdates = 1\n").unwrap();
+    let (code, text) = run_in(
+        dir,
+        &[
+            "learn",
+            "--config",
+            "box.toml",
+            "--grasp",
+            "grasp.json",
+            "--out",
+            "s",
+        ],
+    );
+    assert_eq!(code, 1, "{text}");
+    contains_all(
+        &text,
+        &[
+            "--grasp grasp.json holds object 'cylinder'",
+            "--config box.toml holds object 'box'",
+        ],
+    );
+    assert!(
+        !dir.join("s").join("config.resolved.toml").exists(),
+        "{text}"
+    );
+}

@@ -144,6 +144,19 @@ fn resolve(a: &LearnArgs) -> Result<(ValidLearnConfig, SuccessSource)> {
             // grasp file names (and carries, unless it is a shipped one).
             let g = pi2grasp::session::grasp_from_file(v, c.grasp_rank.unwrap_or(1))
                 .map_err(anyhow::Error::msg)?;
+            // A configuration that names its object keeps it: a grasp of another object is refused, as
+            // with --object, never silently put in its place.
+            if let Some(p) = &a.config {
+                if c.object_file.is_some() || config_sets(p, "object")? {
+                    g.object_id().require_same(
+                        &format!("--grasp {}", v.display()),
+                        &c.object_id(),
+                        &format!("--config {}", p.display()),
+                        "a grasp is only executed on its own object (leave `object` out of the \
+                         configuration to learn on the grasp's own object)",
+                    )?;
+                }
+            }
             c.object = g.object.clone();
             c.object_file = g.object_file.clone();
         }
