@@ -56,7 +56,8 @@ pub struct LearnArgs {
     pub eval_positions: Option<usize>,
     /// What the boolean cost rewards: `planned` (the paper's: within 3 mm of the planned pose after closing)
     /// or `pickup` (lifted 10 cm and held, < 1 cm of slip in the palm; every roll-out then lifts). Default:
-    /// the configuration's, else `planned` for the paper's cylinder and `pickup` for any other object.
+    /// a --config file's (`planned` when it has no `success` key); without --config, `planned` for the
+    /// paper's cylinder and `pickup` for any other object.
     #[arg(long, value_name = "planned|pickup")]
     pub success: Option<pi2grasp::grasp::SuccessCriterion>,
     /// A graded tie-break among failed roll-outs: a failure costs 1 − W·q, q how close it came (the lift's
@@ -101,7 +102,7 @@ const FRESH_MIN_UPDATES: usize = 5;
 /// How the session's success criterion was chosen, for the start-up line.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum SuccessSource {
-    /// `--success` or the configuration's `success` key.
+    /// `--success`, or a `--config` file (its `success`, `planned` when absent).
     Given,
     /// Not given: the object's default (`pickup` for objects other than the paper's cylinder).
     ObjectDefault,
@@ -121,10 +122,10 @@ fn resolve(a: &LearnArgs) -> Result<(ValidLearnConfig, SuccessSource)> {
         Some(p) => LearnConfig::from_toml_file(p).map_err(anyhow::Error::msg)?,
         None => LearnConfig::default(),
     };
-    let success_given = match &a.config {
-        Some(p) => a.success.is_some() || config_sets(p, "success")?,
-        None => a.success.is_some(),
-    };
+    // A configuration file gives its own criterion (`planned` when it has no `success` key, as every
+    // recorded configuration of a `planned` session is written): the object's default applies only to a
+    // session the command line alone describes.
+    let success_given = a.success.is_some() || a.config.is_some();
     if let Some(v) = &a.model {
         c.model = v.clone();
     }
