@@ -55,16 +55,31 @@ fn named(path: &Path, what: &str, e: std::io::Error) -> std::io::Error {
 /// Writes `contents` to `path` atomically: a hidden temporary file in the same directory, synced, then
 /// renamed over `path`. On any error the temporary file is removed and the error names `path`.
 pub fn write_atomic(path: &Path, contents: &[u8]) -> std::io::Result<()> {
-    let tmp = temp_path(path);
+    write_through(&temp_path(path), false, path, contents)
+}
+
+/// Writes `contents` to `tmp` (created anew when `create_new`), syncs it, renames it over `path` and syncs
+/// the folder; on any error `tmp` is removed and the error names `path`.
+fn write_through(
+    tmp: &Path,
+    create_new: bool,
+    path: &Path,
+    contents: &[u8],
+) -> std::io::Result<()> {
     let result = (|| {
-        let mut f = std::fs::File::create(&tmp)?;
+        let mut f = std::fs::OpenOptions::new()
+            .write(true)
+            .create(!create_new)
+            .truncate(!create_new)
+            .create_new(create_new)
+            .open(tmp)?;
         f.write_all(contents)?;
         f.sync_all()?;
         drop(f);
-        std::fs::rename(&tmp, path)
+        std::fs::rename(tmp, path)
     })();
     if let Err(e) = result {
-        let _ = std::fs::remove_file(&tmp);
+        let _ = std::fs::remove_file(tmp);
         return Err(named(path, "writing", e));
     }
     // Make the rename itself durable (best effort: not every file system can sync a directory).
@@ -94,25 +109,7 @@ pub fn unique_temp_path(path: &Path) -> PathBuf {
 /// [`write_atomic`] through a [`unique_temp_path`]: for files that two processes may write at once
 /// (`check`'s reports), where a shared temporary name would let one rename the other's half-written file.
 pub fn write_atomic_unique(path: &Path, contents: &[u8]) -> std::io::Result<()> {
-    let tmp = unique_temp_path(path);
-    let result = (|| {
-        let mut f = std::fs::OpenOptions::new()
-            .write(true)
-            .create_new(true)
-            .open(&tmp)?;
-        f.write_all(contents)?;
-        f.sync_all()?;
-        drop(f);
-        std::fs::rename(&tmp, path)
-    })();
-    if let Err(e) = result {
-        let _ = std::fs::remove_file(&tmp);
-        return Err(named(path, "writing", e));
-    }
-    if let Some(dir) = path.parent().filter(|p| !p.as_os_str().is_empty()) {
-        sync_dir(dir);
-    }
-    Ok(())
+    write_through(&unique_temp_path(path), true, path, contents)
 }
 
 /// Writes several files as a set: each to its hidden temporary file, all synced, then all renamed; if any
