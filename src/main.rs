@@ -7,7 +7,7 @@ use std::process::ExitCode;
 use clap::Parser;
 
 /// At most this many characters of any one line of an error message: an error never echoes a huge input.
-const MAX_LINE: usize = 400;
+const MAX_LINE: usize = 600;
 
 /// `text` with every line clipped to [`MAX_LINE`] characters.
 fn clipped(text: &str) -> String {
@@ -23,6 +23,20 @@ fn clipped(text: &str) -> String {
         })
         .collect::<Vec<_>>()
         .join("\n")
+}
+
+/// An error and its causes, `: `-separated, each cause once: a cause whose text the message already
+/// holds (an error that prints its source, as `{part}: {source}` does) is not repeated.
+fn chain_text(e: &anyhow::Error) -> String {
+    let mut out = e.to_string();
+    for cause in e.chain().skip(1) {
+        let t = cause.to_string();
+        if !out.contains(&t) {
+            out.push_str(": ");
+            out.push_str(&t);
+        }
+    }
+    out
 }
 
 /// Gives SIGPIPE back its default action. Rust ignores it, so a write to a pipe whose reader has gone
@@ -55,7 +69,7 @@ fn main() -> ExitCode {
     match cli::run(args) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("error: {}", clipped(&format!("{e:#}")));
+            eprintln!("error: {}", clipped(&chain_text(&e)));
             ExitCode::from(1)
         }
     }

@@ -24,6 +24,7 @@ mod planner_sides;
 mod prose;
 mod reliability;
 mod reliability3;
+mod reliability4_messages;
 mod reliability4_outputs;
 mod reliability_io;
 mod render;

@@ -25,7 +25,7 @@ use std::path::Path;
 
 use serde::Serialize;
 
-pub use tables::{input_files, read_cells, Cell, Outcomes, Trial};
+pub use tables::{input_files, read_cells, Cell, FolderCells, Outcomes, Trial};
 
 /// What can go wrong reading the folders (a drop is not an error: it is a result).
 #[derive(Debug, thiserror::Error)]
@@ -49,7 +49,7 @@ pub enum CheckError {
         reason: String,
     },
     /// The two folders share no success rate.
-    #[error("{baseline} and {candidate} have no success rate in common (baseline: {nb} cells, candidate: {nc}); compare folders of the same kind (two learn sessions, two eval folders, two reproduce outputs)")]
+    #[error("{baseline} and {candidate} have no success rate in common (baseline: {nb} cells, candidate: {nc}){empty}; compare folders of the same kind (two learn sessions, two eval folders, two reproduce outputs)")]
     NothingInCommon {
         /// The baseline folder.
         baseline: String,
@@ -59,6 +59,8 @@ pub enum CheckError {
         nb: usize,
         /// Cells of the candidate.
         nc: usize,
+        /// The tables with a header and no rows, as "; F holds no trials" (empty when none).
+        empty: String,
     },
     /// A bad α or margin.
     #[error("{0}")]
@@ -354,6 +356,7 @@ pub fn compare_cells(
             candidate: candidate.to_string(),
             nb: a.len(),
             nc: b.len(),
+            empty: String::new(),
         });
     }
     let adjusted = stats::holm(&cells.iter().map(|c| c.p).collect::<Vec<_>>());
@@ -406,15 +409,47 @@ pub fn check_folders(
     candidate: &Path,
     opts: CheckOptions,
 ) -> Result<Check, CheckError> {
-    let (a, _) = read_cells(baseline)?;
-    let (b, _) = read_cells(candidate)?;
-    compare_cells(
+    let a = read_cells(baseline)?;
+    let b = read_cells(candidate)?;
+    let compared = compare_cells(
         &baseline.display().to_string(),
         &candidate.display().to_string(),
-        &a,
-        &b,
+        &a.cells,
+        &b.cells,
         opts,
-    )
+    );
+    match compared {
+        Err(CheckError::NothingInCommon {
+            baseline: bn,
+            candidate: cn,
+            nb,
+            nc,
+            ..
+        }) => {
+            // Name the tables that were written without a row: the likely cause.
+            let empty: Vec<String> = [(baseline, &a.empty), (candidate, &b.empty)]
+                .iter()
+                .flat_map(|(root, files)| files.iter().map(|f| root.join(f).display().to_string()))
+                .collect();
+            let empty = if empty.is_empty() {
+                String::new()
+            } else {
+                format!(
+                    "; {} {} a header and no rows (nothing was evaluated)",
+                    empty.join(", "),
+                    if empty.len() == 1 { "holds" } else { "hold" }
+                )
+            };
+            Err(CheckError::NothingInCommon {
+                baseline: bn,
+                candidate: cn,
+                nb,
+                nc,
+                empty,
+            })
+        }
+        other => other,
+    }
 }
 
 /// `text` with XML's five special characters escaped (for attributes and text alike).

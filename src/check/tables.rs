@@ -119,10 +119,22 @@ impl Cell {
     }
 }
 
+/// What [`read_cells`] found in a result folder.
+#[derive(Debug, Default)]
+pub struct FolderCells {
+    /// The cells, by name.
+    pub cells: BTreeMap<String, Cell>,
+    /// The CSV files that were not compared (relative paths).
+    pub skipped: Vec<String>,
+    /// Of those, the tables of success with a header and no rows (nothing evaluated).
+    pub empty: Vec<String>,
+}
+
 /// The cells of the result folder `root`, by name, and the CSV files that were not compared.
-pub fn read_cells(root: &Path) -> Result<(BTreeMap<String, Cell>, Vec<String>), CheckError> {
+pub fn read_cells(root: &Path) -> Result<FolderCells, CheckError> {
     let mut cells = BTreeMap::new();
     let mut skipped = Vec::new();
+    let mut empty = Vec::new();
     for (rel, path) in csv_files(root)? {
         let text = read_text_limited(&path, CSV_LIMIT).map_err(|e| CheckError::Folder {
             path: root.join(&rel).display().to_string(),
@@ -134,13 +146,38 @@ pub fn read_cells(root: &Path) -> Result<(BTreeMap<String, Cell>, Vec<String>), 
             reason,
         })?;
         if found.is_empty() {
+            if is_table_header(&text) && text.lines().skip(1).all(|l| l.trim().is_empty()) {
+                empty.push(rel.clone());
+            }
             skipped.push(rel);
         }
         for c in found {
             cells.insert(c.name(), c);
         }
     }
-    Ok((cells, skipped))
+    Ok(FolderCells {
+        cells,
+        skipped,
+        empty,
+    })
+}
+
+/// Whether a CSV text's header is that of a trial table or a count table.
+fn is_table_header(text: &str) -> bool {
+    let header: Vec<&str> = text
+        .lines()
+        .next()
+        .unwrap_or("")
+        .split(',')
+        .map(str::trim)
+        .collect();
+    let has = |name: &str| header.contains(&name);
+    let trials = has("success") && TRIAL_COLUMNS.iter().any(|c| has(c));
+    let counts = has("trials")
+        && header
+            .iter()
+            .any(|h| h.ends_with("success_rate") && *h != "exploration_success_rate");
+    trials || counts
 }
 
 /// The files [`read_cells`] reads under `root`, as canonical paths (symbolic links resolved): what a
@@ -359,8 +396,17 @@ fn cells_of(rel: &str, text: &str) -> Result<Vec<Cell>, (usize, String)> {
                 if rate.is_nan() || text.is_empty() || n == 0 {
                     continue; // not measured (written as NaN on purpose)
                 }
+                if !(0.0..=1.0).contains(&rate) {
+                    return Err((
+                        line,
+                        format!(
+                            "column {}: {rate} is not a rate (a success rate lies in 0..1)",
+                            header[rc]
+                        ),
+                    ));
+                }
                 let k = (rate * n as f64).round();
-                if !(0.0..=1.0).contains(&rate) || (k - rate * n as f64).abs() > 1e-6 * n as f64 {
+                if (k - rate * n as f64).abs() > 1e-6 * n as f64 {
                     return Err((
                         line,
                         format!(
@@ -431,6 +477,9 @@ mod tests {
         let e = cells_of("f.csv", bad).unwrap_err();
         assert_eq!(e.0, 2);
         assert!(e.1.contains("whole number"), "{}", e.1);
+        // A rate outside 0..1 is named as such, not as a fraction of the trials.
+        let e = cells_of("f.csv", "policy,trials,success_rate\nx,2,1.5\n").unwrap_err();
+        assert!(e.1.contains("1.5 is not a rate"), "{}", e.1);
         // A table without trials or successes is not compared.
         assert!(cells_of("t.csv", "a,b\n1,2\n").unwrap().is_empty());
     }

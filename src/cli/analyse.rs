@@ -10,7 +10,7 @@ use anyhow::{bail, Context, Result};
 use clap::Args;
 
 use pi2grasp::experiments::analyse::{
-    companion_texts, experiment_folders, readme_text, summary_text,
+    companion_texts, experiment_folders, missing_claims, readme_text, summary_text,
 };
 use pi2grasp::experiments::inputs::check_inputs;
 use pi2grasp::experiments::names;
@@ -69,6 +69,15 @@ pub fn run(a: AnalyseArgs) -> Result<()> {
         texts.push((dir.join("summary.md"), text));
     }
     if let Some(root) = root.filter(|r| r.join("README.md").is_file()) {
+        let missing = missing_claims(&root);
+        if !missing.is_empty() {
+            eprintln!(
+                "note: {} of the summary's claims have not run in {} (their rows say \"not run\"): no {}",
+                missing.len(),
+                root.display(),
+                missing.join(", ")
+            );
+        }
         let text = readme_text(&root).context("rewriting the generated tables")?;
         texts.push((root.join("README.md"), text));
         texts.extend(companion_texts(&root).context("rewriting the values beside the results")?);

@@ -11,7 +11,7 @@ use clap::{Args, ValueEnum};
 
 use pi2grasp::check::{check_folders, input_files, CheckOptions, Expect};
 use pi2grasp::report::lock::OutputLock;
-use pi2grasp::report::{json, write_atomic_unique};
+use pi2grasp::report::{json, write_set_atomic_unique};
 
 /// What the check expects of the candidate (`--expect`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -214,12 +214,12 @@ pub fn run(a: CheckArgs) -> Result<()> {
     }
     let check = check_folders(&a.baseline, &a.candidate, opts)?;
     let text = json::to_string_pretty(&check).context("encoding check.json")?;
-    write_atomic_unique(&json_path, format!("{text}\n").as_bytes())
-        .with_context(|| format!("writing {}", json_path.display()))?;
+    // Both reports or neither: a JUnit file that cannot be written leaves no check.json behind.
+    let mut reports = vec![(json_path.clone(), format!("{text}\n").into_bytes())];
     if let Some(j) = &a.junit {
-        write_atomic_unique(j, check.junit().as_bytes())
-            .with_context(|| format!("writing {}", j.display()))?;
+        reports.push((j.clone(), check.junit().into_bytes()));
     }
+    write_set_atomic_unique(&reports).context("writing the check's reports (none was written)")?;
     let mut out = std::io::stdout().lock();
     write!(out, "{}", check.table())?;
     if !check.only_in_baseline.is_empty() {

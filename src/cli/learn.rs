@@ -231,6 +231,14 @@ pub fn run(a: LearnArgs) -> Result<()> {
             let lock = OutputLock::acquire(dir, 0)?;
             super::note_swept(&lock);
             let path = dir.join("config.resolved.toml");
+            if !path.exists() {
+                bail!(
+                    "--resume {}: the folder holds no session (no config.resolved.toml: not a session \
+                     folder, or a run killed before it wrote its first file, when nothing was computed); \
+                     start the session again with its options",
+                    dir.display()
+                );
+            }
             let c = LearnConfig::from_toml_file(&path).map_err(anyhow::Error::msg)?;
             let c = c
                 .check()

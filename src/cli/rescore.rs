@@ -94,16 +94,26 @@ pub fn run(a: RescoreArgs) -> Result<()> {
         .map(|x| x.step_cosine)
         .filter(|c| c.is_finite())
         .collect();
+    let cosine = if cosines.is_empty() {
+        "no update moved under both scorings: no cosine between the re-scored and the recorded step"
+            .to_string()
+    } else {
+        let mean = cosines.iter().sum::<f64>() / cosines.len() as f64;
+        // Rounded before printing, so that a mean of -1e-5 is 0.000, not -0.000.
+        let mean = (mean * 1000.0).round() / 1000.0 + 0.0;
+        format!(
+            "mean cosine between the re-scored and the recorded step {mean:.3} over {} of {n} updates",
+            cosines.len()
+        )
+    };
     println!(
         "at {} mm: {} of {rollouts} roll-outs succeed (recorded: {}); updates skipped on a tie {} (recorded: {}); \
-         mean cosine between the re-scored and the recorded step {:.3} over {} updates",
+         {cosine}",
         a.criterion_mm,
         sum(&|x| x.successes_rescored),
         sum(&|x| x.successes),
         r.rows.iter().filter(|x| x.skipped_rescored).count(),
         r.rows.iter().filter(|x| x.skipped).count(),
-        cosines.iter().sum::<f64>() / cosines.len().max(1) as f64,
-        cosines.len()
     );
     if let Some(out) = &a.out {
         let mut w = csv::Writer::from_writer(Vec::new());

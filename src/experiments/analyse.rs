@@ -167,6 +167,12 @@ pub fn experiment_folders(root: &Path) -> Vec<(&'static str, std::path::PathBuf)
         .collect()
 }
 
+/// The claims of the README's summary whose experiment has not run under `root` (as `NAME/FILE`): their
+/// rows say "not run", and `analyse` names them.
+pub fn missing_claims(root: &Path) -> Vec<String> {
+    super::claims::missing_claims(root)
+}
+
 /// The generated tables of `root/README.md`, by key, from the experiment folders under `root`. A key whose
 /// experiment folder is missing is left out (its block in the README is then left as it is).
 pub fn readme_tables(root: &Path) -> Result<Vec<(String, String)>> {

@@ -117,7 +117,20 @@ pub fn write_atomic_unique(path: &Path, contents: &[u8]) -> std::io::Result<()> 
 /// the folder holds either the whole new set or none of it (the caller removes old files of the set
 /// before, as `--force` does). Errors name the file.
 pub fn write_set_atomic(files: &[(PathBuf, Vec<u8>)]) -> std::io::Result<()> {
-    let temps: Vec<PathBuf> = files.iter().map(|(p, _)| temp_path(p)).collect();
+    write_set_through(files, temp_path)
+}
+
+/// [`write_set_atomic`] through [`unique_temp_path`]s: a set of files that two processes may write at once
+/// (`check`'s JSON and JUnit reports).
+pub fn write_set_atomic_unique(files: &[(PathBuf, Vec<u8>)]) -> std::io::Result<()> {
+    write_set_through(files, unique_temp_path)
+}
+
+fn write_set_through(
+    files: &[(PathBuf, Vec<u8>)],
+    temp: fn(&Path) -> PathBuf,
+) -> std::io::Result<()> {
+    let temps: Vec<PathBuf> = files.iter().map(|(p, _)| temp(p)).collect();
     let remove_temps = || {
         for t in &temps {
             let _ = std::fs::remove_file(t);

@@ -122,11 +122,13 @@ pub fn run_session(
     } else {
         std::fs::create_dir_all(dir)
             .map_err(|e| File(format!("cannot create {}: {e}", dir.display())))?;
-        let policy = initial_policy(config, &scene).map_err(Setup)?;
-        let optimizer = initial_optimizer(config, &policy).map_err(Setup)?;
+        // The configuration first: a run killed while its grasp is planned (minutes for an object without
+        // --grasp) resumes by starting again from it.
         let toml = config.to_toml().map_err(Setup)?;
         write_atomic(&dir.join("config.resolved.toml"), toml.as_bytes())
             .map_err(|e| File(e.to_string()))?;
+        let policy = initial_policy(config, &scene).map_err(Setup)?;
+        let optimizer = initial_optimizer(config, &policy).map_err(Setup)?;
         let policy_json = policy.to_json().map_err(|e| Setup(e.to_string()))?;
         write_atomic(&dir.join("policy_initial.json"), policy_json.as_bytes())
             .map_err(|e| File(e.to_string()))?;

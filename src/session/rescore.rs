@@ -79,7 +79,27 @@ pub fn replay(dir: &Path, criterion_mm: f64) -> Result<Replay, String> {
     let mut optimizer = initial_optimizer(&config, &policy)?;
     let mut rows = Vec::new();
     for update in 1..=config.updates {
-        if !rollouts::update_file(dir, update).is_file() {
+        let file = rollouts::update_file(dir, update);
+        if !file.is_file() {
+            // A gap (a later update recorded) or a finished session without this update is a missing
+            // file, named; only an unfinished session ends here.
+            let later =
+                (update + 1..=config.updates).find(|&u| rollouts::update_file(dir, u).is_file());
+            if let Some(u) = later {
+                return Err(format!(
+                    "{} is missing, though update {u}'s roll-outs are recorded: the session's files are \
+                     incomplete",
+                    file.display()
+                ));
+            }
+            if dir.join("policy_final.json").is_file() {
+                return Err(format!(
+                    "{} is missing, though the session finished (policy_final.json, {} updates): the \
+                     session's files are incomplete",
+                    file.display(),
+                    config.updates
+                ));
+            }
             if update == 1 {
                 return Err(format!(
                     "{} has no {}/ files: the session was run before roll-outs were recorded, or it has \

@@ -44,6 +44,11 @@ pub fn grasp_from_file(path: &Path, rank: usize) -> Result<GraspDefinition, Stri
                 .cloned()?
         }
     };
+    // A carried object is the one its digest names (a hand-edited grasp file is refused, naming it).
+    if let Some(o) = &g.object_file {
+        o.check()
+            .map_err(|e| format!("grasp file {}: {e}", path.display()))?;
+    }
     // A grasp's object is the one it carries or a shipped one, never a file of its name in the working
     // folder (as `eval` rules: crate::scene::objects::grasp_scene).
     if g.object_file.is_none() && crate::scene::objects::shipped_object(&g.object).is_none() {

@@ -279,31 +279,65 @@ fn summary_table(root: &Path) -> Result<String> {
         Ok(vec![row(dir)?])
     }
     // Each claim's folder, the file that says it ran, and its rows, in the order of the paper.
-    let claims: [(&str, &str, Rows); 11] = [
-        ("fig3", "learning_curves.csv", |d| fig3_rows(d, false)),
-        ("fig3_literal", "learning_curves.csv", |d| {
-            fig3_rows(d, true)
-        }),
-        ("fig4", "adaptation.csv", |d| one(fig4_row, d)),
-        ("fig5", "span_summary.csv", fig5_rows),
-        ("finger_swap", "trials.csv", |d| one(finger_swap_row, d)),
-        ("fig6", "cells.csv", |d| one(fig6_row, d)),
-        ("table1", "table1_per_seed.csv", table1_rows),
-        ("fig7", "grasps.csv", |d| one(fig7_row, d)),
-        ("optimizers", "comparison.csv", |d| one(optimizers_row, d)),
-        ("uncertainty", "positions.csv", |d| one(uncertainty_row, d)),
-        ("objects", "objects.csv", |d| one(objects_row, d)),
+    // Each claim's rows, in the order of the paper ([`CLAIM_FILES`] names its folder and the file that says
+    // it ran).
+    let rows: [Rows; 11] = [
+        |d| fig3_rows(d, false),
+        |d| fig3_rows(d, true),
+        |d| one(fig4_row, d),
+        fig5_rows,
+        |d| one(finger_swap_row, d),
+        |d| one(fig6_row, d),
+        table1_rows,
+        |d| one(fig7_row, d),
+        |d| one(optimizers_row, d),
+        |d| one(uncertainty_row, d),
+        |d| one(objects_row, d),
     ];
-    for (name, file, rows) in claims {
+    for (&(name, file), rows) in CLAIM_FILES.iter().zip(rows) {
         let dir = root.join(name);
         if dir.join(file).is_file() {
             for row in rows(&dir)? {
                 push(row);
             }
+        } else {
+            // Never dropped silently: a claim whose experiment has not run says so in its row.
+            push([
+                format!("{name} (`reproduce {name}`)"),
+                "—".into(),
+                format!("not run: no {name}/{file} in this folder"),
+                "—".into(),
+                "not run".into(),
+            ]);
         }
     }
     Ok(s)
 }
+
+/// The summary's claims whose experiment folder under `root` lacks the file that says it ran: what
+/// `analyse` names on stderr (their rows say "not run").
+pub fn missing_claims(root: &Path) -> Vec<String> {
+    CLAIM_FILES
+        .iter()
+        .filter(|(name, file)| !root.join(name).join(file).is_file())
+        .map(|(name, file)| format!("{name}/{file}"))
+        .collect()
+}
+
+/// Each claim's experiment and the file that says it ran, in the summary's order.
+const CLAIM_FILES: [(&str, &str); 11] = [
+    ("fig3", "learning_curves.csv"),
+    ("fig3_literal", "learning_curves.csv"),
+    ("fig4", "adaptation.csv"),
+    ("fig5", "span_summary.csv"),
+    ("finger_swap", "trials.csv"),
+    ("fig6", "cells.csv"),
+    ("table1", "table1_per_seed.csv"),
+    ("fig7", "grasps.csv"),
+    ("optimizers", "comparison.csv"),
+    ("uncertainty", "positions.csv"),
+    ("objects", "objects.csv"),
+];
 
 /// Fig. 3 (or its literal ablation): initial level, learned level with the paired test, fresh positions.
 #[cfg(test)]

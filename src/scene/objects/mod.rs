@@ -394,6 +394,8 @@ pub fn record_object(object: &str) -> Result<(String, Option<EmbeddedObject>), O
         return Ok((object.to_owned(), None));
     }
     let source = ObjectSource::read(&path)?;
+    // Compiled and checked here, so that a refusal names the file the user gave (not its embedded copy).
+    load_object_source(&source)?;
     Ok((source.name.clone(), Some(source.embed())))
 }
 
