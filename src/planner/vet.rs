@@ -359,10 +359,12 @@ fn vet(
         let st = stability(scene, &definition, config.timing, tools.symmetric)?;
         let outcome = &st.outcome;
         if !outcome.success {
-            return Ok(Err((
-                "nominal roll-out fails",
-                format!("{:.2} mm", outcome.relative_error_mm),
-            )));
+            // A faulted roll-out has no error to report (NaN): its fault says what happened.
+            let detail = match &outcome.fault {
+                Some(f) => format!("faulted: {f}"),
+                None => format!("{:.2} mm", outcome.relative_error_mm),
+            };
+            return Ok(Err(("nominal roll-out fails", detail)));
         }
         if config.require_lift && !outcome.lift {
             return no("nominal roll-out drops the object in the lift");
