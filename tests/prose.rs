@@ -28,6 +28,7 @@ const SETTINGS: &[&str] = &[
     "≥ 0.95",
     "below 0.95",
     "≥ 0.85",
+    "hort of 0.85",
     "≥ 0.15",
     "60 %",
     // The task's and the experiments' settings.
@@ -55,33 +56,12 @@ const SETTINGS: &[&str] = &[
     "tell 0.82 from 0.85",
 ];
 
-/// Sections left to another issue, by heading: the object benchmark's prose (its owner regenerates its
-/// table and rewrites its paragraphs); skipped until then.
-const LEFT_TO_ANOTHER_ISSUE: &[&str] = &["## Beyond the paper: objects of one's own"];
-
-/// `text` with the sections of [`LEFT_TO_ANOTHER_ISSUE`] blanked (their lines kept, so that line numbers
-/// stay).
-fn without_left_sections(text: &str) -> String {
-    let mut skipping = false;
-    let mut out = String::new();
-    for line in text.lines() {
-        if line.starts_with("## ") {
-            skipping = LEFT_TO_ANOTHER_ISSUE.iter().any(|h| line.starts_with(h));
-        }
-        if !skipping {
-            out.push_str(line);
-        }
-        out.push('\n');
-    }
-    out
-}
-
 /// Every number stated by hand in the files that state results, as "file:line: number (context)".
 fn hand_typed() -> Vec<String> {
     let mut out = Vec::new();
     for file in STATING {
         let text = std::fs::read_to_string(repo().join(file)).unwrap();
-        for h in hand_typed_numbers(&without_left_sections(&text), SETTINGS) {
+        for h in hand_typed_numbers(&text, SETTINGS) {
             out.push(format!(
                 "{file}:{}: {} ({})",
                 h.line,

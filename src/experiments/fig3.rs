@@ -10,7 +10,9 @@
 //! measured on its E evaluation positions, drawn once (the paper's protocol), so it also depends on how hard
 //! those 20 draws happen to be; `fresh.csv` (`alpha_deg,seed,policy,trials,success_rate,lift_success_rate`)
 //! therefore also evaluates the initial and the learned policy on `fresh_positions` new draws from the same
-//! distribution, an estimate of the success rate over the distribution itself. `summary.md` also lists, per
+//! distribution, an estimate of the success rate over the distribution itself, and `fresh_trials.csv`
+//! (`alpha_deg,seed,policy,index,dx_cm,dy_cm,success,lift,fault`) holds each of those roll-outs, so that the
+//! two policies are compared pair by pair on the same draws. `summary.md` also lists, per
 //! session, where the learned policy misses on its evaluation positions (from the session's `evaluation.csv`),
 //! in σ along and across the major axis.
 
@@ -35,6 +37,7 @@ pub const FILES: &[&str] = &[
     "learning_curves.csv",
     "learning_curves.png",
     "fresh.csv",
+    "fresh_trials.csv",
     super::panels::FILE,
 ];
 
@@ -239,9 +242,40 @@ csv_row! {
     }
 }
 
-/// The initial and learned policy of every session on `n` fresh positions.
-fn fresh(ctx: &Ctx, sessions: &[AlphaSession], n: usize) -> Result<Vec<FreshRow>> {
+csv_row! {
+    /// One row of `fresh_trials.csv`: one roll-out of a session's initial or learned policy on a fresh draw.
+    #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+    pub struct FreshTrialRow {
+        /// α, degrees.
+        pub alpha_deg: f64 => Real,
+        /// Seed.
+        pub seed: u64 => Count,
+        /// `initial` or `learned`.
+        pub policy: String => Text,
+        /// Index of the fresh draw (the same draws for both policies of a session).
+        pub index: usize => Count,
+        /// Offset along world x, cm.
+        pub dx_cm: f64 => Real,
+        /// Offset along world y, cm.
+        pub dy_cm: f64 => Real,
+        /// The 3 mm verdict.
+        pub success: bool => Bool,
+        /// Held through the lift.
+        pub lift: bool => Bool,
+        /// Why the roll-out faulted, if it did.
+        pub fault: String => Text,
+    }
+}
+
+/// The initial and learned policy of every session on `n` fresh positions: a row per session and policy,
+/// and a row per roll-out.
+fn fresh(
+    ctx: &Ctx,
+    sessions: &[AlphaSession],
+    n: usize,
+) -> Result<(Vec<FreshRow>, Vec<FreshTrialRow>)> {
     let mut rows = Vec::new();
+    let mut trials = Vec::new();
     for s in sessions {
         let c = &s.session.config;
         let dist = c.distribution().map_err(ExperimentError::Setup)?;
@@ -256,6 +290,19 @@ fn fresh(ctx: &Ctx, sessions: &[AlphaSession], n: usize) -> Result<Vec<FreshRow>
                 s.alpha_deg, s.seed
             ));
             let out = evaluate(ctx, &task_for(&scene, policy, dist, offsets.clone())?)?;
+            trials.extend(offsets.iter().zip(&out).enumerate().map(|(index, (o, t))| {
+                FreshTrialRow {
+                    alpha_deg: s.alpha_deg,
+                    seed: s.seed,
+                    policy: name.into(),
+                    index,
+                    dx_cm: o.dx * 100.0,
+                    dy_cm: o.dy * 100.0,
+                    success: t.success,
+                    lift: t.lift,
+                    fault: crate::grasp::Fault::text_of(&t.fault),
+                }
+            }));
             let (success_rate, lift_success_rate) = super::sessions::rates(&out);
             rows.push(FreshRow {
                 alpha_deg: s.alpha_deg,
@@ -267,7 +314,7 @@ fn fresh(ctx: &Ctx, sessions: &[AlphaSession], n: usize) -> Result<Vec<FreshRow>
             });
         }
     }
-    Ok(rows)
+    Ok((rows, trials))
 }
 
 pub(crate) fn run(ctx: &Ctx, config: &Config) -> Result<Vec<String>> {
@@ -276,8 +323,9 @@ pub(crate) fn run(ctx: &Ctx, config: &Config) -> Result<Vec<String>> {
         config.cost(ctx.opts.seeds.len()) + (2 * config.fresh_positions * n_sessions) as u64,
     );
     let sessions = sessions(ctx, config, None)?;
-    let fresh_rows = fresh(ctx, &sessions, config.fresh_positions)?;
+    let (fresh_rows, fresh_trials) = fresh(ctx, &sessions, config.fresh_positions)?;
     write_csv(&ctx.dir.join("fresh.csv"), &fresh_rows)?;
+    write_csv(&ctx.dir.join("fresh_trials.csv"), &fresh_trials)?;
     let rows: Vec<CurveCsvRow> = sessions
         .iter()
         .flat_map(|s| {

@@ -21,6 +21,10 @@ pub(crate) const FIG3: &[CsvSpec] = &[
         file: "fresh.csv",
         columns: super::fig3::FreshRow::COLUMNS,
     },
+    CsvSpec {
+        file: "fresh_trials.csv",
+        columns: super::fig3::FreshTrialRow::COLUMNS,
+    },
 ];
 
 pub(crate) const FIG4: &[CsvSpec] = &[
@@ -111,6 +115,10 @@ pub(crate) const OPTIMIZERS: &[CsvSpec] = &[
     CsvSpec {
         file: "fresh.csv",
         columns: super::optimizers::FreshRow::COLUMNS,
+    },
+    CsvSpec {
+        file: "fresh_trials.csv",
+        columns: super::optimizers::FreshTrialRow::COLUMNS,
     },
     CsvSpec {
         file: "comparison.csv",

@@ -19,6 +19,8 @@
 //!   the learner; the mean over seeds is measured on `seeds × E` of them.
 //! - `fresh.csv` (`optimizer,alpha_deg,seed,trials,success_rate,lift_success_rate`): the learned policy of
 //!   every session, and the common initial policy (`optimizer = initial`), on `fresh_positions` new draws.
+//! - `fresh_trials.csv` (`optimizer,alpha_deg,seed,index,dx_cm,dy_cm,success,lift,fault`): each of those
+//!   roll-outs, the same draws for every policy of an α and seed (a paired design).
 //! - `comparison.csv` (`optimizer,alpha_deg,seeds,initial_success,final_success,final_low,final_high,
 //!   rollouts_to_90,rollouts_to_95,best_curve,diff_vs_reference,paired_t,paired_p,better,equal,worse`): per
 //!   optimiser and α, the final success on the fresh positions (mean over seeds, 95 % t-interval), the
@@ -50,6 +52,7 @@ pub const FILES: &[&str] = &[
     "learning_curves.csv",
     "learning_curves.png",
     "fresh.csv",
+    "fresh_trials.csv",
     "comparison.csv",
 ];
 
@@ -315,8 +318,9 @@ pub(crate) fn run(ctx: &Ctx, config: &Config) -> Result<Vec<String>> {
             }
         }
     }
-    let fresh_rows = fresh(ctx, config, &runs)?;
+    let (fresh_rows, fresh_trials) = fresh(ctx, config, &runs)?;
     write_csv(&ctx.dir.join("fresh.csv"), &fresh_rows)?;
+    write_csv(&ctx.dir.join("fresh_trials.csv"), &fresh_trials)?;
     let curves: Vec<CurveCsvRow> = runs
         .iter()
         .flat_map(|r| {
@@ -346,9 +350,36 @@ pub(crate) fn summary_from(dir: &Path) -> Result<Vec<String>> {
     Ok(summary(config, &config.seeds(&resolved.seeds), &comparison))
 }
 
-/// The learned policies and the initial one (once per α and seed) on fresh positions.
-fn fresh(ctx: &Ctx, config: &Config, runs: &[Run]) -> Result<Vec<FreshRow>> {
+csv_row! {
+    /// One row of `fresh_trials.csv`: one roll-out of a policy on a fresh draw.
+    #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+    pub struct FreshTrialRow {
+        /// Optimiser name, or `initial`.
+        pub optimizer: String => Text,
+        /// α, degrees.
+        pub alpha_deg: f64 => Real,
+        /// Seed.
+        pub seed: u64 => Count,
+        /// Index of the fresh draw (the same draws for every policy of an α and seed).
+        pub index: usize => Count,
+        /// Offset along world x, cm.
+        pub dx_cm: f64 => Real,
+        /// Offset along world y, cm.
+        pub dy_cm: f64 => Real,
+        /// The 3 mm verdict.
+        pub success: bool => Bool,
+        /// Held through the lift.
+        pub lift: bool => Bool,
+        /// Why the roll-out faulted, if it did.
+        pub fault: String => Text,
+    }
+}
+
+/// The learned policies and the initial one (once per α and seed) on fresh positions: a row per policy,
+/// and a row per roll-out.
+fn fresh(ctx: &Ctx, config: &Config, runs: &[Run]) -> Result<(Vec<FreshRow>, Vec<FreshTrialRow>)> {
     let mut rows = Vec::new();
+    let mut trials = Vec::new();
     let mut done_initial: Vec<(f64, u64)> = Vec::new();
     for r in runs {
         let c = &r.session.config;
@@ -366,6 +397,19 @@ fn fresh(ctx: &Ctx, config: &Config, runs: &[Run]) -> Result<Vec<FreshRow>> {
                 r.alpha_deg, r.seed
             ));
             let out = evaluate(ctx, &task_for(&scene, policy, dist, offsets.clone())?)?;
+            trials.extend(offsets.iter().zip(&out).enumerate().map(|(index, (o, t))| {
+                FreshTrialRow {
+                    optimizer: name.into(),
+                    alpha_deg: r.alpha_deg,
+                    seed: r.seed,
+                    index,
+                    dx_cm: o.dx * 100.0,
+                    dy_cm: o.dy * 100.0,
+                    success: t.success,
+                    lift: t.lift,
+                    fault: crate::grasp::Fault::text_of(&t.fault),
+                }
+            }));
             let (success_rate, lift_success_rate) = super::sessions::rates(&out);
             rows.push(FreshRow {
                 optimizer: name.into(),
@@ -377,7 +421,7 @@ fn fresh(ctx: &Ctx, config: &Config, runs: &[Run]) -> Result<Vec<FreshRow>> {
             });
         }
     }
-    Ok(rows)
+    Ok((rows, trials))
 }
 
 /// `(rollouts, mean success over seeds)` after every update, for one optimiser and α.

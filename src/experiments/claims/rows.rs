@@ -80,6 +80,16 @@ pub(super) fn fig3_rows(dir: &Path, literal: bool) -> Result<Vec<[String; 5]>> {
         .filter(|&&a| fresh_mean(a, "learned") < FRESH_TARGET)
         .map(|a| format!("{a}°"))
         .collect();
+    // On the fresh draws, pair by pair (the same draws for both policies of a session), when the run kept
+    // its roll-outs (`fresh_trials.csv`).
+    let fresh_paired = fresh_pairs(dir)?.map(|groups| {
+        let pooled: Vec<(bool, bool)> = groups.iter().flatten().copied().collect();
+        format!(
+            "paired on the same draws: pooled {}; {}",
+            Paired::of(&pooled).text("initial", "learned"),
+            Clustered::of(&groups).text("session")
+        )
+    });
     let learn_test = format!(
         "initial → learned on the same {} positions per α, pooled: {}; per α (Holm over the {} α): {} of {} \
          learn; {}",
@@ -99,7 +109,10 @@ pub(super) fn fig3_rows(dir: &Path, literal: bool) -> Result<Vec<[String; 5]>> {
                 slash(&|x| x.1.before),
                 slash(&|x| x.1.after)
             ),
-            learn_test,
+            match &fresh_paired {
+                Some(f) => format!("{learn_test}; fresh, {f}"),
+                None => learn_test,
+            },
             format!(
                 "learning {}; {}",
                 verdict(sessions.p, all.h()),
@@ -138,7 +151,10 @@ pub(super) fn fig3_rows(dir: &Path, literal: bool) -> Result<Vec<[String; 5]>> {
             "Fig. 3, the same policies on 100 fresh positions per session".into(),
             "—".into(),
             fresh_text,
-            format!("target: learned ≥ {FRESH_TARGET} at every α"),
+            match &fresh_paired {
+                Some(f) => format!("target: learned ≥ {FRESH_TARGET} at every α; {f}"),
+                None => format!("target: learned ≥ {FRESH_TARGET} at every α"),
+            },
             if fresh_low.is_empty() {
                 "target met".into()
             } else {
@@ -146,6 +162,36 @@ pub(super) fn fig3_rows(dir: &Path, literal: bool) -> Result<Vec<[String; 5]>> {
             },
         ],
     ])
+}
+
+/// One session's (initial, learned) outcomes, a pair per draw.
+type Pairs = Vec<(bool, bool)>;
+
+/// The (initial, learned) outcome of every fresh draw, grouped by session (α, seed), from a Fig. 3 folder's
+/// `fresh_trials.csv`; `None` for a run from before the file was written.
+pub(super) fn fresh_pairs(dir: &Path) -> Result<Option<Vec<Pairs>>> {
+    use crate::experiments::fig3::FreshTrialRow;
+    let path = dir.join("fresh_trials.csv");
+    if !path.is_file() {
+        return Ok(None);
+    }
+    let rows: Vec<FreshTrialRow> = read_csv(&path)?;
+    let mut groups: Vec<((String, u64), Pairs)> = Vec::new();
+    for r in rows.iter().filter(|r| r.policy == "initial") {
+        let key = (format!("{}", r.alpha_deg), r.seed);
+        let learned = rows.iter().find(|l| {
+            l.policy == "learned"
+                && l.alpha_deg == r.alpha_deg
+                && l.seed == r.seed
+                && l.index == r.index
+        });
+        let Some(l) = learned else { continue };
+        match groups.iter_mut().find(|(k, _)| *k == key) {
+            Some((_, g)) => g.push((r.success, l.success)),
+            None => groups.push((key, vec![(r.success, l.success)])),
+        }
+    }
+    Ok(Some(groups.into_iter().map(|(_, g)| g).collect()))
 }
 
 /// The paper's evaluation positions per learning session (Sec. IV: 20, sampled once per session).
@@ -871,7 +917,7 @@ pub(super) fn uncertainty_row(dir: &Path) -> Result<[String; 5]> {
 
 /// Beyond the paper: the object benchmark in one row (the generated table has the objects).
 pub(super) fn objects_row(dir: &Path) -> Result<[String; 5]> {
-    use crate::experiments::objects::{compare, ResultRow, TrialRow, GAIN, GOOD_END};
+    use crate::experiments::objects::{compare, ResultRow, TrialRow, GOOD_END};
     let results: Vec<ResultRow> = read_csv(&dir.join("objects.csv"))?;
     let trials: Vec<TrialRow> = read_csv(&dir.join("fresh.csv"))?;
     let criterion =
@@ -879,7 +925,15 @@ pub(super) fn objects_row(dir: &Path) -> Result<[String; 5]> {
             .config
             .criterion();
     let compared = compare(&results, &trials, criterion);
-    let enough = compared.iter().filter(|r| r.learned_enough()).count();
+    let what = match criterion {
+        crate::grasp::SuccessCriterion::Pickup => "pick-up",
+        crate::grasp::SuccessCriterion::Planned => "3 mm",
+    };
+    let enough = compared
+        .iter()
+        .filter(|r| r.learned >= GOOD_END - 1e-12)
+        .count();
+    let mean = crate::stats::mean(&compared.iter().map(|r| r.learned).collect::<Vec<_>>());
     let learns = compared
         .iter()
         .filter(|r| r.p_holm < LEVEL && r.learned > r.initial)
@@ -891,19 +945,52 @@ pub(super) fn objects_row(dir: &Path) -> Result<[String; 5]> {
     Ok([
         "Beyond: objects of one's own, each from the planner's first grasp".into(),
         "—".into(),
-        compared
-            .iter()
-            .map(|r| format!("{} {:.2} → {:.2}", r.object, r.initial, r.learned))
-            .collect::<Vec<_>>()
-            .join(", "),
+        format!(
+            "{what}: {}",
+            compared
+                .iter()
+                .map(|r| format!("{} {:.2} → {:.2}", r.object, r.initial, r.learned))
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
         format!(
             "McNemar on the same fresh positions, Holm over {}: {learns} learn, {backwards} significantly \
              backwards",
             compared.len()
         ),
         format!(
-            "{enough} of {} gain ≥ {GAIN} or end ≥ {GOOD_END} (the objects table below)",
+            "{enough} of {} end ≥ {GOOD_END} {what}, mean {mean:.2} (the objects table below)",
             compared.len()
         ),
     ])
+}
+
+#[cfg(test)]
+mod fresh_tests {
+    use super::fresh_pairs;
+
+    #[test]
+    fn fresh_trials_pair_each_draw_within_its_session() {
+        let tmp = tempfile::tempdir().unwrap();
+        assert!(fresh_pairs(tmp.path()).unwrap().is_none(), "an older run");
+        let mut text = String::from("alpha_deg,seed,policy,index,dx_cm,dy_cm,success,lift,fault\n");
+        // Two sessions of three draws; the learned rows first, to show pairing is by index, not order.
+        for (alpha, seed, initial, learned) in [
+            (0.0, 1, [true, false, false], [true, true, false]),
+            (45.0, 1, [false, false, true], [true, true, true]),
+        ] {
+            for (policy, out) in [("learned", learned), ("initial", initial)] {
+                for (i, s) in out.iter().enumerate().rev() {
+                    text.push_str(&format!("{alpha},{seed},{policy},{i},0.1,0.2,{s},true,\n"));
+                }
+            }
+        }
+        std::fs::write(tmp.path().join("fresh_trials.csv"), text).unwrap();
+        let groups = fresh_pairs(tmp.path()).unwrap().unwrap();
+        assert_eq!(groups.len(), 2);
+        let mut g0 = groups[0].clone();
+        g0.sort();
+        assert_eq!(g0, vec![(false, false), (false, true), (true, true)]);
+        assert_eq!(groups[1].iter().filter(|p| !p.0 && p.1).count(), 2);
+    }
 }

@@ -69,9 +69,8 @@ pub(super) const PAPER_YAW_R: f64 = 0.998;
 /// The object benchmark: per object, the planner's first grasp, initial → learned on fresh positions, the
 /// paired test; then the targets.
 pub(super) fn objects_table(dir: &Path) -> Result<String> {
-    use crate::experiments::objects::{
-        compare, GraspRow, ResultRow, TrialRow, BACKWARDS, GAIN, GOOD_END,
-    };
+    use crate::experiments::objects::{compare, GraspRow, ResultRow, TrialRow, GOOD_END};
+    use crate::grasp::SuccessCriterion;
     let results: Vec<ResultRow> = read_csv(&dir.join("objects.csv"))?;
     let trials: Vec<TrialRow> = read_csv(&dir.join("fresh.csv"))?;
     let grasps: Vec<GraspRow> = read_csv(&dir.join("grasps.csv"))?;
@@ -79,14 +78,24 @@ pub(super) fn objects_table(dir: &Path) -> Result<String> {
         crate::experiments::analyse::Resolved::<crate::experiments::objects::Config>::read(dir)?
             .config
             .criterion();
-    let compared = compare(&results, &trials, criterion);
-    let mut s = String::new();
-    s.push_str(
-        "| object | first grasp (azimuth / elevation / roll) | initial | learned | change | McNemar p (Holm) | \
-         verdict |\n",
+    // The criterion learning optimised first, the other beside it.
+    let other = match criterion {
+        SuccessCriterion::Pickup => SuccessCriterion::Planned,
+        SuccessCriterion::Planned => SuccessCriterion::Pickup,
+    };
+    let name = |c: SuccessCriterion| match c {
+        SuccessCriterion::Pickup => "pick-up",
+        SuccessCriterion::Planned => "3 mm",
+    };
+    let main = compare(&results, &trials, criterion);
+    let beside = compare(&results, &trials, other);
+    let mut s = format!(
+        "| object | first grasp (azimuth / elevation / roll) | {m}: initial → learned | McNemar p (Holm) | \
+         per-seed paired t | {o}: initial → learned | verdict ({m}) |\n|---|---|---|---|---|---|---|\n",
+        m = name(criterion),
+        o = name(other)
     );
-    s.push_str("|---|---|---|---|---|---|---|\n");
-    for r in &compared {
+    for r in &main {
         let pose = grasps
             .iter()
             .find(|g| g.object == r.object)
@@ -96,34 +105,52 @@ pub(super) fn objects_table(dir: &Path) -> Result<String> {
                     g.azimuth_deg, g.elevation_deg, g.roll_deg
                 )
             });
-        let word = if r.backwards() {
+        let significant = r.p_holm < LEVEL;
+        let word = if significant && r.learned < r.initial {
             "went backwards"
-        } else if r.p_holm < LEVEL && r.learned > r.initial {
+        } else if significant && r.learned > r.initial {
             "learns"
-        } else if r.learned_enough() {
-            "good, not significant"
+        } else if r.learned >= GOOD_END - 1e-12 {
+            "good, no significant change"
         } else {
             "no significant change"
         };
+        let o = beside.iter().find(|b| b.object == r.object);
         s.push_str(&format!(
-            "| {} | {pose} | {:.2} | {:.2} | {:+.2} | {} ({}) | {word} |\n",
+            "| {} | {pose} | {:.2} → {:.2} | {} ({}) | {} | {} | {word} |\n",
             r.object,
             r.initial,
             r.learned,
-            r.learned - r.initial,
             p_text(r.p),
-            p_text(r.p_holm)
+            p_text(r.p_holm),
+            if r.p_seeds.is_nan() {
+                "—".to_string()
+            } else {
+                p_text(r.p_seeds)
+            },
+            o.map_or("—".into(), |o| format!(
+                "{:.2} → {:.2}",
+                o.initial, o.learned
+            )),
         ));
     }
-    let enough = compared.iter().filter(|r| r.learned_enough()).count();
-    let backwards = compared.iter().filter(|r| r.backwards()).count();
+    let good = main
+        .iter()
+        .filter(|r| r.learned >= GOOD_END - 1e-12)
+        .count();
+    let mean = crate::stats::mean(&main.iter().map(|r| r.learned).collect::<Vec<_>>());
+    let backwards = main
+        .iter()
+        .filter(|r| r.p_holm < LEVEL && r.learned < r.initial)
+        .count();
     let lift = grasps.iter().filter(|g| g.validation_lift).count();
     s.push_str(&format!(
-        "\nTargets: {enough} of {} objects gain ≥ {GAIN} or end ≥ {GOOD_END} (goal: 5 of 8); {backwards} \
-         learned below initial by more than {BACKWARDS} (goal: none); {lift} of {} first grasps pass the \
-         planner's lift check (goal: all; every accepted grasp passed the stability check).\n",
-        compared.len(),
-        grasps.len()
+        "\nTargets ({m}, the criterion learned for): {good} of {n} objects end ≥ {GOOD_END} (goal: 12 of 14); \
+         mean learned {mean:.2} (goal ≥ 0.9); {backwards} significantly below their start after Holm (goal: \
+         none); {lift} of {} first grasps lift in the planner's nominal roll-out.\n",
+        grasps.len(),
+        m = name(criterion),
+        n = main.len(),
     ));
     Ok(s)
 }

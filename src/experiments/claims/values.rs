@@ -316,8 +316,92 @@ pub(crate) fn values(root: &Path) -> Result<Vec<(String, String)>> {
                 c.len()
             ),
         );
+        objects_values(&c, &results, &trials, &mut put);
     }
     Ok(v)
+}
+
+/// The object benchmark's prose values: how many objects end high, the mean end, those below their start,
+/// those short of the end and the cylinder's case, on the criterion learned for; and the other criterion's
+/// drops.
+fn objects_values(
+    c: &[crate::experiments::objects::ObjectResult],
+    results: &[crate::experiments::objects::ResultRow],
+    trials: &[crate::experiments::objects::TrialRow],
+    put: &mut impl FnMut(&str, String),
+) {
+    use crate::experiments::objects::{compare, GOOD_END};
+    use crate::grasp::SuccessCriterion;
+    let change = |r: &crate::experiments::objects::ObjectResult| {
+        format!("{} {:.2} → {:.2}", r.object, r.initial, r.learned)
+    };
+    let list = |v: Vec<String>| {
+        if v.is_empty() {
+            "none".to_string()
+        } else {
+            v.join(", ")
+        }
+    };
+    put("objects.count", c.len().to_string());
+    put(
+        "objects.good",
+        format!(
+            "{} of {}",
+            c.iter().filter(|r| r.learned >= GOOD_END - 1e-12).count(),
+            c.len()
+        ),
+    );
+    put(
+        "objects.mean_learned",
+        format!(
+            "{:.2}",
+            crate::stats::mean(&c.iter().map(|r| r.learned).collect::<Vec<_>>())
+        ),
+    );
+    put(
+        "objects.mean_initial",
+        format!(
+            "{:.2}",
+            crate::stats::mean(&c.iter().map(|r| r.initial).collect::<Vec<_>>())
+        ),
+    );
+    put(
+        "objects.below",
+        list(
+            c.iter()
+                .filter(|r| r.p_holm < super::LEVEL && r.learned < r.initial)
+                .map(change)
+                .collect(),
+        ),
+    );
+    put(
+        "objects.short",
+        list(
+            c.iter()
+                .filter(|r| r.learned < GOOD_END - 1e-12)
+                .map(change)
+                .collect(),
+        ),
+    );
+    if let Some(r) = c.iter().find(|r| r.object == "cylinder") {
+        put(
+            "objects.cylinder",
+            format!("{:.2} → {:.2}", r.initial, r.learned),
+        );
+    }
+    // The 3 mm criterion beside pick-up: the objects whose 3 mm rate fell significantly while learning for
+    // pick-up.
+    let planned = compare(results, trials, SuccessCriterion::Planned);
+    put(
+        "objects.planned_below",
+        list(
+            planned
+                .iter()
+                .filter(|r| r.p_holm < super::LEVEL && r.learned < r.initial)
+                .map(change)
+                .collect(),
+        ),
+    );
 }
 
 #[cfg(test)]
