@@ -1,7 +1,7 @@
-//! The prose that states results: no number typed by hand. README.md, results/README.md and
-//! docs/status.md state every result through a generated table or an inline value that `pi2grasp analyse
-//! results` writes from the committed files; a number outside them fails here, with its line. No
-//! simulation: milliseconds.
+//! The prose that states results: no number typed by hand. README.md, results/README.md and every
+//! docs/*.md state every result through a generated table or an inline value that `pi2grasp analyse
+//! results` writes from the committed files; a number outside them (and outside the settings, defaults and
+//! model parameters of SETTINGS) fails here, with its line. No simulation: milliseconds.
 
 use std::path::{Path, PathBuf};
 
@@ -12,7 +12,20 @@ fn repo() -> PathBuf {
 }
 
 /// The files whose prose states results.
-const STATING: &[&str] = &["README.md", "results/README.md", "docs/status.md"];
+const STATING: &[&str] = &[
+    "README.md",
+    "results/README.md",
+    "docs/status.md",
+    "docs/ci.md",
+    "docs/commands.md",
+    "docs/export.md",
+    "docs/guarantees.md",
+    "docs/install.md",
+    "docs/layout.md",
+    "docs/objects.md",
+    "docs/slurm.md",
+    "docs/testing.md",
+];
 
 /// Settings, targets and definitions the prose may state by hand: they are what an experiment file or the
 /// task sets, or a goal written before a run, not what a run measured.
@@ -47,6 +60,35 @@ const SETTINGS: &[&str] = &[
     "are ±1 update",
     "±8.66 × ±0.87 cm",
     "the roll-outs to 0.9 / 0.95",
+    // Defaults, model parameters, limits and versions the docs state (docs/*.md).
+    "default 0.05",
+    "default 0.6",
+    "default 0.15, 0.03, 0 m",
+    "95 % t-interval",
+    "95 % interval",
+    "roll-outs to 0.9 and 0.95",
+    "μ = 0.4",
+    "3.5355",
+    "J1 ±2.6, J2 ±1.985, J3 ±2.8, J4 −0.9…π, J5 −4.8…1.3, J6 ±1.5707",
+    "Tz(0.346)",
+    "Tz(0.06)",
+    "(0.70, 0, 0.78)",
+    "palm friction 0.3",
+    "fingers 1.0",
+    "table 0.4",
+    "below 0.44",
+    "default 1 / 1",
+    "with 1 % to spare",
+    "about 0.3–0.4",
+    "the palm 0.3",
+    "table plane 0.4",
+    "stay below 0.44",
+    "pos=\"0 0 0.03\"",
+    "pos=\"0 0 -0.0222\"",
+    "floor is 0.4 instead of 0.6",
+    "three capsules, 3.6",
+    "22.05",
+    "≥ 99 %",
     // The paper's numbers, quoted.
     "0.40 < 0.60 < 0.80",
     "three ≈ 0.95, two ≈ 0.6",
@@ -103,6 +145,20 @@ fn the_stated_values_agree_with_the_files() {
         stale.is_empty(),
         "run `pi2grasp analyse results`: {stale:?} differ"
     );
+    // Every docs/*.md is read (a new one is not left out).
+    let mut docs: Vec<String> = std::fs::read_dir(repo().join("docs"))
+        .unwrap()
+        .filter_map(|e| e.ok())
+        .map(|e| format!("docs/{}", e.file_name().to_string_lossy()))
+        .filter(|n| n.ends_with(".md"))
+        .collect();
+    docs.sort();
+    for d in &docs {
+        assert!(
+            STATING.contains(&d.as_str()),
+            "{d} is not read for hand-typed numbers"
+        );
+    }
     // README.md and docs/status.md state their results through values.
     let names: Vec<&Path> = texts.iter().map(|(p, _)| p.as_path()).collect();
     for file in ["README.md", "docs/status.md"] {
