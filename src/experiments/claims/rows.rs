@@ -684,14 +684,42 @@ pub(super) fn fig7_row(dir: &Path) -> Result<[String; 5]> {
                     .map(|l| (i.success, l.success))
             })
             .collect();
-        tests.push((g.grasp.clone(), Paired::of(&pairs)));
+        // The same pairs by seed: each seed's session has its own policy (the cluster-level test).
+        let mut seeds: Vec<u64> = trials.iter().map(|t| t.seed).collect();
+        seeds.sort_unstable();
+        seeds.dedup();
+        let by_seed: Vec<Vec<(bool, bool)>> = seeds
+            .iter()
+            .map(|&s| {
+                trials
+                    .iter()
+                    .filter(|t| t.policy == "initial" && t.seed == s)
+                    .filter_map(|i| {
+                        trials
+                            .iter()
+                            .find(|l| l.policy == "learned" && l.seed == s && l.index == i.index)
+                            .map(|l| (i.success, l.success))
+                    })
+                    .collect()
+            })
+            .collect();
+        tests.push((g.grasp.clone(), Paired::of(&pairs), Clustered::of(&by_seed)));
     }
     let holm_p = holm(&tests.iter().map(|x| x.1.p).collect::<Vec<_>>());
-    let learns = tests
+    let pooled_learns = tests
         .iter()
         .zip(&holm_p)
         .filter(|(x, &p)| verdict(p, x.1.h()) == "**reproduced**")
         .count();
+    // The claim is about learning, so its verdict is the seeds' (Holm over the grasps), the pooled
+    // McNemar beside it.
+    let holm_seeds = holm(&tests.iter().map(|x| x.2.p).collect::<Vec<_>>());
+    let learns = tests
+        .iter()
+        .zip(&holm_seeds)
+        .filter(|(x, &p)| verdict(p, x.1.h()) == "**reproduced**")
+        .count();
+    let seeds_n = tests.first().map_or(0, |x| x.2.n);
     let backwards = tests.iter().filter(|x| x.1.after < x.1.before).count();
     // The paper's ends, sorted: three ≈ 0.95, two ≈ 0.6 (20 evaluation positions each); ours sorted, each
     // against the paper's of the same rank.
@@ -718,12 +746,13 @@ pub(super) fn fig7_row(dir: &Path) -> Result<[String; 5]> {
             "{} ({per_session} fresh positions per session)",
             tests
                 .iter()
-                .map(|(g, t)| format!("{g} {:.2} → {:.2}", t.before, t.after))
+                .map(|(g, t, _)| format!("{g} {:.2} → {:.2}", t.before, t.after))
                 .collect::<Vec<_>>()
                 .join(", ")
         ),
         format!(
-            "McNemar per grasp, Holm over {}: {learns} learn, {backwards} end below their start; ends against \
+            "per grasp, Holm over {}: paired t over the {seeds_n} seeds, {learns} learn; McNemar pooled over \
+             the seeds' positions, {pooled_learns} learn; {backwards} end below their start; ends against \
              the paper's sorted levels (Fisher at n = {PAPER_EVAL_N}): {lower} lower; {high} of {} end ≥ 0.85",
             tests.len(),
             tests.len()
