@@ -965,7 +965,7 @@ pub(super) fn objects_row(dir: &Path) -> Result<[String; 5]> {
     let mean = crate::stats::mean(&compared.iter().map(|r| r.learned).collect::<Vec<_>>());
     let learns = compared
         .iter()
-        .filter(|r| r.p_holm < LEVEL && r.learned > r.initial)
+        .filter(|r| r.p_holm < LEVEL && cohen_h(r.learned, r.initial) >= MIN_EFFECT)
         .count();
     let backwards = compared
         .iter()
@@ -983,8 +983,8 @@ pub(super) fn objects_row(dir: &Path) -> Result<[String; 5]> {
                 .join(", ")
         ),
         format!(
-            "McNemar on the same fresh positions, Holm over {}: {learns} learn, {backwards} significantly \
-             backwards",
+            "McNemar on the same fresh positions, Holm over {}: {learns} learn (h ≥ {MIN_EFFECT}), {backwards} \
+             significantly backwards",
             compared.len()
         ),
         format!(

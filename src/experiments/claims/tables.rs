@@ -106,10 +106,15 @@ pub(super) fn objects_table(dir: &Path) -> Result<String> {
                 )
             });
         let significant = r.p_holm < LEVEL;
+        // A gain counts as learning with at least a moderate effect (Cohen's h ≥ MIN_EFFECT, the verdict
+        // rule's); a significant drop of any size is going backwards.
+        let h = crate::stats::cohen_h(r.learned, r.initial);
         let word = if significant && r.learned < r.initial {
             "went backwards"
-        } else if significant && r.learned > r.initial {
+        } else if significant && h >= super::MIN_EFFECT {
             "learns"
+        } else if significant && r.learned > r.initial {
+            "gains, small (h < 0.3)"
         } else if r.learned >= GOOD_END - 1e-12 {
             "good, no significant change"
         } else {
