@@ -12,7 +12,9 @@
 //! run them), and a session already complete where `reproduce` would look for it is not emitted at all.
 //! Each session's configuration is written, before any job runs, as `config.resolved.toml` into its
 //! folder (a session folder that holds only that file is what `learn --out` and `reproduce` both accept),
-//! and the command reads it with `--config`.
+//! and the command reads it with `--config`. A folder holding a session of another configuration first
+//! loses that session's files, as `reproduce` removes them before it runs the session: a configuration is
+//! never written beside another's results.
 
 use std::path::{Path, PathBuf};
 
@@ -101,6 +103,17 @@ pub fn write_job_lines(jobs: &[SessionJob], bin: &Path, threads: usize) -> Resul
             ));
             continue;
         }
+        // A session of another configuration (or an unfinished one without a checkpoint) is stale: its
+        // files go before the job's configuration is written, as `reproduce` removes them before it runs
+        // the session, so that the folder never pairs one configuration with another's results.
+        if dir.exists() {
+            crate::session::remove_session_files(&dir).map_err(|message| {
+                super::ExperimentError::Session {
+                    dir: dir.clone(),
+                    message,
+                }
+            })?;
+        }
         super::create_dir(&dir)?;
         let text = j.config.to_toml().map_err(super::ExperimentError::Setup)?;
         super::write_file(&config, text.as_bytes())?;
@@ -109,13 +122,11 @@ pub fn write_job_lines(jobs: &[SessionJob], bin: &Path, threads: usize) -> Resul
             Some(g) if g.is_relative() => format!("cd {} && ", word(&cwd)),
             _ => String::new(),
         };
-        // A checkpoint of another configuration is stale: `reproduce` would start over, and so does --force.
         lines.push(format!(
-            "{cd}{} learn --config {} --out {} --threads {threads}{}",
+            "{cd}{} learn --config {} --out {} --threads {threads}",
             word(bin),
             word(&config),
             word(&dir),
-            if checkpoint { " --force" } else { "" }
         ));
     }
     Ok(lines)
@@ -123,7 +134,55 @@ pub fn write_job_lines(jobs: &[SessionJob], bin: &Path, threads: usize) -> Resul
 
 #[cfg(test)]
 mod tests {
-    use super::shell_word;
+    use super::{shell_word, write_job_lines, SessionJob};
+    use crate::session::LearnConfig;
+
+    #[test]
+    fn a_stale_session_is_removed_before_its_job_is_written() {
+        let tmp = tempfile::tempdir().unwrap();
+        let dir = tmp.path().join("sessions").join("alpha_45_seed_1");
+        std::fs::create_dir_all(dir.join("rollouts")).unwrap();
+        // A complete session of another configuration.
+        let old = LearnConfig {
+            seed: 9,
+            ..LearnConfig::default()
+        };
+        std::fs::write(dir.join("config.resolved.toml"), old.to_toml().unwrap()).unwrap();
+        for f in [
+            "learning_curve.csv",
+            "evaluation.csv",
+            "policy_initial.json",
+            "policy_final.json",
+        ] {
+            std::fs::write(dir.join(f), "old").unwrap();
+        }
+        std::fs::write(dir.join("rollouts").join("update_001.csv"), "old").unwrap();
+        let job = SessionJob {
+            dir: dir.clone(),
+            config: LearnConfig::default(),
+        };
+        let lines = write_job_lines(&[job], std::path::Path::new("pi2grasp"), 1).unwrap();
+        assert_eq!(lines.len(), 1);
+        assert!(
+            lines[0].contains("learn --config") && !lines[0].contains("--force"),
+            "{}",
+            lines[0]
+        );
+        let written = LearnConfig::from_toml_file(&dir.join("config.resolved.toml")).unwrap();
+        assert_eq!(written, LearnConfig::default());
+        for f in [
+            "learning_curve.csv",
+            "evaluation.csv",
+            "policy_initial.json",
+            "policy_final.json",
+            "rollouts",
+        ] {
+            assert!(
+                !dir.join(f).exists(),
+                "{f} of the other configuration is left"
+            );
+        }
+    }
 
     #[test]
     fn shell_words_are_quoted_when_needed() {
