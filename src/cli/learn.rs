@@ -369,6 +369,9 @@ pub fn run(a: LearnArgs) -> Result<()> {
     if let Some(line) = lift_fault_warning(&summary.rows, config.eval_positions) {
         println!("{line}");
     }
+    if let Some(line) = exploration_warning(&summary.rows, config.rollouts) {
+        println!("{line}");
+    }
     if let Some(trials) = fresh {
         let load = |name: &str| -> Result<pi2grasp::grasp::GraspPolicy> {
             let path = dir.join(name);
@@ -445,9 +448,34 @@ fn lift_fault_warning(
     })
 }
 
+/// A warning when, on average, fewer than one exploration roll-out per update succeeded: PI² then has
+/// little to weigh, and an update follows one lucky draw or is skipped (issue 36: the benchmark's grasps
+/// from above, whose learned policies can end below their start).
+fn exploration_warning(rows: &[pi2grasp::session::CurveRow], rollouts: usize) -> Option<String> {
+    let rates: Vec<f64> = rows
+        .iter()
+        .filter_map(|r| r.exploration_success_rate)
+        .filter(|x| x.is_finite())
+        .collect();
+    if rates.is_empty() {
+        return None;
+    }
+    let mean = rates.iter().sum::<f64>() / rates.len() as f64;
+    (mean * (rollouts as f64) < 1.0).then(|| {
+        format!(
+            "warning: {:.1} % of the exploration roll-outs succeeded ({:.2} of {rollouts} per update on \
+             average): most updates had little to weigh or followed one lucky draw; try more roll-outs per \
+             update (--rollouts), or a grasp that tolerates the exploration (docs/objects.md, \"Lying, low, \
+             conical and curved objects\")",
+            100.0 * mean,
+            mean * rollouts as f64
+        )
+    })
+}
+
 #[cfg(test)]
 mod tests {
-    use super::{lift_fault_warning, verdict_line, SuccessCriterion};
+    use super::{exploration_warning, lift_fault_warning, verdict_line, SuccessCriterion};
     use pi2grasp::session::CurveRow;
 
     fn row(update: usize, success_rate: f64, skipped_updates: usize) -> CurveRow {
@@ -462,6 +490,20 @@ mod tests {
             skipped_updates,
             lift_faults: None,
         }
+    }
+
+    #[test]
+    fn few_successful_exploration_rollouts_are_warned_of() {
+        let with = |rate: f64| CurveRow {
+            exploration_success_rate: Some(rate),
+            ..row(1, 0.5, 0)
+        };
+        // 0.02 of K = 20: 0.4 successes per update.
+        let line = exploration_warning(&[row(0, 0.5, 0), with(0.0), with(0.04)], 20).unwrap();
+        assert!(line.contains("0.40 of 20 per update"), "{line}");
+        // One per update or more, or no exploration recorded: no warning.
+        assert!(exploration_warning(&[row(0, 0.5, 0), with(0.05)], 20).is_none());
+        assert!(exploration_warning(&[row(0, 0.5, 0)], 20).is_none());
     }
 
     #[test]
