@@ -164,20 +164,39 @@ pub fn read_cells(root: &Path) -> Result<FolderCells, CheckError> {
 
 /// Whether a CSV text's header is that of a trial table or a count table.
 fn is_table_header(text: &str) -> bool {
-    let header: Vec<&str> = text
-        .lines()
-        .next()
-        .unwrap_or("")
-        .split(',')
-        .map(str::trim)
-        .collect();
-    let has = |name: &str| header.contains(&name);
-    let trials = has("success") && TRIAL_COLUMNS.iter().any(|c| has(c));
-    let counts = has("trials")
-        && header
-            .iter()
-            .any(|h| h.ends_with("success_rate") && *h != "exploration_success_rate");
-    trials || counts
+    let mut reader = csv::ReaderBuilder::new()
+        .has_headers(true)
+        .from_reader(text.as_bytes());
+    reader.headers().is_ok_and(|h| {
+        let header: Vec<String> = h.iter().map(|s| s.trim().to_string()).collect();
+        table_kind(&header).is_some()
+    })
+}
+
+/// The two kinds of tables a check compares.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum TableKind {
+    /// One row per roll-out.
+    Trials,
+    /// One row per evaluated policy, with `trials` and rates.
+    Counts,
+}
+
+/// A rate column of a count table (the exploration's rate is not an evaluation's).
+fn is_rate_column(h: &str) -> bool {
+    h.ends_with("success_rate") && h != "exploration_success_rate"
+}
+
+/// The kind of table a header makes, if any (see the module documentation).
+fn table_kind(header: &[String]) -> Option<TableKind> {
+    let has = |name: &str| header.iter().any(|h| h == name);
+    if has("success") && TRIAL_COLUMNS.iter().any(|c| has(c)) {
+        Some(TableKind::Trials)
+    } else if has("trials") && header.iter().any(|h| is_rate_column(h)) {
+        Some(TableKind::Counts)
+    } else {
+        None
+    }
 }
 
 /// The files [`read_cells`] reads under `root`, as canonical paths (symbolic links resolved): what a
@@ -296,17 +315,16 @@ fn cells_of(rel: &str, text: &str) -> Result<Vec<Cell>, (usize, String)> {
         .collect();
     let col = |name: &str| header.iter().position(|h| h == name);
     let trial_col = TRIAL_COLUMNS.iter().find_map(|c| col(c));
-    let is_trials = col("success").is_some() && trial_col.is_some();
+    let Some(kind) = table_kind(&header) else {
+        return Ok(Vec::new());
+    };
+    let is_trials = kind == TableKind::Trials;
     let rate_cols: Vec<usize> = header
         .iter()
         .enumerate()
-        .filter(|(_, h)| h.ends_with("success_rate") && h.as_str() != "exploration_success_rate")
+        .filter(|(_, h)| is_rate_column(h))
         .map(|(i, _)| i)
         .collect();
-    let is_counts = !is_trials && col("trials").is_some() && !rate_cols.is_empty();
-    if !is_trials && !is_counts {
-        return Ok(Vec::new());
-    }
     let place_cols: Vec<usize> = PLACE_COLUMNS.iter().filter_map(|c| col(c)).collect();
     let outcome_cols: Vec<usize> = OUTCOME_COLUMNS.iter().filter_map(|c| col(c)).collect();
     let key_cols: Vec<usize> = (0..header.len())
