@@ -196,6 +196,36 @@ impl Paired {
     }
 }
 
+/// The (first, second) outcome of every trial the two sides share, grouped by cluster (a session or a seed,
+/// in the order the first side's trials meet them): `first` and `second` pick each side's trials, `cluster`
+/// and `id` pair a trial of the first side with the second side's. The pooled pairs are the groups'
+/// concatenation.
+pub(crate) fn pairs_by_cluster<T, C: PartialEq, I: PartialEq>(
+    trials: &[T],
+    first: impl Fn(&T) -> bool,
+    second: impl Fn(&T) -> bool,
+    cluster: impl Fn(&T) -> C,
+    id: impl Fn(&T) -> I,
+    success: impl Fn(&T) -> bool,
+) -> Vec<Vec<(bool, bool)>> {
+    let mut groups: Vec<(C, Vec<(bool, bool)>)> = Vec::new();
+    for a in trials.iter().filter(|t| first(t)) {
+        let (c, i) = (cluster(a), id(a));
+        let Some(b) = trials
+            .iter()
+            .find(|t| second(t) && cluster(t) == c && id(t) == i)
+        else {
+            continue;
+        };
+        let pair = (success(a), success(b));
+        match groups.iter_mut().find(|(k, _)| *k == c) {
+            Some((_, g)) => g.push(pair),
+            None => groups.push((c, vec![pair])),
+        }
+    }
+    groups.into_iter().map(|(_, g)| g).collect()
+}
+
 /// The cluster-level test beside a pooled McNemar: the outcomes of one session (or seed) share a policy, so
 /// pooling them over sessions treats them as independent. Here each cluster gives its two success rates, and
 /// the paired t-test over the clusters asks whether the second is higher than the first.

@@ -176,22 +176,14 @@ pub(super) fn fresh_pairs(dir: &Path) -> Result<Option<Vec<Pairs>>> {
         return Ok(None);
     }
     let rows: Vec<FreshTrialRow> = read_csv(&path)?;
-    let mut groups: Vec<((String, u64), Pairs)> = Vec::new();
-    for r in rows.iter().filter(|r| r.policy == "initial") {
-        let key = (format!("{}", r.alpha_deg), r.seed);
-        let learned = rows.iter().find(|l| {
-            l.policy == "learned"
-                && l.alpha_deg == r.alpha_deg
-                && l.seed == r.seed
-                && l.index == r.index
-        });
-        let Some(l) = learned else { continue };
-        match groups.iter_mut().find(|(k, _)| *k == key) {
-            Some((_, g)) => g.push((r.success, l.success)),
-            None => groups.push((key, vec![(r.success, l.success)])),
-        }
-    }
-    Ok(Some(groups.into_iter().map(|(_, g)| g).collect()))
+    Ok(Some(pairs_by_cluster(
+        &rows,
+        |r| r.policy == "initial",
+        |r| r.policy == "learned",
+        |r| (r.alpha_deg.to_bits(), r.seed),
+        |r| r.index,
+        |r| r.success,
+    )))
 }
 
 /// The paper's evaluation positions per learning session (Sec. IV: 20, sampled once per session).
@@ -395,34 +387,15 @@ pub(super) fn finger_swap_row(dir: &Path) -> Result<[String; 5]> {
     let n_of = |v: &str| trials.iter().filter(|t| t.variant == v).count();
     let mut tests = Vec::new();
     for &v in variants.iter().skip(1) {
-        let pairs: Vec<(bool, bool)> = trials
-            .iter()
-            .filter(|t| t.variant == v)
-            .filter_map(|t| {
-                trials
-                    .iter()
-                    .find(|u| u.variant == reference && u.seed == t.seed && u.trial == t.trial)
-                    .map(|u| (t.success, u.success))
-            })
-            .collect();
-        let mut seeds: Vec<u64> = trials.iter().map(|t| t.seed).collect();
-        seeds.sort_unstable();
-        seeds.dedup();
-        let by_seed: Vec<Vec<(bool, bool)>> = seeds
-            .iter()
-            .map(|&s| {
-                trials
-                    .iter()
-                    .filter(|t| t.variant == v && t.seed == s)
-                    .filter_map(|t| {
-                        trials
-                            .iter()
-                            .find(|u| u.variant == reference && u.seed == s && u.trial == t.trial)
-                            .map(|u| (t.success, u.success))
-                    })
-                    .collect()
-            })
-            .collect();
+        let by_seed = pairs_by_cluster(
+            &trials,
+            |t| t.variant == v,
+            |t| t.variant == reference,
+            |t| t.seed,
+            |t| t.trial,
+            |t| t.success,
+        );
+        let pairs: Vec<(bool, bool)> = by_seed.concat();
         tests.push((v, Paired::of(&pairs), Clustered::of(&by_seed)));
     }
     let holm_p = holm(&tests.iter().map(|x| x.1.p).collect::<Vec<_>>());
@@ -673,36 +646,16 @@ pub(super) fn fig7_row(dir: &Path) -> Result<[String; 5]> {
         fresh.iter().filter(|t| t.policy == "initial").count() / sessions.len().max(1);
     let mut tests = Vec::new();
     for g in &grasps {
-        let trials: Vec<&FreshRow> = fresh.iter().filter(|t| t.grasp == g.grasp).collect();
-        let pairs: Vec<(bool, bool)> = trials
-            .iter()
-            .filter(|t| t.policy == "initial")
-            .filter_map(|i| {
-                trials
-                    .iter()
-                    .find(|l| l.policy == "learned" && l.seed == i.seed && l.index == i.index)
-                    .map(|l| (i.success, l.success))
-            })
-            .collect();
-        // The same pairs by seed: each seed's session has its own policy (the cluster-level test).
-        let mut seeds: Vec<u64> = trials.iter().map(|t| t.seed).collect();
-        seeds.sort_unstable();
-        seeds.dedup();
-        let by_seed: Vec<Vec<(bool, bool)>> = seeds
-            .iter()
-            .map(|&s| {
-                trials
-                    .iter()
-                    .filter(|t| t.policy == "initial" && t.seed == s)
-                    .filter_map(|i| {
-                        trials
-                            .iter()
-                            .find(|l| l.policy == "learned" && l.seed == s && l.index == i.index)
-                            .map(|l| (i.success, l.success))
-                    })
-                    .collect()
-            })
-            .collect();
+        // By seed: each seed's session has its own policy (the cluster-level test).
+        let by_seed = pairs_by_cluster(
+            &fresh,
+            |t| t.grasp == g.grasp && t.policy == "initial",
+            |t| t.grasp == g.grasp && t.policy == "learned",
+            |t| t.seed,
+            |t| t.index,
+            |t| t.success,
+        );
+        let pairs: Vec<(bool, bool)> = by_seed.concat();
         tests.push((g.grasp.clone(), Paired::of(&pairs), Clustered::of(&by_seed)));
     }
     let holm_p = holm(&tests.iter().map(|x| x.1.p).collect::<Vec<_>>());
