@@ -97,6 +97,7 @@ fn session_csv_rows_round_trip_non_finite_values() {
         rollouts: 0,
         success_rate: 0.0,
         exploration_success_rate: None,
+        exploration_lift_success_rate: None,
         lift_success_rate: 0.0,
         mean_error_mm: f64::NAN,
         faulted_rollouts: 2,

@@ -227,3 +227,62 @@ fn a_lift_that_cannot_be_planned_fails_only_the_lift() {
     }
     assert!(full.success, "the learned grasp succeeds here: {full:?}");
 }
+
+/// The lift rises as far as the arm reaches: with a lift a little higher than the arm can follow in full but
+/// whose reachable part is above the pick-up's share (`LIFT_RISE_SHARE`, 0.8), the lift holds where the reach
+/// ends and the object's rise decides (a pick-up, short of the full height); a little higher still, the
+/// reachable part falls below that share and the lift faults.
+#[test]
+fn a_lift_rises_as_far_as_the_arm_reaches() {
+    let text = std::fs::read_to_string(baselines().join("verdicts_policy_learned.json")).unwrap();
+    let policy = GraspPolicy::from_json(&text).unwrap();
+    let theta = policy.params();
+    let at = ObjectOffset {
+        dx: 0.01,
+        dy: 0.005,
+        yaw: 0.0,
+    };
+    let run = |height: f64| {
+        // As fast as the 10 cm lift in 0.4 s, so that a higher lift does not shake the object loose.
+        let mut p = policy.clone();
+        p.timing.lift_time *= height / p.timing.lift_height;
+        p.timing.lift_height = height;
+        let scene = Scene::load(models_dir().join("scene_cylinder.xml")).unwrap();
+        let d = RotatedGaussian::new(0.05, 0.005, 45f64.to_radians()).unwrap();
+        GraspTask::with_eval_offsets(scene, p, Box::new(d), vec![])
+            .unwrap()
+            .run(&theta, &at)
+    };
+    let faulted = |o: &GraspOutcome| o.fault.as_ref().is_some_and(|f| f.in_lift());
+    // The highest lift that does not fault, to 1 mm.
+    let (mut lo, mut hi) = (0.1, 2.0);
+    assert!(!faulted(&run(lo)), "a 10 cm lift is reachable");
+    assert!(faulted(&run(hi)), "a 2 m lift is not");
+    while hi - lo > 1e-3 {
+        let mid = 0.5 * (lo + hi);
+        if faulted(&run(mid)) {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    // Just below the highest: the arm stops short of the top (about 0.8 / 0.95 of the height) and holds.
+    let capped = run(0.95 * lo);
+    eprintln!("highest lift without a fault {lo:.3} m; at 95 % of it: {capped:?}");
+    assert!(
+        capped.fault.is_none() && capped.lift_simulated,
+        "{capped:?}"
+    );
+    assert!(capped.lift, "held and risen above the share: {capped:?}");
+    assert!(
+        capped.lift_progress < 0.9,
+        "the object rose only as far as the arm reached: {capped:?}"
+    );
+    // Above it: the reachable part is below the share, the lift faults with the IK's message.
+    let short = run(1.05 * hi);
+    assert!(
+        matches!(&short.fault, Some(pi2grasp::grasp::Fault::Lift(why)) if why.starts_with("ik at sample ")),
+        "{short:?}"
+    );
+    assert!(!short.lift && !short.lift_simulated, "{short:?}");
+}

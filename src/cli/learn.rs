@@ -369,7 +369,7 @@ pub fn run(a: LearnArgs) -> Result<()> {
     if let Some(line) = lift_fault_warning(&summary.rows, config.eval_positions) {
         println!("{line}");
     }
-    if let Some(line) = exploration_warning(&summary.rows, config.rollouts) {
+    if let Some(line) = exploration_warning(&summary.rows, config.rollouts, config.success) {
         println!("{line}");
     }
     if let Some(trials) = fresh {
@@ -448,13 +448,20 @@ fn lift_fault_warning(
     })
 }
 
-/// A warning when, on average, fewer than one exploration roll-out per update succeeded: PI² then has
-/// little to weigh, and an update follows one lucky draw or is skipped (issue 36: the benchmark's grasps
-/// from above, whose learned policies can end below their start).
-fn exploration_warning(rows: &[pi2grasp::session::CurveRow], rollouts: usize) -> Option<String> {
+/// A warning when, on average, fewer than one exploration roll-out per update succeeded by the session's
+/// criterion (`success`): PI² then has little to weigh, and an update follows one lucky draw or is skipped
+/// (issue 36: the benchmark's grasps from above, whose learned policies can end below their start).
+fn exploration_warning(
+    rows: &[pi2grasp::session::CurveRow],
+    rollouts: usize,
+    success: SuccessCriterion,
+) -> Option<String> {
     let rates: Vec<f64> = rows
         .iter()
-        .filter_map(|r| r.exploration_success_rate)
+        .filter_map(|r| match success {
+            SuccessCriterion::Planned => r.exploration_success_rate,
+            SuccessCriterion::Pickup => r.exploration_lift_rate(),
+        })
         .filter(|x| x.is_finite())
         .collect();
     if rates.is_empty() {
@@ -463,11 +470,12 @@ fn exploration_warning(rows: &[pi2grasp::session::CurveRow], rollouts: usize) ->
     let mean = rates.iter().sum::<f64>() / rates.len() as f64;
     (mean * (rollouts as f64) < 1.0).then(|| {
         format!(
-            "warning: {:.1} % of the exploration roll-outs succeeded ({:.2} of {rollouts} per update on \
-             average): most updates had little to weigh or followed one lucky draw; try more roll-outs per \
-             update (--rollouts), or a grasp that tolerates the exploration (docs/objects.md, \"Lying, low, \
-             conical and curved objects\")",
+            "warning: {:.1} % of the exploration roll-outs succeeded by the session's criterion ({}; {:.2} of \
+             {rollouts} per update on average): most updates had little to weigh or followed one lucky draw; \
+             try more roll-outs per update (--rollouts), or a grasp that tolerates the exploration \
+             (docs/objects.md, \"Lying, low, conical and curved objects\")",
             100.0 * mean,
+            success.name(),
             mean * rollouts as f64
         )
     })
@@ -484,6 +492,7 @@ mod tests {
             rollouts: update * 20,
             success_rate,
             exploration_success_rate: None,
+            exploration_lift_success_rate: None,
             lift_success_rate: success_rate,
             mean_error_mm: 1.0,
             faulted_rollouts: 0,
@@ -494,16 +503,30 @@ mod tests {
 
     #[test]
     fn few_successful_exploration_rollouts_are_warned_of() {
+        let planned = SuccessCriterion::Planned;
         let with = |rate: f64| CurveRow {
             exploration_success_rate: Some(rate),
             ..row(1, 0.5, 0)
         };
         // 0.02 of K = 20: 0.4 successes per update.
-        let line = exploration_warning(&[row(0, 0.5, 0), with(0.0), with(0.04)], 20).unwrap();
-        assert!(line.contains("0.40 of 20 per update"), "{line}");
+        let line =
+            exploration_warning(&[row(0, 0.5, 0), with(0.0), with(0.04)], 20, planned).unwrap();
+        assert!(line.contains("(planned; 0.40 of 20 per update"), "{line}");
         // One per update or more, or no exploration recorded: no warning.
-        assert!(exploration_warning(&[row(0, 0.5, 0), with(0.05)], 20).is_none());
-        assert!(exploration_warning(&[row(0, 0.5, 0)], 20).is_none());
+        assert!(exploration_warning(&[row(0, 0.5, 0), with(0.05)], 20, planned).is_none());
+        assert!(exploration_warning(&[row(0, 0.5, 0)], 20, planned).is_none());
+        // Under pickup the exploration's pick-up rate judges, not its 3 mm rate.
+        let pickup = SuccessCriterion::Pickup;
+        let lifted = |rate: f64, lift: f64| CurveRow {
+            exploration_lift_success_rate: Some(Some(lift)),
+            ..with(rate)
+        };
+        let rows = [row(0, 0.5, 0), lifted(0.0, 0.2), lifted(0.01, 0.25)];
+        assert!(exploration_warning(&rows, 20, pickup).is_none());
+        assert!(exploration_warning(&rows, 20, planned).is_some());
+        let few = [row(0, 0.5, 0), lifted(0.5, 0.0), lifted(0.5, 0.02)];
+        let line = exploration_warning(&few, 20, pickup).unwrap();
+        assert!(line.contains("(pickup; 0.20 of 20 per update"), "{line}");
     }
 
     #[test]

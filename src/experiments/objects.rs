@@ -556,8 +556,9 @@ pub fn compare(
 
 /// What a session's files say about how it learned: the palm goal's move in the table plane, initial to
 /// learned, cm (from `policy_initial.json`, `policy_final.json`), and the mean success of its exploration
-/// roll-outs over the updates (`learning_curve.csv`).
-fn session_diagnosis(dir: &Path, object: &str, seed: u64) -> Result<(f64, f64)> {
+/// roll-outs over the updates by the criterion learned for (`learning_curve.csv`: the pick-up rate under
+/// `pickup`, NaN for a session written before its exploration's pick-up rate was recorded).
+fn session_diagnosis(dir: &Path, object: &str, seed: u64, pickup: bool) -> Result<(f64, f64)> {
     let session = dir.join("sessions").join(key(object, seed));
     let read = |name: &str| -> Result<crate::grasp::GraspPolicy> {
         let path = session.join(name);
@@ -574,9 +575,20 @@ fn session_diagnosis(dir: &Path, object: &str, seed: u64) -> Result<(f64, f64)> 
     let rows: Vec<crate::session::CurveRow> = read_csv(&session.join("learning_curve.csv"))?;
     let expl: Vec<f64> = rows
         .iter()
-        .filter_map(|r| r.exploration_success_rate)
+        .filter_map(|r| {
+            if pickup {
+                r.exploration_lift_rate()
+            } else {
+                r.exploration_success_rate
+            }
+        })
         .collect();
-    Ok((moved, expl.iter().sum::<f64>() / expl.len().max(1) as f64))
+    let mean = if expl.is_empty() {
+        f64::NAN
+    } else {
+        expl.iter().sum::<f64>() / expl.len() as f64
+    };
+    Ok((moved, mean))
 }
 
 /// The summary of an objects folder, from its CSVs and its sessions' files.
@@ -656,7 +668,7 @@ pub(crate) fn summary_from(dir: &Path) -> Result<Vec<String>> {
         let diagnosis: Vec<(f64, f64)> = resolved
             .seeds
             .iter()
-            .map(|&s| session_diagnosis(dir, &r.object, s))
+            .map(|&s| session_diagnosis(dir, &r.object, s, pickup))
             .collect::<Result<_>>()?;
         let n = diagnosis.len().max(1) as f64;
         let moved = diagnosis.iter().map(|d| d.0).sum::<f64>() / n;
@@ -694,7 +706,7 @@ pub(crate) fn summary_from(dir: &Path) -> Result<Vec<String>> {
     lines.push(
         "Initial and learned: mean success over seeds on the fresh positions; skipped updates: summed over \
          seeds; exploration success: the mean over updates and seeds of the share of exploration roll-outs \
-         that succeed; goal moved: the palm goal's move in the table plane from the initial to the learned \
+         that succeed by the criterion learned for; goal moved: the palm goal's move in the table plane from the initial to the learned \
          policy, mean over seeds."
             .into(),
     );

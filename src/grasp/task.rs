@@ -11,6 +11,11 @@
 //! session (`lift_success_rate` of learning_curve.csv) comes from its evaluation roll-outs only. Under
 //! `pickup` every roll-out lifts and holds: the cost sees the lift.
 //!
+//! The lift rises straight up along a minimum-jerk path, as far as the arm reaches: where the arm's reach
+//! ends before the lift's top but above [`LIFT_RISE_SHARE`] of its height, the lift is planned again, in the
+//! same time, to the highest height reached (the object's rise then decides the pick-up, as for any lift);
+//! where it ends below that share, the lift faults.
+//!
 //! The lift only decides the lift: when its path cannot be planned (IK) or simulated, the roll-out's
 //! `lift` fails and its `fault` says why ([`Fault::Lift`], `lift: …` in files), but the grasp's verdict, read before, stands. So an
 //! exploration roll-out and an evaluation roll-out of the same θ and position always agree on the verdict
@@ -43,6 +48,17 @@ pub const SETTLE_TIME: f64 = 0.3;
 /// fails (it needs < 1 cm at the end of the hold), and a grasp that has let go this far does not catch the
 /// object again. Three times the 1 cm of the lift criterion; tests/verdicts.rs checks the lift decisions.
 pub const LIFT_LOST_DISTANCE: f64 = 0.03;
+
+/// A pick-up rises at least this share of the lift's height (`lift_height`). A lift whose path leaves the
+/// arm's reach above this share rises to where the reach ends; below it, the lift faults.
+pub const LIFT_RISE_SHARE: f64 = 0.8;
+
+/// The lift's height at sample `i` of `n` as a share of `lift_height` (a minimum-jerk rise; `i = 0` is the
+/// pose in which the hand closed).
+fn lift_share(i: usize, n: usize) -> f64 {
+    let s = i as f64 / n as f64;
+    s * s * s * (10.0 - 15.0 * s + 6.0 * s * s)
+}
 
 /// How often (physics steps) the lift phase checks whether the object is lost.
 const LIFT_CHECK_EVERY: usize = 10;
@@ -488,13 +504,13 @@ impl GraspTask {
         let mut palm: Vec<Isometry3<f64>> = mv.palm;
         palm.extend(std::iter::repeat_n(last_palm, n_settle));
         let n_move = palm.len();
-        palm.extend((1..=n_lift).map(|i| {
-            let s = i as f64 / n_lift as f64;
-            let m = s * s * s * (10.0 - 15.0 * s + 6.0 * s * s);
-            Translation3::new(0.0, 0.0, m * t.lift_height) * last_palm
-        }));
+        let lift_to = |top: f64| -> Vec<Isometry3<f64>> {
+            (1..=n_lift)
+                .map(|i| Translation3::new(0.0, 0.0, lift_share(i, n_lift) * top) * last_palm)
+                .collect()
+        };
         let mut hand = mv.hand;
-        hand.resize(palm.len(), last_hand);
+        hand.resize(n_move + n_lift, last_hand);
         let start = ik
             .solve(&palm[0], &self.posture)
             .map_err(|e| format!("ik at start: {e}"))?
@@ -502,17 +518,35 @@ impl GraspTask {
         // Each sample is seeded with the previous solution, so solving the lift after the movement gives
         // the samples one call over the whole path would.
         let mut arm = ik
-            .solve_trajectory(&palm[..n_move], &start)
+            .solve_trajectory(&palm, &start)
             .map_err(|(i, e)| format!("ik at sample {i}: {e}"))?;
         let last_q = *arm.last().ok_or("empty movement")?;
-        let lift_error = match ik.solve_trajectory(&palm[n_move..], &last_q) {
-            Ok(lift) => {
+        // The lift rises as far as the arm reaches: when its path leaves the arm's reach above the pick-up's
+        // share of its height, it is planned again, in the same time, to the highest sample reached (a
+        // smooth stop there, not a halt mid-rise); below that share the lift faults.
+        let lift_error = match ik.solve_reachable_prefix(&lift_to(t.lift_height), &last_q) {
+            (lift, None) => {
                 arm.extend(lift);
                 None
             }
-            Err((i, e)) => {
-                hand.truncate(n_move);
-                Some(format!("ik at sample {}: {e}", n_move + i))
+            (_, Some((i, e))) => {
+                let reached = lift_share(i, n_lift);
+                let lower = (reached >= LIFT_RISE_SHARE)
+                    .then(|| {
+                        ik.solve_trajectory(&lift_to(reached * t.lift_height), &last_q)
+                            .ok()
+                    })
+                    .flatten();
+                match lower {
+                    Some(lift) => {
+                        arm.extend(lift);
+                        None
+                    }
+                    None => {
+                        hand.truncate(n_move);
+                        Some(format!("ik at sample {}: {e}", n_move + i))
+                    }
+                }
             }
         };
         Ok((
@@ -607,7 +641,7 @@ impl GraspTask {
         };
         let rise = scene.object_pose(data).translation.z - z0;
         let moved = (scene.object_in_palm(data) - closed).norm();
-        outcome.lift = ran.completed && rise >= 0.8 * t.lift_height && moved < 0.01;
+        outcome.lift = ran.completed && rise >= LIFT_RISE_SHARE * t.lift_height && moved < 0.01;
         outcome.lift_progress = (rise / t.lift_height).clamp(0.0, 1.0)
             * (1.0 - moved / LIFT_LOST_DISTANCE).clamp(0.0, 1.0);
         Ok(outcome)

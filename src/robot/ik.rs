@@ -236,13 +236,31 @@ impl Ik {
         targets: &[Isometry3<f64>],
         seed: &[f64; WAM_DOF],
     ) -> Result<Vec<[f64; WAM_DOF]>, (usize, IkError)> {
+        match self.solve_reachable_prefix(targets, seed) {
+            (out, None) => Ok(out),
+            (_, Some(stop)) => Err(stop),
+        }
+    }
+
+    /// Solves `targets` in order as [`Ik::solve_trajectory`] does, as far as they are reachable: the solutions
+    /// of the reachable prefix, and the index of the first target that is not reachable with its error
+    /// (`None` when all are).
+    pub fn solve_reachable_prefix(
+        &mut self,
+        targets: &[Isometry3<f64>],
+        seed: &[f64; WAM_DOF],
+    ) -> (Vec<[f64; WAM_DOF]>, Option<(usize, IkError)>) {
         let mut out = Vec::with_capacity(targets.len());
         let mut prev = *seed;
         for (i, t) in targets.iter().enumerate() {
-            let s = self.solve(t, &prev).map_err(|e| (i, e))?;
-            prev = s.q;
-            out.push(s.q);
+            match self.solve(t, &prev) {
+                Ok(s) => {
+                    prev = s.q;
+                    out.push(s.q);
+                }
+                Err(e) => return (out, Some((i, e))),
+            }
         }
-        Ok(out)
+        (out, None)
     }
 }

@@ -251,7 +251,7 @@ fn check_checkpoint(
         let expl_ok = match r.exploration_success_rate {
             None => i == 0,
             Some(x) => i > 0 && rate_ok(x),
-        };
+        } && r.exploration_lift_rate().is_none_or(rate_ok);
         if !(rate_ok(r.success_rate) && rate_ok(r.lift_success_rate) && expl_ok) {
             return bad(format!(
                 "update {i} has a success rate outside [0, 1] or misplaced"

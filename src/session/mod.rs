@@ -193,7 +193,7 @@ pub fn run_session(
 /// Draws `learning_curve.png` from the curve rows.
 pub fn draw_curve(dir: &Path, rows: &[CurveRow], config: &LearnConfig) -> Result<(), String> {
     use crate::charts::plot::{line_plot, Series};
-    let series = vec![
+    let mut series = vec![
         Series {
             label: "evaluation success (3 mm)".into(),
             points: rows
@@ -219,6 +219,17 @@ pub fn draw_curve(dir: &Path, rows: &[CurveRow], config: &LearnConfig) -> Result
             emphasis: false,
         },
     ];
+    let exploration_lift: Vec<(f64, f64)> = rows
+        .iter()
+        .filter_map(|r| r.exploration_lift_rate().map(|s| (r.update as f64, s)))
+        .collect();
+    if !exploration_lift.is_empty() {
+        series.push(Series {
+            label: "exploration lift".into(),
+            points: exploration_lift,
+            emphasis: false,
+        });
+    }
     let title = match &config.uncertainty {
         UncertaintySpec::Gaussian {
             alpha_deg,

@@ -18,6 +18,12 @@ pub struct CurveRow {
     pub exploration_success_rate: Option<f64>,
     /// Noise-free evaluation: the object stayed in the hand through the lift.
     pub lift_success_rate: f64,
+    /// Pick-up rate (lifted and held) of this update's exploration roll-outs, when they lift (under
+    /// `success = "pickup"`; under `planned` they stop at the 3 mm verdict and the column is not written).
+    /// Every row holds the column when any does, empty for update 0 (no exploration); absent, it reads as
+    /// not measured.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub exploration_lift_success_rate: Option<Option<f64>>,
     /// Mean distance from the planned place in the palm over the evaluation, mm (finite roll-outs only).
     pub mean_error_mm: f64,
     /// Roll-outs of this update (exploration and evaluation) that faulted (IK, MuJoCo error, instability).
@@ -53,6 +59,10 @@ impl CurveRow {
             rollouts: r.n_rollouts,
             success_rate: rate(&eval, |o| o.success),
             exploration_success_rate: (!expl.is_empty()).then(|| rate(&expl, |o| o.success)),
+            exploration_lift_success_rate: expl
+                .iter()
+                .any(|o| o.lift_simulated || o.lift_faulted())
+                .then(|| Some(rate(&expl, |o| o.lift))),
             lift_success_rate: rate(&eval, |o| o.lift),
             mean_error_mm: if errs.is_empty() {
                 f64::NAN
@@ -70,6 +80,11 @@ impl CurveRow {
         }
     }
 
+    /// The pick-up rate of this update's exploration roll-outs, if they lifted.
+    pub fn exploration_lift_rate(&self) -> Option<f64> {
+        self.exploration_lift_success_rate.flatten()
+    }
+
     /// The evaluation roll-outs whose lift faulted (0 when the column is absent).
     pub fn lift_fault_count(&self) -> usize {
         self.lift_faults.unwrap_or(0)
@@ -77,12 +92,15 @@ impl CurveRow {
 }
 
 /// `rows` as `learning_curve.csv` holds them: with a `lift_faults` count in every row when any row has
-/// one, else without the column (the files of sessions without lift faults keep the columns they had).
+/// one, else without the column (the files of sessions without lift faults keep the columns they had); the
+/// same for `exploration_lift_success_rate` (empty where an update has none, as update 0).
 pub(super) fn curve_for_csv(rows: &[CurveRow]) -> Vec<CurveRow> {
     let any = rows.iter().any(|r| r.lift_faults.is_some());
+    let any_lift = rows.iter().any(|r| r.exploration_lift_rate().is_some());
     rows.iter()
         .map(|r| CurveRow {
             lift_faults: any.then(|| r.lift_fault_count()),
+            exploration_lift_success_rate: any_lift.then(|| r.exploration_lift_rate()),
             ..r.clone()
         })
         .collect()
