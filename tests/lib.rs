@@ -31,5 +31,6 @@ mod render;
 mod reproduce;
 mod rescore;
 mod robot;
+mod selection;
 mod uncertainty;
 mod verdicts;

@@ -87,6 +87,7 @@ const SETTINGS: &[&str] = &[
     "pos=\"0 0 -0.0222\"",
     "floor is 0.4 instead of 0.6",
     "three capsules, 3.6",
+    "above 80 % of its height",
     "22.05",
     "≥ 99 %",
     // The paper's numbers, quoted.

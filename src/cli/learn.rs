@@ -65,6 +65,12 @@ pub struct LearnArgs {
     /// paper's boolean cost).
     #[arg(long, value_name = "W", allow_negative_numbers = true)]
     pub failure_grade: Option<f64>,
+    /// Hand over the better end of the session: roll its initial and final policy out at N held-out
+    /// positions (a stream of their own; validation.csv) and write policy_selected.json, the final policy
+    /// unless it succeeds at fewer of them; 0: no selection. Default: the configuration's, else 100 for an
+    /// object other than the paper's cylinder (with its default `--success pickup`) and 0 for the cylinder.
+    #[arg(long, value_name = "N")]
+    pub select: Option<usize>,
     /// Master seed (default 1).
     #[arg(long)]
     pub seed: Option<u64>,
@@ -75,7 +81,7 @@ pub struct LearnArgs {
     #[arg(long)]
     pub out: Option<PathBuf>,
     /// Continue the session in this folder from its last checkpoint.
-    #[arg(long, conflicts_with_all = ["config", "model", "object", "grasp", "grasp_rank", "alpha_deg", "sigma_major_cm", "sigma_minor_cm", "updates", "rollouts", "eval_positions", "success", "failure_grade", "seed", "out"])]
+    #[arg(long, conflicts_with_all = ["config", "model", "object", "grasp", "grasp_rank", "alpha_deg", "sigma_major_cm", "sigma_minor_cm", "updates", "rollouts", "eval_positions", "success", "failure_grade", "select", "seed", "out"])]
     pub resume: Option<PathBuf>,
     /// Save checkpoint.json every N updates (default 1: after every update) and always when the run stops.
     /// A killed run loses at most N − 1 updates, which --resume computes again to the bit; results do not
@@ -93,6 +99,9 @@ pub struct LearnArgs {
     #[arg(long)]
     pub force: bool,
 }
+
+/// `--select`'s default for an object other than the paper's cylinder.
+const SELECT_DRAWS: usize = 100;
 
 /// `--fresh`'s default: positions of the closing check on fresh positions ...
 const FRESH_TRIALS: usize = 100;
@@ -205,6 +214,13 @@ fn resolve(a: &LearnArgs) -> Result<(ValidLearnConfig, SuccessSource)> {
     }
     if let Some(v) = a.failure_grade {
         c.failure_grade = v;
+    }
+    // A user's object learns for the pick-up and hands over the better end of its session.
+    if a.config.is_none() && !c.is_paper_cylinder() {
+        c.select_draws = SELECT_DRAWS;
+    }
+    if let Some(v) = a.select {
+        c.select_draws = v;
     }
     // A user who brings an object wants it picked up; the paper's criterion stays the cylinder's default.
     let source = if success_given {
@@ -385,11 +401,40 @@ pub fn run(a: LearnArgs) -> Result<()> {
             .map_err(anyhow::Error::msg)?;
         println!("{}", check.line());
     }
+    if let Some(choice) = summary.selected {
+        println!("{}", selection_line(&dir, &config, choice)?);
+    }
     if summary.stop == StopReason::Stopped {
         bail!("interrupted; the last checkpoint is in {0}: continue with `pi2grasp learn --resume {0}`", dir.display());
     }
-    println!("wrote {}/{{learning_curve.csv,learning_curve.png,evaluation.csv,policy_initial.json,policy_final.json,config.resolved.toml,checkpoint.json,rollouts/}}", dir.display());
+    let selected = if summary.selected.is_some() {
+        ",validation.csv,policy_selected.json"
+    } else {
+        ""
+    };
+    println!("wrote {}/{{learning_curve.csv,learning_curve.png,evaluation.csv,policy_initial.json,policy_final.json{selected},config.resolved.toml,checkpoint.json,rollouts/}}", dir.display());
     Ok(())
+}
+
+/// What the selection handed over, from the `validation.csv` it wrote.
+fn selection_line(
+    dir: &std::path::Path,
+    config: &pi2grasp::session::LearnConfig,
+    choice: pi2grasp::session::selection::Choice,
+) -> Result<String> {
+    use pi2grasp::session::selection::{successes, ValidationRow, VALIDATION_FILE};
+    let path = dir.join(VALIDATION_FILE);
+    let rows: Vec<ValidationRow> = csv::Reader::from_path(&path)
+        .and_then(|mut r| r.deserialize().collect())
+        .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
+    let (i, f) = successes(&rows, config.success);
+    Ok(format!(
+        "selected: the {} policy (policy_selected.json): on {} held-out positions ({}, their own stream) \
+         the initial succeeds at {i}, the final at {f}",
+        choice.name(),
+        config.select_draws,
+        config.success,
+    ))
 }
 
 /// The session's closing line: its skipped updates, and a warning when its final policy evaluates below its

@@ -30,7 +30,7 @@ use crate::planner::search::PlannerConfig;
 
 use super::analyse::Resolved;
 use super::curves::{curve_lines, success_panel};
-use super::sessions::fresh_trials;
+use super::sessions::{fresh_trials, FreshTrial};
 use super::uncertainty::p_short as p_text;
 use super::{
     obtain_session, plot_err, read_csv, write_csv, Ctx, ExperimentConfig, ExperimentError, Result,
@@ -38,6 +38,7 @@ use super::{
 };
 use crate::charts::{stacked_line_charts, LinePanel};
 use crate::grasp::RotatedGaussian;
+use crate::session::selection::Choice;
 use crate::session::LearnConfig;
 use crate::stats::holm;
 
@@ -372,13 +373,32 @@ pub(crate) fn run(ctx: &Ctx, config: &Config) -> Result<Vec<String>> {
                 lift_success_rate: r.lift_success_rate,
                 skipped_updates: r.skipped_updates,
             }));
-            let fresh = fresh_trials(ctx, &s, dist, config.fresh_positions, seed, object)?;
-            for name in ["initial", "learned"] {
+            let mut fresh = fresh_trials(ctx, &s, dist, config.fresh_positions, seed, object)?;
+            // The policy the session handed over is one of its two ends: its trials are that end's.
+            if let Some(choice) = s.selected {
+                let from = match choice {
+                    Choice::Final => "learned",
+                    Choice::Initial => "initial",
+                };
+                let copies: Vec<_> = fresh
+                    .iter()
+                    .filter(|t| t.policy == from)
+                    .map(|t| FreshTrial {
+                        policy: "selected",
+                        ..t.clone()
+                    })
+                    .collect();
+                fresh.extend(copies);
+            }
+            for name in ["initial", "learned", "selected"] {
                 let out: Vec<_> = fresh
                     .iter()
                     .filter(|t| t.policy == name)
                     .map(|t| t.outcome.clone())
                     .collect();
+                if out.is_empty() {
+                    continue;
+                }
                 let (success_rate, lift_success_rate) = super::sessions::rates(&out);
                 results.push(ResultRow {
                     object: object.clone(),
@@ -468,11 +488,57 @@ impl ObjectResult {
 }
 
 /// Per object (in file order): the means over seeds and McNemar on the paired fresh trials, by `criterion`
-/// (the 3 mm `success`, or the pick-up `lift`), with the per-seed test beside it.
+/// (the 3 mm `success`, or the pick-up `lift`), with the per-seed test beside it: the learned (final)
+/// policy against the initial one.
 pub fn compare(
     results: &[ResultRow],
     trials: &[TrialRow],
     criterion: SuccessCriterion,
+) -> Vec<ObjectResult> {
+    compare_after(results, trials, criterion, "learned")
+}
+
+/// What the benchmark's targets are judged on, from [`compare`]'s results: how many objects end at
+/// [`GOOD_END`] or more, the mean end, and the objects significantly below their start after Holm.
+pub struct Targets<'a> {
+    /// Objects ending ≥ [`GOOD_END`].
+    pub good: usize,
+    /// Mean of the ends (NaN for no object).
+    pub mean: f64,
+    /// Objects below their start with Holm's p < 0.05.
+    pub below: Vec<&'a str>,
+}
+
+impl<'a> Targets<'a> {
+    /// The targets' numbers of `results`.
+    pub fn of(results: &'a [ObjectResult]) -> Self {
+        Targets {
+            good: results
+                .iter()
+                .filter(|r| r.learned >= GOOD_END - 1e-12)
+                .count(),
+            mean: crate::stats::mean(&results.iter().map(|r| r.learned).collect::<Vec<_>>()),
+            below: results
+                .iter()
+                .filter(|r| r.learned < r.initial && r.p_holm < 0.05)
+                .map(|r| r.object.as_str())
+                .collect(),
+        }
+    }
+}
+
+/// Whether the rows hold the policies the sessions handed over (`selected`, [`LearnConfig::select_draws`]).
+pub fn has_selected(results: &[ResultRow]) -> bool {
+    results.iter().any(|r| r.policy == "selected")
+}
+
+/// [`compare`] with `after` (`learned`, or `selected`: the policy each session handed over) in the place
+/// of the learned policy; [`ObjectResult::learned`] is then its rate.
+pub fn compare_after<'a>(
+    results: &[ResultRow],
+    trials: &[TrialRow],
+    criterion: SuccessCriterion,
+    after: &'a str,
 ) -> Vec<ObjectResult> {
     let rate_of = |r: &ResultRow| match criterion {
         SuccessCriterion::Planned => r.success_rate,
@@ -509,7 +575,7 @@ pub fn compare(
         let (a, b): (Vec<f64>, Vec<f64>) = of("initial")
             .into_iter()
             .filter_map(|(s, i)| {
-                of("learned")
+                of(after)
                     .into_iter()
                     .find(|(t, _)| *t == s)
                     .map(|(_, l)| (i, l))
@@ -524,13 +590,13 @@ pub fn compare(
     let mut out: Vec<ObjectResult> = objects
         .iter()
         .map(|&o| {
-            let of = |policy: &'static str| {
+            let of = |policy: &'a str| {
                 trials
                     .iter()
                     .filter(move |t| t.object == o && t.policy == policy)
             };
             let pairs = of("initial").filter_map(|t| {
-                of("learned")
+                of(after)
                     .find(|u| u.seed == t.seed && u.index == t.index)
                     .map(|u| (verdict_of(t), verdict_of(u)))
             });
@@ -538,7 +604,7 @@ pub fn compare(
             ObjectResult {
                 object: o.to_owned(),
                 initial: mean(o, "initial"),
-                learned: mean(o, "learned"),
+                learned: mean(o, after),
                 only_initial: b,
                 only_learned: c,
                 p,
@@ -589,6 +655,80 @@ fn session_diagnosis(dir: &Path, object: &str, seed: u64, pickup: bool) -> Resul
         expl.iter().sum::<f64>() / expl.len() as f64
     };
     Ok((moved, mean))
+}
+
+/// How many of `object`'s sessions handed over their initial policy (their `validation.csv` chose it).
+pub fn kept_initial(
+    dir: &Path,
+    object: &str,
+    seeds: &[u64],
+    criterion: SuccessCriterion,
+) -> Result<usize> {
+    use crate::session::selection::{choose, ValidationRow, VALIDATION_FILE};
+    let mut n = 0;
+    for &seed in seeds {
+        let rows: Vec<ValidationRow> = read_csv(
+            &dir.join("sessions")
+                .join(key(object, seed))
+                .join(VALIDATION_FILE),
+        )?;
+        n += usize::from(choose(&rows, criterion) == Choice::Initial);
+    }
+    Ok(n)
+}
+
+/// The summary's part on the policies the sessions handed over (`selected`).
+fn selected_lines(
+    dir: &Path,
+    seeds: &[u64],
+    results: &[ResultRow],
+    trials: &[TrialRow],
+    criterion: SuccessCriterion,
+) -> Result<Vec<String>> {
+    let selected = compare_after(results, trials, criterion, "selected");
+    let mut lines = vec![
+        String::new(),
+        "## Handed over: each session's `policy_selected.json`".into(),
+        String::new(),
+        "The final policy, unless on the session's held-out draws (`validation.csv`, a stream of their own, \
+         not the fresh positions below) it succeeds less often than the initial one; then the initial one."
+            .into(),
+        String::new(),
+        "| object | initial | handed over | kept initial (sessions) | only initial / only handed over | McNemar p | \
+         Holm p |"
+            .into(),
+        "|---|---|---|---|---|---|---|".into(),
+    ];
+    let mut kept_total = 0;
+    for r in &selected {
+        let kept = kept_initial(dir, &r.object, seeds, criterion)?;
+        kept_total += kept;
+        lines.push(format!(
+            "| {} | {:.2} | {:.2} | {kept} of {} | {} / {} | {} | {} |",
+            r.object,
+            r.initial,
+            r.learned,
+            seeds.len(),
+            r.only_initial,
+            r.only_learned,
+            p_text(r.p),
+            p_text(r.p_holm)
+        ));
+    }
+    let Targets { good, mean, below } = Targets::of(&selected);
+    lines.push(String::new());
+    lines.push(format!(
+        "- Handed over: {good} of {} objects end ≥ {GOOD_END} pick-up on the fresh positions, mean {mean:.2}; \
+         {kept_total} of {} sessions kept their initial policy; {}.",
+        selected.len(),
+        selected.len() * seeds.len(),
+        if below.is_empty() {
+            "none is significantly below its start after Holm".to_string()
+        } else {
+            format!("below their start after Holm: {}", below.join(", "))
+        }
+    ));
+    Ok(lines)
 }
 
 /// The summary of an objects folder, from its CSVs and its sessions' files.
@@ -711,16 +851,7 @@ pub(crate) fn summary_from(dir: &Path) -> Result<Vec<String>> {
             .into(),
     );
     if pickup {
-        let good = compared
-            .iter()
-            .filter(|r| r.learned >= GOOD_END - 1e-12)
-            .count();
-        let mean = compared.iter().map(|r| r.learned).sum::<f64>() / compared.len().max(1) as f64;
-        let below: Vec<&str> = compared
-            .iter()
-            .filter(|r| r.learned < r.initial && r.p_holm < 0.05)
-            .map(|r| r.object.as_str())
-            .collect();
+        let Targets { good, mean, below } = Targets::of(&compared);
         lines.push(String::new());
         lines.push(format!(
             "- {good} of {} objects end ≥ {GOOD_END} pick-up on the fresh positions, mean {mean:.2} \
@@ -735,6 +866,15 @@ pub(crate) fn summary_from(dir: &Path) -> Result<Vec<String>> {
                 below.join(", ")
             )
         });
+        if has_selected(&results) {
+            lines.extend(selected_lines(
+                dir,
+                &resolved.seeds,
+                &results,
+                &trials,
+                criterion,
+            )?);
+        }
         return Ok(lines);
     }
     let enough = compared.iter().filter(|r| r.learned_enough()).count();

@@ -25,6 +25,9 @@ pub struct SessionResult {
     pub initial: GraspPolicy,
     /// The policy after learning.
     pub learned: GraspPolicy,
+    /// Which end the session handed over (`policy_selected.json`), when it selects
+    /// ([`LearnConfig::select_draws`]): chosen by its `validation.csv`.
+    pub selected: Option<crate::session::selection::Choice>,
 }
 
 fn read_policy(path: &Path) -> Result<GraspPolicy> {
@@ -46,12 +49,24 @@ pub(crate) fn complete_session(dir: &Path, config: &LearnConfig) -> Option<Sessi
     if rows.len() != config.updates + 1 {
         return None;
     }
+    let selected = match config.select_draws {
+        0 => None,
+        _ => {
+            use crate::session::selection::{
+                choose, ValidationRow, SELECTED_POLICY_FILE, VALIDATION_FILE,
+            };
+            dir.join(SELECTED_POLICY_FILE).is_file().then_some(())?;
+            let rows: Vec<ValidationRow> = read_csv(&dir.join(VALIDATION_FILE)).ok()?;
+            Some(choose(&rows, config.success))
+        }
+    };
     Some(SessionResult {
         dir: dir.to_path_buf(),
         config: c,
         initial: read_policy(&dir.join("policy_initial.json")).ok()?,
         learned: read_policy(&dir.join("policy_final.json")).ok()?,
         rows,
+        selected,
     })
 }
 
@@ -191,8 +206,10 @@ pub(crate) fn evaluate(
 pub(crate) const FRESH_STREAM: u64 = 1 << 42;
 
 /// One fresh trial of a session's policy.
+#[derive(Clone)]
 pub(crate) struct FreshTrial {
-    /// `initial` or `learned`.
+    /// `initial` or `learned` (or, in the object benchmark, `selected`: a copy of the end the session
+    /// handed over).
     pub policy: &'static str,
     /// Index of the draw (the same draws for both policies).
     pub index: usize,

@@ -83,6 +83,12 @@ pub struct LearnConfig {
     /// it came (the lift's progress under `pickup`, 3 mm over the error under `planned`;
     /// [`crate::grasp::GraspTask::with_failure_grade`]). 0 (default): the paper's boolean cost.
     pub failure_grade: f64,
+    /// The session's result, chosen on held-out draws (`N`, 0 = off, the default): after the last update its
+    /// initial and its final policy are rolled out at `N` positions drawn from the uncertainty on a stream of
+    /// their own (`validation.csv`), and `policy_selected.json` is the final policy unless it succeeds (by
+    /// `success`) at fewer of them than the initial one, then the initial ([`super::selection`]). `pi2grasp
+    /// learn` on an object other than the paper's cylinder defaults to 100.
+    pub select_draws: usize,
     /// The parameters PI² varies: `shape` (θ only, as the paper states), `shape_and_goal`, or
     /// `{ shape_and_goals = [dims] }` (θ and the listed goal entries). Default: θ and the palm's goal x, y.
     pub parameters: ParamSelection,
@@ -137,6 +143,9 @@ pub struct LearnConfigFile {
     /// [`LearnConfig::failure_grade`] (written only when not 0).
     #[serde(skip_serializing_if = "is_zero")]
     pub failure_grade: f64,
+    /// [`LearnConfig::select_draws`] (written only when not 0).
+    #[serde(skip_serializing_if = "is_zero_count")]
+    pub select_draws: usize,
     /// [`LearnConfig::parameters`].
     pub parameters: ParamSelection,
     /// [`LearnConfig::noise`].
@@ -186,6 +195,7 @@ impl From<LearnConfig> for LearnConfigFile {
             preshape: c.preshape,
             success: c.success,
             failure_grade: c.failure_grade,
+            select_draws: c.select_draws,
             parameters: c.parameters,
             noise: c.noise,
             optimizer: c.optimizer,
@@ -235,12 +245,17 @@ impl TryFrom<LearnConfigFile> for LearnConfig {
             preshape: f.preshape,
             success: f.success,
             failure_grade: f.failure_grade,
+            select_draws: f.select_draws,
             parameters: f.parameters,
             noise: f.noise,
             optimizer: f.optimizer,
             object_file: f.object_file,
         })
     }
+}
+
+fn is_zero_count(v: &usize) -> bool {
+    *v == 0
 }
 
 fn is_zero(v: &f64) -> bool {
@@ -286,6 +301,7 @@ impl Default for LearnConfig {
             preshape: Preshape::Grasp,
             success: SuccessCriterion::Planned,
             failure_grade: 0.0,
+            select_draws: 0,
             parameters: ParamSelection::ShapeAndGoals(PALM_GOAL_XY),
             noise: NoiseTargets::default(),
             optimizer: OptimizerConfig {
@@ -373,6 +389,12 @@ impl LearnConfig {
         count("updates", self.updates, 1..=10_000, "")?;
         count("rollouts", self.rollouts, 2..=10_000, " (K >= 2)")?;
         count("eval-positions", self.eval_positions, 1..=100_000, "")?;
+        count(
+            "select_draws",
+            self.select_draws,
+            0..=100_000,
+            " (0: no selection)",
+        )?;
         for (name, v) in [
             ("noise.position", self.noise.position),
             ("noise.orientation", self.noise.orientation),

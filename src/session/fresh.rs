@@ -12,6 +12,7 @@ use super::config::LearnConfig;
 use super::setup::load_scene;
 use crate::grasp::policy::GraspPolicy;
 use crate::grasp::task::{GraspOutcome, GraspTask, SuccessCriterion};
+use crate::grasp::ObjectOffset;
 
 /// The stream of the fresh positions (the evaluation positions use `u64::MAX`, roll-outs count up from 0).
 pub const FRESH_STREAM: u64 = u64::MAX - 1;
@@ -102,9 +103,30 @@ pub fn fresh_check(
     last: &GraspPolicy,
     trials: usize,
 ) -> Result<FreshCheck, String> {
+    let (_, initial, last) = paired_rollouts(config, initial, last, trials, FRESH_STREAM)?;
+    Ok(FreshCheck {
+        success: config.success,
+        trials,
+        initial,
+        last,
+    })
+}
+
+/// The positions, and the outcomes of two policies at them.
+pub(super) type PairedRollouts = (Vec<ObjectOffset>, Vec<GraspOutcome>, Vec<GraspOutcome>);
+
+/// `initial` and `last` rolled out in full (reach, close, lift, hold) at the same `trials` positions drawn
+/// from the session's uncertainty on `stream` of its seed: the positions and both policies' outcomes.
+pub(super) fn paired_rollouts(
+    config: &LearnConfig,
+    initial: &GraspPolicy,
+    last: &GraspPolicy,
+    trials: usize,
+    stream: u64,
+) -> Result<PairedRollouts, String> {
     let distribution = config.position_distribution()?;
     let mut rng = ChaCha8Rng::seed_from_u64(config.seed);
-    rng.set_stream(FRESH_STREAM);
+    rng.set_stream(stream);
     let offsets: Vec<_> = (0..trials).map(|_| distribution.sample(&mut rng)).collect();
     let scene = load_scene(config)?;
     let task = GraspTask::with_eval_offsets(scene, initial.clone(), distribution, offsets.clone())
@@ -112,10 +134,6 @@ pub fn fresh_check(
     let run = |theta: &[f64]| -> Vec<GraspOutcome> {
         offsets.par_iter().map(|o| task.run(theta, o)).collect()
     };
-    Ok(FreshCheck {
-        success: config.success,
-        trials,
-        initial: run(&initial.params()),
-        last: run(&last.params()),
-    })
+    let (a, b) = (run(&initial.params()), run(&last.params()));
+    Ok((offsets, a, b))
 }

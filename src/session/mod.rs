@@ -31,6 +31,7 @@
 //! checkpoint.rs  checkpoint.json: format, checksum, binding to the folder, consistency checks;
 //!                SessionCheckpoint, the Checkpointer the runner saves through
 //! output.rs      SESSION_FILES, which folders may be written, --force's removal
+//! selection.rs   policy_selected.json: the better end of the session on held-out draws
 //! rollouts.rs    rollouts/update_<u>.csv;  rescore.rs: replaying them under another criterion
 //! error.rs       SessionError: why a session could not run, by kind
 //! fresh.rs       the initial and final policy on fresh positions (learn's backwards check)
@@ -46,6 +47,7 @@ mod recorder;
 pub mod rescore;
 pub mod rollouts;
 mod rows;
+pub mod selection;
 mod setup;
 
 use std::path::{Path, PathBuf};
@@ -82,6 +84,9 @@ pub struct SessionSummary {
     pub stop: StopReason,
     /// The session folder.
     pub dir: PathBuf,
+    /// Which end of the session `policy_selected.json` holds (`None`: no selection, `select_draws = 0`, or
+    /// the run was stopped).
+    pub selected: Option<selection::Choice>,
 }
 
 /// Runs (or, with `resume`, continues) a session in `dir`, calling `progress` after every update and saving
@@ -168,6 +173,7 @@ pub fn run_session(
     drop(runner);
     let stop_reason = result.map_err(recorder::error_of)?;
     let rows = recorder.rows.curve;
+    let mut selected = None;
     if stop_reason != StopReason::Stopped {
         let mut final_policy = policy.clone();
         final_policy
@@ -182,11 +188,13 @@ pub fn run_session(
         )
         .map_err(|e| File(e.to_string()))?;
         draw_curve(dir, &rows, config).map_err(File)?;
+        selected = selection::select(config, dir, &policy, &final_policy).map_err(Run)?;
     }
     Ok(SessionSummary {
         rows,
         stop: stop_reason,
         dir: dir.to_path_buf(),
+        selected,
     })
 }
 

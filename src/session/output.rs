@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 use super::rollouts;
 
 /// The files a session writes (anything else in its folder is someone else's).
-pub const SESSION_FILES: [&str; 7] = [
+pub const SESSION_FILES: [&str; 9] = [
     "config.resolved.toml",
     "policy_initial.json",
     "policy_final.json",
@@ -14,6 +14,8 @@ pub const SESSION_FILES: [&str; 7] = [
     "learning_curve.png",
     "evaluation.csv",
     "checkpoint.json",
+    "validation.csv",
+    "policy_selected.json",
 ];
 
 /// Removes the files of a session in `dir` (for `--force`), the finished results first, so that a run
@@ -21,6 +23,8 @@ pub const SESSION_FILES: [&str; 7] = [
 /// mix with the new run's files. Returns the files removed.
 pub fn remove_session_files(dir: &Path) -> Result<Vec<PathBuf>, String> {
     let order = [
+        "policy_selected.json",
+        "validation.csv",
         "policy_final.json",
         "learning_curve.png",
         "checkpoint.json",

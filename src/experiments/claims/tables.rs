@@ -89,11 +89,24 @@ pub(super) fn objects_table(dir: &Path) -> Result<String> {
     };
     let main = compare(&results, &trials, criterion);
     let beside = compare(&results, &trials, other);
+    // The policies the sessions handed over (`policy_selected.json`), when they select.
+    let seeds =
+        crate::experiments::analyse::Resolved::<crate::experiments::objects::Config>::read(dir)?
+            .seeds;
+    let selected = crate::experiments::objects::has_selected(&results).then(|| {
+        crate::experiments::objects::compare_after(&results, &trials, criterion, "selected")
+    });
     let mut s = format!(
         "| object | first grasp (azimuth / elevation / roll) | {m}: initial → learned | McNemar p (Holm) | \
-         per-seed paired t | {o}: initial → learned | verdict ({m}) |\n|---|---|---|---|---|---|---|\n",
+         per-seed paired t | {o}: initial → learned | verdict ({m}) |{h}\n|---|---|---|---|---|---|---|{d}\n",
         m = name(criterion),
-        o = name(other)
+        o = name(other),
+        h = if selected.is_some() {
+            " handed over (kept initial) |"
+        } else {
+            ""
+        },
+        d = if selected.is_some() { "---|" } else { "" },
     );
     for r in &main {
         let pose = grasps
@@ -121,8 +134,19 @@ pub(super) fn objects_table(dir: &Path) -> Result<String> {
             "no significant change"
         };
         let o = beside.iter().find(|b| b.object == r.object);
+        let handed = match selected
+            .as_ref()
+            .and_then(|v| v.iter().find(|x| x.object == r.object))
+        {
+            Some(x) => {
+                let kept =
+                    crate::experiments::objects::kept_initial(dir, &r.object, &seeds, criterion)?;
+                format!(" {:.2} ({kept} of {}) |", x.learned, seeds.len())
+            }
+            None => String::new(),
+        };
         s.push_str(&format!(
-            "| {} | {pose} | {:.2} → {:.2} | {} ({}) | {} | {} | {word} |\n",
+            "| {} | {pose} | {:.2} → {:.2} | {} ({}) | {} | {} | {word} |{handed}\n",
             r.object,
             r.initial,
             r.learned,
@@ -157,5 +181,15 @@ pub(super) fn objects_table(dir: &Path) -> Result<String> {
         m = name(criterion),
         n = main.len(),
     ));
+    if let Some(sel) = &selected {
+        let crate::experiments::objects::Targets { good, mean, below } =
+            crate::experiments::objects::Targets::of(sel);
+        let below = below.len();
+        s.push_str(&format!(
+            "Handed over (each session's `policy_selected.json`): {good} of {n} objects end ≥ {GOOD_END}; \
+             mean {mean:.2}; {below} significantly below their start after Holm.\n",
+            n = sel.len(),
+        ));
+    }
     Ok(s)
 }

@@ -317,8 +317,81 @@ pub(crate) fn values(root: &Path) -> Result<Vec<(String, String)>> {
             ),
         );
         objects_values(&c, &results, &trials, &mut put);
+        if crate::experiments::objects::has_selected(&results) {
+            let seeds =
+                crate::experiments::analyse::Resolved::<crate::experiments::objects::Config>::read(
+                    &dir,
+                )?
+                .seeds;
+            let sel = crate::experiments::objects::compare_after(
+                &results, &trials, criterion, "selected",
+            );
+            selected_values(&dir, &seeds, &sel, criterion, &mut put)?;
+        }
     }
     Ok(v)
+}
+
+/// The object benchmark's values for the policies the sessions handed over: how many end high, their mean,
+/// those below their start, and how many sessions kept their initial policy.
+fn selected_values(
+    dir: &std::path::Path,
+    seeds: &[u64],
+    sel: &[crate::experiments::objects::ObjectResult],
+    criterion: crate::grasp::SuccessCriterion,
+    put: &mut impl FnMut(&str, String),
+) -> Result<()> {
+    use crate::experiments::objects::{kept_initial, GOOD_END};
+    put(
+        "objects.selected_good",
+        format!(
+            "{} of {}",
+            sel.iter().filter(|r| r.learned >= GOOD_END - 1e-12).count(),
+            sel.len()
+        ),
+    );
+    put(
+        "objects.selected_mean",
+        format!(
+            "{:.2}",
+            crate::stats::mean(&sel.iter().map(|r| r.learned).collect::<Vec<_>>())
+        ),
+    );
+    let below: Vec<String> = sel
+        .iter()
+        .filter(|r| r.p_holm < super::LEVEL && r.learned < r.initial)
+        .map(|r| format!("{} {:.2} → {:.2}", r.object, r.initial, r.learned))
+        .collect();
+    put(
+        "objects.selected_below",
+        if below.is_empty() {
+            "none".into()
+        } else {
+            below.join(", ")
+        },
+    );
+    let mut kept = Vec::new();
+    let mut total = 0;
+    for r in sel {
+        let n = kept_initial(dir, &r.object, seeds, criterion)?;
+        total += n;
+        if n > 0 {
+            kept.push(format!("{} {n} of {}", r.object, seeds.len()));
+        }
+    }
+    put(
+        "objects.kept_initial",
+        format!("{total} of {}", sel.len() * seeds.len()),
+    );
+    put(
+        "objects.kept_initial_which",
+        if kept.is_empty() {
+            "none".into()
+        } else {
+            kept.join(", ")
+        },
+    );
+    Ok(())
 }
 
 /// The object benchmark's prose values: how many objects end high, the mean end, those below their start,
