@@ -87,6 +87,9 @@ pub struct Config {
     /// `capture_trials` under `--quick`.
     #[serde(default = "default_capture_trials")]
     pub quick_capture_trials: usize,
+    /// The sessions' `select_draws` (in `[learn]`) under `--quick`; absent: as at full scale.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub quick_select_draws: Option<usize>,
     /// The scale of every session.
     pub scale: Scale,
     /// The `--quick` scale.
@@ -140,6 +143,9 @@ impl ExperimentConfig for Config {
         self.objects = self.quick_objects.clone();
         self.fresh_positions = self.quick_fresh_positions;
         self.capture_trials = self.quick_capture_trials;
+        if let (Some(n), Some(learn)) = (self.quick_select_draws, self.learn.as_mut()) {
+            learn.select_draws = n;
+        }
         self
     }
 }
