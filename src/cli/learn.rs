@@ -422,11 +422,8 @@ fn selection_line(
     config: &pi2grasp::session::LearnConfig,
     choice: pi2grasp::session::selection::Choice,
 ) -> Result<String> {
-    use pi2grasp::session::selection::{successes, ValidationRow, VALIDATION_FILE};
-    let path = dir.join(VALIDATION_FILE);
-    let rows: Vec<ValidationRow> = csv::Reader::from_path(&path)
-        .and_then(|mut r| r.deserialize().collect())
-        .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
+    use pi2grasp::session::selection::{read_validation, successes};
+    let rows = read_validation(dir).map_err(anyhow::Error::msg)?;
     let (i, f) = successes(&rows, config.success);
     Ok(format!(
         "selected: the {} policy (policy_selected.json): on {} held-out positions ({}, their own stream) \

@@ -670,15 +670,17 @@ pub fn kept_initial(
     seeds: &[u64],
     criterion: SuccessCriterion,
 ) -> Result<usize> {
-    use crate::session::selection::{choose, ValidationRow, VALIDATION_FILE};
     let mut n = 0;
     for &seed in seeds {
-        let rows: Vec<ValidationRow> = read_csv(
-            &dir.join("sessions")
-                .join(key(object, seed))
-                .join(VALIDATION_FILE),
-        )?;
-        n += usize::from(choose(&rows, criterion) == Choice::Initial);
+        let session = dir.join("sessions").join(key(object, seed));
+        let choice =
+            crate::session::selection::read_choice(&session, criterion).map_err(|message| {
+                ExperimentError::BadResult {
+                    path: session.clone(),
+                    message,
+                }
+            })?;
+        n += usize::from(choice == Choice::Initial);
     }
     Ok(n)
 }

@@ -52,12 +52,9 @@ pub(crate) fn complete_session(dir: &Path, config: &LearnConfig) -> Option<Sessi
     let selected = match config.select_draws {
         0 => None,
         _ => {
-            use crate::session::selection::{
-                choose, ValidationRow, SELECTED_POLICY_FILE, VALIDATION_FILE,
-            };
+            use crate::session::selection::{read_choice, SELECTED_POLICY_FILE};
             dir.join(SELECTED_POLICY_FILE).is_file().then_some(())?;
-            let rows: Vec<ValidationRow> = read_csv(&dir.join(VALIDATION_FILE)).ok()?;
-            Some(choose(&rows, config.success))
+            Some(read_choice(dir, config.success).ok()?)
         }
     };
     Some(SessionResult {

@@ -96,6 +96,19 @@ pub fn choose(rows: &[ValidationRow], criterion: SuccessCriterion) -> Choice {
     }
 }
 
+/// The rows of the `validation.csv` in the session folder `dir` (the error names the file).
+pub fn read_validation(dir: &Path) -> Result<Vec<ValidationRow>, String> {
+    let path = dir.join(VALIDATION_FILE);
+    csv::Reader::from_path(&path)
+        .and_then(|mut r| r.deserialize().collect())
+        .map_err(|e| format!("{}: {e}", path.display()))
+}
+
+/// The choice the `validation.csv` in `dir` makes ([`choose`]).
+pub fn read_choice(dir: &Path, criterion: SuccessCriterion) -> Result<Choice, String> {
+    Ok(choose(&read_validation(dir)?, criterion))
+}
+
 fn rows_of(
     policy: &str,
     offsets: &[ObjectOffset],
