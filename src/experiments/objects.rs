@@ -925,6 +925,13 @@ pub(crate) fn summary_from(dir: &Path) -> Result<Vec<String>> {
 /// Redraws `learning_curves.png` from `learning_curves.csv` (`grasps.png` needs the simulation: `run`).
 pub fn plot(dir: &Path) -> Result<()> {
     let rows: Vec<CurveCsvRow> = read_csv(&dir.join("learning_curves.csv"))?;
+    // The criterion learned for: the pick-up under `pickup`, the 3 mm verdict under `planned`.
+    let pickup = Resolved::<Config>::read(dir)?.config.criterion() == SuccessCriterion::Pickup;
+    let (what, rate): (&str, fn(&CurveCsvRow) -> f64) = if pickup {
+        ("pick-up", |r| r.lift_success_rate)
+    } else {
+        ("success", |r| r.success_rate)
+    };
     let mut objects: Vec<&str> = Vec::new();
     for r in &rows {
         if !objects.contains(&r.object.as_str()) {
@@ -937,12 +944,12 @@ pub fn plot(dir: &Path) -> Result<()> {
             let data: Vec<(String, u64, usize, f64)> = rows
                 .iter()
                 .filter(|r| r.object == o)
-                .map(|r| ("success".to_string(), r.seed, r.update, r.success_rate))
+                .map(|r| (what.to_string(), r.seed, r.update, rate(r)))
                 .collect();
             success_panel(
-                format!("{o}: success on the session's own evaluation positions"),
+                format!("{o}: {what} on the session's own evaluation positions"),
                 "PI2 update",
-                "success rate",
+                &format!("{what} rate"),
                 curve_lines(&data, false),
             )
         })
