@@ -360,16 +360,9 @@ fn selected_values(
     let below: Vec<String> = sel
         .iter()
         .filter(|r| r.p_holm < super::LEVEL && r.learned < r.initial)
-        .map(|r| format!("{} {:.2} → {:.2}", r.object, r.initial, r.learned))
+        .map(object_change)
         .collect();
-    put(
-        "objects.selected_below",
-        if below.is_empty() {
-            "none".into()
-        } else {
-            below.join(", ")
-        },
-    );
+    put("objects.selected_below", list_or_none(below));
     let mut kept = Vec::new();
     let mut total = 0;
     for r in sel {
@@ -383,15 +376,22 @@ fn selected_values(
         "objects.kept_initial",
         format!("{total} of {}", sel.len() * seeds.len()),
     );
-    put(
-        "objects.kept_initial_which",
-        if kept.is_empty() {
-            "none".into()
-        } else {
-            kept.join(", ")
-        },
-    );
+    put("objects.kept_initial_which", list_or_none(kept));
     Ok(())
+}
+
+/// An object's change, initial → after, as the prose states it.
+fn object_change(r: &crate::experiments::objects::ObjectResult) -> String {
+    format!("{} {:.2} → {:.2}", r.object, r.initial, r.learned)
+}
+
+/// A list as the prose states it: comma-separated, or "none".
+fn list_or_none(v: Vec<String>) -> String {
+    if v.is_empty() {
+        "none".to_string()
+    } else {
+        v.join(", ")
+    }
 }
 
 /// The object benchmark's prose values: how many objects end high, the mean end, those below their start,
@@ -405,16 +405,8 @@ fn objects_values(
 ) {
     use crate::experiments::objects::{compare, GOOD_END};
     use crate::grasp::SuccessCriterion;
-    let change = |r: &crate::experiments::objects::ObjectResult| {
-        format!("{} {:.2} → {:.2}", r.object, r.initial, r.learned)
-    };
-    let list = |v: Vec<String>| {
-        if v.is_empty() {
-            "none".to_string()
-        } else {
-            v.join(", ")
-        }
-    };
+    let change = object_change;
+    let list = list_or_none;
     put("objects.count", c.len().to_string());
     put(
         "objects.good",
