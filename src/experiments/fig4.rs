@@ -322,6 +322,27 @@ pub fn fig4_tests(points: &[(f64, f64, f64)]) -> Fig4Tests {
     }
 }
 
+/// (B) the trend of the yaw on α within seeds: Pearson's R after centring α and the yaw per seed, and its
+/// permutation p with α shuffled within each seed ([`PERMUTATIONS`] orderings, ChaCha8, seed
+/// [`PERMUTATION_SEED`]). The sessions of one seed share their exploration noise (the optimiser's stream is
+/// the seed's), so a seed can offset all its yaws alike; the pooled R counts that offset as scatter, this
+/// test compares the α of a seed with each other only (issue 40).
+pub fn yaw_trend_within_seeds(adapt: &[AdaptationRow]) -> (f64, f64) {
+    let alpha: Vec<f64> = adapt.iter().map(|r| r.alpha_deg).collect();
+    let yaw: Vec<f64> = adapt.iter().map(|r| r.yaw_rad).collect();
+    let seeds: Vec<u64> = adapt.iter().map(|r| r.seed).collect();
+    (
+        crate::stats::within_strata_r(&alpha, &yaw, &seeds),
+        crate::stats::within_strata_permutation_p(
+            &alpha,
+            &yaw,
+            &seeds,
+            PERMUTATIONS,
+            PERMUTATION_SEED,
+        ),
+    )
+}
+
 /// A point of Fig. 4B/C: α (degrees), yaw (rad), direction (rad).
 pub type Fig4Point = (f64, f64, f64);
 
@@ -408,6 +429,13 @@ pub(crate) fn summary(dir: &Path) -> Result<Vec<String>> {
             "| (B) Pearson R of yaw and α (the paper's test) | {} | {} | R = 0.998, p = 0.002 |",
             corr(&t12.yaw_pearson),
             corr(&t4.yaw_pearson)
+        ),
+        format!(
+            "| (B) the trend of yaw on α within seeds (centred per seed; α shuffled within seeds) | {} | — | — |",
+            {
+                let (r, p) = yaw_trend_within_seeds(&adapt);
+                format!("R = {r:.3}, {}", p_text(p))
+            }
         ),
         format!(
             "| (B) circular correlation (Fisher–Lee) of yaw and 2α, permutation p | {} | {} | — |",

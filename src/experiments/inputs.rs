@@ -86,6 +86,10 @@ pub(crate) const TABLE1: &[CsvSpec] = &[
         file: "learning_curves.csv",
         columns: super::table1::CurveRow::COLUMNS,
     },
+    CsvSpec {
+        file: "table1_trials.csv",
+        columns: super::table1::TrialRow::COLUMNS,
+    },
 ];
 
 pub(crate) const FIG7: &[CsvSpec] = &[

@@ -13,7 +13,13 @@
 //! | 5.0 | 1.00 | 1.00 | 0.80 |
 //!
 //! Writes `table1.csv` (`sigma_train_cm,sigma_test_cm,success_rate,…`, means over seeds),
-//! `table1_per_seed.csv`, `learning_curves.csv`, `table1.png` and `learning_curves.png`.
+//! `table1_per_seed.csv`, `learning_curves.csv`, `table1.png` and `learning_curves.png`, and every roll-out
+//! behind them in `table1_trials.csv`
+//! (`policy,sigma_train_cm,sigma_test_cm,seed,positions,index,success,lift`): the learned policies and, as a
+//! baseline, the initial one (the same for every σ_train: the planned grasp's DMP), on the E evaluation
+//! positions (the paper's n) and on `fresh_positions` fresh draws per σ_test and seed (issue 40). A seed's
+//! policies meet the same positions of a σ_test, so the ordering of the training σ is judged paired, by
+//! position (McNemar), in `summary.md`.
 
 use super::registry::About;
 use std::path::Path;
@@ -24,6 +30,7 @@ use crate::config::ConfigError;
 use crate::grasp::uncertainty::{check_alpha_deg, check_sigma_cm, UncertaintySpec};
 
 use super::analyse::Resolved;
+use super::sessions::{positions, task_for, FRESH_STREAM};
 use super::{
     ci, evaluate, obtain_session, plot_err, read_csv, write_csv, Ctx, ExperimentConfig,
     ExperimentError, Result, Scale,
@@ -40,6 +47,7 @@ pub const FILES: &[&str] = &[
     "learning_curves.csv",
     "table1.png",
     "learning_curves.png",
+    "table1_trials.csv",
 ];
 
 /// The paper's Table I: (σ_train, σ_test, success rate).
@@ -67,6 +75,13 @@ pub struct Config {
     pub scale: Scale,
     /// The `--quick` scale.
     pub quick: Scale,
+    /// Fresh positions per σ_test and seed on which the initial and every learned policy are also tested
+    /// (0: none; files written before it have none).
+    #[serde(default)]
+    pub fresh_positions: usize,
+    /// `fresh_positions` under `--quick`.
+    #[serde(default)]
+    pub quick_fresh_positions: usize,
     /// Session settings that differ from the task's defaults (a partial `pi2grasp learn --config` table):
     /// `protocol.toml`'s, merged with this file's own `[learn]` (see `files::PROTOCOL_FILE`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -87,11 +102,20 @@ impl ExperimentConfig for Config {
             check_sigma_cm(&format!("sigmas_cm[{i}]"), *s)?;
         }
         check_alpha_deg("alpha_deg", self.alpha_deg)?;
+        for (name, n) in [
+            ("fresh_positions", self.fresh_positions),
+            ("quick_fresh_positions", self.quick_fresh_positions),
+        ] {
+            if n > MAX_FRESH {
+                return Err(ConfigError::range(name, n, "an integer in 0..=100000"));
+            }
+        }
         super::check_scales(&self.scale, &self.quick)
     }
 
     fn quick(mut self) -> Self {
         self.scale = self.quick;
+        self.fresh_positions = self.quick_fresh_positions;
         self
     }
 }
@@ -148,6 +172,32 @@ csv_row! {
 }
 
 csv_row! {
+    /// One row of `table1_trials.csv`: one roll-out of a policy on a test position.
+    #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+    pub struct TrialRow {
+        /// `initial` (before learning) or `learned`.
+        pub policy: String => Text,
+        /// σ the policy was trained with, cm (NaN for the initial policy).
+        pub sigma_train_cm: f64 => RealOrNaN,
+        /// σ of the test distribution, cm.
+        pub sigma_test_cm: f64 => NonNeg,
+        /// Seed.
+        pub seed: u64 => Count,
+        /// `evaluation` (the E positions a session of σ_test evaluates on) or `fresh` (their own stream).
+        pub positions: String => Text,
+        /// Index of the position (the same positions for every policy of a seed and σ_test).
+        pub index: usize => Count,
+        /// The 3 mm verdict.
+        pub success: bool => Bool,
+        /// Held through the lift.
+        pub lift: bool => Bool,
+    }
+}
+
+/// Upper bound on `fresh_positions`.
+const MAX_FRESH: usize = 100_000;
+
+csv_row! {
     /// One row of `learning_curves.csv`.
     #[derive(Debug, Clone, Serialize, Deserialize)]
     pub struct CurveRow {
@@ -172,13 +222,15 @@ fn paper_value(train: f64, test: f64) -> f64 {
 pub(crate) fn run(ctx: &Ctx, config: &Config) -> Result<Vec<String>> {
     let n = config.sigmas_cm.len();
     let seeds = &ctx.opts.seeds;
+    let tests_per_policy = config.scale.eval_positions + config.fresh_positions;
     ctx.progress.set_total(
         (config.scale.rollouts_per_session() as usize * n * seeds.len()
-            + n * n * seeds.len() * config.scale.eval_positions) as u64,
+            + (n + 1) * n * seeds.len() * tests_per_policy) as u64,
     );
     let mut curves = Vec::new();
     let mut per_seed = Vec::new();
-    for &train in &config.sigmas_cm {
+    let mut trials = Vec::new();
+    for (i, &train) in config.sigmas_cm.iter().enumerate() {
         for &seed in seeds {
             let lc = config.learn_config(train, seed);
             let s = obtain_session(ctx, &format!("sigma_{train}_seed_{seed}"), &lc, &[])?;
@@ -188,29 +240,52 @@ pub(crate) fn run(ctx: &Ctx, config: &Config) -> Result<Vec<String>> {
                 update: r.update,
                 success_rate: r.success_rate,
             }));
+            // The initial policy is every σ_train's (the planned grasp's DMP): tested once per seed.
+            let mut policies = vec![("learned", train, &s.learned)];
+            if i == 0 {
+                policies.push(("initial", f64::NAN, &s.initial));
+            }
             for &test in &config.sigmas_cm {
                 let tc = config.learn_config(test, seed);
                 let scene = Scene::load(&tc.model)
                     .map_err(|e| ExperimentError::Setup(format!("loading the scene: {e}")))?;
                 let dist = tc.distribution().map_err(ExperimentError::Setup)?;
-                let task = GraspTask::new(
-                    scene,
-                    s.learned.clone(),
-                    Box::new(dist),
-                    tc.eval_positions,
-                    seed,
-                )
-                .map_err(|e| ExperimentError::Setup(e.to_string()))?;
-                let out = evaluate(ctx, &task)?;
-                per_seed.push(SeedRow {
-                    sigma_train_cm: train,
-                    sigma_test_cm: test,
-                    seed,
-                    trials: out.len(),
-                    success_rate: out.iter().filter(|o| o.success).count() as f64
-                        / out.len().max(1) as f64,
-                    faults: out.iter().filter(|o| o.fault.is_some()).count(),
-                });
+                let fresh = positions(&dist, config.fresh_positions, seed, FRESH_STREAM);
+                for &(policy, sigma_train_cm, p) in &policies {
+                    let at_eval = GraspTask::new(
+                        scene.clone(),
+                        p.clone(),
+                        Box::new(dist),
+                        tc.eval_positions,
+                        seed,
+                    )
+                    .map_err(|e| ExperimentError::Setup(e.to_string()))?;
+                    let out = evaluate(ctx, &at_eval)?;
+                    if policy == "learned" {
+                        per_seed.push(SeedRow {
+                            sigma_train_cm: train,
+                            sigma_test_cm: test,
+                            seed,
+                            trials: out.len(),
+                            success_rate: out.iter().filter(|o| o.success).count() as f64
+                                / out.len().max(1) as f64,
+                            faults: out.iter().filter(|o| o.fault.is_some()).count(),
+                        });
+                    }
+                    let at_fresh = evaluate(ctx, &task_for(&scene, p, dist, fresh.clone())?)?;
+                    for (positions, out) in [("evaluation", out), ("fresh", at_fresh)] {
+                        trials.extend(out.iter().enumerate().map(|(index, o)| TrialRow {
+                            policy: policy.into(),
+                            sigma_train_cm,
+                            sigma_test_cm: test,
+                            seed,
+                            positions: positions.into(),
+                            index,
+                            success: o.success,
+                            lift: o.lift,
+                        }));
+                    }
+                }
             }
         }
     }
@@ -237,6 +312,7 @@ pub(crate) fn run(ctx: &Ctx, config: &Config) -> Result<Vec<String>> {
     write_csv(&ctx.dir.join("table1_per_seed.csv"), &per_seed)?;
     write_csv(&ctx.dir.join("learning_curves.csv"), &curves)?;
     write_csv(&ctx.dir.join("table1.csv"), &table)?;
+    write_csv(&ctx.dir.join("table1_trials.csv"), &trials)?;
     Ok(Vec::new())
 }
 
@@ -270,7 +346,79 @@ pub(crate) fn summary(dir: &Path) -> Result<Vec<String>> {
     }
     lines.push(String::new());
     lines.push("Paper: training with high variance generalises to low variance, not vice versa; σ = 5 cm does not exceed 0.8.".into());
+    let trials_path = dir.join("table1_trials.csv");
+    if trials_path.is_file() {
+        let trials: Vec<TrialRow> = read_csv(&trials_path)?;
+        lines.extend(trials_table(&config, &trials));
+    }
     Ok(lines)
+}
+
+/// The initial and the learned policies on the evaluation positions and on the fresh ones, pooled over
+/// seeds: "evaluation / fresh" per σ_test.
+fn trials_table(config: &Config, trials: &[TrialRow]) -> Vec<String> {
+    let rate = |pick: &dyn Fn(&TrialRow) -> bool| -> Option<f64> {
+        let v: Vec<bool> = trials
+            .iter()
+            .filter(|t| pick(t))
+            .map(|t| t.success)
+            .collect();
+        (!v.is_empty()).then(|| v.iter().filter(|&&x| x).count() as f64 / v.len() as f64)
+    };
+    let count = |positions: &str| {
+        trials
+            .iter()
+            .filter(|t| t.positions == positions && t.policy == "initial")
+            .count()
+            / config.sigmas_cm.len().max(1)
+    };
+    let mut lines = vec![
+        String::new(),
+        format!(
+            "The initial policy (before learning; the same for every σ_train) beside the learned ones, pooled \
+             over seeds: on the evaluation positions ({} per σ_test over the seeds, the paper's) / on fresh \
+             positions ({} per σ_test over the seeds, their own stream; `table1_trials.csv`):",
+            count("evaluation"),
+            count("fresh")
+        ),
+        String::new(),
+    ];
+    let header: Vec<String> = config.sigmas_cm.iter().map(|s| format!("{s} cm")).collect();
+    lines.push(format!("| policy \\ σ_test | {} |", header.join(" | ")));
+    lines.push(format!("|---|{}", "---|".repeat(config.sigmas_cm.len())));
+    let mut policies: Vec<(String, Option<f64>)> = vec![("initial".into(), None)];
+    policies.extend(
+        config
+            .sigmas_cm
+            .iter()
+            .map(|&sg| (format!("trained at {sg} cm"), Some(sg))),
+    );
+    for (name, train) in policies {
+        let cells: Vec<String> = config
+            .sigmas_cm
+            .iter()
+            .map(|&test| {
+                let at = |positions: &'static str| {
+                    move |t: &TrialRow| {
+                        t.sigma_test_cm == test
+                            && t.positions == positions
+                            && match train {
+                                None => t.policy == "initial",
+                                Some(sg) => t.policy == "learned" && t.sigma_train_cm == sg,
+                            }
+                    }
+                };
+                let show = |r: Option<f64>| r.map_or("—".to_string(), |r| format!("{r:.2}"));
+                format!(
+                    "{} / {}",
+                    show(rate(&at("evaluation"))),
+                    show(rate(&at("fresh")))
+                )
+            })
+            .collect();
+        lines.push(format!("| {name} | {} |", cells.join(" | ")));
+    }
+    lines
 }
 
 /// Redraws `table1.png` and `learning_curves.png` from the CSVs.

@@ -283,7 +283,7 @@ impl Default for LearnConfig {
     /// *Reinforcement learning with sequences of motion primitives for robust manipulation*, IEEE T-RO
     /// 28(6), 2012); and the exploration covariance
     /// adapts (PI²-CMA, Stulp & Sigaud 2012: diagonal, rate 0.5, never below half the
-    /// calibrated variances). The paper's literal set-up (θ only, constant covariance, the spring of the
+    /// calibrated variances). The paper's literal set-up (θ only, a decaying exploration, the spring of the
     /// PI² release the paper links) is the `[learn]` table of `experiments/fig3_literal.toml`.
     fn default() -> Self {
         LearnConfig {

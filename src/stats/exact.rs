@@ -70,6 +70,74 @@ pub fn permutation_p(
     (1 + hits) as f64 / (1 + samples) as f64
 }
 
+/// Pearson's R of `x` and `y` within strata: both centred on their stratum's mean (a blocked design, e.g.
+/// sessions of one seed that share their noise streams), then correlated. NaN when nothing varies.
+pub fn within_strata_r(x: &[f64], y: &[f64], strata: &[u64]) -> f64 {
+    let n = x.len().min(y.len()).min(strata.len());
+    let centred = |v: &[f64]| -> Vec<f64> {
+        (0..n)
+            .map(|i| {
+                let same: Vec<f64> = (0..n)
+                    .filter(|&j| strata[j] == strata[i])
+                    .map(|j| v[j])
+                    .collect();
+                v[i] - mean(&same)
+            })
+            .collect()
+    };
+    let (cx, cy) = (centred(&x[..n]), centred(&y[..n]));
+    let sxy: f64 = cx.iter().zip(&cy).map(|(a, b)| a * b).sum();
+    let sxx: f64 = cx.iter().map(|a| a * a).sum();
+    let syy: f64 = cy.iter().map(|b| b * b).sum();
+    if sxx > 0.0 && syy > 0.0 {
+        (sxy / (sxx * syy).sqrt()).clamp(-1.0, 1.0)
+    } else {
+        f64::NAN
+    }
+}
+
+/// Two-sided permutation p of [`within_strata_r`]: the labels `x` shuffled within each stratum only (the
+/// null of no trend inside a block), `samples` orderings from a ChaCha8 stream of `seed`,
+/// p = (1 + hits) / (1 + samples). NaN when the observed R is NaN.
+pub fn within_strata_permutation_p(
+    x: &[f64],
+    y: &[f64],
+    strata: &[u64],
+    samples: usize,
+    seed: u64,
+) -> f64 {
+    use rand::seq::SliceRandom;
+    use rand::SeedableRng;
+    let n = x.len().min(y.len()).min(strata.len());
+    let observed = within_strata_r(x, y, strata).abs();
+    if observed.is_nan() {
+        return f64::NAN;
+    }
+    let mut blocks: Vec<u64> = strata[..n].to_vec();
+    blocks.sort_unstable();
+    blocks.dedup();
+    let members: Vec<Vec<usize>> = blocks
+        .iter()
+        .map(|b| (0..n).filter(|&i| strata[i] == *b).collect())
+        .collect();
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+    let mut shuffled = x[..n].to_vec();
+    let mut hits = 0u64;
+    for _ in 0..samples {
+        for m in &members {
+            let mut labels: Vec<f64> = m.iter().map(|&i| x[i]).collect();
+            labels.shuffle(&mut rng);
+            for (&i, v) in m.iter().zip(labels) {
+                shuffled[i] = v;
+            }
+        }
+        if within_strata_r(&shuffled, y, strata).abs() >= observed - 1e-12 * observed.max(1.0) {
+            hits += 1;
+        }
+    }
+    (1 + hits) as f64 / (1 + samples) as f64
+}
+
 /// McNemar's test on paired binary outcomes, from the discordant counts `b` (first succeeds, second
 /// fails) and `c` (the reverse): the exact two-sided binomial p, `min(1, 2 P(X ≤ min(b, c)))` with
 /// X ~ Bin(b + c, ½) (exact at every count; 1 when there is no discordant pair).

@@ -362,7 +362,7 @@ const CLAIM_FILES: [(&str, &str); 11] = [
     ("fig5", "span_summary.csv"),
     ("finger_swap", "trials.csv"),
     ("fig6", "cells.csv"),
-    ("table1", "table1_per_seed.csv"),
+    ("table1", "table1_trials.csv"),
     ("fig7", "grasps.csv"),
     ("optimizers", "comparison.csv"),
     ("uncertainty", "positions.csv"),
@@ -507,6 +507,35 @@ mod tests {
         let shuffled: Vec<f64> = order.iter().map(|&i| alpha[i]).collect();
         let c = pearson(&shuffled, &yaw);
         assert!(c.p > 0.05, "shuffled: {c:?}");
+    }
+
+    #[test]
+    fn the_within_seed_trend_test_sees_a_trend_that_seed_offsets_hide() {
+        use crate::stats::{pearson, within_strata_permutation_p, within_strata_r};
+        // Fig. 4B's design with goal yaw learned (issue 40): each seed offsets all its yaws (it shares the
+        // exploration noise of its sessions) by more than α moves them.
+        let mut s = 7u64;
+        let alpha: Vec<f64> = (0..12).map(|i| [0.0, 45.0, 90.0, 135.0][i % 4]).collect();
+        let seeds: Vec<u64> = (0..12).map(|i| 1 + i as u64 / 4).collect();
+        let offset = |seed: u64| [0.0, 0.012, -0.02][seed as usize - 1];
+        let yaw: Vec<f64> = alpha
+            .iter()
+            .zip(&seeds)
+            .map(|(a, &sd)| 0.0001 * a + offset(sd) + 0.004 * (uniform(&mut s) - 0.5))
+            .collect();
+        let pooled = pearson(&alpha, &yaw);
+        assert!(
+            pooled.p > 0.05,
+            "the seeds' offsets hide it pooled: {pooled:?}"
+        );
+        let r = within_strata_r(&alpha, &yaw, &seeds);
+        let p = within_strata_permutation_p(&alpha, &yaw, &seeds, 20_000, 23);
+        assert!(r > 0.8 && p < 0.01, "within seeds: R {r}, p {p}");
+        // α shuffled within each seed: the test finds nothing.
+        let order = [2, 0, 3, 1, 5, 7, 4, 6, 9, 8, 11, 10];
+        let shuffled: Vec<f64> = order.iter().map(|&i| alpha[i]).collect();
+        let p = within_strata_permutation_p(&shuffled, &yaw, &seeds, 20_000, 23);
+        assert!(p > 0.05, "shuffled within seeds: p {p}");
     }
 
     #[test]

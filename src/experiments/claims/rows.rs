@@ -102,7 +102,7 @@ pub(super) fn fig3_rows(dir: &Path, literal: bool) -> Result<Vec<[String; 5]>> {
     );
     if literal {
         return Ok(vec![[
-            "Fig. 3, the paper's literal parameterisation (θ only, constant exploration)".into(),
+            "Fig. 3, the paper's literal parameterisation (θ only, decaying exploration)".into(),
             "as Fig. 3".into(),
             format!(
                 "α = {alphas}°: {} → {} on the evaluation positions; 100 fresh positions: {fresh_text}",
@@ -203,31 +203,33 @@ fn config_seeds(dir: &Path) -> Result<usize> {
 
 /// Fig. 4B and 4C in one row: the verdicts of the table below.
 pub(super) fn fig4_row(dir: &Path) -> Result<[String; 5]> {
-    use crate::experiments::fig4::{fig4_points, fig4_tests, AdaptationRow};
+    use crate::experiments::fig4::{
+        fig4_points, fig4_tests, yaw_trend_within_seeds, AdaptationRow,
+    };
     let adapt: Vec<AdaptationRow> = read_csv(&dir.join("adaptation.csv"))?;
     let (all, _) = fig4_points(&adapt);
     let t = fig4_tests(&all);
     let c = t.along_alpha.statistic / (2.0 * t.n as f64).sqrt();
+    // 4B's verdict is the trend within seeds: a seed's sessions share their exploration noise, so the
+    // seed is a block (the pooled Pearson beside it).
+    let (r_within, p_within) = yaw_trend_within_seeds(&adapt);
     Ok([
         "Fig. 4B (yaw follows α) and 4C (displacement along α)".into(),
         "R = 0.998 and 0.992 (n = 4)".into(),
         format!(
-            "4B: Pearson R (yaw, α) = {:.2}; 4C: mean resultant along α {:.2} (n = {})",
+            "4B: R (yaw, α) within seeds = {r_within:.2}, pooled {:.2}; 4C: mean resultant along α {:.2} (n = {})",
             t.yaw_pearson.r, c, t.n
         ),
         format!(
-            "4B: linear trend of the yaw on α, {}; 4C: V-test {} (the table below)",
+            "4B: linear trend of the yaw on α within seeds, permutation {} (pooled Pearson {}); 4C: V-test {} \
+             (the table below)",
+            p_text(p_within),
             p_text(t.yaw_pearson.p),
             p_text(t.along_alpha.p)
         ),
         format!(
             "4B {}, 4C {}",
-            verdict_sized(
-                t.yaw_pearson.p,
-                t.yaw_pearson.r,
-                t.yaw_pearson.r,
-                PAPER_YAW_R
-            ),
+            verdict_sized(p_within, r_within, r_within, PAPER_YAW_R),
             verdict(t.along_alpha.p, c)
         ),
     ])
@@ -546,91 +548,139 @@ pub(super) fn fig6_verdict_for_test(learned: &[usize], initial: &[usize]) -> Str
 /// The paper's Fig. 6: positions where the initial policy succeeds at ≥ 0.9.
 const PAPER_FIG6_INITIAL: usize = 1;
 
-/// Table I's counts: per training σ, the successes and trials at the widest test σ (pooled over seeds).
+/// Table I at the widest test σ, from `table1_trials.csv`: per training σ the success rate on one kind of
+/// position (`evaluation`, the paper's n, or `fresh`), the initial policy's beside them, and the widest
+/// training σ against the narrowest, paired by position (a seed's policies meet the same positions).
 struct Table1 {
     sigmas: Vec<f64>,
-    counts: Vec<(u64, u64)>,
+    /// Per training σ, the rate on the positions.
+    rates: Vec<f64>,
+    /// The initial policy's rate on the same positions.
+    initial: f64,
+    /// Narrowest (first) against widest (second) training σ: pooled over seeds, and per seed.
+    pooled: Paired,
+    by_seed: Clustered,
+    /// Positions per seed.
+    per_seed: usize,
 }
 
 impl Table1 {
-    fn read(dir: &Path) -> Result<Table1> {
-        use crate::experiments::table1::SeedRow;
-        let rows: Vec<SeedRow> = read_csv(&dir.join("table1_per_seed.csv"))?;
-        let mut sigmas: Vec<f64> = rows.iter().map(|r| r.sigma_train_cm).collect();
+    /// `None` when the folder has no trials on `positions` (e.g. `fresh_positions = 0`).
+    fn read(dir: &Path, positions: &str) -> Result<Option<Table1>> {
+        use crate::experiments::table1::TrialRow;
+        let all: Vec<TrialRow> = read_csv(&dir.join("table1_trials.csv"))?;
+        let Some(hi) = all.iter().map(|r| r.sigma_test_cm).max_by(f64::total_cmp) else {
+            return Ok(None);
+        };
+        let rows: Vec<&TrialRow> = all
+            .iter()
+            .filter(|r| r.positions == positions && r.sigma_test_cm == hi)
+            .collect();
+        if rows.is_empty() {
+            return Ok(None);
+        }
+        let mut sigmas: Vec<f64> = rows
+            .iter()
+            .filter(|r| r.policy == "learned")
+            .map(|r| r.sigma_train_cm)
+            .collect();
         sigmas.sort_by(f64::total_cmp);
         sigmas.dedup();
-        let hi = sigmas[sigmas.len() - 1];
-        let counts = sigmas
-            .iter()
-            .map(|&train| {
-                rows.iter()
-                    .filter(|r| r.sigma_train_cm == train && r.sigma_test_cm == hi)
-                    .fold((0, 0), |(k, n), r| {
-                        (
-                            k + (r.success_rate * r.trials as f64).round() as u64,
-                            n + r.trials as u64,
-                        )
-                    })
-            })
-            .collect();
-        Ok(Table1 { sigmas, counts })
+        let rate = |pick: &dyn Fn(&TrialRow) -> bool| {
+            let v: Vec<bool> = rows.iter().filter(|r| pick(r)).map(|r| r.success).collect();
+            v.iter().filter(|&&x| x).count() as f64 / v.len().max(1) as f64
+        };
+        let trained =
+            |sigma: f64| move |r: &TrialRow| r.policy == "learned" && r.sigma_train_cm == sigma;
+        let rates = sigmas.iter().map(|&sg| rate(&trained(sg))).collect();
+        let initial = rate(&|r: &TrialRow| r.policy == "initial");
+        let (lo, wide) = (sigmas[0], sigmas[sigmas.len() - 1]);
+        let owned: Vec<TrialRow> = rows.into_iter().cloned().collect();
+        let groups = pairs_by_cluster(
+            &owned,
+            trained(lo),
+            trained(wide),
+            |t| t.seed,
+            |t| t.index,
+            |t| t.success,
+        );
+        let per_seed = groups.first().map_or(0, Vec::len);
+        Ok(Some(Table1 {
+            sigmas,
+            rates,
+            initial,
+            pooled: Paired::of(&groups.concat()),
+            by_seed: Clustered::of(&groups),
+            per_seed,
+        }))
     }
 
-    fn rates(&self) -> Vec<f64> {
-        self.counts
-            .iter()
-            .map(|&(k, n)| k as f64 / n.max(1) as f64)
-            .collect()
+    fn read_required(dir: &Path, positions: &str) -> Result<Table1> {
+        let path = dir.join("table1_trials.csv");
+        Self::read(dir, positions)?.ok_or_else(|| crate::experiments::ExperimentError::BadResult {
+            message: format!("no trials on {positions} positions at the widest test σ"),
+            path,
+        })
     }
 
-    /// Fisher's p and Cohen's h of the widest training σ against the narrowest, at the widest test σ.
-    fn test(&self) -> (f64, f64) {
-        let (wide, narrow) = (self.counts[self.counts.len() - 1], self.counts[0]);
-        let r = self.rates();
-        (
-            fisher_exact(wide.0, wide.1, narrow.0, narrow.1),
-            cohen_h(r[r.len() - 1], r[0]),
-        )
-    }
-}
-
-/// Table I's column at the widest test σ, ordered by training σ with its ties ("0.87 = 0.87 < 0.92"), and
-/// the test's p.
-pub(super) fn table1_column(dir: &Path) -> Result<(String, String)> {
-    let t = Table1::read(dir)?;
-    Ok((ordering_text(&t.rates()), p_text(t.test().0)))
-}
-
-/// Table I: the ordering at the widest test σ (trained wide against trained narrow, pooled over seeds) and
-/// the level of the widest diagonal cell.
-pub(super) fn table1_rows(dir: &Path) -> Result<Vec<[String; 5]>> {
-    let t = Table1::read(dir)?;
-    let (lo, hi) = (t.sigmas[0], t.sigmas[t.sigmas.len() - 1]);
-    let (wide, narrow) = (t.counts[t.counts.len() - 1], t.counts[0]);
-    let (p, h) = t.test();
-    Ok(vec![
+    /// The claim's row on these positions: the ordering, the test (the seeds' verdict, pooled beside it).
+    fn row(&self, hi: f64, what: &str) -> [String; 5] {
+        let (lo, wide) = (self.sigmas[0], self.sigmas[self.sigmas.len() - 1]);
         [
-            format!("Table I: at test σ {hi} cm, training with more variance generalises better"),
+            format!("Table I: at test σ {hi} cm, training with more variance generalises better ({what})"),
             "0.40 < 0.60 < 0.80 (train σ 0.5 / 1 / 5 cm)".into(),
-            ordering_text(&t.rates()),
             format!(
-                "train {hi} against train {lo} cm at test {hi} cm: {}/{} vs {}/{}, Fisher {}, h = {h:+.2}",
-                wide.0,
-                wide.1,
-                narrow.0,
-                narrow.1,
-                p_text(p)
+                "{} (before learning {:.2}; {} positions per seed)",
+                ordering_text(&self.rates),
+                self.initial,
+                self.per_seed
             ),
-            verdict(p, h).into(),
-        ],
-        [
-            format!("Table I: trained and tested at σ {hi} cm"),
-            "0.80 (\"does not go above 0.8\")".into(),
-            format!("{:.2}", t.rates()[t.rates().len() - 1]),
-            "level".into(),
-            level_word(wide.0, wide.1, 0.80, PAPER_EVAL_N),
-        ],
-    ])
+            format!(
+                "train {wide} against train {lo} cm at test {hi} cm, paired by position: {}; {}",
+                self.pooled.text(&format!("{lo} cm"), &format!("{wide} cm")),
+                self.by_seed.text("seed")
+            ),
+            verdict(self.by_seed.p, self.pooled.h()).into(),
+        ]
+    }
+}
+
+/// Table I's column at the widest test σ on the evaluation positions, ordered by training σ with its ties
+/// ("0.87 = 0.87 < 0.92"), and the p of its verdict (the seeds' paired t).
+pub(super) fn table1_column(dir: &Path) -> Result<(String, String)> {
+    let t = Table1::read_required(dir, "evaluation")?;
+    Ok((ordering_text(&t.rates), p_text(t.by_seed.p)))
+}
+
+/// Table I: the ordering at the widest test σ (trained wide against trained narrow) on the paper's
+/// evaluation positions and on fresh ones, and the level of the widest diagonal cell.
+pub(super) fn table1_rows(dir: &Path) -> Result<Vec<[String; 5]>> {
+    use crate::experiments::table1::SeedRow;
+    let t = Table1::read_required(dir, "evaluation")?;
+    let hi = t.sigmas[t.sigmas.len() - 1];
+    let mut rows = vec![t.row(hi, "the paper's evaluation positions")];
+    if let Some(f) = Table1::read(dir, "fresh")? {
+        rows.push(f.row(hi, "fresh positions"));
+    }
+    // The diagonal's widest cell at the paper's n, pooled over seeds.
+    let cells: Vec<SeedRow> = read_csv(&dir.join("table1_per_seed.csv"))?;
+    let (k, n) = cells
+        .iter()
+        .filter(|r| r.sigma_train_cm == hi && r.sigma_test_cm == hi)
+        .fold((0, 0), |(k, n), r| {
+            (
+                k + (r.success_rate * r.trials as f64).round() as u64,
+                n + r.trials as u64,
+            )
+        });
+    rows.push([
+        format!("Table I: trained and tested at σ {hi} cm"),
+        "0.80 (\"does not go above 0.8\")".into(),
+        format!("{:.2}", k as f64 / n.max(1) as f64),
+        "level".into(),
+        level_word(k, n, 0.80, PAPER_EVAL_N),
+    ]);
+    Ok(rows)
 }
 
 /// Fig. 7: per grasp, initial → learned on the same fresh positions of every session (`fresh.csv`; McNemar,

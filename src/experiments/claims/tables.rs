@@ -18,11 +18,17 @@ pub(super) fn fig4_table(dir: &Path) -> Result<String> {
     );
     s.push_str("|---|---|---|---|---|\n");
     // 4B: the yaw at T/2 follows α, a trend over α ∈ [0°, 180°): Pearson's R of yaw on α tests it (a yaw
-    // = kα makes it significant); the circular ρ with 2α, beside it, treats α as an axis, where 0° and
-    // 180° are one, and cannot see such a trend.
+    // = kα makes it significant), within seeds for the verdict (a seed's sessions share their exploration
+    // noise, so a seed is a block), pooled beside it; the circular ρ with 2α treats α as an axis, where 0°
+    // and 180° are one, and cannot see such a trend.
+    let adapt_rows: Vec<crate::experiments::fig4::AdaptationRow> =
+        read_csv(&dir.join("adaptation.csv"))?;
+    let (r_within, p_within) = crate::experiments::fig4::yaw_trend_within_seeds(&adapt_rows);
     s.push_str(&format!(
-        "| Fig. 4B: EE yaw at T/2 correlates with α | R = 0.998, p = 0.002 | linear trend: Pearson R = {:.3}, {}; \
-         circular ρ (yaw, 2α) = {:.2}, permutation {} | Pearson R = {:.3}, {}; ρ = {:.2}, {} | {} |\n",
+        "| Fig. 4B: EE yaw at T/2 correlates with α | R = 0.998, p = 0.002 | linear trend within seeds: R = \
+         {r_within:.3}, permutation {}; pooled Pearson R = {:.3}, {}; circular ρ (yaw, 2α) = {:.2}, \
+         permutation {} | Pearson R = {:.3}, {}; ρ = {:.2}, {} | {} |\n",
+        p_text(p_within),
         t12.yaw_pearson.r,
         p_text(t12.yaw_pearson.p),
         t12.yaw_circular.0,
@@ -31,12 +37,7 @@ pub(super) fn fig4_table(dir: &Path) -> Result<String> {
         p_text(t4.yaw_pearson.p),
         t4.yaw_circular.0,
         p_text(t4.yaw_circular.1),
-        verdict_sized(
-            t12.yaw_pearson.p,
-            t12.yaw_pearson.r,
-            t12.yaw_pearson.r,
-            PAPER_YAW_R
-        )
+        verdict_sized(p_within, r_within, r_within, PAPER_YAW_R)
     ));
     // 4C: the displacement lies along α; a displacement is a line, so the V-test of the doubled
     // direction − α against 0 asks it, and the old Pearson on directions written near α cannot fail.
