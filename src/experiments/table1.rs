@@ -19,7 +19,8 @@
 //! baseline, the initial one (the same for every σ_train: the planned grasp's DMP), on the E evaluation
 //! positions (the paper's n) and on `fresh_positions` fresh draws per σ_test and seed (issue 40). A seed's
 //! policies meet the same positions of a σ_test, so the ordering of the training σ is judged paired, by
-//! position (McNemar), in `summary.md`.
+//! position (McNemar pooled, the seeds' paired t as the verdict), in `results/README.md`'s Summary
+//! (`claims::rows`); `summary.md` gives the rates.
 
 use super::registry::About;
 use std::path::Path;
