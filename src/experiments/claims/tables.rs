@@ -21,9 +21,7 @@ pub(super) fn fig4_table(dir: &Path) -> Result<String> {
     // = kα makes it significant), within seeds for the verdict (a seed's sessions share their exploration
     // noise, so a seed is a block), pooled beside it; the circular ρ with 2α treats α as an axis, where 0°
     // and 180° are one, and cannot see such a trend.
-    let adapt_rows: Vec<crate::experiments::fig4::AdaptationRow> =
-        read_csv(&dir.join("adaptation.csv"))?;
-    let (r_within, p_within) = crate::experiments::fig4::yaw_trend_within_seeds(&adapt_rows);
+    let (r_within, p_within) = crate::experiments::fig4::yaw_trend_within_seeds(&adapt);
     s.push_str(&format!(
         "| Fig. 4B: EE yaw at T/2 correlates with α | R = 0.998, p = 0.002 | linear trend within seeds: R = \
          {r_within:.3}, permutation {}; pooled Pearson R = {:.3}, {}; circular ρ (yaw, 2α) = {:.2}, \
