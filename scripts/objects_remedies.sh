@@ -1,30 +1,65 @@
 #!/bin/bash
-# Remedies against learning that goes backwards on the objects grasped from above (issue 36), side by side
-# on the committed benchmark's sessions: for each of the cone frustum and the lying can, seeds 1-3, the same
-# configuration with half the exploration noise (`[noise]` x 0.5) and with twice the roll-outs per update
-# (K = 40), each checked on 100 fresh positions (`learn --fresh 100`, its own stream, paired McNemar); the
-# default arm's check on the same stream is a resume of a copy of the benchmark's session.
-# Usage: bash scripts/objects_remedies.sh OUT   (about 40 min on 2 cores, the default arm re-learned where checkpoints are not kept; writes OUT/<object>_s<seed>_<arm>/)
+# Remedies against learning that goes backwards on the objects that fall short of 0.85 (issue 36), side by
+# side on the committed benchmark's sessions: for each object and seeds 1-3, the session's configuration with
+# one change, learned again and checked on 100 fresh positions (`learn --fresh 100`, the session's own
+# stream, the same positions for every arm of a session; paired McNemar per session). Every arm starts from
+# the session's configuration without a success rule; `none` learns it as it is (the benchmark before issue
+# 36's success rule), half (`[noise]` x 0.5), k40 (K = 40), and the success rule on exploration
+# (`[optimizer.success_rule]`, src/optim/config.rs) with target / lower bound 0.5 / 0.25 (sr), 0.5 / 0.5
+# (srlb5) and 0.3 / 0.25 (srt3). Writes OUT/<object>_s<seed>_<arm>/ and OUT/remedies.csv (one row per
+# session and arm, read from the logs).
+# Usage: bash scripts/objects_remedies.sh OUT [ARM...]   (default arms: none sr srlb5 srt3; about 1 min per
+# session on 2 cores; OBJECTS="cone-frustum lying-can thin-bottle" by default)
 set -euo pipefail
-out=${1:?usage: objects_remedies.sh OUT}
+out=${1:?usage: objects_remedies.sh OUT [ARM...]}
+shift
+arms=${*:-none sr srlb5 srt3}
+objects=${OBJECTS:-cone-frustum lying-can thin-bottle}
 P=${P:-target/release/pi2grasp}
 mkdir -p "$out"
-for o in cone-frustum lying-can; do for s in 1 2 3; do
+rule() { printf '\n[optimizer.success_rule]\ntarget = %s\ndamping = 1.0\nlower_bound = %s\nsuccess_cost = 0.5\n' "$1" "$2"; }
+for arm in $arms; do for o in $objects; do for s in 1 2 3; do
   src=results/objects/sessions/${o}_seed_$s
-  python3 - "$src/config.resolved.toml" "$out/${o}_s${s}_half.toml" <<'PY'
+  d=$out/${o}_s${s}_$arm
+  # The session's configuration without any success rule: the arms add theirs.
+  base=$(python3 - "$src/config.resolved.toml" <<'PY'
 import re, sys
 t = open(sys.argv[1]).read()
-i = t.index('[noise]'); j = t.index('\n[', i + 1)
-half = lambda m: f"{m.group(1)} = {float(m.group(2)) / 2!r}"
-sec = re.sub(r'^(position|orientation|hand|goal) = ([0-9.e-]+)$', half, t[i:j], flags=re.M)
-open(sys.argv[2], 'w').write(t[:i] + sec + t[j:])
+print(re.sub(r"\n\[optimizer\.success_rule\]\n(?:[^\[\n][^\n]*\n?)*", "\n", t), end="")
 PY
-  sed 's/^rollouts = 20$/rollouts = 40/' "$src/config.resolved.toml" > "$out/${o}_s${s}_k40.toml"
-  for arm in half k40; do
-    "$P" learn --config "$out/${o}_s${s}_$arm.toml" --out "$out/${o}_s${s}_$arm" --fresh 100 \
-      > "$out/${o}_s${s}_$arm.log" 2>&1
-  done
-  rm -rf "$out/${o}_s${s}_default" && cp -a "$src" "$out/${o}_s${s}_default"
-  "$P" learn --resume "$out/${o}_s${s}_default" > "$out/${o}_s${s}_default.log" 2>&1
-done; done
-grep -H "fresh positions" "$out"/*.log
+)
+  case $arm in
+    none) printf '%s\n' "$base" > "$d.toml" ;;
+    half) printf '%s\n' "$base" | python3 -c '
+import re, sys
+t = sys.stdin.read()
+i = t.index("[noise]"); j = t.index("\n[", i + 1)
+half = lambda m: f"{m.group(1)} = {float(m.group(2)) / 2!r}"
+sec = re.sub(r"^(position|orientation|hand|goal) = ([0-9.e-]+)$", half, t[i:j], flags=re.M)
+print(t[:i] + sec + t[j:], end="")' > "$d.toml" ;;
+    k40) printf '%s\n' "$base" | sed 's/^rollouts = 20$/rollouts = 40/' > "$d.toml" ;;
+    sr) { printf '%s\n' "$base"; rule 0.5 0.25; } > "$d.toml" ;;
+    srlb5) { printf '%s\n' "$base"; rule 0.5 0.5; } > "$d.toml" ;;
+    srt3) { printf '%s\n' "$base"; rule 0.3 0.25; } > "$d.toml" ;;
+    *) echo "unknown arm $arm" >&2; exit 2 ;;
+  esac
+  rm -rf "$d"
+  "$P" learn --config "$d.toml" --out "$d" --fresh 100 > "$d.log" 2>&1
+done; done; done
+python3 - "$out" <<'PY'
+import csv, glob, re, sys
+out = sys.argv[1]
+rows = []
+for f in sorted(glob.glob(f"{out}/*_s[0-9]_*.log")):
+    o, s, arm = re.match(r".*/(.+)_s(\d)_(\w+)\.log$", f).groups()
+    m = re.search(r"pick-up ([\d.]+) -> ([\d.]+), 3 mm ([\d.]+) -> ([\d.]+).*?(\d+) only initial / (\d+) only final, McNemar p ([\d.]+)", open(f).read())
+    if m:
+        rows.append([o, arm, s, *m.groups()])
+with open(f"{out}/remedies.csv", "w", newline="") as fh:
+    w = csv.writer(fh)
+    w.writerow(["object", "arm", "seed", "pickup_initial", "pickup_final", "planned_initial", "planned_final",
+                "only_initial", "only_final", "mcnemar_p"])
+    w.writerows(rows)
+print(f"{len(rows)} sessions -> {out}/remedies.csv")
+PY
+python3 scripts/objects_remedies_pool.py "$out/remedies.csv" > "$out/pooled.csv"

@@ -944,3 +944,152 @@ fn rollout_streams_are_distinct_and_reproducible() {
         }
     }
 }
+
+// ---------------------------------------------------------------------------------------------------------
+// The success rule (issue 36): exploration scaled by the share of an update's roll-outs that succeed.
+
+/// Costs for `k` samples of which the first `successes` succeed (boolean cost).
+fn boolean_costs(k: usize, successes: usize) -> Vec<Cost> {
+    (0..k)
+        .map(|i| Cost::terminal(if i < successes { 0.0 } else { 1.0 }))
+        .collect()
+}
+
+fn noise(samples: &[pi2grasp::optim::Sample], mean: &[f64]) -> Vec<Vec<f64>> {
+    samples
+        .iter()
+        .map(|s| s.theta.iter().zip(mean).map(|(t, m)| t - m).collect())
+        .collect()
+}
+
+#[test]
+fn the_success_rule_shrinks_exploration_only_while_few_succeed() {
+    use pi2grasp::optim::SuccessRule;
+    let plain = OptimizerConfig {
+        rule: UpdateRule::PiBB,
+        n_rollouts: 10,
+        covariance: CovarianceUpdate::Adaptation {
+            learning_rate: 0.5,
+            lower_bound: 0.5,
+            diagonal_only: true,
+        },
+        ..OptimizerConfig::default()
+    };
+    let rule = SuccessRule::default();
+    let ruled = OptimizerConfig {
+        success_rule: Some(rule),
+        ..plain
+    };
+    let cov = Covariance::isotropic(4, 0.3).unwrap();
+    let mut a = Optimizer::new(plain, vec![0.0; 4], cov.clone(), 5).unwrap();
+    let mut b = Optimizer::new(ruled, vec![0.0; 4], cov, 5).unwrap();
+    // At or above the target share, the rule leaves everything bit-identical.
+    for successes in [5, 6, 9] {
+        let (sa, sb) = (a.sample().unwrap(), b.sample().unwrap());
+        assert_eq!(sa, sb);
+        let thetas: Vec<Vec<f64>> = sa.iter().map(|s| s.theta.clone()).collect();
+        a.update(&thetas, &boolean_costs(10, successes), None)
+            .unwrap();
+        b.update(&thetas, &boolean_costs(10, successes), None)
+            .unwrap();
+        assert_eq!(b.exploration_scale(), 1.0);
+        assert_eq!((a.mean(), a.covariance()), (b.mean(), b.covariance()));
+    }
+    // One success in ten: the scale falls by exp((0.1 − 0.5) / 0.5); the next noise is the plain noise times
+    // the scale, and the covariance estimate, made from the noise divided by the scale, is the plain one.
+    let sa = a.sample().unwrap();
+    assert_eq!(sa, b.sample().unwrap());
+    let thetas: Vec<Vec<f64>> = sa.iter().map(|s| s.theta.clone()).collect();
+    a.update(&thetas, &boolean_costs(10, 1), None).unwrap();
+    b.update(&thetas, &boolean_costs(10, 1), None).unwrap();
+    let s = b.exploration_scale();
+    assert!((s - (-0.8_f64).exp()).abs() < 1e-15, "{s}");
+    assert_eq!(s, rule.next_scale(1.0, 0.1));
+    let (sa, sb) = (a.sample().unwrap(), b.sample().unwrap());
+    let (ea, eb) = (noise(&sa, a.mean()), noise(&sb, b.mean()));
+    for (ea, eb) in ea.iter().zip(&eb) {
+        for (x, y) in ea.iter().zip(eb) {
+            assert!((x * s - y).abs() < 1e-12, "{x} × {s} vs {y}");
+        }
+    }
+    let costs = boolean_costs(10, 3);
+    a.update(
+        &sa.iter().map(|s| s.theta.clone()).collect::<Vec<_>>(),
+        &costs,
+        None,
+    )
+    .unwrap();
+    b.update(
+        &sb.iter().map(|s| s.theta.clone()).collect::<Vec<_>>(),
+        &costs,
+        None,
+    )
+    .unwrap();
+    for (x, y) in a
+        .covariance()
+        .diagonal_entries()
+        .iter()
+        .zip(b.covariance().diagonal_entries())
+    {
+        assert!((x - y).abs() < 1e-12, "{x} vs {y}");
+    }
+    // Nothing succeeds: down to the lower bound and no further; everything succeeds: back up to 1, no higher.
+    for _ in 0..5 {
+        let t: Vec<Vec<f64>> = b.sample().unwrap().into_iter().map(|s| s.theta).collect();
+        b.update(&t, &boolean_costs(10, 0), None).unwrap();
+    }
+    assert_eq!(b.exploration_scale(), rule.lower_bound);
+    // The scale survives a checkpoint, and a checkpoint whose scale is out of bounds is refused.
+    let json = b.to_json().unwrap();
+    assert_eq!(Optimizer::from_json(&json).unwrap(), b);
+    let bad = json.replace("\"scale\":0.25", "\"scale\":0.1");
+    assert!(bad != json);
+    let err = Optimizer::from_json(&bad).unwrap_err().to_string();
+    assert!(err.contains("scale"), "{err}");
+    for _ in 0..3 {
+        let t: Vec<Vec<f64>> = b.sample().unwrap().into_iter().map(|s| s.theta).collect();
+        b.update(&t, &boolean_costs(10, 10), None).unwrap();
+    }
+    assert_eq!(b.exploration_scale(), 1.0);
+    assert!(!b.to_json().unwrap().contains("\"scale\""));
+}
+
+#[test]
+fn the_success_rule_names_its_bad_fields() {
+    use pi2grasp::optim::SuccessRule;
+    let with = |rule: SuccessRule| OptimizerConfig {
+        success_rule: Some(rule),
+        ..OptimizerConfig::default()
+    };
+    let d = SuccessRule::default();
+    for (rule, field) in [
+        (SuccessRule { target: 1.0, ..d }, "success_rule.target"),
+        (SuccessRule { damping: 0.0, ..d }, "success_rule.damping"),
+        (
+            SuccessRule {
+                lower_bound: 0.0,
+                ..d
+            },
+            "success_rule.lower_bound",
+        ),
+        (
+            SuccessRule {
+                success_cost: f64::NAN,
+                ..d
+            },
+            "success_rule.success_cost",
+        ),
+    ] {
+        let err = with(rule).check().unwrap_err().to_string();
+        assert!(err.contains(field), "{err}");
+    }
+    let cma = OptimizerConfig {
+        rule: UpdateRule::CmaEs,
+        ..with(d)
+    };
+    assert!(cma
+        .check()
+        .unwrap_err()
+        .to_string()
+        .contains("success_rule"));
+}

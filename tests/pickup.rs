@@ -137,23 +137,46 @@ fn learn_says_which_criterion_and_warns_when_the_final_lift_faults() {
     assert!(curve.lines().skip(1).all(|l| l.ends_with(",3")), "{curve}");
     // A session without lift faults keeps the columns it always had.
     let plain = tmp.path().join("plain");
-    let (code, text) = pi2grasp(&[
-        "learn",
-        "--updates",
-        "1",
-        "--rollouts",
-        "2",
-        "--eval-positions",
-        "2",
-        "--success",
-        "pickup",
-        "--out",
-        plain.to_str().unwrap(),
-    ]);
+    // A one-update pickup session of the cylinder into `out`, with `extra` options.
+    let short_pickup = |out: &std::path::Path, extra: &[&str]| {
+        let mut args = vec![
+            "learn",
+            "--updates",
+            "1",
+            "--rollouts",
+            "2",
+            "--eval-positions",
+            "2",
+            "--success",
+            "pickup",
+            "--out",
+            out.to_str().unwrap(),
+        ];
+        args.extend_from_slice(extra);
+        pi2grasp(&args)
+    };
+    let (code, text) = short_pickup(&plain, &[]);
     assert_eq!(code, 0, "{text}");
     assert!(text.contains("success pickup (lifted and held)"), "{text}");
+    // Under pickup without --config, exploration follows the success rule, recorded in the session.
+    assert!(
+        text.contains("exploration shrinks while fewer than 50 % of its roll-outs succeed"),
+        "{text}"
+    );
+    let resolved = std::fs::read_to_string(plain.join("config.resolved.toml")).unwrap();
+    assert!(
+        resolved.contains("[optimizer.success_rule]\ntarget = 0.5\n"),
+        "{resolved}"
+    );
     let curve = std::fs::read_to_string(plain.join("learning_curve.csv")).unwrap();
     assert!(!curve.contains("lift_faults"), "{curve}");
+    // --no-success-rule turns it off.
+    let off = tmp.path().join("off");
+    let (code, text) = short_pickup(&off, &["--no-success-rule"]);
+    assert_eq!(code, 0, "{text}");
+    assert!(!text.contains("success rule"), "{text}");
+    let resolved = std::fs::read_to_string(off.join("config.resolved.toml")).unwrap();
+    assert!(!resolved.contains("success_rule"), "{resolved}");
     let (code, text) = pi2grasp(&[
         "learn",
         "--success",

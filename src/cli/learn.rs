@@ -71,6 +71,10 @@ pub struct LearnArgs {
     /// object other than the paper's cylinder (with its default `--success pickup`) and 0 for the cylinder.
     #[arg(long, value_name = "N")]
     pub select: Option<usize>,
+    /// Turn off the success rule on exploration ([optimizer.success_rule]: exploration shrinks while few
+    /// roll-outs succeed), which is on by default under `--success pickup` without --config.
+    #[arg(long)]
+    pub no_success_rule: bool,
     /// Master seed (default 1).
     #[arg(long)]
     pub seed: Option<u64>,
@@ -231,6 +235,14 @@ fn resolve(a: &LearnArgs) -> Result<(ValidLearnConfig, SuccessSource)> {
         }
         SuccessSource::ObjectDefault
     };
+    // Learning for the pick-up, exploration shrinks while few of its roll-outs pick the object up (issue 36:
+    // without it the cone frustum's sessions walk backwards; results/README.md, objects).
+    if a.config.is_none() && c.success == SuccessCriterion::Pickup {
+        c.optimizer.success_rule = Some(pi2grasp::optim::SuccessRule::default());
+    }
+    if a.no_success_rule {
+        c.optimizer.success_rule = None;
+    }
     Ok((c.check()?, source))
 }
 
@@ -296,6 +308,14 @@ pub fn run(a: LearnArgs) -> Result<()> {
         }
         (SuccessCriterion::Pickup, _) => "success pickup (lifted and held)",
         (SuccessCriterion::Planned, _) => "success planned (3 mm of the planned pose)",
+    };
+    let success = match &config.optimizer.success_rule {
+        Some(r) => format!(
+            "{success}, exploration shrinks while fewer than {:.0} % of its roll-outs succeed (success rule; \
+             --no-success-rule turns it off)",
+            100.0 * r.target
+        ),
+        None => success.to_string(),
     };
     eprintln!(
         "pi2grasp learn: {distribution}, {success}, K = {}, E = {}, {} updates, seed {}, {} threads -> {}",

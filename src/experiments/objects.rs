@@ -874,6 +874,7 @@ pub(crate) fn summary_from(dir: &Path) -> Result<Vec<String>> {
                 below.join(", ")
             )
         });
+        lines.extend(window_lines(config, &trials, &compared, criterion));
         if has_selected(&results) {
             lines.extend(selected_lines(
                 dir,
@@ -920,6 +921,129 @@ pub(crate) fn summary_from(dir: &Path) -> Result<Vec<String>> {
         )
     });
     Ok(lines)
+}
+
+/// One object's and policy's capture window along the uncertainty's major axis, pooled over seeds.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ObjectWindow {
+    /// The object.
+    pub object: String,
+    /// `initial` or `learned`.
+    pub policy: String,
+    /// The fitted window in cm along the major axis (`None`: nothing succeeded).
+    pub window: Option<crate::stats::CaptureWindow>,
+    /// The most a window of that width catches of the major axis' Gaussian.
+    pub ceiling: f64,
+}
+
+/// The capture windows of every object's initial and learned policy on the fresh positions, by `criterion`
+/// ([`crate::stats::capture_window`]): where along the uncertainty's major axis (`alpha_deg`) each picks the
+/// object up, and what a window that wide can reach at `sigma_major_cm` (issue 36's "measured cause").
+pub fn windows(
+    config: &Config,
+    trials: &[TrialRow],
+    objects: &[&str],
+    criterion: SuccessCriterion,
+) -> Vec<ObjectWindow> {
+    let (sin, cos) = config.alpha_deg.to_radians().sin_cos();
+    let mut out = Vec::new();
+    for &object in objects {
+        for policy in ["initial", "learned"] {
+            let rows: Vec<&TrialRow> = trials
+                .iter()
+                .filter(|t| t.object == object && t.policy == policy)
+                .collect();
+            let u: Vec<f64> = rows.iter().map(|t| t.dx_cm * cos + t.dy_cm * sin).collect();
+            let hit: Vec<bool> = rows
+                .iter()
+                .map(|t| match criterion {
+                    SuccessCriterion::Pickup => t.lift,
+                    SuccessCriterion::Planned => t.success,
+                })
+                .collect();
+            let window = crate::stats::capture_window(&u, &hit);
+            out.push(ObjectWindow {
+                object: object.to_string(),
+                policy: policy.to_string(),
+                ceiling: window.map_or(0.0, |w| {
+                    crate::stats::window_ceiling(w.width(), config.sigma_major_cm)
+                }),
+                window,
+            });
+        }
+    }
+    out
+}
+
+/// The width of window that reaches [`GOOD_END`] at the benchmark's σ along the major axis, cm.
+pub fn window_for_good_end(config: &Config) -> f64 {
+    crate::stats::window_needed(GOOD_END, config.sigma_major_cm)
+}
+
+fn window_text(w: &Option<crate::stats::CaptureWindow>) -> String {
+    match w {
+        Some(w) => format!(
+            "{}{:+.1} … {:+.1}{} ({:.1}; {:.2})",
+            if w.open.0 { "≤ " } else { "" },
+            w.lo,
+            w.hi,
+            if w.open.1 { " ≥" } else { "" },
+            w.width(),
+            w.agreement
+        ),
+        None => "none".into(),
+    }
+}
+
+fn window_lines(
+    config: &Config,
+    trials: &[TrialRow],
+    compared: &[ObjectResult],
+    criterion: SuccessCriterion,
+) -> Vec<String> {
+    let objects: Vec<&str> = compared.iter().map(|r| r.object.as_str()).collect();
+    let all = windows(config, trials, &objects, criterion);
+    let mut lines = vec![
+        String::new(),
+        format!(
+            "## Capture windows along the uncertainty's major axis (α = {}°, σ {} cm)",
+            config.alpha_deg, config.sigma_major_cm
+        ),
+        String::new(),
+        format!(
+            "Where on the major axis each policy picks the object up, fitted to its fresh trials pooled over \
+             seeds (the interval that classifies them best; `stats::capture_window`): ends in cm (≤ / ≥: the \
+             window reaches the farthest draw), width in cm, and the share of trials the interval classifies \
+             right. Ceiling: the most a window that wide catches of N(0, {sigma}²) wherever it is placed; {good} \
+             needs {need:.1} cm.",
+            sigma = config.sigma_major_cm,
+            good = GOOD_END,
+            need = window_for_good_end(config),
+        ),
+        String::new(),
+        "| object | initial window (width; agreement) | ceiling | learned window (width; agreement) | ceiling | learned |"
+            .into(),
+        "|---|---|---|---|---|---|".into(),
+    ];
+    for r in compared {
+        let of = |policy: &str| {
+            all.iter()
+                .find(|w| w.object == r.object && w.policy == policy)
+        };
+        let (Some(i), Some(l)) = (of("initial"), of("learned")) else {
+            continue;
+        };
+        lines.push(format!(
+            "| {} | {} | {:.2} | {} | {:.2} | {:.2} |",
+            r.object,
+            window_text(&i.window),
+            i.ceiling,
+            window_text(&l.window),
+            l.ceiling,
+            r.learned
+        ));
+    }
+    lines
 }
 
 /// Redraws `learning_curves.png` from `learning_curves.csv` (`grasps.png` needs the simulation: `run`).

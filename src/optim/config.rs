@@ -35,6 +35,20 @@
 //! the failures' mean noise, i.e. a step away from what failed. Its variance is about `n_f/K` of the
 //! independent one: a tenth when 2 of 20 fail, and zero when none do. The covariance estimate uses the same
 //! outer products `ε εᵀ` and stays unbiased. With an odd `K` the last roll-out is unpaired.
+//!
+//! ## The success rule on exploration
+//!
+//! With a boolean cost, the update is the mean noise of the roll-outs that succeeded. When few of them do
+//! (an exploration that destroys most grasps), that mean follows a few lucky draws and the policy takes a
+//! random walk of step ≈ σ/√n_s. [`SuccessRule`] scales all exploration by a factor `s ∈ [lower_bound, 1]`,
+//! adapted after each update from the share `p_s` of the update's roll-outs that succeeded (total cost below
+//! `success_cost`): `s ← s · exp((p_s − target) / (damping · (1 − target)))`, Rechenberg's 1/5 success rule in
+//! the form of N. Hansen, D. Arnold, A. Auger, *Evolution strategies*, Springer Handbook of Computational
+//! Intelligence, 2015, Sec. 3.1, with the target raised from 1/5 (an elitist (1+1)-ES) to the share at which
+//! PI²'s weighted mean still averages over several successes. The factor never exceeds 1: exploration shrinks
+//! where it destroys the grasps and returns to its configured size where they succeed again, so a task whose
+//! exploration succeeds above the target is sampled exactly as without the rule. Covariance adaptation
+//! estimates Σ from the noise divided by `s`, so the two do not compound.
 
 use serde::{Deserialize, Serialize};
 
@@ -118,6 +132,78 @@ pub struct OptimizerConfig {
     /// documentation). Off by default (independent draws, as in the paper).
     #[serde(default)]
     pub mirrored: bool,
+    /// Exploration scaled by the share of roll-outs that succeed (see the module documentation); `None`
+    /// (the default) leaves exploration to `covariance` alone.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub success_rule: Option<SuccessRule>,
+}
+
+/// Exploration scaled by the success share of each update (see the module documentation).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SuccessRule {
+    /// The share of successful roll-outs at which the scale stays put, in `(0, 1)`.
+    pub target: f64,
+    /// `d` in `exp((p_s − target) / (d (1 − target)))` (finite, > 0): larger is slower.
+    pub damping: f64,
+    /// The smallest scale, relative to the configured exploration, in `(0, 1]`.
+    pub lower_bound: f64,
+    /// A roll-out succeeds when its total cost is below this (finite): 0.5 for the boolean cost.
+    pub success_cost: f64,
+}
+
+impl Default for SuccessRule {
+    /// Target 0.5, damping 1 (the scale falls by e^−1 per update when nothing succeeds, by e^−0.4 at a share
+    /// of 0.3), lower bound 0.25, success below cost 0.5.
+    fn default() -> Self {
+        Self {
+            target: 0.5,
+            damping: 1.0,
+            lower_bound: 0.25,
+            success_cost: 0.5,
+        }
+    }
+}
+
+impl SuccessRule {
+    /// The scale after an update in which `share` of the roll-outs succeeded, from `scale`.
+    pub fn next_scale(&self, scale: f64, share: f64) -> f64 {
+        let step = (share - self.target) / (self.damping * (1.0 - self.target));
+        (scale * step.exp()).clamp(self.lower_bound, 1.0)
+    }
+
+    fn check(&self) -> Result<(), ConfigError> {
+        let fields = [
+            (
+                "success_rule.target",
+                self.target,
+                self.target > 0.0 && self.target < 1.0,
+                "a number in (0, 1)",
+            ),
+            (
+                "success_rule.damping",
+                self.damping,
+                self.damping.is_finite() && self.damping > 0.0,
+                "a finite number > 0",
+            ),
+            (
+                "success_rule.lower_bound",
+                self.lower_bound,
+                self.lower_bound > 0.0 && self.lower_bound <= 1.0,
+                "a number in (0, 1]",
+            ),
+            (
+                "success_rule.success_cost",
+                self.success_cost,
+                self.success_cost.is_finite(),
+                "a finite number",
+            ),
+        ];
+        match fields.iter().find(|f| !f.2) {
+            Some(&(field, value, _, expected)) => Err(ConfigError::range(field, value, expected)),
+            None => Ok(()),
+        }
+    }
 }
 
 impl Default for OptimizerConfig {
@@ -131,6 +217,7 @@ impl Default for OptimizerConfig {
             control_cost: 0.0,
             covariance: CovarianceUpdate::Constant,
             mirrored: false,
+            success_rule: None,
         }
     }
 }
@@ -175,6 +262,11 @@ impl OptimizerConfig {
                 ("control_cost", self.control_cost != 0.0, "0 for CMA-ES"),
                 ("mirrored", self.mirrored, "false for CMA-ES"),
                 (
+                    "success_rule",
+                    self.success_rule.is_some(),
+                    "absent for CMA-ES (it adapts its own step size)",
+                ),
+                (
                     "covariance",
                     self.covariance != CovarianceUpdate::Constant,
                     "constant for CMA-ES (it adapts its own)",
@@ -186,6 +278,7 @@ impl OptimizerConfig {
                     "n_reuse" => self.n_reuse.to_string(),
                     "control_cost" => self.control_cost.to_string(),
                     "mirrored" => self.mirrored.to_string(),
+                    "success_rule" => format!("{:?}", self.success_rule),
                     "n_rollouts" => self.n_rollouts.to_string(),
                     _ => format!("{:?}", self.covariance),
                 };
@@ -223,6 +316,9 @@ impl OptimizerConfig {
                     ));
                 }
             }
+        }
+        if let Some(rule) = &self.success_rule {
+            rule.check()?;
         }
         Ok(())
     }

@@ -81,7 +81,9 @@ mod task;
 mod weights;
 
 pub use checkpoint::{CheckpointEvery, Checkpointer, MemoryCheckpoint};
-pub use config::{CovarianceUpdate, OptimizerConfig, TiePolicy, UpdateRule, MAX_ROLLOUTS};
+pub use config::{
+    CovarianceUpdate, OptimizerConfig, SuccessRule, TiePolicy, UpdateRule, MAX_ROLLOUTS,
+};
 pub use covariance::Covariance;
 pub use error::{ConfigError, OptimError};
 pub use observer::{CsvObserver, LogObserver, Observer, ObserverError};

@@ -61,6 +61,17 @@ pub struct Optimizer {
     /// CMA-ES's replayable state (only for [`UpdateRule::CmaEs`]).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     cmaes: Option<CmaEsState>,
+    /// The success rule's scale on exploration (1 without the rule; see [`super::SuccessRule`]).
+    #[serde(default = "unit_scale", skip_serializing_if = "is_unit_scale")]
+    scale: f64,
+}
+
+fn unit_scale() -> f64 {
+    1.0
+}
+
+fn is_unit_scale(s: &f64) -> bool {
+    *s == 1.0
 }
 
 #[derive(Deserialize)]
@@ -78,6 +89,8 @@ struct OptimizerData {
     reused: Vec<Vec<f64>>,
     #[serde(default)]
     cmaes: Option<CmaEsState>,
+    #[serde(default = "unit_scale")]
+    scale: f64,
 }
 
 impl TryFrom<OptimizerData> for Optimizer {
@@ -113,6 +126,19 @@ impl TryFrom<OptimizerData> for Optimizer {
         o.initial_variances = d.initial_variances;
         o.rng = d.rng;
         o.reused = d.reused;
+        let bounds = o
+            .config
+            .success_rule
+            .map_or((1.0, 1.0), |r| (r.lower_bound, 1.0));
+        if !(d.scale >= bounds.0 && d.scale <= bounds.1) {
+            return Err(ConfigError::range(
+                "scale",
+                d.scale,
+                format!("a number in [{}, {}]", bounds.0, bounds.1),
+            )
+            .into());
+        }
+        o.scale = d.scale;
         match (o.config.rule, d.cmaes) {
             (UpdateRule::CmaEs, Some(c)) => {
                 c.check(o.mean.len(), o.config.n_rollouts)?;
@@ -183,6 +209,7 @@ impl Optimizer {
             rng: noise_rng(seed),
             reused: Vec::new(),
             cmaes,
+            scale: 1.0,
         })
     }
 
@@ -230,6 +257,11 @@ impl Optimizer {
         &self.covariance
     }
 
+    /// The success rule's current scale on exploration (1 without the rule).
+    pub fn exploration_scale(&self) -> f64 {
+        self.scale
+    }
+
     /// Parameter vectors that the next update re-executes.
     pub fn reused(&self) -> &[Vec<f64>] {
         &self.reused
@@ -258,7 +290,10 @@ impl Optimizer {
                 let e = if mirrored && k % 2 == 1 {
                     previous.iter().map(|e| -e).collect()
                 } else {
-                    let e = sampler.sample(&mut self.rng);
+                    let mut e = sampler.sample(&mut self.rng);
+                    if self.scale != 1.0 {
+                        e.iter_mut().for_each(|e| *e *= self.scale);
+                    }
                     if mirrored {
                         previous.clone_from(&e);
                     }
@@ -354,8 +389,19 @@ impl Optimizer {
                 diagonal_only,
             } => {
                 if let Some(w) = &out.weights {
+                    // The estimate sees the noise as the covariance drew it, before the success scale.
+                    let unscaled: Vec<Vec<f64>>;
+                    let drawn = if self.scale == 1.0 {
+                        &eps
+                    } else {
+                        unscaled = eps
+                            .iter()
+                            .map(|e| e.iter().map(|e| e / self.scale).collect())
+                            .collect();
+                        &unscaled
+                    };
                     self.covariance.adapt(
-                        &eps,
+                        drawn,
                         w,
                         learning_rate,
                         lower_bound,
@@ -364,6 +410,10 @@ impl Optimizer {
                     );
                 }
             }
+        }
+        if let Some(rule) = &self.config.success_rule {
+            let successes = totals.iter().filter(|&&c| c < rule.success_cost).count();
+            self.scale = rule.next_scale(self.scale, successes as f64 / totals.len() as f64);
         }
         // The best roll-outs, by total cost (ties by index), are re-executed next time.
         let mut order: Vec<usize> = (0..thetas.len()).collect();

@@ -37,12 +37,17 @@
 //! - S. Holm. *A simple sequentially rejective multiple test procedure.* Scandinavian Journal of Statistics
 //!   6(2):65–70, 1979.
 //! - W. H. Press et al. *Numerical Recipes in C*, 2nd ed., Sec. 6.2 (`erfcc`).
+//!
+//! Beyond tests: the capture window of a grasp along one axis and the share of a Gaussian a window of its
+//! width can catch ([`capture_window`], [`window_ceiling`]; issue 36).
 
 mod circular;
 mod exact;
+mod window;
 
 pub use circular::*;
 pub use exact::*;
+pub use window::*;
 
 /// Natural log of the gamma function, x > 0 (Lanczos, relative error ≈ 1e-15).
 pub fn ln_gamma(x: f64) -> f64 {

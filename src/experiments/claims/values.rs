@@ -301,12 +301,12 @@ pub(crate) fn values(root: &Path) -> Result<Vec<(String, String)>> {
         let dir = root.join("objects");
         let results: Vec<ResultRow> = read_csv(&dir.join("objects.csv"))?;
         let trials: Vec<TrialRow> = read_csv(&dir.join("fresh.csv"))?;
-        let criterion =
+        let config =
             crate::experiments::analyse::Resolved::<crate::experiments::objects::Config>::read(
                 &dir,
             )?
-            .config
-            .criterion();
+            .config;
+        let criterion = config.criterion();
         let c = compare(&results, &trials, criterion);
         put(
             "objects.enough",
@@ -317,6 +317,7 @@ pub(crate) fn values(root: &Path) -> Result<Vec<(String, String)>> {
             ),
         );
         objects_values(&c, &results, &trials, &mut put);
+        window_values(&config, &c, &trials, criterion, &mut put);
         if crate::experiments::objects::has_selected(&results) {
             let seeds =
                 crate::experiments::analyse::Resolved::<crate::experiments::objects::Config>::read(
@@ -466,6 +467,48 @@ fn objects_values(
                 .map(change)
                 .collect(),
         ),
+    );
+}
+
+/// The capture windows of the objects short of [`crate::experiments::objects::GOOD_END`], initial → learned
+/// (`objects/summary.md`, "Capture windows"), and the width the benchmark's σ needs.
+fn window_values(
+    config: &crate::experiments::objects::Config,
+    c: &[crate::experiments::objects::ObjectResult],
+    trials: &[crate::experiments::objects::TrialRow],
+    criterion: crate::grasp::SuccessCriterion,
+    put: &mut impl FnMut(&str, String),
+) {
+    use crate::experiments::objects::{window_for_good_end, windows, GOOD_END};
+    let short: Vec<&str> = c
+        .iter()
+        .filter(|r| r.learned < GOOD_END - 1e-12)
+        .map(|r| r.object.as_str())
+        .collect();
+    let all = windows(config, trials, &short, criterion);
+    let width = |object: &str, policy: &str| {
+        all.iter()
+            .find(|w| w.object == object && w.policy == policy)
+            .map_or((0.0, 0.0), |w| {
+                (w.window.map_or(0.0, |w| w.width()), w.ceiling)
+            })
+    };
+    put(
+        "objects.short_windows",
+        list_or_none(
+            short
+                .iter()
+                .map(|o| {
+                    let (i, _) = width(o, "initial");
+                    let (l, ceiling) = width(o, "learned");
+                    format!("{o} {i:.1} → {l:.1} cm (ceiling {ceiling:.2})")
+                })
+                .collect(),
+        ),
+    );
+    put(
+        "objects.window_needed",
+        format!("{:.1} cm", window_for_good_end(config)),
     );
 }
 
