@@ -9,22 +9,27 @@
 # (srlb5) and 0.3 / 0.25 (srt3). Writes OUT/<object>_s<seed>_<arm>/ and OUT/remedies.csv (one row per
 # session and arm, read from the logs).
 # Usage: bash scripts/objects_remedies.sh OUT [ARM...]   (default arms: none sr srlb5 srt3; about 1 min per
-# session on 2 cores; OBJECTS="cone-frustum lying-can thin-bottle" by default)
+# session on 2 cores; OBJECTS="cone-frustum lying-can thin-bottle" and SEEDS="1 2 3" by default; the
+# replication in results/records/objects-success-rule/ ran SEEDS="4 5 6" with the arms none and sr)
 set -euo pipefail
 out=${1:?usage: objects_remedies.sh OUT [ARM...]}
 shift
 arms=${*:-none sr srlb5 srt3}
 objects=${OBJECTS:-cone-frustum lying-can thin-bottle}
+seeds=${SEEDS:-1 2 3}
 P=${P:-target/release/pi2grasp}
 mkdir -p "$out"
 rule() { printf '\n[optimizer.success_rule]\ntarget = %s\ndamping = 1.0\nlower_bound = %s\nsuccess_cost = 0.5\n' "$1" "$2"; }
-for arm in $arms; do for o in $objects; do for s in 1 2 3; do
+for arm in $arms; do for o in $objects; do for s in $seeds; do
+  # A seed beyond the committed ones (1-3) takes seed 1's configuration with its own seed.
   src=results/objects/sessions/${o}_seed_$s
+  [ -d "$src" ] || src=results/objects/sessions/${o}_seed_1
   d=$out/${o}_s${s}_$arm
   # The session's configuration without any success rule: the arms add theirs.
-  base=$(python3 - "$src/config.resolved.toml" <<'PY'
+  base=$(python3 - "$src/config.resolved.toml" "$s" <<'PY'
 import re, sys
 t = open(sys.argv[1]).read()
+t = re.sub(r"^seed = \d+$", f"seed = {sys.argv[2]}", t, flags=re.M)
 print(re.sub(r"\n\[optimizer\.success_rule\]\n(?:[^\[\n][^\n]*\n?)*", "\n", t), end="")
 PY
 )
