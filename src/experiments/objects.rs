@@ -275,6 +275,16 @@ csv_row! {
     }
 }
 
+impl TrialRow {
+    /// The trial's verdict by `criterion`: held through the lift under pickup, the 3 mm one under planned.
+    pub fn verdict(&self, criterion: SuccessCriterion) -> bool {
+        match criterion {
+            SuccessCriterion::Planned => self.success,
+            SuccessCriterion::Pickup => self.lift,
+        }
+    }
+}
+
 csv_row! {
     /// One row of `grasps.csv`: an object's planned first grasp.
     #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -550,10 +560,7 @@ pub fn compare_after<'a>(
         SuccessCriterion::Planned => r.success_rate,
         SuccessCriterion::Pickup => r.lift_success_rate,
     };
-    let verdict_of = |t: &TrialRow| match criterion {
-        SuccessCriterion::Planned => t.success,
-        SuccessCriterion::Pickup => t.lift,
-    };
+    let verdict_of = |t: &TrialRow| t.verdict(criterion);
     let mut objects: Vec<&str> = Vec::new();
     for r in results {
         if !objects.contains(&r.object.as_str()) {
@@ -954,13 +961,7 @@ pub fn windows(
                 .filter(|t| t.object == object && t.policy == policy)
                 .collect();
             let u: Vec<f64> = rows.iter().map(|t| t.dx_cm * cos + t.dy_cm * sin).collect();
-            let hit: Vec<bool> = rows
-                .iter()
-                .map(|t| match criterion {
-                    SuccessCriterion::Pickup => t.lift,
-                    SuccessCriterion::Planned => t.success,
-                })
-                .collect();
+            let hit: Vec<bool> = rows.iter().map(|t| t.verdict(criterion)).collect();
             let window = crate::stats::capture_window(&u, &hit);
             out.push(ObjectWindow {
                 object: object.to_string(),

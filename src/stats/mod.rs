@@ -175,9 +175,16 @@ pub fn student_t_quantile(q: f64, df: f64) -> f64 {
     while student_t_cdf(hi, df) < q {
         hi *= 2.0;
     }
+    invert_increasing(|x| student_t_cdf(x, df), q, lo, hi)
+}
+
+/// The `x` in `[lo, hi]` at which the increasing `f` reaches `target`, by bisection (200 halvings at most,
+/// stopping at a relative width of 1e-12); the bracket must hold it.
+pub(crate) fn invert_increasing(f: impl Fn(f64) -> f64, target: f64, lo: f64, hi: f64) -> f64 {
+    let (mut lo, mut hi) = (lo, hi);
     for _ in 0..200 {
         let mid = 0.5 * (lo + hi);
-        if student_t_cdf(mid, df) < q {
+        if f(mid) < target {
             lo = mid;
         } else {
             hi = mid;

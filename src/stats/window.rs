@@ -104,16 +104,7 @@ pub fn window_ceiling(width: f64, sigma: f64) -> f64 {
 /// The width a window needs to catch `share` of `N(μ, sigma²)` (the inverse of [`window_ceiling`], by
 /// bisection), `share` in `[0, 1)`.
 pub fn window_needed(share: f64, sigma: f64) -> f64 {
-    let (mut lo, mut hi) = (0.0, 40.0 * sigma);
-    for _ in 0..200 {
-        let mid = 0.5 * (lo + hi);
-        if window_ceiling(mid, sigma) < share {
-            lo = mid;
-        } else {
-            hi = mid;
-        }
-    }
-    0.5 * (lo + hi)
+    super::invert_increasing(|w| window_ceiling(w, sigma), share, 0.0, 40.0 * sigma)
 }
 
 #[cfg(test)]

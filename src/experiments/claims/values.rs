@@ -301,11 +301,11 @@ pub(crate) fn values(root: &Path) -> Result<Vec<(String, String)>> {
         let dir = root.join("objects");
         let results: Vec<ResultRow> = read_csv(&dir.join("objects.csv"))?;
         let trials: Vec<TrialRow> = read_csv(&dir.join("fresh.csv"))?;
-        let config =
+        let resolved =
             crate::experiments::analyse::Resolved::<crate::experiments::objects::Config>::read(
                 &dir,
-            )?
-            .config;
+            )?;
+        let config = &resolved.config;
         let criterion = config.criterion();
         let c = compare(&results, &trials, criterion);
         put(
@@ -317,17 +317,13 @@ pub(crate) fn values(root: &Path) -> Result<Vec<(String, String)>> {
             ),
         );
         objects_values(&c, &results, &trials, &mut put);
-        window_values(&config, &c, &trials, criterion, &mut put);
+        window_values(config, &c, &trials, criterion, &mut put);
         if crate::experiments::objects::has_selected(&results) {
-            let seeds =
-                crate::experiments::analyse::Resolved::<crate::experiments::objects::Config>::read(
-                    &dir,
-                )?
-                .seeds;
+            let seeds = &resolved.seeds;
             let sel = crate::experiments::objects::compare_after(
                 &results, &trials, criterion, "selected",
             );
-            selected_values(&dir, &seeds, &sel, criterion, &mut put)?;
+            selected_values(&dir, seeds, &sel, criterion, &mut put)?;
         }
     }
     Ok(v)
