@@ -326,7 +326,59 @@ pub(crate) fn values(root: &Path) -> Result<Vec<(String, String)>> {
             selected_values(&dir, seeds, &sel, criterion, &mut put)?;
         }
     }
+    let banana = root
+        .join("records")
+        .join("banana-reach")
+        .join("summary.csv");
+    if banana.is_file() {
+        banana_values(&read_csv(&banana)?, &mut put);
+    }
     Ok(v)
+}
+
+/// One place of `scripts/banana_reach.sh`'s `summary.csv`: the banana moved `nearer_cm` towards the robot,
+/// the fingertip pinches the hand closes on it and how many of them the WAM reaches.
+#[derive(Debug, serde::Deserialize)]
+struct BananaReachRow {
+    nearer_cm: u32,
+    poses: usize,
+    force_closure: usize,
+    lowest_contact_mm_median: f64,
+    standoff_cm_min: f64,
+    standoff_cm_max: f64,
+    reach_grasp: usize,
+    reach_all: usize,
+}
+
+/// Why the banana gets no grasp (issue 36), from `results/records/banana-reach/summary.csv`: its pinches
+/// at the benchmark's place (the row `nearer_cm` 0), their standoffs and contact height, how many the WAM
+/// reaches there, and from how much nearer one is reachable at the grasp, the reach's start and the lift.
+fn banana_values(rows: &[BananaReachRow], put: &mut impl FnMut(&str, String)) {
+    let Some(here) = rows.iter().find(|r| r.nearer_cm == 0) else {
+        return;
+    };
+    put(
+        "banana.pinches",
+        format!("{} of {}", here.force_closure, thousands(here.poses)),
+    );
+    put(
+        "banana.pinch_standoffs",
+        format!("{:.1}–{:.1} cm", here.standoff_cm_min, here.standoff_cm_max),
+    );
+    put(
+        "banana.pinch_contact",
+        format!("{:.0} mm", here.lowest_contact_mm_median),
+    );
+    put("banana.reach_grasp", here.reach_grasp.to_string());
+    put("banana.reach_all", here.reach_all.to_string());
+    put(
+        "banana.reachable_from",
+        rows.iter()
+            .filter(|r| r.reach_all > 0)
+            .map(|r| r.nearer_cm)
+            .min()
+            .map_or("nowhere tried".to_string(), |n| format!("{n} cm")),
+    );
 }
 
 /// The object benchmark's values for the policies the sessions handed over: how many end high, their mean,
