@@ -11,3 +11,6 @@ cargo fmt --all -- --check
 cargo clippy --release --all-targets --quiet -- -D warnings # release: its build scripts (and their outputs) are the tests'
 cargo test --release -- --include-ignored # unit, integration and doctests, both tiers
 cargo test --release --benches            # each benchmark once (criterion's test mode)
+example=$(mktemp -d)                      # the library from code: plan, learn, evaluate (examples/library.rs)
+cargo run --release --quiet --example library -- "$example"
+rm -rf "$example"

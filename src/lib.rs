@@ -57,3 +57,23 @@ pub mod robot;
 pub mod scene;
 pub mod session;
 pub mod stats;
+
+/// What a program that learns, evaluates and plans needs, in one import (`use pi2grasp::prelude::*`):
+/// a [`Session`](session::Session) of a [`LearnConfig`](session::LearnConfig) run in a
+/// [`SessionFolder`](session::SessionFolder), a [`GraspPolicy`](grasp::GraspPolicy) and
+/// [`evaluate`](grasp::evaluate), the planner ([`plan_object`](planner::plan_object),
+/// [`plan_grasps`](planner::plan_grasps) with its [`PlannerConfig`](planner::PlannerConfig)), the
+/// uncertainty types and the outcomes. `examples/library.rs` uses it.
+pub mod prelude {
+    pub use crate::grasp::{
+        evaluate, GraspDefinition, GraspOutcome, GraspPolicy, ObjectOffset, PositionDistribution,
+        RotatedGaussian, SuccessCriterion, Trial, UncertaintySpec,
+    };
+    pub use crate::planner::{plan_grasps, plan_object, PlanError, PlannedGrasp, PlannerConfig};
+    pub use crate::scene::objects::load_object_scene;
+    pub use crate::scene::Scene;
+    pub use crate::session::{
+        CurveRow, LearnConfig, Session, SessionError, SessionFolder, SessionSummary,
+        ValidLearnConfig,
+    };
+}

@@ -12,6 +12,7 @@ mod export;
 mod install;
 mod jobs;
 mod learn;
+mod library;
 mod mujoco;
 mod objects;
 mod objects_format;

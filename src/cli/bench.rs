@@ -29,8 +29,6 @@ use clap::Args;
 use pi2grasp::grasp::scripted::{
     execute_script, plan_script, scripted_grasp, setup_script, ScriptParams,
 };
-use std::sync::atomic::AtomicBool;
-use std::sync::Arc;
 
 use pi2grasp::grasp::task::{RolloutExtent, SETTLE_TIME};
 use pi2grasp::grasp::{GraspDefinition, GraspTask, ObjectOffset, PositionDistribution};
@@ -39,7 +37,7 @@ use pi2grasp::report::write_atomic;
 use pi2grasp::robot::{ArmController, ArmGains};
 use pi2grasp::scene::sim::run_plan;
 use pi2grasp::scene::{models_dir, Scene};
-use pi2grasp::session::{initial_policy, run_session, CheckpointEvery, LearnConfig};
+use pi2grasp::session::{initial_policy, LearnConfig, Session, SessionFolder};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
@@ -363,21 +361,12 @@ fn session_rows(a: &BenchArgs) -> Result<Vec<(&'static str, f64)>> {
     for r in 0..a.session_repeats {
         for (i, (threads, c)) in [(1, &c), (2, &c), (2, &pickup)].into_iter().enumerate() {
             let dir = tmp.join(format!("r{r}c{i}"));
-            let pool = rayon::ThreadPoolBuilder::new()
-                .num_threads(threads)
-                .build()?;
+            let session = Session::of(c.clone()).threads(threads);
+            let folder = SessionFolder::create(&dir, false)?;
+            // The thread pool is started inside the timed run (milliseconds against the session's seconds).
             let t = Instant::now();
-            pool.install(|| {
-                run_session(
-                    c,
-                    &dir,
-                    false,
-                    Arc::new(AtomicBool::new(false)),
-                    CheckpointEvery::UPDATE,
-                    |_| {},
-                )
-            })
-            .map_err(anyhow::Error::msg)?;
+            session.run(&folder, |_| {})?;
+            drop(folder);
             times[i].push(t.elapsed().as_secs_f64());
             let _ = std::fs::remove_dir_all(&dir);
         }

@@ -4,12 +4,9 @@ use std::path::PathBuf;
 
 use anyhow::{bail, Context, Result};
 use clap::Args;
-use rand::SeedableRng;
-use rand_chacha::ChaCha8Rng;
-use rayon::prelude::*;
 use serde::Serialize;
 
-use pi2grasp::grasp::{GraspPolicy, GraspTask, PositionDistribution, UncertaintySpec};
+use pi2grasp::grasp::{GraspPolicy, PositionDistribution, UncertaintySpec};
 use pi2grasp::report::lock::OutputLock;
 use pi2grasp::report::{read_text_limited, write_atomic, TEXT_LIMIT};
 
@@ -138,26 +135,16 @@ pub fn run(a: EvalArgs) -> Result<()> {
     let lock = OutputLock::acquire(&a.out, 0)?;
     super::note_swept(&lock);
     super::check_out_folder(&a.out, "eval", &["eval.csv"], a.force)?;
-    let mut rng = ChaCha8Rng::seed_from_u64(a.seed);
-    let offsets: Vec<_> = (0..a.trials).map(|_| dist.sample(&mut rng)).collect();
     let nominal = scene.object_nominal.translation.vector;
-    let task = GraspTask::with_eval_offsets(scene, policy.clone(), dist, offsets.clone())?;
-    let theta = policy.params();
     let bar = super::conventions::progress_bar(
-        offsets.len() as u64,
+        a.trials as u64,
         "{bar:30} trial {pos}/{len} [{elapsed} < {eta}]",
     );
-    let outcomes: Vec<_> = offsets
-        .par_iter()
-        .map(|o| {
-            let out = task.run(&theta, o);
-            bar.inc(1);
-            out
-        })
-        .collect();
+    let trials = pi2grasp::grasp::evaluate(&policy, scene, dist, a.trials, a.seed, || bar.inc(1))?;
     bar.finish_and_clear();
     let mut w = csv::Writer::from_writer(Vec::new());
-    for (i, o) in outcomes.iter().enumerate() {
+    for (i, t) in trials.iter().enumerate() {
+        let o = &t.outcome;
         w.serialize(Row {
             trial: i,
             object_x: nominal.x + o.object_dx,
@@ -166,7 +153,7 @@ pub fn run(a: EvalArgs) -> Result<()> {
             relative_error_mm: o.relative_error_mm,
             lift: o.lift,
             fault: pi2grasp::grasp::Fault::text_of(&o.fault),
-            object_yaw_deg: offsets[i].yaw.to_degrees(),
+            object_yaw_deg: t.offset.yaw.to_degrees(),
         })?;
     }
     let path = a.out.join("eval.csv");
@@ -175,12 +162,12 @@ pub fn run(a: EvalArgs) -> Result<()> {
         .with_context(|| format!("writing {}", path.display()))?;
     write_atomic(&path, &bytes)?;
     drop(lock);
-    let n = outcomes.len() as f64;
-    let s = outcomes.iter().filter(|o| o.success).count() as f64 / n;
-    let l = outcomes.iter().filter(|o| o.lift).count() as f64 / n;
+    let n = trials.len() as f64;
+    let s = trials.iter().filter(|t| t.outcome.success).count() as f64 / n;
+    let l = trials.iter().filter(|t| t.outcome.lift).count() as f64 / n;
     println!(
         "success rate {s:.3} (3 mm criterion), lift success rate {l:.3} (pick-up: lifted and held), {} trials -> {}",
-        outcomes.len(),
+        trials.len(),
         path.display()
     );
     Ok(())

@@ -5,15 +5,13 @@ use std::path::PathBuf;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 
-use anyhow::{bail, Context, Result};
+use anyhow::{bail, Result};
 use clap::Args;
 
 use pi2grasp::grasp::{SuccessCriterion, UncertaintySpec};
 use pi2grasp::optim::StopReason;
-use pi2grasp::report::lock::OutputLock;
 use pi2grasp::session::{
-    check_output_dir, remove_session_files, run_session, CheckpointEvery, LearnConfig,
-    ValidLearnConfig,
+    CheckpointEvery, LearnConfig, Session, SessionError, SessionFolder, ValidLearnConfig,
 };
 
 /// Options of `pi2grasp learn`; each overrides the config file, which overrides the paper's defaults.
@@ -250,28 +248,22 @@ fn resolve(a: &LearnArgs) -> Result<(ValidLearnConfig, SuccessSource)> {
 pub fn run(a: LearnArgs) -> Result<()> {
     let threads = super::worker_threads(a.threads)?;
     // The folder is locked for the whole run (a second writer is refused at once), before its contents are
-    // checked, so that two runs cannot both pass the checks.
-    let (config, dir, resume, _lock, success_source) = match &a.resume {
+    // checked, so that two runs cannot both pass the checks (`SessionFolder`).
+    let (config, folder, success_source) = match &a.resume {
         Some(dir) => {
             if !dir.is_dir() {
                 bail!("--resume {}: no such session folder", dir.display());
             }
-            let lock = OutputLock::acquire(dir, 0)?;
-            super::note_swept(&lock);
-            let path = dir.join("config.resolved.toml");
-            if !path.exists() {
-                bail!(
+            let (folder, c) = match SessionFolder::resume(dir) {
+                Err(SessionError::NoSession(_)) => bail!(
                     "--resume {}: the folder holds no session (no config.resolved.toml: not a session \
                      folder, or a run killed before it wrote its first file, when nothing was computed); \
                      start the session again with its options",
                     dir.display()
-                );
-            }
-            let c = LearnConfig::from_toml_file(&path).map_err(anyhow::Error::msg)?;
-            let c = c
-                .check()
-                .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
-            (c, dir.clone(), true, lock, SuccessSource::Given)
+                ),
+                other => other?,
+            };
+            (c, folder, SuccessSource::Given)
         }
         None => {
             let (c, source) = resolve(&a)?;
@@ -282,17 +274,17 @@ pub fn run(a: LearnArgs) -> Result<()> {
             if dir.exists() && !dir.is_dir() {
                 bail!("--out {}: exists and is not a folder", dir.display());
             }
-            let lock = OutputLock::acquire(&dir, 0)?;
-            super::note_swept(&lock);
-            check_output_dir(&dir, a.force).map_err(anyhow::Error::msg)?;
-            if a.force {
-                for p in remove_session_files(&dir).map_err(anyhow::Error::msg)? {
-                    eprintln!("--force: removed the old session's {}", p.display());
-                }
+            let folder = SessionFolder::create(&dir, a.force)?;
+            for p in folder.removed() {
+                eprintln!("--force: removed the old session's {}", p.display());
             }
-            (c, dir, false, lock, source)
+            (c, folder, source)
         }
     };
+    for p in folder.swept() {
+        super::note_swept_path(p);
+    }
+    let dir = folder.dir().to_path_buf();
     let distribution = match &config.uncertainty {
         UncertaintySpec::Gaussian {
             alpha_deg,
@@ -342,19 +334,14 @@ pub fn run(a: LearnArgs) -> Result<()> {
         config.updates as u64 + 1,
         "{bar:30} update {pos}/{len} {msg} [{elapsed} < {eta}]",
     );
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .build()
-        .context("starting worker threads")?;
-    let every = CheckpointEvery(a.checkpoint_every);
-    let summary = pool
-        .install(|| {
-            run_session(&config, &dir, resume, stop.clone(), every, |row| {
-                bar.set_position(row.update as u64 + 1);
-                bar.set_message(format!("success {:.2}", row.success_rate));
-            })
-        })
-        .map_err(anyhow::Error::msg)?;
+    let session = Session::of(config.clone())
+        .threads(threads)
+        .stop_flag(stop.clone())
+        .checkpoint_every(CheckpointEvery(a.checkpoint_every));
+    let summary = session.run(&folder, |row| {
+        bar.set_position(row.update as u64 + 1);
+        bar.set_message(format!("success {:.2}", row.success_rate));
+    })?;
     bar.finish_and_clear();
     let mut skipped_before = 0;
     for r in &summary.rows {
@@ -416,8 +403,8 @@ pub fn run(a: LearnArgs) -> Result<()> {
                 .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))
         };
         let (initial, last) = (load("policy_initial.json")?, load("policy_final.json")?);
-        let check = pool
-            .install(|| pi2grasp::session::fresh_check(&config, &initial, &last, trials))
+        let check = session
+            .install(|| pi2grasp::session::fresh_check(&config, &initial, &last, trials))?
             .map_err(anyhow::Error::msg)?;
         println!("{}", check.line());
     }

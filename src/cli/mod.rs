@@ -33,11 +33,16 @@ fn worker_threads(requested: Option<usize>) -> Result<usize> {
 /// Notes on stderr the leftover temporary files removed when an output folder was locked.
 fn note_swept(lock: &pi2grasp::report::lock::OutputLock) {
     for p in lock.swept() {
-        eprintln!(
-            "note: removed {}, a temporary file left by an interrupted run",
-            p.display()
-        );
+        note_swept_path(p);
     }
+}
+
+/// The note for one temporary file that taking a folder's lock removed.
+fn note_swept_path(p: &std::path::Path) {
+    eprintln!(
+        "note: removed {}, a temporary file left by an interrupted run",
+        p.display()
+    );
 }
 
 /// The folder rule of `learn`, for a command that writes the files `ours` into `out` (`eval`, `render`):

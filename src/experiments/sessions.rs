@@ -11,7 +11,7 @@ use std::sync::atomic::Ordering;
 use super::{read_csv, Ctx, ExperimentError, Result};
 use crate::grasp::GraspPolicy;
 use crate::optim::StopReason;
-use crate::session::{run_session, CheckpointEvery, CurveRow, LearnConfig};
+use crate::session::{CurveRow, LearnConfig, Session, SessionFolder};
 
 /// A finished learning session: its curve and its policies.
 pub struct SessionResult {
@@ -86,51 +86,29 @@ pub fn obtain_session(
             return Ok(s);
         }
     }
-    // The session folder is locked while it is run, so a `learn --resume` on it meanwhile is refused.
-    let _lock = crate::report::lock::OutputLock::acquire(&own, 0).map_err(|e| {
-        ExperimentError::Session {
-            dir: own.clone(),
-            message: e.to_string(),
-        }
-    })?;
-    let resumable = LearnConfig::from_toml_file(&own.join("config.resolved.toml"))
-        .map(|c| &c == config)
-        .unwrap_or(false)
-        && own.join("checkpoint.json").exists();
-    if !resumable && own.exists() {
-        // A session of another configuration (or an unfinished one without a checkpoint): its files,
-        // roll-outs included, go before the new run writes its own.
-        crate::session::remove_session_files(&own).map_err(|message| ExperimentError::Session {
-            dir: own.clone(),
-            message,
-        })?;
-    }
-    ctx.progress.note(&format!("learning {key}"));
     let session_err = |message: String| ExperimentError::Session {
         dir: own.clone(),
         message,
     };
+    // The session folder is locked while it is run, so a `learn --resume` on it meanwhile is refused; an
+    // unfinished session of this configuration is continued, any other session's files removed first.
+    let folder =
+        SessionFolder::continue_or_restart(&own, config).map_err(|e| session_err(e.to_string()))?;
+    ctx.progress.note(&format!("learning {key}"));
     // Checked here, once: the experiment's file was, and this session's settings derive from it.
-    let valid = config
-        .clone()
-        .check()
-        .map_err(|e| session_err(e.to_string()))?;
-    let summary = run_session(
-        &valid,
-        &own,
-        resumable,
-        ctx.opts.stop.clone(),
-        CheckpointEvery::UPDATE,
-        |row| {
+    let session = Session::new(config.clone())
+        .map_err(|e| session_err(e.to_string()))?
+        .stop_flag(ctx.opts.stop.clone());
+    let summary = session
+        .run(&folder, |row| {
             let n = if row.update == 0 {
                 config.eval_positions
             } else {
                 config.eval_positions + config.rollouts
             };
             ctx.progress.advance(n as u64);
-        },
-    )
-    .map_err(|e| session_err(e.to_string()))?;
+        })
+        .map_err(|e| session_err(e.to_string()))?;
     if summary.stop == StopReason::Stopped {
         return Err(ExperimentError::Interrupted);
     }

@@ -12,6 +12,7 @@
 //!   uncertainty.* PLoS Computational Biology 5(10), 2009 (the rotated-Gaussian protocol the paper follows).
 
 pub mod definition;
+pub mod evaluate;
 pub mod exploration;
 pub mod export;
 pub mod policy;
@@ -20,6 +21,7 @@ pub mod task;
 pub mod uncertainty;
 
 pub use definition::{GraspDefinition, Pose};
+pub use evaluate::{evaluate, Trial};
 pub use policy::{GraspPolicy, PolicyError};
 pub use task::{
     closed_grasp_reference, with_measured_reference, Fault, GraspOutcome, GraspTask,

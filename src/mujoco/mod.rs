@@ -18,8 +18,9 @@ mod data;
 pub mod error;
 mod model;
 pub mod render;
-#[allow(unsafe_op_in_unsafe_fn)]
-pub mod sys;
+// The raw bindings stay inside this module: every other layer goes through its safe types.
+#[allow(unsafe_op_in_unsafe_fn, unused_imports)]
+mod sys;
 pub mod timers;
 mod vfs;
 

@@ -1,15 +1,37 @@
-//! Why a session could not run, by kind: a setting refused, the folder's checkpoint refused, a file that
-//! could not be read or written, the scene or initial policy that could not be set up, or the optimisation
-//! itself. The message of each is the one `learn` prints (it names the file or setting).
+//! Why a session could not run, by kind: a setting refused, its folder locked or holding no session, the
+//! folder's checkpoint refused, a file that could not be read or written, the scene or initial policy that
+//! could not be set up, or the optimisation itself. The message of each is the one `learn` prints (it names
+//! the file or setting).
+
+use std::path::PathBuf;
 
 use crate::config::ConfigError;
+use crate::report::lock::LockError;
 
-/// Why [`super::run_session`] failed.
+/// Why a session ([`super::Session`], [`super::run_session`]) or its folder ([`super::SessionFolder`])
+/// failed.
 #[derive(Debug, thiserror::Error)]
 pub enum SessionError {
     /// A setting refused ([`super::LearnConfig::check`], an object file that no longer matches).
     #[error(transparent)]
     Config(#[from] ConfigError),
+    /// A session folder's recorded configuration is refused.
+    #[error("{}: {source}", path.display())]
+    ConfigFile {
+        /// Its `config.resolved.toml`.
+        path: PathBuf,
+        /// What is wrong with it.
+        source: ConfigError,
+    },
+    /// The folder is held by another run, or cannot be locked.
+    #[error(transparent)]
+    Locked(#[from] LockError),
+    /// A folder to resume holds no session (no `config.resolved.toml`).
+    #[error("{}: the folder holds no session (no config.resolved.toml)", .0.display())]
+    NoSession(PathBuf),
+    /// The worker threads could not be started.
+    #[error("starting worker threads: {0}")]
+    Threads(#[from] rayon::ThreadPoolBuildError),
     /// The folder's checkpoint is refused: of another configuration or policy, of another version,
     /// corrupted or inconsistent (`--force` starts over).
     #[error("{0}")]

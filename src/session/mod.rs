@@ -35,18 +35,22 @@
 //! rollouts.rs    rollouts/update_<u>.csv;  rescore.rs: replaying them under another criterion
 //! error.rs       SessionError: why a session could not run, by kind
 //! fresh.rs       the initial and final policy on fresh positions (learn's backwards check)
+//! folder.rs      SessionFolder: the folder's lock and its preparation (new, forced, resumed, an experiment's)
+//! runner.rs      Session: a checked configuration with its threads and stop flag, run in a SessionFolder
 //! mod.rs         run_session (the loop), draw_curve
 //! ```
 
 mod checkpoint;
 mod config;
 mod error;
+mod folder;
 mod fresh;
 mod output;
 mod recorder;
 pub mod rescore;
 pub mod rollouts;
 mod rows;
+mod runner;
 pub mod selection;
 mod setup;
 
@@ -58,11 +62,13 @@ pub use checkpoint::CHECKPOINT_FORMAT;
 use checkpoint::{Binding, SessionCheckpoint};
 pub use config::{LearnConfig, LearnConfigFile, Preshape, ValidLearnConfig};
 pub use error::SessionError;
+pub use folder::SessionFolder;
 pub use fresh::{fresh_check, FreshCheck, FRESH_STREAM};
 pub use output::{check_output_dir, is_session_entry, remove_session_files, SESSION_FILES};
 use recorder::SessionRecorder;
 use rows::SessionRows;
 pub use rows::{CurveRow, EvaluationRow};
+pub use runner::Session;
 pub use setup::{
     grasp_from_file, initial_optimizer, initial_policy, load_scene, policy_structure,
     session_planner,

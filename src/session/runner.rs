@@ -1,0 +1,107 @@
+//! # A session you can hold
+//!
+//! [`Session`]: a learning session as a value. Its configuration is checked once, when it is made; it owns
+//! its worker threads (a count, or the threads of whoever runs it) and its stop flag; and it runs in a
+//! [`SessionFolder`] that holds the folder's lock and says whether the run continues an earlier one. The
+//! shape is argmin's executor (a problem and a solver configured, then `run`) over dm_control's split of
+//! physics, task and environment (Tassa et al. 2018): the task is the grasp under uncertainty
+//! ([`crate::grasp::task::GraspTask`]), the session the environment that runs it and keeps its files.
+//!
+//! ```no_run
+//! use pi2grasp::prelude::*;
+//!
+//! let session = Session::new(LearnConfig { updates: 2, ..LearnConfig::default() })?.threads(2);
+//! let folder = SessionFolder::create(std::path::Path::new("/tmp/session"), true)?;
+//! let summary = session.run(&folder, |row| println!("update {}: {:.2}", row.update, row.success_rate))?;
+//! # Ok::<(), SessionError>(())
+//! ```
+//!
+//! ## References
+//! - Y. Tassa et al. *DeepMind Control Suite.* arXiv:1801.00690, 2018.
+
+use std::sync::atomic::AtomicBool;
+use std::sync::Arc;
+
+use super::{run_session, CheckpointEvery, CurveRow, LearnConfig, SessionError, SessionFolder};
+use super::{SessionSummary, ValidLearnConfig};
+
+/// A learning session: its checked configuration, its threads, how often it saves a checkpoint and the flag
+/// that stops it after the current update.
+#[derive(Debug, Clone)]
+pub struct Session {
+    config: ValidLearnConfig,
+    threads: Option<usize>,
+    every: CheckpointEvery,
+    stop: Arc<AtomicBool>,
+}
+
+impl Session {
+    /// A session of `config`, checked here ([`LearnConfig::check`]); it runs on the threads of its caller
+    /// (rayon's global pool unless the caller installed another) and saves a checkpoint after every update.
+    pub fn new(config: LearnConfig) -> Result<Session, SessionError> {
+        Ok(Session::of(config.check()?))
+    }
+
+    /// A session of a configuration already checked.
+    pub fn of(config: ValidLearnConfig) -> Session {
+        Session {
+            config,
+            threads: None,
+            every: CheckpointEvery::UPDATE,
+            stop: Arc::new(AtomicBool::new(false)),
+        }
+    }
+
+    /// Runs the roll-outs on a pool of its own of `n` threads (`n` ≥ 1). Results do not depend on it.
+    pub fn threads(mut self, n: usize) -> Session {
+        self.threads = Some(n.max(1));
+        self
+    }
+
+    /// How often `checkpoint.json` is saved (and in any case when the run stops).
+    pub fn checkpoint_every(mut self, every: CheckpointEvery) -> Session {
+        self.every = every;
+        self
+    }
+
+    /// The flag that stops the run after the current update (set it from a signal handler).
+    pub fn stop_flag(mut self, stop: Arc<AtomicBool>) -> Session {
+        self.stop = stop;
+        self
+    }
+
+    /// The checked configuration.
+    pub fn config(&self) -> &ValidLearnConfig {
+        &self.config
+    }
+
+    /// Runs `f` on the session's threads: its own pool, or the caller's.
+    pub fn install<R: Send>(&self, f: impl FnOnce() -> R + Send) -> Result<R, SessionError> {
+        match self.threads {
+            Some(n) => Ok(rayon::ThreadPoolBuilder::new()
+                .num_threads(n)
+                .build()?
+                .install(f)),
+            None => Ok(f()),
+        }
+    }
+
+    /// Runs the session in `folder` (or continues it, where the folder says so), calling `progress` after
+    /// every update; see [`run_session`] for the files it writes.
+    pub fn run(
+        &self,
+        folder: &SessionFolder,
+        progress: impl FnMut(&CurveRow) + Send,
+    ) -> Result<SessionSummary, SessionError> {
+        self.install(|| {
+            run_session(
+                &self.config,
+                folder.dir(),
+                folder.resumes(),
+                self.stop.clone(),
+                self.every,
+                progress,
+            )
+        })?
+    }
+}
