@@ -144,9 +144,12 @@ fn color(c: Option<usize>) -> RGBAColor {
     }
 }
 
-fn err<E: std::fmt::Display>(e: E) -> String {
-    e.to_string()
-}
+/// What plotters reports when a part of a chart cannot be laid out or drawn on the bitmap.
+pub type DrawError = DrawingAreaErrorKind<<BitMapBackend<'static> as DrawingBackend>::ErrorType>;
+
+/// Why a chart was not written: its drawing failed (plotters' error), or the PNG could not be put in place.
+/// The message names the file.
+pub type ChartError = crate::report::DrawnFileError<DrawError>;
 
 /// A panel's chart type: plain f64 axes on a bitmap area.
 type Chart<'a, 'b> = ChartContext<
@@ -193,14 +196,13 @@ fn framed<'a, 'b>(
     (x, y): (std::ops::Range<f64>, std::ops::Range<f64>),
     (x_label, y_label): (&str, &str),
     f: Frame,
-) -> Result<Chart<'a, 'b>, String> {
+) -> Result<Chart<'a, 'b>, DrawError> {
     let mut chart = ChartBuilder::on(area)
         .caption(title, ("sans-serif", f.caption))
         .margin(12)
         .x_label_area_size(40)
         .y_label_area_size(f.y_area)
-        .build_cartesian_2d(x, y)
-        .map_err(err)?;
+        .build_cartesian_2d(x, y)?;
     let mut mesh = chart.configure_mesh();
     if !f.grid {
         mesh.disable_mesh();
@@ -208,8 +210,7 @@ fn framed<'a, 'b>(
     mesh.x_desc(x_label)
         .y_desc(y_label)
         .label_style(("sans-serif", f.labels))
-        .draw()
-        .map_err(err)?;
+        .draw()?;
     Ok(chart)
 }
 
@@ -217,15 +218,15 @@ fn framed<'a, 'b>(
 fn render(
     path: &Path,
     size: (u32, u32),
-    draw: impl FnOnce(&Area) -> Result<(), String>,
-) -> Result<(), String> {
+    draw: impl FnOnce(&Area) -> Result<(), DrawError>,
+) -> Result<(), ChartError> {
     register_font();
     let tmp = crate::report::temp_path(path);
     let drawn = (|| {
         let root = BitMapBackend::new(&tmp, size).into_drawing_area();
-        root.fill(&WHITE).map_err(err)?;
+        root.fill(&WHITE)?;
         draw(&root)?;
-        root.present().map_err(err)
+        root.present()
     })();
     crate::report::finish_temporary(&tmp, path, drawn)
 }
@@ -257,7 +258,7 @@ fn dashes(points: &[(f64, f64)]) -> Vec<Vec<(f64, f64)>> {
         .collect()
 }
 
-fn draw_line_panel(area: &Area, p: &LinePanel) -> Result<(), String> {
+fn draw_line_panel(area: &Area, p: &LinePanel) -> Result<(), DrawError> {
     let xs = || p.lines.iter().flat_map(|l| l.points.iter().map(|q| q.0));
     let ys = || {
         p.lines.iter().flat_map(|l| {
@@ -281,9 +282,7 @@ fn draw_line_panel(area: &Area, p: &LinePanel) -> Result<(), String> {
             let c = color(l.color).mix(0.10);
             let mut poly: Vec<(f64, f64)> = l.band.iter().map(|b| (b.0, b.2)).collect();
             poly.extend(l.band.iter().rev().map(|b| (b.0, b.1)));
-            chart
-                .draw_series(std::iter::once(Polygon::new(poly, c.filled())))
-                .map_err(err)?;
+            chart.draw_series(std::iter::once(Polygon::new(poly, c.filled())))?;
         }
     }
     let mut legend = false;
@@ -292,13 +291,9 @@ fn draw_line_panel(area: &Area, p: &LinePanel) -> Result<(), String> {
         let style = c.stroke_width(l.width.max(1));
         let anno = if l.dashed {
             let segs = dashes(&l.points);
-            chart
-                .draw_series(segs.into_iter().map(|s| PathElement::new(s, style)))
-                .map_err(err)?
+            chart.draw_series(segs.into_iter().map(|s| PathElement::new(s, style)))?
         } else {
-            chart
-                .draw_series(LineSeries::new(l.points.iter().copied(), style))
-                .map_err(err)?
+            chart.draw_series(LineSeries::new(l.points.iter().copied(), style))?
         };
         if !l.label.is_empty() {
             legend = true;
@@ -313,19 +308,18 @@ fn draw_line_panel(area: &Area, p: &LinePanel) -> Result<(), String> {
             .border_style(BLACK)
             .label_font(("sans-serif", 14))
             .position(SeriesLabelPosition::LowerRight)
-            .draw()
-            .map_err(err)?;
+            .draw()?;
     }
     Ok(())
 }
 
 /// One chart of lines (with optional bands), `path` a PNG.
-pub fn line_chart(path: &Path, panel: &LinePanel) -> Result<(), String> {
+pub fn line_chart(path: &Path, panel: &LinePanel) -> Result<(), ChartError> {
     render(path, (900, 600), |root| draw_line_panel(root, panel))
 }
 
 /// Line panels stacked vertically.
-pub fn stacked_line_charts(path: &Path, panels: &[LinePanel]) -> Result<(), String> {
+pub fn stacked_line_charts(path: &Path, panels: &[LinePanel]) -> Result<(), ChartError> {
     let n = panels.len().max(1);
     render(path, (900, 420 * n as u32), |root| {
         for (area, p) in root.split_evenly((n, 1)).iter().zip(panels) {
@@ -335,7 +329,7 @@ pub fn stacked_line_charts(path: &Path, panels: &[LinePanel]) -> Result<(), Stri
     })
 }
 
-fn draw_path_panel(area: &Area, p: &PathPanel) -> Result<(), String> {
+fn draw_path_panel(area: &Area, p: &PathPanel) -> Result<(), DrawError> {
     let mut xs: Vec<f64> = p
         .lines
         .iter()
@@ -369,12 +363,10 @@ fn draw_path_panel(area: &Area, p: &PathPanel) -> Result<(), String> {
                 (ox + r * a.cos(), oy + r * a.sin())
             })
             .collect();
-        chart
-            .draw_series(std::iter::once(Polygon::new(
-                circle,
-                RGBColor(190, 190, 190).filled(),
-            )))
-            .map_err(err)?;
+        chart.draw_series(std::iter::once(Polygon::new(
+            circle,
+            RGBColor(190, 190, 190).filled(),
+        )))?;
     }
     for e in &p.ellipses {
         let (c, s) = (e.angle.cos(), e.angle.sin());
@@ -385,31 +377,25 @@ fn draw_path_panel(area: &Area, p: &PathPanel) -> Result<(), String> {
                 (e.center.0 + c * u - s * v, e.center.1 + s * u + c * v)
             })
             .collect();
-        chart
-            .draw_series(std::iter::once(PathElement::new(
-                pts,
-                color(Some(e.color)).stroke_width(2),
-            )))
-            .map_err(err)?;
+        chart.draw_series(std::iter::once(PathElement::new(
+            pts,
+            color(Some(e.color)).stroke_width(2),
+        )))?;
     }
     for l in &p.lines {
         let c = color(l.color);
-        chart
-            .draw_series(LineSeries::new(
-                l.points.iter().copied(),
-                c.stroke_width(l.width.max(1)),
-            ))
-            .map_err(err)?;
+        chart.draw_series(LineSeries::new(
+            l.points.iter().copied(),
+            c.stroke_width(l.width.max(1)),
+        ))?;
         if let Some(&end) = l.points.last() {
-            chart
-                .draw_series(std::iter::once(Circle::new(end, 5, c.filled())))
-                .map_err(err)?;
+            chart.draw_series(std::iter::once(Circle::new(end, 5, c.filled())))?;
         }
     }
     Ok(())
 }
 
-fn draw_scatter_panel(area: &Area, p: &ScatterPanel, fit: bool) -> Result<(), String> {
+fn draw_scatter_panel(area: &Area, p: &ScatterPanel, fit: bool) -> Result<(), DrawError> {
     let (x0, x1) = data_range(p.points.iter().map(|q| q.0));
     let (y0, y1) = data_range(p.points.iter().map(|q| q.1));
     let mut chart = framed(
@@ -428,33 +414,32 @@ fn draw_scatter_panel(area: &Area, p: &ScatterPanel, fit: bool) -> Result<(), St
         if sxx > 0.0 && sxy.is_finite() {
             let b = sxy / sxx;
             let line = [(x0, my + b * (x0 - mx)), (x1, my + b * (x1 - mx))];
-            chart
-                .draw_series(std::iter::once(PathElement::new(
-                    line.to_vec(),
-                    BLACK.mix(0.6),
-                )))
-                .map_err(err)?;
+            chart.draw_series(std::iter::once(PathElement::new(
+                line.to_vec(),
+                BLACK.mix(0.6),
+            )))?;
         }
     }
-    chart
-        .draw_series(
-            p.points
-                .iter()
-                .map(|&(x, y, c)| Circle::new((x, y), 6, color(Some(c)).filled())),
-        )
-        .map_err(err)?;
+    chart.draw_series(
+        p.points
+            .iter()
+            .map(|&(x, y, c)| Circle::new((x, y), 6, color(Some(c)).filled())),
+    )?;
     let (w, _) = area.dim_in_pixel();
     area.draw(&Text::new(
         p.note.clone(),
         ((w as i32) / 2 - 110, 62),
         ("sans-serif", 16),
-    ))
-    .map_err(err)?;
+    ))?;
     Ok(())
 }
 
 /// Scatter panels without fitted lines, `columns` per row (e.g. where over a distribution a policy succeeds).
-pub fn scatter_grid(path: &Path, panels: &[ScatterPanel], columns: usize) -> Result<(), String> {
+pub fn scatter_grid(
+    path: &Path,
+    panels: &[ScatterPanel],
+    columns: usize,
+) -> Result<(), ChartError> {
     let columns = columns.clamp(1, panels.len().max(1));
     let rows = panels.len().div_ceil(columns).max(1);
     render(path, (520 * columns as u32, 520 * rows as u32), |root| {
@@ -470,7 +455,7 @@ pub fn paths_and_scatters(
     path: &Path,
     paths: &PathPanel,
     scatters: &[ScatterPanel],
-) -> Result<(), String> {
+) -> Result<(), ChartError> {
     let n = 1 + scatters.len();
     render(path, (560 * n as u32, 560), |root| {
         let areas = root.split_evenly((1, n));
@@ -482,7 +467,7 @@ pub fn paths_and_scatters(
     })
 }
 
-fn draw_grid_panel(area: &Area, p: &GridPanel) -> Result<(), String> {
+fn draw_grid_panel(area: &Area, p: &GridPanel) -> Result<(), DrawError> {
     let (w, h) = (p.cell.0 / 2.0, p.cell.1 / 2.0);
     let (x0, x1) = data_range(p.cells.iter().flat_map(|c| [c.x - w, c.x + w]));
     let (y0, y1) = data_range(p.cells.iter().flat_map(|c| [c.y - h, c.y + h]));
@@ -499,22 +484,18 @@ fn draw_grid_panel(area: &Area, p: &GridPanel) -> Result<(), String> {
         } else {
             WHITE.filled()
         };
-        chart
-            .draw_series(std::iter::once(Rectangle::new(
-                [(c.x - w, c.y - h), (c.x + w, c.y + h)],
-                bg,
-            )))
-            .map_err(err)?;
-        chart
-            .draw_series(std::iter::once(Rectangle::new(
-                [(c.x - w, c.y - h), (c.x + w, c.y + h)],
-                if c.marked {
-                    RED.stroke_width(3)
-                } else {
-                    BLACK.mix(0.4).stroke_width(1)
-                },
-            )))
-            .map_err(err)?;
+        chart.draw_series(std::iter::once(Rectangle::new(
+            [(c.x - w, c.y - h), (c.x + w, c.y + h)],
+            bg,
+        )))?;
+        chart.draw_series(std::iter::once(Rectangle::new(
+            [(c.x - w, c.y - h), (c.x + w, c.y + h)],
+            if c.marked {
+                RED.stroke_width(3)
+            } else {
+                BLACK.mix(0.4).stroke_width(1)
+            },
+        )))?;
         // A pie: the failed fraction in dark, from 12 o'clock clockwise.
         let r = 0.3 * w.min(h);
         let outline: Vec<(f64, f64)> = (0..=48)
@@ -523,12 +504,10 @@ fn draw_grid_panel(area: &Area, p: &GridPanel) -> Result<(), String> {
                 (c.x + r * a.cos(), c.y + r * a.sin())
             })
             .collect();
-        chart
-            .draw_series(std::iter::once(Polygon::new(
-                outline.clone(),
-                WHITE.filled(),
-            )))
-            .map_err(err)?;
+        chart.draw_series(std::iter::once(Polygon::new(
+            outline.clone(),
+            WHITE.filled(),
+        )))?;
         let f = c.fill.clamp(0.0, 1.0);
         if f > 0.0 {
             let mut wedge = vec![(c.x, c.y)];
@@ -538,32 +517,26 @@ fn draw_grid_panel(area: &Area, p: &GridPanel) -> Result<(), String> {
                     - f * std::f64::consts::TAU * i as f64 / steps as f64;
                 (c.x + r * a.cos(), c.y + r * a.sin())
             }));
-            chart
-                .draw_series(std::iter::once(Polygon::new(
-                    wedge,
-                    RGBColor(60, 60, 60).filled(),
-                )))
-                .map_err(err)?;
+            chart.draw_series(std::iter::once(Polygon::new(
+                wedge,
+                RGBColor(60, 60, 60).filled(),
+            )))?;
         }
-        chart
-            .draw_series(std::iter::once(PathElement::new(
-                outline,
-                BLACK.stroke_width(1),
-            )))
-            .map_err(err)?;
-        chart
-            .draw_series(std::iter::once(Text::new(
-                c.label.clone(),
-                (c.x - 0.8 * w, c.y + 0.85 * h),
-                ("sans-serif", 15),
-            )))
-            .map_err(err)?;
+        chart.draw_series(std::iter::once(PathElement::new(
+            outline,
+            BLACK.stroke_width(1),
+        )))?;
+        chart.draw_series(std::iter::once(Text::new(
+            c.label.clone(),
+            (c.x - 0.8 * w, c.y + 0.85 * h),
+            ("sans-serif", 15),
+        )))?;
     }
     Ok(())
 }
 
 /// Grid panels side by side (Fig. 6).
-pub fn grid_charts(path: &Path, panels: &[GridPanel]) -> Result<(), String> {
+pub fn grid_charts(path: &Path, panels: &[GridPanel]) -> Result<(), ChartError> {
     let n = panels.len().max(1);
     render(path, (640 * n as u32, 560), |root| {
         for (a, p) in root.split_evenly((1, n)).iter().zip(panels) {
@@ -583,14 +556,13 @@ pub fn table_chart(
     rows: &[String],
     cells: &[Vec<String>],
     diagonal: bool,
-) -> Result<(), String> {
+) -> Result<(), ChartError> {
     let (cw, ch) = (220i32, 56i32);
     let width = cw * (columns.len() as i32 + 1) + 40;
     let height = ch * (rows.len() as i32 + 1) + 110;
     render(path, (width as u32, height as u32), |root| {
         let font = ("sans-serif", 20);
-        root.draw(&Text::new(title.to_string(), (20, 20), ("sans-serif", 22)))
-            .map_err(err)?;
+        root.draw(&Text::new(title.to_string(), (20, 20), ("sans-serif", 22)))?;
         let (ox, oy) = (20, 70);
         let cell = |r: i32, c: i32| (ox + c * cw, oy + r * ch);
         for r in 0..=rows.len() as i32 {
@@ -602,8 +574,7 @@ pub fn table_chart(
                 } else {
                     BLACK.stroke_width(1)
                 };
-                root.draw(&Rectangle::new([(x, y), (x + cw, y + ch)], style))
-                    .map_err(err)?;
+                root.draw(&Rectangle::new([(x, y), (x + cw, y + ch)], style))?;
                 let text = match (r, c) {
                     (0, 0) => corner.to_string(),
                     (0, c) => columns[c as usize - 1].clone(),
@@ -614,8 +585,7 @@ pub fn table_chart(
                         .cloned()
                         .unwrap_or_default(),
                 };
-                root.draw(&Text::new(text, (x + 10, y + 18), font))
-                    .map_err(err)?;
+                root.draw(&Text::new(text, (x + 10, y + 18), font))?;
             }
         }
         Ok(())

@@ -35,12 +35,12 @@ pub fn line_plot(
     y_label: &str,
     y_range: (f64, f64),
     series: &[Series],
-) -> Result<(), String> {
+) -> Result<(), super::ChartError> {
     register_font();
     let tmp = crate::report::temp_path(path);
     let drawn = (|| {
         let root = BitMapBackend::new(&tmp, (900, 600)).into_drawing_area();
-        root.fill(&WHITE).map_err(|e| e.to_string())?;
+        root.fill(&WHITE)?;
         let x_max = series
             .iter()
             .flat_map(|s| s.points.iter().map(|p| p.0))
@@ -50,15 +50,13 @@ pub fn line_plot(
             .margin(15)
             .x_label_area_size(45)
             .y_label_area_size(60)
-            .build_cartesian_2d(0.0..x_max, y_range.0..y_range.1)
-            .map_err(|e| e.to_string())?;
+            .build_cartesian_2d(0.0..x_max, y_range.0..y_range.1)?;
         chart
             .configure_mesh()
             .x_desc(x_label)
             .y_desc(y_label)
             .label_style(("sans-serif", 16))
-            .draw()
-            .map_err(|e| e.to_string())?;
+            .draw()?;
         for (i, s) in series.iter().enumerate() {
             let color = if s.emphasis {
                 BLACK.to_rgba()
@@ -70,8 +68,7 @@ pub fn line_plot(
                 .draw_series(LineSeries::new(
                     s.points.iter().copied(),
                     color.stroke_width(width),
-                ))
-                .map_err(|e| e.to_string())?
+                ))?
                 .label(s.label.clone())
                 .legend(move |(x, y)| {
                     PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(width))
@@ -83,9 +80,8 @@ pub fn line_plot(
             .border_style(BLACK)
             .label_font(("sans-serif", 16))
             .position(SeriesLabelPosition::LowerRight)
-            .draw()
-            .map_err(|e| e.to_string())?;
-        root.present().map_err(|e| e.to_string())
+            .draw()?;
+        root.present()
     })();
     crate::report::finish_temporary(&tmp, path, drawn)
 }

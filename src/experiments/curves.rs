@@ -1,9 +1,9 @@
 //! Learning curves as the experiments draw them: success rate over PI² updates, one line per group (mean
 //! over seeds with its 95 % band) and, where asked, their average.
 
+use super::ExperimentError;
 use std::path::Path;
 
-use super::files::plot_err;
 use super::sessions::ci;
 use super::Result;
 use crate::charts::{line_chart, Line, LinePanel};
@@ -104,5 +104,6 @@ pub(crate) fn learning_curve_chart(
     y_label: &str,
     lines: Vec<Line>,
 ) -> Result<()> {
-    line_chart(path, &success_panel(title, "PI2 update", y_label, lines)).map_err(plot_err(path))
+    line_chart(path, &success_panel(title, "PI2 update", y_label, lines))
+        .map_err(ExperimentError::Chart)
 }

@@ -22,7 +22,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::config::{require, ConfigError};
 
-use super::{fig3, plot_err, read_csv, write_csv, Ctx, ExperimentConfig, Result};
+use super::{fig3, read_csv, write_csv, Ctx, ExperimentConfig, ExperimentError, Result};
 use crate::charts::{paths_and_scatters, Ellipse, Line, PathPanel, ScatterPanel};
 use crate::grasp::GraspPolicy;
 use crate::scene::Scene;
@@ -571,7 +571,7 @@ pub fn plot(dir: &Path) -> Result<()> {
             },
         ],
     )
-    .map_err(plot_err(&path))
+    .map_err(ExperimentError::Chart)
 }
 
 /// `p = 0.012`, or `p < 0.001` below what three decimals show.

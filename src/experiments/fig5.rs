@@ -23,7 +23,7 @@ use serde::{Deserialize, Serialize};
 use crate::config::{require, ConfigError};
 
 use super::analyse::Resolved;
-use super::{fig3, plot_err, read_csv, write_csv, Ctx, ExperimentConfig, ExperimentError, Result};
+use super::{fig3, read_csv, write_csv, Ctx, ExperimentConfig, ExperimentError, Result};
 use crate::charts::{stacked_line_charts, Line, LinePanel};
 use crate::grasp::GraspPolicy;
 use crate::robot::HandPosture;
@@ -478,7 +478,7 @@ pub fn plot(dir: &Path) -> Result<()> {
             },
         ],
     )
-    .map_err(plot_err(&path))
+    .map_err(ExperimentError::Chart)
 }
 
 /// This experiment in the registry's terms ([`super::registry`]).

@@ -30,8 +30,8 @@ use crate::config::{require, ConfigError};
 
 use super::analyse::Resolved;
 use super::{
-    evaluate, fig3, plot_err, positions, read_csv, session_scene, task_for, write_csv, Ctx,
-    ExperimentConfig, ExperimentError, Result,
+    evaluate, fig3, positions, read_csv, session_scene, task_for, write_csv, Ctx, ExperimentConfig,
+    ExperimentError, Result,
 };
 use crate::charts::{grid_charts, GridCell, GridPanel};
 use crate::grasp::{GraspPolicy, ObjectOffset};
@@ -472,7 +472,7 @@ pub fn plot(dir: &Path) -> Result<()> {
         })
         .collect();
     let path = dir.join("fig6.png");
-    grid_charts(&path, &panels).map_err(plot_err(&path))
+    grid_charts(&path, &panels).map_err(ExperimentError::Chart)
 }
 
 /// This experiment in the registry's terms ([`super::registry`]).

@@ -372,13 +372,6 @@ pub(crate) fn read_csv<T: DeserializeOwned>(path: &Path) -> Result<Vec<T>> {
         })
 }
 
-pub(crate) fn plot_err(path: &Path) -> impl Fn(String) -> ExperimentError + '_ {
-    move |message| ExperimentError::BadResult {
-        path: path.to_path_buf(),
-        message: format!("drawing: {message}"),
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::merge;

@@ -17,8 +17,8 @@ use crate::config::{require, ConfigError};
 
 use super::analyse::Resolved;
 use super::{
-    evaluate, fig3, plot_err, positions, read_csv, session_scene, task_for, write_csv, Ctx,
-    ExperimentConfig, ExperimentError, Result,
+    evaluate, fig3, positions, read_csv, session_scene, task_for, write_csv, Ctx, ExperimentConfig,
+    ExperimentError, Result,
 };
 use crate::charts::table_chart;
 use crate::grasp::GraspPolicy;
@@ -284,7 +284,7 @@ pub fn plot(dir: &Path) -> Result<()> {
         &cells,
         false,
     )
-    .map_err(plot_err(&path))
+    .map_err(ExperimentError::Chart)
 }
 
 /// This experiment in the registry's terms ([`super::registry`]).

@@ -160,6 +160,9 @@ pub enum ExperimentError {
     /// A policy could not be built, moved or run.
     #[error(transparent)]
     Policy(#[from] crate::grasp::PolicyError),
+    /// A figure could not be drawn or written (the message names its file).
+    #[error(transparent)]
+    Chart(#[from] crate::charts::ChartError),
     /// A CSV file a figure is drawn from does not hold what it should.
     #[error("{0}")]
     Input(crate::report::validate::CsvProblem),
@@ -451,7 +454,7 @@ impl Scale {
 }
 
 pub use files::check_ours;
-pub(crate) use files::{create_dir, io, plot_err, read_csv, write_csv, write_file};
+pub(crate) use files::{create_dir, io, read_csv, write_csv, write_file};
 pub use registry::{About, Experiment, OnFig3, Own, SessionList, REGISTRY};
 pub(crate) use sessions::{ci, complete_session, evaluate, positions, session_scene, task_for};
 pub use sessions::{obtain_session, SessionResult};

@@ -33,8 +33,7 @@ use super::curves::{curve_lines, success_panel};
 use super::sessions::{fresh_trials, FreshTrial};
 use super::uncertainty::p_short as p_text;
 use super::{
-    obtain_session, plot_err, read_csv, write_csv, Ctx, ExperimentConfig, ExperimentError, Result,
-    Scale,
+    obtain_session, read_csv, write_csv, Ctx, ExperimentConfig, ExperimentError, Result, Scale,
 };
 use crate::charts::{stacked_line_charts, LinePanel};
 use crate::grasp::RotatedGaussian;
@@ -1080,7 +1079,7 @@ pub fn plot(dir: &Path) -> Result<()> {
         })
         .collect();
     let path = dir.join("learning_curves.png");
-    stacked_line_charts(&path, &panels).map_err(plot_err(&path))
+    stacked_line_charts(&path, &panels).map_err(ExperimentError::Chart)
 }
 
 /// This experiment in the registry's terms ([`super::registry`]).

@@ -39,8 +39,8 @@ use crate::grasp::UncertaintySpec;
 use super::analyse::Resolved;
 use super::curves::{curve_lines, success_panel};
 use super::{
-    ci, evaluate, obtain_session, plot_err, positions, read_csv, session_scene, task_for,
-    write_csv, Ctx, ExperimentConfig, ExperimentError, Result, Scale, SessionResult,
+    ci, evaluate, obtain_session, positions, read_csv, session_scene, task_for, write_csv, Ctx,
+    ExperimentConfig, ExperimentError, Result, Scale, SessionResult,
 };
 use crate::charts::{stacked_line_charts, LinePanel};
 use crate::optim::OptimizerConfig;
@@ -618,7 +618,7 @@ pub fn plot(dir: &Path) -> Result<()> {
         })
         .collect();
     let path = dir.join("learning_curves.png");
-    stacked_line_charts(&path, &panels).map_err(plot_err(&path))
+    stacked_line_charts(&path, &panels).map_err(ExperimentError::Chart)
 }
 
 /// This experiment in the registry's terms ([`super::registry`]).

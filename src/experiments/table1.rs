@@ -33,8 +33,8 @@ use crate::grasp::uncertainty::{check_alpha_deg, check_sigma_cm, UncertaintySpec
 use super::analyse::Resolved;
 use super::sessions::{positions, task_for, FRESH_STREAM};
 use super::{
-    ci, evaluate, obtain_session, plot_err, read_csv, write_csv, Ctx, ExperimentConfig,
-    ExperimentError, Result, Scale,
+    ci, evaluate, obtain_session, read_csv, write_csv, Ctx, ExperimentConfig, ExperimentError,
+    Result, Scale,
 };
 use crate::charts::table_chart;
 use crate::grasp::GraspTask;
@@ -462,7 +462,7 @@ pub fn plot(dir: &Path) -> Result<()> {
         &cells,
         true,
     )
-    .map_err(plot_err(&path))?;
+    .map_err(ExperimentError::Chart)?;
     let curves: Vec<CurveRow> = read_csv(&dir.join("learning_curves.csv"))?;
     let data: Vec<(String, u64, usize, f64)> = curves
         .iter()

@@ -35,8 +35,8 @@ use crate::config::ConfigError;
 use super::analyse::Resolved;
 use super::curves::{curve_lines, success_panel};
 use super::{
-    evaluate, obtain_session, plot_err, positions, read_csv, session_scene, task_for, write_csv,
-    Ctx, ExperimentConfig, ExperimentError, Result, Scale, SessionResult,
+    evaluate, obtain_session, positions, read_csv, session_scene, task_for, write_csv, Ctx,
+    ExperimentConfig, ExperimentError, Result, Scale, SessionResult,
 };
 use crate::charts::{scatter_grid, stacked_line_charts, LinePanel, ScatterPanel};
 use crate::grasp::UncertaintySpec;
@@ -497,7 +497,7 @@ pub fn plot(dir: &Path) -> Result<()> {
         }
     }
     let path = dir.join("scatter.png");
-    scatter_grid(&path, &panels, POLICIES.len()).map_err(plot_err(&path))?;
+    scatter_grid(&path, &panels, POLICIES.len()).map_err(ExperimentError::Chart)?;
 
     let rows: Vec<CurveCsvRow> = read_csv(&dir.join("learning_curves.csv"))?;
     let panels: Vec<LinePanel> = cases
@@ -524,7 +524,7 @@ pub fn plot(dir: &Path) -> Result<()> {
         })
         .collect();
     let path = dir.join("learning_curves.png");
-    stacked_line_charts(&path, &panels).map_err(plot_err(&path))
+    stacked_line_charts(&path, &panels).map_err(ExperimentError::Chart)
 }
 
 /// This experiment in the registry's terms ([`super::registry`]).

@@ -352,7 +352,7 @@ pub fn encode_mp4(
             w.err().map(|e| format!(" ({e})")).unwrap_or_default()
         )),
     };
-    crate::report::finish_temporary(&tmp, path, result).map_err(RenderError::Draw)
+    Ok(crate::report::finish_temporary(&tmp, path, result)?)
 }
 
 #[cfg(test)]

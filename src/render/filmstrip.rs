@@ -21,9 +21,12 @@ pub enum RenderError {
     /// MuJoCo or the offscreen context failed.
     #[error(transparent)]
     Mujoco(#[from] crate::mujoco::Error),
-    /// Composing or writing the PNG failed (the text names the file).
+    /// Composing the picture failed (the text names the file).
     #[error("{0}")]
     Draw(String),
+    /// The drawn file could not be finished: its drawing failed, or it could not be put in place.
+    #[error(transparent)]
+    Written(#[from] crate::report::DrawnFileError<String>),
 }
 
 /// How a caption line is coloured.
@@ -353,7 +356,7 @@ pub fn compose(path: &Path, title: &str, rows: &[(String, Vec<Tile>)]) -> Result
         draw_grid(&root, &layout, title, rows)?;
         root.present().map_err(|e| e.to_string())
     })();
-    crate::report::finish_temporary(&tmp, path, drawn).map_err(RenderError::Draw)
+    Ok(crate::report::finish_temporary(&tmp, path, drawn)?)
 }
 
 /// The grid of `rows` drawn into an RGB buffer of `layout`'s size (one frame of an animation).

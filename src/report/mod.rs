@@ -172,17 +172,49 @@ fn sync_dir(dir: &Path) {
     }
 }
 
+/// Why a file drawn into a temporary could not be put in place ([`finish_temporary`]): the drawing
+/// failed, with the drawer's own error, or the drawn file could not be written into place.
+#[derive(Debug, thiserror::Error)]
+pub enum DrawnFileError<E: std::fmt::Display + std::fmt::Debug> {
+    /// The drawing failed.
+    #[error("drawing {}: {cause}", path.display())]
+    Draw {
+        /// The file being drawn.
+        path: PathBuf,
+        /// What the drawer reported.
+        cause: E,
+    },
+    /// The drawn file could not be synced or renamed into place.
+    #[error("writing {}: {source}", path.display())]
+    Write {
+        /// The file.
+        path: PathBuf,
+        /// The operating system's error.
+        source: std::io::Error,
+    },
+}
+
 /// Finishes a file that a writer (an image encoder) produced at `tmp`, the [`temp_path`] of `path`: syncs
 /// it and renames it over `path` if `result` is `Ok` (then syncs the folder, as [`write_atomic`] does), and
 /// removes it otherwise (or when the sync or the rename fails). Errors name `path`.
-pub fn finish_temporary(tmp: &Path, path: &Path, result: Result<(), String>) -> Result<(), String> {
+pub fn finish_temporary<E: std::fmt::Display + std::fmt::Debug>(
+    tmp: &Path,
+    path: &Path,
+    result: Result<(), E>,
+) -> Result<(), DrawnFileError<E>> {
     let result = result
-        .map_err(|e| format!("drawing {}: {e}", path.display()))
+        .map_err(|cause| DrawnFileError::Draw {
+            path: path.to_path_buf(),
+            cause,
+        })
         .and_then(|_| {
             std::fs::File::open(tmp)
                 .and_then(|f| f.sync_all())
                 .and_then(|_| std::fs::rename(tmp, path))
-                .map_err(|e| format!("writing {}: {e}", path.display()))
+                .map_err(|source| DrawnFileError::Write {
+                    path: path.to_path_buf(),
+                    source,
+                })
         });
     match &result {
         Err(_) => {

@@ -29,6 +29,9 @@ pub enum SessionError {
     /// A folder to resume holds no session (no `config.resolved.toml`).
     #[error("{}: the folder holds no session (no config.resolved.toml)", .0.display())]
     NoSession(PathBuf),
+    /// The learning curve could not be drawn or written.
+    #[error(transparent)]
+    Chart(#[from] crate::charts::ChartError),
     /// The worker threads could not be started.
     #[error("starting worker threads: {0}")]
     Threads(#[from] rayon::ThreadPoolBuildError),

@@ -10,8 +10,8 @@
 use std::path::{Path, PathBuf};
 
 use super::config::{LearnConfig, ValidLearnConfig};
+use super::error::SessionError;
 use super::output::{check_output_dir, remove_session_files};
-use super::SessionError;
 use crate::report::lock::OutputLock;
 
 /// A session folder, locked and prepared for a run ([`super::Session::run`]).

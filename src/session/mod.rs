@@ -193,7 +193,7 @@ pub fn run_session(
                 .as_bytes(),
         )
         .map_err(|e| File(e.to_string()))?;
-        draw_curve(dir, &rows, config).map_err(File)?;
+        draw_curve(dir, &rows, config)?;
         selected = selection::select(config, dir, &policy, &final_policy).map_err(Run)?;
     }
     Ok(SessionSummary {
@@ -205,7 +205,11 @@ pub fn run_session(
 }
 
 /// Draws `learning_curve.png` from the curve rows.
-pub fn draw_curve(dir: &Path, rows: &[CurveRow], config: &LearnConfig) -> Result<(), String> {
+pub fn draw_curve(
+    dir: &Path,
+    rows: &[CurveRow],
+    config: &LearnConfig,
+) -> Result<(), crate::charts::ChartError> {
     use crate::charts::plot::{line_plot, Series};
     let mut series = vec![
         Series {

@@ -22,8 +22,12 @@
 use std::sync::atomic::AtomicBool;
 use std::sync::Arc;
 
-use super::{run_session, CheckpointEvery, CurveRow, LearnConfig, SessionError, SessionFolder};
-use super::{SessionSummary, ValidLearnConfig};
+use super::config::{LearnConfig, ValidLearnConfig};
+use super::error::SessionError;
+use super::folder::SessionFolder;
+use super::rows::CurveRow;
+use super::{run_session, SessionSummary};
+use crate::optim::CheckpointEvery;
 
 /// A learning session: its checked configuration, its threads, how often it saves a checkpoint and the flag
 /// that stops it after the current update.

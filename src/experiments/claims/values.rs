@@ -347,12 +347,14 @@ struct BananaReachRow {
     standoff_cm_min: f64,
     standoff_cm_max: f64,
     reach_grasp: usize,
+    reach_grasp_lift: usize,
     reach_all: usize,
 }
 
 /// Why the banana gets no grasp (issue 36), from `results/records/banana-reach/summary.csv`: its pinches
 /// at the benchmark's place (the row `nearer_cm` 0), their standoffs and contact height, how many the WAM
-/// reaches there, and from how much nearer one is reachable at the grasp, the reach's start and the lift.
+/// reaches there (at the grasp, at the grasp and the lift's top, at all three), and from how much nearer
+/// one is reachable at the grasp, the reach's start and the lift.
 fn banana_values(rows: &[BananaReachRow], put: &mut impl FnMut(&str, String)) {
     let Some(here) = rows.iter().find(|r| r.nearer_cm == 0) else {
         return;
@@ -370,6 +372,7 @@ fn banana_values(rows: &[BananaReachRow], put: &mut impl FnMut(&str, String)) {
         format!("{:.0} mm", here.lowest_contact_mm_median),
     );
     put("banana.reach_grasp", here.reach_grasp.to_string());
+    put("banana.reach_grasp_lift", here.reach_grasp_lift.to_string());
     put("banana.reach_all", here.reach_all.to_string());
     put(
         "banana.reachable_from",
