@@ -22,7 +22,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         eval_positions: 4,
         ..LearnConfig::default()
     };
-    let session = Session::new(config)?.threads(2);
+    let session = Session::new(config)?.threads(2)?;
     let folder = SessionFolder::create(&out.join("session"), true)?;
     let summary = session.run(&folder, |row| {
         println!("update {}: success {:.2}", row.update, row.success_rate)
@@ -32,7 +32,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let policy = GraspPolicy::from_json(&text)?;
     let scene = policy.grasp.scene(None)?;
     let distribution = session.config().position_distribution()?;
-    let trials = session.install(|| evaluate(&policy, scene, distribution, 8, 1, || {}))??;
+    let trials = session.install(|| evaluate(&policy, scene, distribution, 8, 1, || {}))?;
     let picked = trials.iter().filter(|t| t.outcome.lift).count();
     println!("the learned policy picked the object up in {picked} of 8 trials");
     Ok(())

@@ -21,7 +21,7 @@ fn short() -> LearnConfig {
 fn a_session_from_code_is_the_session_learn_writes() {
     let tmp = tempfile::tempdir().unwrap();
     let (lib, cli) = (tmp.path().join("lib"), tmp.path().join("cli"));
-    let session = Session::new(short()).unwrap().threads(2);
+    let session = Session::new(short()).unwrap().threads(2).unwrap();
     let folder = SessionFolder::create(&lib, false).unwrap();
     let mut updates = Vec::new();
     let summary = session

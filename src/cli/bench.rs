@@ -361,9 +361,8 @@ fn session_rows(a: &BenchArgs) -> Result<Vec<(&'static str, f64)>> {
     for r in 0..a.session_repeats {
         for (i, (threads, c)) in [(1, &c), (2, &c), (2, &pickup)].into_iter().enumerate() {
             let dir = tmp.join(format!("r{r}c{i}"));
-            let session = Session::of(c.clone()).threads(threads);
+            let session = Session::of(c.clone()).threads(threads)?;
             let folder = SessionFolder::create(&dir, false)?;
-            // The thread pool is started inside the timed run (milliseconds against the session's seconds).
             let t = Instant::now();
             session.run(&folder, |_| {})?;
             drop(folder);

@@ -335,7 +335,7 @@ pub fn run(a: LearnArgs) -> Result<()> {
         "{bar:30} update {pos}/{len} {msg} [{elapsed} < {eta}]",
     );
     let session = Session::of(config.clone())
-        .threads(threads)
+        .threads(threads)?
         .stop_flag(stop.clone())
         .checkpoint_every(CheckpointEvery(a.checkpoint_every));
     let summary = session.run(&folder, |row| {
@@ -404,7 +404,7 @@ pub fn run(a: LearnArgs) -> Result<()> {
         };
         let (initial, last) = (load("policy_initial.json")?, load("policy_final.json")?);
         let check = session
-            .install(|| pi2grasp::session::fresh_check(&config, &initial, &last, trials))?
+            .install(|| pi2grasp::session::fresh_check(&config, &initial, &last, trials))
             .map_err(anyhow::Error::msg)?;
         println!("{}", check.line());
     }

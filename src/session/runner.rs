@@ -10,7 +10,7 @@
 //! ```no_run
 //! use pi2grasp::prelude::*;
 //!
-//! let session = Session::new(LearnConfig { updates: 2, ..LearnConfig::default() })?.threads(2);
+//! let session = Session::new(LearnConfig { updates: 2, ..LearnConfig::default() })?.threads(2)?;
 //! let folder = SessionFolder::create(std::path::Path::new("/tmp/session"), true)?;
 //! let summary = session.run(&folder, |row| println!("update {}: {:.2}", row.update, row.success_rate))?;
 //! # Ok::<(), SessionError>(())
@@ -34,7 +34,7 @@ use crate::optim::CheckpointEvery;
 #[derive(Debug, Clone)]
 pub struct Session {
     config: ValidLearnConfig,
-    threads: Option<usize>,
+    pool: Option<Arc<rayon::ThreadPool>>,
     every: CheckpointEvery,
     stop: Arc<AtomicBool>,
 }
@@ -50,16 +50,20 @@ impl Session {
     pub fn of(config: ValidLearnConfig) -> Session {
         Session {
             config,
-            threads: None,
+            pool: None,
             every: CheckpointEvery::UPDATE,
             stop: Arc::new(AtomicBool::new(false)),
         }
     }
 
-    /// Runs the roll-outs on a pool of its own of `n` threads (`n` ≥ 1). Results do not depend on it.
-    pub fn threads(mut self, n: usize) -> Session {
-        self.threads = Some(n.max(1));
-        self
+    /// Runs the roll-outs on a pool of `n` threads of its own (`n` ≥ 1), started here and kept for every
+    /// run and [`Self::install`] of the session. Results do not depend on it.
+    pub fn threads(mut self, n: usize) -> Result<Session, SessionError> {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(n.max(1))
+            .build()?;
+        self.pool = Some(Arc::new(pool));
+        Ok(self)
     }
 
     /// How often `checkpoint.json` is saved (and in any case when the run stops).
@@ -80,13 +84,10 @@ impl Session {
     }
 
     /// Runs `f` on the session's threads: its own pool, or the caller's.
-    pub fn install<R: Send>(&self, f: impl FnOnce() -> R + Send) -> Result<R, SessionError> {
-        match self.threads {
-            Some(n) => Ok(rayon::ThreadPoolBuilder::new()
-                .num_threads(n)
-                .build()?
-                .install(f)),
-            None => Ok(f()),
+    pub fn install<R: Send>(&self, f: impl FnOnce() -> R + Send) -> R {
+        match &self.pool {
+            Some(pool) => pool.install(f),
+            None => f(),
         }
     }
 
@@ -106,6 +107,6 @@ impl Session {
                 self.every,
                 progress,
             )
-        })?
+        })
     }
 }
