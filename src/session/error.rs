@@ -8,11 +8,11 @@ use std::path::PathBuf;
 use crate::config::ConfigError;
 use crate::report::lock::LockError;
 
-/// Why a session ([`super::Session`], [`super::run_session`]) or its folder ([`super::SessionFolder`])
-/// failed.
+/// Why a session ([`super::runner::Session`], [`super::run::run_session`]) or its folder
+/// ([`super::folder::SessionFolder`]) failed.
 #[derive(Debug, thiserror::Error)]
 pub enum SessionError {
-    /// A setting refused ([`super::LearnConfig::check`], an object file that no longer matches).
+    /// A setting refused ([`super::config::LearnConfig::check`], an object file that no longer matches).
     #[error(transparent)]
     Config(#[from] ConfigError),
     /// A session folder's recorded configuration is refused.

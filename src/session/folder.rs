@@ -14,7 +14,7 @@ use super::error::SessionError;
 use super::output::{check_output_dir, remove_session_files};
 use crate::report::lock::OutputLock;
 
-/// A session folder, locked and prepared for a run ([`super::Session::run`]).
+/// A session folder, locked and prepared for a run ([`super::runner::Session::run`]).
 #[derive(Debug)]
 pub struct SessionFolder {
     dir: PathBuf,

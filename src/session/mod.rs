@@ -37,7 +37,8 @@
 //! fresh.rs       the initial and final policy on fresh positions (learn's backwards check)
 //! folder.rs      SessionFolder: the folder's lock and its preparation (new, forced, resumed, an experiment's)
 //! runner.rs      Session: a checked configuration with its threads and stop flag, run in a SessionFolder
-//! mod.rs         run_session (the loop), draw_curve
+//! run.rs         run_session (the loop), draw_curve, SessionSummary
+//! mod.rs         the module's face: what it offers, re-exported
 //! ```
 
 mod checkpoint;
@@ -50,23 +51,17 @@ mod recorder;
 pub mod rescore;
 pub mod rollouts;
 mod rows;
+mod run;
 mod runner;
 pub mod selection;
 mod setup;
 
-use std::path::{Path, PathBuf};
-use std::sync::atomic::AtomicBool;
-use std::sync::Arc;
-
 pub use checkpoint::CHECKPOINT_FORMAT;
-use checkpoint::{Binding, SessionCheckpoint};
 pub use config::{LearnConfig, LearnConfigFile, Preshape, ValidLearnConfig};
 pub use error::SessionError;
 pub use folder::SessionFolder;
 pub use fresh::{fresh_check, FreshCheck, FRESH_STREAM};
 pub use output::{check_output_dir, is_session_entry, remove_session_files, SESSION_FILES};
-use recorder::SessionRecorder;
-use rows::SessionRows;
 pub use rows::{CurveRow, EvaluationRow};
 pub use runner::Session;
 pub use setup::{
@@ -74,201 +69,5 @@ pub use setup::{
     session_planner,
 };
 
-use crate::grasp::policy::GraspPolicy;
-use crate::grasp::task::GraspTask;
-use crate::grasp::UncertaintySpec;
 pub use crate::optim::CheckpointEvery;
-use crate::optim::{Checkpointer, Runner, StopReason};
-use crate::report::write_atomic;
-
-/// How a session ended.
-#[derive(Debug, Clone, PartialEq)]
-pub struct SessionSummary {
-    /// The learning curve.
-    pub rows: Vec<CurveRow>,
-    /// Why the loop stopped.
-    pub stop: StopReason,
-    /// The session folder.
-    pub dir: PathBuf,
-    /// Which end of the session `policy_selected.json` holds (`None`: no selection, `select_draws = 0`, or
-    /// the run was stopped).
-    pub selected: Option<selection::Choice>,
-}
-
-/// Runs (or, with `resume`, continues) a session in `dir`, calling `progress` after every update and saving
-/// `checkpoint.json` as `every` says ([`CheckpointEvery::UPDATE`]: after every update; in any case when the run
-/// stops). A resume continues from the last checkpoint: the updates after it are computed again, to the bit,
-/// and their files rewritten.
-pub fn run_session(
-    config: &ValidLearnConfig,
-    dir: &Path,
-    resume: bool,
-    stop: Arc<AtomicBool>,
-    every: CheckpointEvery,
-    progress: impl FnMut(&CurveRow),
-) -> Result<SessionSummary, SessionError> {
-    use SessionError::{Checkpoint, File, Run, Setup};
-    // A session killed before its first checkpoint resumes by starting again (from the same folder's config).
-    let resume = resume && dir.join("checkpoint.json").exists();
-    let recorded;
-    let config = if resume {
-        config
-    } else {
-        recorded = config.with_object_recorded().map_err(Setup)?;
-        &recorded
-    };
-    let scene = load_scene(config).map_err(Setup)?;
-    let nominal = scene.object_nominal.translation.vector;
-    let nominal = [nominal.x, nominal.y];
-    let (policy, binding, initial) = if resume {
-        let path = dir.join("policy_initial.json");
-        let text = crate::report::read_text_limited(&path, crate::report::TEXT_LIMIT)
-            .map_err(|e| File(format!("initial policy: {e}")))?;
-        let policy =
-            GraspPolicy::from_json(&text).map_err(|e| File(format!("{}: {e}", path.display())))?;
-        // The digest is of the policy as this version writes it, so a re-indented file still matches.
-        let json = policy.to_json().map_err(|e| File(e.to_string()))?;
-        let binding = Binding::new(config, &json).map_err(Setup)?;
-        (policy, binding, None)
-    } else {
-        std::fs::create_dir_all(dir)
-            .map_err(|e| File(format!("cannot create {}: {e}", dir.display())))?;
-        // The configuration first: a run killed while its grasp is planned (minutes for an object without
-        // --grasp) resumes by starting again from it.
-        let toml = config.to_toml().map_err(Setup)?;
-        write_atomic(&dir.join("config.resolved.toml"), toml.as_bytes())
-            .map_err(|e| File(e.to_string()))?;
-        let policy = initial_policy(config, &scene).map_err(Setup)?;
-        let optimizer = initial_optimizer(config, &policy).map_err(Setup)?;
-        let policy_json = policy.to_json().map_err(|e| Setup(e.to_string()))?;
-        write_atomic(&dir.join("policy_initial.json"), policy_json.as_bytes())
-            .map_err(|e| File(e.to_string()))?;
-        let binding = Binding::new(config, &policy_json).map_err(Setup)?;
-        (policy, binding, Some(optimizer))
-    };
-    let rows = SessionRows::new(nominal, Vec::new(), Vec::new());
-    let mut checkpoint = SessionCheckpoint::new(dir, config, &binding, policy.params().len(), rows);
-    let optimizer = match initial {
-        Some(o) => o,
-        None => checkpoint
-            .load()
-            .map_err(|e| Checkpoint(e.to_string()))?
-            .ok_or_else(|| Checkpoint(format!("{}: no checkpoint", dir.display())))?,
-    };
-    let structure = policy_structure(&policy).map_err(Setup)?;
-    let task = GraspTask::new(
-        scene,
-        policy.clone(),
-        config.position_distribution().map_err(Setup)?,
-        config.eval_positions,
-        config.seed,
-    )
-    .map_err(|e| Setup(e.to_string()))?
-    .with_success(config.success)
-    .with_failure_grade(config.failure_grade);
-
-    let mut recorder = SessionRecorder::new(dir, checkpoint.rows.clone(), progress);
-    let mut runner = Runner::new(&task, optimizer)
-        .policy_structure(structure)
-        .max_updates(config.updates)
-        .stop_flag(stop)
-        .observer(&mut recorder)
-        .checkpoint(&mut checkpoint, every);
-    let result = runner.run();
-    let final_mean = runner.optimizer().mean().to_vec();
-    drop(runner);
-    let stop_reason = result.map_err(recorder::error_of)?;
-    let rows = recorder.rows.curve;
-    let mut selected = None;
-    if stop_reason != StopReason::Stopped {
-        let mut final_policy = policy.clone();
-        final_policy
-            .set_params(&final_mean)
-            .map_err(|e| Run(e.to_string()))?;
-        write_atomic(
-            &dir.join("policy_final.json"),
-            final_policy
-                .to_json()
-                .map_err(|e| Run(e.to_string()))?
-                .as_bytes(),
-        )
-        .map_err(|e| File(e.to_string()))?;
-        draw_curve(dir, &rows, config)?;
-        selected = selection::select(config, dir, &policy, &final_policy).map_err(Run)?;
-    }
-    Ok(SessionSummary {
-        rows,
-        stop: stop_reason,
-        dir: dir.to_path_buf(),
-        selected,
-    })
-}
-
-/// Draws `learning_curve.png` from the curve rows.
-pub fn draw_curve(
-    dir: &Path,
-    rows: &[CurveRow],
-    config: &LearnConfig,
-) -> Result<(), crate::charts::ChartError> {
-    use crate::charts::plot::{line_plot, Series};
-    let mut series = vec![
-        Series {
-            label: "evaluation success (3 mm)".into(),
-            points: rows
-                .iter()
-                .map(|r| (r.update as f64, r.success_rate))
-                .collect(),
-            emphasis: true,
-        },
-        Series {
-            label: "evaluation lift".into(),
-            points: rows
-                .iter()
-                .map(|r| (r.update as f64, r.lift_success_rate))
-                .collect(),
-            emphasis: false,
-        },
-        Series {
-            label: "exploration success".into(),
-            points: rows
-                .iter()
-                .filter_map(|r| r.exploration_success_rate.map(|s| (r.update as f64, s)))
-                .collect(),
-            emphasis: false,
-        },
-    ];
-    let exploration_lift: Vec<(f64, f64)> = rows
-        .iter()
-        .filter_map(|r| r.exploration_lift_rate().map(|s| (r.update as f64, s)))
-        .collect();
-    if !exploration_lift.is_empty() {
-        series.push(Series {
-            label: "exploration lift".into(),
-            points: exploration_lift,
-            emphasis: false,
-        });
-    }
-    let title = match &config.uncertainty {
-        UncertaintySpec::Gaussian {
-            alpha_deg,
-            sigma_major_cm,
-            sigma_minor_cm,
-        } => format!(
-            "PI2 learning, alpha = {alpha_deg} deg, sigma {sigma_major_cm} x {sigma_minor_cm} cm, seed {}",
-            config.seed
-        ),
-        u => format!(
-            "PI2 learning, uncertainty: {}, seed {}",
-            u.kind(),
-            config.seed
-        ),
-    };
-    line_plot(
-        &dir.join("learning_curve.png"),
-        &title,
-        "update",
-        "success rate",
-        (0.0, 1.02),
-        &series,
-    )
-}
+pub use run::{draw_curve, run_session, SessionSummary};

@@ -26,7 +26,7 @@ use super::config::{LearnConfig, ValidLearnConfig};
 use super::error::SessionError;
 use super::folder::SessionFolder;
 use super::rows::CurveRow;
-use super::{run_session, SessionSummary};
+use super::run::{run_session, SessionSummary};
 use crate::optim::CheckpointEvery;
 
 /// A learning session: its checked configuration, its threads, how often it saves a checkpoint and the flag
