@@ -15,6 +15,19 @@ set -euo pipefail
 out=${1:?usage: banana_reach.sh OUT}
 nearer=${NEARER:-0 5 10 15 20}
 mkdir -p "$out"
+# The rows of CSV file $1 whose column $2 starts with one of the prefixes $3…, header kept, on stdout.
+keep_rows() {
+  python3 - "$@" <<'PY'
+import csv, sys
+path, column, prefixes = sys.argv[1], sys.argv[2], tuple(sys.argv[3:])
+rows = csv.reader(open(path))
+out = csv.writer(sys.stdout, lineterminator="\n")
+header = next(rows)
+out.writerow(header)
+i = header.index(column)
+out.writerows(r for r in rows if r[i].startswith(prefixes))
+PY
+}
 cargo build --release --quiet --example standoff_scan
 scan=target/release/examples/standoff_scan
 tmp=$(mktemp -d)
@@ -49,31 +62,14 @@ PY
   done
 done
 python3 scripts/banana_reach_summary.py "$out/scan.csv" > "$out/summary.csv"
-python3 - "$out/scan.csv" > "$out/pinches.csv" <<'PY'
-import csv, sys
-rows = csv.reader(open(sys.argv[1]))
-out = csv.writer(sys.stdout, lineterminator="\n")
-header = next(rows)
-out.writerow(header)
-fc = header.index("force_closure")
-out.writerows(r for r in rows if r[fc] == "true")
-PY
+keep_rows "$out/scan.csv" force_closure true > "$out/pinches.csv"
 gzip -n -f "$out/scan.csv"
 cargo build --release --quiet
 for n in ${PLAN_NEARER:-0 15}; do
   d=$out/plan_${n}cm_nearer
   target/release/pi2grasp plan --object "$tmp/banana_${n}.xml" --out "$d" > "$d.log" 2>&1 || true
   mv "$d.log" "$d/plan.log"
-  python3 - "$d/rejections.csv" > "$d/simulated.csv" <<'PY'
-import csv, sys
-rows = csv.reader(open(sys.argv[1]))
-out = csv.writer(sys.stdout, lineterminator="\n")
-header = next(rows)
-out.writerow(header)
-reason = header.index("reason")
-simulated = ("nominal roll-out", "unstable in the hand", "knife-edge")
-out.writerows(r for r in rows if r[reason].startswith(simulated))
-PY
+  keep_rows "$d/rejections.csv" reason "nominal roll-out" "unstable in the hand" "knife-edge" > "$d/simulated.csv"
   rm "$d/rejections.csv"
 done
 cat "$out/summary.csv"
