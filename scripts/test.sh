@@ -2,8 +2,9 @@
 # Sets up (see setup.sh) and runs the full test suite: format, lints, then every test against the real
 # MuJoCo simulation: the fast tier (what plain `cargo test --release` runs), the slow tier (the tests marked
 # #[ignore = "slow: ..."]: end-to-end runs, regression checks, whole-object planning), the doctests, and each
-# benchmark once as a test. One `cargo test` process, so that the tests share what they cache (the planned
-# objects, the one `reproduce all --quick`). Per-test times: cargo-nextest (docs/testing.md).
+# benchmark once as a test, the library example, and the Python package's tests (pytest). One `cargo test`
+# process, so that the tests share what they cache (the planned objects, the one `reproduce all --quick`).
+# Per-test times: cargo-nextest (docs/testing.md).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh --no-build # the packages; the build is cargo test's
@@ -14,3 +15,9 @@ cargo test --release --benches            # each benchmark once (criterion's tes
 example=$(mktemp -d)                      # the library from code: plan, learn, evaluate (examples/library.rs)
 cargo run --release --quiet --example library -- "$example"
 rm -rf "$example"
+# The Python package (python/: PyO3, built by maturin) in a virtual environment of its own, and its tests,
+# which compare it with the CLI built above (docs/python.md).
+venv=target/python-venv
+[ -x "$venv/bin/python" ] || python3 -m venv "$venv"
+"$venv/bin/python" -m pip install --quiet --disable-pip-version-check ./python pytest matplotlib
+PI2GRASP_BIN="$PWD/target/release/pi2grasp" "$venv/bin/python" -m pytest -q python/tests

@@ -25,6 +25,7 @@ const STATING: &[&str] = &[
     "docs/objects.md",
     "docs/slurm.md",
     "docs/testing.md",
+    "docs/python.md",
 ];
 
 /// Settings, targets and definitions the prose may state by hand: they are what an experiment file or the

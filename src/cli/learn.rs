@@ -102,9 +102,6 @@ pub struct LearnArgs {
     pub force: bool,
 }
 
-/// `--select`'s default for an object other than the paper's cylinder.
-const SELECT_DRAWS: usize = 100;
-
 /// `--fresh`'s default: positions of the closing check on fresh positions ...
 const FRESH_TRIALS: usize = 100;
 /// ... for a session of at least this many updates (shorter ones are smoke tests).
@@ -217,27 +214,23 @@ fn resolve(a: &LearnArgs) -> Result<(ValidLearnConfig, SuccessSource)> {
     if let Some(v) = a.failure_grade {
         c.failure_grade = v;
     }
-    // A user's object learns for the pick-up and hands over the better end of its session.
-    if a.config.is_none() && !c.is_paper_cylinder() {
-        c.select_draws = SELECT_DRAWS;
-    }
     if let Some(v) = a.select {
         c.select_draws = v;
     }
-    // A user who brings an object wants it picked up; the paper's criterion stays the cylinder's default.
+    // A configuration file gives its own settings; a session the command line alone describes gets the
+    // defaults of a session on its object (on a user's object: pick-up, the better end, the success rule).
+    if a.config.is_none() {
+        c = c.with_session_defaults(|key| match key {
+            "success" => a.success.is_some(),
+            "select_draws" => a.select.is_some(),
+            _ => false,
+        });
+    }
     let source = if success_given {
         SuccessSource::Given
     } else {
-        if !c.is_paper_cylinder() {
-            c.success = SuccessCriterion::Pickup;
-        }
         SuccessSource::ObjectDefault
     };
-    // Learning for the pick-up, exploration shrinks while few of its roll-outs pick the object up (issue 36:
-    // without it the cone frustum's sessions walk backwards; results/README.md, objects).
-    if a.config.is_none() && c.success == SuccessCriterion::Pickup {
-        c.optimizer.success_rule = Some(pi2grasp::optim::SuccessRule::default());
-    }
     if a.no_success_rule {
         c.optimizer.success_rule = None;
     }

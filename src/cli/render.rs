@@ -13,7 +13,6 @@ use pi2grasp::grasp::{
     GraspPolicy, GraspTask, ObjectOffset, PositionDistribution, RotatedGaussian,
 };
 use pi2grasp::mujoco::render::{Camera, Renderer, MAX_SIDE, MIN_SIDE};
-use pi2grasp::mujoco::ObjType;
 use pi2grasp::render::{
     draw_filmstrip, keyframe_times, picture_size, record, FilmRow, FilmStyle, MAX_CAPTION_LINES,
 };
@@ -142,21 +141,7 @@ pub(super) fn offsets(a: &RenderArgs) -> Result<Vec<ObjectOffset>> {
 
 /// The scene's camera named `name` (`--camera`), or an error listing the cameras it has.
 pub(super) fn scene_camera(scene: &pi2grasp::scene::Scene, name: &str) -> Result<Camera> {
-    match scene.model.id(ObjType::Camera, name) {
-        Ok(id) => Ok(Camera::Model(id)),
-        Err(_) => {
-            let ncam = scene.model.ffi().ncam as usize;
-            let names: Vec<&str> = (0..ncam)
-                .filter_map(|i| scene.model.name(ObjType::Camera, i))
-                .collect();
-            bail!(
-                "--camera {}: the scene {} has no such camera (it has: {})",
-                name,
-                scene.model.source(),
-                names.join(", ")
-            );
-        }
-    }
+    pi2grasp::render::scene_camera(scene, name).map_err(|e| anyhow::anyhow!("--{e}"))
 }
 
 /// Runs it.

@@ -27,6 +27,35 @@ pub enum RenderError {
     /// The drawn file could not be finished: its drawing failed, or it could not be put in place.
     #[error(transparent)]
     Written(#[from] crate::report::DrawnFileError<String>),
+    /// The scene has no camera of that name.
+    #[error("camera {name}: the scene {scene} has no such camera (it has: {})", cameras.join(", "))]
+    NoCamera {
+        /// The name asked for.
+        name: String,
+        /// The scene's file.
+        scene: String,
+        /// The cameras it has.
+        cameras: Vec<String>,
+    },
+}
+
+/// The scene's camera named `name`, or [`RenderError::NoCamera`] listing the cameras it has.
+pub fn scene_camera(scene: &Scene, name: &str) -> Result<Camera, RenderError> {
+    use crate::mujoco::ObjType;
+    match scene.model.id(ObjType::Camera, name) {
+        Ok(id) => Ok(Camera::Model(id)),
+        Err(_) => {
+            let ncam = scene.model.ffi().ncam as usize;
+            Err(RenderError::NoCamera {
+                name: name.to_owned(),
+                scene: scene.model.source().to_string(),
+                cameras: (0..ncam)
+                    .filter_map(|i| scene.model.name(ObjType::Camera, i))
+                    .map(str::to_owned)
+                    .collect(),
+            })
+        }
+    }
 }
 
 /// How a caption line is coloured.

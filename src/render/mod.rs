@@ -19,8 +19,8 @@ pub mod grasps;
 pub mod keyframes;
 
 pub use filmstrip::{
-    compose, compose_rgb, draw_filmstrip, picture_size, render_qpos, take_tiles, verdict_lines,
-    FilmRow, FilmStyle, GridLayout, RenderError, Tile, Tone, MAX_CAPTION_LINES,
+    compose, compose_rgb, draw_filmstrip, picture_size, render_qpos, scene_camera, take_tiles,
+    verdict_lines, FilmRow, FilmStyle, GridLayout, RenderError, Tile, Tone, MAX_CAPTION_LINES,
 };
 pub use grasps::{draw_grasp_rows, draw_grasps_3d};
 pub use keyframes::{keyframe_times, record, KeyTime, Snapshot, Take, MAX_FRAMES};

@@ -103,6 +103,9 @@ pub struct LearnConfig {
     pub object_file: Option<EmbeddedObject>,
 }
 
+/// Held-out draws of the session's choice of result on a user's object ([`LearnConfig::with_session_defaults`]).
+pub const USER_SELECT_DRAWS: usize = 100;
+
 /// A [`LearnConfig`] as a configuration file (and `config.resolved.toml`) spells it, key for key in the
 /// order written. Unknown keys are errors.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -484,10 +487,24 @@ impl LearnConfig {
 
     /// [`LearnConfig::from_toml_file`] of a text.
     pub fn from_toml_str(text: &str) -> Result<LearnConfig, String> {
-        let mut c: LearnConfig = toml::from_str(text).map_err(|e| e.to_string())?;
-        c.check_n_rollouts().map_err(|e| e.to_string())?;
-        c.optimizer.n_rollouts = OptimizerConfig::default().n_rollouts;
-        Ok(c)
+        let c: LearnConfig = toml::from_str(text).map_err(|e| e.to_string())?;
+        c.with_recorded_rollouts_dropped()
+    }
+
+    /// [`LearnConfig::from_toml_file`] of a table already parsed (settings given as data, e.g. Python's
+    /// keywords): the same keys and checks, errors without a file's line excerpt.
+    pub fn from_toml_table(table: toml::Table) -> Result<LearnConfig, String> {
+        let c: LearnConfig = toml::Value::Table(table)
+            .try_into()
+            .map_err(|e: toml::de::Error| e.message().to_owned())?;
+        c.with_recorded_rollouts_dropped()
+    }
+
+    /// `optimizer.n_rollouts` of an earlier version's file checked against `rollouts`, then dropped.
+    fn with_recorded_rollouts_dropped(mut self) -> Result<LearnConfig, String> {
+        self.check_n_rollouts().map_err(|e| e.to_string())?;
+        self.optimizer.n_rollouts = OptimizerConfig::default().n_rollouts;
+        Ok(self)
     }
 
     /// The resolved configuration as `config.resolved.toml` holds it: every setting once, so without
@@ -511,6 +528,28 @@ impl LearnConfig {
             object_file,
             ..self.clone()
         })
+    }
+
+    /// The defaults a session described by its settings alone gets (`pi2grasp learn` without `--config`,
+    /// Python's `LearnConfig(...)`; a configuration file gives its own): on an object other than the paper's
+    /// cylinder, success by pick-up (`success`) and the better end chosen on [`USER_SELECT_DRAWS`] held-out
+    /// draws (`select_draws`), since a user who brings an object wants it picked up; under `pickup`, the
+    /// exploration's success rule ([`crate::optim::SuccessRule`]; `optimizer`), without which the cone
+    /// frustum's sessions walk backwards (issue 36, results/README.md). `given(key)` says which of those
+    /// keys the user set: those keep their values.
+    pub fn with_session_defaults(mut self, given: impl Fn(&str) -> bool) -> LearnConfig {
+        if !self.is_paper_cylinder() {
+            if !given("select_draws") {
+                self.select_draws = USER_SELECT_DRAWS;
+            }
+            if !given("success") {
+                self.success = SuccessCriterion::Pickup;
+            }
+        }
+        if self.success == SuccessCriterion::Pickup && !given("optimizer") {
+            self.optimizer.success_rule = Some(crate::optim::SuccessRule::default());
+        }
+        self
     }
 
     /// Whether the session learns on the paper's cylinder (the shipped `cylinder`, whatever its grasp).
