@@ -230,7 +230,11 @@ fn a_learn_config_takes_an_uncertainty_table_and_checks_it() {
     let c = LearnConfig::from_toml_file(&path).unwrap().check().unwrap();
     assert_eq!(c.uncertainty.kind(), "uniform");
     // The analyses defined on the paper's Gaussian refuse it rather than use the unused α, σ.
-    assert!(c.distribution().unwrap_err().contains("uniform"));
+    assert!(c
+        .distribution()
+        .unwrap_err()
+        .to_string()
+        .contains("uniform"));
     c.position_distribution().unwrap();
     // It survives config.resolved.toml.
     let back: LearnConfig = toml::from_str(&c.to_toml().unwrap()).unwrap();
@@ -272,7 +276,8 @@ fn a_learn_config_takes_an_uncertainty_table_and_checks_it() {
     let e = LearnConfig::from_toml_str(
         "sigma_major_cm = 2.0\n[uncertainty]\nkind = \"uniform\"\nalpha_deg = 45.0\nhalf_major_cm = 8.0\nhalf_minor_cm = 1.0\n",
     )
-    .unwrap_err();
+    .unwrap_err()
+    .to_string();
     assert!(
         e.contains("sigma_major_cm = 2 beside an [uncertainty] table"),
         "{e}"

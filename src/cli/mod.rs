@@ -184,7 +184,11 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Plot(a) => plot::run(a),
         Command::Analyse(a) => analyse::run(a),
         Command::Rescore(a) => rescore::run(a),
-        Command::Render(a) => render::run(a),
+        // `render --animate FILE` is the animation (cli/animate.rs), else the filmstrip.
+        Command::Render(a) => match a.animate.clone() {
+            Some(file) => animate::run(&a, &file),
+            None => render::run(a),
+        },
         Command::Check(a) => check::run(a),
         Command::Completions(a) => conventions::completions(a),
         Command::Man => conventions::man(),

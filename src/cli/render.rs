@@ -144,11 +144,8 @@ pub(super) fn scene_camera(scene: &pi2grasp::scene::Scene, name: &str) -> Result
     pi2grasp::render::scene_camera(scene, name).map_err(|e| anyhow::anyhow!("--{e}"))
 }
 
-/// Runs it.
+/// Runs it: the filmstrip (`--animate` is `super::animate::run`, dispatched in `cli/mod.rs`).
 pub fn run(a: RenderArgs) -> Result<()> {
-    if let Some(file) = &a.animate {
-        return super::animate::run(&a, file);
-    }
     let offsets = offsets(&a)?;
     if a.out.exists() && !a.out.is_dir() {
         bail!("--out {}: exists and is not a folder", a.out.display());

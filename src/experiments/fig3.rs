@@ -278,7 +278,7 @@ fn fresh(
     let mut trials = Vec::new();
     for s in sessions {
         let c = &s.session.config;
-        let dist = c.distribution().map_err(ExperimentError::Setup)?;
+        let dist = c.distribution()?;
         let offsets = positions(&dist, n, s.seed, FRESH_STREAM);
         let scene = session_scene(c)?;
         for (name, policy) in [
@@ -520,19 +520,16 @@ fn misses(dir: &Path, keys: &[(f64, u64)]) -> Result<Vec<String>> {
         let rows: Vec<EvaluationRow> = read_csv(&path)?;
         let last = rows.iter().map(|r| r.update).max().unwrap_or(0);
         let config_path = session.join("config.resolved.toml");
-        let c = &LearnConfig::from_toml_file(&config_path).map_err(|message| {
-            ExperimentError::BadResult {
+        let c =
+            &LearnConfig::from_toml_file(&config_path).map_err(|e| ExperimentError::BadResult {
                 path: config_path.clone(),
-                message,
-            }
-        })?;
-        let nominal = session_scene(c)?.object_nominal.translation.vector;
-        let g = c
-            .distribution()
-            .map_err(|message| ExperimentError::BadResult {
-                path: config_path.clone(),
-                message,
+                message: e.to_string(),
             })?;
+        let nominal = session_scene(c)?.object_nominal.translation.vector;
+        let g = c.distribution().map_err(|e| ExperimentError::BadResult {
+            path: config_path.clone(),
+            message: e.to_string(),
+        })?;
         let (sin, cos) = g.alpha.sin_cos();
         let uv = |r: &EvaluationRow| {
             let (dx, dy) = (r.object_x - nominal.x, r.object_y - nominal.y);

@@ -287,7 +287,7 @@ pub(crate) fn run(ctx: &Ctx, config: &Config, learning: &fig3::Config) -> Result
     let mut rows = Vec::new();
     for s in &sessions {
         let c = &s.session.config;
-        let dist = c.distribution().map_err(ExperimentError::Setup)?;
+        let dist = c.distribution()?;
         let scene = session_scene(c)?;
         let center = scene.object_nominal.translation.vector;
         for (name, policy) in [

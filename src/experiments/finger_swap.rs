@@ -156,7 +156,7 @@ pub(crate) fn run(ctx: &Ctx, config: &Config, learning: &fig3::Config) -> Result
     let mut trials = Vec::new();
     for s in &sessions {
         let c = &s.session.config;
-        let dist = c.distribution().map_err(ExperimentError::Setup)?;
+        let dist = c.distribution()?;
         let offsets = positions(&dist, config.positions, s.seed, POSITION_STREAM);
         let scene = session_scene(c)?;
         for (variant, _, _) in VARIANTS {

@@ -115,7 +115,7 @@ pub fn write_job_lines(jobs: &[SessionJob], bin: &Path, threads: usize) -> Resul
             })?;
         }
         super::create_dir(&dir)?;
-        let text = j.config.to_toml().map_err(super::ExperimentError::Setup)?;
+        let text = j.config.to_toml()?;
         super::write_file(&config, text.as_bytes())?;
         // A grasp file named relative to the working directory (an experiment's own plan) is found from there.
         let cd = match &j.config.grasp {

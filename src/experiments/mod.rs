@@ -157,6 +157,9 @@ pub enum ExperimentError {
     /// Something else an experiment needs failed (scene, policy, roll-out set-up).
     #[error("{0}")]
     Setup(String),
+    /// A session's configuration could not be written or used as the experiment asks.
+    #[error(transparent)]
+    Settings(#[from] crate::session::ConfigFileError),
     /// A policy could not be built, moved or run.
     #[error(transparent)]
     Policy(#[from] crate::grasp::PolicyError),

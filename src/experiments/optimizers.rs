@@ -383,7 +383,7 @@ fn fresh(ctx: &Ctx, config: &Config, runs: &[Run]) -> Result<(Vec<FreshRow>, Vec
     let mut done_initial: Vec<(f64, u64)> = Vec::new();
     for r in runs {
         let c = &r.session.config;
-        let dist = c.distribution().map_err(ExperimentError::Setup)?;
+        let dist = c.distribution()?;
         let offsets = positions(&dist, config.fresh_positions, r.seed, FRESH_STREAM);
         let scene = session_scene(c)?;
         let mut todo = vec![(r.optimizer.as_str(), &r.session.learned)];

@@ -250,7 +250,7 @@ pub(crate) fn run(ctx: &Ctx, config: &Config) -> Result<Vec<String>> {
                 let tc = config.learn_config(test, seed);
                 let scene = Scene::load(&tc.model)
                     .map_err(|e| ExperimentError::Setup(format!("loading the scene: {e}")))?;
-                let dist = tc.distribution().map_err(ExperimentError::Setup)?;
+                let dist = tc.distribution()?;
                 let fresh = positions(&dist, config.fresh_positions, seed, FRESH_STREAM);
                 for &(policy, sigma_train_cm, p) in &policies {
                     let at_eval = GraspTask::new(

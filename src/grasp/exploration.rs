@@ -57,12 +57,26 @@ impl Default for NoiseTargets {
     }
 }
 
+/// Why the exploration could not be calibrated.
+#[derive(Debug, thiserror::Error)]
+pub enum CalibrationError {
+    /// A trajectory of the policy could not be generated.
+    #[error(transparent)]
+    Policy(#[from] super::policy::PolicyError),
+    /// A group's parameters do not move its dimensions (its σ would be infinite).
+    #[error("exploration calibration: group {group} does not respond to its parameters")]
+    NoResponse {
+        /// The group (0 position, 1 orientation, 2 hand).
+        group: usize,
+    },
+}
+
 /// The mean maximum absolute deviation per group for unit-σ noise on that group's parameters.
 pub fn unit_deviation(
     policy: &GraspPolicy,
     n_samples: usize,
     seed: u64,
-) -> Result<[f64; 3], String> {
+) -> Result<[f64; 3], CalibrationError> {
     let theta0 = policy.params();
     let base = policy.trajectory(&theta0)?;
     let nb = policy.dmp.n_basis();
@@ -97,15 +111,13 @@ pub fn calibrate(
     targets: &NoiseTargets,
     n_samples: usize,
     seed: u64,
-) -> Result<([f64; 3], Vec<f64>), String> {
+) -> Result<([f64; 3], Vec<f64>), CalibrationError> {
     let unit = unit_deviation(policy, n_samples, seed)?;
     let want = [targets.position, targets.orientation, targets.hand];
     let mut sigma = [0.0; 3];
     for g in 0..3 {
         if !(unit[g].is_finite() && unit[g] > 0.0) {
-            return Err(format!(
-                "exploration calibration: group {g} does not respond to its parameters"
-            ));
+            return Err(CalibrationError::NoResponse { group: g });
         }
         sigma[g] = want[g] / unit[g];
     }

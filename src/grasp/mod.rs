@@ -24,7 +24,7 @@ pub use definition::{GraspDefinition, Pose};
 pub use evaluate::{evaluate, Trial};
 pub use policy::{GraspPolicy, PolicyError};
 pub use task::{
-    closed_grasp_reference, with_measured_reference, Fault, GraspOutcome, GraspTask,
+    closed_grasp_reference, with_measured_reference, Fault, GraspOutcome, GraspTask, RolloutError,
     SuccessCriterion, SUCCESS_TOLERANCE,
 };
 pub use uncertainty::{

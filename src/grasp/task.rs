@@ -186,6 +186,39 @@ pub struct GraspOutcome {
     pub fault: Option<Fault>,
 }
 
+/// Why a roll-out's movement could not be planned or simulated. Its text is what a [`Fault`] records (the
+/// CSV `fault` columns): `ik at sample 355: pose unreachable`, `empty movement`, MuJoCo's and the
+/// simulation's own messages.
+#[derive(Debug, thiserror::Error)]
+pub enum RolloutError {
+    /// The movement could not be generated from θ (the DMP).
+    #[error(transparent)]
+    Policy(#[from] super::policy::PolicyError),
+    /// The DMP produced no samples.
+    #[error("empty movement")]
+    EmptyMovement,
+    /// The movement's first pose is out of the arm's reach from the reach posture.
+    #[error("ik at start: {0}")]
+    IkStart(#[source] crate::robot::IkError),
+    /// The grasp pose itself is out of the arm's reach (closing the hand at the planned pose).
+    #[error("grasp pose: {0}")]
+    GraspPose(#[source] crate::robot::IkError),
+    /// A pose of the path (the movement, the settle or the lift) is out of reach.
+    #[error("ik at sample {sample}: {source}")]
+    Ik {
+        /// Its sample, counted from the movement's start.
+        sample: usize,
+        /// Why the solver failed there.
+        source: crate::robot::IkError,
+    },
+    /// MuJoCo refused a call (reset, a posture, forward kinematics).
+    #[error(transparent)]
+    Mujoco(#[from] crate::mujoco::Error),
+    /// The simulation of the plan failed (unstable, a MuJoCo warning).
+    #[error(transparent)]
+    Sim(#[from] SimFault),
+}
+
 /// Why a roll-out could not be completed, and which part of it that fails. In files (the CSV `fault`
 /// columns, JSON) it is its text: the reason, prefixed by `lift: ` for a fault in the lift.
 #[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
@@ -436,7 +469,7 @@ impl GraspTask {
                 self.options.lift_lost_distance,
                 |_| {},
             )
-            .unwrap_or_else(|why| GraspOutcome::faulted(offset, why));
+            .unwrap_or_else(|why| GraspOutcome::faulted(offset, why.to_string()));
         if let Ok(mut p) = self.pool.lock() {
             p.push(ws);
         }
@@ -459,12 +492,12 @@ impl GraspTask {
         };
         // A picture shows the whole roll-out: the lift is not cut short when the object is lost.
         self.run_in(&mut ws, theta, offset, RolloutExtent::Full, None, observe)
-            .unwrap_or_else(|why| GraspOutcome::faulted(offset, why))
+            .unwrap_or_else(|why| GraspOutcome::faulted(offset, why.to_string()))
     }
 
     /// The joint plan for `theta`: the DMP's movement, a settle of [`SETTLE_TIME`], then a lift, solved by IK
     /// from the arm's posture. Also returns the number of samples before the lift.
-    pub fn plan(&self, ik: &mut Ik, theta: &[f64]) -> Result<(JointPlan, usize), String> {
+    pub fn plan(&self, ik: &mut Ik, theta: &[f64]) -> Result<(JointPlan, usize), RolloutError> {
         self.plan_with(ik, theta, RolloutExtent::Full)
     }
 
@@ -476,7 +509,7 @@ impl GraspTask {
         ik: &mut Ik,
         theta: &[f64],
         extent: RolloutExtent,
-    ) -> Result<(JointPlan, usize), String> {
+    ) -> Result<(JointPlan, usize), RolloutError> {
         match self.plan_parts(ik, theta, extent)? {
             (plan, n_move, None) => Ok((plan, n_move)),
             (_, _, Some(lift_error)) => Err(lift_error),
@@ -491,11 +524,11 @@ impl GraspTask {
         ik: &mut Ik,
         theta: &[f64],
         extent: RolloutExtent,
-    ) -> Result<(JointPlan, usize, Option<String>), String> {
+    ) -> Result<(JointPlan, usize, Option<RolloutError>), RolloutError> {
         let t = &self.policy.timing;
         let mv = self.policy.movement(theta)?;
-        let last_palm = *mv.palm.last().ok_or("empty movement")?;
-        let last_hand: HandPosture = *mv.hand.last().ok_or("empty movement")?;
+        let last_palm = *mv.palm.last().ok_or(RolloutError::EmptyMovement)?;
+        let last_hand: HandPosture = *mv.hand.last().ok_or(RolloutError::EmptyMovement)?;
         let n_lift = match extent {
             RolloutExtent::Full => (t.lift_time / t.plan_dt).round().max(1.0) as usize,
             RolloutExtent::Verdict => 0,
@@ -513,14 +546,14 @@ impl GraspTask {
         hand.resize(n_move + n_lift, last_hand);
         let start = ik
             .solve(&palm[0], &self.posture)
-            .map_err(|e| format!("ik at start: {e}"))?
+            .map_err(RolloutError::IkStart)?
             .q;
         // Each sample is seeded with the previous solution, so solving the lift after the movement gives
         // the samples one call over the whole path would.
         let mut arm = ik
             .solve_trajectory(&palm, &start)
-            .map_err(|(i, e)| format!("ik at sample {i}: {e}"))?;
-        let last_q = *arm.last().ok_or("empty movement")?;
+            .map_err(|(sample, source)| RolloutError::Ik { sample, source })?;
+        let last_q = *arm.last().ok_or(RolloutError::EmptyMovement)?;
         // The lift rises as far as the arm reaches: when its path leaves the arm's reach above the pick-up's
         // share of its height, it is planned again, in the same time, to the highest sample reached (a
         // smooth stop there, not a halt mid-rise); below that share the lift faults.
@@ -544,7 +577,10 @@ impl GraspTask {
                     }
                     None => {
                         hand.truncate(n_move);
-                        Some(format!("ik at sample {}: {e}", n_move + i))
+                        Some(RolloutError::Ik {
+                            sample: n_move + i,
+                            source: e,
+                        })
                     }
                 }
             }
@@ -568,20 +604,16 @@ impl GraspTask {
         extent: RolloutExtent,
         lift_lost: Option<f64>,
         mut observe: impl FnMut(&Data),
-    ) -> Result<GraspOutcome, String> {
+    ) -> Result<GraspOutcome, RolloutError> {
         let t = self.policy.timing;
         let (plan, n_move, lift_error) = self.plan_parts(&mut ws.ik, theta, extent)?;
         let scene = &self.scene;
         let data = &mut ws.data;
-        let sim = |e: SimFault| format!("{e}");
-        scene.reset(data).map_err(|e| e.to_string())?;
+        scene.reset(data)?;
         scene.wam.set_q(data, &plan.arm[0]);
-        scene
-            .hand
-            .set_posture(&scene.model, data, &plan.hand[0])
-            .map_err(|e| e.to_string())?;
+        scene.hand.set_posture(&scene.model, data, &plan.hand[0])?;
         scene.place_object(data, offset.dx, offset.dy, offset.yaw);
-        data.forward().map_err(|e| e.to_string())?;
+        data.forward()?;
         run_plan(
             scene,
             &self.controller,
@@ -589,8 +621,7 @@ impl GraspTask {
             &plan,
             t.duration + SETTLE_TIME,
             &mut observe,
-        )
-        .map_err(sim)?;
+        )?;
         let closed = scene.object_in_palm(data);
         let error = (closed - self.reference).norm();
         let mut outcome = GraspOutcome {
@@ -609,7 +640,7 @@ impl GraspTask {
         // From here on only the lift is decided: a lift that cannot be planned or simulated fails the lift
         // and is reported as the roll-out's fault, but leaves the grasp's verdict as it was read.
         if let Some(why) = lift_error {
-            outcome.fault = Some(Fault::Lift(why));
+            outcome.fault = Some(Fault::Lift(why.to_string()));
             return Ok(outcome);
         }
         let z0 = scene.object_pose(data).translation.z;
@@ -635,7 +666,7 @@ impl GraspTask {
         let ran = match ran {
             Ok(r) => r,
             Err(e) => {
-                outcome.fault = Some(Fault::Lift(sim(e)));
+                outcome.fault = Some(Fault::Lift(e.to_string()));
                 return Ok(outcome);
             }
         };
@@ -695,7 +726,7 @@ pub fn with_measured_reference(
     scene: &Scene,
     grasp: &super::GraspDefinition,
     close_time: f64,
-) -> Result<super::GraspDefinition, String> {
+) -> Result<super::GraspDefinition, RolloutError> {
     let (reference, contacts) = closed_grasp_reference(scene, grasp, close_time)?;
     let mut g = grasp.clone();
     g.object_in_palm = reference.into();
@@ -710,7 +741,7 @@ pub fn closed_grasp_reference(
     scene: &Scene,
     grasp: &super::GraspDefinition,
     close_time: f64,
-) -> Result<(Vector3<f64>, usize), String> {
+) -> Result<(Vector3<f64>, usize), RolloutError> {
     let data = closed_grasp_state(scene, grasp, close_time)?;
     let contacts = data
         .contacts()
@@ -735,14 +766,14 @@ pub fn closed_grasp_state(
     scene: &Scene,
     grasp: &super::GraspDefinition,
     close_time: f64,
-) -> Result<Data, String> {
-    let mut data = scene.new_data().map_err(|e| e.to_string())?;
+) -> Result<Data, RolloutError> {
+    let mut data = scene.new_data()?;
     let posture = scene.reach_posture();
-    let mut ik = scene.palm_ik().map_err(|e| e.to_string())?;
+    let mut ik = scene.palm_ik()?;
     let goal = scene.object_nominal * grasp.palm_in_object.to_isometry();
     let q = ik
         .solve(&goal, &posture)
-        .map_err(|e| format!("grasp pose: {e}"))?
+        .map_err(RolloutError::GraspPose)?
         .q;
     let dt = 0.01;
     let n = (close_time / dt).round().max(1.0) as usize;
@@ -761,10 +792,9 @@ pub fn closed_grasp_state(
     scene.wam.set_q(&mut data, &q);
     scene
         .hand
-        .set_posture(&scene.model, &mut data, &grasp.preshape)
-        .map_err(|e| e.to_string())?;
+        .set_posture(&scene.model, &mut data, &grasp.preshape)?;
     scene.place_object(&mut data, 0.0, 0.0, 0.0);
-    data.forward().map_err(|e| e.to_string())?;
+    data.forward()?;
     let controller = ArmController::new(ArmGains::default());
     run_plan(
         scene,
@@ -773,8 +803,7 @@ pub fn closed_grasp_state(
         &plan,
         close_time + SETTLE_TIME,
         |_| {},
-    )
-    .map_err(|e| e.to_string())?;
+    )?;
     Ok(data)
 }
 

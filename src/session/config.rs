@@ -103,6 +103,58 @@ pub struct LearnConfig {
     pub object_file: Option<EmbeddedObject>,
 }
 
+/// Why a configuration could not be read, written or used as asked: the file, its TOML, a refused setting,
+/// the object it names. The messages are those the text errors had (`config: …`, `config PATH: …`,
+/// `object: …`, `serialising the configuration: …`).
+#[derive(Debug, thiserror::Error)]
+pub enum ConfigFileError {
+    /// The file could not be read (the message names it).
+    #[error("config: {0}")]
+    Read(#[source] std::io::Error),
+    /// An error in the file at `path`.
+    #[error("config {}: {source}", path.display())]
+    In {
+        /// The file.
+        path: PathBuf,
+        /// What is wrong in it.
+        source: Box<ConfigFileError>,
+    },
+    /// Not TOML, or a key or value that the configuration does not have (the parser's message, with the
+    /// line).
+    #[error(transparent)]
+    Toml(#[from] toml::de::Error),
+    /// Settings given as a table (not a file): a key or value the configuration does not have.
+    #[error("{}", .0.message())]
+    Table(#[source] toml::de::Error),
+    /// A setting refused.
+    #[error(transparent)]
+    Config(#[from] ConfigError),
+    /// The configuration could not be written as TOML.
+    #[error("serialising the configuration: {0}")]
+    Serialise(#[from] toml::ser::Error),
+    /// The object it names could not be read or recorded.
+    #[error("object: {0}")]
+    Object(#[from] crate::scene::objects::ObjectError),
+    /// The paper's Gaussian could not be made from the settings.
+    #[error(transparent)]
+    Gaussian(#[from] crate::grasp::uncertainty::UncertaintyError),
+    /// An analysis defined on the paper's Gaussian asked of a session of another uncertainty.
+    #[error(
+        "this analysis needs the paper's Gaussian uncertainty, but the session's [uncertainty] is of kind {kind}"
+    )]
+    NotGaussian {
+        /// The session's kind of uncertainty.
+        kind: &'static str,
+    },
+}
+
+/// Where a configuration file's error meets code whose errors are still text (the experiments' messages).
+impl From<ConfigFileError> for String {
+    fn from(e: ConfigFileError) -> String {
+        e.to_string()
+    }
+}
+
 /// Held-out draws of the session's choice of result on a user's object ([`LearnConfig::with_session_defaults`]).
 pub const USER_SELECT_DRAWS: usize = 100;
 
@@ -343,7 +395,7 @@ impl ValidLearnConfig {
 
     /// [`LearnConfig::with_object_recorded`]; still valid: the object embedded is the one the
     /// configuration named, with the digest of the text and meshes just read.
-    pub fn with_object_recorded(&self) -> Result<ValidLearnConfig, String> {
+    pub fn with_object_recorded(&self) -> Result<ValidLearnConfig, ConfigFileError> {
         Ok(ValidLearnConfig(self.0.with_object_recorded()?))
     }
 }
@@ -479,50 +531,51 @@ impl LearnConfig {
     /// Reads a TOML configuration (unknown keys are errors). `optimizer.n_rollouts`, which earlier versions
     /// recorded (always 20, beside the `rollouts` that was used), is read and checked
     /// ([`LearnConfig::check`]) but not kept: K is `rollouts`.
-    pub fn from_toml_file(path: &Path) -> Result<LearnConfig, String> {
+    pub fn from_toml_file(path: &Path) -> Result<LearnConfig, ConfigFileError> {
         let text = crate::report::read_text_limited(path, crate::report::TEXT_LIMIT)
-            .map_err(|e| format!("config: {e}"))?;
-        LearnConfig::from_toml_str(&text).map_err(|e| format!("config {}: {e}", path.display()))
+            .map_err(ConfigFileError::Read)?;
+        LearnConfig::from_toml_str(&text).map_err(|source| ConfigFileError::In {
+            path: path.to_path_buf(),
+            source: Box::new(source),
+        })
     }
 
     /// [`LearnConfig::from_toml_file`] of a text.
-    pub fn from_toml_str(text: &str) -> Result<LearnConfig, String> {
-        let c: LearnConfig = toml::from_str(text).map_err(|e| e.to_string())?;
+    pub fn from_toml_str(text: &str) -> Result<LearnConfig, ConfigFileError> {
+        let c: LearnConfig = toml::from_str(text)?;
         c.with_recorded_rollouts_dropped()
     }
 
     /// [`LearnConfig::from_toml_file`] of a table already parsed (settings given as data, e.g. Python's
     /// keywords): the same keys and checks, errors without a file's line excerpt.
-    pub fn from_toml_table(table: toml::Table) -> Result<LearnConfig, String> {
+    pub fn from_toml_table(table: toml::Table) -> Result<LearnConfig, ConfigFileError> {
         let c: LearnConfig = toml::Value::Table(table)
             .try_into()
-            .map_err(|e: toml::de::Error| e.message().to_owned())?;
+            .map_err(ConfigFileError::Table)?;
         c.with_recorded_rollouts_dropped()
     }
 
     /// `optimizer.n_rollouts` of an earlier version's file checked against `rollouts`, then dropped.
-    fn with_recorded_rollouts_dropped(mut self) -> Result<LearnConfig, String> {
-        self.check_n_rollouts().map_err(|e| e.to_string())?;
+    fn with_recorded_rollouts_dropped(mut self) -> Result<LearnConfig, ConfigFileError> {
+        self.check_n_rollouts()?;
         self.optimizer.n_rollouts = OptimizerConfig::default().n_rollouts;
         Ok(self)
     }
 
     /// The resolved configuration as `config.resolved.toml` holds it: every setting once, so without
     /// `optimizer.n_rollouts` (K is `rollouts`).
-    pub fn to_toml(&self) -> Result<String, String> {
-        let text = toml::to_string_pretty(self)
-            .map_err(|e| format!("serialising the configuration: {e}"))?;
+    pub fn to_toml(&self) -> Result<String, ConfigFileError> {
+        let text = toml::to_string_pretty(self)?;
         Ok(without_optimizer_rollouts(&text))
     }
 
     /// The configuration with its object recorded as a session records it: an object file (not a shipped
     /// object) by its name and its embedded copy ([`LearnConfig::object_file`]); anything else unchanged.
-    pub fn with_object_recorded(&self) -> Result<LearnConfig, String> {
+    pub fn with_object_recorded(&self) -> Result<LearnConfig, ConfigFileError> {
         if self.object_file.is_some() || uses_scene_file(self) {
             return Ok(self.clone());
         }
-        let (object, object_file) = crate::scene::objects::record_object(&self.object)
-            .map_err(|e| format!("object: {e}"))?;
+        let (object, object_file) = crate::scene::objects::record_object(&self.object)?;
         Ok(LearnConfig {
             object,
             object_file,
@@ -569,7 +622,7 @@ impl LearnConfig {
     /// The configuration's identity as a checkpoint records it: [`LearnConfig::to_toml`] of every setting
     /// but `updates`, which only says when to stop (a session may be extended by raising it, and the first
     /// N updates do not depend on it).
-    pub(super) fn identity_toml(&self) -> Result<String, String> {
+    pub(super) fn identity_toml(&self) -> Result<String, ConfigFileError> {
         LearnConfig {
             updates: 0,
             ..self.clone()
@@ -579,14 +632,14 @@ impl LearnConfig {
 
     /// The digest that binds a checkpoint to this configuration: FNV-1a 64 of the TOML text of every
     /// setting but `updates` (new settings are covered as soon as they are serialised).
-    pub fn digest(&self) -> Result<String, String> {
+    pub fn digest(&self) -> Result<String, ConfigFileError> {
         Ok(fnv1a(self.identity_toml()?.as_bytes()))
     }
 
     /// The paper's rotated Gaussian (the analyses of Fig. 3–6 and Table I are defined on it). Refused when
     /// the session's uncertainty is of another kind;
     /// [`LearnConfig::position_distribution`] gives the session's distribution of any kind.
-    pub fn distribution(&self) -> Result<RotatedGaussian, String> {
+    pub fn distribution(&self) -> Result<RotatedGaussian, ConfigFileError> {
         match &self.uncertainty {
             UncertaintySpec::Gaussian {
                 alpha_deg,
@@ -597,16 +650,13 @@ impl LearnConfig {
                 sigma_minor_cm / 100.0,
                 alpha_deg.to_radians(),
             )
-            .map_err(|e| e.to_string()),
-            u => Err(format!(
-                "this analysis needs the paper's Gaussian uncertainty, but the session's [uncertainty] is of kind {}",
-                u.kind()
-            )),
+            .map_err(ConfigFileError::from),
+            u => Err(ConfigFileError::NotGaussian { kind: u.kind() }),
         }
     }
 
     /// The distribution the session draws the object's pose from.
-    pub fn position_distribution(&self) -> Result<Box<dyn PositionDistribution>, String> {
+    pub fn position_distribution(&self) -> Result<Box<dyn PositionDistribution>, ConfigError> {
         Ok(self.uncertainty.build()?.distribution)
     }
 }

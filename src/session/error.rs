@@ -23,6 +23,9 @@ pub enum SessionError {
         /// What is wrong with it.
         source: ConfigError,
     },
+    /// A configuration could not be read, written or used (`config.resolved.toml`, the object it names).
+    #[error(transparent)]
+    Settings(#[from] super::config::ConfigFileError),
     /// The folder is held by another run, or cannot be locked.
     #[error(transparent)]
     Locked(#[from] LockError),
@@ -43,8 +46,8 @@ pub enum SessionError {
     #[error("{0}")]
     File(String),
     /// The scene, the grasp, the initial policy or the optimiser could not be set up.
-    #[error("{0}")]
-    Setup(String),
+    #[error(transparent)]
+    Setup(#[from] super::setup::SetupError),
     /// The optimisation failed: a roll-out's cost, or an update.
     #[error("{0}")]
     Run(String),

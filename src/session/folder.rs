@@ -52,8 +52,7 @@ impl SessionFolder {
         if !path.exists() {
             return Err(SessionError::NoSession(dir.to_path_buf()));
         }
-        let config = LearnConfig::from_toml_file(&path)
-            .map_err(SessionError::File)?
+        let config = LearnConfig::from_toml_file(&path)?
             .check()
             .map_err(|source| SessionError::ConfigFile {
                 path: path.clone(),

@@ -57,7 +57,7 @@ pub mod selection;
 mod setup;
 
 pub use checkpoint::CHECKPOINT_FORMAT;
-pub use config::{LearnConfig, LearnConfigFile, Preshape, ValidLearnConfig};
+pub use config::{ConfigFileError, LearnConfig, LearnConfigFile, Preshape, ValidLearnConfig};
 pub use error::SessionError;
 pub use folder::SessionFolder;
 pub use fresh::{fresh_check, FreshCheck, FRESH_STREAM};
@@ -66,7 +66,7 @@ pub use rows::{CurveRow, EvaluationRow};
 pub use runner::Session;
 pub use setup::{
     grasp_from_file, initial_optimizer, initial_policy, load_scene, policy_structure,
-    session_planner,
+    session_planner, SetupError,
 };
 
 pub use crate::optim::CheckpointEvery;

@@ -19,12 +19,12 @@ pub(super) struct RecordError(pub(super) String);
 
 /// A runner's error as a session's: the recorder's or the checkpoint's own (a file) as it was written,
 /// anything else as the optimisation's.
-pub(super) fn error_of(e: OptimError) -> super::SessionError {
+pub(super) fn error_of(e: OptimError) -> super::error::SessionError {
     match e {
         OptimError::Observer(inner) | OptimError::Checkpoint(inner) => {
-            super::SessionError::File(inner.to_string())
+            super::error::SessionError::File(inner.to_string())
         }
-        other => super::SessionError::Run(other.to_string()),
+        other => super::error::SessionError::Run(other.to_string()),
     }
 }
 

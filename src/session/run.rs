@@ -13,7 +13,7 @@ use super::error::SessionError;
 use super::recorder::{self, SessionRecorder};
 use super::rows::{CurveRow, SessionRows};
 use super::selection;
-use super::setup::{initial_optimizer, initial_policy, load_scene, policy_structure};
+use super::setup::{initial_optimizer, initial_policy, load_scene, policy_structure, SetupError};
 use crate::grasp::policy::GraspPolicy;
 use crate::grasp::task::GraspTask;
 use crate::grasp::UncertaintySpec;
@@ -53,7 +53,7 @@ pub fn run_session(
     let config = if resume {
         config
     } else {
-        recorded = config.with_object_recorded().map_err(Setup)?;
+        recorded = config.with_object_recorded()?;
         &recorded
     };
     let scene = load_scene(config).map_err(Setup)?;
@@ -67,22 +67,22 @@ pub fn run_session(
             GraspPolicy::from_json(&text).map_err(|e| File(format!("{}: {e}", path.display())))?;
         // The digest is of the policy as this version writes it, so a re-indented file still matches.
         let json = policy.to_json().map_err(|e| File(e.to_string()))?;
-        let binding = Binding::new(config, &json).map_err(Setup)?;
+        let binding = Binding::new(config, &json).map_err(Checkpoint)?;
         (policy, binding, None)
     } else {
         std::fs::create_dir_all(dir)
             .map_err(|e| File(format!("cannot create {}: {e}", dir.display())))?;
         // The configuration first: a run killed while its grasp is planned (minutes for an object without
         // --grasp) resumes by starting again from it.
-        let toml = config.to_toml().map_err(Setup)?;
+        let toml = config.to_toml()?;
         write_atomic(&dir.join("config.resolved.toml"), toml.as_bytes())
             .map_err(|e| File(e.to_string()))?;
         let policy = initial_policy(config, &scene).map_err(Setup)?;
         let optimizer = initial_optimizer(config, &policy).map_err(Setup)?;
-        let policy_json = policy.to_json().map_err(|e| Setup(e.to_string()))?;
+        let policy_json = policy.to_json().map_err(|e| Setup(SetupError::Policy(e)))?;
         write_atomic(&dir.join("policy_initial.json"), policy_json.as_bytes())
             .map_err(|e| File(e.to_string()))?;
-        let binding = Binding::new(config, &policy_json).map_err(Setup)?;
+        let binding = Binding::new(config, &policy_json).map_err(Checkpoint)?;
         (policy, binding, Some(optimizer))
     };
     let rows = SessionRows::new(nominal, Vec::new(), Vec::new());
@@ -98,11 +98,11 @@ pub fn run_session(
     let task = GraspTask::new(
         scene,
         policy.clone(),
-        config.position_distribution().map_err(Setup)?,
+        config.position_distribution()?,
         config.eval_positions,
         config.seed,
     )
-    .map_err(|e| Setup(e.to_string()))?
+    .map_err(|e| Setup(SetupError::Scene(e)))?
     .with_success(config.success)
     .with_failure_grade(config.failure_grade);
 
