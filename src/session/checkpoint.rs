@@ -3,12 +3,11 @@
 //! [`SessionCheckpoint`] is the session's [`Checkpointer`]: the runner saves through it, by default after
 //! every update (`learn --checkpoint-every N` saves every N-th update and always the last).
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
-use super::config::{fnv1a, LearnConfig};
-use super::recorder::RecordError;
+use super::config::{fnv1a, ConfigFileError, LearnConfig};
 use super::rows::{CurveRow, EvaluationRow, SessionRows};
 use crate::grasp::task::GraspOutcome;
 use crate::optim::{Checkpointer, ObserverError, Optimizer, UpdateReport};
@@ -41,6 +40,98 @@ struct CheckpointPayload {
     evaluations: Vec<EvaluationRow>,
 }
 
+/// Why a checkpoint could not be written, or is refused on a resume: the file, its format and checksum,
+/// another session's configuration or initial policy, or an inconsistency within it. `--force` starts over.
+#[derive(Debug, thiserror::Error)]
+pub enum CheckpointError {
+    /// `checkpoint.json` could not be read or written (the message names it).
+    #[error("checkpoint: {0}")]
+    File(#[source] std::io::Error),
+    /// The payload could not be serialised.
+    #[error("serialising the checkpoint: {0}")]
+    Serialise(#[source] serde_json::Error),
+    /// The checkpoint could not be serialised.
+    #[error("{0}")]
+    Json(#[source] serde_json::Error),
+    /// The file is not a checkpoint (not its JSON).
+    #[error("{} is not a valid checkpoint: {source}", path.display())]
+    NotACheckpoint {
+        /// The file.
+        path: PathBuf,
+        /// The parser's error.
+        source: serde_json::Error,
+    },
+    /// A checkpoint of another format (another pi2grasp version).
+    #[error(
+        "{}: checkpoint format '{shown}', expected '{CHECKPOINT_FORMAT}' (a checkpoint of another \
+         pi2grasp version cannot be resumed; start over with --force)",
+        path.display()
+    )]
+    Format {
+        /// The file.
+        path: PathBuf,
+        /// Its format tag (at most 40 characters shown).
+        shown: String,
+    },
+    /// The payload's checksum does not match.
+    #[error("{}: checksum mismatch, the checkpoint is corrupted", path.display())]
+    Checksum {
+        /// The file.
+        path: PathBuf,
+    },
+    /// The payload is not a checkpoint's.
+    #[error("{}: bad checkpoint payload: {source}", path.display())]
+    Payload {
+        /// The file.
+        path: PathBuf,
+        /// The parser's error.
+        source: serde_json::Error,
+    },
+    /// The checkpoint is of another configuration than the folder's.
+    #[error(
+        "{} belongs to another configuration (digest {found}) than {} (digest {expected}): {differences}; \
+         refusing to mix two sessions (start over with --force, or resume the session the checkpoint came from)",
+        path.display(),
+        config_file.display()
+    )]
+    OtherConfig {
+        /// The checkpoint.
+        path: PathBuf,
+        /// Its configuration's digest.
+        found: String,
+        /// The folder's `config.resolved.toml`.
+        config_file: PathBuf,
+        /// That file's digest.
+        expected: String,
+        /// The settings that differ.
+        differences: String,
+    },
+    /// The checkpoint is of another initial policy than the folder's.
+    #[error(
+        "{} belongs to another initial policy (digest {found}) than {} (digest {expected}); refusing to mix two sessions",
+        path.display(),
+        policy_file.display()
+    )]
+    OtherPolicy {
+        /// The checkpoint.
+        path: PathBuf,
+        /// Its policy's digest.
+        found: String,
+        /// The folder's `policy_initial.json`.
+        policy_file: PathBuf,
+        /// That file's digest.
+        expected: String,
+    },
+    /// The checkpoint contradicts itself or its configuration (its optimiser, rows, evaluations).
+    #[error("{}: inconsistent checkpoint: {what}", path.display())]
+    Inconsistent {
+        /// The file.
+        path: PathBuf,
+        /// What does not agree, in a sentence.
+        what: String,
+    },
+}
+
 /// What binds a checkpoint to its session folder.
 pub(super) struct Binding {
     config_digest: String,
@@ -49,7 +140,7 @@ pub(super) struct Binding {
 }
 
 impl Binding {
-    pub(super) fn new(config: &LearnConfig, policy_json: &str) -> Result<Binding, String> {
+    pub(super) fn new(config: &LearnConfig, policy_json: &str) -> Result<Binding, ConfigFileError> {
         let text = config.identity_toml()?;
         Ok(Binding {
             config_digest: fnv1a(text.as_bytes()),
@@ -65,7 +156,7 @@ fn save_checkpoint(
     optimizer: &Optimizer,
     rows: &[CurveRow],
     evaluations: &[EvaluationRow],
-) -> Result<(), String> {
+) -> Result<(), CheckpointError> {
     let payload = crate::report::json::to_string(&CheckpointPayload {
         config_digest: binding.config_digest.clone(),
         config: binding.config.clone(),
@@ -74,15 +165,14 @@ fn save_checkpoint(
         rows: rows.to_vec(),
         evaluations: evaluations.to_vec(),
     })
-    .map_err(|e| format!("serialising the checkpoint: {e}"))?;
+    .map_err(CheckpointError::Serialise)?;
     let ck = Checkpoint {
         format: CHECKPOINT_FORMAT.into(),
         checksum: fnv1a(payload.as_bytes()),
         payload,
     };
-    let text = serde_json::to_string(&ck).map_err(|e| e.to_string())?;
-    write_atomic(&dir.join("checkpoint.json"), text.as_bytes())
-        .map_err(|e| format!("checkpoint: {e}"))
+    let text = serde_json::to_string(&ck).map_err(CheckpointError::Json)?;
+    write_atomic(&dir.join("checkpoint.json"), text.as_bytes()).map_err(CheckpointError::File)
 }
 
 /// The dotted keys whose values differ between two TOML texts (at most 6, for a message).
@@ -159,7 +249,7 @@ fn check_checkpoint(
     config: &LearnConfig,
     binding: &Binding,
     n_params: usize,
-) -> Result<(), String> {
+) -> Result<(), CheckpointError> {
     let dir = path.parent().unwrap_or(Path::new("."));
     // A checkpoint of an earlier version may spell the same configuration otherwise (it recorded
     // `optimizer.n_rollouts`, or a Gaussian as an `[uncertainty]` table): its text as this version writes it.
@@ -170,30 +260,27 @@ fn check_checkpoint(
     if p.config_digest != binding.config_digest && !legacy {
         // The settings that differ, each as this version spells it.
         let recorded = respelled.as_deref().unwrap_or(&p.config);
-        return Err(format!(
-            "{} belongs to another configuration (digest {}) than {} (digest {}): {}; refusing to mix \
-             two sessions (start over with --force, or resume the session the checkpoint came from)",
-            path.display(),
-            p.config_digest,
-            dir.join("config.resolved.toml").display(),
-            binding.config_digest,
-            toml_differences(recorded, &binding.config)
-        ));
+        return Err(CheckpointError::OtherConfig {
+            path: path.to_path_buf(),
+            found: p.config_digest.clone(),
+            config_file: dir.join("config.resolved.toml"),
+            expected: binding.config_digest.clone(),
+            differences: toml_differences(recorded, &binding.config),
+        });
     }
     if p.policy_digest != binding.policy_digest {
-        return Err(format!(
-            "{} belongs to another initial policy (digest {}) than {} (digest {}); refusing to mix two sessions",
-            path.display(),
-            p.policy_digest,
-            dir.join("policy_initial.json").display(),
-            binding.policy_digest
-        ));
+        return Err(CheckpointError::OtherPolicy {
+            path: path.to_path_buf(),
+            found: p.policy_digest.clone(),
+            policy_file: dir.join("policy_initial.json"),
+            expected: binding.policy_digest.clone(),
+        });
     }
     let bad = |what: String| {
-        Err(format!(
-            "{}: inconsistent checkpoint: {what}",
-            path.display()
-        ))
+        Err(CheckpointError::Inconsistent {
+            path: path.to_path_buf(),
+            what,
+        })
     };
     let (k, e) = (config.rollouts, config.eval_positions);
     let o = &p.optimizer;
@@ -300,31 +387,30 @@ fn load_checkpoint(
     config: &LearnConfig,
     binding: &Binding,
     n_params: usize,
-) -> Result<Restored, String> {
+) -> Result<Restored, CheckpointError> {
     let path = dir.join("checkpoint.json");
     let text = crate::report::read_text_limited(&path, crate::report::TEXT_LIMIT)
-        .map_err(|e| format!("checkpoint: {e}"))?;
-    let ck: Checkpoint = serde_json::from_str(&text)
-        .map_err(|e| format!("{} is not a valid checkpoint: {e}", path.display()))?;
+        .map_err(CheckpointError::File)?;
+    let ck: Checkpoint =
+        serde_json::from_str(&text).map_err(|source| CheckpointError::NotACheckpoint {
+            path: path.clone(),
+            source,
+        })?;
     if ck.format != CHECKPOINT_FORMAT {
         let mut shown: String = ck.format.chars().take(40).collect();
         if shown.len() < ck.format.len() {
             shown.push('…');
         }
-        return Err(format!(
-            "{}: checkpoint format '{shown}', expected '{CHECKPOINT_FORMAT}' (a checkpoint of another \
-             pi2grasp version cannot be resumed; start over with --force)",
-            path.display(),
-        ));
+        return Err(CheckpointError::Format { path, shown });
     }
     if fnv1a(ck.payload.as_bytes()) != ck.checksum {
-        return Err(format!(
-            "{}: checksum mismatch, the checkpoint is corrupted",
-            path.display()
-        ));
+        return Err(CheckpointError::Checksum { path });
     }
-    let p: CheckpointPayload = crate::report::json::from_str(&ck.payload)
-        .map_err(|e| format!("{}: bad checkpoint payload: {e}", path.display()))?;
+    let p: CheckpointPayload =
+        crate::report::json::from_str(&ck.payload).map_err(|source| CheckpointError::Payload {
+            path: path.clone(),
+            source,
+        })?;
     check_checkpoint(&path, &p, config, binding, n_params)?;
     Ok((p.optimizer, p.rows, p.evaluations))
 }
@@ -374,7 +460,7 @@ impl Checkpointer<GraspOutcome> for SessionCheckpoint<'_> {
             &self.rows.curve,
             &self.rows.evaluations,
         )
-        .map_err(|e| Box::new(RecordError(e)) as ObserverError)
+        .map_err(|e| Box::new(e) as ObserverError)
     }
 
     /// The folder's checkpoint, checked against the session ([`load_checkpoint`]); its rows replace the
@@ -385,7 +471,7 @@ impl Checkpointer<GraspOutcome> for SessionCheckpoint<'_> {
         }
         let (optimizer, curve, evaluations) =
             load_checkpoint(self.dir, self.config, self.binding, self.n_params)
-                .map_err(|e| Box::new(RecordError(e)) as ObserverError)?;
+                .map_err(|e| Box::new(e) as ObserverError)?;
         self.rows.curve = curve;
         self.rows.evaluations = evaluations;
         Ok(Some(optimizer))

@@ -67,7 +67,7 @@ pub fn run_session(
             GraspPolicy::from_json(&text).map_err(|e| File(format!("{}: {e}", path.display())))?;
         // The digest is of the policy as this version writes it, so a re-indented file still matches.
         let json = policy.to_json().map_err(|e| File(e.to_string()))?;
-        let binding = Binding::new(config, &json).map_err(Checkpoint)?;
+        let binding = Binding::new(config, &json)?;
         (policy, binding, None)
     } else {
         std::fs::create_dir_all(dir)
@@ -82,7 +82,7 @@ pub fn run_session(
         let policy_json = policy.to_json().map_err(|e| Setup(SetupError::Policy(e)))?;
         write_atomic(&dir.join("policy_initial.json"), policy_json.as_bytes())
             .map_err(|e| File(e.to_string()))?;
-        let binding = Binding::new(config, &policy_json).map_err(Checkpoint)?;
+        let binding = Binding::new(config, &policy_json)?;
         (policy, binding, Some(optimizer))
     };
     let rows = SessionRows::new(nominal, Vec::new(), Vec::new());
