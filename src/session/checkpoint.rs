@@ -477,3 +477,46 @@ impl Checkpointer<GraspOutcome> for SessionCheckpoint<'_> {
         Ok(Some(optimizer))
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The refusals read as the text errors they replaced did, word for word.
+    #[test]
+    fn a_refused_checkpoint_says_why_as_before() {
+        let path = PathBuf::from("s/checkpoint.json");
+        let other = CheckpointError::OtherConfig {
+            path: path.clone(),
+            found: "aa".into(),
+            config_file: PathBuf::from("s/config.resolved.toml"),
+            expected: "bb".into(),
+            differences: "seed (1 here, 2 there)".into(),
+        };
+        assert_eq!(
+            other.to_string(),
+            "s/checkpoint.json belongs to another configuration (digest aa) than s/config.resolved.toml \
+             (digest bb): seed (1 here, 2 there); refusing to mix two sessions (start over with --force, or \
+             resume the session the checkpoint came from)"
+        );
+        let format = CheckpointError::Format {
+            path: path.clone(),
+            shown: "v0".into(),
+        };
+        assert_eq!(
+            format.to_string(),
+            format!(
+                "s/checkpoint.json: checkpoint format 'v0', expected '{CHECKPOINT_FORMAT}' (a checkpoint of \
+                 another pi2grasp version cannot be resumed; start over with --force)"
+            )
+        );
+        let bad = CheckpointError::Inconsistent {
+            path,
+            what: "no learning-curve rows".into(),
+        };
+        assert_eq!(
+            bad.to_string(),
+            "s/checkpoint.json: inconsistent checkpoint: no learning-curve rows"
+        );
+    }
+}
