@@ -73,7 +73,7 @@ pub mod prelude {
     pub use crate::scene::objects::load_object_scene;
     pub use crate::scene::Scene;
     pub use crate::session::{
-        CurveRow, LearnConfig, Session, SessionError, SessionFolder, SessionSummary,
-        ValidLearnConfig,
+        CurveRow, LearnConfig, Session, SessionError, SessionFolder, SessionStart, SessionSummary,
+        SetupError, ValidLearnConfig,
     };
 }

@@ -139,3 +139,42 @@ fn evaluate_equals_eval_trial_by_trial() {
         );
     }
 }
+
+#[test]
+fn a_session_given_its_start_is_the_session_that_makes_its_own() {
+    use pi2grasp::session::{SessionStart, SetupError};
+    let tmp = tempfile::tempdir().unwrap();
+    let (own, given) = (tmp.path().join("own"), tmp.path().join("given"));
+    Session::new(short())
+        .unwrap()
+        .run(&SessionFolder::create(&own, false).unwrap(), |_| {})
+        .unwrap();
+    // The start made first (where a program plans, or shares one start among runs), then given.
+    let start = SessionStart::of(&short()).unwrap();
+    Session::new(short())
+        .unwrap()
+        .starting_from(start.clone())
+        .unwrap()
+        .run(&SessionFolder::create(&given, false).unwrap(), |_| {})
+        .unwrap();
+    for file in [
+        "policy_initial.json",
+        "policy_final.json",
+        "learning_curve.csv",
+        "checkpoint.json",
+    ] {
+        let read = |d: &Path| std::fs::read(d.join(file)).unwrap();
+        assert!(read(&own) == read(&given), "{file} differs");
+    }
+    // A start of another configuration's timing is refused, naming what differs.
+    let mut slower = short();
+    slower.timing.duration += 0.5;
+    let err = Session::new(slower)
+        .unwrap()
+        .starting_from(start)
+        .unwrap_err();
+    assert!(
+        matches!(err, SetupError::OtherStart { what: "timing" }),
+        "{err}"
+    );
+}

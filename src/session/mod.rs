@@ -66,7 +66,7 @@ pub use rows::{CurveRow, EvaluationRow};
 pub use runner::Session;
 pub use setup::{
     grasp_from_file, initial_optimizer, initial_policy, load_scene, policy_structure,
-    session_planner, SetupError,
+    session_planner, SessionStart, SetupError,
 };
 
 pub use crate::optim::CheckpointEvery;

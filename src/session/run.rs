@@ -13,7 +13,9 @@ use super::error::SessionError;
 use super::recorder::{self, SessionRecorder};
 use super::rows::{CurveRow, SessionRows};
 use super::selection;
-use super::setup::{initial_optimizer, initial_policy, load_scene, policy_structure, SetupError};
+use super::setup::{
+    compile, initial_optimizer, load_scene, policy_structure, SessionStart, SetupError,
+};
 use crate::grasp::policy::GraspPolicy;
 use crate::grasp::task::GraspTask;
 use crate::grasp::UncertaintySpec;
@@ -46,6 +48,21 @@ pub fn run_session(
     every: CheckpointEvery,
     progress: impl FnMut(&CurveRow),
 ) -> Result<SessionSummary, SessionError> {
+    run_session_from(config, dir, resume, stop, every, progress, None)
+}
+
+/// [`run_session`] of a new session from `start` (its scene and initial policy, made by the caller), or,
+/// without one, from [`SessionStart::of`] its configuration (planned after the configuration is written,
+/// so that a run killed while its grasp is planned starts again from it). A resume ignores `start`.
+pub(super) fn run_session_from(
+    config: &ValidLearnConfig,
+    dir: &Path,
+    resume: bool,
+    stop: Arc<AtomicBool>,
+    every: CheckpointEvery,
+    progress: impl FnMut(&CurveRow),
+    start: Option<SessionStart>,
+) -> Result<SessionSummary, SessionError> {
     use SessionError::{Checkpoint, File, Run, Setup};
     // A session killed before its first checkpoint resumes by starting again (from the same folder's config).
     let resume = resume && dir.join("checkpoint.json").exists();
@@ -56,10 +73,8 @@ pub fn run_session(
         recorded = config.with_object_recorded()?;
         &recorded
     };
-    let scene = load_scene(config).map_err(Setup)?;
-    let nominal = scene.object_nominal.translation.vector;
-    let nominal = [nominal.x, nominal.y];
-    let (policy, binding, initial) = if resume {
+    let (scene, policy, binding, initial) = if resume {
+        let scene = load_scene(config).map_err(Setup)?;
         let path = dir.join("policy_initial.json");
         let text = crate::report::read_text_limited(&path, crate::report::TEXT_LIMIT)
             .map_err(|e| File(format!("initial policy: {e}")))?;
@@ -68,23 +83,33 @@ pub fn run_session(
         // The digest is of the policy as this version writes it, so a re-indented file still matches.
         let json = policy.to_json().map_err(|e| File(e.to_string()))?;
         let binding = Binding::new(config, &json)?;
-        (policy, binding, None)
+        (scene, policy, binding, None)
     } else {
+        // The scene first (a scene that does not compile leaves the folder as it was), then the
+        // configuration: a run killed while its grasp is planned (minutes for an object without --grasp)
+        // resumes by starting again from it.
+        let compiled = match start {
+            Some(start) => Ok(start),
+            None => Err(compile(config)?),
+        };
         std::fs::create_dir_all(dir)
             .map_err(|e| File(format!("cannot create {}: {e}", dir.display())))?;
-        // The configuration first: a run killed while its grasp is planned (minutes for an object without
-        // --grasp) resumes by starting again from it.
         let toml = config.to_toml()?;
         write_atomic(&dir.join("config.resolved.toml"), toml.as_bytes())
             .map_err(|e| File(e.to_string()))?;
-        let policy = initial_policy(config, &scene).map_err(Setup)?;
+        let SessionStart { scene, policy } = match compiled {
+            Ok(start) => start,
+            Err(compiled) => SessionStart::from_compiled(config, compiled)?,
+        };
         let optimizer = initial_optimizer(config, &policy).map_err(Setup)?;
         let policy_json = policy.to_json().map_err(|e| Setup(SetupError::Policy(e)))?;
         write_atomic(&dir.join("policy_initial.json"), policy_json.as_bytes())
             .map_err(|e| File(e.to_string()))?;
         let binding = Binding::new(config, &policy_json)?;
-        (policy, binding, Some(optimizer))
+        (scene, policy, binding, Some(optimizer))
     };
+    let nominal = scene.object_nominal.translation.vector;
+    let nominal = [nominal.x, nominal.y];
     let rows = SessionRows::new(nominal, Vec::new(), Vec::new());
     let mut checkpoint = SessionCheckpoint::new(dir, config, &binding, policy.params().len(), rows);
     let optimizer = match initial {

@@ -26,7 +26,8 @@ use super::config::{LearnConfig, ValidLearnConfig};
 use super::error::SessionError;
 use super::folder::SessionFolder;
 use super::rows::CurveRow;
-use super::run::{run_session, SessionSummary};
+use super::run::{run_session_from, SessionSummary};
+use super::setup::{SessionStart, SetupError};
 use crate::optim::CheckpointEvery;
 
 /// A learning session: its checked configuration, its threads, how often it saves a checkpoint and the flag
@@ -37,6 +38,7 @@ pub struct Session {
     pool: Option<Arc<rayon::ThreadPool>>,
     every: CheckpointEvery,
     stop: Arc<AtomicBool>,
+    start: Option<SessionStart>,
 }
 
 impl Session {
@@ -53,6 +55,7 @@ impl Session {
             pool: None,
             every: CheckpointEvery::UPDATE,
             stop: Arc::new(AtomicBool::new(false)),
+            start: None,
         }
     }
 
@@ -78,6 +81,15 @@ impl Session {
         self
     }
 
+    /// A new session run starts from `start` (its scene and initial policy, made by the caller with
+    /// [`SessionStart::of`], e.g. once for many runs, or after planning) instead of making it itself;
+    /// refused when `start` is not one of this configuration ([`SessionStart::check_for`]).
+    pub fn starting_from(mut self, start: SessionStart) -> Result<Session, SetupError> {
+        start.check_for(&self.config)?;
+        self.start = Some(start);
+        Ok(self)
+    }
+
     /// The checked configuration.
     pub fn config(&self) -> &ValidLearnConfig {
         &self.config
@@ -99,13 +111,14 @@ impl Session {
         progress: impl FnMut(&CurveRow) + Send,
     ) -> Result<SessionSummary, SessionError> {
         self.install(|| {
-            run_session(
+            run_session_from(
                 &self.config,
                 folder.dir(),
                 folder.resumes(),
                 self.stop.clone(),
                 self.every,
                 progress,
+                self.start.clone(),
             )
         })
     }

@@ -39,6 +39,12 @@ pub enum SetupError {
     /// The grasp could not be planned, read from the planner's list or selected by rank.
     #[error(transparent)]
     Plan(#[from] PlanError),
+    /// A start ([`SessionStart`]) given to a session of another configuration.
+    #[error("the session's start was made for another configuration: its {what} differ")]
+    OtherStart {
+        /// The settings that differ.
+        what: &'static str,
+    },
     /// The grasp's pose is not finite.
     #[error("grasp pose is not finite")]
     NotFinite,
@@ -115,10 +121,115 @@ pub fn grasp_from_file(path: &Path, rank: usize) -> Result<GraspDefinition, Setu
     Ok(g)
 }
 
+/// What a session starts from: its scene and its initial policy (its grasp's two-phase minimum-jerk DMP).
+/// Made before the session's loop, by [`SessionStart::of`]: the object's scene compiled once, the grasp read
+/// from the configuration's grasp file, the cylinder's hand-made one, or planned (minutes for an object);
+/// a caller that plans, or starts many sessions of one configuration, makes it once and gives it to
+/// [`super::Session::starting_from`]. A resumed session reads its initial policy from its folder instead.
+#[derive(Clone)]
+pub struct SessionStart {
+    /// The scene the session learns in.
+    pub scene: Scene,
+    /// The initial policy.
+    pub policy: GraspPolicy,
+}
+
+impl std::fmt::Debug for SessionStart {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("SessionStart")
+            .field("object", &self.policy.grasp.object)
+            .field("grasp_rank", &self.policy.grasp.rank)
+            .finish_non_exhaustive()
+    }
+}
+
+impl SessionStart {
+    /// The start of a session of `config`: its scene (the `model` file for the cylinder, else the scene
+    /// generated around its object, compiled once for the scene and the planner) and its initial policy
+    /// ([`initial_policy`]).
+    pub fn of(config: &LearnConfig) -> Result<SessionStart, SetupError> {
+        SessionStart::from_compiled(config, compile(config)?)
+    }
+
+    /// Checks that the start is one of `config`: its grasp of the configuration's object, its timing and
+    /// parameter selection the configuration's.
+    pub fn check_for(&self, config: &LearnConfig) -> Result<(), SetupError> {
+        self.policy.grasp.object_id().require_same(
+            "the session's start",
+            &config.object_id(),
+            "the session's object",
+            "a start is made for one configuration (SessionStart::of)",
+        )?;
+        for (what, same) in [
+            ("timing", self.policy.timing == config.timing),
+            ("parameters", self.policy.parameters == config.parameters),
+        ] {
+            if !same {
+                return Err(SetupError::OtherStart { what });
+            }
+        }
+        Ok(())
+    }
+
+    /// The start of a session of `config` in its scene compiled by [`compile`].
+    pub(super) fn from_compiled(
+        config: &LearnConfig,
+        compiled: Compiled,
+    ) -> Result<SessionStart, SetupError> {
+        match compiled {
+            Compiled::File(scene) => {
+                let policy = initial_policy_in(config, &scene, None)?;
+                Ok(SessionStart {
+                    scene: *scene,
+                    policy,
+                })
+            }
+            Compiled::Object(object) => {
+                let policy = initial_policy_in(config, &object.scene, Some(&object))?;
+                Ok(SessionStart {
+                    scene: object.scene,
+                    policy,
+                })
+            }
+        }
+    }
+}
+
+/// A configuration's scene, compiled: the cylinder's scene file, or the scene generated around its
+/// object (kept whole, for the planner).
+pub(super) enum Compiled {
+    /// The `model` file.
+    File(Box<Scene>),
+    /// The object's generated scene.
+    Object(Box<crate::scene::objects::ObjectScene>),
+}
+
+/// Compiles the scene of `config` ([`load_scene`], with the object kept for the planner).
+pub(super) fn compile(config: &LearnConfig) -> Result<Compiled, SetupError> {
+    Ok(if uses_scene_file(config) {
+        Compiled::File(Box::new(Scene::load(&config.model)?))
+    } else {
+        Compiled::Object(Box::new(object_scene(config)?))
+    })
+}
+
 /// Builds the initial policy of a configuration: the grasp (file or hand-made, its reference measured by
 /// closing the hand at the planned pose), the two-phase minimum-jerk DMP. A grasp file's grasp must be of
 /// the session's object (the same digest; [`crate::scene::objects::ObjectError::DifferentObject`]).
 pub fn initial_policy(config: &LearnConfig, scene: &Scene) -> Result<GraspPolicy, SetupError> {
+    initial_policy_in(config, scene, None)
+}
+
+/// [`initial_policy`] with the object's scene already compiled (`object`), or compiled here where the
+/// planner needs it.
+fn initial_policy_in(
+    config: &LearnConfig,
+    scene: &Scene,
+    object: Option<&crate::scene::objects::ObjectScene>,
+) -> Result<GraspPolicy, SetupError> {
+    // Compiled here at most once, and only where the planner needs it.
+    let compiled = std::cell::OnceCell::new();
+    let object_of = |config: &LearnConfig| object_in(object, &compiled, config);
     let rank = config.grasp_rank.unwrap_or(1);
     let grasp = match &config.grasp {
         Some(path) => {
@@ -134,8 +245,8 @@ pub fn initial_policy(config: &LearnConfig, scene: &Scene) -> Result<GraspPolicy
         }
         None if uses_scene_file(config) => GraspDefinition::cylinder_power_grasp(),
         None => {
-            let object = object_scene(config)?;
-            let list = crate::planner::search::plan_grasps(&object, &session_planner(config))?;
+            let object = object_of(config)?;
+            let list = crate::planner::search::plan_grasps(object, &session_planner(config))?;
             crate::planner::search::select_rank(
                 &list.into_iter().map(|p| p.definition).collect::<Vec<_>>(),
                 rank,
@@ -148,12 +259,12 @@ pub fn initial_policy(config: &LearnConfig, scene: &Scene) -> Result<GraspPolicy
     }
     let mut grasp = grasp;
     if config.preshape == Preshape::Planner {
-        let object = object_scene(config)?;
+        let object = object_of(config)?;
         let planner = crate::planner::search::PlannerConfig {
             timing: config.timing,
             ..Default::default()
         };
-        grasp.preshape = crate::planner::search::close_preshape(&object, &planner, &grasp)
+        grasp.preshape = crate::planner::search::close_preshape(object, &planner, &grasp)
             .map_err(SetupError::Preshape)?;
     }
     let grasp = with_measured_reference(scene, &grasp, config.timing.duration / 2.0)
@@ -162,6 +273,21 @@ pub fn initial_policy(config: &LearnConfig, scene: &Scene) -> Result<GraspPolicy
         GraspPolicy::initial_with(&grasp, &scene.object_nominal, config.timing, config.dmp)?;
     policy.parameters = config.parameters;
     Ok(policy)
+}
+
+/// `object`, or the configuration's object scene compiled into `compiled` (once).
+fn object_in<'a>(
+    object: Option<&'a crate::scene::objects::ObjectScene>,
+    compiled: &'a std::cell::OnceCell<crate::scene::objects::ObjectScene>,
+    config: &LearnConfig,
+) -> Result<&'a crate::scene::objects::ObjectScene, SetupError> {
+    if let Some(o) = object {
+        return Ok(o);
+    }
+    if compiled.get().is_none() {
+        let _ = compiled.set(object_scene(config)?);
+    }
+    Ok(compiled.get().expect("compiled just above"))
 }
 
 /// The planner as a session asks for its grasp: vetted with the session's own timing (reach distance and
