@@ -208,6 +208,7 @@ pub fn run_session_in_pool(
             resume,
             std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false)),
             pi2grasp::session::CheckpointEvery::UPDATE,
+            None,
             |_| {},
         )
     })

@@ -108,7 +108,7 @@ fn a_session_checkpointed_every_2_updates_resumes_byte_identical_after_a_crash()
     // The progress callback runs once an update's files are written, before its checkpoint: dying there is a
     // kill between the two.
     let crash = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
-        run_session(&valid, &dir, false, stop.clone(), every, |row| {
+        run_session(&valid, &dir, false, stop.clone(), every, None, |row| {
             if row.update == 3 {
                 panic!("simulated kill after update 3's files");
             }
@@ -126,7 +126,7 @@ fn a_session_checkpointed_every_2_updates_resumes_byte_identical_after_a_crash()
         3,
         "the checkpoint holds updates 0..=2"
     );
-    run_session(&valid, &dir, true, stop, every, |_| {}).unwrap();
+    run_session(&valid, &dir, true, stop, every, None, |_| {}).unwrap();
     let (resumed, uninterrupted) = (session_files(&dir), session_files(&straight));
     let names = |f: &[(String, Vec<u8>)]| f.iter().map(|(n, _)| n.clone()).collect::<Vec<_>>();
     assert_eq!(names(&resumed), names(&uninterrupted));

@@ -39,29 +39,18 @@ pub struct SessionSummary {
 /// Runs (or, with `resume`, continues) a session in `dir`, calling `progress` after every update and saving
 /// `checkpoint.json` as `every` says ([`CheckpointEvery::UPDATE`]: after every update; in any case when the run
 /// stops). A resume continues from the last checkpoint: the updates after it are computed again, to the bit,
-/// and their files rewritten.
+/// and their files rewritten. A new session starts from `start` (its scene and initial policy, made by the
+/// caller: [`super::Session::starting_from`]), or, without one, from [`SessionStart::of`] its configuration,
+/// planned after the configuration is written, so that a run killed while its grasp is planned starts again
+/// from it; a resume ignores `start`.
 pub fn run_session(
     config: &ValidLearnConfig,
     dir: &Path,
     resume: bool,
     stop: Arc<AtomicBool>,
     every: CheckpointEvery,
-    progress: impl FnMut(&CurveRow),
-) -> Result<SessionSummary, SessionError> {
-    run_session_from(config, dir, resume, stop, every, progress, None)
-}
-
-/// [`run_session`] of a new session from `start` (its scene and initial policy, made by the caller), or,
-/// without one, from [`SessionStart::of`] its configuration (planned after the configuration is written,
-/// so that a run killed while its grasp is planned starts again from it). A resume ignores `start`.
-pub(super) fn run_session_from(
-    config: &ValidLearnConfig,
-    dir: &Path,
-    resume: bool,
-    stop: Arc<AtomicBool>,
-    every: CheckpointEvery,
-    progress: impl FnMut(&CurveRow),
     start: Option<SessionStart>,
+    progress: impl FnMut(&CurveRow),
 ) -> Result<SessionSummary, SessionError> {
     use SessionError::{Checkpoint, File, Run, Setup};
     // A session killed before its first checkpoint resumes by starting again (from the same folder's config).

@@ -26,7 +26,7 @@ use super::config::{LearnConfig, ValidLearnConfig};
 use super::error::SessionError;
 use super::folder::SessionFolder;
 use super::rows::CurveRow;
-use super::run::{run_session_from, SessionSummary};
+use super::run::{run_session, SessionSummary};
 use super::setup::{SessionStart, SetupError};
 use crate::optim::CheckpointEvery;
 
@@ -111,14 +111,14 @@ impl Session {
         progress: impl FnMut(&CurveRow) + Send,
     ) -> Result<SessionSummary, SessionError> {
         self.install(|| {
-            run_session_from(
+            run_session(
                 &self.config,
                 folder.dir(),
                 folder.resumes(),
                 self.stop.clone(),
                 self.every,
-                progress,
                 self.start.clone(),
+                progress,
             )
         })
     }
