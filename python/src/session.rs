@@ -20,6 +20,8 @@ use crate::{convert, errors};
 pub struct PySession {
     config: PyLearnConfig,
     threads: Option<usize>,
+    /// The session, its thread pool started once.
+    session: Session,
 }
 
 /// What a finished (or stopped) session left: its folder, its learning curve, why it stopped.
@@ -131,8 +133,12 @@ impl PySession {
     #[pyo3(signature = (config, *, threads = None))]
     fn new(config: &Bound<'_, PyLearnConfig>, threads: Option<usize>) -> PyResult<Self> {
         let config = config.get().clone();
-        session_of(&config, threads)?;
-        Ok(PySession { config, threads })
+        let session = session_of(&config, threads)?;
+        Ok(PySession {
+            config,
+            threads,
+            session,
+        })
     }
 
     /// The configuration.
@@ -160,12 +166,7 @@ impl PySession {
             )));
         }
         let folder = SessionFolder::create(&out, force).map_err(errors::to_py)?;
-        run_observed(
-            py,
-            session_of(&self.config, self.threads)?,
-            folder,
-            observer,
-        )
+        run_observed(py, self.session.clone(), folder, observer)
     }
 
     fn __repr__(&self) -> PyResult<String> {
