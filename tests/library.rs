@@ -17,6 +17,19 @@ fn short() -> LearnConfig {
     }
 }
 
+/// Each of `files` is the same, byte for byte, in folders `a` and `b`.
+fn same_files(a: &Path, b: &Path, files: &[&str]) {
+    for file in files {
+        let read = |d: &Path| std::fs::read(d.join(file)).unwrap();
+        assert!(
+            read(a) == read(b),
+            "{file} differs between {} and {}",
+            a.display(),
+            b.display()
+        );
+    }
+}
+
 #[test]
 fn a_session_from_code_is_the_session_learn_writes() {
     let tmp = tempfile::tempdir().unwrap();
@@ -48,18 +61,16 @@ fn a_session_from_code_is_the_session_learn_writes() {
         cli.to_str().unwrap(),
     ]);
     assert_eq!(code, 0, "{text}");
-    for file in [
-        "learning_curve.csv",
-        "evaluation.csv",
-        "policy_final.json",
-        "config.resolved.toml",
-    ] {
-        let read = |d: &Path| std::fs::read(d.join(file)).unwrap();
-        assert!(
-            read(&lib) == read(&cli),
-            "{file} differs between the library and learn"
-        );
-    }
+    same_files(
+        &lib,
+        &cli,
+        &[
+            "learning_curve.csv",
+            "evaluation.csv",
+            "policy_final.json",
+            "config.resolved.toml",
+        ],
+    );
     // A folder without a session is no session to resume; one with a session resumes with its config.
     let empty = tmp.path().join("empty");
     std::fs::create_dir(&empty).unwrap();
@@ -157,15 +168,16 @@ fn a_session_given_its_start_is_the_session_that_makes_its_own() {
         .unwrap()
         .run(&SessionFolder::create(&given, false).unwrap(), |_| {})
         .unwrap();
-    for file in [
-        "policy_initial.json",
-        "policy_final.json",
-        "learning_curve.csv",
-        "checkpoint.json",
-    ] {
-        let read = |d: &Path| std::fs::read(d.join(file)).unwrap();
-        assert!(read(&own) == read(&given), "{file} differs");
-    }
+    same_files(
+        &own,
+        &given,
+        &[
+            "policy_initial.json",
+            "policy_final.json",
+            "learning_curve.csv",
+            "checkpoint.json",
+        ],
+    );
     // A start of another configuration's timing is refused, naming what differs.
     let mut slower = short();
     slower.timing.duration += 0.5;

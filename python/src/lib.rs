@@ -20,6 +20,19 @@ mod planner;
 mod policy;
 mod session;
 
+/// `threads` checked: at least 1, at most 1024 (as `--threads`).
+fn check_threads(threads: Option<usize>) -> PyResult<Option<usize>> {
+    match threads {
+        Some(0) => Err(errors::ConfigError::new_err(
+            "threads = 0: expected at least 1",
+        )),
+        Some(n) if n > 1024 => Err(errors::ConfigError::new_err(format!(
+            "threads = {n}: expected at most 1024"
+        ))),
+        other => Ok(other),
+    }
+}
+
 /// Runs `f` on `threads` worker threads (a pool of its own), or on rayon's global pool when `None`, with
 /// the interpreter released.
 fn detached<R: Send>(
@@ -27,18 +40,8 @@ fn detached<R: Send>(
     threads: Option<usize>,
     f: impl FnOnce() -> R + Send,
 ) -> PyResult<R> {
-    let pool = match threads {
+    let pool = match check_threads(threads)? {
         None => None,
-        Some(0) => {
-            return Err(errors::ConfigError::new_err(
-                "threads = 0: expected at least 1",
-            ))
-        }
-        Some(n) if n > 1024 => {
-            return Err(errors::ConfigError::new_err(format!(
-                "threads = {n}: expected at most 1024"
-            )))
-        }
         Some(n) => Some(
             rayon::ThreadPoolBuilder::new()
                 .num_threads(n)

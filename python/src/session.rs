@@ -116,11 +116,8 @@ fn run_observed(
 
 fn session_of(config: &PyLearnConfig, threads: Option<usize>) -> PyResult<Session> {
     let session = Session::of(config.inner.clone());
-    match threads {
+    match crate::check_threads(threads)? {
         None => Ok(session),
-        Some(0) => Err(errors::ConfigError::new_err(
-            "threads = 0: expected at least 1",
-        )),
         Some(n) => session.threads(n).map_err(errors::to_py),
     }
 }
