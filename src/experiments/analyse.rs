@@ -9,7 +9,7 @@
 //! `<!-- analyse:KEY begin -->` and the next `<!-- analyse:KEY end -->`, everything else as it was.
 //!
 //! A number the prose states is an inline value, `<!-- value:NAME -->0.96<!-- /value -->`, which `analyse`
-//! rewrites the same way ([`rewrite_values`]; the names and what each one is: `claims::values`). The
+//! rewrites the same way ([`rewrite_values`]; the names and what each one is: `readme::values`). The
 //! README and `docs/*.md` of the folder above DIR are rewritten too when they hold a marker
 //! ([`companion_texts`]), so that the project's README states its results from the same files.
 //! [`hand_typed_numbers`] finds the numbers a prose text states outside them: the prose test
@@ -21,112 +21,25 @@
 
 use std::path::Path;
 
-use serde::de::DeserializeOwned;
-use serde::{Deserialize, Serialize};
-
-use super::{fig3, io, registry, write_file, ExperimentError, Result};
-
-/// The file in an experiment folder holding what only the run knew.
-pub const RUN_FILE: &str = "run.toml";
-
-/// `run.toml`: what only the run knew.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct RunRecord {
-    /// The experiment's wall time, s.
-    pub wall_time_s: f64,
-    /// Learning sessions that were already complete and reused rather than run.
-    pub reused_sessions: usize,
-    /// Lines the run adds to the summary before its scale line (e.g. whether `panels.png` was drawn).
-    #[serde(default)]
-    pub notes: Vec<String>,
-}
-
-impl RunRecord {
-    /// Reads `dir/run.toml`.
-    pub fn read(dir: &Path) -> Result<RunRecord> {
-        let path = dir.join(RUN_FILE);
-        let text = crate::report::read_text_limited(&path, crate::report::TEXT_LIMIT)
-            .map_err(|e| io(&path, e))?;
-        toml::from_str(&text).map_err(|e| ExperimentError::BadResult {
-            path,
-            message: e.to_string(),
-        })
-    }
-
-    /// Writes `dir/run.toml`.
-    pub fn write(&self, dir: &Path) -> Result<()> {
-        let text =
-            toml::to_string_pretty(self).map_err(|e| ExperimentError::Setup(e.to_string()))?;
-        write_file(&dir.join(RUN_FILE), text.as_bytes())
-    }
-}
-
-/// An experiment's `config.resolved.toml`, read back.
-#[derive(Debug, Clone, Deserialize)]
-#[serde(bound = "T: DeserializeOwned")]
-pub struct Resolved<T> {
-    /// The experiment's name.
-    pub experiment: String,
-    /// Run at the `--quick` scale.
-    pub quick: bool,
-    /// The run's `--seeds`.
-    pub seeds: Vec<u64>,
-    /// The experiment file, as resolved (with `--quick` applied).
-    pub config: T,
-    /// Fig. 3's protocol, for the experiments that analyse its sessions.
-    pub learning: Option<fig3::Config>,
-}
-
-impl<T: DeserializeOwned> Resolved<T> {
-    /// Reads `dir/config.resolved.toml`.
-    pub fn read(dir: &Path) -> Result<Resolved<T>> {
-        let path = dir.join("config.resolved.toml");
-        let text = crate::report::read_text_limited(&path, crate::report::TEXT_LIMIT)
-            .map_err(|e| io(&path, e))?;
-        toml::from_str(&text).map_err(|e| ExperimentError::BadResult {
-            path,
-            message: e.to_string(),
-        })
-    }
-
-    /// Fig. 3's protocol, which this experiment's file must carry.
-    pub fn learning(&self, dir: &Path) -> Result<&fig3::Config> {
-        self.learning
-            .as_ref()
-            .ok_or_else(|| ExperimentError::BadResult {
-                path: dir.join("config.resolved.toml"),
-                message: "no [learning] table (Fig. 3's protocol)".into(),
-            })
-    }
-}
-
-/// McNemar's test on paired binary outcomes `(first, second)` (same position, same seed): the discordant
-/// counts (first succeeds and second fails, the reverse) and the exact p.
-pub(crate) fn mcnemar(pairs: impl IntoIterator<Item = (bool, bool)>) -> (u64, u64, f64) {
-    let (mut b, mut c) = (0, 0);
-    for (x, y) in pairs {
-        match (x, y) {
-            (true, false) => b += 1,
-            (false, true) => c += 1,
-            _ => {}
-        }
-    }
-    (b, c, crate::stats::mcnemar_exact(b, c))
-}
-
-/// The summary lines of experiment `name` from the files in `dir` (without the run's notes and scale line).
-fn body(name: &str, dir: &Path) -> Result<Vec<String>> {
-    registry::find(name)
-        .ok_or_else(|| ExperimentError::UnknownName {
-            name: name.to_string(),
-        })?
-        .summary(dir)
-}
+use super::common::{io, write_file, ExperimentError, Result};
+use super::experiment::Entry;
+use super::record::Resolved;
+pub use super::record::{RunRecord, RUN_FILE};
+use super::registry;
+pub use super::registry::experiment_folders;
 
 /// The text of `dir/summary.md` for experiment `name`, from the files in `dir`.
 pub fn summary_text(name: &str, dir: &Path) -> Result<String> {
-    let mut lines = body(name, dir)?;
+    summary_text_of(
+        registry::find(name).ok_or_else(|| registry::unknown(name))?,
+        dir,
+    )
+}
+
+/// The text of `dir/summary.md` for the experiment `entry` (the registry's or a program's own), from the
+/// files in `dir`: its own lines, the run's notes, and the scale line.
+pub fn summary_text_of(entry: &dyn Entry, dir: &Path) -> Result<String> {
+    let mut lines = entry.summary(dir)?;
     let resolved: Resolved<toml::Value> = Resolved::read(dir)?;
     let run = RunRecord::read(dir)?;
     for note in &run.notes {
@@ -157,26 +70,32 @@ pub fn write_summary(name: &str, dir: &Path) -> Result<()> {
     write_file(&dir.join("summary.md"), text.as_bytes())
 }
 
-/// The experiment folders under `root` (those of the [registry](registry::REGISTRY) that hold a
-/// `config.resolved.toml`).
-pub fn experiment_folders(root: &Path) -> Vec<(&'static str, std::path::PathBuf)> {
-    registry::names()
-        .into_iter()
-        .map(|n| (n, root.join(n)))
-        .filter(|(_, d)| d.join("config.resolved.toml").is_file())
-        .collect()
+/// Writes `dir/summary.md` for the experiment `entry` from the files in `dir`.
+pub fn write_summary_of(entry: &dyn Entry, dir: &Path) -> Result<()> {
+    let text = summary_text_of(entry, dir)?;
+    write_file(&dir.join("summary.md"), text.as_bytes())
 }
 
 /// The claims of the README's summary whose experiment has not run under `root` (as `NAME/FILE`): their
 /// rows say "not run", and `analyse` names them.
 pub fn missing_claims(root: &Path) -> Vec<String> {
-    super::claims::missing_claims(root)
+    super::readme::missing_claims(root)
 }
 
 /// The generated tables of `root/README.md`, by key, from the experiment folders under `root`. A key whose
 /// experiment folder is missing is left out (its block in the README is then left as it is).
 pub fn readme_tables(root: &Path) -> Result<Vec<(String, String)>> {
-    super::claims::tables(root)
+    let mut out = super::readme::tables(root)?;
+    // `table:NAME:K`: the K-th table of experiment NAME's summary, as `summary.md` has it.
+    for (name, dir) in registry::experiment_folders(root) {
+        for (k, table) in super::readme::summary_tables(&summary_text(name, &dir)?)
+            .into_iter()
+            .enumerate()
+        {
+            out.push((format!("table:{name}:{}", k + 1), table));
+        }
+    }
+    Ok(out)
 }
 
 /// `text` with the block between `<!-- analyse:KEY begin -->` and `<!-- analyse:KEY end -->` replaced by
@@ -238,7 +157,7 @@ fn marker(line: &str, which: &str) -> Option<String> {
 /// `root`.
 pub fn readme_text(root: &Path) -> Result<String> {
     let tables = readme_tables(root)?;
-    let values = super::claims::values(root)?;
+    let values = super::readme::values::values(root)?;
     generated_text(root, &root.join("README.md"), &tables, &values)
 }
 
@@ -278,7 +197,7 @@ pub fn companion_texts(root: &Path) -> Result<Vec<(std::path::PathBuf, String)>>
         paths.extend(docs);
     }
     let tables = readme_tables(root)?;
-    let values = super::claims::values(root)?;
+    let values = super::readme::values::values(root)?;
     let mut out = Vec::new();
     for path in paths {
         let Ok(text) = std::fs::read_to_string(&path) else {

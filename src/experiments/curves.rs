@@ -1,11 +1,11 @@
 //! Learning curves as the experiments draw them: success rate over PI² updates, one line per group (mean
 //! over seeds with its 95 % band) and, where asked, their average.
 
-use super::ExperimentError;
+use super::common::ExperimentError;
 use std::path::Path;
 
+use super::common::Result;
 use super::sessions::ci;
-use super::Result;
 use crate::charts::{line_chart, Line, LinePanel};
 
 /// Learning-curve lines from `(group, seed, update, success)` rows: one line per group (mean over seeds,

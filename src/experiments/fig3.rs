@@ -16,20 +16,17 @@
 //! session, where the learned policy misses on its evaluation positions (from the session's `evaluation.csv`),
 //! in σ along and across the major axis.
 
-use super::registry::{About, Experiment, SessionList};
+use super::experiment::{About, Claims, Experiment};
+use super::sessions::SessionList;
+use crate::report::validate::CsvSpec;
 use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
-use crate::config::ConfigError;
-use crate::grasp::UncertaintySpec;
-
-use super::analyse::Resolved;
+use super::common::{read_csv, write_csv, Ctx, ExperimentError, Result};
 use super::curves::{curve_lines, learning_curve_chart};
-use super::{
-    evaluate, obtain_session, positions, read_csv, session_scene, task_for, write_csv, Ctx,
-    ExperimentConfig, ExperimentError, Result, Scale, SessionResult,
-};
+use super::record::Resolved;
+use super::sessions::{evaluate, positions, session_scene, task_for};
 use crate::session::{EvaluationRow, LearnConfig};
 
 /// The files Fig. 3 writes.
@@ -43,162 +40,8 @@ pub const FILES: &[&str] = &[
 
 use super::sessions::FRESH_STREAM;
 
-/// `experiments/fig3.toml`: the learning protocol of Sec. V-A, shared by Fig. 4–6 and the finger swap.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Config {
-    /// Orientations of the major axis, degrees.
-    pub alphas_deg: Vec<f64>,
-    /// σ along the major axis, cm.
-    pub sigma_major_cm: f64,
-    /// σ along the minor axis, cm.
-    pub sigma_minor_cm: f64,
-    /// The paper's scale.
-    pub scale: Scale,
-    /// The `--quick` scale.
-    pub quick: Scale,
-    /// New positions on which the initial and learned policies are also evaluated (see the module docs).
-    pub fresh_positions: usize,
-    /// `fresh_positions` under `--quick`.
-    pub quick_fresh_positions: usize,
-    /// Session settings that differ from the task's defaults (a partial learn configuration: the keys of
-    /// `pi2grasp learn --config`), e.g. the paper-literal preset of `fig3_literal.toml`. α, σ, the scale
-    /// and the seed are this experiment's.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub learn: Option<LearnConfig>,
-}
-
-impl ExperimentConfig for Config {
-    fn check(&self) -> std::result::Result<(), ConfigError> {
-        super::check_alphas_deg(&self.alphas_deg, 64)?;
-        super::check_sigmas_cm(&[
-            ("sigma_major_cm", self.sigma_major_cm),
-            ("sigma_minor_cm", self.sigma_minor_cm),
-        ])?;
-        super::check_counts(
-            &[
-                ("fresh_positions", self.fresh_positions),
-                ("quick_fresh_positions", self.quick_fresh_positions),
-            ],
-            1..=100_000,
-        )?;
-        super::check_learn(&self.learn)?;
-        super::check_scales(&self.scale, &self.quick)
-    }
-
-    fn quick(mut self) -> Self {
-        self.scale = self.quick;
-        self.fresh_positions = self.quick_fresh_positions;
-        self
-    }
-}
-
-impl Config {
-    /// Checks that `alpha_deg` is one of this protocol's α (for the experiments that reuse its sessions).
-    pub fn check_alpha(&self, alpha_deg: f64) -> std::result::Result<(), String> {
-        if self.alphas_deg.contains(&alpha_deg) {
-            Ok(())
-        } else {
-            Err(format!(
-                "alpha_deg = {alpha_deg}: expected one of fig3.toml's alphas_deg {:?}",
-                self.alphas_deg
-            ))
-        }
-    }
-
-    /// The (α, seed) pairs of the sessions, α-major (only α = `only_alpha`, if given).
-    pub fn alpha_seeds(&self, seeds: &[u64], only_alpha: Option<f64>) -> Vec<(f64, u64)> {
-        self.alphas_deg
-            .iter()
-            .filter(|a| only_alpha.is_none_or(|o| o == **a))
-            .flat_map(|&a| seeds.iter().map(move |&s| (a, s)))
-            .collect()
-    }
-
-    /// The session configuration for `alpha_deg` and `seed` (everything else the task's defaults, or the
-    /// `[learn]` table's).
-    pub fn learn_config(&self, alpha_deg: f64, seed: u64) -> LearnConfig {
-        let base = self.learn.clone().unwrap_or_default();
-        LearnConfig {
-            uncertainty: UncertaintySpec::gaussian(
-                alpha_deg,
-                self.sigma_major_cm,
-                self.sigma_minor_cm,
-            ),
-            ..self.scale.learn_config_from(base, seed)
-        }
-    }
-
-    /// Roll-outs of all sessions for `n_seeds` seeds.
-    pub fn cost(&self, n_seeds: usize) -> u64 {
-        self.scale.rollouts_per_session() * (self.alphas_deg.len() * n_seeds) as u64
-    }
-}
-
-/// A session's folder name.
-pub fn key(alpha_deg: f64, seed: u64) -> String {
-    format!("alpha_{alpha_deg}_seed_{seed}")
-}
-
-/// One session of the protocol.
-pub struct AlphaSession {
-    /// α, degrees.
-    pub alpha_deg: f64,
-    /// Seed.
-    pub seed: u64,
-    /// The session.
-    pub session: SessionResult,
-}
-
-/// Every (α, seed) session, reused from `<out>/fig3/sessions/` when complete there (see the module docs of
-/// [`super`]). `only_alpha` restricts to one α.
-pub fn sessions(ctx: &Ctx, config: &Config, only_alpha: Option<f64>) -> Result<Vec<AlphaSession>> {
-    let shared = family_dirs(&ctx.opts.out, &ctx.dir);
-    let mut out = Vec::new();
-    for (alpha, seed) in config.alpha_seeds(&ctx.opts.seeds, only_alpha) {
-        let c = config.learn_config(alpha, seed);
-        let session = obtain_session(ctx, &key(alpha, seed), &c, &shared)?;
-        out.push(AlphaSession {
-            alpha_deg: alpha,
-            seed,
-            session,
-        });
-    }
-    Ok(out)
-}
-
-/// The experiments that share Fig. 3's sessions: each reuses a complete session from the others' folders.
-pub const FAMILY: [&str; 5] = ["fig3", "fig4", "fig5", "finger_swap", "fig6"];
-
-/// The `sessions/` folders of Fig. 3's [`FAMILY`] under the output root `out`, but that of `own` (an
-/// experiment's folder).
-pub fn family_dirs(out: &Path, own: &Path) -> Vec<std::path::PathBuf> {
-    let own = own.join("sessions");
-    FAMILY
-        .iter()
-        .map(|n| out.join(n).join("sessions"))
-        .filter(|d| *d != own)
-        .collect()
-}
-
-/// The sessions of the protocol `learning` (only α = `only_alpha`, if given), as Fig. 3's family runs
-/// them from the experiment folder `dir`.
-pub(crate) fn protocol_sessions(
-    learning: &Config,
-    only_alpha: Option<f64>,
-    dir: &Path,
-    out: &Path,
-    seeds: &[u64],
-) -> SessionList {
-    SessionList {
-        sessions: learning
-            .alpha_seeds(seeds, only_alpha)
-            .into_iter()
-            .map(|(alpha, seed)| (key(alpha, seed), learning.learn_config(alpha, seed)))
-            .collect(),
-        shared: family_dirs(out, dir),
-    }
-}
+pub use super::protocol::{key, Config};
+use super::protocol::{protocol_sessions, sessions, AlphaSession};
 
 csv_row! {
     /// One row of `learning_curves.csv`.
@@ -619,6 +462,22 @@ pub fn plot(dir: &Path) -> Result<()> {
     )
 }
 
+/// The CSV files it writes, with their columns (what `pi2grasp plot` checks before it draws).
+pub(crate) const CSVS: &[CsvSpec] = &[
+    CsvSpec {
+        file: "learning_curves.csv",
+        columns: CurveCsvRow::COLUMNS,
+    },
+    CsvSpec {
+        file: "fresh.csv",
+        columns: FreshRow::COLUMNS,
+    },
+    CsvSpec {
+        file: "fresh_trials.csv",
+        columns: FreshTrialRow::COLUMNS,
+    },
+];
+
 /// Fig. 3 and its paper-literal ablation `fig3_literal`: one module, two experiment files.
 pub struct Fig3 {
     /// The registry's view of it, under its name (`fig3` or `fig3_literal`).
@@ -626,15 +485,24 @@ pub struct Fig3 {
 }
 
 impl Fig3 {
-    /// The experiment under `name`.
-    pub const fn named(name: &'static str) -> Fig3 {
+    /// The experiment under `name`, its claims' rows for Fig. 3 (`literal` false) or for its
+    /// paper-literal ablation.
+    pub const fn named(name: &'static str, literal: bool) -> Fig3 {
         Fig3 {
             about: About {
                 name,
                 files: FILES,
-                csv_specs: super::inputs::FIG3,
+                csv_specs: CSVS,
                 plot,
                 summary,
+                claims: Some(Claims {
+                    ran: "learning_curves.csv",
+                    rows: if literal {
+                        |d| claim::fig3_rows(d, true)
+                    } else {
+                        |d| claim::fig3_rows(d, false)
+                    },
+                }),
             },
         }
     }
@@ -660,5 +528,227 @@ impl Experiment for Fig3 {
 
     fn run(&self, ctx: &Ctx, config: &Config, _: Option<&Config>) -> Result<Vec<String>> {
         run(ctx, config)
+    }
+}
+
+/// This experiment's rows of the README's summary table: each a claim of the paper (or of an experiment
+/// beyond it) with our measurement, its test and the verdict ([`crate::experiments::claims::verdict`]).
+pub(crate) mod claim {
+
+    use crate::experiments::claims::*;
+    use crate::experiments::common::{read_csv, Result};
+    use crate::stats::holm;
+    use std::path::Path;
+
+    pub(crate) fn fig3_rows(dir: &Path, literal: bool) -> Result<Vec<[String; 5]>> {
+        use crate::experiments::fig3::{Config, FreshRow};
+        let config = crate::experiments::record::Resolved::<Config>::read(dir)?.config;
+        let fresh: Vec<FreshRow> = read_csv(&dir.join("fresh.csv"))?;
+        let mut pooled = Vec::new();
+        let mut per_alpha = Vec::new();
+        let mut per_session = Vec::new();
+        for &alpha in &config.alphas_deg {
+            let mut pairs = Vec::new();
+            for session in sessions_named(dir, &format!("alpha_{alpha}_seed_"))? {
+                let own = first_last(&session)?;
+                pairs.extend(own.iter().copied());
+                per_session.push(own);
+            }
+            pooled.extend(pairs.iter().copied());
+            per_alpha.push((alpha, Paired::of(&pairs)));
+        }
+        let fresh_mean = |alpha: f64, policy: &str| {
+            let v: Vec<f64> = fresh
+                .iter()
+                .filter(|r| r.alpha_deg == alpha && r.policy == policy)
+                .map(|r| r.success_rate)
+                .collect();
+            v.iter().sum::<f64>() / v.len().max(1) as f64
+        };
+        let slash = |f: &dyn Fn(&(f64, Paired)) -> f64| {
+            per_alpha
+                .iter()
+                .map(|x| format!("{:.2}", f(x)))
+                .collect::<Vec<_>>()
+                .join(" / ")
+        };
+        let alphas = config
+            .alphas_deg
+            .iter()
+            .map(|a| format!("{a}"))
+            .collect::<Vec<_>>()
+            .join(", ");
+        let all = Paired::of(&pooled);
+        // The claim is about learning: the verdict is the sessions' (each has its own policy), McNemar pooled
+        // over their positions beside it.
+        let sessions = Clustered::of(&per_session);
+        let holm_p = holm(&per_alpha.iter().map(|x| x.1.p).collect::<Vec<_>>());
+        let gains = per_alpha
+            .iter()
+            .zip(&holm_p)
+            .filter(|(x, &p)| p < LEVEL && x.1.h() >= MIN_EFFECT)
+            .count();
+        let (k0, n0) = rate_of(&pooled, false);
+        let (k1, n1) = rate_of(&pooled, true);
+        let e = config.scale.eval_positions;
+        let fresh_text = format!(
+            "{} → {}",
+            config
+                .alphas_deg
+                .iter()
+                .map(|&a| format!("{:.2}", fresh_mean(a, "initial")))
+                .collect::<Vec<_>>()
+                .join(" / "),
+            config
+                .alphas_deg
+                .iter()
+                .map(|&a| format!("{:.2}", fresh_mean(a, "learned")))
+                .collect::<Vec<_>>()
+                .join(" / ")
+        );
+        let fresh_low: Vec<String> = config
+            .alphas_deg
+            .iter()
+            .filter(|&&a| fresh_mean(a, "learned") < FRESH_TARGET)
+            .map(|a| format!("{a}°"))
+            .collect();
+        // On the fresh draws, pair by pair (the same draws for both policies of a session), when the run kept
+        // its roll-outs (`fresh_trials.csv`).
+        let fresh_paired = fresh_pairs(dir)?.map(|groups| {
+            let pooled: Vec<(bool, bool)> = groups.iter().flatten().copied().collect();
+            format!(
+                "paired on the same draws: pooled {}; {}",
+                Paired::of(&pooled).text("initial", "learned"),
+                Clustered::of(&groups).text("session")
+            )
+        });
+        let learn_test = format!(
+            "initial → learned on the same {} positions per α, pooled: {}; per α (Holm over the {} α): {} of {} \
+             learn; {}",
+            all.n / config.alphas_deg.len().max(1),
+            all.text("initial", "learned"),
+            config.alphas_deg.len(),
+            gains,
+            config.alphas_deg.len(),
+            sessions.text("session"),
+        );
+        if literal {
+            return Ok(vec![[
+                "Fig. 3, the paper's literal parameterisation (θ only, decaying exploration)".into(),
+                "as Fig. 3".into(),
+                format!(
+                    "α = {alphas}°: {} → {} on the evaluation positions; 100 fresh positions: {fresh_text}",
+                    slash(&|x| x.1.before),
+                    slash(&|x| x.1.after)
+                ),
+                match &fresh_paired {
+                    Some(f) => format!("{learn_test}; fresh, {f}"),
+                    None => learn_test,
+                },
+                format!(
+                    "learning {}; {}",
+                    verdict(sessions.p, all.h()),
+                    level_word(k1, n1, 1.0, PAPER_EVAL_N * config.alphas_deg.len() as u64)
+                ),
+            ]]);
+        }
+        Ok(vec![
+            [
+                format!("Fig. 3: initial success over α ∈ {{{alphas}}}°"),
+                format!("0.75–0.85 ({} positions per α)", PAPER_EVAL_N),
+                format!(
+                    "{} ({} seeds × {e} positions per α)",
+                    slash(&|x| x.1.before),
+                    config_seeds(dir)?
+                ),
+                "level against the paper's middle, 0.80".into(),
+                level_word(k0, n0, 0.80, PAPER_EVAL_N * config.alphas_deg.len() as u64),
+            ],
+            [
+                "Fig. 3: success after learning".into(),
+                "1.0 for all α within 25 updates".into(),
+                format!(
+                    "{} after {} updates",
+                    slash(&|x| x.1.after),
+                    config.scale.updates
+                ),
+                learn_test,
+                format!(
+                    "learning {}; {}",
+                    verdict(sessions.p, all.h()),
+                    level_word(k1, n1, 1.0, PAPER_EVAL_N * config.alphas_deg.len() as u64)
+                ),
+            ],
+            [
+                "Fig. 3, the same policies on 100 fresh positions per session".into(),
+                "—".into(),
+                fresh_text,
+                match &fresh_paired {
+                    Some(f) => format!("target: learned ≥ {FRESH_TARGET} at every α; {f}"),
+                    None => format!("target: learned ≥ {FRESH_TARGET} at every α"),
+                },
+                if fresh_low.is_empty() {
+                    "target met".into()
+                } else {
+                    format!("below the target at {}", fresh_low.join(", "))
+                },
+            ],
+        ])
+    }
+
+    /// One session's (initial, learned) outcomes, a pair per draw.
+    type Pairs = Vec<(bool, bool)>;
+
+    /// The (initial, learned) outcome of every fresh draw, grouped by session (α, seed), from a Fig. 3 folder's
+    /// `fresh_trials.csv`; `None` for a run from before the file was written.
+    pub(crate) fn fresh_pairs(dir: &Path) -> Result<Option<Vec<Pairs>>> {
+        use crate::experiments::fig3::FreshTrialRow;
+        let path = dir.join("fresh_trials.csv");
+        if !path.is_file() {
+            return Ok(None);
+        }
+        let rows: Vec<FreshTrialRow> = read_csv(&path)?;
+        Ok(Some(pairs_by_cluster(
+            &rows,
+            |r| r.policy == "initial",
+            |r| r.policy == "learned",
+            |r| (r.alpha_deg.to_bits(), r.seed),
+            |r| r.index,
+            |r| r.success,
+        )))
+    }
+
+    /// The fresh-position target of the learned Fig. 3 policies (issue 26: ≥ 0.95 at 0/45/135°).
+    const FRESH_TARGET: f64 = 0.95;
+
+    #[cfg(test)]
+    mod fresh_tests {
+        use super::fresh_pairs;
+
+        #[test]
+        fn fresh_trials_pair_each_draw_within_its_session() {
+            let tmp = tempfile::tempdir().unwrap();
+            assert!(fresh_pairs(tmp.path()).unwrap().is_none(), "an older run");
+            let mut text =
+                String::from("alpha_deg,seed,policy,index,dx_cm,dy_cm,success,lift,fault\n");
+            // Two sessions of three draws; the learned rows first, to show pairing is by index, not order.
+            for (alpha, seed, initial, learned) in [
+                (0.0, 1, [true, false, false], [true, true, false]),
+                (45.0, 1, [false, false, true], [true, true, true]),
+            ] {
+                for (policy, out) in [("learned", learned), ("initial", initial)] {
+                    for (i, s) in out.iter().enumerate().rev() {
+                        text.push_str(&format!("{alpha},{seed},{policy},{i},0.1,0.2,{s},true,\n"));
+                    }
+                }
+            }
+            std::fs::write(tmp.path().join("fresh_trials.csv"), text).unwrap();
+            let groups = fresh_pairs(tmp.path()).unwrap().unwrap();
+            assert_eq!(groups.len(), 2);
+            let mut g0 = groups[0].clone();
+            g0.sort();
+            assert_eq!(g0, vec![(false, false), (false, true), (true, true)]);
+            assert_eq!(groups[1].iter().filter(|p| !p.0 && p.1).count(), 2);
+        }
     }
 }

@@ -14,7 +14,9 @@
 //!
 //! Writes `paths.csv`, `adaptation.csv`, `distributions.csv` and `fig4.png`.
 
-use super::registry::About;
+use super::claims::p_text;
+use super::experiment::{About, Claims};
+use crate::report::validate::CsvSpec;
 use std::path::Path;
 
 use nalgebra::Vector3;
@@ -22,7 +24,8 @@ use serde::{Deserialize, Serialize};
 
 use crate::config::{require, ConfigError};
 
-use super::{fig3, read_csv, write_csv, Ctx, ExperimentConfig, ExperimentError, Result};
+use super::common::{read_csv, write_csv, Ctx, ExperimentConfig, ExperimentError, Result};
+use super::protocol;
 use crate::charts::{paths_and_scatters, Ellipse, Line, PathPanel, ScatterPanel};
 use crate::grasp::GraspPolicy;
 use crate::scene::Scene;
@@ -166,11 +169,11 @@ fn at_half(policy: &GraspPolicy, until: f64) -> Result<AtHalf> {
     })
 }
 
-pub(crate) fn run(ctx: &Ctx, config: &Config, learning: &fig3::Config) -> Result<Vec<String>> {
+pub(crate) fn run(ctx: &Ctx, config: &Config, learning: &protocol::Config) -> Result<Vec<String>> {
     ctx.progress.set_total(learning.cost(ctx.opts.seeds.len()));
-    let sessions = fig3::sessions(ctx, learning, None)?;
+    let sessions = protocol::sessions(ctx, learning, None)?;
     let scene = Scene::load(learning.learn_config(0.0, 1).model)
-        .map_err(|e| super::ExperimentError::Setup(format!("loading the scene: {e}")))?;
+        .map_err(|e| super::common::ExperimentError::Setup(format!("loading the scene: {e}")))?;
     let center = scene.object_nominal.translation.vector;
     let mut paths = Vec::new();
     let mut adapt = Vec::new();
@@ -574,24 +577,81 @@ pub fn plot(dir: &Path) -> Result<()> {
     .map_err(ExperimentError::Chart)
 }
 
-/// `p = 0.012`, or `p < 0.001` below what three decimals show.
-/// `p = 0.012`, or `p < 0.001`.
-pub(crate) fn p_text(p: f64) -> String {
-    if p < 0.001 {
-        "p < 0.001".into()
-    } else {
-        format!("p = {p:.3}")
-    }
-}
+/// The paper's Pearson R of the yaw at T/2 on α (Fig. 4B).
+pub(crate) const PAPER_YAW_R: f64 = 0.998;
+
+/// The CSV files it writes, with their columns (what `pi2grasp plot` checks before it draws).
+pub(crate) const CSVS: &[CsvSpec] = &[
+    CsvSpec {
+        file: "paths.csv",
+        columns: PathRow::COLUMNS,
+    },
+    CsvSpec {
+        file: "adaptation.csv",
+        columns: AdaptationRow::COLUMNS,
+    },
+    CsvSpec {
+        file: "distributions.csv",
+        columns: DistributionRow::COLUMNS,
+    },
+];
 
 /// This experiment in the registry's terms ([`super::registry`]).
 pub(crate) const ABOUT: About = About {
     name: "fig4",
     files: FILES,
-    csv_specs: super::inputs::FIG4,
+    csv_specs: CSVS,
     plot,
     summary,
+    claims: Some(Claims {
+        ran: "adaptation.csv",
+        rows: |d| Ok(vec![claim::fig4_row(d)?]),
+    }),
 };
+
+/// This experiment's rows of the README's summary table: each a claim of the paper (or of an experiment
+/// beyond it) with our measurement, its test and the verdict ([`crate::experiments::claims::verdict`]).
+pub(crate) mod claim {
+    use super::*;
+    use crate::experiments::claims::*;
+
+    use crate::experiments::common::{read_csv, Result};
+    use std::path::Path;
+
+    /// Fig. 4B and 4C in one row: the verdicts of the table below.
+    pub(crate) fn fig4_row(dir: &Path) -> Result<[String; 5]> {
+        use crate::experiments::fig4::{
+            fig4_points, fig4_tests, yaw_trend_within_seeds, AdaptationRow,
+        };
+        let adapt: Vec<AdaptationRow> = read_csv(&dir.join("adaptation.csv"))?;
+        let (all, _) = fig4_points(&adapt);
+        let t = fig4_tests(&all);
+        let c = t.along_alpha.statistic / (2.0 * t.n as f64).sqrt();
+        // 4B's verdict is the trend within seeds: a seed's sessions share their exploration noise, so the
+        // seed is a block (the pooled Pearson beside it).
+        let (r_within, p_within) = yaw_trend_within_seeds(&adapt);
+        Ok([
+            "Fig. 4B (yaw follows α) and 4C (displacement along α)".into(),
+            "R = 0.998 and 0.992 (n = 4)".into(),
+            format!(
+                "4B: R (yaw, α) within seeds = {r_within:.2}, pooled {:.2}; 4C: mean resultant along α {:.2} (n = {})",
+                t.yaw_pearson.r, c, t.n
+            ),
+            format!(
+                "4B: linear trend of the yaw on α within seeds, permutation {} (pooled Pearson {}); 4C: V-test {} \
+                 (the table below)",
+                p_text(p_within),
+                p_text(t.yaw_pearson.p),
+                p_text(t.along_alpha.p)
+            ),
+            format!(
+                "4B {}, 4C {}",
+                verdict_sized(p_within, r_within, r_within, PAPER_YAW_R),
+                verdict(t.along_alpha.p, c)
+            ),
+        ])
+    }
+}
 
 #[cfg(test)]
 mod tests {

@@ -15,15 +15,17 @@
 //!
 //! Writes `span.csv`, `span_summary.csv`, `flex.csv` and `fig5.png`.
 
-use super::registry::About;
+use super::experiment::{About, Claims};
+use crate::report::validate::CsvSpec;
 use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
 use crate::config::{require, ConfigError};
 
-use super::analyse::Resolved;
-use super::{fig3, read_csv, write_csv, Ctx, ExperimentConfig, ExperimentError, Result};
+use super::common::{read_csv, write_csv, Ctx, ExperimentConfig, ExperimentError, Result};
+use super::protocol;
+use super::record::Resolved;
 use crate::charts::{stacked_line_charts, Line, LinePanel};
 use crate::grasp::GraspPolicy;
 use crate::robot::HandPosture;
@@ -160,9 +162,9 @@ fn hand_of(policy: &GraspPolicy) -> Result<Vec<HandPosture>> {
     Ok(policy.movement(&policy.params())?.hand)
 }
 
-pub(crate) fn run(ctx: &Ctx, config: &Config, learning: &fig3::Config) -> Result<Vec<String>> {
+pub(crate) fn run(ctx: &Ctx, config: &Config, learning: &protocol::Config) -> Result<Vec<String>> {
     ctx.progress.set_total(learning.cost(ctx.opts.seeds.len()));
-    let sessions = fig3::sessions(ctx, learning, None)?;
+    let sessions = protocol::sessions(ctx, learning, None)?;
     let first = sessions
         .first()
         .ok_or_else(|| ExperimentError::Setup("no sessions".into()))?;
@@ -481,11 +483,178 @@ pub fn plot(dir: &Path) -> Result<()> {
     .map_err(ExperimentError::Chart)
 }
 
+/// The CSV files it writes, with their columns (what `pi2grasp plot` checks before it draws).
+pub(crate) const CSVS: &[CsvSpec] = &[
+    CsvSpec {
+        file: "span.csv",
+        columns: SpanRow::COLUMNS,
+    },
+    CsvSpec {
+        file: "span_summary.csv",
+        columns: SpanSummaryRow::COLUMNS,
+    },
+    CsvSpec {
+        file: "flex.csv",
+        columns: FlexRow::COLUMNS,
+    },
+];
+
 /// This experiment in the registry's terms ([`super::registry`]).
 pub(crate) const ABOUT: About = About {
     name: "fig5",
     files: FILES,
-    csv_specs: super::inputs::FIG5,
+    csv_specs: CSVS,
     plot,
     summary,
+    claims: Some(Claims {
+        ran: "span_summary.csv",
+        rows: claim::fig5_rows,
+    }),
 };
+
+/// This experiment's rows of the README's summary table: each a claim of the paper (or of an experiment
+/// beyond it) with our measurement, its test and the verdict ([`crate::experiments::claims::verdict`]).
+pub(crate) mod claim {
+
+    use crate::experiments::claims::*;
+    use crate::experiments::common::{read_csv, Result};
+    use crate::stats::holm;
+    use std::path::Path;
+
+    /// Fig. 5: the span's growth (a one-sample t-test over sessions, its size against the paper's) and the
+    /// F1/F2 difference on the same policies (paired).
+    pub(crate) fn fig5_rows(dir: &Path) -> Result<Vec<[String; 5]>> {
+        use crate::experiments::fig5::{FlexRow, SpanSummaryRow};
+        use crate::stats::{mean, two_sided_p, variance};
+        let summary: Vec<SpanSummaryRow> = read_csv(&dir.join("span_summary.csv"))?;
+        let flex: Vec<FlexRow> = read_csv(&dir.join("flex.csv"))?;
+        let inc: Vec<f64> = summary.iter().map(|r| r.increase_pct).collect();
+        let n = inc.len() as f64;
+        let (m, sd) = (mean(&inc), variance(&inc).sqrt());
+        let t_of = |mu: f64| (m - mu) / (sd / n.sqrt());
+        let p0 = two_sided_p(t_of(0.0), n - 1.0);
+        let p31 = two_sided_p(t_of(PAPER_SPAN_PCT), n - 1.0);
+        let d = m / sd;
+        let wider = inc.iter().filter(|&&x| x > 0.0).count();
+        Ok(vec![
+            [
+                "Fig. 5: the maximum finger span grows".into(),
+                format!("+{PAPER_SPAN_PCT:.0} %"),
+                format!(
+                    "{m:+.1} % (sd {sd:.1}; {wider} of {} sessions wider); at T/2 {:+.1} %",
+                    inc.len(),
+                    mean(&summary.iter().map(|r| r.increase_half_pct).collect::<Vec<_>>())
+                ),
+                format!(
+                    "t-test of the change against 0: t = {:.2}, {}, d = {d:.2}; against +{PAPER_SPAN_PCT:.0} %: {}",
+                    t_of(0.0),
+                    p_text(p0),
+                    p_text(p31)
+                ),
+                verdict_sized(p0, d, m, PAPER_SPAN_PCT).to_string(),
+            ],
+            fingers_row(dir, &flex)?,
+        ])
+    }
+
+    /// One policy's F1 and F2 flexion at every time step, rad.
+    type Fingers = (Vec<f64>, Vec<f64>);
+
+    /// Fig. 5's F1 and F2 flexion of every learned policy (the Fig. 3 sessions that Fig. 5 analyses, from
+    /// their `policy_final.json`: the DMP's hand targets, no simulation), per time step.
+    fn finger_flex(dir: &Path) -> Result<Option<Vec<Fingers>>> {
+        let sessions = dir.join("..").join("fig3");
+        if !sessions.join("sessions").is_dir() {
+            return Ok(None);
+        }
+        let mut out = Vec::new();
+        for s in sessions_named(&sessions, "alpha_")? {
+            let path = s.join("policy_final.json");
+            let text = std::fs::read_to_string(&path)
+                .map_err(|e| crate::experiments::common::io(&path, e))?;
+            let bad = |message: String| crate::experiments::common::ExperimentError::BadResult {
+                path: path.clone(),
+                message,
+            };
+            let policy =
+                crate::grasp::GraspPolicy::from_json(&text).map_err(|e| bad(e.to_string()))?;
+            let hand = policy
+                .movement(&policy.params())
+                .map_err(|e| bad(e.to_string()))?
+                .hand;
+            out.push((
+                hand.iter().map(|h| h[1]).collect(),
+                hand.iter().map(|h| h[2]).collect(),
+            ));
+        }
+        Ok(Some(out))
+    }
+
+    /// Fig. 5: F1 and F2 differ. The same 12 policies give both fingers, so the test is paired: F2 − F1 (positive:
+    /// F1, the upper finger, more open, the paper's direction) at the paper's t = 2.0 s, where the paper saw
+    /// them differ, and per time step with Holm over the steps.
+    fn fingers_row(dir: &Path, flex: &[crate::experiments::fig5::FlexRow]) -> Result<[String; 5]> {
+        let claim = "Fig. 5: the spread fingers F1, F2 differ".to_string();
+        let paper = "p < 0.05 around t = 2.0 s (F1, the upper finger, more open)".to_string();
+        let Some(fingers) = finger_flex(dir)? else {
+            let raw = flex.iter().filter(|r| r.p < LEVEL).count();
+            return Ok([
+                claim,
+                paper,
+                format!("{raw} of {} steps with Welch p < {LEVEL}", flex.len()),
+                "Welch per step (no Fig. 3 sessions to pair)".into(),
+                "not judged".into(),
+            ]);
+        };
+        let steps = fingers.iter().map(|f| f.0.len()).min().unwrap_or(0);
+        let dt = if flex.len() > 1 {
+            flex[1].t - flex[0].t
+        } else {
+            0.01
+        };
+        let at = |k: usize| -> (Vec<f64>, Vec<f64>) {
+            (
+                fingers.iter().map(|f| f.1[k]).collect(),
+                fingers.iter().map(|f| f.0[k]).collect(),
+            )
+        };
+        let tests: Vec<(f64, f64)> = (0..steps)
+            .map(|k| {
+                let (f2, f1) = at(k);
+                paired_difference(&f2, &f1)
+            })
+            .collect();
+        let holm_p = holm(
+            &tests
+                .iter()
+                .map(|t| if t.0.is_nan() { 1.0 } else { t.0 })
+                .collect::<Vec<_>>(),
+        );
+        let significant = (0..steps)
+            .filter(|&k| holm_p[k] < LEVEL && tests[k].1 > 0.0)
+            .count();
+        let k2 = ((2.0 / dt).round() as usize).min(steps.saturating_sub(1));
+        let (f2, f1) = at(k2);
+        let (p2, d2) = tests[k2];
+        let positive = f2.iter().zip(&f1).filter(|(a, b)| a > b).count();
+        let mean_diff =
+            crate::stats::mean(&f2.iter().zip(&f1).map(|(a, b)| a - b).collect::<Vec<_>>());
+        Ok([
+            claim,
+            paper,
+            format!(
+                "at t = 2.0 s F2 − F1 = {mean_diff:+.3} rad, F1 more open in {positive} of {} policies",
+                f1.len()
+            ),
+            format!(
+                "paired t at t = 2.0 s: {}, d = {d2:+.2}; per step (paired, Holm over the {steps} steps): \
+                 {significant} with F1 significantly more open",
+                p_text(p2)
+            ),
+            verdict(p2, d2).to_string(),
+        ])
+    }
+
+    /// The paper's growth of the maximum finger span, % (Fig. 5).
+    const PAPER_SPAN_PCT: f64 = 31.0;
+}

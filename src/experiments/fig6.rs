@@ -21,18 +21,18 @@
 //!
 //! Writes `cells.csv` and `fig6.png`.
 
-use super::registry::About;
+use super::experiment::{About, Claims};
+use crate::report::validate::CsvSpec;
 use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
 use crate::config::{require, ConfigError};
 
-use super::analyse::Resolved;
-use super::{
-    evaluate, fig3, positions, read_csv, session_scene, task_for, write_csv, Ctx, ExperimentConfig,
-    ExperimentError, Result,
-};
+use super::common::{read_csv, write_csv, Ctx, ExperimentConfig, ExperimentError, Result};
+use super::protocol;
+use super::record::Resolved;
+use super::sessions::{evaluate, positions, session_scene, task_for};
 use crate::charts::{grid_charts, GridCell, GridPanel};
 use crate::grasp::{GraspPolicy, ObjectOffset};
 
@@ -127,7 +127,7 @@ impl ExperimentConfig for Config {
 
 impl Config {
     /// Checks that α is one of the learning protocol's.
-    pub fn check_against(&self, learning: &fig3::Config) -> std::result::Result<(), String> {
+    pub fn check_against(&self, learning: &protocol::Config) -> std::result::Result<(), String> {
         learning.check_alpha(self.alpha_deg)
     }
 
@@ -235,7 +235,7 @@ fn check_reachable(
     })
 }
 
-pub(crate) fn run(ctx: &Ctx, config: &Config, learning: &fig3::Config) -> Result<Vec<String>> {
+pub(crate) fn run(ctx: &Ctx, config: &Config, learning: &protocol::Config) -> Result<Vec<String>> {
     let n_seeds = ctx.opts.seeds.len();
     let mut cells = config.cells();
     ctx.progress.set_total(
@@ -262,7 +262,7 @@ pub(crate) fn run(ctx: &Ctx, config: &Config, learning: &fig3::Config) -> Result
             check_reachable(ctx, &scene, &initial, "initial policy", &cells)?;
         }
     }
-    let sessions = fig3::sessions(ctx, learning, Some(config.alpha_deg))?;
+    let sessions = protocol::sessions(ctx, learning, Some(config.alpha_deg))?;
     for s in &sessions {
         // ... and for every learned policy, before any cell is evaluated.
         let scene = session_scene(&s.session.config)?;
@@ -475,11 +475,142 @@ pub fn plot(dir: &Path) -> Result<()> {
     grid_charts(&path, &panels).map_err(ExperimentError::Chart)
 }
 
+/// The CSV files it writes, with their columns (what `pi2grasp plot` checks before it draws).
+pub(crate) const CSVS: &[CsvSpec] = &[CsvSpec {
+    file: "cells.csv",
+    columns: CellRow::COLUMNS,
+}];
+
 /// This experiment in the registry's terms ([`super::registry`]).
 pub(crate) const ABOUT: About = About {
     name: "fig6",
     files: FILES,
-    csv_specs: super::inputs::FIG6,
+    csv_specs: CSVS,
     plot,
     summary,
+    claims: Some(Claims {
+        ran: "cells.csv",
+        rows: |d| Ok(vec![claim::fig6_row(d)?]),
+    }),
 };
+
+/// This experiment's rows of the README's summary table: each a claim of the paper (or of an experiment
+/// beyond it) with our measurement, its test and the verdict ([`crate::experiments::claims::verdict`]).
+pub(crate) mod claim {
+
+    use crate::experiments::claims::*;
+
+    use crate::experiments::common::{read_csv, Result};
+    use std::path::Path;
+
+    /// Fig. 6: the good cells per seed and the failures inside them.
+    /// The paper's good area in Fig. 6: positions with success ≥ 0.95.
+    const PAPER_FIG6_GOOD: usize = 13;
+
+    pub(crate) fn fig6_row(dir: &Path) -> Result<[String; 5]> {
+        use crate::experiments::fig6::CellRow;
+        let cells: Vec<CellRow> = read_csv(&dir.join("cells.csv"))?;
+        let mut seeds: Vec<u64> = cells.iter().map(|c| c.seed).collect();
+        seeds.sort_unstable();
+        seeds.dedup();
+        let good = |c: &&CellRow| c.success_rate >= 0.95 - 1e-12;
+        let per_seed = |policy: &str| {
+            seeds
+                .iter()
+                .map(|&s| {
+                    cells
+                        .iter()
+                        .filter(|c| c.seed == s && c.policy == policy)
+                        .filter(good)
+                        .count()
+                })
+                .collect::<Vec<_>>()
+        };
+        let n_cells = cells
+            .iter()
+            .filter(|c| c.seed == seeds[0] && c.policy == "learned")
+            .count();
+        let inside: Vec<&CellRow> = cells
+            .iter()
+            .filter(|c| c.policy == "learned")
+            .filter(good)
+            .collect();
+        let (fails, trials): (usize, usize) = inside
+            .iter()
+            .fold((0, 0), |(f, t), c| (f + c.failures, t + c.trials));
+        let (learned, initial) = (per_seed("learned"), per_seed("initial"));
+        let list = |v: &[usize]| {
+            v.iter()
+                .map(|x| x.to_string())
+                .collect::<Vec<_>>()
+                .join(" / ")
+        };
+        Ok([
+            "Fig. 6: good cells (≥ 0.95) of the learned policy".into(),
+            format!(
+                "{PAPER_FIG6_GOOD} positions, 3 failures in 260 trials; initial: {PAPER_FIG6_INITIAL} position ≥ 0.9"
+            ),
+            format!(
+                "learned {} of {n_cells} per seed, initial {} of {n_cells}",
+                list(&learned),
+                list(&initial)
+            ),
+            format!(
+                "failures inside the good cells: {}",
+                level_word((trials - fails) as u64, trials as u64, 257.0 / 260.0, 260)
+            ),
+            fig6_verdict(&learned, &initial),
+        ])
+    }
+
+    /// Fig. 6's verdict on the good area: the good cells per seed against the paper's 13 by a one-sample
+    /// t-test over the seeds; "fewer" only when that is significant, and far fewer below half the paper's.
+    fn fig6_verdict(learned: &[usize], initial: &[usize]) -> String {
+        use crate::stats::{mean, two_sided_p, variance};
+        let good: Vec<f64> = learned.iter().map(|&x| x as f64).collect();
+        let n = good.len() as f64;
+        let (m, sd) = (mean(&good), variance(&good).sqrt());
+        let paper = PAPER_FIG6_GOOD as f64;
+        let p = if sd > 0.0 {
+            two_sided_p((m - paper) / (sd / n.sqrt()), n - 1.0)
+        } else if m == paper {
+            1.0
+        } else {
+            0.0
+        };
+        let word = if p >= LEVEL {
+            "not distinguishable from the paper's"
+        } else if m >= paper {
+            "more than the paper's"
+        } else if m < paper / 2.0 {
+            "far fewer than the paper's"
+        } else {
+            "fewer than the paper's"
+        };
+        let gain =
+            (learned.iter().sum::<usize>() as f64 - initial.iter().sum::<usize>() as f64) / n;
+        format!(
+            "{word}: {m:.1} vs {PAPER_FIG6_GOOD} good cells per seed (t-test over {} seeds, {}); learning adds \
+             {gain:.1} per seed",
+            good.len(),
+            p_text(p)
+        )
+    }
+
+    /// The paper's Fig. 6: positions where the initial policy succeeds at ≥ 0.9.
+    const PAPER_FIG6_INITIAL: usize = 1;
+
+    #[cfg(test)]
+    mod tests {
+        use super::fig6_verdict;
+
+        #[test]
+        fn fewer_good_cells_needs_the_seeds_to_agree() {
+            let v = fig6_verdict;
+            assert!(v(&[11, 5, 11], &[0, 0, 0]).starts_with("not distinguishable"));
+            assert!(v(&[9, 8, 9], &[0, 0, 0]).starts_with("fewer than"));
+            assert!(v(&[3, 2, 3], &[0, 0, 0]).starts_with("far fewer"));
+            assert!(v(&[13, 13, 13], &[0, 0, 0]).starts_with("not distinguishable"));
+        }
+    }
+}

@@ -14,7 +14,8 @@
 //! design in which the ends are judged; 20 evaluation positions per session are too few to tell 0.82 from
 //! 0.85) and `learning_curves.png`; the sessions live in `sessions/<object>_rank<r>_seed<s>/`.
 
-use super::registry::About;
+use super::experiment::{About, Claims};
+use crate::report::validate::CsvSpec;
 use std::path::Path;
 
 use serde::{Deserialize, Serialize};
@@ -24,11 +25,10 @@ use crate::planner::search::PlannerConfig;
 use crate::config::ConfigError;
 use crate::grasp::UncertaintySpec;
 
-use super::analyse::Resolved;
+use super::common::{read_csv, write_csv, Ctx, ExperimentConfig, ExperimentError, Result, Scale};
+use super::record::Resolved;
 use super::sessions::fresh_trials;
-use super::{
-    obtain_session, read_csv, write_csv, Ctx, ExperimentConfig, ExperimentError, Result, Scale,
-};
+use super::sessions::obtain_session;
 use crate::experiments::curves::{curve_lines, learning_curve_chart};
 use crate::session::LearnConfig;
 use crate::stats::spearman;
@@ -81,8 +81,8 @@ pub struct Config {
 
 impl ExperimentConfig for Config {
     fn check(&self) -> std::result::Result<(), ConfigError> {
-        super::check_learn(&self.learn)?;
-        super::check_gaussian(self.alpha_deg, self.sigma_major_cm, self.sigma_minor_cm)?;
+        super::common::check_learn(&self.learn)?;
+        super::common::check_gaussian(self.alpha_deg, self.sigma_major_cm, self.sigma_minor_cm)?;
         if self.grasps.is_empty() || self.grasps.len() > 16 {
             return Err(ConfigError::range(
                 "grasps",
@@ -100,14 +100,14 @@ impl ExperimentConfig for Config {
                 )));
             }
         }
-        super::check_counts(
+        super::common::check_counts(
             &[
                 ("fresh_positions", self.fresh_positions),
                 ("quick_fresh_positions", self.quick_fresh_positions),
             ],
             1..=100_000,
         )?;
-        super::check_scales(&self.scale, &self.quick)
+        super::common::check_scales(&self.scale, &self.quick)
     }
 
     fn quick(mut self) -> Self {
@@ -505,13 +505,37 @@ pub fn plot(dir: &Path) -> Result<()> {
     )
 }
 
+/// The CSV files it writes, with their columns (what `pi2grasp plot` checks before it draws).
+pub(crate) const CSVS: &[CsvSpec] = &[
+    CsvSpec {
+        file: "grasps.csv",
+        columns: GraspRow::COLUMNS,
+    },
+    CsvSpec {
+        file: "fresh.csv",
+        columns: FreshRow::COLUMNS,
+    },
+    CsvSpec {
+        file: "correlations.csv",
+        columns: CorrelationRow::COLUMNS,
+    },
+    CsvSpec {
+        file: "learning_curves.csv",
+        columns: CurveRow::COLUMNS,
+    },
+];
+
 /// This experiment in the registry's terms ([`super::registry`]).
 pub(crate) const ABOUT: About = About {
     name: "fig7",
     files: FILES,
-    csv_specs: super::inputs::FIG7,
+    csv_specs: CSVS,
     plot,
     summary,
+    claims: Some(Claims {
+        ran: "grasps.csv",
+        rows: |d| Ok(vec![claim::fig7_row(d)?]),
+    }),
 };
 
 /// The sessions a run with `seeds` into the experiment folder `dir` learns (`--emit-jobs`).
@@ -538,4 +562,109 @@ pub(crate) fn planned_objects(config: &Config) -> Vec<(String, PlannerConfig)> {
         .iter()
         .map(|g| (g.object.clone(), PlannerConfig::default()))
         .collect()
+}
+
+/// This experiment's rows of the README's summary table: each a claim of the paper (or of an experiment
+/// beyond it) with our measurement, its test and the verdict ([`crate::experiments::claims::verdict`]).
+pub(crate) mod claim {
+
+    use crate::experiments::claims::*;
+    use crate::experiments::common::{read_csv, Result};
+    use crate::stats::{fisher_exact, holm};
+    use std::path::Path;
+
+    /// Fig. 7: per grasp, initial → learned on the same fresh positions of every session (`fresh.csv`; McNemar,
+    /// Holm over the grasps), and the learned levels against the paper's.
+    pub(crate) fn fig7_row(dir: &Path) -> Result<[String; 5]> {
+        use crate::experiments::fig7::{FreshRow, GraspRow};
+        let grasps: Vec<GraspRow> = read_csv(&dir.join("grasps.csv"))?;
+        let fresh: Vec<FreshRow> = read_csv(&dir.join("fresh.csv"))?;
+        // Trials per session: the initial policy's, over the (grasp, seed) pairs.
+        let sessions: std::collections::BTreeSet<(&str, u64)> =
+            fresh.iter().map(|t| (t.grasp.as_str(), t.seed)).collect();
+        let per_session =
+            fresh.iter().filter(|t| t.policy == "initial").count() / sessions.len().max(1);
+        let mut tests = Vec::new();
+        for g in &grasps {
+            // By seed: each seed's session has its own policy (the cluster-level test).
+            let by_seed = pairs_by_cluster(
+                &fresh,
+                |t| t.grasp == g.grasp && t.policy == "initial",
+                |t| t.grasp == g.grasp && t.policy == "learned",
+                |t| t.seed,
+                |t| t.index,
+                |t| t.success,
+            );
+            let pairs: Vec<(bool, bool)> = by_seed.concat();
+            tests.push((g.grasp.clone(), Paired::of(&pairs), Clustered::of(&by_seed)));
+        }
+        let holm_p = holm(&tests.iter().map(|x| x.1.p).collect::<Vec<_>>());
+        let pooled_learns = tests
+            .iter()
+            .zip(&holm_p)
+            .filter(|(x, &p)| verdict(p, x.1.h()) == "**reproduced**")
+            .count();
+        // The claim is about learning, so its verdict is the seeds' (Holm over the grasps), the pooled
+        // McNemar beside it.
+        let holm_seeds = holm(&tests.iter().map(|x| x.2.p).collect::<Vec<_>>());
+        let learns = tests
+            .iter()
+            .zip(&holm_seeds)
+            .filter(|(x, &p)| verdict(p, x.1.h()) == "**reproduced**")
+            .count();
+        let seeds_n = tests.first().map_or(0, |x| x.2.n);
+        let backwards = tests.iter().filter(|x| x.1.after < x.1.before).count();
+        // The paper's ends, sorted: three ≈ 0.95, two ≈ 0.6 (20 evaluation positions each); ours sorted, each
+        // against the paper's of the same rank.
+        let paper = [0.95, 0.95, 0.95, 0.6, 0.6];
+        let mut ends: Vec<(u64, u64)> = tests.iter().map(|x| rate_of_paired(&x.1)).collect();
+        ends.sort_by(|a, b| (b.0 * a.1).cmp(&(a.0 * b.1)));
+        let lower = ends
+            .iter()
+            .zip(paper)
+            .filter(|((k, n), r)| {
+                let pk = (r * PAPER_EVAL_N as f64).round() as u64;
+                fisher_exact(*k, *n, pk, PAPER_EVAL_N) < LEVEL && (*k as f64 / *n as f64) < *r
+            })
+            .count();
+        let high = tests.iter().filter(|x| x.1.after >= 0.85 - 1e-12).count();
+        let in_range = grasps
+            .iter()
+            .filter(|g| (0.40..=0.75).contains(&g.initial_success))
+            .count();
+        Ok([
+            "Fig. 7: planner grasps of the H and T, initial → learned".into(),
+            "0.40–0.75 → three ≈ 0.95, two ≈ 0.6".into(),
+            format!(
+                "{} ({per_session} fresh positions per session)",
+                tests
+                    .iter()
+                    .map(|(g, t, _)| format!("{g} {:.2} → {:.2}", t.before, t.after))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            ),
+            format!(
+                "per grasp, Holm over {}: paired t over the {seeds_n} seeds, {learns} learn; McNemar pooled over \
+                 the seeds' positions, {pooled_learns} learn; {backwards} end below their start; ends against \
+                 the paper's sorted levels (Fisher at n = {PAPER_EVAL_N}): {lower} lower; {high} of {} end ≥ 0.85",
+                tests.len(),
+                tests.len()
+            ),
+            format!(
+                "learning **reproduced** in {learns} of {}; {in_range} of {} start in the paper's range; ends {}",
+                tests.len(),
+                grasps.len(),
+                if lower == 0 {
+                    "consistent with the paper's levels".to_string()
+                } else {
+                    format!("lower than the paper's for {lower}")
+                }
+            ),
+        ])
+    }
+
+    /// `(k, n)` of a paired comparison's second rate.
+    fn rate_of_paired(t: &Paired) -> (u64, u64) {
+        ((t.after * t.n as f64).round() as u64, t.n as u64)
+    }
 }

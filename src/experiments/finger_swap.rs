@@ -8,18 +8,18 @@
 //!
 //! Writes `failures.csv` (`seed,variant,trials,failures,faults`), `trials.csv` and `finger_swap.png`.
 
-use super::registry::About;
+use super::experiment::{About, Claims};
+use crate::report::validate::CsvSpec;
 use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
 use crate::config::{require, ConfigError};
 
-use super::analyse::Resolved;
-use super::{
-    evaluate, fig3, positions, read_csv, session_scene, task_for, write_csv, Ctx, ExperimentConfig,
-    ExperimentError, Result,
-};
+use super::common::{read_csv, write_csv, Ctx, ExperimentConfig, ExperimentError, Result};
+use super::protocol;
+use super::record::Resolved;
+use super::sessions::{evaluate, positions, session_scene, task_for};
 use crate::charts::table_chart;
 use crate::grasp::GraspPolicy;
 
@@ -65,7 +65,7 @@ impl ExperimentConfig for Config {
 
 impl Config {
     /// Checks that α is one of the learning protocol's.
-    pub fn check_against(&self, learning: &fig3::Config) -> std::result::Result<(), String> {
+    pub fn check_against(&self, learning: &protocol::Config) -> std::result::Result<(), String> {
         learning.check_alpha(self.alpha_deg)
     }
 }
@@ -145,13 +145,13 @@ pub const VARIANTS: [(&str, &str, usize); 3] = [
     ("both_f2", "both spread fingers follow F2 (lower)", 7),
 ];
 
-pub(crate) fn run(ctx: &Ctx, config: &Config, learning: &fig3::Config) -> Result<Vec<String>> {
+pub(crate) fn run(ctx: &Ctx, config: &Config, learning: &protocol::Config) -> Result<Vec<String>> {
     let n_seeds = ctx.opts.seeds.len();
     ctx.progress.set_total(
         learning.scale.rollouts_per_session() * n_seeds as u64
             + (3 * config.positions * n_seeds) as u64,
     );
-    let sessions = fig3::sessions(ctx, learning, Some(config.alpha_deg))?;
+    let sessions = protocol::sessions(ctx, learning, Some(config.alpha_deg))?;
     let mut failures = Vec::new();
     let mut trials = Vec::new();
     for s in &sessions {
@@ -229,7 +229,7 @@ pub(crate) fn summary(dir: &Path) -> Result<Vec<String>> {
                 .iter()
                 .filter(|t| t.variant == VARIANTS[0].0)
                 .filter_map(|t| outcome(variant, t.seed, t.trial).map(|v| (t.success, v)));
-            (*label, super::analyse::mcnemar(pairs))
+            (*label, crate::stats::mcnemar(pairs))
         })
         .collect();
     let holm = crate::stats::holm(&tests.iter().map(|t| t.1 .2).collect::<Vec<_>>());
@@ -287,11 +287,115 @@ pub fn plot(dir: &Path) -> Result<()> {
     .map_err(ExperimentError::Chart)
 }
 
+/// The CSV files it writes, with their columns (what `pi2grasp plot` checks before it draws).
+pub(crate) const CSVS: &[CsvSpec] = &[
+    CsvSpec {
+        file: "failures.csv",
+        columns: FailureRow::COLUMNS,
+    },
+    CsvSpec {
+        file: "trials.csv",
+        columns: TrialRow::COLUMNS,
+    },
+];
+
 /// This experiment in the registry's terms ([`super::registry`]).
 pub(crate) const ABOUT: About = About {
     name: "finger_swap",
     files: FILES,
-    csv_specs: super::inputs::FINGER_SWAP,
+    csv_specs: CSVS,
     plot,
     summary,
+    claims: Some(Claims {
+        ran: "trials.csv",
+        rows: |d| Ok(vec![claim::finger_swap_row(d)?]),
+    }),
 };
+
+/// This experiment's rows of the README's summary table: each a claim of the paper (or of an experiment
+/// beyond it) with our measurement, its test and the verdict ([`crate::experiments::claims::verdict`]).
+pub(crate) mod claim {
+
+    use crate::experiments::claims::*;
+    use crate::experiments::common::{read_csv, Result};
+    use crate::stats::{fisher_exact, holm};
+    use std::path::Path;
+
+    /// The finger swap: each swapped policy against the learned one on the same positions.
+    pub(crate) fn finger_swap_row(dir: &Path) -> Result<[String; 5]> {
+        use crate::experiments::finger_swap::TrialRow;
+        let trials: Vec<TrialRow> = read_csv(&dir.join("trials.csv"))?;
+        let mut variants: Vec<&str> = Vec::new();
+        for t in &trials {
+            if !variants.contains(&t.variant.as_str()) {
+                variants.push(&t.variant);
+            }
+        }
+        let reference = variants.first().copied().unwrap_or("learned");
+        let failures = |v: &str| {
+            trials
+                .iter()
+                .filter(|t| t.variant == v && !t.success)
+                .count()
+        };
+        let n_of = |v: &str| trials.iter().filter(|t| t.variant == v).count();
+        let mut tests = Vec::new();
+        for &v in variants.iter().skip(1) {
+            let by_seed = pairs_by_cluster(
+                &trials,
+                |t| t.variant == v,
+                |t| t.variant == reference,
+                |t| t.seed,
+                |t| t.trial,
+                |t| t.success,
+            );
+            let pairs: Vec<(bool, bool)> = by_seed.concat();
+            tests.push((v, Paired::of(&pairs), Clustered::of(&by_seed)));
+        }
+        let holm_p = holm(&tests.iter().map(|x| x.1.p).collect::<Vec<_>>());
+        // The paper's own comparison: 3 failures of 100 (learned) against 10 and 7 (both as F1, both as F2).
+        let paper_p: Vec<f64> = [10u64, 7]
+            .iter()
+            .map(|&f| fisher_exact(97, 100, 100 - f, 100))
+            .collect();
+        let worst = tests
+            .iter()
+            .zip(&holm_p)
+            .map(|(x, &p)| verdict(p, x.1.h()))
+            .collect::<Vec<_>>();
+        Ok([
+            "Finger swap: failures (learned / both as F1 / both as F2)".into(),
+            format!(
+                "3 / 10 / 7 of 100 (the paper's own difference: Fisher {} and {})",
+                p_text(paper_p[0]),
+                p_text(paper_p[1])
+            ),
+            variants
+                .iter()
+                .map(|v| format!("{}/{}", failures(v), n_of(v)))
+                .collect::<Vec<_>>()
+                .join(" / "),
+            tests
+                .iter()
+                .zip(&holm_p)
+                .map(|((v, t, c), p)| {
+                    format!(
+                        "{v}: {} (Holm {}); {}",
+                        t.text("the swap", reference),
+                        p_text(*p),
+                        c.text("seed")
+                    )
+                })
+                .collect::<Vec<_>>()
+                .join("; "),
+            if worst.iter().all(|w| *w == worst[0]) {
+                format!(
+                    "the swap hurts: {} (every swap)",
+                    worst.first().copied().unwrap_or("—")
+                )
+            } else {
+                format!("the swap hurts: {}", worst.join(", "))
+            },
+        ])
+    }
+}

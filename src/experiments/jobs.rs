@@ -5,7 +5,7 @@
 //! `reproduce` would create itself (`<out>/<experiment>/sessions/<key>/`). The sessions are independent and
 //! deterministic (each a pure function of its configuration and seed), so they may run in any order, on
 //! any machine, e.g. as the tasks of a Slurm job array (`scripts/slurm/`); a later `reproduce NAME` finds
-//! them complete ([`super::obtain_session`]) and only analyses and draws.
+//! them complete ([`super::sessions::obtain_session`]) and only analyses and draws.
 //!
 //! The list follows the experiments' own rules: Fig. 3's protocol sessions, shared by Fig. 4–6 and the
 //! finger swap, are emitted once, into the folder of the first of those that is chosen (the one that would
@@ -18,7 +18,9 @@
 
 use std::path::{Path, PathBuf};
 
-use super::{complete_session, io, Prepared, Result, RunOptions};
+use super::common::{io, Result, RunOptions};
+use super::run::Prepared;
+use super::sessions::complete_session;
 use crate::session::LearnConfig;
 
 /// One learning session to run.
@@ -36,9 +38,7 @@ pub fn session_jobs(prepared: &[Prepared], opts: &RunOptions) -> Vec<SessionJob>
     let mut jobs: Vec<SessionJob> = Vec::new();
     for p in prepared {
         let own = opts.out.join(p.name).join("sessions");
-        let list = p
-            .plan
-            .sessions(&opts.out.join(p.name), &opts.out, &opts.seeds);
+        let list = p.sessions(&opts.out, &opts.seeds);
         for (key, config) in list.sessions {
             let done = list
                 .shared
@@ -62,7 +62,7 @@ pub fn session_jobs(prepared: &[Prepared], opts: &RunOptions) -> Vec<SessionJob>
 pub fn plan_inputs(prepared: &[Prepared], opts: &RunOptions) -> Result<()> {
     for p in prepared {
         let dir = opts.out.join(p.name);
-        for (object, planner) in p.plan.planned_objects() {
+        for (object, planner) in p.planned_objects() {
             super::plans::ensure_plan(&dir, &object, &planner)?;
         }
     }
@@ -108,15 +108,15 @@ pub fn write_job_lines(jobs: &[SessionJob], bin: &Path, threads: usize) -> Resul
         // the session, so that the folder never pairs one configuration with another's results.
         if dir.exists() {
             crate::session::remove_session_files(&dir).map_err(|message| {
-                super::ExperimentError::Session {
+                super::common::ExperimentError::Session {
                     dir: dir.clone(),
                     message,
                 }
             })?;
         }
-        super::create_dir(&dir)?;
+        super::common::create_dir(&dir)?;
         let text = j.config.to_toml()?;
-        super::write_file(&config, text.as_bytes())?;
+        super::common::write_file(&config, text.as_bytes())?;
         // A grasp file named relative to the working directory (an experiment's own plan) is found from there.
         let cd = match &j.config.grasp {
             Some(g) if g.is_relative() => format!("cd {} && ", word(&cwd)),

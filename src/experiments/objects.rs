@@ -19,7 +19,8 @@
 //! - `grasps.png`: each object's first grasp closed on it (rendered), when OpenGL is there;
 //! - `learning_curves.png`: one panel per object.
 
-use super::registry::About;
+use super::experiment::{About, Claims};
+use crate::report::validate::CsvSpec;
 use std::path::Path;
 
 use serde::{Deserialize, Serialize};
@@ -28,13 +29,12 @@ use crate::config::ConfigError;
 use crate::grasp::{SuccessCriterion, UncertaintySpec};
 use crate::planner::search::PlannerConfig;
 
-use super::analyse::Resolved;
+use super::common::{read_csv, write_csv, Ctx, ExperimentConfig, ExperimentError, Result, Scale};
 use super::curves::{curve_lines, success_panel};
+use super::record::Resolved;
+use super::sessions::obtain_session;
 use super::sessions::{fresh_trials, FreshTrial};
 use super::uncertainty::p_short as p_text;
-use super::{
-    obtain_session, read_csv, write_csv, Ctx, ExperimentConfig, ExperimentError, Result, Scale,
-};
 use crate::charts::{stacked_line_charts, LinePanel};
 use crate::grasp::RotatedGaussian;
 use crate::session::selection::Choice;
@@ -101,7 +101,7 @@ pub struct Config {
 
 impl ExperimentConfig for Config {
     fn check(&self) -> std::result::Result<(), ConfigError> {
-        super::check_learn(&self.learn)?;
+        super::common::check_learn(&self.learn)?;
         for (key, list) in [
             ("objects", &self.objects),
             ("quick_objects", &self.quick_objects),
@@ -126,15 +126,15 @@ impl ExperimentConfig for Config {
                 names.push(name);
             }
         }
-        super::check_gaussian(self.alpha_deg, self.sigma_major_cm, self.sigma_minor_cm)?;
-        super::check_counts(
+        super::common::check_gaussian(self.alpha_deg, self.sigma_major_cm, self.sigma_minor_cm)?;
+        super::common::check_counts(
             &[
                 ("fresh_positions", self.fresh_positions),
                 ("quick_fresh_positions", self.quick_fresh_positions),
             ],
             1..=100_000,
         )?;
-        super::check_scales(&self.scale, &self.quick)
+        super::common::check_scales(&self.scale, &self.quick)
     }
 
     fn quick(mut self) -> Self {
@@ -436,7 +436,7 @@ pub(crate) fn run(ctx: &Ctx, config: &Config) -> Result<Vec<String>> {
                 fault: crate::grasp::Fault::text_of(&t.outcome.fault),
             }));
             if Some(&seed) == seeds.first() {
-                let scene = super::session_scene(&s.config)?;
+                let scene = super::sessions::session_scene(&s.config)?;
                 pictured.push((object.clone(), scene, s.initial.grasp.clone()));
             }
         }
@@ -461,7 +461,7 @@ pub(crate) fn run(ctx: &Ctx, config: &Config) -> Result<Vec<String>> {
         Ok(()) => {}
         Err(e) => {
             if picture.exists() {
-                std::fs::remove_file(&picture).map_err(|err| super::io(&picture, err))?;
+                std::fs::remove_file(&picture).map_err(|err| super::common::io(&picture, err))?;
             }
             notes.push(format!("grasps.png was not drawn: {e}"));
         }
@@ -612,7 +612,7 @@ pub fn compare_after<'a>(
                     .find(|u| u.seed == t.seed && u.index == t.index)
                     .map(|u| (verdict_of(t), verdict_of(u)))
             });
-            let (b, c, p) = super::analyse::mcnemar(pairs);
+            let (b, c, p) = crate::stats::mcnemar(pairs);
             ObjectResult {
                 object: o.to_owned(),
                 initial: mean(o, "initial"),
@@ -641,7 +641,7 @@ fn session_diagnosis(dir: &Path, object: &str, seed: u64, pickup: bool) -> Resul
     let read = |name: &str| -> Result<crate::grasp::GraspPolicy> {
         let path = session.join(name);
         let text = crate::report::read_text_limited(&path, crate::report::TEXT_LIMIT)
-            .map_err(|e| super::io(&path, e))?;
+            .map_err(|e| super::common::io(&path, e))?;
         crate::grasp::GraspPolicy::from_json(&text).map_err(|e| ExperimentError::BadResult {
             path,
             message: e.to_string(),
@@ -1082,13 +1082,37 @@ pub fn plot(dir: &Path) -> Result<()> {
     stacked_line_charts(&path, &panels).map_err(ExperimentError::Chart)
 }
 
+/// The CSV files it writes, with their columns (what `pi2grasp plot` checks before it draws).
+pub(crate) const CSVS: &[CsvSpec] = &[
+    CsvSpec {
+        file: "learning_curves.csv",
+        columns: CurveCsvRow::COLUMNS,
+    },
+    CsvSpec {
+        file: "objects.csv",
+        columns: ResultRow::COLUMNS,
+    },
+    CsvSpec {
+        file: "fresh.csv",
+        columns: TrialRow::COLUMNS,
+    },
+    CsvSpec {
+        file: "grasps.csv",
+        columns: GraspRow::COLUMNS,
+    },
+];
+
 /// This experiment in the registry's terms ([`super::registry`]).
 pub(crate) const ABOUT: About = About {
     name: "objects",
     files: FILES,
-    csv_specs: super::inputs::OBJECTS,
+    csv_specs: CSVS,
     plot,
     summary: summary_from,
+    claims: Some(Claims {
+        ran: "objects.csv",
+        rows: |d| Ok(vec![claim::objects_row(d)?]),
+    }),
 };
 
 /// The sessions a run with `seeds` into the experiment folder `dir` learns (`--emit-jobs`).
@@ -1110,6 +1134,66 @@ pub(crate) fn planned_objects(config: &Config) -> Vec<(String, PlannerConfig)> {
         .iter()
         .map(|o| (o.clone(), config.planner()))
         .collect()
+}
+
+/// This experiment's rows of the README's summary table: each a claim of the paper (or of an experiment
+/// beyond it) with our measurement, its test and the verdict ([`crate::experiments::claims::verdict`]).
+pub(crate) mod claim {
+
+    use crate::experiments::claims::*;
+    use crate::experiments::common::{read_csv, Result};
+    use crate::stats::cohen_h;
+    use std::path::Path;
+
+    /// Beyond the paper: the object benchmark in one row (the generated table has the objects).
+    pub(crate) fn objects_row(dir: &Path) -> Result<[String; 5]> {
+        use crate::experiments::objects::{compare, ResultRow, TrialRow, GOOD_END};
+        let results: Vec<ResultRow> = read_csv(&dir.join("objects.csv"))?;
+        let trials: Vec<TrialRow> = read_csv(&dir.join("fresh.csv"))?;
+        let criterion =
+            crate::experiments::record::Resolved::<crate::experiments::objects::Config>::read(dir)?
+                .config
+                .criterion();
+        let compared = compare(&results, &trials, criterion);
+        let what = match criterion {
+            crate::grasp::SuccessCriterion::Pickup => "pick-up",
+            crate::grasp::SuccessCriterion::Planned => "3 mm",
+        };
+        let enough = compared
+            .iter()
+            .filter(|r| r.learned >= GOOD_END - 1e-12)
+            .count();
+        let mean = crate::stats::mean(&compared.iter().map(|r| r.learned).collect::<Vec<_>>());
+        let learns = compared
+            .iter()
+            .filter(|r| r.p_holm < LEVEL && cohen_h(r.learned, r.initial) >= MIN_EFFECT)
+            .count();
+        let backwards = compared
+            .iter()
+            .filter(|r| r.p_holm < LEVEL && r.learned < r.initial)
+            .count();
+        Ok([
+            "Beyond: objects of one's own, each from the planner's first grasp".into(),
+            "—".into(),
+            format!(
+                "{what}: {}",
+                compared
+                    .iter()
+                    .map(|r| format!("{} {:.2} → {:.2}", r.object, r.initial, r.learned))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            ),
+            format!(
+                "McNemar on the same fresh positions, Holm over {}: {learns} learn (h ≥ {MIN_EFFECT}), {backwards} \
+                 significantly backwards",
+                compared.len()
+            ),
+            format!(
+                "{enough} of {} end ≥ {GOOD_END} {what}, mean {mean:.2} (the objects table below)",
+                compared.len()
+            ),
+        ])
+    }
 }
 
 #[cfg(test)]

@@ -28,7 +28,8 @@
 //!   paired t-test of the per-seed final success against the `reference` optimiser (same seeds).
 //! - `learning_curves.png`: one panel per α, the mean curve of each optimiser with its 95 % band.
 
-use super::registry::About;
+use super::experiment::{About, Claims};
+use crate::report::validate::CsvSpec;
 use std::path::Path;
 
 use serde::{Deserialize, Serialize};
@@ -36,11 +37,11 @@ use serde::{Deserialize, Serialize};
 use crate::config::ConfigError;
 use crate::grasp::UncertaintySpec;
 
-use super::analyse::Resolved;
+use super::common::{read_csv, write_csv, Ctx, ExperimentConfig, ExperimentError, Result, Scale};
 use super::curves::{curve_lines, success_panel};
-use super::{
-    ci, evaluate, obtain_session, positions, read_csv, session_scene, task_for, write_csv, Ctx,
-    ExperimentConfig, ExperimentError, Result, Scale, SessionResult,
+use super::record::Resolved;
+use super::sessions::{
+    ci, evaluate, obtain_session, positions, session_scene, task_for, SessionResult,
 };
 use crate::charts::{stacked_line_charts, LinePanel};
 use crate::optim::OptimizerConfig;
@@ -105,20 +106,20 @@ pub struct Config {
 
 impl ExperimentConfig for Config {
     fn check(&self) -> std::result::Result<(), ConfigError> {
-        super::check_learn(&self.learn)?;
-        super::check_alphas_deg(&self.alphas_deg, 16)?;
-        super::check_sigmas_cm(&[
+        super::common::check_learn(&self.learn)?;
+        super::common::check_alphas_deg(&self.alphas_deg, 16)?;
+        super::common::check_sigmas_cm(&[
             ("sigma_major_cm", self.sigma_major_cm),
             ("sigma_minor_cm", self.sigma_minor_cm),
         ])?;
-        super::check_counts(
+        super::common::check_counts(
             &[
                 ("min_seeds", self.min_seeds),
                 ("quick_min_seeds", self.quick_min_seeds),
             ],
             1..=100,
         )?;
-        super::check_counts(
+        super::common::check_counts(
             &[
                 ("fresh_positions", self.fresh_positions),
                 ("quick_fresh_positions", self.quick_fresh_positions),
@@ -133,7 +134,7 @@ impl ExperimentConfig for Config {
             ));
         }
         for e in &self.optimizers {
-            super::check_label("optimizers.name", &e.name)?;
+            super::common::check_label("optimizers.name", &e.name)?;
             if e.name == "initial" {
                 return Err(ConfigError::range(
                     "optimizers.name",
@@ -155,7 +156,7 @@ impl ExperimentConfig for Config {
                 "one of the optimizers' names",
             ));
         }
-        super::check_scales(&self.scale, &self.quick)
+        super::common::check_scales(&self.scale, &self.quick)
     }
 
     fn quick(mut self) -> Self {
@@ -621,13 +622,37 @@ pub fn plot(dir: &Path) -> Result<()> {
     stacked_line_charts(&path, &panels).map_err(ExperimentError::Chart)
 }
 
+/// The CSV files it writes, with their columns (what `pi2grasp plot` checks before it draws).
+pub(crate) const CSVS: &[CsvSpec] = &[
+    CsvSpec {
+        file: "learning_curves.csv",
+        columns: CurveCsvRow::COLUMNS,
+    },
+    CsvSpec {
+        file: "fresh.csv",
+        columns: FreshRow::COLUMNS,
+    },
+    CsvSpec {
+        file: "fresh_trials.csv",
+        columns: FreshTrialRow::COLUMNS,
+    },
+    CsvSpec {
+        file: "comparison.csv",
+        columns: ComparisonRow::COLUMNS,
+    },
+];
+
 /// This experiment in the registry's terms ([`super::registry`]).
 pub(crate) const ABOUT: About = About {
     name: "optimizers",
     files: FILES,
-    csv_specs: super::inputs::OPTIMIZERS,
+    csv_specs: CSVS,
     plot,
     summary: summary_from,
+    claims: Some(Claims {
+        ran: "comparison.csv",
+        rows: |d| Ok(vec![claim::optimizers_row(d)?]),
+    }),
 };
 
 /// The sessions a run with `seeds` into the experiment folder `dir` learns (`--emit-jobs`).
@@ -641,4 +666,93 @@ pub(crate) fn sessions_of(c: &Config, _dir: &Path, seeds: &[u64]) -> Vec<(String
         }
     }
     sessions
+}
+
+/// This experiment's rows of the README's summary table: each a claim of the paper (or of an experiment
+/// beyond it) with our measurement, its test and the verdict ([`crate::experiments::claims::verdict`]).
+pub(crate) mod claim {
+
+    use crate::experiments::claims::*;
+    use crate::experiments::common::{read_csv, Result};
+    use crate::stats::{cohen_h, holm};
+    use std::path::Path;
+
+    /// Beyond the paper: the optimisers' final success on fresh positions, paired by seed against the
+    /// reference (Holm over every comparison, as `comparison.csv` gives).
+    pub(crate) fn optimizers_row(dir: &Path) -> Result<[String; 5]> {
+        use crate::experiments::optimizers::ComparisonRow;
+        let rows: Vec<ComparisonRow> = read_csv(&dir.join("comparison.csv"))?;
+        let seeds = rows.first().map_or(0, |r| r.seeds);
+        let tested: Vec<&ComparisonRow> = rows.iter().filter(|r| !r.paired_p.is_nan()).collect();
+        let holm_p = holm(&tested.iter().map(|r| r.paired_p).collect::<Vec<_>>());
+        let reference = rows
+            .iter()
+            .find(|r| r.paired_p.is_nan())
+            .map_or("?".to_string(), |r| r.optimizer.clone());
+        let mut optimizers: Vec<&str> = Vec::new();
+        let mut alphas: Vec<f64> = Vec::new();
+        for r in &rows {
+            if !optimizers.contains(&r.optimizer.as_str()) {
+                optimizers.push(&r.optimizer);
+            }
+            if !alphas.contains(&r.alpha_deg) {
+                alphas.push(r.alpha_deg);
+            }
+        }
+        let ours = optimizers
+            .iter()
+            .map(|o| {
+                let v: Vec<String> = alphas
+                    .iter()
+                    .filter_map(|&a| {
+                        rows.iter()
+                            .find(|r| r.optimizer == *o && r.alpha_deg == a)
+                            .map(|r| format!("{:.3}", r.final_success))
+                    })
+                    .collect();
+                format!("{o} {}", v.join(" / "))
+            })
+            .collect::<Vec<_>>()
+            .join(", ");
+        // A difference counts when it is significant after Holm and at least a moderate effect (Cohen's h of the
+        // two final rates ≥ MIN_EFFECT).
+        let h_of =
+            |r: &ComparisonRow| cohen_h(r.final_success, r.final_success - r.diff_vs_reference);
+        let significant: Vec<String> = tested
+            .iter()
+            .zip(&holm_p)
+            .filter(|(r, &p)| p < LEVEL && h_of(r).abs() >= MIN_EFFECT)
+            .map(|(r, p)| {
+                format!(
+                    "{} at {}° {:+.3} (Holm {})",
+                    r.optimizer,
+                    r.alpha_deg,
+                    r.diff_vs_reference,
+                    p_text(*p)
+                )
+            })
+            .collect();
+        Ok([
+            format!(
+                "Beyond: optimisers, final success on 100 fresh positions, α = {} ({seeds} seeds)",
+                alphas
+                    .iter()
+                    .map(|a| format!("{a}°"))
+                    .collect::<Vec<_>>()
+                    .join(" / ")
+            ),
+            "—".into(),
+            ours,
+            format!(
+                "paired t by seed against {reference}, Holm over {} comparisons; a difference counts at Holm p < \
+                 {LEVEL} with a Cohen's h of {MIN_EFFECT} or more either way",
+                tested.len()
+            ),
+            if significant.is_empty() {
+                format!("none differs from {reference}")
+            } else {
+                format!("differs from {reference}: {}", significant.join(", "))
+            },
+        ])
+    }
 }

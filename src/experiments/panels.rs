@@ -19,7 +19,7 @@
 
 use std::path::Path;
 
-use super::SessionResult;
+use super::sessions::SessionResult;
 use crate::grasp::{GraspTask, ObjectOffset, UncertaintySpec};
 use crate::mujoco::render::{Camera, Renderer};
 use crate::mujoco::ObjType;
@@ -86,7 +86,7 @@ pub struct Shown<'a> {
 
 fn rows_of(shown: &Shown) -> Result<Vec<(String, Vec<Tile>)>, RenderError> {
     let s = shown.session;
-    let scene = super::session_scene(&s.config)
+    let scene = super::sessions::session_scene(&s.config)
         .map_err(|e| RenderError::Draw(format!("the scene of {}: {e}", shown.label)))?;
     let camera = panel_camera(&scene);
     let mut renderer = Renderer::new(scene.model.clone(), FRAME.0, FRAME.1)?;

@@ -14,7 +14,7 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
-use super::{io, ExperimentError, Result};
+use super::common::{io, ExperimentError, Result};
 use crate::planner::output::{is_plan_file, write_plan_files};
 use crate::planner::search::{plan_grasps_report, PlannerConfig};
 use crate::scene::objects::{load_object_scene, object_name, ObjectScene};
@@ -106,7 +106,7 @@ pub fn ensure_plan(dir: &Path, object: &str, config: &PlannerConfig) -> Result<(
         .map_err(|e| ExperimentError::Setup(format!("writing the plan of {object}: {e}")))?;
     let record = record_of(object, &scene, config, report.grasps.len());
     let text = toml::to_string(&record).map_err(|e| io(&record_path, e))?;
-    super::write_file(&record_path, text.as_bytes())?;
+    super::common::write_file(&record_path, text.as_bytes())?;
     Ok((grasps, true))
 }
 

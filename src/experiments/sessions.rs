@@ -8,7 +8,7 @@
 use std::path::{Path, PathBuf};
 use std::sync::atomic::Ordering;
 
-use super::{read_csv, Ctx, ExperimentError, Result};
+use super::common::{read_csv, Ctx, ExperimentError, Result};
 use crate::grasp::GraspPolicy;
 use crate::optim::StopReason;
 use crate::session::{CurveRow, LearnConfig, Session, SessionFolder};
@@ -239,3 +239,17 @@ pub(crate) fn positions(
     rng.set_stream(stream);
     (0..n).map(|_| distribution.sample(&mut rng)).collect()
 }
+
+/// The learning sessions an experiment needs: `(key, configuration)`, each run in
+/// `<out>/<name>/sessions/<key>/` unless found complete in one of the `shared` session folders.
+#[derive(Default)]
+pub struct SessionList {
+    /// The sessions, in the order the experiment learns them.
+    pub sessions: Sessions,
+    /// Session folders of other experiments where a complete session with the same key and configuration
+    /// is reused (Fig. 3's family shares its sessions).
+    pub shared: Vec<PathBuf>,
+}
+
+/// A list of learning sessions: `(key, configuration)`.
+pub type Sessions = Vec<(String, LearnConfig)>;

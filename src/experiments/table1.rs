@@ -22,7 +22,8 @@
 //! position (McNemar pooled, the seeds' paired t as the verdict), in `results/README.md`'s Summary
 //! (`claims::rows`); `summary.md` gives the rates.
 
-use super::registry::About;
+use super::experiment::{About, Claims};
+use crate::report::validate::CsvSpec;
 use std::path::Path;
 
 use serde::{Deserialize, Serialize};
@@ -30,12 +31,10 @@ use serde::{Deserialize, Serialize};
 use crate::config::ConfigError;
 use crate::grasp::uncertainty::{check_alpha_deg, check_sigma_cm, UncertaintySpec};
 
-use super::analyse::Resolved;
+use super::common::{read_csv, write_csv, Ctx, ExperimentConfig, ExperimentError, Result, Scale};
+use super::record::Resolved;
+use super::sessions::{ci, evaluate, obtain_session};
 use super::sessions::{positions, task_for, FRESH_STREAM};
-use super::{
-    ci, evaluate, obtain_session, read_csv, write_csv, Ctx, ExperimentConfig, ExperimentError,
-    Result, Scale,
-};
 use crate::charts::table_chart;
 use crate::grasp::GraspTask;
 use crate::scene::Scene;
@@ -91,7 +90,7 @@ pub struct Config {
 
 impl ExperimentConfig for Config {
     fn check(&self) -> std::result::Result<(), ConfigError> {
-        super::check_learn(&self.learn)?;
+        super::common::check_learn(&self.learn)?;
         if self.sigmas_cm.is_empty() || self.sigmas_cm.len() > 16 {
             return Err(ConfigError::range(
                 "sigmas_cm",
@@ -111,7 +110,7 @@ impl ExperimentConfig for Config {
                 return Err(ConfigError::range(name, n, "an integer in 0..=100000"));
             }
         }
-        super::check_scales(&self.scale, &self.quick)
+        super::common::check_scales(&self.scale, &self.quick)
     }
 
     fn quick(mut self) -> Self {
@@ -484,13 +483,37 @@ pub fn plot(dir: &Path) -> Result<()> {
     )
 }
 
+/// The CSV files it writes, with their columns (what `pi2grasp plot` checks before it draws).
+pub(crate) const CSVS: &[CsvSpec] = &[
+    CsvSpec {
+        file: "table1.csv",
+        columns: TableRow::COLUMNS,
+    },
+    CsvSpec {
+        file: "table1_per_seed.csv",
+        columns: SeedRow::COLUMNS,
+    },
+    CsvSpec {
+        file: "learning_curves.csv",
+        columns: CurveRow::COLUMNS,
+    },
+    CsvSpec {
+        file: "table1_trials.csv",
+        columns: TrialRow::COLUMNS,
+    },
+];
+
 /// This experiment in the registry's terms ([`super::registry`]).
 pub(crate) const ABOUT: About = About {
     name: "table1",
     files: FILES,
-    csv_specs: super::inputs::TABLE1,
+    csv_specs: CSVS,
     plot,
     summary,
+    claims: Some(Claims {
+        ran: "table1_trials.csv",
+        rows: claim::table1_rows,
+    }),
 };
 
 /// The sessions a run with `seeds` into the experiment folder `dir` learns (`--emit-jobs`).
@@ -505,4 +528,151 @@ pub(crate) fn sessions_of(c: &Config, _dir: &Path, seeds: &[u64]) -> Vec<(String
         }
     }
     sessions
+}
+
+/// This experiment's rows of the README's summary table: each a claim of the paper (or of an experiment
+/// beyond it) with our measurement, its test and the verdict ([`crate::experiments::claims::verdict`]).
+pub(crate) mod claim {
+
+    use crate::experiments::claims::*;
+
+    use crate::experiments::common::{read_csv, Result};
+    use std::path::Path;
+
+    /// Table I at the widest test σ, from `table1_trials.csv`: per training σ the success rate on one kind of
+    /// position (`evaluation`, the paper's n, or `fresh`), the initial policy's beside them, and the widest
+    /// training σ against the narrowest, paired by position (a seed's policies meet the same positions).
+    struct Table1 {
+        sigmas: Vec<f64>,
+        /// Per training σ, the rate on the positions.
+        rates: Vec<f64>,
+        /// The initial policy's rate on the same positions.
+        initial: f64,
+        /// Narrowest (first) against widest (second) training σ: pooled over seeds, and per seed.
+        pooled: Paired,
+        by_seed: Clustered,
+        /// Positions per seed.
+        per_seed: usize,
+    }
+
+    impl Table1 {
+        /// `None` when the folder has no trials on `positions` (e.g. `fresh_positions = 0`).
+        fn read(dir: &Path, positions: &str) -> Result<Option<Table1>> {
+            use crate::experiments::table1::TrialRow;
+            let all: Vec<TrialRow> = read_csv(&dir.join("table1_trials.csv"))?;
+            let Some(hi) = all.iter().map(|r| r.sigma_test_cm).max_by(f64::total_cmp) else {
+                return Ok(None);
+            };
+            let rows: Vec<&TrialRow> = all
+                .iter()
+                .filter(|r| r.positions == positions && r.sigma_test_cm == hi)
+                .collect();
+            if rows.is_empty() {
+                return Ok(None);
+            }
+            let mut sigmas: Vec<f64> = rows
+                .iter()
+                .filter(|r| r.policy == "learned")
+                .map(|r| r.sigma_train_cm)
+                .collect();
+            sigmas.sort_by(f64::total_cmp);
+            sigmas.dedup();
+            let rate = |pick: &dyn Fn(&TrialRow) -> bool| {
+                let v: Vec<bool> = rows.iter().filter(|r| pick(r)).map(|r| r.success).collect();
+                v.iter().filter(|&&x| x).count() as f64 / v.len().max(1) as f64
+            };
+            let trained =
+                |sigma: f64| move |r: &TrialRow| r.policy == "learned" && r.sigma_train_cm == sigma;
+            let rates = sigmas.iter().map(|&sg| rate(&trained(sg))).collect();
+            let initial = rate(&|r: &TrialRow| r.policy == "initial");
+            let (lo, wide) = (sigmas[0], sigmas[sigmas.len() - 1]);
+            let owned: Vec<TrialRow> = rows.into_iter().cloned().collect();
+            let groups = pairs_by_cluster(
+                &owned,
+                trained(lo),
+                trained(wide),
+                |t| t.seed,
+                |t| t.index,
+                |t| t.success,
+            );
+            let per_seed = groups.first().map_or(0, Vec::len);
+            Ok(Some(Table1 {
+                sigmas,
+                rates,
+                initial,
+                pooled: Paired::of(&groups.concat()),
+                by_seed: Clustered::of(&groups),
+                per_seed,
+            }))
+        }
+
+        fn read_required(dir: &Path, positions: &str) -> Result<Table1> {
+            let path = dir.join("table1_trials.csv");
+            Self::read(dir, positions)?.ok_or_else(|| {
+                crate::experiments::common::ExperimentError::BadResult {
+                    message: format!("no trials on {positions} positions at the widest test σ"),
+                    path,
+                }
+            })
+        }
+
+        /// The claim's row on these positions: the ordering, the test (the seeds' verdict, pooled beside it).
+        fn row(&self, hi: f64, what: &str) -> [String; 5] {
+            let (lo, wide) = (self.sigmas[0], self.sigmas[self.sigmas.len() - 1]);
+            [
+                format!("Table I: at test σ {hi} cm, training with more variance generalises better ({what})"),
+                "0.40 < 0.60 < 0.80 (train σ 0.5 / 1 / 5 cm)".into(),
+                format!(
+                    "{} (before learning {:.2}; {} positions per seed)",
+                    ordering_text(&self.rates),
+                    self.initial,
+                    self.per_seed
+                ),
+                format!(
+                    "train {wide} against train {lo} cm at test {hi} cm, paired by position: {}; {}",
+                    self.pooled.text(&format!("{lo} cm"), &format!("{wide} cm")),
+                    self.by_seed.text("seed")
+                ),
+                verdict(self.by_seed.p, self.pooled.h()).into(),
+            ]
+        }
+    }
+
+    /// Table I's column at the widest test σ on the evaluation positions, ordered by training σ with its ties
+    /// ("0.87 = 0.87 < 0.92"), and the p of its verdict (the seeds' paired t).
+    pub(crate) fn table1_column(dir: &Path) -> Result<(String, String)> {
+        let t = Table1::read_required(dir, "evaluation")?;
+        Ok((ordering_text(&t.rates), p_text(t.by_seed.p)))
+    }
+
+    /// Table I: the ordering at the widest test σ (trained wide against trained narrow) on the paper's
+    /// evaluation positions and on fresh ones, and the level of the widest diagonal cell.
+    pub(crate) fn table1_rows(dir: &Path) -> Result<Vec<[String; 5]>> {
+        use crate::experiments::table1::SeedRow;
+        let t = Table1::read_required(dir, "evaluation")?;
+        let hi = t.sigmas[t.sigmas.len() - 1];
+        let mut rows = vec![t.row(hi, "the paper's evaluation positions")];
+        if let Some(f) = Table1::read(dir, "fresh")? {
+            rows.push(f.row(hi, "fresh positions"));
+        }
+        // The diagonal's widest cell at the paper's n, pooled over seeds.
+        let cells: Vec<SeedRow> = read_csv(&dir.join("table1_per_seed.csv"))?;
+        let (k, n) = cells
+            .iter()
+            .filter(|r| r.sigma_train_cm == hi && r.sigma_test_cm == hi)
+            .fold((0, 0), |(k, n), r| {
+                (
+                    k + (r.success_rate * r.trials as f64).round() as u64,
+                    n + r.trials as u64,
+                )
+            });
+        rows.push([
+            format!("Table I: trained and tested at σ {hi} cm"),
+            "0.80 (\"does not go above 0.8\")".into(),
+            format!("{:.2}", k as f64 / n.max(1) as f64),
+            "level".into(),
+            level_word(k, n, 0.80, PAPER_EVAL_N),
+        ]);
+        Ok(rows)
+    }
 }

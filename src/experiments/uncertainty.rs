@@ -23,7 +23,8 @@
 //!   red where it fails;
 //! - `learning_curves.png`: one panel per case, learning on the true distribution vs on the Gaussian.
 
-use super::registry::About;
+use super::experiment::{About, Claims};
+use crate::report::validate::CsvSpec;
 use std::path::Path;
 
 use serde::{Deserialize, Serialize};
@@ -32,11 +33,11 @@ use crate::planner::search::PlannerConfig;
 
 use crate::config::ConfigError;
 
-use super::analyse::Resolved;
+use super::common::{read_csv, write_csv, Ctx, ExperimentConfig, ExperimentError, Result, Scale};
 use super::curves::{curve_lines, success_panel};
-use super::{
-    evaluate, obtain_session, positions, read_csv, session_scene, task_for, write_csv, Ctx,
-    ExperimentConfig, ExperimentError, Result, Scale, SessionResult,
+use super::record::Resolved;
+use super::sessions::{
+    evaluate, obtain_session, positions, session_scene, task_for, SessionResult,
 };
 use crate::charts::{scatter_grid, stacked_line_charts, LinePanel, ScatterPanel};
 use crate::grasp::UncertaintySpec;
@@ -91,7 +92,7 @@ pub struct Config {
 
 impl ExperimentConfig for Config {
     fn check(&self) -> std::result::Result<(), ConfigError> {
-        super::check_learn(&self.learn)?;
+        super::common::check_learn(&self.learn)?;
         if self.cases.is_empty() || self.cases.len() > 16 {
             return Err(ConfigError::range(
                 "cases",
@@ -100,7 +101,7 @@ impl ExperimentConfig for Config {
             ));
         }
         for c in &self.cases {
-            super::check_label("cases.name", &c.name)?;
+            super::common::check_label("cases.name", &c.name)?;
             let case = format!("cases ({})", c.name);
             c.uncertainty.check().map_err(|e| e.under(&case))?;
             c.uncertainty
@@ -109,14 +110,14 @@ impl ExperimentConfig for Config {
             crate::scene::objects::resolve_object(&c.object)
                 .map_err(|e| ConfigError::rule(e.to_string()).within(format!("{case}.object")))?;
         }
-        super::check_counts(
+        super::common::check_counts(
             &[
                 ("fresh_positions", self.fresh_positions),
                 ("quick_fresh_positions", self.quick_fresh_positions),
             ],
             1..=100_000,
         )?;
-        super::check_scales(&self.scale, &self.quick)
+        super::common::check_scales(&self.scale, &self.quick)
     }
 
     fn quick(mut self) -> Self {
@@ -362,7 +363,7 @@ pub(crate) fn summary_from(dir: &Path) -> Result<Vec<String>> {
                     .find(|g| g.seed == t.seed && g.index == t.index)
                     .map(|g| (t.success, g.success))
             });
-            (case.name.as_str(), super::analyse::mcnemar(pairs))
+            (case.name.as_str(), crate::stats::mcnemar(pairs))
         })
         .collect();
     let holm = crate::stats::holm(&tests.iter().map(|t| t.1 .2).collect::<Vec<_>>());
@@ -527,13 +528,33 @@ pub fn plot(dir: &Path) -> Result<()> {
     stacked_line_charts(&path, &panels).map_err(ExperimentError::Chart)
 }
 
+/// The CSV files it writes, with their columns (what `pi2grasp plot` checks before it draws).
+pub(crate) const CSVS: &[CsvSpec] = &[
+    CsvSpec {
+        file: "learning_curves.csv",
+        columns: CurveCsvRow::COLUMNS,
+    },
+    CsvSpec {
+        file: "results.csv",
+        columns: ResultRow::COLUMNS,
+    },
+    CsvSpec {
+        file: "positions.csv",
+        columns: PositionRow::COLUMNS,
+    },
+];
+
 /// This experiment in the registry's terms ([`super::registry`]).
 pub(crate) const ABOUT: About = About {
     name: "uncertainty",
     files: FILES,
-    csv_specs: super::inputs::UNCERTAINTY,
+    csv_specs: CSVS,
     plot,
     summary: summary_from,
+    claims: Some(Claims {
+        ran: "positions.csv",
+        rows: |d| Ok(vec![claim::uncertainty_row(d)?]),
+    }),
 };
 
 /// The sessions a run with `seeds` into the experiment folder `dir` learns (`--emit-jobs`).
@@ -560,4 +581,106 @@ pub(crate) fn planned_objects(config: &Config) -> Vec<(String, PlannerConfig)> {
         .filter(|case| plans_object(&case.object))
         .map(|case| (case.object.clone(), PlannerConfig::default()))
         .collect()
+}
+
+/// This experiment's rows of the README's summary table: each a claim of the paper (or of an experiment
+/// beyond it) with our measurement, its test and the verdict ([`crate::experiments::claims::verdict`]).
+pub(crate) mod claim {
+
+    use crate::experiments::claims::*;
+    use crate::experiments::common::{read_csv, Result};
+    use crate::stats::holm;
+    use std::path::Path;
+
+    /// Beyond the paper: learning for the true uncertainty against learning for one Gaussian, on the same
+    /// fresh draws (McNemar, Holm over the cases).
+    pub(crate) fn uncertainty_row(dir: &Path) -> Result<[String; 5]> {
+        use crate::experiments::uncertainty::PositionRow;
+        let rows: Vec<PositionRow> = read_csv(&dir.join("positions.csv"))?;
+        let mut cases: Vec<&str> = Vec::new();
+        for r in &rows {
+            if !cases.contains(&r.case.as_str()) {
+                cases.push(&r.case);
+            }
+        }
+        let tests: Vec<(&str, Paired, Clustered)> = cases
+            .iter()
+            .map(|&c| {
+                let of = |policy: &'static str| {
+                    rows.iter()
+                        .filter(move |r| r.case == c && r.policy == policy)
+                };
+                let pairs: Vec<(bool, bool)> = of("gaussian")
+                    .filter_map(|g| {
+                        of("true")
+                            .find(|t| t.seed == g.seed && t.index == g.index)
+                            .map(|t| (g.success, t.success))
+                    })
+                    .collect();
+                let mut seeds: Vec<u64> = rows.iter().map(|r| r.seed).collect();
+                seeds.sort_unstable();
+                seeds.dedup();
+                let by_seed: Vec<Vec<(bool, bool)>> = seeds
+                    .iter()
+                    .map(|&s| {
+                        of("gaussian")
+                            .filter(|g| g.seed == s)
+                            .filter_map(|g| {
+                                of("true")
+                                    .find(|t| t.seed == s && t.index == g.index)
+                                    .map(|t| (g.success, t.success))
+                            })
+                            .collect()
+                    })
+                    .collect();
+                (c, Paired::of(&pairs), Clustered::of(&by_seed))
+            })
+            .collect();
+        let holm_p = holm(&tests.iter().map(|x| x.1.p).collect::<Vec<_>>());
+        Ok([
+            "Beyond: learning for the true uncertainty vs for one Gaussian (true / Gaussian)"
+                .into(),
+            "—".into(),
+            tests
+                .iter()
+                .map(|(c, t, _)| format!("{c} {:.2} / {:.2}", t.after, t.before))
+                .collect::<Vec<_>>()
+                .join(", "),
+            format!(
+                "McNemar on the same draws, Holm over {}: {}",
+                tests.len(),
+                tests
+                    .iter()
+                    .zip(&holm_p)
+                    .map(|((c, t, k), p)| {
+                        format!(
+                            "{c} h = {:+.2}, Holm {}, {}",
+                            t.h(),
+                            p_text(*p),
+                            k.text("seed")
+                        )
+                    })
+                    .collect::<Vec<_>>()
+                    .join("; ")
+            ),
+            tests
+                .iter()
+                .zip(&holm_p)
+                .map(|((c, t, k), &p)| {
+                    // Pooled over seeds the draws share three policies per side: the seeds' test must agree.
+                    let word = if p >= LEVEL {
+                        "no significant difference"
+                    } else if k.p >= LEVEL {
+                        "no significant difference by seed (pooled draws differ)"
+                    } else if t.after > t.before {
+                        "true better"
+                    } else {
+                        "Gaussian better"
+                    };
+                    format!("{c}: {word}")
+                })
+                .collect::<Vec<_>>()
+                .join("; "),
+        ])
+    }
 }

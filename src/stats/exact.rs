@@ -205,3 +205,17 @@ pub fn holm(p: &[f64]) -> Vec<f64> {
     }
     out
 }
+
+/// McNemar's test on paired binary outcomes `(first, second)` (same position, same seed): the discordant
+/// counts (first succeeds and second fails, the reverse) and the exact p.
+pub fn mcnemar(pairs: impl IntoIterator<Item = (bool, bool)>) -> (u64, u64, f64) {
+    let (mut b, mut c) = (0, 0);
+    for (x, y) in pairs {
+        match (x, y) {
+            (true, false) => b += 1,
+            (false, true) => c += 1,
+            _ => {}
+        }
+    }
+    (b, c, mcnemar_exact(b, c))
+}

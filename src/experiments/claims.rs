@@ -1,32 +1,22 @@
-//! # The generated tables of results/README.md
+//! # How a claim is judged
 //!
-//! Each table is a pure function of the experiment folders under a results root (see [`super::analyse`]):
-//! `pi2grasp analyse DIR` writes it between the README's `<!-- analyse:KEY begin -->` and
-//! `<!-- analyse:KEY end -->` lines, and a test checks that the committed README holds what the committed
-//! files give. Verdicts follow one rule ([`verdict`]), written at the top of results/README.md.
-//!
-//! Tables: `fig4` (Fig. 4B and 4C with tests fit for axial data), `objects` (the object benchmark)
-//! (`claims/tables.rs`); the summary table's rows, one claim each, one function per experiment
-//! (`claims/rows.rs`); `protocol` (each experiment's gate and start, from its resolved file) and
-//! `runtime` (each run's wall time), with the prose's inline values (`claims/values.rs`).
+//! The rule every verdict of results/README.md follows ([`verdict`], written at the top of that README),
+//! and the tests and texts the claims share: paired before/after outcomes (McNemar, Cohen's h), the same
+//! clustered by session or seed, a level against the paper's at its n (Fisher), p values and orderings as
+//! text. Each experiment's rows of the summary table are its own (`claim::rows` in its module, named by
+//! its [`About`](super::experiment::About)); the README's tables are assembled in [`super::readme`].
 //!
 //! ## References
 //! - F. Stulp, E. Theodorou, J. Buchli, S. Schaal. *Learning to grasp under uncertainty.* ICRA 2011.
 //!   doi:10.1109/ICRA.2011.5979644
 
-mod rows;
-mod tables;
-mod values;
-
 use std::path::Path;
 
-use super::fig4::p_text;
-use super::{read_csv, Result};
+use super::common::{io, read_csv, Result};
 use crate::stats::{cohen_h, fisher_exact};
-use rows::*;
-use tables::*;
-pub(crate) use values::values;
-use values::{ordering_text, protocol_table, runtime_table};
+
+/// The paper's evaluation positions per learning session (Sec. IV: 20, sampled once per session).
+pub(crate) const PAPER_EVAL_N: u64 = 20;
 
 /// The significance level of every verdict.
 pub const LEVEL: f64 = 0.05;
@@ -71,54 +61,9 @@ pub(crate) fn paired_difference(a: &[f64], b: &[f64]) -> (f64, f64) {
     (t.p, crate::stats::mean(&d) / sd)
 }
 
-/// The tables, by marker key, for the experiment folders under `root` that exist.
-pub(crate) fn tables(root: &Path) -> Result<Vec<(String, String)>> {
-    let mut out = vec![
-        ("summary".to_string(), summary_table(root)?),
-        ("protocol".to_string(), protocol_table(root)?),
-        ("runtime".to_string(), runtime_table(root)?),
-    ];
-    let fig4 = root.join("fig4");
-    if fig4.join("adaptation.csv").is_file() {
-        out.push(("fig4".to_string(), fig4_table(&fig4)?));
-    }
-    let objects = root.join("objects");
-    if objects.join("objects.csv").is_file() {
-        out.push(("objects".to_string(), objects_table(&objects)?));
-    }
-    // `table:NAME:K`: the K-th table of experiment NAME's summary, as `summary.md` has it.
-    for (name, dir) in super::analyse::experiment_folders(root) {
-        for (k, table) in summary_tables(&super::analyse::summary_text(name, &dir)?)
-            .into_iter()
-            .enumerate()
-        {
-            out.push((format!("table:{name}:{}", k + 1), table));
-        }
-    }
-    Ok(out)
-}
-
-/// The markdown tables of a text (runs of lines that start with `|`), in order.
-fn summary_tables(text: &str) -> Vec<String> {
-    let mut out: Vec<String> = Vec::new();
-    let mut current = String::new();
-    for line in text.lines() {
-        if line.starts_with('|') {
-            current.push_str(line);
-            current.push('\n');
-        } else if !current.is_empty() {
-            out.push(std::mem::take(&mut current));
-        }
-    }
-    if !current.is_empty() {
-        out.push(current);
-    }
-    out
-}
-
 /// The success of each evaluation position before learning (update 0) and after it (the last update) in
 /// a session's `evaluation.csv`: pairs on the same positions.
-fn first_last(session: &Path) -> Result<Vec<(bool, bool)>> {
+pub(crate) fn first_last(session: &Path) -> Result<Vec<(bool, bool)>> {
     let rows: Vec<crate::session::EvaluationRow> = read_csv(&session.join("evaluation.csv"))?;
     let last = rows.iter().map(|r| r.update).max().unwrap_or(0);
     let at = |u: usize| -> Vec<(usize, bool)> {
@@ -135,10 +80,10 @@ fn first_last(session: &Path) -> Result<Vec<(bool, bool)>> {
 }
 
 /// The sessions under `dir/sessions` whose folder name starts with `prefix`, sorted by name.
-fn sessions_named(dir: &Path, prefix: &str) -> Result<Vec<std::path::PathBuf>> {
+pub(crate) fn sessions_named(dir: &Path, prefix: &str) -> Result<Vec<std::path::PathBuf>> {
     let root = dir.join("sessions");
     let mut out: Vec<std::path::PathBuf> = std::fs::read_dir(&root)
-        .map_err(|e| super::io(&root, e))?
+        .map_err(|e| io(&root, e))?
         .filter_map(|e| e.ok().map(|e| e.path()))
         .filter(|p| {
             p.join("evaluation.csv").is_file()
@@ -153,22 +98,22 @@ fn sessions_named(dir: &Path, prefix: &str) -> Result<Vec<std::path::PathBuf>> {
 
 /// Paired outcomes before → after: the two rates, McNemar's (b: only before succeeds, c: only after) and
 /// Cohen's h of after against before.
-struct Paired {
-    n: usize,
-    before: f64,
-    after: f64,
-    only_before: u64,
-    only_after: u64,
-    p: f64,
+pub(crate) struct Paired {
+    pub(crate) n: usize,
+    pub(crate) before: f64,
+    pub(crate) after: f64,
+    pub(crate) only_before: u64,
+    pub(crate) only_after: u64,
+    pub(crate) p: f64,
 }
 
 impl Paired {
-    fn of(pairs: &[(bool, bool)]) -> Paired {
+    pub(crate) fn of(pairs: &[(bool, bool)]) -> Paired {
         let n = pairs.len();
         let rate = |f: fn(&(bool, bool)) -> bool| {
             pairs.iter().filter(|x| f(x)).count() as f64 / n.max(1) as f64
         };
-        let (b, c, p) = super::analyse::mcnemar(pairs.iter().copied());
+        let (b, c, p) = crate::stats::mcnemar(pairs.iter().copied());
         Paired {
             n,
             before: rate(|x| x.0),
@@ -180,12 +125,12 @@ impl Paired {
     }
 
     /// Cohen's h of the second rate against the first (positive: the second is higher).
-    fn h(&self) -> f64 {
+    pub(crate) fn h(&self) -> f64 {
         cohen_h(self.after, self.before)
     }
 
     /// "b only `first`, c only `second`, McNemar p, h".
-    fn text(&self, first: &str, second: &str) -> String {
+    pub(crate) fn text(&self, first: &str, second: &str) -> String {
         format!(
             "{} only {first}, {} only {second}, McNemar {}, h = {:+.2}",
             self.only_before,
@@ -231,12 +176,12 @@ pub(crate) fn pairs_by_cluster<T, C: PartialEq, I: PartialEq>(
 /// the paired t-test over the clusters asks whether the second is higher than the first.
 pub(crate) struct Clustered {
     /// Clusters.
-    n: usize,
+    pub(crate) n: usize,
     /// The paired t-test's two-sided p (NaN with fewer than two clusters).
-    p: f64,
+    pub(crate) p: f64,
     /// Clusters whose second rate is higher, and lower.
-    higher: usize,
-    lower: usize,
+    pub(crate) higher: usize,
+    pub(crate) lower: usize,
 }
 
 impl Clustered {
@@ -257,7 +202,7 @@ impl Clustered {
     }
 
     /// "per session (paired t over 12): p = 0.480, 5 higher, 6 lower".
-    fn text(&self, cluster: &str) -> String {
+    pub(crate) fn text(&self, cluster: &str) -> String {
         format!(
             "per {cluster} (paired t over {}): {}, {} higher, {} lower",
             self.n,
@@ -270,7 +215,7 @@ impl Clustered {
 
 /// A level the paper reports (a rate of `paper_n` trials) against ours (`k` of `n`): Fisher's exact test at
 /// the paper's n. **consistent** when the two do not differ at [`LEVEL`]; else higher or lower.
-fn level_word(k: u64, n: u64, paper_rate: f64, paper_n: u64) -> String {
+pub(crate) fn level_word(k: u64, n: u64, paper_rate: f64, paper_n: u64) -> String {
     let paper_k = (paper_rate * paper_n as f64).round() as u64;
     let p = fisher_exact(k, n, paper_k, paper_n);
     let ours = k as f64 / n.max(1) as f64;
@@ -288,7 +233,7 @@ fn level_word(k: u64, n: u64, paper_rate: f64, paper_n: u64) -> String {
 }
 
 /// `k` of `n` as "0.97".
-fn rate_of(pairs: &[(bool, bool)], after: bool) -> (u64, u64) {
+pub(crate) fn rate_of(pairs: &[(bool, bool)], after: bool) -> (u64, u64) {
     let k = pairs
         .iter()
         .filter(|x| if after { x.1 } else { x.0 })
@@ -298,78 +243,78 @@ fn rate_of(pairs: &[(bool, bool)], after: bool) -> (u64, u64) {
 
 /// The Summary table: one row per claim of the paper (and our own "beyond" rows) for which the experiment
 /// folders exist, each number from the files, each verdict by the rules of results/README.md.
-fn summary_table(root: &Path) -> Result<String> {
-    let mut s =
-        String::from("| claim (paper) | paper | ours | test | verdict |\n|---|---|---|---|---|\n");
-    let mut push = |cells: [String; 5]| {
-        s.push_str(&format!("| {} |\n", cells.join(" | ")));
-    };
-    type Rows = fn(&Path) -> Result<Vec<[String; 5]>>;
-    fn one(row: fn(&Path) -> Result<[String; 5]>, dir: &Path) -> Result<Vec<[String; 5]>> {
-        Ok(vec![row(dir)?])
+/// `p = 0.012`, or `p < 0.001` below what three decimals show.
+/// `p = 0.012`, or `p < 0.001`.
+pub(crate) fn p_text(p: f64) -> String {
+    if p < 0.001 {
+        "p < 0.001".into()
+    } else {
+        format!("p = {p:.3}")
     }
-    // Each claim's folder, the file that says it ran, and its rows, in the order of the paper.
-    // Each claim's rows, in the order of the paper ([`CLAIM_FILES`] names its folder and the file that says
-    // it ran).
-    let rows: [Rows; 11] = [
-        |d| fig3_rows(d, false),
-        |d| fig3_rows(d, true),
-        |d| one(fig4_row, d),
-        fig5_rows,
-        |d| one(finger_swap_row, d),
-        |d| one(fig6_row, d),
-        table1_rows,
-        |d| one(fig7_row, d),
-        |d| one(optimizers_row, d),
-        |d| one(uncertainty_row, d),
-        |d| one(objects_row, d),
-    ];
-    for (&(name, file), rows) in CLAIM_FILES.iter().zip(rows) {
-        let dir = root.join(name);
-        if dir.join(file).is_file() {
-            for row in rows(&dir)? {
-                push(row);
-            }
-        } else {
-            // Never dropped silently: a claim whose experiment has not run says so in its row.
-            push([
-                format!("{name} (`reproduce {name}`)"),
-                "—".into(),
-                format!("not run: no {name}/{file} in this folder"),
-                "—".into(),
-                "not run".into(),
-            ]);
+}
+
+/// The number of seeds of the run in `dir`.
+pub(crate) fn config_seeds(dir: &Path) -> Result<usize> {
+    Ok(
+        crate::experiments::record::Resolved::<toml::Value>::read(dir)?
+            .seeds
+            .len(),
+    )
+}
+
+/// "1 180": an integer with a space between thousands, as the prose writes them.
+pub(crate) fn thousands(n: usize) -> String {
+    let digits = n.to_string();
+    let mut out = String::new();
+    for (i, c) in digits.chars().enumerate() {
+        if i > 0 && (digits.len() - i).is_multiple_of(3) {
+            out.push(' ');
         }
+        out.push(c);
     }
-    Ok(s)
+    out
 }
 
-/// The summary's claims whose experiment folder under `root` lacks the file that says it ran: what
-/// `analyse` names on stderr (their rows say "not run").
-pub fn missing_claims(root: &Path) -> Vec<String> {
-    CLAIM_FILES
-        .iter()
-        .filter(|(name, file)| !root.join(name).join(file).is_file())
-        .map(|(name, file)| format!("{name}/{file}"))
-        .collect()
+/// Rates in order, joined by the relation each adjacent pair has: "0.87 = 0.87 < 0.92". The relation is
+/// that of the values themselves (equal within 1e-9 is a tie); when two values that differ would print
+/// alike at two decimals, all are printed with three, so that what is printed shows the relation.
+pub(crate) fn ordering_text(values: &[f64]) -> String {
+    let tie = |a: f64, b: f64| (a - b).abs() <= 1e-9;
+    let hidden = values
+        .windows(2)
+        .any(|w| !tie(w[0], w[1]) && format!("{:.2}", w[0]) == format!("{:.2}", w[1]));
+    let digits = if hidden { 3 } else { 2 };
+    let mut s = String::new();
+    for (i, v) in values.iter().enumerate() {
+        if i > 0 {
+            let u = values[i - 1];
+            s.push_str(if tie(u, *v) {
+                " = "
+            } else if u < *v {
+                " < "
+            } else {
+                " > "
+            });
+        }
+        s.push_str(&format!("{v:.digits$}"));
+    }
+    s
 }
 
-/// Each claim's experiment and the file that says it ran, in the summary's order.
-const CLAIM_FILES: [(&str, &str); 11] = [
-    ("fig3", "learning_curves.csv"),
-    ("fig3_literal", "learning_curves.csv"),
-    ("fig4", "adaptation.csv"),
-    ("fig5", "span_summary.csv"),
-    ("finger_swap", "trials.csv"),
-    ("fig6", "cells.csv"),
-    ("table1", "table1_trials.csv"),
-    ("fig7", "grasps.csv"),
-    ("optimizers", "comparison.csv"),
-    ("uncertainty", "positions.csv"),
-    ("objects", "objects.csv"),
-];
+/// A change printed with its sign, rounded only after it was compared with `threshold`: two decimals,
+/// or three when two would put it on the other side of the threshold (+0.147 against 0.15 is "+0.147",
+/// not "+0.15"). For the object benchmark's change column, whose table its own issue regenerates.
+#[allow(dead_code)]
+pub(crate) fn change_text(change: f64, threshold: f64) -> String {
+    let two = format!("{change:+.2}");
+    let rounded: f64 = two.parse().unwrap_or(change);
+    if (rounded >= threshold) != (change >= threshold - 1e-12) {
+        format!("{change:+.3}")
+    } else {
+        two
+    }
+}
 
-/// Fig. 3 (or its literal ablation): initial level, learned level with the paired test, fresh positions.
 #[cfg(test)]
 mod tests {
     use super::{level_word, verdict, Paired};
@@ -415,15 +360,6 @@ mod tests {
         assert!(pooled.p < 0.05, "pooled p {}", pooled.p);
         let c = Clustered::of(&one);
         assert!(c.p > 0.05, "cluster p {}", c.p);
-    }
-
-    #[test]
-    fn fewer_good_cells_needs_the_seeds_to_agree() {
-        use super::rows::fig6_verdict_for_test as v;
-        assert!(v(&[11, 5, 11], &[0, 0, 0]).starts_with("not distinguishable"));
-        assert!(v(&[9, 8, 9], &[0, 0, 0]).starts_with("fewer than"));
-        assert!(v(&[3, 2, 3], &[0, 0, 0]).starts_with("far fewer"));
-        assert!(v(&[13, 13, 13], &[0, 0, 0]).starts_with("not distinguishable"));
     }
 
     #[test]

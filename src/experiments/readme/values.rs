@@ -6,62 +6,9 @@
 
 use std::path::Path;
 
-use super::*;
-use crate::experiments::analyse::{Resolved, RunRecord};
-use crate::experiments::{read_csv, Result};
-
-/// "1 180": an integer with a space between thousands, as the prose writes them.
-pub(crate) fn thousands(n: usize) -> String {
-    let digits = n.to_string();
-    let mut out = String::new();
-    for (i, c) in digits.chars().enumerate() {
-        if i > 0 && (digits.len() - i).is_multiple_of(3) {
-            out.push(' ');
-        }
-        out.push(c);
-    }
-    out
-}
-
-/// Rates in order, joined by the relation each adjacent pair has: "0.87 = 0.87 < 0.92". The relation is
-/// that of the values themselves (equal within 1e-9 is a tie); when two values that differ would print
-/// alike at two decimals, all are printed with three, so that what is printed shows the relation.
-pub(crate) fn ordering_text(values: &[f64]) -> String {
-    let tie = |a: f64, b: f64| (a - b).abs() <= 1e-9;
-    let hidden = values
-        .windows(2)
-        .any(|w| !tie(w[0], w[1]) && format!("{:.2}", w[0]) == format!("{:.2}", w[1]));
-    let digits = if hidden { 3 } else { 2 };
-    let mut s = String::new();
-    for (i, v) in values.iter().enumerate() {
-        if i > 0 {
-            let u = values[i - 1];
-            s.push_str(if tie(u, *v) {
-                " = "
-            } else if u < *v {
-                " < "
-            } else {
-                " > "
-            });
-        }
-        s.push_str(&format!("{v:.digits$}"));
-    }
-    s
-}
-
-/// A change printed with its sign, rounded only after it was compared with `threshold`: two decimals,
-/// or three when two would put it on the other side of the threshold (+0.147 against 0.15 is "+0.147",
-/// not "+0.15"). For the object benchmark's change column, whose table its own issue regenerates.
-#[allow(dead_code)]
-pub(crate) fn change_text(change: f64, threshold: f64) -> String {
-    let two = format!("{change:+.2}");
-    let rounded: f64 = two.parse().unwrap_or(change);
-    if (rounded >= threshold) != (change >= threshold - 1e-12) {
-        format!("{change:+.3}")
-    } else {
-        two
-    }
-}
+use crate::experiments::claims::*;
+use crate::experiments::common::{read_csv, Result};
+use crate::experiments::record::{Resolved, RunRecord};
 
 /// The protocol of every experiment under `root`, from its `config.resolved.toml`: the hand's gate, where
 /// the reach starts, and the grasp. Fig. 4–6 and the finger swap analyse Fig. 3's sessions.
@@ -70,7 +17,7 @@ pub(super) fn protocol_table(root: &Path) -> Result<String> {
     let mut s = String::from(
         "| experiment | sessions | the hand's forcing terms gated by | the reach starts |\n|---|---|---|---|\n",
     );
-    for (name, dir) in crate::experiments::analyse::experiment_folders(root) {
+    for (name, dir) in crate::experiments::registry::experiment_folders(root) {
         let resolved: Resolved<toml::Value> = Resolved::read(&dir)?;
         let (learn, whose) = match resolved.config.get("learn") {
             Some(l) => (Some(l.clone()), "its own".to_string()),
@@ -140,12 +87,13 @@ pub(super) fn protocol_table(root: &Path) -> Result<String> {
 /// The `[learning.learn]` table of an experiment that analyses Fig. 3's sessions.
 fn toml_learning(dir: &Path) -> Result<Option<toml::Value>> {
     let text = std::fs::read_to_string(dir.join("config.resolved.toml"))
-        .map_err(|e| crate::experiments::io(&dir.join("config.resolved.toml"), e))?;
-    let v: toml::Value =
-        toml::from_str(&text).map_err(|e| crate::experiments::ExperimentError::BadResult {
+        .map_err(|e| crate::experiments::common::io(&dir.join("config.resolved.toml"), e))?;
+    let v: toml::Value = toml::from_str(&text).map_err(|e| {
+        crate::experiments::common::ExperimentError::BadResult {
             path: dir.join("config.resolved.toml"),
             message: e.to_string(),
-        })?;
+        }
+    })?;
     Ok(v.get("learning").and_then(|l| l.get("learn")).cloned())
 }
 
@@ -155,7 +103,7 @@ pub(super) fn runtime_table(root: &Path) -> Result<String> {
         "| experiment | wall time of its last run | sessions reused |\n|---|---|---|\n",
     );
     let mut total = 0.0;
-    for (name, dir) in crate::experiments::analyse::experiment_folders(root) {
+    for (name, dir) in crate::experiments::registry::experiment_folders(root) {
         let run = RunRecord::read(&dir)?;
         total += run.wall_time_s;
         s.push_str(&format!(
@@ -230,7 +178,7 @@ pub(crate) fn values(root: &Path) -> Result<Vec<(String, String)>> {
         );
     }
     if has("fig6") {
-        let row = fig6_row(&root.join("fig6"))?;
+        let row = crate::experiments::fig6::claim::fig6_row(&root.join("fig6"))?;
         // "learned 11 / 5 / 11 of 19 per seed, initial …"
         let learned = row[2]
             .strip_prefix("learned ")
@@ -240,7 +188,7 @@ pub(crate) fn values(root: &Path) -> Result<Vec<(String, String)>> {
         put("fig6.good_per_seed", learned);
     }
     if has("table1") {
-        let (column, p) = table1_column(&root.join("table1"))?;
+        let (column, p) = crate::experiments::table1::claim::table1_column(&root.join("table1"))?;
         put("table1.column", column);
         put("table1.p", p);
     }
@@ -287,13 +235,15 @@ pub(crate) fn values(root: &Path) -> Result<Vec<(String, String)>> {
     if has("optimizers") {
         put(
             "optimizers.verdict",
-            optimizers_row(&root.join("optimizers"))?[4].clone(),
+            crate::experiments::optimizers::claim::optimizers_row(&root.join("optimizers"))?[4]
+                .clone(),
         );
     }
     if has("uncertainty") {
         put(
             "uncertainty.verdict",
-            uncertainty_row(&root.join("uncertainty"))?[4].clone(),
+            crate::experiments::uncertainty::claim::uncertainty_row(&root.join("uncertainty"))?[4]
+                .clone(),
         );
     }
     if has("objects") {
@@ -302,7 +252,7 @@ pub(crate) fn values(root: &Path) -> Result<Vec<(String, String)>> {
         let results: Vec<ResultRow> = read_csv(&dir.join("objects.csv"))?;
         let trials: Vec<TrialRow> = read_csv(&dir.join("fresh.csv"))?;
         let resolved =
-            crate::experiments::analyse::Resolved::<crate::experiments::objects::Config>::read(
+            crate::experiments::record::Resolved::<crate::experiments::objects::Config>::read(
                 &dir,
             )?;
         let config = &resolved.config;
@@ -411,7 +361,7 @@ fn selected_values(
     );
     let below: Vec<String> = sel
         .iter()
-        .filter(|r| r.p_holm < super::LEVEL && r.learned < r.initial)
+        .filter(|r| r.p_holm < LEVEL && r.learned < r.initial)
         .map(object_change)
         .collect();
     put("objects.selected_below", list_or_none(below));
@@ -486,7 +436,7 @@ fn objects_values(
         "objects.below",
         list(
             c.iter()
-                .filter(|r| r.p_holm < super::LEVEL && r.learned < r.initial)
+                .filter(|r| r.p_holm < LEVEL && r.learned < r.initial)
                 .map(change)
                 .collect(),
         ),
@@ -514,7 +464,7 @@ fn objects_values(
         list(
             planned
                 .iter()
-                .filter(|r| r.p_holm < super::LEVEL && r.learned < r.initial)
+                .filter(|r| r.p_holm < LEVEL && r.learned < r.initial)
                 .map(change)
                 .collect(),
         ),

@@ -2,9 +2,8 @@
 
 use std::path::Path;
 
-use super::*;
-use crate::experiments::fig4::p_text;
-use crate::experiments::{read_csv, Result};
+use crate::experiments::claims::*;
+use crate::experiments::common::{read_csv, Result};
 
 /// Fig. 4B and 4C: the paper's Pearson R beside the axial tests, at n = 12 (sessions) and n = 4 (per α).
 pub(super) fn fig4_table(dir: &Path) -> Result<String> {
@@ -35,7 +34,7 @@ pub(super) fn fig4_table(dir: &Path) -> Result<String> {
         p_text(t4.yaw_pearson.p),
         t4.yaw_circular.0,
         p_text(t4.yaw_circular.1),
-        verdict_sized(p_within, r_within, r_within, PAPER_YAW_R)
+        verdict_sized(p_within, r_within, r_within, crate::experiments::fig4::PAPER_YAW_R)
     ));
     // 4C: the displacement lies along α; a displacement is a line, so the V-test of the doubled
     // direction − α against 0 asks it, and the old Pearson on directions written near α cannot fail.
@@ -62,9 +61,6 @@ pub(super) fn fig4_table(dir: &Path) -> Result<String> {
     Ok(s)
 }
 
-/// The paper's Pearson R of the yaw at T/2 on α (Fig. 4B).
-pub(super) const PAPER_YAW_R: f64 = 0.998;
-
 /// The object benchmark: per object, the planner's first grasp, initial → learned on fresh positions, the
 /// paired test; then the targets.
 pub(super) fn objects_table(dir: &Path) -> Result<String> {
@@ -74,7 +70,7 @@ pub(super) fn objects_table(dir: &Path) -> Result<String> {
     let trials: Vec<TrialRow> = read_csv(&dir.join("fresh.csv"))?;
     let grasps: Vec<GraspRow> = read_csv(&dir.join("grasps.csv"))?;
     let criterion =
-        crate::experiments::analyse::Resolved::<crate::experiments::objects::Config>::read(dir)?
+        crate::experiments::record::Resolved::<crate::experiments::objects::Config>::read(dir)?
             .config
             .criterion();
     // The criterion learning optimised first, the other beside it.
@@ -90,7 +86,7 @@ pub(super) fn objects_table(dir: &Path) -> Result<String> {
     let beside = compare(&results, &trials, other);
     // The policies the sessions handed over (`policy_selected.json`), when they select.
     let seeds =
-        crate::experiments::analyse::Resolved::<crate::experiments::objects::Config>::read(dir)?
+        crate::experiments::record::Resolved::<crate::experiments::objects::Config>::read(dir)?
             .seeds;
     let selected = crate::experiments::objects::has_selected(&results).then(|| {
         crate::experiments::objects::compare_after(&results, &trials, criterion, "selected")
@@ -123,7 +119,7 @@ pub(super) fn objects_table(dir: &Path) -> Result<String> {
         let h = crate::stats::cohen_h(r.learned, r.initial);
         let word = if significant && r.learned < r.initial {
             "went backwards"
-        } else if significant && h >= super::MIN_EFFECT {
+        } else if significant && h >= MIN_EFFECT {
             "learns"
         } else if significant && r.learned > r.initial {
             "gains, small (h < 0.3)"
