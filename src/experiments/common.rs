@@ -158,12 +158,11 @@ impl Ctx<'_> {
     }
 }
 
-/// An experiment file's contents: checked, and scaled down by `--quick`.
+/// An experiment file's contents, checked. Its `[quick]` table is not a field: it holds keys of the file
+/// itself, merged over the file before it is read for `--quick` (`files::load_config`).
 pub trait ExperimentConfig: DeserializeOwned + Serialize {
     /// Checks every value, naming the key and its accepted range.
     fn check(&self) -> std::result::Result<(), ConfigError>;
-    /// The configuration with its `[quick]` values applied.
-    fn quick(self) -> Self;
 }
 
 /// The number of learning sessions' worth of settings every session-running experiment shares.
@@ -259,10 +258,9 @@ pub(crate) fn check_label(key: &str, label: &str) -> std::result::Result<(), Con
     )
 }
 
-/// Checks an experiment's `scale` and `[quick]` tables.
-pub(crate) fn check_scales(scale: &Scale, quick: &Scale) -> std::result::Result<(), ConfigError> {
-    scale.check().map_err(|e| e.under("scale"))?;
-    quick.check().map_err(|e| e.under("quick"))
+/// Checks an experiment's `scale` table.
+pub(crate) fn check_scale(scale: &Scale) -> std::result::Result<(), ConfigError> {
+    scale.check().map_err(|e| e.under("scale"))
 }
 
 impl Scale {

@@ -67,10 +67,6 @@ impl ExperimentConfig for Config {
             "[0, 1] m",
         )
     }
-
-    fn quick(self) -> Self {
-        self
-    }
 }
 
 csv_row! {

@@ -52,10 +52,6 @@ impl ExperimentConfig for Config {
             "a level in (0, 1)",
         )
     }
-
-    fn quick(self) -> Self {
-        self
-    }
 }
 
 csv_row! {

@@ -76,8 +76,6 @@ pub struct Config {
     pub skip_unreachable: bool,
     /// The paper's scale.
     pub grid: Grid,
-    /// The `--quick` scale.
-    pub quick: Grid,
 }
 
 impl ExperimentConfig for Config {
@@ -105,23 +103,17 @@ impl ExperimentConfig for Config {
             self.good_rate > 0.0 && self.good_rate <= 1.0,
             "(0, 1]",
         )?;
-        for (k, g) in [("grid", self.grid), ("quick", self.quick)] {
-            for (n, v) in [("nx", g.nx), ("ny", g.ny)] {
-                require(&format!("{k}.{n}"), v, (1..=100).contains(&v), "1..=100")?;
-            }
-            require(
-                &format!("{k}.trials"),
-                g.trials,
-                (1..=10_000).contains(&g.trials),
-                "1..=10000",
-            )?;
+        let (k, g) = ("grid", self.grid);
+        for (n, v) in [("nx", g.nx), ("ny", g.ny)] {
+            require(&format!("{k}.{n}"), v, (1..=100).contains(&v), "1..=100")?;
         }
+        require(
+            &format!("{k}.trials"),
+            g.trials,
+            (1..=10_000).contains(&g.trials),
+            "1..=10000",
+        )?;
         Ok(())
-    }
-
-    fn quick(mut self) -> Self {
-        self.grid = self.quick;
-        self
     }
 }
 

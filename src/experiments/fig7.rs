@@ -67,12 +67,8 @@ pub struct Config {
     pub grasps: Vec<ObjectGrasps>,
     /// New draws on which the initial and the learned policy of each session are evaluated.
     pub fresh_positions: usize,
-    /// `fresh_positions` under `--quick`.
-    pub quick_fresh_positions: usize,
     /// The paper's scale.
     pub scale: Scale,
-    /// The `--quick` scale.
-    pub quick: Scale,
     /// Session settings that differ from the task's defaults (a partial `pi2grasp learn --config` table):
     /// `protocol.toml`'s, merged with this file's own `[learn]` (see `files::PROTOCOL_FILE`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -100,20 +96,8 @@ impl ExperimentConfig for Config {
                 )));
             }
         }
-        super::common::check_counts(
-            &[
-                ("fresh_positions", self.fresh_positions),
-                ("quick_fresh_positions", self.quick_fresh_positions),
-            ],
-            1..=100_000,
-        )?;
-        super::common::check_scales(&self.scale, &self.quick)
-    }
-
-    fn quick(mut self) -> Self {
-        self.scale = self.quick;
-        self.fresh_positions = self.quick_fresh_positions;
-        self
+        super::common::check_counts(&[("fresh_positions", self.fresh_positions)], 1..=100_000)?;
+        super::common::check_scale(&self.scale)
     }
 }
 

@@ -86,56 +86,81 @@ fn merge(mut base: toml::Table, over: toml::Table) -> toml::Table {
     base
 }
 
-/// Reads, checks and (with `--quick`) scales down experiment `name`'s file; with `runs_sessions` (an
-/// experiment with sessions of its own), with the folder's [`PROTOCOL_FILE`] under its `[learn]` table.
+/// Reads and checks experiment `name`'s file and, with `--quick`, returns it with its `[quick]` table
+/// merged over it (the same keys as the file's own, by [`merge`]: a smoke test's scale, fewer positions or
+/// objects); the `[quick]` values are checked whether or not this run uses them. With `runs_sessions` (an
+/// experiment with sessions of its own), the folder's [`PROTOCOL_FILE`] goes under its `[learn]` table.
 pub(super) fn load_config<T: ExperimentConfig>(
     opts: &RunOptions,
     name: &str,
     runs_sessions: bool,
 ) -> Result<T> {
     let path = opts.experiments_dir.join(format!("{name}.toml"));
-    let mut text = read_text(&path)?;
-    if runs_sessions {
-        if let Some(protocol) = protocol(&opts.experiments_dir)? {
-            let mut table: toml::Table =
-                text.parse()
-                    .map_err(|e: toml::de::Error| ExperimentError::Config {
-                        path: path.clone(),
-                        message: e.to_string(),
-                    })?;
-            let own = match table.remove("learn") {
-                Some(toml::Value::Table(t)) => t,
-                Some(_) => {
-                    return Err(ExperimentError::Config {
-                        path: path.clone(),
-                        message: "learn: expected a table of session settings".into(),
-                    })
-                }
-                None => toml::Table::new(),
-            };
-            table.insert("learn".into(), toml::Value::Table(merge(protocol, own)));
-            text = toml::to_string(&table).map_err(|e| ExperimentError::Config {
-                path: path.clone(),
-                message: e.to_string(),
-            })?;
-        }
-    }
-    let c: T = toml::from_str(&text).map_err(|e| ExperimentError::Config {
-        path: path.clone(),
-        message: e.to_string(),
-    })?;
-    check_lists(&text, &c).map_err(|message| ExperimentError::Config {
+    let bad = |message: String| ExperimentError::Config {
         path: path.clone(),
         message,
-    })?;
+    };
+    let mut table: toml::Table = read_text(&path)?
+        .parse()
+        .map_err(|e: toml::de::Error| bad(e.to_string()))?;
+    let quick = match table.remove("quick") {
+        Some(toml::Value::Table(t)) => Some(t),
+        Some(_) => {
+            return Err(bad(
+                "quick: expected a table of this file's own keys (the values `--quick` uses)"
+                    .into(),
+            ))
+        }
+        None => None,
+    };
+    let protocol = match runs_sessions {
+        true => protocol(&opts.experiments_dir)?,
+        false => None,
+    };
+    let full: T = typed(table.clone(), protocol.clone(), &path, None)?;
+    let small: Option<T> = match quick {
+        Some(q) => Some(typed(merge(table, q), protocol, &path, Some("[quick]"))?),
+        None => None,
+    };
+    Ok(match (opts.quick, small) {
+        (true, Some(small)) => small,
+        _ => full,
+    })
+}
+
+/// An experiment file's table, with `protocol` under its `[learn]`, read as `T` and checked; errors name
+/// the file (and `within`, the `[quick]` overlay, where it is that which is read).
+fn typed<T: ExperimentConfig>(
+    mut table: toml::Table,
+    protocol: Option<toml::Table>,
+    path: &Path,
+    within: Option<&str>,
+) -> Result<T> {
+    let bad = |message: String| ExperimentError::Config {
+        path: path.to_path_buf(),
+        message: match within {
+            Some(w) => format!("{w}: {message}"),
+            None => message,
+        },
+    };
+    if let Some(protocol) = protocol {
+        let own = match table.remove("learn") {
+            Some(toml::Value::Table(t)) => t,
+            Some(_) => return Err(bad("learn: expected a table of session settings".into())),
+            None => toml::Table::new(),
+        };
+        table.insert("learn".into(), toml::Value::Table(merge(protocol, own)));
+    }
+    // Read from text (the table written back) so that an error shows the line, and so the key, it is in.
+    let text = toml::to_string(&table).map_err(|e| bad(e.to_string()))?;
+    let c: T = toml::from_str(&text).map_err(|e: toml::de::Error| bad(e.to_string()))?;
+    check_lists(&table, &c).map_err(bad)?;
     c.check().map_err(|source| ExperimentError::Setting {
-        path: path.clone(),
-        source,
-    })?;
-    let c = if opts.quick { c.quick() } else { c };
-    c.check().map_err(|e| ExperimentError::Setting {
-        path: path.clone(),
-        source: e.within("[quick]"),
+        path: path.to_path_buf(),
+        source: match within {
+            Some(w) => source.within(w),
+            None => source,
+        },
     })?;
     Ok(c)
 }
@@ -145,9 +170,8 @@ pub(super) fn load_config<T: ExperimentConfig>(
 /// written back, is shorter than what the file says), a list of values holding one twice, and a list of
 /// tables (`[[grasps]]`) holding the same table, or two with the same `name` (or, without names, the same
 /// `object`). The coordinates of a point ([`POINT_KEYS`]) may repeat.
-fn check_lists<T: Serialize>(text: &str, typed: &T) -> std::result::Result<(), String> {
+fn check_lists<T: Serialize>(original: &toml::Table, typed: &T) -> std::result::Result<(), String> {
     use toml::Value;
-    let original: toml::Table = text.parse().map_err(|e| format!("{e}"))?;
     let round = Value::try_from(typed).map_err(|e| format!("{e}"))?;
     fn show(v: &Value) -> String {
         let t = v.to_string();
@@ -216,7 +240,7 @@ fn check_lists<T: Serialize>(text: &str, typed: &T) -> std::result::Result<(), S
             _ => Ok(()),
         }
     }
-    walk("", &Value::Table(original), Some(&round))
+    walk("", &Value::Table(original.clone()), Some(&round))
 }
 
 #[cfg(test)]
@@ -242,5 +266,61 @@ mod tests {
         );
         assert_eq!(merge(base.clone(), over), want);
         assert_eq!(merge(base.clone(), toml::Table::new()), base);
+    }
+
+    /// A small experiment file's contents: a count and a scale.
+    #[derive(Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+    #[serde(deny_unknown_fields)]
+    struct Small {
+        n: usize,
+        scale: crate::experiments::Scale,
+    }
+
+    impl crate::experiments::ExperimentConfig for Small {
+        fn check(&self) -> Result<(), crate::config::ConfigError> {
+            crate::config::require("n", self.n, (1..=100).contains(&self.n), "1..=100")?;
+            super::super::common::check_scale(&self.scale)
+        }
+    }
+
+    fn load(text: &str, quick: bool) -> Result<Small, String> {
+        let dir = tempfile::tempdir().unwrap();
+        std::fs::write(dir.path().join("small.toml"), text).unwrap();
+        let opts = crate::experiments::RunOptions {
+            out: dir.path().join("out"),
+            experiments_dir: dir.path().to_path_buf(),
+            quick,
+            seeds: vec![1],
+            force: false,
+            stop: Default::default(),
+        };
+        super::load_config::<Small>(&opts, "small", false).map_err(|e| e.to_string())
+    }
+
+    const SMALL: &str = "n = 10\n[scale]\nupdates = 30\nrollouts = 20\neval_positions = 20\n";
+
+    #[test]
+    fn a_quick_table_replaces_the_files_own_keys_and_is_checked_on_every_run() {
+        let text = format!("{SMALL}[quick]\nn = 2\n[quick.scale]\nupdates = 2\n");
+        let full = load(&text, false).unwrap();
+        assert_eq!(
+            (full.n, full.scale.updates, full.scale.rollouts),
+            (10, 30, 20)
+        );
+        let quick = load(&text, true).unwrap();
+        // Key by key: the quick scale keeps the file's rollouts and evaluation positions.
+        assert_eq!(
+            (quick.n, quick.scale.updates, quick.scale.rollouts),
+            (2, 2, 20)
+        );
+        // Without a [quick] table, --quick runs the file as it is.
+        assert_eq!(load(SMALL, true).unwrap(), full);
+        // A bad or unknown [quick] value is refused on a full-scale run too, naming [quick] and the key.
+        for (bad, key) in [("[quick]\nn = 0\n", "n"), ("[quick]\nnn = 2\n", "nn")] {
+            let e = load(&format!("{SMALL}{bad}"), false).unwrap_err();
+            assert!(e.contains("[quick]") && e.contains(key), "{e}");
+        }
+        let e = load(&format!("quick = 3\n{SMALL}"), false).unwrap_err();
+        assert!(e.contains("quick: expected a table"), "{e}");
     }
 }

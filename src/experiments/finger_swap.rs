@@ -42,24 +42,16 @@ pub struct Config {
     pub alpha_deg: f64,
     /// Test positions at the paper's scale.
     pub positions: usize,
-    /// Test positions with `--quick`.
-    pub quick_positions: usize,
 }
 
 impl ExperimentConfig for Config {
     fn check(&self) -> std::result::Result<(), ConfigError> {
-        for (k, v) in [
-            ("positions", self.positions),
-            ("quick_positions", self.quick_positions),
-        ] {
-            require(k, v, (1..=100_000).contains(&v), "1..=100000")?;
-        }
-        Ok(())
-    }
-
-    fn quick(mut self) -> Self {
-        self.positions = self.quick_positions;
-        self
+        require(
+            "positions",
+            self.positions,
+            (1..=100_000).contains(&self.positions),
+            "1..=100000",
+        )
     }
 }
 

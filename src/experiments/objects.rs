@@ -68,8 +68,6 @@ fn default_capture_trials() -> usize {
 pub struct Config {
     /// The objects (shipped names such as `box`, or MJCF paths, as `learn --object` takes them).
     pub objects: Vec<String>,
-    /// The objects under `--quick` (planning dominates a quick run).
-    pub quick_objects: Vec<String>,
     /// Orientation of the uncertainty's major axis, degrees.
     pub alpha_deg: f64,
     /// Standard deviation along the major axis, cm.
@@ -78,21 +76,11 @@ pub struct Config {
     pub sigma_minor_cm: f64,
     /// New draws on which the initial and the learned policy of each session are evaluated.
     pub fresh_positions: usize,
-    /// `fresh_positions` under `--quick`.
-    pub quick_fresh_positions: usize,
     /// Under `success = "pickup"`, the capture check's draws per grasp ([`PlannerConfig::capture`]).
     #[serde(default = "default_capture_trials")]
     pub capture_trials: usize,
-    /// `capture_trials` under `--quick`.
-    #[serde(default = "default_capture_trials")]
-    pub quick_capture_trials: usize,
-    /// The sessions' `select_draws` (in `[learn]`) under `--quick`; absent: as at full scale.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub quick_select_draws: Option<usize>,
     /// The scale of every session.
     pub scale: Scale,
-    /// The `--quick` scale.
-    pub quick: Scale,
     /// Session settings that differ from the task's defaults (a partial `pi2grasp learn --config` table).
     /// The benchmark does not start from `protocol.toml` (see `experiments/objects.toml`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -102,50 +90,29 @@ pub struct Config {
 impl ExperimentConfig for Config {
     fn check(&self) -> std::result::Result<(), ConfigError> {
         super::common::check_learn(&self.learn)?;
-        for (key, list) in [
-            ("objects", &self.objects),
-            ("quick_objects", &self.quick_objects),
-        ] {
-            if list.is_empty() || list.len() > 32 {
-                return Err(ConfigError::range(
-                    key,
-                    format!("{} entries", list.len()),
-                    "1 to 32 objects",
-                ));
+        let (key, list) = ("objects", &self.objects);
+        if list.is_empty() || list.len() > 32 {
+            return Err(ConfigError::range(
+                key,
+                format!("{} entries", list.len()),
+                "1 to 32 objects",
+            ));
+        }
+        let mut names = Vec::new();
+        for o in list {
+            crate::scene::objects::resolve_object(o)
+                .map_err(|e| ConfigError::rule(e.to_string()).within(key))?;
+            let name = crate::scene::objects::object_name(Path::new(o));
+            if names.contains(&name) {
+                return Err(ConfigError::rule(format!(
+                    "{key}: two objects are named '{name}' (their plans and sessions would share folders)"
+                )));
             }
-            let mut names = Vec::new();
-            for o in list {
-                crate::scene::objects::resolve_object(o)
-                    .map_err(|e| ConfigError::rule(e.to_string()).within(key))?;
-                let name = crate::scene::objects::object_name(Path::new(o));
-                if names.contains(&name) {
-                    return Err(ConfigError::rule(format!(
-                        "{key}: two objects are named '{name}' (their plans and sessions would share folders)"
-                    )));
-                }
-                names.push(name);
-            }
+            names.push(name);
         }
         super::common::check_gaussian(self.alpha_deg, self.sigma_major_cm, self.sigma_minor_cm)?;
-        super::common::check_counts(
-            &[
-                ("fresh_positions", self.fresh_positions),
-                ("quick_fresh_positions", self.quick_fresh_positions),
-            ],
-            1..=100_000,
-        )?;
-        super::common::check_scales(&self.scale, &self.quick)
-    }
-
-    fn quick(mut self) -> Self {
-        self.scale = self.quick;
-        self.objects = self.quick_objects.clone();
-        self.fresh_positions = self.quick_fresh_positions;
-        self.capture_trials = self.quick_capture_trials;
-        if let (Some(n), Some(learn)) = (self.quick_select_draws, self.learn.as_mut()) {
-            learn.select_draws = n;
-        }
-        self
+        super::common::check_counts(&[("fresh_positions", self.fresh_positions)], 1..=100_000)?;
+        super::common::check_scale(&self.scale)
     }
 }
 

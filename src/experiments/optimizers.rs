@@ -84,20 +84,14 @@ pub struct Config {
     pub sigma_minor_cm: f64,
     /// The run's seeds are topped up to this many.
     pub min_seeds: usize,
-    /// `min_seeds` under `--quick`.
-    pub quick_min_seeds: usize,
     /// The optimiser the others are tested against (one of `optimizers`' names).
     pub reference: String,
     /// The optimisers.
     pub optimizers: Vec<Entry>,
     /// New positions on which every learned policy and the initial one are evaluated.
     pub fresh_positions: usize,
-    /// `fresh_positions` under `--quick`.
-    pub quick_fresh_positions: usize,
     /// The scale of every session.
     pub scale: Scale,
-    /// The `--quick` scale.
-    pub quick: Scale,
     /// Session settings that differ from the task's defaults (a partial `pi2grasp learn --config` table):
     /// `protocol.toml`'s, merged with this file's own `[learn]` (see `files::PROTOCOL_FILE`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -112,20 +106,8 @@ impl ExperimentConfig for Config {
             ("sigma_major_cm", self.sigma_major_cm),
             ("sigma_minor_cm", self.sigma_minor_cm),
         ])?;
-        super::common::check_counts(
-            &[
-                ("min_seeds", self.min_seeds),
-                ("quick_min_seeds", self.quick_min_seeds),
-            ],
-            1..=100,
-        )?;
-        super::common::check_counts(
-            &[
-                ("fresh_positions", self.fresh_positions),
-                ("quick_fresh_positions", self.quick_fresh_positions),
-            ],
-            1..=100_000,
-        )?;
+        super::common::check_counts(&[("min_seeds", self.min_seeds)], 1..=100)?;
+        super::common::check_counts(&[("fresh_positions", self.fresh_positions)], 1..=100_000)?;
         if self.optimizers.is_empty() || self.optimizers.len() > 16 {
             return Err(ConfigError::range(
                 "optimizers",
@@ -142,12 +124,10 @@ impl ExperimentConfig for Config {
                     "another name than that of the initial policy's rows",
                 ));
             }
-            for k in [self.scale.rollouts, self.quick.rollouts] {
-                let mut o = e.optimizer;
-                o.n_rollouts = k;
-                o.check()
-                    .map_err(|err| err.under(&format!("optimizers ({}).optimizer", e.name)))?;
-            }
+            let mut o = e.optimizer;
+            o.n_rollouts = self.scale.rollouts;
+            o.check()
+                .map_err(|err| err.under(&format!("optimizers ({}).optimizer", e.name)))?;
         }
         if !self.optimizers.iter().any(|e| e.name == self.reference) {
             return Err(ConfigError::range(
@@ -156,14 +136,7 @@ impl ExperimentConfig for Config {
                 "one of the optimizers' names",
             ));
         }
-        super::common::check_scales(&self.scale, &self.quick)
-    }
-
-    fn quick(mut self) -> Self {
-        self.scale = self.quick;
-        self.fresh_positions = self.quick_fresh_positions;
-        self.min_seeds = self.quick_min_seeds;
-        self
+        super::common::check_scale(&self.scale)
     }
 }
 

@@ -15,7 +15,7 @@ use std::path::Path;
 use serde::{Deserialize, Serialize};
 
 use super::common::{
-    check_alphas_deg, check_counts, check_learn, check_scales, check_sigmas_cm, Ctx,
+    check_alphas_deg, check_counts, check_learn, check_scale, check_sigmas_cm, Ctx,
     ExperimentConfig, Result, Scale,
 };
 use super::sessions::{obtain_session, SessionList, SessionResult};
@@ -35,12 +35,8 @@ pub struct Config {
     pub sigma_minor_cm: f64,
     /// The paper's scale.
     pub scale: Scale,
-    /// The `--quick` scale.
-    pub quick: Scale,
     /// New positions on which the initial and learned policies are also evaluated (see the module docs).
     pub fresh_positions: usize,
-    /// `fresh_positions` under `--quick`.
-    pub quick_fresh_positions: usize,
     /// Session settings that differ from the task's defaults (a partial learn configuration: the keys of
     /// `pi2grasp learn --config`), e.g. the paper-literal preset of `fig3_literal.toml`. α, σ, the scale
     /// and the seed are this experiment's.
@@ -55,21 +51,9 @@ impl ExperimentConfig for Config {
             ("sigma_major_cm", self.sigma_major_cm),
             ("sigma_minor_cm", self.sigma_minor_cm),
         ])?;
-        check_counts(
-            &[
-                ("fresh_positions", self.fresh_positions),
-                ("quick_fresh_positions", self.quick_fresh_positions),
-            ],
-            1..=100_000,
-        )?;
+        check_counts(&[("fresh_positions", self.fresh_positions)], 1..=100_000)?;
         check_learn(&self.learn)?;
-        check_scales(&self.scale, &self.quick)
-    }
-
-    fn quick(mut self) -> Self {
-        self.scale = self.quick;
-        self.fresh_positions = self.quick_fresh_positions;
-        self
+        check_scale(&self.scale)
     }
 }
 

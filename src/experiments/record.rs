@@ -48,10 +48,18 @@ impl RunRecord {
     }
 }
 
+/// The version of `config.resolved.toml` this build writes: 2 since the experiment files' `[quick]`
+/// values became an overlay of the file's own keys (no `quick` or `quick_*` keys in `config`). A file
+/// without `record` is version 1 and is read by dropping those keys ([`Resolved::read`]).
+pub const RECORD_VERSION: i64 = 2;
+
 /// An experiment's `config.resolved.toml`, read back.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(bound = "T: DeserializeOwned")]
 pub struct Resolved<T> {
+    /// The version of the record ([`RECORD_VERSION`]; absent in version 1).
+    #[serde(default = "first_version")]
+    pub record: i64,
     /// The experiment's name.
     pub experiment: String,
     /// Run at the `--quick` scale.
@@ -65,15 +73,40 @@ pub struct Resolved<T> {
 }
 
 impl<T: DeserializeOwned> Resolved<T> {
-    /// Reads `dir/config.resolved.toml`.
+    /// Reads `dir/config.resolved.toml`, of any version up to [`RECORD_VERSION`].
     pub fn read(dir: &Path) -> Result<Resolved<T>> {
         let path = dir.join("config.resolved.toml");
         let text = crate::report::read_text_limited(&path, crate::report::TEXT_LIMIT)
             .map_err(|e| io(&path, e))?;
-        toml::from_str(&text).map_err(|e| ExperimentError::BadResult {
-            path,
-            message: e.to_string(),
-        })
+        let bad = |message: String| ExperimentError::BadResult {
+            path: path.clone(),
+            message,
+        };
+        let mut table: toml::Table = text
+            .parse()
+            .map_err(|e: toml::de::Error| bad(e.to_string()))?;
+        let version = table
+            .get("record")
+            .map_or(Some(1), |v| v.as_integer())
+            .ok_or_else(|| bad("record: expected an integer version".into()))?;
+        match version {
+            1 => {
+                for key in ["config", "learning"] {
+                    if let Some(toml::Value::Table(t)) = table.get_mut(key) {
+                        t.retain(|k, _| k != "quick" && !k.starts_with("quick_"));
+                    }
+                }
+            }
+            RECORD_VERSION => {}
+            v => {
+                return Err(bad(format!(
+                    "record = {v}: this build reads versions 1 to {RECORD_VERSION} (written by a newer pi2grasp?)"
+                )))
+            }
+        }
+        toml::Value::Table(table)
+            .try_into()
+            .map_err(|e: toml::de::Error| bad(e.message().to_string()))
     }
 
     /// Fig. 3's protocol, which this experiment's file must carry.
@@ -87,8 +120,13 @@ impl<T: DeserializeOwned> Resolved<T> {
     }
 }
 
+fn first_version() -> i64 {
+    1
+}
+
 #[derive(Serialize)]
 struct ResolvedOut<'a, T: Serialize> {
+    record: i64,
     experiment: &'a str,
     quick: bool,
     seeds: &'a [u64],
@@ -104,6 +142,7 @@ pub(crate) fn write_resolved<T: Serialize>(
     learning: Option<&protocol::Config>,
 ) -> Result<()> {
     let r = ResolvedOut {
+        record: RECORD_VERSION,
         experiment: name,
         quick: ctx.opts.quick,
         seeds: &ctx.opts.seeds,
@@ -112,4 +151,33 @@ pub(crate) fn write_resolved<T: Serialize>(
     };
     let text = toml::to_string_pretty(&r).map_err(|e| ExperimentError::Setup(e.to_string()))?;
     write_file(&ctx.dir.join("config.resolved.toml"), text.as_bytes())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Resolved;
+    use crate::experiments::protocol;
+
+    #[test]
+    fn a_record_of_version_1_reads_and_an_unknown_version_is_refused() {
+        // The committed Fig. 3 record is version 1 (its config has `quick` and `quick_fresh_positions`).
+        let committed = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("results/fig3");
+        let text = std::fs::read_to_string(committed.join("config.resolved.toml")).unwrap();
+        assert!(!text.contains("record =") && text.contains("quick_fresh_positions"));
+        let r = Resolved::<protocol::Config>::read(&committed).unwrap();
+        assert_eq!((r.record, r.config.fresh_positions), (1, 100));
+        let dir = tempfile::tempdir().unwrap();
+        let write = |t: &str| std::fs::write(dir.path().join("config.resolved.toml"), t).unwrap();
+        // The same file as version 2 is refused: its `quick` keys are no longer settings.
+        write(&format!("record = 2\n{text}"));
+        let e = Resolved::<protocol::Config>::read(dir.path())
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("quick"), "{e}");
+        write(&format!("record = 3\n{text}"));
+        let e = Resolved::<protocol::Config>::read(dir.path())
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("record = 3"), "{e}");
+    }
 }

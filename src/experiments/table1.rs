@@ -73,15 +73,10 @@ pub struct Config {
     pub alpha_deg: f64,
     /// The paper's scale.
     pub scale: Scale,
-    /// The `--quick` scale.
-    pub quick: Scale,
     /// Fresh positions per σ_test and seed on which the initial and every learned policy are also tested
     /// (0: none; files written before it have none).
     #[serde(default)]
     pub fresh_positions: usize,
-    /// `fresh_positions` under `--quick`.
-    #[serde(default)]
-    pub quick_fresh_positions: usize,
     /// Session settings that differ from the task's defaults (a partial `pi2grasp learn --config` table):
     /// `protocol.toml`'s, merged with this file's own `[learn]` (see `files::PROTOCOL_FILE`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -102,21 +97,14 @@ impl ExperimentConfig for Config {
             check_sigma_cm(&format!("sigmas_cm[{i}]"), *s)?;
         }
         check_alpha_deg("alpha_deg", self.alpha_deg)?;
-        for (name, n) in [
-            ("fresh_positions", self.fresh_positions),
-            ("quick_fresh_positions", self.quick_fresh_positions),
-        ] {
-            if n > MAX_FRESH {
-                return Err(ConfigError::range(name, n, "an integer in 0..=100000"));
-            }
+        if self.fresh_positions > MAX_FRESH {
+            return Err(ConfigError::range(
+                "fresh_positions",
+                self.fresh_positions,
+                "an integer in 0..=100000",
+            ));
         }
-        super::common::check_scales(&self.scale, &self.quick)
-    }
-
-    fn quick(mut self) -> Self {
-        self.scale = self.quick;
-        self.fresh_positions = self.quick_fresh_positions;
-        self
+        super::common::check_scale(&self.scale)
     }
 }
 
