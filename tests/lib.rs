@@ -14,6 +14,7 @@ mod jobs;
 mod learn;
 mod library;
 mod mujoco;
+mod new_experiment;
 mod objects;
 mod objects_format;
 mod optim;

@@ -28,7 +28,7 @@ use crate::grasp::UncertaintySpec;
 use super::common::{read_csv, write_csv, Ctx, ExperimentConfig, ExperimentError, Result, Scale};
 use super::record::Resolved;
 use super::sessions::fresh_trials;
-use super::sessions::obtain_session;
+use super::sessions::Declared;
 use crate::experiments::curves::{curve_lines, learning_curve_chart};
 use crate::session::LearnConfig;
 use crate::stats::spearman;
@@ -280,6 +280,7 @@ pub(crate) fn run(ctx: &Ctx, config: &Config) -> Result<Vec<String>> {
     let mut rows = Vec::new();
     let mut grasps = Vec::new();
     let mut pictured = Vec::new();
+    let declared = Declared::of(sessions_of(config, &ctx.dir, &ctx.opts.seeds));
     for g in &config.grasps {
         ctx.progress.note(&format!("planning {}", g.object));
         super::plans::ensure_plan(&ctx.dir, &g.object, &PlannerConfig::default())?;
@@ -289,16 +290,7 @@ pub(crate) fn run(ctx: &Ctx, config: &Config) -> Result<Vec<String>> {
                 (Vec::new(), Vec::new(), (f64::NAN, f64::NAN, f64::NAN));
             let (mut fresh_first, mut fresh_last) = (Vec::new(), Vec::new());
             for &seed in &ctx.opts.seeds {
-                let key = format!(
-                    "{}_rank{rank}_seed{seed}",
-                    crate::scene::objects::object_name(Path::new(&g.object))
-                );
-                let s = obtain_session(
-                    ctx,
-                    &key,
-                    &config.learn_config(&ctx.dir, &g.object, rank, seed),
-                    &[],
-                )?;
+                let s = declared.obtain(ctx, &key(&g.object, rank, seed), &[])?;
                 let g = &s.initial.grasp;
                 quality = (g.volume, g.epsilon, g.robustness.unwrap_or(f64::NAN));
                 first.push(s.rows.first().map_or(f64::NAN, |r| r.success_rate));
@@ -523,14 +515,22 @@ pub(crate) const ABOUT: About = About {
 };
 
 /// The sessions a run with `seeds` into the experiment folder `dir` learns (`--emit-jobs`).
+/// A session's folder name: the object's name, the grasp's rank and the seed.
+pub fn key(object: &str, rank: usize, seed: u64) -> String {
+    format!(
+        "{}_rank{rank}_seed{seed}",
+        crate::scene::objects::object_name(Path::new(object))
+    )
+}
+
+/// The sessions, one per planned grasp and seed: what `run` learns and `--emit-jobs` lists.
 pub(crate) fn sessions_of(c: &Config, dir: &Path, seeds: &[u64]) -> Vec<(String, LearnConfig)> {
     let mut sessions = Vec::new();
     for g in &c.grasps {
         for &rank in &g.ranks {
             for &seed in seeds {
-                let name = crate::scene::objects::object_name(Path::new(&g.object));
                 sessions.push((
-                    format!("{name}_rank{rank}_seed{seed}"),
+                    key(&g.object, rank, seed),
                     c.learn_config(dir, &g.object, rank, seed),
                 ));
             }

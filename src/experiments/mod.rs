@@ -84,12 +84,13 @@ pub mod uncertainty;
 use std::path::PathBuf;
 
 pub use common::{
-    Ctx, ExperimentConfig, ExperimentError, NoProgress, Progress, Result, RunOptions, Scale,
+    read_csv, write_csv, Ctx, ExperimentConfig, ExperimentError, NoProgress, Progress, Result,
+    RunOptions, Scale,
 };
 pub use experiment::{About, Claims, Entry, Experiment, OnFig3, Own};
 pub use registry::{files_of, names, REGISTRY};
 pub use run::{check_ours, plot, prepare, prepare_entries, Prepared};
-pub use sessions::{obtain_session, SessionList, SessionResult};
+pub use sessions::{obtain_session, SessionList, SessionResult, Sessions};
 
 /// The shipped experiment files, `pi2grasp:experiments` (embedded in the binary like the models; see
 /// [`crate::scene::shipped`]); `--experiments DIR` reads a folder on disk instead.

@@ -32,7 +32,7 @@ use crate::planner::search::PlannerConfig;
 use super::common::{read_csv, write_csv, Ctx, ExperimentConfig, ExperimentError, Result, Scale};
 use super::curves::{curve_lines, success_panel};
 use super::record::Resolved;
-use super::sessions::obtain_session;
+use super::sessions::Declared;
 use super::sessions::{fresh_trials, FreshTrial};
 use super::uncertainty::p_short as p_text;
 use crate::charts::{stacked_line_charts, LinePanel};
@@ -335,17 +335,17 @@ pub(crate) fn run(ctx: &Ctx, config: &Config) -> Result<Vec<String>> {
         (Vec::new(), Vec::new(), Vec::new(), Vec::new());
     let mut pictured = Vec::new();
     let mut notes = Vec::new();
+    let declared = Declared::of(sessions_of(config, &ctx.dir, seeds));
     for object in &config.objects {
         ctx.check_stop()?;
         ctx.progress.note(&format!("planning {object}"));
-        let (grasp_file, _) = super::plans::ensure_plan(&ctx.dir, object, &config.planner())?;
+        super::plans::ensure_plan(&ctx.dir, object, &config.planner())?;
         grasps.push(first_grasp(
             object,
             &super::plans::plan_dir(&ctx.dir, object),
         )?);
         for &seed in seeds {
-            let c = config.learn_config(object, &grasp_file, seed);
-            let s = obtain_session(ctx, &key(object, seed), &c, &[])?;
+            let s = declared.obtain(ctx, &key(object, seed), &[])?;
             curves.extend(s.rows.iter().map(|r| CurveCsvRow {
                 object: object.clone(),
                 seed,

@@ -40,9 +40,8 @@ use crate::grasp::UncertaintySpec;
 use super::common::{read_csv, write_csv, Ctx, ExperimentConfig, ExperimentError, Result, Scale};
 use super::curves::{curve_lines, success_panel};
 use super::record::Resolved;
-use super::sessions::{
-    ci, evaluate, obtain_session, positions, session_scene, task_for, SessionResult,
-};
+use super::sessions::Declared;
+use super::sessions::{ci, evaluate, positions, session_scene, task_for, SessionResult};
 use crate::charts::{stacked_line_charts, LinePanel};
 use crate::optim::OptimizerConfig;
 use crate::session::LearnConfig;
@@ -277,12 +276,12 @@ pub(crate) fn run(ctx: &Ctx, config: &Config) -> Result<Vec<String>> {
     let seeds = config.seeds(&ctx.opts.seeds);
     ctx.progress.set_total(config.cost(seeds.len()));
     // Sessions first, seed-major, so that an interrupted run has whole seeds done.
+    let declared = Declared::of(sessions_of(config, &ctx.dir, &ctx.opts.seeds));
     let mut runs = Vec::new();
     for &seed in &seeds {
         for &alpha in &config.alphas_deg {
             for e in &config.optimizers {
-                let c = config.learn_config(e, alpha, seed);
-                let session = obtain_session(ctx, &key(&e.name, alpha, seed), &c, &[])?;
+                let session = declared.obtain(ctx, &key(&e.name, alpha, seed), &[])?;
                 runs.push(Run {
                     optimizer: e.name.clone(),
                     alpha_deg: alpha,

@@ -18,7 +18,7 @@ use super::common::{
     check_alphas_deg, check_counts, check_learn, check_scale, check_sigmas_cm, Ctx,
     ExperimentConfig, Result, Scale,
 };
-use super::sessions::{obtain_session, SessionList, SessionResult};
+use super::sessions::{Declared, SessionList, SessionResult};
 use crate::config::ConfigError;
 use crate::grasp::UncertaintySpec;
 use crate::session::LearnConfig;
@@ -117,11 +117,11 @@ pub struct AlphaSession {
 /// Every (α, seed) session, reused from `<out>/fig3/sessions/` when complete there (see the module docs of
 /// [`super`]). `only_alpha` restricts to one α.
 pub fn sessions(ctx: &Ctx, config: &Config, only_alpha: Option<f64>) -> Result<Vec<AlphaSession>> {
-    let shared = family_dirs(&ctx.opts.out, &ctx.dir);
+    let list = protocol_sessions(config, only_alpha, &ctx.dir, &ctx.opts.out, &ctx.opts.seeds);
+    let declared = Declared::of(list.sessions);
     let mut out = Vec::new();
     for (alpha, seed) in config.alpha_seeds(&ctx.opts.seeds, only_alpha) {
-        let c = config.learn_config(alpha, seed);
-        let session = obtain_session(ctx, &key(alpha, seed), &c, &shared)?;
+        let session = declared.obtain(ctx, &key(alpha, seed), &list.shared)?;
         out.push(AlphaSession {
             alpha_deg: alpha,
             seed,

@@ -253,3 +253,25 @@ pub struct SessionList {
 
 /// A list of learning sessions: `(key, configuration)`.
 pub type Sessions = Vec<(String, LearnConfig)>;
+
+/// The sessions an experiment declares (the one list that its run, `--emit-jobs` and the checks of its
+/// folder read), from which its run obtains each by key: the key is the only thing the run names.
+pub(crate) struct Declared(Sessions);
+
+impl Declared {
+    /// The list, as the experiment's `sessions` function gives it.
+    pub(crate) fn of(sessions: Sessions) -> Declared {
+        Declared(sessions)
+    }
+
+    /// The session `key`, run (or found complete here or in one of the `shared` folders) with the
+    /// configuration the list declares for it.
+    pub(crate) fn obtain(&self, ctx: &Ctx, key: &str, shared: &[PathBuf]) -> Result<SessionResult> {
+        let (_, config) = self.0.iter().find(|(k, _)| k == key).ok_or_else(|| {
+            ExperimentError::Setup(format!(
+                "session {key} is not among the sessions this experiment declares"
+            ))
+        })?;
+        obtain_session(ctx, key, config, shared)
+    }
+}

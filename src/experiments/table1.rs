@@ -33,7 +33,8 @@ use crate::grasp::uncertainty::{check_alpha_deg, check_sigma_cm, UncertaintySpec
 
 use super::common::{read_csv, write_csv, Ctx, ExperimentConfig, ExperimentError, Result, Scale};
 use super::record::Resolved;
-use super::sessions::{ci, evaluate, obtain_session};
+use super::sessions::Declared;
+use super::sessions::{ci, evaluate};
 use super::sessions::{positions, task_for, FRESH_STREAM};
 use crate::charts::table_chart;
 use crate::grasp::GraspTask;
@@ -218,10 +219,10 @@ pub(crate) fn run(ctx: &Ctx, config: &Config) -> Result<Vec<String>> {
     let mut curves = Vec::new();
     let mut per_seed = Vec::new();
     let mut trials = Vec::new();
+    let declared = Declared::of(sessions_of(config, &ctx.dir, seeds));
     for (i, &train) in config.sigmas_cm.iter().enumerate() {
         for &seed in seeds {
-            let lc = config.learn_config(train, seed);
-            let s = obtain_session(ctx, &format!("sigma_{train}_seed_{seed}"), &lc, &[])?;
+            let s = declared.obtain(ctx, &key(train, seed), &[])?;
             curves.extend(s.rows.iter().map(|r| CurveRow {
                 sigma_cm: train,
                 seed,
@@ -505,14 +506,17 @@ pub(crate) const ABOUT: About = About {
 };
 
 /// The sessions a run with `seeds` into the experiment folder `dir` learns (`--emit-jobs`).
+/// A session's folder name.
+pub fn key(sigma_cm: f64, seed: u64) -> String {
+    format!("sigma_{sigma_cm}_seed_{seed}")
+}
+
+/// The sessions, one per training σ and seed: what `run` learns and `--emit-jobs` lists.
 pub(crate) fn sessions_of(c: &Config, _dir: &Path, seeds: &[u64]) -> Vec<(String, LearnConfig)> {
     let mut sessions = Vec::new();
     for &sigma in &c.sigmas_cm {
         for &seed in seeds {
-            sessions.push((
-                format!("sigma_{sigma}_seed_{seed}"),
-                c.learn_config(sigma, seed),
-            ));
+            sessions.push((key(sigma, seed), c.learn_config(sigma, seed)));
         }
     }
     sessions

@@ -36,9 +36,8 @@ use crate::config::ConfigError;
 use super::common::{read_csv, write_csv, Ctx, ExperimentConfig, ExperimentError, Result, Scale};
 use super::curves::{curve_lines, success_panel};
 use super::record::Resolved;
-use super::sessions::{
-    evaluate, obtain_session, positions, session_scene, task_for, SessionResult,
-};
+use super::sessions::Declared;
+use super::sessions::{evaluate, positions, session_scene, task_for, SessionResult};
 use crate::charts::{scatter_grid, stacked_line_charts, LinePanel, ScatterPanel};
 use crate::grasp::UncertaintySpec;
 use crate::session::LearnConfig;
@@ -238,6 +237,7 @@ pub(crate) fn run(ctx: &Ctx, config: &Config) -> Result<Vec<String>> {
     let mut curves = Vec::new();
     let mut results = Vec::new();
     let mut draws = Vec::new();
+    let declared = Declared::of(sessions_of(config, &ctx.dir, seeds));
     for case in &config.cases {
         if plans_object(&case.object) {
             ctx.progress.note(&format!("planning {}", case.object));
@@ -249,9 +249,8 @@ pub(crate) fn run(ctx: &Ctx, config: &Config) -> Result<Vec<String>> {
             .map_err(|e| ExperimentError::Setup(e.to_string()))?;
         for &seed in seeds {
             let mut learned: Vec<(&str, SessionResult)> = Vec::new();
-            for (trained_on, gaussian) in [("gaussian", true), ("true", false)] {
-                let c = config.learn_config(&ctx.dir, case, gaussian, seed)?;
-                let s = obtain_session(ctx, &key(&case.name, trained_on, seed), &c, &[])?;
+            for trained_on in ["gaussian", "true"] {
+                let s = declared.obtain(ctx, &key(&case.name, trained_on, seed), &[])?;
                 curves.extend(s.rows.iter().map(|r| CurveCsvRow {
                     case: case.name.clone(),
                     trained_on: trained_on.into(),
