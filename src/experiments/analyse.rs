@@ -21,6 +21,7 @@
 
 use std::path::Path;
 
+pub use super::common::MarkerError;
 use super::common::{io, write_file, ExperimentError, Result};
 use super::experiment::Entry;
 use super::record::Resolved;
@@ -104,7 +105,7 @@ pub fn readme_tables(root: &Path) -> Result<Vec<(String, String)>> {
 pub fn rewrite_marked(
     text: &str,
     tables: &[(String, String)],
-) -> std::result::Result<String, String> {
+) -> std::result::Result<String, MarkerError> {
     let mut out = String::with_capacity(text.len());
     let mut lines = text.split_inclusive('\n');
     let mut seen: Vec<String> = Vec::new();
@@ -114,7 +115,7 @@ pub fn rewrite_marked(
             continue;
         };
         if seen.contains(&key) {
-            return Err(format!("analyse:{key} is marked twice"));
+            return Err(MarkerError::MarkedTwice { key });
         }
         seen.push(key.clone());
         let mut old = String::new();
@@ -127,9 +128,7 @@ pub fn rewrite_marked(
             old.push_str(inner);
         }
         let Some(end) = closed else {
-            return Err(format!(
-                "<!-- analyse:{key} begin --> has no <!-- analyse:{key} end -->"
-            ));
+            return Err(MarkerError::Unclosed { key });
         };
         match tables.iter().find(|(k, _)| *k == key) {
             Some((_, t)) => {
@@ -170,9 +169,9 @@ fn generated_text(
 ) -> Result<String> {
     let text = crate::report::read_text_limited(path, crate::report::TEXT_LIMIT)
         .map_err(|e| io(path, e))?;
-    let bad = |message| ExperimentError::BadResult {
+    let bad = |source| ExperimentError::Marker {
         path: path.to_path_buf(),
-        message,
+        source,
     };
     let text = rewrite_marked(&text, tables).map_err(bad)?;
     rewrite_values(&text, values, |name| {
@@ -223,7 +222,7 @@ pub fn rewrite_values(
     text: &str,
     values: &[(String, String)],
     folder_exists: impl Fn(&str) -> bool,
-) -> std::result::Result<String, String> {
+) -> std::result::Result<String, MarkerError> {
     let mut out = String::with_capacity(text.len());
     for (i, line) in text.split_inclusive('\n').enumerate() {
         let mut rest = line;
@@ -231,24 +230,24 @@ pub fn rewrite_values(
             out.push_str(&rest[..at]);
             let after = &rest[at + VALUE_OPEN.len()..];
             let Some(name_end) = after.find("-->") else {
-                return Err(format!("line {}: an unclosed value marker", i + 1));
+                return Err(MarkerError::UnclosedValue { line: i + 1 });
             };
             let name = after[..name_end].trim();
             let body = &after[name_end + 3..];
             let Some(close) = body.find(VALUE_CLOSE) else {
-                return Err(format!(
-                    "line {}: <!-- value:{name} --> has no {VALUE_CLOSE} on its line",
-                    i + 1
-                ));
+                return Err(MarkerError::ValueNotClosed {
+                    line: i + 1,
+                    name: name.to_string(),
+                });
             };
             let new = match values.iter().find(|(k, _)| k == name) {
                 Some((_, v)) => v.as_str(),
                 None if !folder_exists(name) => &body[..close],
                 None => {
-                    return Err(format!(
-                        "line {}: value:{name} is not a value analyse knows",
-                        i + 1
-                    ))
+                    return Err(MarkerError::UnknownValue {
+                        line: i + 1,
+                        name: name.to_string(),
+                    })
                 }
             };
             out.push_str(&format!("{VALUE_OPEN}{name} -->{new}{VALUE_CLOSE}"));

@@ -76,6 +76,14 @@ pub enum ExperimentError {
         /// What is wrong.
         message: String,
     },
+    /// A text's generated tables or values could not be rewritten.
+    #[error("{}: {source}", path.display())]
+    Marker {
+        /// The text.
+        path: PathBuf,
+        /// Which marker, and what is wrong with it.
+        source: MarkerError,
+    },
     /// Something else an experiment needs failed (scene, policy, roll-out set-up).
     #[error("{0}")]
     Setup(String),
@@ -94,6 +102,46 @@ pub enum ExperimentError {
     /// Stopped by Ctrl-C before the experiment finished.
     #[error("interrupted before the experiment finished (its summary.md is not written)")]
     Interrupted,
+}
+
+/// Why the generated parts of a text could not be rewritten: a marker that is malformed or repeated, or a
+/// value that `analyse` does not know.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum MarkerError {
+    /// A table's key marked twice.
+    #[error("analyse:{key} is marked twice")]
+    MarkedTwice {
+        /// The key.
+        key: String,
+    },
+    /// A table's begin marker without its end marker.
+    #[error("<!-- analyse:{key} begin --> has no <!-- analyse:{key} end -->")]
+    Unclosed {
+        /// The key.
+        key: String,
+    },
+    /// `<!-- value:` without its `-->`.
+    #[error("line {line}: an unclosed value marker")]
+    UnclosedValue {
+        /// The line, from 1.
+        line: usize,
+    },
+    /// An inline value without its closing on the same line.
+    #[error("line {line}: <!-- value:{name} --> has no <!-- /value --> on its line")]
+    ValueNotClosed {
+        /// The line, from 1.
+        line: usize,
+        /// The value's name.
+        name: String,
+    },
+    /// An inline value of an experiment that ran, by a name that experiment does not give.
+    #[error("line {line}: value:{name} is not a value analyse knows")]
+    UnknownValue {
+        /// The line, from 1.
+        line: usize,
+        /// The value's name.
+        name: String,
+    },
 }
 
 /// Short for the module's results.

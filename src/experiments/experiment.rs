@@ -14,6 +14,7 @@ use super::files::load_config;
 use super::protocol;
 use super::record::write_resolved;
 use super::sessions::{SessionList, Sessions};
+use crate::config::ConfigError;
 use crate::report::validate::CsvSpec;
 
 /// What the registry knows of an experiment without its configuration type: its name (the stem of its
@@ -74,7 +75,7 @@ pub trait Experiment: Sync {
         &self,
         _config: &Self::Config,
         _learning: &protocol::Config,
-    ) -> std::result::Result<(), String> {
+    ) -> std::result::Result<(), ConfigError> {
         Ok(())
     }
 
@@ -186,7 +187,11 @@ impl<C: ExperimentConfig + Send + Sync + 'static> Experiment for OnFig3<C> {
         true
     }
 
-    fn check_against(&self, c: &C, learning: &protocol::Config) -> std::result::Result<(), String> {
+    fn check_against(
+        &self,
+        c: &C,
+        learning: &protocol::Config,
+    ) -> std::result::Result<(), ConfigError> {
         (self.alpha)(c).map_or(Ok(()), |a| learning.check_alpha(a))
     }
 
@@ -289,9 +294,9 @@ impl<E: Experiment + 'static> Entry for E {
         let learning = if self.reuses_fig3() {
             let learning: protocol::Config = load_config(opts, "fig3", true)?;
             self.check_against(&config, &learning)
-                .map_err(|message| ExperimentError::Config {
+                .map_err(|source| ExperimentError::Setting {
                     path: opts.experiments_dir.join(format!("{name}.toml")),
-                    message,
+                    source,
                 })?;
             Some(learning)
         } else {

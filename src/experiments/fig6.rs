@@ -119,7 +119,10 @@ impl ExperimentConfig for Config {
 
 impl Config {
     /// Checks that α is one of the learning protocol's.
-    pub fn check_against(&self, learning: &protocol::Config) -> std::result::Result<(), String> {
+    pub fn check_against(
+        &self,
+        learning: &protocol::Config,
+    ) -> std::result::Result<(), ConfigError> {
         learning.check_alpha(self.alpha_deg)
     }
 

@@ -9,6 +9,8 @@ use std::path::Path;
 
 use serde::Serialize;
 
+use crate::config::ConfigError;
+
 use super::common::{ExperimentConfig, ExperimentError, Result, RunOptions};
 
 /// Keys whose lists are coordinates, not sets of values.
@@ -154,14 +156,15 @@ fn typed<T: ExperimentConfig>(
     // Read from text (the table written back) so that an error shows the line, and so the key, it is in.
     let text = toml::to_string(&table).map_err(|e| bad(e.to_string()))?;
     let c: T = toml::from_str(&text).map_err(|e: toml::de::Error| bad(e.to_string()))?;
-    check_lists(&table, &c).map_err(bad)?;
-    c.check().map_err(|source| ExperimentError::Setting {
+    let setting = |source: ConfigError| ExperimentError::Setting {
         path: path.to_path_buf(),
         source: match within {
             Some(w) => source.within(w),
             None => source,
         },
-    })?;
+    };
+    check_lists(&table, &c).map_err(setting)?;
+    c.check().map_err(setting)?;
     Ok(c)
 }
 
@@ -170,9 +173,12 @@ fn typed<T: ExperimentConfig>(
 /// written back, is shorter than what the file says), a list of values holding one twice, and a list of
 /// tables (`[[grasps]]`) holding the same table, or two with the same `name` (or, without names, the same
 /// `object`). The coordinates of a point ([`POINT_KEYS`]) may repeat.
-fn check_lists<T: Serialize>(original: &toml::Table, typed: &T) -> std::result::Result<(), String> {
+fn check_lists<T: Serialize>(
+    original: &toml::Table,
+    typed: &T,
+) -> std::result::Result<(), ConfigError> {
     use toml::Value;
-    let round = Value::try_from(typed).map_err(|e| format!("{e}"))?;
+    let round = Value::try_from(typed).map_err(|e| ConfigError::rule(e.to_string()))?;
     fn show(v: &Value) -> String {
         let t = v.to_string();
         if t.chars().count() > 40 {
@@ -181,7 +187,7 @@ fn check_lists<T: Serialize>(original: &toml::Table, typed: &T) -> std::result::
             t
         }
     }
-    fn walk(key: &str, v: &Value, round: Option<&Value>) -> std::result::Result<(), String> {
+    fn walk(key: &str, v: &Value, round: Option<&Value>) -> std::result::Result<(), ConfigError> {
         match v {
             Value::Table(t) => {
                 for (k, x) in t {
@@ -197,18 +203,21 @@ fn check_lists<T: Serialize>(original: &toml::Table, typed: &T) -> std::result::
             Value::Array(items) => {
                 if let Some(Value::Array(r)) = round {
                     if r.len() < items.len() {
-                        return Err(format!(
+                        return Err(ConfigError::rule(format!(
                             "{key} has {} entries, but the setting takes {}",
                             items.len(),
                             r.len()
-                        ));
+                        )));
                     }
                 }
                 // A point's coordinates may repeat (`mean_cm = [3, 3]`).
                 let is_point = POINT_KEYS.iter().any(|k| key.ends_with(k));
                 for (i, a) in items.iter().enumerate() {
                     if !is_point && items[..i].contains(a) {
-                        return Err(format!("{key}: {} is listed twice", show(a)));
+                        return Err(ConfigError::rule(format!(
+                            "{key}: {} is listed twice",
+                            show(a)
+                        )));
                     }
                     if let Value::Table(t) = a {
                         // A table's identity is its `name` when it has one, else its `object`.
@@ -221,10 +230,10 @@ fn check_lists<T: Serialize>(original: &toml::Table, typed: &T) -> std::result::
                             if let Some(x) = t.get(id) {
                                 let twice = items[..i].iter().any(|b| b.get(id) == Some(x));
                                 if twice {
-                                    return Err(format!(
+                                    return Err(ConfigError::rule(format!(
                                         "{key}: two entries with {id} = {}",
                                         show(x)
-                                    ));
+                                    )));
                                 }
                             }
                         }

@@ -59,15 +59,13 @@ impl ExperimentConfig for Config {
 
 impl Config {
     /// Checks that `alpha_deg` is one of this protocol's α (for the experiments that reuse its sessions).
-    pub fn check_alpha(&self, alpha_deg: f64) -> std::result::Result<(), String> {
-        if self.alphas_deg.contains(&alpha_deg) {
-            Ok(())
-        } else {
-            Err(format!(
-                "alpha_deg = {alpha_deg}: expected one of fig3.toml's alphas_deg {:?}",
-                self.alphas_deg
-            ))
-        }
+    pub fn check_alpha(&self, alpha_deg: f64) -> std::result::Result<(), ConfigError> {
+        crate::config::require(
+            "alpha_deg",
+            alpha_deg,
+            self.alphas_deg.contains(&alpha_deg),
+            &format!("one of fig3.toml's alphas_deg {:?}", self.alphas_deg),
+        )
     }
 
     /// The (α, seed) pairs of the sessions, α-major (only α = `only_alpha`, if given).
