@@ -107,10 +107,10 @@ pub fn write_job_lines(jobs: &[SessionJob], bin: &Path, threads: usize) -> Resul
         // files go before the job's configuration is written, as `reproduce` removes them before it runs
         // the session, so that the folder never pairs one configuration with another's results.
         if dir.exists() {
-            crate::session::remove_session_files(&dir).map_err(|message| {
+            crate::session::remove_session_files(&dir).map_err(|e| {
                 super::common::ExperimentError::Session {
                     dir: dir.clone(),
-                    message,
+                    message: e.to_string(),
                 }
             })?;
         }

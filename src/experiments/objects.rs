@@ -646,13 +646,12 @@ pub fn kept_initial(
     let mut n = 0;
     for &seed in seeds {
         let session = dir.join("sessions").join(key(object, seed));
-        let choice =
-            crate::session::selection::read_choice(&session, criterion).map_err(|message| {
-                ExperimentError::BadResult {
-                    path: session.clone(),
-                    message,
-                }
-            })?;
+        let choice = crate::session::selection::read_choice(&session, criterion).map_err(|e| {
+            ExperimentError::BadResult {
+                path: session.clone(),
+                message: e.to_string(),
+            }
+        })?;
         n += usize::from(choice == Choice::Initial);
     }
     Ok(n)

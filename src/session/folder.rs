@@ -29,9 +29,9 @@ impl SessionFolder {
     /// `force`, an old session; with `force`, the old session's files are removed ([`Self::removed`]).
     pub fn create(dir: &Path, force: bool) -> Result<SessionFolder, SessionError> {
         let lock = OutputLock::acquire(dir, 0)?;
-        check_output_dir(dir, force).map_err(SessionError::File)?;
+        check_output_dir(dir, force)?;
         let removed = if force {
-            remove_session_files(dir).map_err(SessionError::File)?
+            remove_session_files(dir)?
         } else {
             Vec::new()
         };
@@ -80,7 +80,7 @@ impl SessionFolder {
             .unwrap_or(false)
             && dir.join("checkpoint.json").exists();
         let removed = if !resume && dir.exists() {
-            remove_session_files(dir).map_err(SessionError::File)?
+            remove_session_files(dir)?
         } else {
             Vec::new()
         };

@@ -4,6 +4,7 @@
 //! learned while watching). Paired by position: McNemar's exact test on the positions where only one of
 //! the two succeeds (McNemar 1947), by the session's success criterion.
 
+use super::setup::SetupError;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
@@ -102,7 +103,7 @@ pub fn fresh_check(
     initial: &GraspPolicy,
     last: &GraspPolicy,
     trials: usize,
-) -> Result<FreshCheck, String> {
+) -> Result<FreshCheck, SetupError> {
     let (_, initial, last) = paired_rollouts(config, initial, last, trials, FRESH_STREAM)?;
     Ok(FreshCheck {
         success: config.success,
@@ -123,14 +124,13 @@ pub(super) fn paired_rollouts(
     last: &GraspPolicy,
     trials: usize,
     stream: u64,
-) -> Result<PairedRollouts, String> {
+) -> Result<PairedRollouts, SetupError> {
     let distribution = config.position_distribution()?;
     let mut rng = ChaCha8Rng::seed_from_u64(config.seed);
     rng.set_stream(stream);
     let offsets: Vec<_> = (0..trials).map(|_| distribution.sample(&mut rng)).collect();
     let scene = load_scene(config)?;
-    let task = GraspTask::with_eval_offsets(scene, initial.clone(), distribution, offsets.clone())
-        .map_err(|e| e.to_string())?;
+    let task = GraspTask::with_eval_offsets(scene, initial.clone(), distribution, offsets.clone())?;
     let run = |theta: &[f64]| -> Vec<GraspOutcome> {
         offsets.par_iter().map(|o| task.run(theta, o)).collect()
     };

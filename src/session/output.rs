@@ -1,6 +1,7 @@
 //! A session folder's files: which they are, refusing a folder that holds others', removing them for
 //! `--force`.
 
+use super::error::FileError;
 use std::path::{Path, PathBuf};
 
 use super::rollouts;
@@ -21,7 +22,7 @@ pub const SESSION_FILES: [&str; 9] = [
 /// Removes the files of a session in `dir` (for `--force`), the finished results first, so that a run
 /// killed while removing leaves either the old session (unfinished, resumable) or nothing of it, never a
 /// mix with the new run's files. Returns the files removed.
-pub fn remove_session_files(dir: &Path) -> Result<Vec<PathBuf>, String> {
+pub fn remove_session_files(dir: &Path) -> Result<Vec<PathBuf>, FileError> {
     let order = [
         "policy_selected.json",
         "validation.csv",
@@ -51,12 +52,7 @@ pub fn remove_session_files(dir: &Path) -> Result<Vec<PathBuf>, String> {
         match result {
             Ok(()) => removed.push(p),
             Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
-            Err(e) => {
-                return Err(format!(
-                    "removing the old session's {} (--force): {e}",
-                    p.display()
-                ))
-            }
+            Err(source) => return Err(FileError::Remove { path: p, source }),
         }
     }
     Ok(removed)
@@ -68,36 +64,30 @@ pub fn is_session_entry(name: &str) -> bool {
 }
 
 /// Refuses an output folder holding files that are not a session's, unless `force`.
-pub fn check_output_dir(dir: &Path, force: bool) -> Result<(), String> {
+pub fn check_output_dir(dir: &Path, force: bool) -> Result<(), FileError> {
     if !dir.exists() {
         return Ok(());
     }
     if !dir.is_dir() {
-        return Err(format!(
-            "output path {} exists and is not a folder",
-            dir.display()
-        ));
+        return Err(FileError::NotAFolder(dir.to_path_buf()));
     }
-    let entries =
-        std::fs::read_dir(dir).map_err(|e| format!("cannot read {}: {e}", dir.display()))?;
+    let entries = std::fs::read_dir(dir).map_err(|source| FileError::Read {
+        path: dir.to_path_buf(),
+        source,
+    })?;
     let foreign: Vec<String> = entries
         .filter_map(|e| e.ok())
         .map(|e| e.file_name().to_string_lossy().into_owned())
         .filter(|n| !is_session_entry(n) && !n.starts_with('.'))
         .collect();
     if !foreign.is_empty() && !force {
-        return Err(format!(
-            "output folder {} holds files that are not a pi2grasp session's ({}); choose another --out or pass --force",
-            dir.display(),
-            foreign.join(", ")
-        ));
+        return Err(FileError::Foreign {
+            dir: dir.to_path_buf(),
+            files: foreign,
+        });
     }
     if dir.join("checkpoint.json").exists() && !force {
-        return Err(format!(
-            "output folder {} already holds a session; continue it with --resume {} or pass --force to start over",
-            dir.display(),
-            dir.display()
-        ));
+        return Err(FileError::HoldsSession(dir.to_path_buf()));
     }
     Ok(())
 }

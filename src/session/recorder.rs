@@ -6,26 +6,34 @@
 
 use std::path::Path;
 
+use super::checkpoint::CheckpointError;
+use super::error::{FileError, SessionError};
 use super::rollouts;
 use super::rows::{csv_bytes, curve_for_csv, CurveRow, SessionRows};
 use crate::grasp::task::GraspOutcome;
 use crate::optim::{Observer, ObserverError, OptimError, Optimizer, UpdateReport};
 use crate::report::write_atomic;
 
-/// Why a session's files could not be written (the message names the file).
-#[derive(Debug, thiserror::Error)]
-#[error("{0}")]
-pub(super) struct RecordError(pub(super) String);
-
-/// A runner's error as a session's: the recorder's or the checkpoint's own (a file) as it was written,
+/// A runner's error as a session's: the recorder's own (a file) or the checkpoint's as they were raised,
 /// anything else as the optimisation's.
-pub(super) fn error_of(e: OptimError) -> super::error::SessionError {
+pub(super) fn error_of(e: OptimError) -> SessionError {
     match e {
         OptimError::Observer(inner) | OptimError::Checkpoint(inner) => {
-            super::error::SessionError::File(inner.to_string())
+            match inner.downcast::<FileError>() {
+                Ok(file) => SessionError::File(*file),
+                Err(inner) => match inner.downcast::<CheckpointError>() {
+                    Ok(checkpoint) => SessionError::Checkpoint(*checkpoint),
+                    Err(inner) => SessionError::Run(OptimError::Observer(inner)),
+                },
+            }
         }
-        other => super::error::SessionError::Run(other.to_string()),
+        other => SessionError::Run(other),
     }
+}
+
+/// A checkpoint's load error as a session's (the checkpoint's own, or a file's).
+pub(super) fn error_of_checkpoint(e: crate::optim::ObserverError) -> SessionError {
+    error_of(OptimError::Checkpoint(e))
 }
 
 /// Writes a session's files after every update (see the module docs).
@@ -47,7 +55,7 @@ impl<'a, P: FnMut(&CurveRow)> SessionRecorder<'a, P> {
         }
     }
 
-    fn record(&mut self, r: &UpdateReport<GraspOutcome>) -> Result<(), String> {
+    fn record(&mut self, r: &UpdateReport<GraspOutcome>) -> Result<(), FileError> {
         let row = self.rows.push(r);
         rollouts::write(self.dir, r)?;
         self.write_csv(
@@ -59,10 +67,13 @@ impl<'a, P: FnMut(&CurveRow)> SessionRecorder<'a, P> {
         Ok(())
     }
 
-    fn write_csv(&self, name: &str, bytes: Result<Vec<u8>, String>) -> Result<(), String> {
+    fn write_csv(&self, name: &str, bytes: Result<Vec<u8>, csv::Error>) -> Result<(), FileError> {
         let path = self.dir.join(name);
-        let bytes = bytes.map_err(|e| format!("writing {}: {e}", path.display()))?;
-        write_atomic(&path, &bytes).map_err(|e| e.to_string())
+        let bytes = bytes.map_err(|source| FileError::Csv {
+            path: path.clone(),
+            source,
+        })?;
+        write_atomic(&path, &bytes).map_err(|source| FileError::Write { path, source })
     }
 }
 
@@ -73,6 +84,6 @@ impl<P: FnMut(&CurveRow)> Observer<GraspOutcome> for &mut SessionRecorder<'_, P>
         _optimizer: &Optimizer,
     ) -> Result<(), ObserverError> {
         self.record(report)
-            .map_err(|e| Box::new(RecordError(e)) as ObserverError)
+            .map_err(|e| Box::new(e) as ObserverError)
     }
 }

@@ -15,6 +15,7 @@
 //! A file is written whole and atomically, once per update; a resumed session writes the updates after its
 //! checkpoint again, byte for byte the same (the roll-outs are a function of the seed).
 
+use super::error::FileError;
 use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
@@ -99,24 +100,22 @@ pub fn rows_of(report: &UpdateReport<GraspOutcome>) -> Vec<RolloutRow> {
 }
 
 /// Writes the report's roll-outs to their update file in the session folder `dir` (nothing for update 0).
-pub fn write(dir: &Path, report: &UpdateReport<GraspOutcome>) -> Result<(), String> {
+pub fn write(dir: &Path, report: &UpdateReport<GraspOutcome>) -> Result<(), FileError> {
     let rows = rows_of(report);
     if rows.is_empty() {
         return Ok(());
     }
     let path = update_file(dir, report.update);
     let folder = dir.join(ROLLOUTS_DIR);
-    std::fs::create_dir_all(&folder)
-        .map_err(|e| format!("cannot create {}: {e}", folder.display()))?;
-    let mut w = csv::Writer::from_writer(Vec::new());
-    for r in &rows {
-        w.serialize(r)
-            .map_err(|e| format!("writing {}: {e}", path.display()))?;
-    }
-    let bytes = w
-        .into_inner()
-        .map_err(|e| format!("writing {}: {e}", path.display()))?;
-    write_atomic(&path, &bytes).map_err(|e| format!("{}: {e}", path.display()))
+    std::fs::create_dir_all(&folder).map_err(|source| FileError::Create {
+        path: folder,
+        source,
+    })?;
+    let bytes = super::rows::csv_bytes(&rows).map_err(|source| FileError::Csv {
+        path: path.clone(),
+        source,
+    })?;
+    write_atomic(&path, &bytes).map_err(|source| FileError::Write { path, source })
 }
 
 /// Reads the roll-outs of update `update` of the session folder `dir`.

@@ -9,7 +9,7 @@ use std::sync::Arc;
 
 use super::checkpoint::{Binding, SessionCheckpoint};
 use super::config::{LearnConfig, ValidLearnConfig};
-use super::error::SessionError;
+use super::error::{FileError, SessionError};
 use super::recorder::{self, SessionRecorder};
 use super::rows::{CurveRow, SessionRows};
 use super::selection;
@@ -52,7 +52,7 @@ pub fn run_session(
     start: Option<SessionStart>,
     progress: impl FnMut(&CurveRow),
 ) -> Result<SessionSummary, SessionError> {
-    use SessionError::{Checkpoint, File, Run, Setup};
+    use SessionError::{NoCheckpoint, Setup};
     // A session killed before its first checkpoint resumes by starting again (from the same folder's config).
     let resume = resume && dir.join("checkpoint.json").exists();
     let recorded;
@@ -65,12 +65,18 @@ pub fn run_session(
     let (scene, policy, binding, initial) = if resume {
         let scene = load_scene(config).map_err(Setup)?;
         let path = dir.join("policy_initial.json");
-        let text = crate::report::read_text_limited(&path, crate::report::TEXT_LIMIT)
-            .map_err(|e| File(format!("initial policy: {e}")))?;
-        let policy =
-            GraspPolicy::from_json(&text).map_err(|e| File(format!("{}: {e}", path.display())))?;
+        let text = crate::report::read_text_limited(&path, crate::report::TEXT_LIMIT).map_err(
+            |source| FileError::Text {
+                what: "initial policy",
+                source,
+            },
+        )?;
+        let policy = GraspPolicy::from_json(&text).map_err(|source| FileError::Policy {
+            path: path.clone(),
+            source,
+        })?;
         // The digest is of the policy as this version writes it, so a re-indented file still matches.
-        let json = policy.to_json().map_err(|e| File(e.to_string()))?;
+        let json = policy.to_json()?;
         let binding = Binding::new(config, &json)?;
         (scene, policy, binding, None)
     } else {
@@ -81,19 +87,19 @@ pub fn run_session(
             Some(start) => Ok(start),
             None => Err(compile(config)?),
         };
-        std::fs::create_dir_all(dir)
-            .map_err(|e| File(format!("cannot create {}: {e}", dir.display())))?;
+        std::fs::create_dir_all(dir).map_err(|source| FileError::Create {
+            path: dir.to_path_buf(),
+            source,
+        })?;
         let toml = config.to_toml()?;
-        write_atomic(&dir.join("config.resolved.toml"), toml.as_bytes())
-            .map_err(|e| File(e.to_string()))?;
+        write(&dir.join("config.resolved.toml"), toml.as_bytes())?;
         let SessionStart { scene, policy } = match compiled {
             Ok(start) => start,
             Err(compiled) => SessionStart::from_compiled(config, compiled)?,
         };
         let optimizer = initial_optimizer(config, &policy).map_err(Setup)?;
         let policy_json = policy.to_json().map_err(|e| Setup(SetupError::Policy(e)))?;
-        write_atomic(&dir.join("policy_initial.json"), policy_json.as_bytes())
-            .map_err(|e| File(e.to_string()))?;
+        write(&dir.join("policy_initial.json"), policy_json.as_bytes())?;
         let binding = Binding::new(config, &policy_json)?;
         (scene, policy, binding, Some(optimizer))
     };
@@ -105,8 +111,8 @@ pub fn run_session(
         Some(o) => o,
         None => checkpoint
             .load()
-            .map_err(|e| Checkpoint(e.to_string()))?
-            .ok_or_else(|| Checkpoint(format!("{}: no checkpoint", dir.display())))?,
+            .map_err(recorder::error_of_checkpoint)?
+            .ok_or_else(|| NoCheckpoint(dir.to_path_buf()))?,
     };
     let structure = policy_structure(&policy).map_err(Setup)?;
     let task = GraspTask::new(
@@ -135,19 +141,13 @@ pub fn run_session(
     let mut selected = None;
     if stop_reason != StopReason::Stopped {
         let mut final_policy = policy.clone();
-        final_policy
-            .set_params(&final_mean)
-            .map_err(|e| Run(e.to_string()))?;
-        write_atomic(
+        final_policy.set_params(&final_mean)?;
+        write(
             &dir.join("policy_final.json"),
-            final_policy
-                .to_json()
-                .map_err(|e| Run(e.to_string()))?
-                .as_bytes(),
-        )
-        .map_err(|e| File(e.to_string()))?;
+            final_policy.to_json()?.as_bytes(),
+        )?;
         draw_curve(dir, &rows, config)?;
-        selected = selection::select(config, dir, &policy, &final_policy).map_err(Run)?;
+        selected = selection::select(config, dir, &policy, &final_policy)?;
     }
     Ok(SessionSummary {
         rows,
@@ -224,4 +224,12 @@ pub fn draw_curve(
         (0.0, 1.02),
         &series,
     )
+}
+
+/// Writes a file of the session atomically.
+fn write(path: &Path, bytes: &[u8]) -> Result<(), FileError> {
+    write_atomic(path, bytes).map_err(|source| FileError::Write {
+        path: path.to_path_buf(),
+        source,
+    })
 }

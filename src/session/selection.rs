@@ -13,6 +13,7 @@
 //! reports on afterwards (`learn --fresh`, the benchmark's fresh positions) are other draws again, so the
 //! reported rate of the selected policy is not biased by the choice.
 
+use super::error::{FileError, SelectionError};
 use std::path::Path;
 
 use serde::{Deserialize, Serialize};
@@ -97,15 +98,15 @@ pub fn choose(rows: &[ValidationRow], criterion: SuccessCriterion) -> Choice {
 }
 
 /// The rows of the `validation.csv` in the session folder `dir` (the error names the file).
-pub fn read_validation(dir: &Path) -> Result<Vec<ValidationRow>, String> {
+pub fn read_validation(dir: &Path) -> Result<Vec<ValidationRow>, FileError> {
     let path = dir.join(VALIDATION_FILE);
     csv::Reader::from_path(&path)
         .and_then(|mut r| r.deserialize().collect())
-        .map_err(|e| format!("{}: {e}", path.display()))
+        .map_err(|source| FileError::Csv { path, source })
 }
 
 /// The choice the `validation.csv` in `dir` makes ([`choose`]).
-pub fn read_choice(dir: &Path, criterion: SuccessCriterion) -> Result<Choice, String> {
+pub fn read_choice(dir: &Path, criterion: SuccessCriterion) -> Result<Choice, FileError> {
     Ok(choose(&read_validation(dir)?, criterion))
 }
 
@@ -138,7 +139,7 @@ pub fn select(
     dir: &Path,
     initial: &GraspPolicy,
     last: &GraspPolicy,
-) -> Result<Option<Choice>, String> {
+) -> Result<Option<Choice>, SelectionError> {
     let n = config.select_draws;
     if n == 0 {
         return Ok(None);
@@ -146,15 +147,20 @@ pub fn select(
     let (offsets, a, b) = paired_rollouts(config, initial, last, n, SELECTION_STREAM)?;
     let mut rows = rows_of("initial", &offsets, &a);
     rows.extend(rows_of("final", &offsets, &b));
-    let bytes = super::rows::csv_bytes(&rows)?;
-    write_atomic(&dir.join(VALIDATION_FILE), &bytes).map_err(|e| e.to_string())?;
+    let path = dir.join(VALIDATION_FILE);
+    let bytes = super::rows::csv_bytes(&rows).map_err(|source| FileError::Csv {
+        path: path.clone(),
+        source,
+    })?;
+    write_atomic(&path, &bytes).map_err(|source| FileError::Write { path, source })?;
     let choice = choose(&rows, config.success);
     let chosen = match choice {
         Choice::Final => last,
         Choice::Initial => initial,
     };
-    let json = chosen.to_json().map_err(|e| e.to_string())?;
-    write_atomic(&dir.join(SELECTED_POLICY_FILE), json.as_bytes()).map_err(|e| e.to_string())?;
+    let json = chosen.to_json()?;
+    let path = dir.join(SELECTED_POLICY_FILE);
+    write_atomic(&path, json.as_bytes()).map_err(|source| FileError::Write { path, source })?;
     Ok(Some(choice))
 }
 

@@ -48,6 +48,9 @@ pub enum SetupError {
     /// The grasp's pose is not finite.
     #[error("grasp pose is not finite")]
     NotFinite,
+    /// The uncertainty the positions are drawn from is refused.
+    #[error(transparent)]
+    Uncertainty(#[from] crate::config::ConfigError),
     /// The planner's close preshape could not be made (`preshape = "planner"`).
     #[error("preshape = \"planner\": {0}")]
     Preshape(#[source] PlanError),
