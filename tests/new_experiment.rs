@@ -123,6 +123,8 @@ fn claims(dir: &Path) -> Result<Vec<[String; 5]>> {
 static REACH: Own<ReachConfig> = Own {
     about: About {
         name: "reach",
+        paper: "beyond",
+        what: "success against how far behind the grasp the reach starts",
         files: &["reach.csv"],
         csv_specs: CSVS,
         plot: |_| Ok(()),

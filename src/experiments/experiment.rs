@@ -25,6 +25,10 @@ use crate::report::validate::CsvSpec;
 pub struct About {
     /// Its name.
     pub name: &'static str,
+    /// What of the paper it reproduces (`Fig. 3`, `Table I`, …), or `beyond`.
+    pub paper: &'static str,
+    /// What it measures, in a line (the experiments table of docs/layout.md).
+    pub what: &'static str,
     /// The files it writes.
     pub files: &'static [&'static str],
     /// The columns of its CSV files.
@@ -229,6 +233,8 @@ pub trait Entry: Sync {
     fn csv_specs(&self) -> &'static [CsvSpec];
     /// See [`About::claims`].
     fn claims(&self) -> Option<Claims>;
+    /// See [`About::paper`] and [`About::what`].
+    fn describe(&self) -> (&'static str, &'static str);
     /// Reads and checks its file (and Fig. 3's, if it reuses those sessions).
     fn load(&'static self, opts: &RunOptions) -> Result<Box<dyn Loaded>>;
     /// See [`About::plot`].
@@ -286,6 +292,10 @@ impl<E: Experiment + 'static> Entry for E {
 
     fn claims(&self) -> Option<Claims> {
         self.about().claims
+    }
+
+    fn describe(&self) -> (&'static str, &'static str) {
+        (self.about().paper, self.about().what)
     }
 
     fn load(&'static self, opts: &RunOptions) -> Result<Box<dyn Loaded>> {

@@ -491,6 +491,12 @@ impl Fig3 {
         Fig3 {
             about: About {
                 name,
+                paper: "Fig. 3",
+                what: if literal {
+                    "Fig. 3's protocol with the paper's literal parameterisation (`fig3_literal.toml`'s `[learn]` preset)"
+                } else {
+                    "learning curves for α ∈ {0, 45, 90, 135}°, σ 5 × 0.5 cm; the protocol Fig. 4–6 and the finger swap analyse"
+                },
                 files: FILES,
                 csv_specs: CSVS,
                 plot,

@@ -595,6 +595,8 @@ pub(crate) const CSVS: &[CsvSpec] = &[
 /// This experiment in the registry's terms ([`super::registry`]).
 pub(crate) const ABOUT: About = About {
     name: "fig4",
+    paper: "Fig. 4",
+    what: "end-effector paths, yaw at T/2 and preshape displacement against α",
     files: FILES,
     csv_specs: CSVS,
     plot,

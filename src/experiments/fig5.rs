@@ -498,6 +498,8 @@ pub(crate) const CSVS: &[CsvSpec] = &[
 /// This experiment in the registry's terms ([`super::registry`]).
 pub(crate) const ABOUT: About = About {
     name: "fig5",
+    paper: "Fig. 5",
+    what: "finger span and flex joints over time; paired test between the spread fingers",
     files: FILES,
     csv_specs: CSVS,
     plot,

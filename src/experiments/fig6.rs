@@ -479,6 +479,8 @@ pub(crate) const CSVS: &[CsvSpec] = &[CsvSpec {
 /// This experiment in the registry's terms ([`super::registry`]).
 pub(crate) const ABOUT: About = About {
     name: "fig6",
+    paper: "Fig. 6",
+    what: "generalisation to new object positions by changing the DMP goal",
     files: FILES,
     csv_specs: CSVS,
     plot,

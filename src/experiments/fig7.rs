@@ -504,6 +504,8 @@ pub(crate) const CSVS: &[CsvSpec] = &[
 /// This experiment in the registry's terms ([`super::registry`]).
 pub(crate) const ABOUT: About = About {
     name: "fig7",
+    paper: "Fig. 7",
+    what: "planner grasps of the H- and T-shapes, learned at α = 45°",
     files: FILES,
     csv_specs: CSVS,
     plot,

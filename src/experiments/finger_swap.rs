@@ -297,6 +297,8 @@ pub(crate) const CSVS: &[CsvSpec] = &[
 /// This experiment in the registry's terms ([`super::registry`]).
 pub(crate) const ABOUT: About = About {
     name: "finger_swap",
+    paper: "Sec. V-B",
+    what: "failures when both spread fingers follow one finger's trajectory",
     files: FILES,
     csv_specs: CSVS,
     plot,

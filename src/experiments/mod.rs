@@ -1,6 +1,6 @@
 //! # Reproducing the paper's figures and tables
 //!
-//! One module per figure or table of Stulp et al. 2011 (Sec. V), each driven by its `experiments/<name>.toml`
+//! One module per figure or table of Stulp et al. 2011 (Sec. V) and per experiment beyond it, each driven by its `experiments/<name>.toml`
 //! (unknown keys are errors) and writing one folder `<out>/<name>/`: the resolved configuration
 //! (`config.resolved.toml`), CSV rows, PNG figures drawn from those rows, `run.toml` (its wall time), and
 //! `summary.md` with the key numbers beside the paper's, written last (a folder without it is an unfinished
@@ -8,19 +8,10 @@
 //! the rest of the crate: learning sessions ([`crate::session`]), roll-outs ([`crate::grasp::GraspTask`]),
 //! statistics and charts ([`crate::report`]).
 //!
-//! | experiment | paper | what |
-//! |---|---|---|
-//! | [`fig3`] | Fig. 3 | learning curves for α ∈ {0, 45, 90, 135}°, σ 5 × 0.5 cm |
-//! | [`fig4`] | Fig. 4 | end-effector paths, yaw at T/2 and preshape displacement against α |
-//! | [`fig5`] | Fig. 5 | finger span and flex joints over time; Welch t-test between the spread fingers |
-//! | [`finger_swap`] | Sec. V-B | failures when both spread fingers follow one finger's trajectory |
-//! | [`fig6`] | Fig. 6 | generalisation to new object positions by changing the DMP goal |
-//! | [`table1`] | Table I | training and testing with circular σ ∈ {0.5, 1, 5} cm |
-//! | [`fig7`] | Fig. 7 | planner grasps of the H- and T-shapes, learned at α = 45° |
-//! | `fig3_literal` | Fig. 3 | Fig. 3's protocol with the paper's literal parameterisation (the [`fig3`] module, `fig3_literal.toml`'s `[learn]` preset) |
-//! | [`optimizers`] | beyond | PI², PI^BB, PI²-CMA (diagonal, full) and CMA-ES on the same task, ≥ 10 seeds, paired tests |
-//! | [`uncertainty`] | beyond | learning for a Gaussian mixture, position + yaw, a uniform rectangle vs for one Gaussian |
-//! | [`objects`] | beyond | nine objects (the cylinder, H, T, five everyday shapes, a mesh), each from the planner's first grasp |
+//! The experiments, what of the paper each reproduces and the files it writes are listed by
+//! [`registry::REGISTRY`] (one entry each; [`experiment::About`]), and in the table that `pi2grasp analyse`
+//! generates from it into docs/layout.md. A program adds one of its own without touching this crate: an
+//! [`Own`] or [`OnFig3`] given to [`run::prepare_entries`] (`tests/new_experiment.rs` shows one).
 //!
 //! Fig. 4, Fig. 5, the finger swap and Fig. 6 analyse the policies of Fig. 3's sessions: they read them from
 //! `<out>/fig3/sessions/` (or from another of these four's `sessions/`) when a session there was run with the

@@ -1071,6 +1071,8 @@ pub(crate) const CSVS: &[CsvSpec] = &[
 /// This experiment in the registry's terms ([`super::registry`]).
 pub(crate) const ABOUT: About = About {
     name: "objects",
+    paper: "beyond",
+    what: "the object benchmark: everyday shapes and meshes, each from the planner's grasp, picked up and held",
     files: FILES,
     csv_specs: CSVS,
     plot,

@@ -617,6 +617,9 @@ pub(crate) const CSVS: &[CsvSpec] = &[
 /// This experiment in the registry's terms ([`super::registry`]).
 pub(crate) const ABOUT: About = About {
     name: "optimizers",
+    paper: "beyond",
+    what:
+        "PI², PI^BB, PI²-CMA (diagonal, full) and CMA-ES on the same task, paired tests over seeds",
     files: FILES,
     csv_specs: CSVS,
     plot,

@@ -495,6 +495,8 @@ pub(crate) const CSVS: &[CsvSpec] = &[
 /// This experiment in the registry's terms ([`super::registry`]).
 pub(crate) const ABOUT: About = About {
     name: "table1",
+    paper: "Table I",
+    what: "training and testing with circular σ ∈ {0.5, 1, 5} cm",
     files: FILES,
     csv_specs: CSVS,
     plot,

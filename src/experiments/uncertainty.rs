@@ -530,6 +530,9 @@ pub(crate) const CSVS: &[CsvSpec] = &[
 /// This experiment in the registry's terms ([`super::registry`]).
 pub(crate) const ABOUT: About = About {
     name: "uncertainty",
+    paper: "beyond",
+    what:
+        "learning for a Gaussian mixture, position + yaw, a uniform rectangle vs for one Gaussian",
     files: FILES,
     csv_specs: CSVS,
     plot,

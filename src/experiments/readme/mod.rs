@@ -3,7 +3,8 @@
 //! Each table is a pure function of the experiment folders under a results root (see [`super::analyse`]):
 //! `pi2grasp analyse DIR` writes it between the README's `<!-- analyse:KEY begin -->` and
 //! `<!-- analyse:KEY end -->` lines, and a test checks that the committed README holds what the committed
-//! files give. Tables: `summary` (one row per claim, each experiment's own rows in the registry's claim
+//! files give. Tables: `experiments` (the registry's experiments, what each reproduces and writes; it
+//! needs no folder), `summary` (one row per claim, each experiment's own rows in the registry's claim
 //! order, judged by [`super::claims::verdict`]), `fig4` (Fig. 4B and 4C with tests fit for axial data) and
 //! `objects` (the object benchmark) ([`tables`]), `protocol` (each experiment's gate and start, from its
 //! resolved file) and `runtime` (each run's wall time), with the prose's inline values ([`values`]).
@@ -21,6 +22,7 @@ use values::{protocol_table, runtime_table};
 /// The tables, by marker key, for the experiment folders under `root` that exist.
 pub(crate) fn tables(root: &Path) -> Result<Vec<(String, String)>> {
     let mut out = vec![
+        ("experiments".to_string(), experiments_table()),
         ("summary".to_string(), summary_table(root)?),
         ("protocol".to_string(), protocol_table(root)?),
         ("runtime".to_string(), runtime_table(root)?),
@@ -89,4 +91,19 @@ pub(crate) fn missing_claims(root: &Path) -> Vec<String> {
         .filter(|(name, file)| !root.join(name).join(file).is_file())
         .map(|(name, file)| format!("{name}/{file}"))
         .collect()
+}
+
+/// The experiments of the registry, in its order: name, what of the paper, what it measures, its files.
+fn experiments_table() -> String {
+    let mut s = String::from("| experiment | paper | what | files |\n|---|---|---|---|\n");
+    for e in registry::REGISTRY {
+        let (paper, what) = e.describe();
+        let files: Vec<String> = e.files().iter().map(|f| format!("`{f}`")).collect();
+        s.push_str(&format!(
+            "| `{}` | {paper} | {what} | {} |\n",
+            e.name(),
+            files.join(", ")
+        ));
+    }
+    s
 }
