@@ -11,7 +11,7 @@ use std::sync::atomic::Ordering;
 use super::common::{read_csv, Ctx, ExperimentError, Result};
 use crate::grasp::GraspPolicy;
 use crate::optim::StopReason;
-use crate::session::{CurveRow, LearnConfig, Session, SessionFolder};
+use crate::session::{CurveRow, LearnConfig, Session, SessionFolder, SessionStart};
 
 /// A finished learning session: its curve and its policies.
 pub struct SessionResult {
@@ -96,9 +96,17 @@ pub fn obtain_session(
         SessionFolder::continue_or_restart(&own, config).map_err(|e| session_err(e.to_string()))?;
     ctx.progress.note(&format!("learning {key}"));
     // Checked here, once: the experiment's file was, and this session's settings derive from it.
-    let session = Session::new(config.clone())
+    let mut session = Session::new(config.clone())
         .map_err(|e| session_err(e.to_string()))?
         .stop_flag(ctx.opts.stop.clone());
+    if !folder.resumes() {
+        // Its start (the scene, the grasp planned where the configuration names none, the initial policy)
+        // is made here, before the session's loop, which is given it.
+        let start = SessionStart::of(session.config()).map_err(|e| session_err(e.to_string()))?;
+        session = session
+            .starting_from(start)
+            .map_err(|e| session_err(e.to_string()))?;
+    }
     let summary = session
         .run(&folder, |row| {
             let n = if row.update == 0 {
