@@ -7,6 +7,8 @@
 //! - F. Stulp, E. Theodorou, J. Buchli, S. Schaal. *Learning to grasp under uncertainty.* ICRA 2011, Fig. 7.
 //!   doi:10.1109/ICRA.2011.5979644
 
+use crate::charts::{ChartError, DrawError};
+use plotters::drawing::DrawingAreaErrorKind;
 use std::path::Path;
 
 use nalgebra::{Point2, Point3, Vector3};
@@ -91,7 +93,7 @@ fn draw_panel<DB: DrawingBackend>(
     grasp: &PlannedGrasp,
     view: View,
     half_span: f64,
-) -> Result<(), String> {
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
     let d = &grasp.definition;
     let c = shape.centre;
     let (cx, cy) = view.project(&[c.x, c.y, c.z]);
@@ -107,15 +109,13 @@ fn draw_panel<DB: DrawingBackend>(
         .build_cartesian_2d(
             (cx - half_span)..(cx + half_span),
             (cy - half_span)..(cy + half_span),
-        )
-        .map_err(|e| e.to_string())?;
+        )?;
     chart
         .configure_mesh()
         .disable_mesh()
         .x_desc("cm")
         .label_style(("sans-serif", 11))
-        .draw()
-        .map_err(|e| e.to_string())?;
+        .draw()?;
     // The object: each geom's outline (convex hull of its projected surface points).
     for g in &shape.geoms {
         let pts: Vec<Point2<f64>> = g
@@ -127,22 +127,18 @@ fn draw_panel<DB: DrawingBackend>(
             })
             .collect();
         let hull: Vec<(f64, f64)> = convex_hull_2d(&pts).iter().map(|p| (p.x, p.y)).collect();
-        chart
-            .draw_series(std::iter::once(Polygon::new(
-                hull.clone(),
-                RGBColor(150, 170, 200).mix(0.6).filled(),
-            )))
-            .map_err(|e| e.to_string())?;
+        chart.draw_series(std::iter::once(Polygon::new(
+            hull.clone(),
+            RGBColor(150, 170, 200).mix(0.6).filled(),
+        )))?;
         let mut closed = hull.clone();
         if let Some(f) = hull.first() {
             closed.push(*f);
         }
-        chart
-            .draw_series(std::iter::once(PathElement::new(
-                closed,
-                BLACK.stroke_width(1),
-            )))
-            .map_err(|e| e.to_string())?;
+        chart.draw_series(std::iter::once(PathElement::new(
+            closed,
+            BLACK.stroke_width(1),
+        )))?;
     }
     // The palm plate (0.076 x 0.046 m at the palm frame) and the approach axis.
     let palm = d.palm_in_object.to_isometry();
@@ -160,47 +156,37 @@ fn draw_panel<DB: DrawingBackend>(
         .iter()
         .map(|p| (p.x, p.y))
         .collect();
-    chart
-        .draw_series(std::iter::once(Polygon::new(
-            plate,
-            finger_color(HandLink::Palm).mix(0.5).filled(),
-        )))
-        .map_err(|e| e.to_string())?;
+    chart.draw_series(std::iter::once(Polygon::new(
+        plate,
+        finger_color(HandLink::Palm).mix(0.5).filled(),
+    )))?;
     let a0 = palm * Point3::new(0.0, 0.0, -0.10);
     let a1 = palm * Point3::origin();
-    chart
-        .draw_series(std::iter::once(PathElement::new(
-            vec![view.project(&a0.into()), view.project(&a1.into())],
-            finger_color(HandLink::Palm).stroke_width(2),
-        )))
-        .map_err(|e| e.to_string())?;
+    chart.draw_series(std::iter::once(PathElement::new(
+        vec![view.project(&a0.into()), view.project(&a1.into())],
+        finger_color(HandLink::Palm).stroke_width(2),
+    )))?;
     // Finger links at the contact posture.
     for (link, a, b) in &grasp.finger_segments {
-        chart
-            .draw_series(std::iter::once(PathElement::new(
-                vec![view.project(a), view.project(b)],
-                finger_color(*link).stroke_width(5),
-            )))
-            .map_err(|e| e.to_string())?;
+        chart.draw_series(std::iter::once(PathElement::new(
+            vec![view.project(a), view.project(b)],
+            finger_color(*link).stroke_width(5),
+        )))?;
     }
     // Contacts and their inward normals (1.5 cm).
     for contact in &grasp.contacts {
         let p = contact.position;
         let n = Vector3::from(contact.normal) * 0.015;
         let q = [p[0] + n.x, p[1] + n.y, p[2] + n.z];
-        chart
-            .draw_series(std::iter::once(PathElement::new(
-                vec![view.project(&p), view.project(&q)],
-                RED.stroke_width(2),
-            )))
-            .map_err(|e| e.to_string())?;
-        chart
-            .draw_series(std::iter::once(Circle::new(
-                view.project(&p),
-                3,
-                RED.filled(),
-            )))
-            .map_err(|e| e.to_string())?;
+        chart.draw_series(std::iter::once(PathElement::new(
+            vec![view.project(&p), view.project(&q)],
+            RED.stroke_width(2),
+        )))?;
+        chart.draw_series(std::iter::once(Circle::new(
+            view.project(&p),
+            3,
+            RED.filled(),
+        )))?;
     }
     Ok(())
 }
@@ -212,26 +198,22 @@ pub fn draw_grasps(
     title: &str,
     shape: &ObjectShape,
     grasps: &[PlannedGrasp],
-) -> Result<(), String> {
-    if grasps.is_empty() {
-        return Err("no grasps to draw".into());
-    }
+) -> Result<(), ChartError> {
     crate::charts::plot::register_font();
     let span = shape.radius_about(&shape.centre) + 0.10;
-    let tmp = path.with_extension("tmp.png");
-    {
-        let rows = grasps.len() as u32;
+    let tmp = crate::report::temp_path(path);
+    let drawn = (|| -> Result<(), DrawError> {
+        let rows = grasps.len().max(1) as u32;
         let root = BitMapBackend::new(&tmp, (2 * PANEL, rows * PANEL + 40)).into_drawing_area();
-        root.fill(&WHITE).map_err(|e| e.to_string())?;
+        root.fill(&WHITE)?;
         let (head, body) = root.split_vertically(40);
-        head.draw_text(title, &("sans-serif", 22).into_text_style(&head), (12, 8))
-            .map_err(|e| e.to_string())?;
-        let cells = body.split_evenly((grasps.len(), 2));
+        head.draw_text(title, &("sans-serif", 22).into_text_style(&head), (12, 8))?;
+        let cells = body.split_evenly((grasps.len().max(1), 2));
         for (i, g) in grasps.iter().enumerate() {
             draw_panel(&cells[2 * i], shape, g, SIDE, span * 100.0)?;
             draw_panel(&cells[2 * i + 1], shape, g, TOP, span * 100.0)?;
         }
-        root.present().map_err(|e| e.to_string())?;
-    }
-    std::fs::rename(&tmp, path).map_err(|e| e.to_string())
+        root.present()
+    })();
+    crate::report::finish_temporary(&tmp, path, drawn)
 }

@@ -18,7 +18,7 @@ use super::search::{
     failed_offsets, save_grasps, PlanReport, PlannedGrasp, PlannerConfig, RankBy, Rejections,
 };
 use super::PlanError;
-use crate::report::write_atomic;
+use crate::report::{write_atomic, DrawnFileError};
 use crate::scene::objects::ObjectScene;
 
 /// The files of one plan with fixed names (besides `grasp_<rank>.json`).
@@ -77,8 +77,13 @@ pub fn write_plan_files(
         }
     );
     let png = dir.join("grasps.png");
-    draw_grasps(&png, &title, &object.shape, planned)
-        .map_err(|e| io(&png, format!("drawing: {e}")))?;
+    if planned.is_empty() {
+        return Err(io(&png, "drawing: no grasps to draw"));
+    }
+    draw_grasps(&png, &title, &object.shape, planned).map_err(|e| match e {
+        DrawnFileError::Draw { cause, .. } => io(&png, format!("drawing: {cause}")),
+        DrawnFileError::Write { source, .. } => io(&png, source),
+    })?;
     let png_3d = dir.join("grasps_3d.png");
     crate::render::draw_grasps_3d(
         &png_3d,
