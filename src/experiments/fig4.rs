@@ -612,7 +612,6 @@ pub(crate) const ABOUT: About = About {
 pub(crate) mod claim {
     use super::*;
     use crate::experiments::claims::*;
-
     use crate::experiments::common::{read_csv, Result};
     use std::path::Path;
 

@@ -103,12 +103,12 @@ impl ExperimentConfig for Config {
             self.good_rate > 0.0 && self.good_rate <= 1.0,
             "(0, 1]",
         )?;
-        let (k, g) = ("grid", self.grid);
-        for (n, v) in [("nx", g.nx), ("ny", g.ny)] {
-            require(&format!("{k}.{n}"), v, (1..=100).contains(&v), "1..=100")?;
+        let g = self.grid;
+        for (n, v) in [("grid.nx", g.nx), ("grid.ny", g.ny)] {
+            require(n, v, (1..=100).contains(&v), "1..=100")?;
         }
         require(
-            &format!("{k}.trials"),
+            "grid.trials",
             g.trials,
             (1..=10_000).contains(&g.trials),
             "1..=10000",
@@ -494,9 +494,7 @@ pub(crate) const ABOUT: About = About {
 /// This experiment's rows of the README's summary table: each a claim of the paper (or of an experiment
 /// beyond it) with our measurement, its test and the verdict ([`crate::experiments::claims::verdict`]).
 pub(crate) mod claim {
-
     use crate::experiments::claims::*;
-
     use crate::experiments::common::{read_csv, Result};
     use std::path::Path;
 

@@ -312,7 +312,6 @@ pub(crate) const ABOUT: About = About {
 /// This experiment's rows of the README's summary table: each a claim of the paper (or of an experiment
 /// beyond it) with our measurement, its test and the verdict ([`crate::experiments::claims::verdict`]).
 pub(crate) mod claim {
-
     use crate::experiments::claims::*;
     use crate::experiments::common::{read_csv, Result};
     use crate::stats::{fisher_exact, holm};

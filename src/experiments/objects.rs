@@ -1107,7 +1107,6 @@ pub(crate) fn planned_objects(config: &Config) -> Vec<(String, PlannerConfig)> {
 /// This experiment's rows of the README's summary table: each a claim of the paper (or of an experiment
 /// beyond it) with our measurement, its test and the verdict ([`crate::experiments::claims::verdict`]).
 pub(crate) mod claim {
-
     use crate::experiments::claims::*;
     use crate::experiments::common::{read_csv, Result};
     use crate::stats::cohen_h;

@@ -527,9 +527,7 @@ pub(crate) fn sessions_of(c: &Config, _dir: &Path, seeds: &[u64]) -> Vec<(String
 /// This experiment's rows of the README's summary table: each a claim of the paper (or of an experiment
 /// beyond it) with our measurement, its test and the verdict ([`crate::experiments::claims::verdict`]).
 pub(crate) mod claim {
-
     use crate::experiments::claims::*;
-
     use crate::experiments::common::{read_csv, Result};
     use std::path::Path;
 
