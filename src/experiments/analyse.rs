@@ -67,8 +67,10 @@ pub fn summary_text_of(entry: &dyn Entry, dir: &Path) -> Result<String> {
 
 /// Writes `dir/summary.md` for experiment `name` from the files in `dir`.
 pub fn write_summary(name: &str, dir: &Path) -> Result<()> {
-    let text = summary_text(name, dir)?;
-    write_file(&dir.join("summary.md"), text.as_bytes())
+    write_summary_of(
+        registry::find(name).ok_or_else(|| registry::unknown(name))?,
+        dir,
+    )
 }
 
 /// Writes `dir/summary.md` for the experiment `entry` from the files in `dir`.

@@ -91,3 +91,27 @@ pub fn check_output_dir(dir: &Path, force: bool) -> Result<(), FileError> {
     }
     Ok(())
 }
+
+/// Writes a file of the session atomically; the error names it.
+pub(super) fn write_file(path: &Path, bytes: &[u8]) -> Result<(), FileError> {
+    crate::report::write_atomic(path, bytes).map_err(|source| FileError::Write {
+        path: path.to_path_buf(),
+        source,
+    })
+}
+
+/// Writes rows as a CSV file of the session (header from the row type), atomically; the error names it.
+pub(super) fn write_rows<R: serde::Serialize>(path: &Path, rows: &[R]) -> Result<(), FileError> {
+    let csv_error = |source: csv::Error| FileError::Csv {
+        path: path.to_path_buf(),
+        source,
+    };
+    let mut w = csv::Writer::from_writer(Vec::new());
+    for r in rows {
+        w.serialize(r).map_err(csv_error)?;
+    }
+    let bytes = w
+        .into_inner()
+        .map_err(|e| csv_error(csv::Error::from(e.into_error())))?;
+    write_file(path, &bytes)
+}

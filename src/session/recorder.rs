@@ -8,11 +8,11 @@ use std::path::Path;
 
 use super::checkpoint::CheckpointError;
 use super::error::{FileError, SessionError};
+use super::output::write_rows;
 use super::rollouts;
-use super::rows::{csv_bytes, curve_for_csv, CurveRow, SessionRows};
+use super::rows::{curve_for_csv, CurveRow, SessionRows};
 use crate::grasp::task::GraspOutcome;
 use crate::optim::{Observer, ObserverError, OptimError, Optimizer, UpdateReport};
-use crate::report::write_atomic;
 
 /// A runner's error as a session's: the recorder's own (a file) or the checkpoint's as they were raised,
 /// anything else as the optimisation's.
@@ -58,22 +58,13 @@ impl<'a, P: FnMut(&CurveRow)> SessionRecorder<'a, P> {
     fn record(&mut self, r: &UpdateReport<GraspOutcome>) -> Result<(), FileError> {
         let row = self.rows.push(r);
         rollouts::write(self.dir, r)?;
-        self.write_csv(
-            "learning_curve.csv",
-            csv_bytes(&curve_for_csv(&self.rows.curve)),
+        write_rows(
+            &self.dir.join("learning_curve.csv"),
+            &curve_for_csv(&self.rows.curve),
         )?;
-        self.write_csv("evaluation.csv", csv_bytes(&self.rows.evaluations))?;
+        write_rows(&self.dir.join("evaluation.csv"), &self.rows.evaluations)?;
         (self.progress)(&row);
         Ok(())
-    }
-
-    fn write_csv(&self, name: &str, bytes: Result<Vec<u8>, csv::Error>) -> Result<(), FileError> {
-        let path = self.dir.join(name);
-        let bytes = bytes.map_err(|source| FileError::Csv {
-            path: path.clone(),
-            source,
-        })?;
-        write_atomic(&path, &bytes).map_err(|source| FileError::Write { path, source })
     }
 }
 

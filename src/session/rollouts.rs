@@ -22,7 +22,6 @@ use serde::{Deserialize, Serialize};
 
 use crate::grasp::task::GraspOutcome;
 use crate::optim::{RolloutKind, UpdateReport};
-use crate::report::write_atomic;
 
 /// The folder of a session that holds the roll-out files.
 pub const ROLLOUTS_DIR: &str = "rollouts";
@@ -111,11 +110,7 @@ pub fn write(dir: &Path, report: &UpdateReport<GraspOutcome>) -> Result<(), File
         path: folder,
         source,
     })?;
-    let bytes = super::rows::csv_bytes(&rows).map_err(|source| FileError::Csv {
-        path: path.clone(),
-        source,
-    })?;
-    write_atomic(&path, &bytes).map_err(|source| FileError::Write { path, source })
+    super::output::write_rows(&path, &rows)
 }
 
 /// Reads the roll-outs of update `update` of the session folder `dir`.

@@ -148,15 +148,6 @@ impl EvaluationRow {
     }
 }
 
-/// `rows` as CSV bytes, header first.
-pub(super) fn csv_bytes<R: Serialize>(rows: &[R]) -> Result<Vec<u8>, csv::Error> {
-    let mut w = csv::Writer::from_writer(Vec::new());
-    for r in rows {
-        w.serialize(r)?;
-    }
-    w.into_inner().map_err(|e| csv::Error::from(e.into_error()))
-}
-
 /// A session's rows so far, as its files and its checkpoint hold them: the learning curve and every
 /// evaluation roll-out.
 #[derive(Debug, Clone, PartialEq)]

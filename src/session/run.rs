@@ -10,6 +10,7 @@ use std::sync::Arc;
 use super::checkpoint::{Binding, SessionCheckpoint};
 use super::config::{LearnConfig, ValidLearnConfig};
 use super::error::{FileError, SessionError};
+use super::output::write_file;
 use super::recorder::{self, SessionRecorder};
 use super::rows::{CurveRow, SessionRows};
 use super::selection;
@@ -20,7 +21,6 @@ use crate::grasp::policy::GraspPolicy;
 use crate::grasp::task::GraspTask;
 use crate::grasp::UncertaintySpec;
 use crate::optim::{CheckpointEvery, Checkpointer, Runner, StopReason};
-use crate::report::write_atomic;
 
 /// How a session ended.
 #[derive(Debug, Clone, PartialEq)]
@@ -92,14 +92,14 @@ pub fn run_session(
             source,
         })?;
         let toml = config.to_toml()?;
-        write(&dir.join("config.resolved.toml"), toml.as_bytes())?;
+        write_file(&dir.join("config.resolved.toml"), toml.as_bytes())?;
         let SessionStart { scene, policy } = match compiled {
             Ok(start) => start,
             Err(compiled) => SessionStart::from_compiled(config, compiled)?,
         };
         let optimizer = initial_optimizer(config, &policy).map_err(Setup)?;
         let policy_json = policy.to_json().map_err(|e| Setup(SetupError::Policy(e)))?;
-        write(&dir.join("policy_initial.json"), policy_json.as_bytes())?;
+        write_file(&dir.join("policy_initial.json"), policy_json.as_bytes())?;
         let binding = Binding::new(config, &policy_json)?;
         (scene, policy, binding, Some(optimizer))
     };
@@ -142,7 +142,7 @@ pub fn run_session(
     if stop_reason != StopReason::Stopped {
         let mut final_policy = policy.clone();
         final_policy.set_params(&final_mean)?;
-        write(
+        write_file(
             &dir.join("policy_final.json"),
             final_policy.to_json()?.as_bytes(),
         )?;
@@ -224,12 +224,4 @@ pub fn draw_curve(
         (0.0, 1.02),
         &series,
     )
-}
-
-/// Writes a file of the session atomically.
-fn write(path: &Path, bytes: &[u8]) -> Result<(), FileError> {
-    write_atomic(path, bytes).map_err(|source| FileError::Write {
-        path: path.to_path_buf(),
-        source,
-    })
 }

@@ -14,6 +14,7 @@
 //! reported rate of the selected policy is not biased by the choice.
 
 use super::error::{FileError, SelectionError};
+use super::output::{write_file, write_rows};
 use std::path::Path;
 
 use serde::{Deserialize, Serialize};
@@ -23,7 +24,6 @@ use super::fresh::paired_rollouts;
 use crate::grasp::policy::GraspPolicy;
 use crate::grasp::task::{GraspOutcome, SuccessCriterion};
 use crate::grasp::{Fault, ObjectOffset};
-use crate::report::write_atomic;
 
 /// The stream of the selection's positions (the fresh check uses `u64::MAX − 1`, the evaluation positions
 /// `u64::MAX`, roll-outs count up from 0).
@@ -147,20 +147,14 @@ pub fn select(
     let (offsets, a, b) = paired_rollouts(config, initial, last, n, SELECTION_STREAM)?;
     let mut rows = rows_of("initial", &offsets, &a);
     rows.extend(rows_of("final", &offsets, &b));
-    let path = dir.join(VALIDATION_FILE);
-    let bytes = super::rows::csv_bytes(&rows).map_err(|source| FileError::Csv {
-        path: path.clone(),
-        source,
-    })?;
-    write_atomic(&path, &bytes).map_err(|source| FileError::Write { path, source })?;
+    write_rows(&dir.join(VALIDATION_FILE), &rows)?;
     let choice = choose(&rows, config.success);
     let chosen = match choice {
         Choice::Final => last,
         Choice::Initial => initial,
     };
     let json = chosen.to_json()?;
-    let path = dir.join(SELECTED_POLICY_FILE);
-    write_atomic(&path, json.as_bytes()).map_err(|source| FileError::Write { path, source })?;
+    write_file(&dir.join(SELECTED_POLICY_FILE), json.as_bytes())?;
     Ok(Some(choice))
 }
 
