@@ -5,19 +5,29 @@
 # benchmark once as a test, the library example, and the Python package's tests (pytest). One `cargo test`
 # process, so that the tests share what they cache (the planned objects, the one `reproduce all --quick`).
 # Per-test times: cargo-nextest (docs/testing.md).
+# Each step's wall time goes to stderr as "test.sh: <seconds> s <step>", and all of them at the end.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-bash scripts/setup.sh --no-build # the packages; the build is cargo test's
-cargo fmt --all -- --check
-cargo clippy --release --all-targets --quiet -- -D warnings # release: its build scripts (and their outputs) are the tests'
-cargo test --release -- --include-ignored # unit, integration and doctests, both tiers
-cargo test --release --benches            # each benchmark once (criterion's test mode)
-example=$(mktemp -d)                      # the library from code: plan, learn, evaluate (examples/library.rs)
-cargo run --release --quiet --example library -- "$example"
+times=()
+step() { # step NAME COMMAND...: runs COMMAND and records its wall time under NAME
+  local name=$1 start=$SECONDS
+  shift
+  "$@"
+  times+=("$((SECONDS - start)) s $name")
+  echo "test.sh: ${times[-1]}" >&2
+}
+step setup bash scripts/setup.sh --no-build # the packages; the build is cargo test's
+step fmt cargo fmt --all -- --check
+step clippy cargo clippy --release --all-targets --quiet -- -D warnings # release: its build scripts (and their outputs) are the tests'
+step tests cargo test --release -- --include-ignored # unit, integration and doctests, both tiers
+step benches cargo test --release --benches          # each benchmark once (criterion's test mode)
+example=$(mktemp -d)                                 # the library from code: plan, learn, evaluate (examples/library.rs)
+step example cargo run --release --quiet --example library -- "$example"
 rm -rf "$example"
 # The Python package (python/: PyO3, built by maturin) in a virtual environment of its own, and its tests,
 # which compare it with the CLI built above (docs/python.md).
 venv=target/python-venv
 [ -x "$venv/bin/python" ] || python3 -m venv "$venv"
-"$venv/bin/python" -m pip install --quiet --disable-pip-version-check ./python pytest matplotlib
-PI2GRASP_BIN="$PWD/target/release/pi2grasp" "$venv/bin/python" -m pytest -q python/tests
+step python-build "$venv/bin/python" -m pip install --quiet --disable-pip-version-check ./python pytest matplotlib
+step pytest env PI2GRASP_BIN="$PWD/target/release/pi2grasp" "$venv/bin/python" -m pytest -q python/tests
+printf 'test.sh: %s\n' "${times[@]}" >&2
