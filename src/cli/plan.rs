@@ -99,15 +99,32 @@ pub struct PlanArgs {
     pub no_stability_check: bool,
 }
 
+/// Why an option's value is not `MIN,MAX`.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+enum RangeError {
+    /// No comma.
+    #[error("'{0}': expected MIN,MAX (two numbers, degrees)")]
+    NoComma(String),
+    /// One side is not a number.
+    #[error("'{text}': '{part}' is not a number")]
+    NotANumber {
+        /// The value given.
+        text: String,
+        /// The side that is no number.
+        part: String,
+    },
+}
+
 /// `MIN,MAX` as two numbers.
-fn parse_range(s: &str) -> std::result::Result<(f64, f64), String> {
+fn parse_range(s: &str) -> std::result::Result<(f64, f64), RangeError> {
     let (a, b) = s
         .split_once(',')
-        .ok_or_else(|| format!("'{s}': expected MIN,MAX (two numbers, degrees)"))?;
+        .ok_or_else(|| RangeError::NoComma(s.to_owned()))?;
     let num = |v: &str| {
-        v.trim()
-            .parse::<f64>()
-            .map_err(|_| format!("'{s}': '{v}' is not a number"))
+        v.trim().parse::<f64>().map_err(|_| RangeError::NotANumber {
+            text: s.to_owned(),
+            part: v.to_owned(),
+        })
     };
     Ok((num(a)?, num(b)?))
 }

@@ -67,7 +67,7 @@ pub fn run(a: RescoreArgs) -> Result<()> {
     if let Some(out) = &a.out {
         check_out(&a, out)?;
     }
-    let r = replay(&a.dir, a.criterion_mm).map_err(anyhow::Error::msg)?;
+    let r = replay(&a.dir, a.criterion_mm)?;
     let n = r.rows.len();
     let sum = |f: &dyn Fn(&pi2grasp::session::rescore::RescoreRow) -> usize| -> usize {
         r.rows.iter().map(f).sum()

@@ -148,20 +148,31 @@ pub enum ParamSelection {
     ShapeAndGoals(DimSet),
 }
 
+/// Why a list of dimensions is not a [`DimSet`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, thiserror::Error)]
+pub enum DimSetError {
+    /// An index of 64 or more.
+    #[error("dimension {0}: expected an index below 64")]
+    TooLarge(usize),
+    /// An index listed twice.
+    #[error("dimension {0} is listed twice")]
+    Twice(usize),
+}
+
 /// A set of DMP dimensions (indices below 64), serialised as a sorted list of indices.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
 pub struct DimSet(u64);
 
 impl DimSet {
     /// The set of `dims` (each < 64).
-    pub fn new(dims: &[usize]) -> Result<DimSet, String> {
+    pub fn new(dims: &[usize]) -> Result<DimSet, DimSetError> {
         let mut bits = 0u64;
         for &d in dims {
             if d >= 64 {
-                return Err(format!("dimension {d}: expected an index below 64"));
+                return Err(DimSetError::TooLarge(d));
             }
             if bits & (1 << d) != 0 {
-                return Err(format!("dimension {d} is listed twice"));
+                return Err(DimSetError::Twice(d));
             }
             bits |= 1 << d;
         }

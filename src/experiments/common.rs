@@ -36,7 +36,15 @@ pub enum ExperimentError {
         /// The setting and what it must be.
         source: ConfigError,
     },
-    /// An experiment file that cannot be read or is malformed.
+    /// An experiment file that cannot be read.
+    #[error("experiment file {}: {source}", path.display())]
+    ReadConfig {
+        /// The file.
+        path: PathBuf,
+        /// The operating system's error.
+        source: std::io::Error,
+    },
+    /// An experiment file that is malformed.
     #[error("experiment file {}: {message}", path.display())]
     Config {
         /// The file.

@@ -25,13 +25,13 @@ pub const PROTOCOL_FILE: &str = "protocol.toml";
 /// Reads an experiment folder's file: shipped in the binary, or on disk up to the text size limit.
 fn read_text(path: &Path) -> Result<String> {
     let text = if crate::scene::shipped::is_shipped(path) {
-        crate::scene::shipped::read_to_string(path).map_err(|e| e.to_string())
+        crate::scene::shipped::read_to_string(path)
     } else {
-        crate::report::read_text_limited(path, crate::report::TEXT_LIMIT).map_err(|e| e.to_string())
+        crate::report::read_text_limited(path, crate::report::TEXT_LIMIT)
     };
-    text.map_err(|message| ExperimentError::Config {
+    text.map_err(|source| ExperimentError::ReadConfig {
         path: path.to_path_buf(),
-        message,
+        source,
     })
 }
 
@@ -292,7 +292,7 @@ mod tests {
         }
     }
 
-    fn load(text: &str, quick: bool) -> Result<Small, String> {
+    fn load(text: &str, quick: bool) -> Result<Small, crate::experiments::ExperimentError> {
         let dir = tempfile::tempdir().unwrap();
         std::fs::write(dir.path().join("small.toml"), text).unwrap();
         let opts = crate::experiments::RunOptions {
@@ -303,7 +303,7 @@ mod tests {
             force: false,
             stop: Default::default(),
         };
-        super::load_config::<Small>(&opts, "small", false).map_err(|e| e.to_string())
+        super::load_config::<Small>(&opts, "small", false)
     }
 
     const SMALL: &str = "n = 10\n[scale]\nupdates = 30\nrollouts = 20\neval_positions = 20\n";
@@ -326,10 +326,14 @@ mod tests {
         assert_eq!(load(SMALL, true).unwrap(), full);
         // A bad or unknown [quick] value is refused on a full-scale run too, naming [quick] and the key.
         for (bad, key) in [("[quick]\nn = 0\n", "n"), ("[quick]\nnn = 2\n", "nn")] {
-            let e = load(&format!("{SMALL}{bad}"), false).unwrap_err();
+            let e = load(&format!("{SMALL}{bad}"), false)
+                .unwrap_err()
+                .to_string();
             assert!(e.contains("[quick]") && e.contains(key), "{e}");
         }
-        let e = load(&format!("quick = 3\n{SMALL}"), false).unwrap_err();
+        let e = load(&format!("quick = 3\n{SMALL}"), false)
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("quick: expected a table"), "{e}");
     }
 }

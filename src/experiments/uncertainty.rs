@@ -136,7 +136,7 @@ impl Config {
             let g = case
                 .uncertainty
                 .matched_gaussian()
-                .map_err(ExperimentError::Setup)?;
+                .map_err(|e| ExperimentError::Setup(e.to_string()))?;
             c.uncertainty = UncertaintySpec::gaussian(
                 g.alpha.to_degrees(),
                 g.sigma_major * 100.0,
@@ -412,7 +412,7 @@ fn summary(config: &Config, seeds: &[u64], rows: &[ResultRow]) -> Vec<String> {
         let (init, gauss, truth) = (per("initial"), per("gaussian"), per("true"));
         let test = paired_t_test(&truth, &gauss);
         let matched = case.uncertainty.matched_gaussian().map_or_else(
-            |e| e,
+            |e| e.to_string(),
             |g| {
                 format!(
                     "α {:.1}°, σ {:.2} × {:.2} cm",

@@ -102,17 +102,22 @@ impl std::fmt::Display for SuccessCriterion {
     }
 }
 
-impl std::str::FromStr for SuccessCriterion {
-    type Err = String;
+/// A name that is no [`SuccessCriterion`].
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error(
+    "unknown success criterion '{0}': expected planned (the paper's 3 mm of the planned pose) or pickup \
+     (lifted 10 cm and held)"
+)]
+pub struct UnknownCriterion(pub String);
 
-    fn from_str(s: &str) -> Result<Self, String> {
+impl std::str::FromStr for SuccessCriterion {
+    type Err = UnknownCriterion;
+
+    fn from_str(s: &str) -> Result<Self, UnknownCriterion> {
         match s {
             "planned" => Ok(SuccessCriterion::Planned),
             "pickup" => Ok(SuccessCriterion::Pickup),
-            other => Err(format!(
-                "unknown success criterion '{other}': expected planned (the paper's 3 mm of the planned \
-                 pose) or pickup (lifted 10 cm and held)"
-            )),
+            other => Err(UnknownCriterion(other.to_owned())),
         }
     }
 }

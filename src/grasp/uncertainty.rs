@@ -48,6 +48,17 @@ pub struct RotatedGaussian {
     pub alpha: f64,
 }
 
+/// Why a distribution has no matched Gaussian ([`UncertaintySpec::matched_gaussian`]).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum MatchedError {
+    /// Its own settings are refused.
+    #[error(transparent)]
+    Settings(#[from] ConfigError),
+    /// Its covariance gives no Gaussian.
+    #[error(transparent)]
+    Gaussian(#[from] UncertaintyError),
+}
+
 /// Why a distribution's parameters were refused.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[error("invalid uncertainty parameter {field} = {value}: expected {expected}")]
@@ -698,8 +709,8 @@ impl UncertaintySpec {
 
     /// The paper's single rotated Gaussian with the same position covariance, and no yaw: the distribution a
     /// learner that models the uncertainty as one Gaussian would train on.
-    pub fn matched_gaussian(&self) -> Result<RotatedGaussian, String> {
-        gaussian_with_covariance(self.build()?.covariance).map_err(|e| e.to_string())
+    pub fn matched_gaussian(&self) -> Result<RotatedGaussian, MatchedError> {
+        Ok(gaussian_with_covariance(self.build()?.covariance)?)
     }
 
     /// One line describing the distribution with its values, as the start-up line of `learn` shows it.

@@ -83,7 +83,8 @@ pub type Result<T> = std::result::Result<T, Error>;
 struct MujocoUnwind(String);
 
 static WARNINGS_SEEN: AtomicU64 = AtomicU64::new(0);
-static INIT: OnceLock<std::result::Result<(), String>> = OnceLock::new();
+/// The linked library's version, read once the hooks are installed.
+static INIT: OnceLock<String> = OnceLock::new();
 
 unsafe extern "C-unwind" fn on_error(msg: *const c_char) {
     let text = if msg.is_null() {
@@ -110,21 +111,21 @@ unsafe extern "C-unwind" fn on_warning(msg: *const c_char) {
 ///
 /// Called by every loader; safe to call any number of times from any thread.
 pub fn init() -> Result<()> {
-    INIT.get_or_init(|| {
+    let found = INIT.get_or_init(|| {
         // SAFETY: the hooks are plain global function pointers; we set them once, before any model exists.
         unsafe {
             sys::mju_user_error = Some(on_error);
             sys::mju_user_warning = Some(on_warning);
         }
-        let found = version_string();
-        if found == REQUIRED_VERSION {
-            Ok(())
-        } else {
-            Err(found)
-        }
-    })
-    .clone()
-    .map_err(|found| Error::Version { found })
+        version_string()
+    });
+    if found == REQUIRED_VERSION {
+        Ok(())
+    } else {
+        Err(Error::Version {
+            found: found.clone(),
+        })
+    }
 }
 
 /// The version string reported by the linked library (e.g. `"2.2.2"`).

@@ -89,6 +89,14 @@ pub enum PlanError {
     /// MuJoCo failed while probing.
     #[error("mujoco: {0}")]
     Mujoco(String),
+    /// The object's surface gives the grasp wrench space no torque length.
+    #[error("object file {path} is not a pi2grasp object: no torque length: {source}")]
+    TorqueLength {
+        /// The object file.
+        path: String,
+        /// Why its surface points give none.
+        source: gws::GwsError,
+    },
     /// An object or its scene could not be loaded.
     #[error(transparent)]
     Object(#[from] crate::scene::objects::ObjectError),

@@ -91,7 +91,7 @@ use super::PlanError;
 use crate::config::ConfigError;
 use crate::grasp::GraspDefinition;
 use crate::robot::{HandPosture, WAM_DOF};
-use crate::scene::objects::{load_object_scene, ObjectError, ObjectScene};
+use crate::scene::objects::{load_object_scene, ObjectScene};
 use crate::scene::Scene;
 
 /// One planned grasp with everything the planner knows about it.
@@ -155,9 +155,9 @@ pub fn plan_grasps_report(
     let probe_model = probe_model(object, config)?;
     let frame =
         WrenchFrame::from_surface_points(object.shape.centre, &object.shape.surface_points())
-            .map_err(|e| ObjectError::InvalidObject {
+            .map_err(|source| PlanError::TorqueLength {
                 path: object.path.display().to_string(),
-                reason: format!("no torque length: {e}"),
+                source,
             })?;
     let started = std::time::Instant::now();
     let total = candidates(object, config).len() * config.backoffs.len();

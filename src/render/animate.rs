@@ -60,6 +60,38 @@ pub fn animation_times(timing: &Timing, fps: u32) -> Result<Vec<KeyTime>, String
     Ok(times)
 }
 
+/// An animation beyond the limits ([`AnimationSize::check`]); each message names what to lower.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]
+pub enum AnimationTooLarge {
+    /// More frames than [`MAX_ANIMATION_FRAMES`].
+    #[error(
+        "{0} frames is more than the {MAX_ANIMATION_FRAMES} an animation may have; lower --fps"
+    )]
+    Frames(usize),
+    /// More pixels than [`MAX_ANIMATION_PIXELS`].
+    #[error(
+        "{frames} frames of {width} × {height} px are {pixels} pixels, more than the \
+         {MAX_ANIMATION_PIXELS} an animation may have; lower --fps, --width/--height or --trials"
+    )]
+    Pixels {
+        /// Frames.
+        frames: usize,
+        /// A frame's width, px.
+        width: usize,
+        /// A frame's height, px.
+        height: usize,
+        /// All frames' pixels.
+        pixels: usize,
+    },
+    /// An estimated file larger than [`MAX_ANIMATION_BYTES`] (the estimate, bytes).
+    #[error(
+        "the animation would be about {} MiB, more than {} MiB; lower --fps, --width/--height or --trials",
+        .0 >> 20,
+        MAX_ANIMATION_BYTES >> 20
+    )]
+    Bytes(usize),
+}
+
 /// The size of an animation, checked before any simulation.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct AnimationSize {
@@ -76,26 +108,22 @@ pub struct AnimationSize {
 impl AnimationSize {
     /// The size of `frames` frames of `layout`, refused beyond [`MAX_ANIMATION_FRAMES`],
     /// [`MAX_ANIMATION_PIXELS`] or [`MAX_ANIMATION_BYTES`] (naming the numbers and what to lower).
-    pub fn check(layout: &GridLayout, frames: usize) -> Result<AnimationSize, String> {
+    pub fn check(layout: &GridLayout, frames: usize) -> Result<AnimationSize, AnimationTooLarge> {
         let pixels = frames.saturating_mul(layout.width * layout.height);
         let estimated_bytes = (pixels as f64 * BYTES_PER_PIXEL_ESTIMATE) as usize;
         if frames > MAX_ANIMATION_FRAMES {
-            return Err(format!(
-                "{frames} frames is more than the {MAX_ANIMATION_FRAMES} an animation may have; lower --fps"
-            ));
+            return Err(AnimationTooLarge::Frames(frames));
         }
         if pixels > MAX_ANIMATION_PIXELS {
-            return Err(format!(
-                "{frames} frames of {} × {} px are {pixels} pixels, more than the {MAX_ANIMATION_PIXELS} an animation may have; lower --fps, --width/--height or --trials",
-                layout.width, layout.height
-            ));
+            return Err(AnimationTooLarge::Pixels {
+                frames,
+                width: layout.width,
+                height: layout.height,
+                pixels,
+            });
         }
         if estimated_bytes > MAX_ANIMATION_BYTES {
-            return Err(format!(
-                "the animation would be about {} MiB, more than {} MiB; lower --fps, --width/--height or --trials",
-                estimated_bytes >> 20,
-                MAX_ANIMATION_BYTES >> 20
-            ));
+            return Err(AnimationTooLarge::Bytes(estimated_bytes));
         }
         Ok(AnimationSize {
             frames,
@@ -345,12 +373,11 @@ pub fn encode_mp4(
         .map_err(|e| RenderError::Draw(format!("waiting for ffmpeg: {e}")))?;
     let result = match (written, out.status.success()) {
         (Ok(()), true) => Ok(()),
-        (w, _) => Err(format!(
-            "ffmpeg failed ({}): {}{}",
-            out.status,
-            String::from_utf8_lossy(&out.stderr).trim(),
-            w.err().map(|e| format!(" ({e})")).unwrap_or_default()
-        )),
+        (w, _) => Err(super::filmstrip::FfmpegFailure {
+            status: out.status,
+            stderr: String::from_utf8_lossy(&out.stderr).trim().to_owned(),
+            pipe: w.err(),
+        }),
     };
     Ok(crate::report::finish_temporary(&tmp, path, result)?)
 }

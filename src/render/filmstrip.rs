@@ -24,9 +24,23 @@ pub enum RenderError {
     /// Composing the picture failed (the text names the file).
     #[error("{0}")]
     Draw(String),
+    /// A picture's grid could not be drawn.
+    #[error(transparent)]
+    Grid(#[from] GridError),
+    /// A picture would be larger than a picture may be.
+    #[error("{}: {source}", path.display())]
+    TooLarge {
+        /// The picture.
+        path: std::path::PathBuf,
+        /// Its size and the limits.
+        source: PictureTooLarge,
+    },
     /// The drawn file could not be finished: its drawing failed, or it could not be put in place.
     #[error(transparent)]
-    Written(#[from] crate::report::DrawnFileError<String>),
+    Written(#[from] crate::report::DrawnFileError<GridError>),
+    /// An MP4 could not be encoded (ffmpeg failed) or put in place.
+    #[error(transparent)]
+    Video(#[from] crate::report::DrawnFileError<FfmpegFailure>),
     /// The scene has no camera of that name.
     #[error("camera {name}: the scene {scene} has no such camera (it has: {})", cameras.join(", "))]
     NoCamera {
@@ -37,6 +51,46 @@ pub enum RenderError {
         /// The cameras it has.
         cameras: Vec<String>,
     },
+}
+
+/// Why a grid of captioned tiles could not be drawn.
+#[derive(Debug, thiserror::Error)]
+pub enum GridError {
+    /// plotters could not draw a part of it.
+    #[error(transparent)]
+    Plot(#[from] crate::charts::DrawError),
+    /// A tile's pixels are not its size.
+    #[error("a panel's pixels do not match its size")]
+    PanelSize,
+}
+
+/// ffmpeg did not encode an animation ([`crate::render::animate`]): its exit status, what it printed, and
+/// the error of the pipe that fed it, if any.
+#[derive(Debug, thiserror::Error)]
+#[error(
+    "ffmpeg failed ({status}): {stderr}{}",
+    pipe.as_ref().map(|e| format!(" ({e})")).unwrap_or_default()
+)]
+pub struct FfmpegFailure {
+    /// Its exit status.
+    pub status: std::process::ExitStatus,
+    /// What it wrote to its standard error, trimmed.
+    pub stderr: String,
+    /// Writing the frames into its pipe failed.
+    pub pipe: Option<std::io::Error>,
+}
+
+/// A picture larger than [`MAX_PICTURE_SIDE`] px a side or [`MAX_PICTURE_PIXELS`] pixels.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]
+#[error(
+    "{width} × {height} px is too large a picture (at most {MAX_PICTURE_SIDE} px a side and {} million pixels)",
+    MAX_PICTURE_PIXELS / 1_000_000
+)]
+pub struct PictureTooLarge {
+    /// Its width, px.
+    pub width: usize,
+    /// Its height, px.
+    pub height: usize,
 }
 
 /// The scene's camera named `name`, or [`RenderError::NoCamera`] listing the cameras it has.
@@ -273,7 +327,7 @@ pub fn picture_size(
     cols: usize,
     rows: usize,
     caption_lines: usize,
-) -> Result<(usize, usize), String> {
+) -> Result<(usize, usize), PictureTooLarge> {
     let cols = cols.max(1);
     let font = font_size(th);
     let title_h = 2 * font as usize + 8;
@@ -290,11 +344,7 @@ pub fn picture_size(
         || height > MAX_PICTURE_SIDE
         || width.saturating_mul(height) > MAX_PICTURE_PIXELS
     {
-        return Err(format!(
-            "{width} × {height} px is too large a picture (at most {MAX_PICTURE_SIDE} px a side and {} million \
-             pixels)",
-            MAX_PICTURE_PIXELS / 1_000_000
-        ));
+        return Err(PictureTooLarge { width, height });
     }
     Ok((width, height))
 }
@@ -330,8 +380,13 @@ impl GridLayout {
         caption_lines: usize,
     ) -> Result<GridLayout, RenderError> {
         let cols = cols.max(1);
-        let (width, height) = picture_size(tw, th, cols, rows, caption_lines)
-            .map_err(|e| RenderError::Draw(format!("{}: {e}", path.display())))?;
+        let (width, height) =
+            picture_size(tw, th, cols, rows, caption_lines).map_err(|source| {
+                RenderError::TooLarge {
+                    path: path.to_path_buf(),
+                    source,
+                }
+            })?;
         let font = font_size(th);
         Ok(GridLayout {
             tile: (tw, th),
@@ -379,11 +434,11 @@ pub fn compose(path: &Path, title: &str, rows: &[(String, Vec<Tile>)]) -> Result
     let layout = layout_of(path, rows)?;
     crate::charts::plot::register_font();
     let tmp = crate::report::temp_path(path);
-    let drawn = (|| {
+    let drawn = (|| -> Result<(), GridError> {
         let root = BitMapBackend::new(&tmp, (layout.width as u32, layout.height as u32))
             .into_drawing_area();
         draw_grid(&root, &layout, title, rows)?;
-        root.present().map_err(|e| e.to_string())
+        Ok(root.present()?)
     })();
     Ok(crate::report::finish_temporary(&tmp, path, drawn)?)
 }
@@ -411,9 +466,8 @@ pub fn compose_rgb(
         let root =
             BitMapBackend::with_buffer(&mut buf, (layout.width as u32, layout.height as u32))
                 .into_drawing_area();
-        draw_grid(&root, layout, title, rows).map_err(RenderError::Draw)?;
-        root.present()
-            .map_err(|e| RenderError::Draw(e.to_string()))?;
+        draw_grid(&root, layout, title, rows)?;
+        root.present().map_err(GridError::Plot)?;
     }
     Ok(buf)
 }
@@ -424,12 +478,12 @@ fn draw_grid(
     layout: &GridLayout,
     title: &str,
     rows: &[(String, Vec<Tile>)],
-) -> Result<(), String> {
+) -> Result<(), GridError> {
     let (tw, th) = layout.tile;
     let font = layout.font;
     let title_h = 2 * font as usize + 8;
     let header_h = font as usize + 10;
-    let e = |e: DrawingAreaErrorKind<_>| e.to_string();
+    let e = GridError::Plot;
     root.fill(&WHITE).map_err(e)?;
     let big = ("sans-serif", font as f64 * 1.3).into_font().color(&BLACK);
     root.draw(&Text::new(title.to_string(), (MARGIN as i32, 8), big))
@@ -452,7 +506,7 @@ fn draw_grid(
                 (tw as u32, th as u32),
                 &tile.image.rgb,
             )
-            .ok_or("a panel's pixels do not match its size")?;
+            .ok_or(GridError::PanelSize)?;
             root.draw(&image).map_err(e)?;
             let line_h = font as usize + 6;
             if !tile.lines.is_empty() {

@@ -61,29 +61,72 @@ impl EmbeddedObject {
     }
 
     /// The mesh files, decoded.
-    pub fn mesh_bytes(&self) -> Result<Vec<(String, Vec<u8>)>, String> {
+    pub fn mesh_bytes(&self) -> Result<Vec<(String, Vec<u8>)>, EmbeddedError> {
         self.meshes
             .iter()
             .map(|m| {
                 base64_decode(&m.base64)
                     .map(|b| (m.file.clone(), b))
-                    .map_err(|e| format!("embedded mesh {}: {e}", m.file))
+                    .map_err(|source| EmbeddedError::Mesh {
+                        file: m.file.clone(),
+                        source,
+                    })
             })
             .collect()
     }
 
     /// Checks that the text and meshes are the ones the digest names (a hand-edited file is refused).
-    pub fn check(&self) -> Result<(), String> {
+    pub fn check(&self) -> Result<(), EmbeddedError> {
         let found = object_digest(self.mjcf.as_bytes(), &self.mesh_bytes()?);
         if found != self.digest {
-            return Err(format!(
-                "the embedded object '{}' records digest {} but its text and meshes have digest {found} \
-                 (the file was edited)",
-                self.name, self.digest
-            ));
+            return Err(EmbeddedError::Digest {
+                name: self.name.clone(),
+                recorded: self.digest.clone(),
+                found,
+            });
         }
         Ok(())
     }
+}
+
+/// Why an embedded object cannot be taken as the object it records.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum EmbeddedError {
+    /// A mesh's base64 text does not decode.
+    #[error("embedded mesh {file}: {source}")]
+    Mesh {
+        /// The mesh file.
+        file: String,
+        /// Why it does not decode.
+        source: Base64Error,
+    },
+    /// Its text and meshes are not the ones its digest names.
+    #[error(
+        "the embedded object '{name}' records digest {recorded} but its text and meshes have digest {found} \
+         (the file was edited)"
+    )]
+    Digest {
+        /// The object's name.
+        name: String,
+        /// The digest the copy records.
+        recorded: String,
+        /// The digest of what it holds.
+        found: String,
+    },
+}
+
+/// Why a text is not [`base64_encode`]'s output.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum Base64Error {
+    /// Its number of symbols (whitespace skipped) is not a multiple of 4.
+    #[error("base64 text of {0} symbols: expected a multiple of 4")]
+    Length(usize),
+    /// A character that is no base64 symbol.
+    #[error("'{0}' is not a base64 symbol")]
+    Symbol(char),
+    /// Padding `=` other than at the end, or more than two.
+    #[error("misplaced base64 padding")]
+    Padding,
 }
 
 /// The digest of an object file and its meshes (see the module docs).
@@ -196,26 +239,23 @@ pub fn base64_encode(data: &[u8]) -> String {
 }
 
 /// Decodes [`base64_encode`]'s output (whitespace is skipped; anything else is an error).
-pub fn base64_decode(text: &str) -> Result<Vec<u8>, String> {
+pub fn base64_decode(text: &str) -> Result<Vec<u8>, Base64Error> {
     let symbols: Vec<u8> = text.bytes().filter(|b| !b.is_ascii_whitespace()).collect();
     if !symbols.len().is_multiple_of(4) {
-        return Err(format!(
-            "base64 text of {} symbols: expected a multiple of 4",
-            symbols.len()
-        ));
+        return Err(Base64Error::Length(symbols.len()));
     }
-    let value = |c: u8| -> Result<u32, String> {
+    let value = |c: u8| -> Result<u32, Base64Error> {
         B64.iter()
             .position(|&x| x == c)
             .map(|p| p as u32)
-            .ok_or_else(|| format!("'{}' is not a base64 symbol", c as char))
+            .ok_or(Base64Error::Symbol(c as char))
     };
     let mut out = Vec::with_capacity(symbols.len() / 4 * 3);
     let n_groups = symbols.len() / 4;
     for (g, group) in symbols.chunks_exact(4).enumerate() {
         let pad = group.iter().rev().take_while(|&&c| c == b'=').count();
         if pad > 2 || (pad > 0 && g + 1 != n_groups) {
-            return Err("misplaced base64 padding".into());
+            return Err(Base64Error::Padding);
         }
         let mut n = 0u32;
         for &c in &group[..4 - pad] {
@@ -270,7 +310,7 @@ mod tests {
         assert!(o.check().is_ok());
         assert_eq!(o.mesh_bytes().unwrap()[0].1, vec![1, 2, 3]);
         o.mjcf.push(' ');
-        assert!(o.check().unwrap_err().contains("edited"));
+        assert!(o.check().unwrap_err().to_string().contains("edited"));
         // Without meshes the digest is the file's SHA-256.
         assert_eq!(
             object_digest(b"abc", &[]),

@@ -487,7 +487,7 @@ impl LearnConfig {
                 )));
             }
             o.check()
-                .map_err(|e| ConfigError::rule(e).within("object_file"))?;
+                .map_err(|e| ConfigError::rule(e.to_string()).within("object_file"))?;
         }
         self.timing.check()?;
         self.dmp.check().map_err(|e| match e {

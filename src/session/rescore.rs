@@ -11,13 +11,118 @@
 //! the criterion changes in each update (which roll-outs count, the weights, the step), not where a whole
 //! session learned with it would have gone (its later samples would differ).
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
-use super::{initial_optimizer, policy_structure, rollouts, LearnConfig};
-use crate::grasp::GraspPolicy;
-use crate::optim::Cost;
+use super::{
+    initial_optimizer, policy_structure, rollouts, ConfigFileError, LearnConfig, SetupError,
+};
+use crate::grasp::{GraspPolicy, PolicyError};
+use crate::optim::{Cost, OptimError};
+
+/// Why a session could not be replayed: its files, or the first disagreement between them and the replay.
+#[derive(Debug, thiserror::Error)]
+pub enum RescoreError {
+    /// The criterion is no positive distance.
+    #[error("criterion {0} mm: expected a positive distance in millimetres")]
+    Criterion(f64),
+    /// `config.resolved.toml` could not be read.
+    #[error(transparent)]
+    Config(#[from] ConfigFileError),
+    /// A policy file could not be read.
+    #[error("{}: {source}", path.display())]
+    Read {
+        /// The file.
+        path: PathBuf,
+        /// The operating system's error.
+        source: std::io::Error,
+    },
+    /// A policy file is not a policy.
+    #[error("{}: {source}", path.display())]
+    Policy {
+        /// The file.
+        path: PathBuf,
+        /// Why.
+        source: PolicyError,
+    },
+    /// The optimiser or the policy's structure could not be rebuilt.
+    #[error(transparent)]
+    Setup(#[from] SetupError),
+    /// An update's roll-outs are missing though a later update's are recorded.
+    #[error(
+        "{} is missing, though update {later}'s roll-outs are recorded: the session's files are incomplete",
+        file.display()
+    )]
+    Gap {
+        /// The missing file.
+        file: PathBuf,
+        /// The later update recorded.
+        later: usize,
+    },
+    /// An update's roll-outs are missing though the session finished.
+    #[error(
+        "{} is missing, though the session finished (policy_final.json, {updates} updates): the session's \
+         files are incomplete",
+        file.display()
+    )]
+    Unfinished {
+        /// The missing file.
+        file: PathBuf,
+        /// The session's updates.
+        updates: usize,
+    },
+    /// No roll-outs at all.
+    #[error(
+        "{} has no {}/ files: the session was run before roll-outs were recorded, or it has not made an \
+         update yet",
+        .0.display(),
+        rollouts::ROLLOUTS_DIR
+    )]
+    NoRollouts(PathBuf),
+    /// An update's roll-outs could not be read back.
+    #[error(transparent)]
+    Rollouts(#[from] rollouts::RolloutsError),
+    /// The replayed optimiser could not draw its samples.
+    #[error(transparent)]
+    Sample(OptimError),
+    /// Another number of roll-outs than the replay draws.
+    #[error(
+        "update {update}: {recorded} roll-outs recorded, the replayed optimiser draws {drawn}"
+    )]
+    Count {
+        /// The update.
+        update: usize,
+        /// Roll-outs recorded.
+        recorded: usize,
+        /// Samples drawn.
+        drawn: usize,
+    },
+    /// A recorded θ that is not the replayed sample.
+    #[error(
+        "update {update}, roll-out {rollout}: the recorded θ differs from the replayed sample (the files are \
+         not this configuration's, or the code changed)"
+    )]
+    Theta {
+        /// The update.
+        update: usize,
+        /// The roll-out (0-based).
+        rollout: usize,
+    },
+    /// The update could not be applied (`rescored`: with the re-scored costs).
+    #[error("update {update}{}: {source}", if *rescored { " (re-scored)" } else { "" })]
+    Update {
+        /// The update.
+        update: usize,
+        /// With the re-scored costs.
+        rescored: bool,
+        /// The optimiser's error.
+        source: OptimError,
+    },
+    /// The replayed weights are not the recorded ones.
+    #[error("update {0}: the replayed weights differ from the recorded ones")]
+    Weights(usize),
+}
 
 /// One update, as recorded and as re-scored.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -61,18 +166,18 @@ pub fn success_at(row: &rollouts::RolloutRow, criterion_mm: f64) -> bool {
 
 /// Replays the session in `dir` from its persisted roll-outs and re-scores every update with
 /// `criterion_mm` (see the module documentation). An error names the first disagreement.
-pub fn replay(dir: &Path, criterion_mm: f64) -> Result<Replay, String> {
+pub fn replay(dir: &Path, criterion_mm: f64) -> Result<Replay, RescoreError> {
     if !(criterion_mm.is_finite() && criterion_mm > 0.0) {
-        return Err(format!(
-            "criterion {criterion_mm} mm: expected a positive distance in millimetres"
-        ));
+        return Err(RescoreError::Criterion(criterion_mm));
     }
     let config = LearnConfig::from_toml_file(&dir.join("config.resolved.toml"))?;
-    let read_policy = |name: &str| -> Result<GraspPolicy, String> {
+    let read_policy = |name: &str| -> Result<GraspPolicy, RescoreError> {
         let path = dir.join(name);
-        let text = crate::report::read_text_limited(&path, crate::report::TEXT_LIMIT)
-            .map_err(|e| format!("{}: {e}", path.display()))?;
-        GraspPolicy::from_json(&text).map_err(|e| format!("{}: {e}", path.display()))
+        let text = match crate::report::read_text_limited(&path, crate::report::TEXT_LIMIT) {
+            Ok(text) => text,
+            Err(source) => return Err(RescoreError::Read { path, source }),
+        };
+        GraspPolicy::from_json(&text).map_err(|source| RescoreError::Policy { path, source })
     };
     let policy = read_policy("policy_initial.json")?;
     let structure = policy_structure(&policy)?;
@@ -85,49 +190,35 @@ pub fn replay(dir: &Path, criterion_mm: f64) -> Result<Replay, String> {
             // file, named; only an unfinished session ends here.
             let later =
                 (update + 1..=config.updates).find(|&u| rollouts::update_file(dir, u).is_file());
-            if let Some(u) = later {
-                return Err(format!(
-                    "{} is missing, though update {u}'s roll-outs are recorded: the session's files are \
-                     incomplete",
-                    file.display()
-                ));
+            if let Some(later) = later {
+                return Err(RescoreError::Gap { file, later });
             }
             if dir.join("policy_final.json").is_file() {
-                return Err(format!(
-                    "{} is missing, though the session finished (policy_final.json, {} updates): the \
-                     session's files are incomplete",
-                    file.display(),
-                    config.updates
-                ));
+                return Err(RescoreError::Unfinished {
+                    file,
+                    updates: config.updates,
+                });
             }
             if update == 1 {
-                return Err(format!(
-                    "{} has no {}/ files: the session was run before roll-outs were recorded, or it has \
-                     not made an update yet",
-                    dir.display(),
-                    rollouts::ROLLOUTS_DIR
-                ));
+                return Err(RescoreError::NoRollouts(dir.to_path_buf()));
             }
             break;
         }
         let recorded = rollouts::read(dir, update)?;
         let mut next = optimizer.clone();
-        let samples = next.sample().map_err(|e| e.to_string())?;
+        let samples = next.sample().map_err(RescoreError::Sample)?;
         if samples.len() != recorded.len() {
-            return Err(format!(
-                "update {update}: {} roll-outs recorded, the replayed optimiser draws {}",
-                recorded.len(),
-                samples.len()
-            ));
+            return Err(RescoreError::Count {
+                update,
+                recorded: recorded.len(),
+                drawn: samples.len(),
+            });
         }
         let mut thetas = Vec::with_capacity(samples.len());
         for (k, (s, r)) in samples.iter().zip(&recorded).enumerate() {
             let theta = r.theta()?;
             if s.kind != r.kind || s.index != r.index || s.theta != theta {
-                return Err(format!(
-                    "update {update}, roll-out {k}: the recorded θ differs from the replayed sample (the \
-                     files are not this configuration's, or the code changed)"
-                ));
+                return Err(RescoreError::Theta { update, rollout: k });
             }
             thetas.push(theta);
         }
@@ -146,12 +237,14 @@ pub fn replay(dir: &Path, criterion_mm: f64) -> Result<Replay, String> {
         let mean_before = next.mean().to_vec();
         let info = next
             .update(&thetas, &costs, Some(&structure))
-            .map_err(|e| format!("update {update}: {e}"))?;
+            .map_err(|source| RescoreError::Update {
+                update,
+                rescored: false,
+                source,
+            })?;
         let recorded_weights: Option<Vec<f64>> = recorded.iter().map(|r| r.weight).collect();
         if info.weights != recorded_weights {
-            return Err(format!(
-                "update {update}: the replayed weights differ from the recorded ones"
-            ));
+            return Err(RescoreError::Weights(update));
         }
         let step_of = |o: &crate::optim::Optimizer| -> Vec<f64> {
             o.mean()
@@ -163,7 +256,11 @@ pub fn replay(dir: &Path, criterion_mm: f64) -> Result<Replay, String> {
         let step = step_of(&next);
         let info_alt = alternative
             .update(&thetas, &rescored, Some(&structure))
-            .map_err(|e| format!("update {update} (re-scored): {e}"))?;
+            .map_err(|source| RescoreError::Update {
+                update,
+                rescored: true,
+                source,
+            })?;
         let step_alt = step_of(&alternative);
         let norm = |v: &[f64]| v.iter().map(|x| x * x).sum::<f64>().sqrt();
         let (n1, n2) = (norm(&step), norm(&step_alt));

@@ -62,10 +62,15 @@ pub struct RolloutRow {
 
 impl RolloutRow {
     /// θ, parsed.
-    pub fn theta(&self) -> Result<Vec<f64>, String> {
+    pub fn theta(&self) -> Result<Vec<f64>, RolloutsError> {
         self.theta
             .split(';')
-            .map(|x| x.parse::<f64>().map_err(|e| format!("θ entry {x:?}: {e}")))
+            .map(|x| {
+                x.parse::<f64>().map_err(|source| RolloutsError::Theta {
+                    entry: x.to_owned(),
+                    source,
+                })
+            })
             .collect()
     }
 }
@@ -114,28 +119,85 @@ pub fn write(dir: &Path, report: &UpdateReport<GraspOutcome>) -> Result<(), File
 }
 
 /// Reads the roll-outs of update `update` of the session folder `dir`.
-pub fn read(dir: &Path, update: usize) -> Result<Vec<RolloutRow>, String> {
+pub fn read(dir: &Path, update: usize) -> Result<Vec<RolloutRow>, RolloutsError> {
     let path = update_file(dir, update);
-    let text = crate::report::read_text_limited(&path, crate::report::TEXT_LIMIT)
-        .map_err(|e| format!("{}: {e}", path.display()))?;
+    let text = match crate::report::read_text_limited(&path, crate::report::TEXT_LIMIT) {
+        Ok(text) => text,
+        Err(source) => return Err(RolloutsError::Read { path, source }),
+    };
     let mut rows = Vec::new();
     for (i, r) in csv::Reader::from_reader(text.as_bytes())
         .deserialize()
         .enumerate()
     {
-        let row: RolloutRow = r.map_err(|e| format!("{}: row {}: {e}", path.display(), i + 1))?;
+        let row: RolloutRow = match r {
+            Ok(row) => row,
+            Err(source) => {
+                return Err(RolloutsError::Row {
+                    path,
+                    row: i + 1,
+                    source,
+                })
+            }
+        };
         if row.update != update {
-            return Err(format!(
-                "{}: row {} is of update {}, not {update}",
-                path.display(),
-                i + 1,
-                row.update
-            ));
+            return Err(RolloutsError::OtherUpdate {
+                path,
+                row: i + 1,
+                found: row.update,
+                update,
+            });
         }
         rows.push(row);
     }
     if rows.is_empty() {
-        return Err(format!("{}: no roll-outs", path.display()));
+        return Err(RolloutsError::Empty(path));
     }
     Ok(rows)
+}
+
+/// Why an update's roll-outs file could not be read back.
+#[derive(Debug, thiserror::Error)]
+pub enum RolloutsError {
+    /// The file could not be read.
+    #[error("{}: {source}", path.display())]
+    Read {
+        /// The file.
+        path: PathBuf,
+        /// The operating system's error.
+        source: std::io::Error,
+    },
+    /// A row is not a roll-out.
+    #[error("{}: row {row}: {source}", path.display())]
+    Row {
+        /// The file.
+        path: PathBuf,
+        /// The row (1-based, after the header).
+        row: usize,
+        /// The CSV reader's error.
+        source: csv::Error,
+    },
+    /// A row of another update.
+    #[error("{}: row {row} is of update {found}, not {update}", path.display())]
+    OtherUpdate {
+        /// The file.
+        path: PathBuf,
+        /// The row (1-based).
+        row: usize,
+        /// The update it names.
+        found: usize,
+        /// The update the file is of.
+        update: usize,
+    },
+    /// No rows.
+    #[error("{}: no roll-outs", .0.display())]
+    Empty(PathBuf),
+    /// A θ entry that is no number.
+    #[error("θ entry {entry:?}: {source}")]
+    Theta {
+        /// The entry.
+        entry: String,
+        /// The parser's error.
+        source: std::num::ParseFloatError,
+    },
 }

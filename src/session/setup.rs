@@ -34,7 +34,7 @@ pub enum SetupError {
         /// The grasp file.
         path: PathBuf,
         /// What is wrong with its object.
-        reason: String,
+        reason: Box<ObjectError>,
     },
     /// The grasp could not be planned, read from the planner's list or selected by rank.
     #[error(transparent)]
@@ -104,21 +104,20 @@ pub fn grasp_from_file(path: &Path, rank: usize) -> Result<GraspDefinition, Setu
     };
     // A carried object is the one its digest names (a hand-edited grasp file is refused, naming it).
     if let Some(o) = &g.object_file {
-        o.check().map_err(|reason| SetupError::GraspFile {
+        o.check().map_err(|e| SetupError::GraspFile {
             path: path.to_path_buf(),
-            reason,
+            reason: Box::new(e.into()),
         })?;
     }
     // A grasp's object is the one it carries or a shipped one, never a file of its name in the working
     // folder (as `eval` rules: crate::scene::objects::grasp_scene).
     if g.object_file.is_none() && crate::scene::objects::shipped_object(&g.object).is_none() {
-        let e = crate::scene::objects::ObjectError::NotCarried {
-            object: g.object.clone(),
-            known: crate::scene::objects::known_objects(),
-        };
         return Err(SetupError::GraspFile {
             path: path.to_path_buf(),
-            reason: e.to_string(),
+            reason: Box::new(ObjectError::NotCarried {
+                object: g.object.clone(),
+                known: crate::scene::objects::known_objects(),
+            }),
         });
     }
     Ok(g)

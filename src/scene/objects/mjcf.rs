@@ -9,9 +9,8 @@
 //! none of the robot's name prefixes, every mesh used; and the mesh files' own (`check_stl`): a non-empty
 //! binary STL that faces outwards.
 
-use super::{
-    ObjectError, TEMPLATE_INCLUDE, TEMPLATE_POSE, TEMPLATE_POSE_COUNT, TEMPLATE_SCENE, VFS_OBJECT,
-};
+use super::fault::{ObjectFault, StlFault, TemplateFault};
+use super::{TEMPLATE_INCLUDE, TEMPLATE_POSE, TEMPLATE_POSE_COUNT, VFS_OBJECT};
 
 /// An object file split for the scene: the fragment without its `<asset>`, the `<mesh>` elements of that
 /// `<asset>` (for the scene's own `<asset>`), and the mesh files they name.
@@ -83,14 +82,10 @@ pub(super) fn start_tags<'a>(text: &'a str, name: &str) -> Vec<&'a str> {
 /// Splits an object file (see [`ObjectParts`]) and checks what can be checked in its text: at most one
 /// `<asset>`, holding only `<mesh>` elements, each naming a binary STL file beside the object file by a
 /// bare name. Whether it gives a mass is checked once it compiles ([`load_object_source`]).
-pub(super) fn split_object(xml: &str) -> Result<ObjectParts, String> {
+pub(super) fn split_object(xml: &str) -> Result<ObjectParts, ObjectFault> {
     let text = blank_comments(xml);
     if text.trim().is_empty() {
-        return Err(
-            "the file is empty (or only comments): an object file is a <mujoco> element holding the \
-             object's geoms and its site object_centre (docs/objects.md)"
-                .into(),
-        );
+        return Err(ObjectFault::Empty);
     }
     let tags = start_tags(&text, "asset");
     let mut fragment = xml.to_owned();
@@ -107,7 +102,7 @@ pub(super) fn split_object(xml: &str) -> Result<ObjectParts, String> {
                 let close = text[open_end..]
                     .find("</asset>")
                     .map(|i| open_end + i)
-                    .ok_or("its <asset> element is not closed")?;
+                    .ok_or(ObjectFault::AssetNotClosed)?;
                 (open_end..close, close + "</asset>".len())
             };
             let blank_inner = &text[inner.clone()];
@@ -119,35 +114,23 @@ pub(super) fn split_object(xml: &str) -> Result<ObjectParts, String> {
                     .unwrap_or(tag.len());
                 let name = &tag[..name_end];
                 if name != "mesh" && !name.is_empty() {
-                    return Err(format!(
-                        "its <asset> holds a <{name}>: an object's <asset> may hold only the <mesh> elements \
-                         of its mesh geoms (a primitive object has no <asset>: colour its geoms with rgba; \
-                         docs/objects.md)"
-                    ));
+                    return Err(ObjectFault::AssetHolds(name.to_owned()));
                 }
                 rest = &tag[name_end..];
             }
             let meshes = start_tags(blank_inner, "mesh");
             if meshes.is_empty() {
-                return Err(
-                    "it has an <asset> without <mesh> elements: a primitive object has no <asset> \
-                     (colour its geoms with rgba; docs/objects.md)"
-                        .into(),
-                );
+                return Err(ObjectFault::AssetWithoutMesh);
             }
             for m in &meshes {
-                let file = attribute(m, "file").ok_or_else(|| {
-                    format!("its {m} names no file: expected file=\"NAME.stl\", a binary STL beside the object file")
-                })?;
+                let file = attribute(m, "file")
+                    .ok_or_else(|| ObjectFault::MeshWithoutFile((*m).to_owned()))?;
                 if file.contains(['/', '\\'])
                     || file.starts_with('.')
                     || !file.to_ascii_lowercase().ends_with(".stl")
                     || RESERVED_NAMES.contains(&file.as_str())
                 {
-                    return Err(format!(
-                        "its mesh file '{file}': expected the bare name of a binary STL file beside the object \
-                         file (NAME.stl, no folders)"
-                    ));
+                    return Err(ObjectFault::MeshFileName(file));
                 }
                 if let Some(scale) = attribute(m, "scale") {
                     // A negative factor mirrors the mesh, which turns it inside out as MuJoCo reads it.
@@ -155,25 +138,18 @@ pub(super) fn split_object(xml: &str) -> Result<ObjectParts, String> {
                         .split_ascii_whitespace()
                         .all(|v| v.parse::<f64>().is_ok_and(|v| v.is_finite() && v > 0.0));
                     if !ok {
-                        return Err(format!(
-                            "its mesh '{file}' has scale=\"{scale}\": expected positive finite factors (a \
-                             negative one mirrors the mesh and turns it inside out; docs/objects.md)"
-                        ));
+                        return Err(ObjectFault::MeshScale { file, scale });
                     }
                 }
                 if mesh_files.contains(&file) {
-                    return Err(format!("its <asset> names the mesh file '{file}' twice"));
+                    return Err(ObjectFault::MeshTwice(file));
                 }
                 mesh_files.push(file);
             }
             assets = xml[inner].to_owned();
             fragment = format!("{}{}", &xml[..start], &xml[end..]);
         }
-        n => {
-            return Err(format!(
-                "it has {n} <asset> elements: expected at most one, holding the <mesh> elements of its mesh geoms"
-            ))
-        }
+        n => return Err(ObjectFault::Assets(n)),
     }
     let blank = blank_comments(&fragment);
     let has_mass = check_elements(&blank, &mesh_names(&text))?;
@@ -274,8 +250,7 @@ const MAX_RADIANS: f64 = std::f64::consts::TAU * 1.01;
 /// that are positive finite numbers, no name with the robot's prefixes `bh_`/`wam_`, and every mesh used by
 /// a geom. Returns whether the object gives its mass: an `<inertial>`, or a `mass` or `density` on every geom
 /// (`Ok(false)` if no geom does; an error naming the geom if only some do).
-fn check_elements(text: &str, meshes: &[(String, String)]) -> Result<bool, String> {
-    const DOCS: &str = "docs/objects.md";
+fn check_elements(text: &str, meshes: &[(String, String)]) -> Result<bool, ObjectFault> {
     let all = elements(text);
     let mut used_meshes = Vec::new();
     let mut has_inertial = false;
@@ -284,28 +259,14 @@ fn check_elements(text: &str, meshes: &[(String, String)]) -> Result<bool, Strin
         match e.name {
             "include" => {
                 let file = attribute(e.tag, "file").unwrap_or_default();
-                return Err(format!(
-                    "it has an <include file=\"{file}\">: an object file may name no other file but the binary \
-                     STL files of its <mesh> elements (the object is what its file and meshes hold, and their \
-                     digest covers nothing else): put the included elements into the object file ({DOCS})"
-                ));
+                return Err(ObjectFault::Include(file));
             }
-            "compiler" => {
-                return Err(format!(
-                    "it has a <compiler>: the object is compiled with the scene's compiler, which reads euler \
-                     and axisangle in radians (angle=\"radian\"); write the angles in radians and drop the \
-                     <compiler> ({DOCS})"
-                ))
-            }
+            "compiler" => return Err(ObjectFault::Compiler),
             "body" | "joint" | "freejoint" => {
-                return Err(format!(
-                    "it has a <{}> ({}): an object is one rigid body, the scene's body `object` with its free \
-                     joint, so its file holds only geoms, sites and at most an <inertial> (a child body's geoms \
-                     would escape the planner and the checks): put every geom directly into the file, moved \
-                     with pos/quat/euler ({DOCS})",
-                    e.name,
-                    e.shown()
-                ))
+                return Err(ObjectFault::NotRigid {
+                    element: e.name.to_owned(),
+                    shown: e.shown(),
+                })
             }
             "inertial" => has_inertial = true,
             _ => {}
@@ -313,18 +274,17 @@ fn check_elements(text: &str, meshes: &[(String, String)]) -> Result<bool, Strin
         for key in attribute_names(e.tag) {
             let value = attribute(e.tag, key).unwrap_or_default();
             if key.starts_with("file") {
-                return Err(format!(
-                    "its {} has {key}=\"{value}\": an object file may name no other file but the binary STL \
-                     files of the <mesh> elements in its <asset> ({DOCS})",
-                    e.shown()
-                ));
+                return Err(ObjectFault::FileAttribute {
+                    shown: e.shown(),
+                    key: key.to_owned(),
+                    value,
+                });
             }
             if key == "name" && (value.starts_with("bh_") || value.starts_with("wam_")) {
-                return Err(format!(
-                    "its {} is named '{value}': the names bh_… and wam_… are the robot's (hand and arm); \
-                     name it otherwise ({DOCS})",
-                    e.name
-                ));
+                return Err(ObjectFault::RobotName {
+                    element: e.name.to_owned(),
+                    name: value,
+                });
             }
         }
         for key in ["euler", "axisangle"] {
@@ -341,12 +301,12 @@ fn check_elements(text: &str, meshes: &[(String, String)]) -> Result<bool, Strin
                 &numbers[numbers.len().min(3)..]
             };
             if let Some(bad) = angles.iter().find(|a| a.is_nan() || a.abs() > MAX_RADIANS) {
-                return Err(format!(
-                    "its {} has {key}=\"{value}\": angles are read in radians (the scene's <compiler \
-                     angle=\"radian\">), and {bad} is not an angle in radians (more than a turn, 2π); if it \
-                     is in degrees, write it in radians (degrees × π / 180: 90° is 1.5708) ({DOCS})",
-                    e.shown()
-                ));
+                return Err(ObjectFault::Angle {
+                    shown: e.shown(),
+                    key: key.to_owned(),
+                    value,
+                    bad: *bad,
+                });
             }
         }
         if matches!(e.name, "geom" | "inertial") {
@@ -357,12 +317,11 @@ fn check_elements(text: &str, meshes: &[(String, String)]) -> Result<bool, Strin
                 };
                 let v: f64 = value.trim().parse().unwrap_or(f64::NAN);
                 if !(v.is_finite() && v > 0.0) {
-                    return Err(format!(
-                        "its {} has {key}=\"{value}\": expected a positive finite number ({}; MuJoCo 2.2.2 \
-                         would take a non-number for no {key} and weigh the geom at 1000 kg/m³) ({DOCS})",
-                        e.shown(),
-                        if key == "mass" { "kg" } else { "kg/m³" }
-                    ));
+                    return Err(ObjectFault::MassValue {
+                        shown: e.shown(),
+                        key: key.to_owned(),
+                        value,
+                    });
                 }
                 gives = true;
             }
@@ -380,20 +339,17 @@ fn check_elements(text: &str, meshes: &[(String, String)]) -> Result<bool, Strin
     }
     for (name, file) in meshes {
         if !used_meshes.contains(name) {
-            return Err(format!(
-                "its <mesh name=\"{name}\" file=\"{file}\"> is used by no geom: an object's <asset> holds \
-                 only the meshes of its mesh geoms (drop it, or give a geom mesh=\"{name}\") ({DOCS})"
-            ));
+            return Err(ObjectFault::UnusedMesh {
+                name: name.clone(),
+                file: file.clone(),
+            });
         }
     }
     if has_inertial {
         return Ok(true);
     }
     match without_mass {
-        Some(geom) if with_mass > 0 => Err(format!(
-            "its {geom} gives no mass: set mass=\"…\" (kg) or density on every geom, or give the object an \
-             <inertial>; without one MuJoCo weighs that geom at 1000 kg/m³ (water) ({DOCS})"
-        )),
+        Some(geom) if with_mass > 0 => Err(ObjectFault::PartialMass(geom)),
         _ => Ok(with_mass > 0),
     }
 }
@@ -414,19 +370,16 @@ pub(super) fn scene_text(
     name: &str,
     assets: &str,
     z: f64,
-) -> Result<String, ObjectError> {
-    let template_error = |what: &str| ObjectError::Template(format!("{TEMPLATE_SCENE}: {what}"));
+) -> Result<String, TemplateFault> {
     let include = format!("<include file=\"{TEMPLATE_INCLUDE}\"/>");
     if template.matches(&include).count() != 1 {
-        return Err(template_error(&format!("expected one `{include}`")));
+        return Err(TemplateFault::Include { include });
     }
     if template.matches(TEMPLATE_POSE).count() != TEMPLATE_POSE_COUNT {
-        return Err(template_error(&format!(
-            "expected the nominal pose `{TEMPLATE_POSE}` {TEMPLATE_POSE_COUNT} times"
-        )));
+        return Err(TemplateFault::Pose);
     }
     if template.matches("<asset>").count() != 1 {
-        return Err(template_error("expected one `<asset>`"));
+        return Err(TemplateFault::Asset);
     }
     let safe_name: String = name
         .chars()
@@ -456,24 +409,23 @@ pub(super) fn scene_text(
 /// count gives, finite vertices, and facing outwards. MuJoCo 2.2.2 takes an inside-out mesh (every triangle's
 /// vertices in clockwise order seen from outside) without a word and gives it the mass of its hull; its
 /// signed volume, Σ v₀ · (v₁ × v₂) / 6 over the triangles, is then negative, and it is refused here.
-pub(super) fn check_stl(file: &str, bytes: &[u8]) -> Result<(), String> {
-    const EXPECT: &str = "expected a binary STL file (docs/objects.md)";
+pub(super) fn check_stl(file: &str, bytes: &[u8]) -> Result<(), ObjectFault> {
+    let fault = |fault: StlFault| ObjectFault::Stl {
+        file: file.to_owned(),
+        fault,
+    };
     if bytes.is_empty() {
-        return Err(format!("its mesh file {file} is empty: {EXPECT}"));
+        return Err(fault(StlFault::Empty));
     }
     if bytes.len() < 84 {
-        return Err(format!(
-            "its mesh file {file} has {} bytes, fewer than a binary STL's 84-byte header and count: {EXPECT}",
-            bytes.len()
-        ));
+        return Err(fault(StlFault::Short(bytes.len())));
     }
     let count = u32::from_le_bytes([bytes[80], bytes[81], bytes[82], bytes[83]]) as u64;
     if 84 + 50 * count != bytes.len() as u64 || count < 4 {
-        return Err(format!(
-            "its mesh file {file} has {} bytes and says it holds {count} triangles (a closed binary STL has at \
-             least 4 triangles of 50 bytes after its 84-byte header): {EXPECT}",
-            bytes.len()
-        ));
+        return Err(fault(StlFault::Count {
+            len: bytes.len(),
+            count,
+        }));
     }
     let vertex = |t: &[u8], k: usize| -> [f64; 3] {
         std::array::from_fn(|j| {
@@ -492,17 +444,10 @@ pub(super) fn check_stl(file: &str, bytes: &[u8]) -> Result<(), String> {
         volume += (a[0] * cross[0] + a[1] * cross[1] + a[2] * cross[2]) / 6.0;
     }
     if !volume.is_finite() {
-        return Err(format!(
-            "its mesh file {file} has vertices that are not finite numbers: {EXPECT}"
-        ));
+        return Err(fault(StlFault::NotFinite));
     }
     if volume <= 0.0 {
-        return Err(format!(
-            "its mesh file {file} is turned inside out (signed volume {:.3} cm³): its triangles must face \
-             outwards (their vertices counter-clockwise seen from outside); reverse each triangle's vertex \
-             order (docs/objects.md)",
-            volume * 1e6
-        ));
+        return Err(fault(StlFault::InsideOut(volume)));
     }
     Ok(())
 }

@@ -32,9 +32,11 @@
 
 use std::path::{Path, PathBuf};
 
+mod fault;
 mod mjcf;
 mod shape;
 
+pub use fault::{ObjectFault, ShapeDifference, ShapeError, StlFault, TemplateFault};
 use mjcf::{check_stl, scene_text, split_object};
 use shape::{contype_affinity, shape_difference};
 pub use shape::{ObjectGeom, ObjectShape};
@@ -80,11 +82,11 @@ pub enum ObjectError {
         /// The object file.
         path: String,
         /// What is wrong.
-        reason: String,
+        reason: Box<ObjectFault>,
     },
     /// The template scene is not as this module expects.
     #[error("scene template: {0}")]
-    Template(String),
+    Template(#[from] TemplateFault),
     /// A policy or grasp file names an object that is not shipped and does not carry it.
     #[error(
         "the object '{object}' is not one of the shipped objects ({known}), and the file records only its \
@@ -99,8 +101,11 @@ pub enum ObjectError {
     },
     /// Two things that must hold the same object hold different ones: the message names both, their objects
     /// and their digests.
-    #[error("{0}")]
-    DifferentObject(String),
+    #[error(transparent)]
+    DifferentObject(Box<DifferentObjects>),
+    /// An embedded copy of an object is damaged or was edited.
+    #[error(transparent)]
+    Embedded(#[from] super::embedded::EmbeddedError),
     /// A scene does not hold the object a policy was learned on.
     #[error("{model} does not hold the policy's object '{object}': {reason}")]
     WrongScene {
@@ -109,8 +114,31 @@ pub enum ObjectError {
         /// The policy's object.
         object: String,
         /// What differs.
-        reason: String,
+        reason: Box<ShapeDifference>,
     },
+}
+
+/// Two things that must hold the same object, and the different objects they hold
+/// ([`ObjectError::DifferentObject`], from [`ObjectId::require_same`]).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error(
+    "{first} holds object '{}' ({}), but {second} holds object '{}' ({}): {consequence}",
+    first_id.name,
+    first_id.digest_text(),
+    second_id.name,
+    second_id.digest_text()
+)]
+pub struct DifferentObjects {
+    /// What holds the first object (a file, a session).
+    pub first: String,
+    /// The first object.
+    pub first_id: ObjectId,
+    /// What holds the second.
+    pub second: String,
+    /// The second object.
+    pub second_id: ObjectId,
+    /// What follows from the difference.
+    pub consequence: String,
 }
 
 /// The largest object, in bytes, as the files that carry it hold it: the JSON of its [`EmbeddedObject`]
@@ -228,17 +256,13 @@ pub fn object_name(path: &Path) -> String {
 /// An object's name is a plain name, since folders are named after it (`plan`'s default
 /// `results/plan/<name>`, a benchmark's `plans/<name>/`): not empty, not only dots (`.`, `..`), no `/`, `\`
 /// or control characters.
-pub fn check_object_name(name: &str) -> Result<(), String> {
+pub fn check_object_name(name: &str) -> Result<(), ObjectFault> {
     if name.is_empty()
         || name.chars().all(|c| c == '.')
         || name.contains(['/', '\\'])
         || name.chars().any(char::is_control)
     {
-        return Err(format!(
-            "its name would be '{name}' (the file name without .xml): an object's name must be a plain name, \
-             not empty, '.' or '..', without folders or control characters (folders are named after it): \
-             rename the file, e.g. my_object.xml"
-        ));
+        return Err(ObjectFault::Name(name.to_owned()));
     }
     Ok(())
 }
@@ -283,7 +307,7 @@ impl ObjectSource {
                 .map_err(|e| io(e.to_string()))?;
             let len = std::fs::metadata(p).map_err(|e| io(e.to_string()))?.len();
             if len > OBJECT_LIMIT {
-                return Err(io(too_large(len)));
+                return Err(io(ObjectFault::TooLarge(len).to_string()));
             }
             Ok(())
         };
@@ -291,12 +315,12 @@ impl ObjectSource {
         let stem = path.file_stem().and_then(|s| s.to_str()).unwrap_or("");
         check_object_name(stem).map_err(|reason| ObjectError::InvalidObject {
             path: path.display().to_string(),
-            reason,
+            reason: Box::new(reason),
         })?;
         let mjcf = read(path)?;
         let parts = split_object(&mjcf).map_err(|reason| ObjectError::InvalidObject {
             path: path.display().to_string(),
-            reason,
+            reason: Box::new(reason),
         })?;
         let folder = path.parent().unwrap_or(Path::new(""));
         let mut meshes = Vec::new();
@@ -332,7 +356,7 @@ impl ObjectSource {
         if len > OBJECT_LIMIT {
             return Err(ObjectError::InvalidObject {
                 path: self.path.display().to_string(),
-                reason: too_large(len),
+                reason: Box::new(ObjectFault::TooLarge(len)),
             });
         }
         Ok(())
@@ -341,16 +365,16 @@ impl ObjectSource {
     /// The object an embedded copy holds (its digest checked).
     pub fn from_embedded(e: &EmbeddedObject) -> Result<ObjectSource, ObjectError> {
         let path = PathBuf::from(format!("embedded:{}", e.name));
-        let invalid = |reason: String| ObjectError::InvalidObject {
+        let invalid = |reason: ObjectFault| ObjectError::InvalidObject {
             path: path.display().to_string(),
-            reason,
+            reason: Box::new(reason),
         };
         check_object_name(&e.name).map_err(invalid)?;
-        e.check().map_err(invalid)?;
+        e.check().map_err(|e| invalid(e.into()))?;
         let source = ObjectSource {
             name: e.name.clone(),
             mjcf: e.mjcf.clone(),
-            meshes: e.mesh_bytes().map_err(invalid)?,
+            meshes: e.mesh_bytes().map_err(|e| invalid(e.into()))?,
             path,
             shipped: false,
         };
@@ -367,17 +391,6 @@ impl ObjectSource {
     pub fn embed(&self) -> EmbeddedObject {
         EmbeddedObject::new(&self.name, &self.mjcf, &self.meshes)
     }
-}
-
-/// The message of an object over [`OBJECT_LIMIT`].
-fn too_large(len: u64) -> String {
-    format!(
-        "the object takes {} KiB as the files that carry it hold it (its text, its meshes in base64), more \
-         than the {} KiB an object may take, so that every grasp file, policy and checkpoint that carries it \
-         stays readable (docs/guarantees.md, \"Input limits\")",
-        len.div_ceil(1024),
-        OBJECT_LIMIT >> 10
-    )
 }
 
 /// The digest of the shipped object of this name, if there is one.
@@ -442,7 +455,7 @@ pub fn load_embedded(object: &EmbeddedObject) -> Result<ObjectScene, ObjectError
 /// The object convention that only the compiled model shows: every geom of the object has contype 8 /
 /// conaffinity 16 (touched by arm and hand, resting on the table's support plane only), or 0 / 0 (visual
 /// only); no other bits.
-fn check_contact_bits(scene: &Scene) -> Result<(), String> {
+fn check_contact_bits(scene: &Scene) -> Result<(), ObjectFault> {
     for id in scene.model.body_geoms(scene.object_body) {
         let (ct, ca) = contype_affinity(&scene.model, id);
         if (ct, ca) != (8, 16) && (ct, ca) != (0, 0) {
@@ -451,18 +464,11 @@ fn check_contact_bits(scene: &Scene) -> Result<(), String> {
                 .name(ObjType::Geom, id)
                 .map(str::to_owned)
                 .unwrap_or_else(|| format!("#{id}"));
-            let default = if (ct, ca) == (1, 1) {
-                " (MuJoCo's default: the object would rest on the table box, a single rocking contact, \
-                 and miss the support plane)"
-            } else {
-                ""
-            };
-            return Err(format!(
-                "geom {name} has contype {ct} / conaffinity {ca}{default}: expected contype=\"8\" \
-                 conaffinity=\"16\" on every collision geom (arm and hand touch bit 8, the table's support \
-                 plane is contype 16), or contype=\"0\" conaffinity=\"0\" for a visual-only geom \
-                 (docs/objects.md)"
-            ));
+            return Err(ObjectFault::ContactBits {
+                geom: name,
+                contype: ct,
+                conaffinity: ca,
+            });
         }
     }
     Ok(())
@@ -481,31 +487,24 @@ pub const HAND_SPAN: f64 = 0.31;
 /// `object_centre` at the compiled centre of mass (to [`CENTRE_TOLERANCE`]; MuJoCo 2.2.2 computes a mesh's
 /// inertia its own way, so for a concave mesh the compiled centre can lie centimetres from the triangles'),
 /// and an extent the hand can span along at least one axis ([`HAND_SPAN`]).
-fn check_compiled(scene: &Scene, shape: &ObjectShape) -> Result<(), String> {
+fn check_compiled(scene: &Scene, shape: &ObjectShape) -> Result<(), ObjectFault> {
     let model = &scene.model;
     let mass = model.body_mass(scene.object_body).unwrap_or(f64::NAN);
     if !(mass.is_finite() && mass > 0.0) {
-        return Err(format!(
-            "MuJoCo compiles its mass to {mass} kg: expected a positive finite mass (docs/objects.md)"
-        ));
+        return Err(ObjectFault::CompiledMass(mass));
     }
     let com = model
         .body_ipos(scene.object_body)
         .map(|p| nalgebra::Point3::new(p[0], p[1], p[2]))
-        .ok_or("the scene has no object body")?;
+        .ok_or(ObjectFault::NoObjectBody)?;
     let off = (com - shape.centre).norm();
     if off.is_nan() || off > CENTRE_TOLERANCE {
-        let c = &shape.centre;
-        return Err(format!(
-            "its site object_centre is at pos=\"{}\", {:.1} mm from the centre of mass MuJoCo 2.2.2 \
-             compiles from its geoms, pos=\"{}\": put the site there (<site name=\"object_centre\" \
-             pos=\"{}\" …/>; at most {:.0} mm off) (docs/objects.md)",
-            pos_text(c),
-            off * 1e3,
-            pos_text(&com),
-            pos_text(&com),
-            CENTRE_TOLERANCE * 1e3
-        ));
+        return Err(ObjectFault::Centre {
+            site: shape.centre.coords.into(),
+            compiled: com.coords.into(),
+            off,
+            tolerance: CENTRE_TOLERANCE,
+        });
     }
     let points = shape.surface_points();
     let extent: Vec<f64> = (0..3)
@@ -519,49 +518,32 @@ fn check_compiled(scene: &Scene, shape: &ObjectShape) -> Result<(), String> {
         })
         .collect();
     if !extent.iter().all(|e| e.is_finite()) {
-        return Err("the object's extent is not finite".into());
+        return Err(ObjectFault::ExtentNotFinite);
     }
     if extent.iter().all(|e| *e > HAND_SPAN) {
-        return Err(format!(
-            "it measures {:.2} × {:.2} × {:.2} m: the BarrettHand spans at most {HAND_SPAN} m with its fingers \
-             open, so it cannot close around the object along any of its axes (docs/objects.md)",
-            extent[0], extent[1], extent[2]
-        ));
+        return Err(ObjectFault::TooWide {
+            extent: [extent[0], extent[1], extent[2]],
+            span: HAND_SPAN,
+        });
     }
     Ok(())
-}
-
-/// A position as MJCF writes it, to 0.1 mm (`0 0 -0.0222`).
-fn pos_text(p: &nalgebra::Point3<f64>) -> String {
-    p.iter()
-        .map(|v| {
-            let t = format!("{v:.4}");
-            let t = t.trim_end_matches('0').trim_end_matches('.');
-            match t {
-                "" | "-" | "-0" => "0".to_owned(),
-                t => t.to_owned(),
-            }
-        })
-        .collect::<Vec<_>>()
-        .join(" ")
 }
 
 /// Loads the scene of an object's files.
 pub fn load_object_source(source: &ObjectSource) -> Result<ObjectScene, ObjectError> {
     let path = source.path.as_path();
     let name = source.name.clone();
-    let invalid = |reason: String| ObjectError::InvalidObject {
+    let invalid = |reason: ObjectFault| ObjectError::InvalidObject {
         path: path.display().to_string(),
-        reason,
+        reason: Box::new(reason),
     };
     let parts = split_object(&source.mjcf).map_err(invalid)?;
-    let carried: Vec<&str> = source.meshes.iter().map(|(f, _)| f.as_str()).collect();
+    let carried: Vec<String> = source.meshes.iter().map(|(f, _)| f.clone()).collect();
     if carried != parts.mesh_files {
-        return Err(invalid(format!(
-            "it holds the mesh files {carried:?}, but its <asset> names {:?}: an object carries exactly the \
-             mesh files its <asset> names",
-            parts.mesh_files
-        )));
+        return Err(invalid(ObjectFault::CarriedMeshes {
+            carried,
+            named: parts.mesh_files,
+        }));
     }
     for (file, bytes) in &source.meshes {
         check_stl(file, bytes).map_err(invalid)?;
@@ -583,14 +565,9 @@ pub fn load_object_source(source: &ObjectSource) -> Result<ObjectScene, ObjectEr
         path,
     )?;
     check_contact_bits(&first).map_err(invalid)?;
-    let shape = ObjectShape::from_scene(&first).map_err(invalid)?;
+    let shape = ObjectShape::from_scene(&first).map_err(|e| invalid(e.into()))?;
     if !parts.has_mass {
-        return Err(invalid(
-            "it gives no mass: set mass=\"…\" (kg) on its geoms (the shipped objects weigh 0.3 kg), or \
-             density, or an <inertial>; MuJoCo's default density of 1000 kg/m³ (water) is not a \
-             deliberate mass (docs/objects.md)"
-                .into(),
-        ));
+        return Err(invalid(ObjectFault::NoMass));
     }
     check_compiled(&first, &shape).map_err(invalid)?;
     let rot = first.object_nominal.rotation;
@@ -601,11 +578,11 @@ pub fn load_object_source(source: &ObjectSource) -> Result<ObjectScene, ObjectEr
         .fold(f64::INFINITY, f64::min);
     let z = TABLE_HEIGHT - lowest;
     if !z.is_finite() {
-        return Err(invalid("the object's extent is not finite".into()));
+        return Err(invalid(ObjectFault::ExtentNotFinite));
     }
     let xml = scene_text(&template, &name, &parts.assets, z)?;
     let scene = compile_scene(&xml, &files, path)?;
-    let shape = ObjectShape::from_scene(&scene).map_err(invalid)?;
+    let shape = ObjectShape::from_scene(&scene).map_err(|e| invalid(e.into()))?;
     Ok(ObjectScene {
         name,
         path: path.to_path_buf(),
@@ -687,13 +664,13 @@ impl ObjectId {
         if self.same_as(other) {
             return Ok(());
         }
-        Err(ObjectError::DifferentObject(format!(
-            "{first} holds object '{}' ({}), but {second} holds object '{}' ({}): {consequence}",
-            self.name,
-            self.digest_text(),
-            other.name,
-            other.digest_text()
-        )))
+        Err(ObjectError::DifferentObject(Box::new(DifferentObjects {
+            first: first.to_owned(),
+            first_id: self.clone(),
+            second: second.to_owned(),
+            second_id: other.clone(),
+            consequence: consequence.to_owned(),
+        })))
     }
 }
 
@@ -722,10 +699,10 @@ pub fn grasp_scene(
             if e.name != object {
                 return Err(ObjectError::InvalidObject {
                     path: format!("embedded:{}", e.name),
-                    reason: format!(
-                        "the file names its object '{object}' but carries '{}'",
-                        e.name
-                    ),
+                    reason: Box::new(ObjectFault::CarriesOther {
+                        named: object.to_owned(),
+                        carried: e.name.clone(),
+                    }),
                 });
             }
             load_embedded(e)?.scene
@@ -745,13 +722,14 @@ pub fn grasp_scene(
         return Ok(expected);
     };
     let scene = load_file(path)?;
-    let wrong = |reason: String| ObjectError::WrongScene {
+    let wrong = |reason: ShapeDifference| ObjectError::WrongScene {
         model: path.display().to_string(),
         object: object.to_string(),
-        reason,
+        reason: Box::new(reason),
     };
-    let want = ObjectShape::from_scene(&expected).map_err(ObjectError::Template)?;
-    let found = ObjectShape::from_scene(&scene).map_err(&wrong)?;
+    let want = ObjectShape::from_scene(&expected).map_err(TemplateFault::Shape)?;
+    let found =
+        ObjectShape::from_scene(&scene).map_err(|e| wrong(ShapeDifference::Unreadable(e)))?;
     if let Some(why) = shape_difference(&want, &found) {
         return Err(wrong(why));
     }
@@ -760,11 +738,7 @@ pub fn grasp_scene(
         scene.object_nominal.translation.vector,
     );
     if (a - b).norm() > 1e-3 {
-        return Err(wrong(format!(
-            "its object stands at {:?}, the policy's at {:?}",
-            b.as_slice(),
-            a.as_slice()
-        )));
+        return Err(wrong(ShapeDifference::Place(b.into(), a.into())));
     }
     Ok(scene)
 }

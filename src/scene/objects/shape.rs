@@ -7,6 +7,7 @@ use std::sync::Arc;
 
 use nalgebra::{Isometry3, Point3, Quaternion, Translation3, UnitQuaternion, Vector3};
 
+use super::fault::{ShapeDifference, ShapeError};
 use crate::mujoco::{GeomKind, Model, ObjType};
 use crate::scene::Scene;
 
@@ -118,25 +119,25 @@ pub struct ObjectShape {
 impl ObjectShape {
     /// Reads the object's geoms and centre from a scene; every geom must be a supported primitive that the
     /// hand can touch.
-    pub fn from_scene(scene: &Scene) -> Result<ObjectShape, String> {
+    pub fn from_scene(scene: &Scene) -> Result<ObjectShape, ShapeError> {
         let model = &scene.model;
-        let site = model.id(ObjType::Site, "object_centre").map_err(|_| {
-            "the object defines no site `object_centre` (its centre of mass)".to_string()
-        })?;
-        let mut data = scene.new_data().map_err(|e| e.to_string())?;
+        let site = model
+            .id(ObjType::Site, "object_centre")
+            .map_err(|_| ShapeError::NoCentre)?;
+        let mut data = scene.new_data()?;
         scene.place_object(&mut data, 0.0, 0.0, 0.0);
-        data.kinematics().map_err(|e| e.to_string())?;
+        data.kinematics()?;
         let pose = scene.object_pose(&data);
         let centre = pose.inverse_transform_point(&Point3::from(data.site_xpos(site)));
         let hand_geom = model
             .body_geoms(scene.hand.palm_body)
             .first()
             .copied()
-            .ok_or("the hand has no geoms")?;
+            .ok_or(ShapeError::HandWithoutGeoms)?;
         let (hand_type, hand_aff) = contype_affinity(model, hand_geom);
         let mut geoms = Vec::new();
         for id in model.body_geoms(scene.object_body) {
-            let kind = model.geom_kind(id).ok_or("bad geom id")?;
+            let kind = model.geom_kind(id).ok_or(ShapeError::BadGeomId)?;
             let name = model
                 .name(ObjType::Geom, id)
                 .map(str::to_owned)
@@ -155,18 +156,16 @@ impl ObjectShape {
                     | GeomKind::Ellipsoid
                     | GeomKind::Mesh
             ) {
-                return Err(format!(
-                    "object geom {name} is a {kind:?}: the planner supports boxes, cylinders, capsules, spheres, ellipsoids and meshes"
-                ));
+                return Err(ShapeError::Unsupported { name, kind });
             }
             let vertices: Arc<[Point3<f64>]> = match model.geom_mesh_vertices(id) {
                 Some(v) => v.into_iter().map(Point3::from).collect(),
                 None if kind == GeomKind::Mesh => {
-                    return Err(format!("object geom {name}: its mesh has no vertices"))
+                    return Err(ShapeError::MeshWithoutVertices(name))
                 }
                 None => Arc::from(Vec::new()),
             };
-            let (p, q) = model.geom_local_pose(id).ok_or("bad geom id")?;
+            let (p, q) = model.geom_local_pose(id).ok_or(ShapeError::BadGeomId)?;
             let pose = Isometry3::from_parts(
                 Translation3::new(p[0], p[1], p[2]),
                 UnitQuaternion::from_quaternion(Quaternion::new(q[0], q[1], q[2], q[3])),
@@ -174,13 +173,13 @@ impl ObjectShape {
             geoms.push(ObjectGeom {
                 id,
                 kind,
-                size: model.geom_size(id).ok_or("bad geom id")?,
+                size: model.geom_size(id).ok_or(ShapeError::BadGeomId)?,
                 pose,
                 vertices,
             });
         }
         if geoms.is_empty() {
-            return Err("the object has no geom the hand can touch".into());
+            return Err(ShapeError::NoTouchableGeom);
         }
         Ok(ObjectShape { geoms, centre })
     }
@@ -205,21 +204,24 @@ pub(super) fn contype_affinity(model: &Model, geom: usize) -> (i32, i32) {
 
 /// Whether two object shapes are the same object: the same geoms (kind, size, pose in the object frame, in
 /// order) and centre, to 0.1 mm. `None` if they are, else what differs.
-pub(super) fn shape_difference(expected: &ObjectShape, found: &ObjectShape) -> Option<String> {
+pub(super) fn shape_difference(
+    expected: &ObjectShape,
+    found: &ObjectShape,
+) -> Option<ShapeDifference> {
     const TOL: f64 = 1e-4;
     if expected.geoms.len() != found.geoms.len() {
-        return Some(format!(
-            "its object has {} collision geoms, the policy's has {}",
+        return Some(ShapeDifference::GeomCount(
             found.geoms.len(),
-            expected.geoms.len()
+            expected.geoms.len(),
         ));
     }
     for (i, (e, f)) in expected.geoms.iter().zip(&found.geoms).enumerate() {
         if e.kind != f.kind {
-            return Some(format!(
-                "object geom {i} is a {:?}, the policy's is a {:?}",
-                f.kind, e.kind
-            ));
+            return Some(ShapeDifference::Kind {
+                index: i,
+                found: f.kind,
+                expected: e.kind,
+            });
         }
         let size = e.size.iter().zip(&f.size).any(|(a, b)| (a - b).abs() > TOL);
         let place = (e.pose.translation.vector - f.pose.translation.vector).norm() > TOL
@@ -230,18 +232,17 @@ pub(super) fn shape_difference(expected: &ObjectShape, found: &ObjectShape) -> O
                 .zip(f.vertices.iter())
                 .any(|(a, b)| (a - b).norm() > TOL);
         if size || place || mesh {
-            return Some(format!(
-                "object geom {i} ({:?}) has size {:?} at {:?}, the policy's {:?} at {:?}",
-                f.kind,
-                f.size,
-                f.pose.translation.vector.as_slice(),
-                e.size,
-                e.pose.translation.vector.as_slice()
-            ));
+            let place = |g: &ObjectGeom| g.pose.translation.vector.into();
+            return Some(ShapeDifference::Geom {
+                index: i,
+                kind: f.kind,
+                found: (f.size, place(f)),
+                expected: (e.size, place(e)),
+            });
         }
     }
     if (expected.centre - found.centre).norm() > TOL {
-        return Some("its object's centre (site object_centre) differs".into());
+        return Some(ShapeDifference::Centre);
     }
     None
 }
