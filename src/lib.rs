@@ -26,7 +26,7 @@
 //! | a learning session on disk: configuration, the grasp (planned if needed), checkpoints, curve | [`session`] |
 //! | files: atomic writes, bounded reads, NaN-safe JSON, the output-folder lock, the CSV checks | [`report`] |
 //! | the paper's statistics and those its data call for (t-tests, correlations, circular, exact tests, Holm) | [`stats`] |
-//! | the figures: line plots and the paper's figure types, headless with an embedded font | [`charts`] |
+//! | the figures: line plots and the paper's figure types, headless with an embedded font | `charts` |
 //! | the paper's figures and tables, one module each (composes the rest) | [`experiments`] |
 //!
 //! Each module depends only on those above it in this table (the foundations `config`, `dmp`, `optim`,
@@ -42,7 +42,7 @@
 //!   learning attractor models for motor behaviors.* Neural Computation 25(2), 2013. doi:10.1162/NECO_a_00393
 #![warn(missing_docs)]
 
-pub mod charts;
+pub(crate) mod charts;
 pub mod check;
 pub mod config;
 pub mod dmp;

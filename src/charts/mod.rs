@@ -36,7 +36,7 @@ pub struct Line {
 
 /// One chart of lines.
 #[derive(Debug, Clone, Default)]
-pub struct LinePanel {
+pub(crate) struct LinePanel {
     /// Caption.
     pub title: String,
     /// x axis label.
@@ -53,7 +53,7 @@ pub struct LinePanel {
 
 /// A scatter of points with a least-squares line and a note (for instance "R = 0.99, p = 0.01").
 #[derive(Debug, Clone, Default)]
-pub struct ScatterPanel {
+pub(crate) struct ScatterPanel {
     /// Caption.
     pub title: String,
     /// x axis label.
@@ -68,7 +68,7 @@ pub struct ScatterPanel {
 
 /// A 1-σ ellipse of a 2-D Gaussian.
 #[derive(Debug, Clone, Copy)]
-pub struct Ellipse {
+pub(crate) struct Ellipse {
     /// Centre (x, y).
     pub center: (f64, f64),
     /// Semi-axes (major, minor).
@@ -81,7 +81,7 @@ pub struct Ellipse {
 
 /// An x–y plot of paths (lines, with a big dot at their end) and ellipses, equal axis scales.
 #[derive(Debug, Clone, Default)]
-pub struct PathPanel {
+pub(crate) struct PathPanel {
     /// Caption.
     pub title: String,
     /// Paths.
@@ -94,7 +94,7 @@ pub struct PathPanel {
 
 /// One cell of a grid panel.
 #[derive(Debug, Clone)]
-pub struct GridCell {
+pub(crate) struct GridCell {
     /// Centre x.
     pub x: f64,
     /// Centre y.
@@ -111,7 +111,7 @@ pub struct GridCell {
 
 /// A grid of cells.
 #[derive(Debug, Clone, Default)]
-pub struct GridPanel {
+pub(crate) struct GridPanel {
     /// Caption.
     pub title: String,
     /// x axis label.
@@ -145,11 +145,12 @@ fn color(c: Option<usize>) -> RGBAColor {
 }
 
 /// What plotters reports when a part of a chart cannot be laid out or drawn on the bitmap.
-pub type DrawError = DrawingAreaErrorKind<<BitMapBackend<'static> as DrawingBackend>::ErrorType>;
+pub(crate) type DrawError =
+    DrawingAreaErrorKind<<BitMapBackend<'static> as DrawingBackend>::ErrorType>;
 
 /// Why a chart was not written: its drawing failed (plotters' error), or the PNG could not be put in place.
 /// The message names the file.
-pub type ChartError = crate::report::DrawnFileError<DrawError>;
+pub(crate) type ChartError = crate::report::DrawnFileError<DrawError>;
 
 /// A panel's chart type: plain f64 axes on a bitmap area.
 type Chart<'a, 'b> = ChartContext<
@@ -314,12 +315,12 @@ fn draw_line_panel(area: &Area, p: &LinePanel) -> Result<(), DrawError> {
 }
 
 /// One chart of lines (with optional bands), `path` a PNG.
-pub fn line_chart(path: &Path, panel: &LinePanel) -> Result<(), ChartError> {
+pub(crate) fn line_chart(path: &Path, panel: &LinePanel) -> Result<(), ChartError> {
     render(path, (900, 600), |root| draw_line_panel(root, panel))
 }
 
 /// Line panels stacked vertically.
-pub fn stacked_line_charts(path: &Path, panels: &[LinePanel]) -> Result<(), ChartError> {
+pub(crate) fn stacked_line_charts(path: &Path, panels: &[LinePanel]) -> Result<(), ChartError> {
     let n = panels.len().max(1);
     render(path, (900, 420 * n as u32), |root| {
         for (area, p) in root.split_evenly((n, 1)).iter().zip(panels) {
@@ -435,7 +436,7 @@ fn draw_scatter_panel(area: &Area, p: &ScatterPanel, fit: bool) -> Result<(), Dr
 }
 
 /// Scatter panels without fitted lines, `columns` per row (e.g. where over a distribution a policy succeeds).
-pub fn scatter_grid(
+pub(crate) fn scatter_grid(
     path: &Path,
     panels: &[ScatterPanel],
     columns: usize,
@@ -451,7 +452,7 @@ pub fn scatter_grid(
 }
 
 /// A path panel beside scatter panels, side by side (Fig. 4).
-pub fn paths_and_scatters(
+pub(crate) fn paths_and_scatters(
     path: &Path,
     paths: &PathPanel,
     scatters: &[ScatterPanel],
@@ -536,7 +537,7 @@ fn draw_grid_panel(area: &Area, p: &GridPanel) -> Result<(), DrawError> {
 }
 
 /// Grid panels side by side (Fig. 6).
-pub fn grid_charts(path: &Path, panels: &[GridPanel]) -> Result<(), ChartError> {
+pub(crate) fn grid_charts(path: &Path, panels: &[GridPanel]) -> Result<(), ChartError> {
     let n = panels.len().max(1);
     render(path, (640 * n as u32, 560), |root| {
         for (a, p) in root.split_evenly((1, n)).iter().zip(panels) {
@@ -548,7 +549,7 @@ pub fn grid_charts(path: &Path, panels: &[GridPanel]) -> Result<(), ChartError> 
 
 /// A table: column headers, row headers and cells (Table I); with `diagonal`, cells on the diagonal are
 /// drawn bold-framed.
-pub fn table_chart(
+pub(crate) fn table_chart(
     path: &Path,
     title: &str,
     corner: &str,

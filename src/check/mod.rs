@@ -1,7 +1,7 @@
 //! # Regression checks of success rates between two result folders
 //!
 //! `pi2grasp check BASELINE CANDIDATE` asks whether a change (a model, a grasp, an optimiser, the code)
-//! lowered any success rate. It reads every success rate both folders hold ([`tables`]: a `learn`
+//! lowered any success rate. It reads every success rate both folders hold (`tables`: a `learn`
 //! session's evaluation per update, an `eval`, `reproduce` experiments), cell by cell, and tests each for a
 //! drop with an exact one-sided test ([`stats`]): McNemar's on the discordant pairs when both runs tried
 //! the same positions (the same trial ids with the same object places), Fisher's on the counts otherwise.
@@ -18,7 +18,7 @@
 //! - The tests' references are in [`stats`].
 
 pub mod stats;
-pub mod tables;
+pub(crate) mod tables;
 
 use std::collections::BTreeMap;
 use std::path::Path;
@@ -324,7 +324,7 @@ fn test_cell(name: &str, a: &Cell, b: &Cell, margin: f64, expect: Expect) -> Cel
 }
 
 /// Compares the cells of two folders already read.
-pub fn compare_cells(
+pub(crate) fn compare_cells(
     baseline: &str,
     candidate: &str,
     a: &BTreeMap<String, Cell>,

@@ -35,7 +35,7 @@ fn sum_exp(terms: impl Iterator<Item = f64>) -> f64 {
 }
 
 /// `P(X ≥ b)` for `X ~ Binomial(n, 1/2)`: the exact binomial (sign) test, upper tail.
-pub fn binomial_half_upper(b: u64, n: u64) -> f64 {
+pub(crate) fn binomial_half_upper(b: u64, n: u64) -> f64 {
     if b == 0 {
         return 1.0;
     }
@@ -48,13 +48,13 @@ pub fn binomial_half_upper(b: u64, n: u64) -> f64 {
 
 /// McNemar's exact one-sided p value of a drop: `b` pairs succeed in the baseline only, `c` in the
 /// candidate only.
-pub fn mcnemar_drop(b: u64, c: u64) -> f64 {
+pub(crate) fn mcnemar_drop(b: u64, c: u64) -> f64 {
     binomial_half_upper(b, b + c)
 }
 
 /// Fisher's exact one-sided p value of a drop from `k1` of `n1` (baseline) to `k2` of `n2` (candidate):
 /// `P(X ≤ k2)` with X the candidate's successes, hypergeometric given both totals.
-pub fn fisher_drop(k1: u64, n1: u64, k2: u64, n2: u64) -> f64 {
+pub(crate) fn fisher_drop(k1: u64, n1: u64, k2: u64, n2: u64) -> f64 {
     let (n, k) = (n1 + n2, k1 + k2);
     if n1 == 0 || n2 == 0 {
         return 1.0;
@@ -69,7 +69,7 @@ pub fn fisher_drop(k1: u64, n1: u64, k2: u64, n2: u64) -> f64 {
 
 /// The successes a margin `m` credits a count over `n` trials: ⌈m·n⌉ (a tiny tolerance keeps 0.05 × 20
 /// at 1, not 2 from rounding).
-pub fn margin_credit(margin: f64, n: u64) -> u64 {
+pub(crate) fn margin_credit(margin: f64, n: u64) -> u64 {
     if margin <= 0.0 {
         return 0;
     }

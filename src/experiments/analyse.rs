@@ -74,7 +74,7 @@ pub fn write_summary(name: &str, dir: &Path) -> Result<()> {
 }
 
 /// Writes `dir/summary.md` for the experiment `entry` from the files in `dir`.
-pub fn write_summary_of(entry: &dyn Entry, dir: &Path) -> Result<()> {
+pub(crate) fn write_summary_of(entry: &dyn Entry, dir: &Path) -> Result<()> {
     let text = summary_text_of(entry, dir)?;
     write_file(&dir.join("summary.md"), text.as_bytes())
 }
@@ -87,7 +87,7 @@ pub fn missing_claims(root: &Path) -> Vec<String> {
 
 /// The generated tables of `root/README.md`, by key, from the experiment folders under `root`. A key whose
 /// experiment folder is missing is left out (its block in the README is then left as it is).
-pub fn readme_tables(root: &Path) -> Result<Vec<(String, String)>> {
+pub(crate) fn readme_tables(root: &Path) -> Result<Vec<(String, String)>> {
     let mut out = super::readme::tables(root)?;
     // `table:NAME:K`: the K-th table of experiment NAME's summary, as `summary.md` has it.
     for (name, dir) in registry::experiment_folders(root) {
@@ -104,7 +104,7 @@ pub fn readme_tables(root: &Path) -> Result<Vec<(String, String)>> {
 /// `text` with the block between `<!-- analyse:KEY begin -->` and `<!-- analyse:KEY end -->` replaced by
 /// `tables`' text of KEY, for every KEY in `tables` that `text` marks. A begin marker without its end
 /// marker, or a key marked twice, is an error naming it.
-pub fn rewrite_marked(
+pub(crate) fn rewrite_marked(
     text: &str,
     tables: &[(String, String)],
 ) -> std::result::Result<String, MarkerError> {

@@ -45,7 +45,7 @@ pub fn verdict(p: f64, effect: f64) -> &'static str {
 /// A claim's verdict when the paper gives its effect's size in the units of ours (`size` against
 /// `paper_size`, both in the paper's direction): as [`verdict`], except that a significant effect smaller
 /// than half the paper's is **direction only, far smaller** rather than reproduced.
-pub fn verdict_sized(p: f64, effect: f64, size: f64, paper_size: f64) -> &'static str {
+pub(crate) fn verdict_sized(p: f64, effect: f64, size: f64, paper_size: f64) -> &'static str {
     match verdict(p, effect) {
         "**reproduced**" if size < paper_size / 2.0 => "direction only, far smaller",
         v => v,

@@ -176,7 +176,7 @@ pub struct OnFig3<C> {
 }
 
 /// For an [`OnFig3`] that analyses every α.
-pub fn every_alpha<C>(_: &C) -> Option<f64> {
+pub(crate) fn every_alpha<C>(_: &C) -> Option<f64> {
     None
 }
 

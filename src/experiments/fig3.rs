@@ -30,7 +30,7 @@ use super::sessions::{evaluate, positions, session_scene, task_for};
 use crate::session::{EvaluationRow, LearnConfig};
 
 /// The files Fig. 3 writes.
-pub const FILES: &[&str] = &[
+pub(crate) const FILES: &[&str] = &[
     "learning_curves.csv",
     "learning_curves.png",
     "fresh.csv",
@@ -479,7 +479,7 @@ pub(crate) const CSVS: &[CsvSpec] = &[
 ];
 
 /// Fig. 3 and its paper-literal ablation `fig3_literal`: one module, two experiment files.
-pub struct Fig3 {
+pub(crate) struct Fig3 {
     /// The registry's view of it, under its name (`fig3` or `fig3_literal`).
     pub about: About,
 }

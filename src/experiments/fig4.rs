@@ -35,7 +35,7 @@ use crate::stats::{
 };
 
 /// The files Fig. 4 writes.
-pub const FILES: &[&str] = &[
+pub(crate) const FILES: &[&str] = &[
     "paths.csv",
     "adaptation.csv",
     "distributions.csv",
@@ -135,7 +135,7 @@ csv_row! {
 }
 
 /// The direction of a line (degrees, modulo 180°) expressed within ±90° of `reference`.
-pub fn axial_near(direction_deg: f64, reference_deg: f64) -> f64 {
+pub(crate) fn axial_near(direction_deg: f64, reference_deg: f64) -> f64 {
     let d = (direction_deg - reference_deg).rem_euclid(180.0);
     reference_deg + if d > 90.0 { d - 180.0 } else { d }
 }
@@ -229,7 +229,7 @@ const PERMUTATIONS: usize = 100_000;
 const PERMUTATION_SEED: u64 = 23;
 
 /// The tests of Fig. 4B and 4C on `n` points: the paper's Pearson R, and the tests fit for the data.
-pub struct Fig4Tests {
+pub(crate) struct Fig4Tests {
     /// Points: 12 sessions, or one per α.
     pub n: usize,
     /// (B) Pearson's R of yaw against α (the paper's test).
@@ -270,7 +270,7 @@ fn pearson_near(alpha: &[f64], raw: &[f64]) -> f64 {
 }
 
 /// The tests on points (α deg, yaw rad, raw direction deg).
-pub fn fig4_tests(points: &[(f64, f64, f64)]) -> Fig4Tests {
+pub(crate) fn fig4_tests(points: &[(f64, f64, f64)]) -> Fig4Tests {
     let rad = |v: f64| v.to_radians();
     let alpha: Vec<f64> = points.iter().map(|p| p.0).collect();
     let yaw: Vec<f64> = points.iter().map(|p| p.1).collect();
@@ -326,7 +326,7 @@ pub fn fig4_tests(points: &[(f64, f64, f64)]) -> Fig4Tests {
 /// [`PERMUTATION_SEED`]). The sessions of one seed share their exploration noise (the optimiser's stream is
 /// the seed's), so a seed can offset all its yaws alike; the pooled R counts that offset as scatter, this
 /// test compares the α of a seed with each other only (issue 40).
-pub fn yaw_trend_within_seeds(adapt: &[AdaptationRow]) -> (f64, f64) {
+pub(crate) fn yaw_trend_within_seeds(adapt: &[AdaptationRow]) -> (f64, f64) {
     let alpha: Vec<f64> = adapt.iter().map(|r| r.alpha_deg).collect();
     let yaw: Vec<f64> = adapt.iter().map(|r| r.yaw_rad).collect();
     let seeds: Vec<u64> = adapt.iter().map(|r| r.seed).collect();
@@ -343,11 +343,11 @@ pub fn yaw_trend_within_seeds(adapt: &[AdaptationRow]) -> (f64, f64) {
 }
 
 /// A point of Fig. 4B/C: α (degrees), yaw (rad), direction (rad).
-pub type Fig4Point = (f64, f64, f64);
+pub(crate) type Fig4Point = (f64, f64, f64);
 
 /// The points of Fig. 4B/C: one per session (n = 12), and one per α (n = 4, the paper's: the circular mean
 /// of the yaws, the axial mean of the directions over seeds).
-pub fn fig4_points(adapt: &[AdaptationRow]) -> (Vec<Fig4Point>, Vec<Fig4Point>) {
+pub(crate) fn fig4_points(adapt: &[AdaptationRow]) -> (Vec<Fig4Point>, Vec<Fig4Point>) {
     let all: Vec<(f64, f64, f64)> = adapt
         .iter()
         .map(|r| (r.alpha_deg, r.yaw_rad, raw_direction(r)))

@@ -33,7 +33,7 @@ use crate::scene::Scene;
 use crate::stats::{mean, welch_t_test};
 
 /// The files Fig. 5 writes.
-pub const FILES: &[&str] = &["span.csv", "span_summary.csv", "flex.csv", "fig5.png"];
+pub(crate) const FILES: &[&str] = &["span.csv", "span_summary.csv", "flex.csv", "fig5.png"];
 
 /// `experiments/fig5.toml`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

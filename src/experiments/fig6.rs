@@ -37,7 +37,7 @@ use crate::charts::{grid_charts, GridCell, GridPanel};
 use crate::grasp::{GraspPolicy, ObjectOffset};
 
 /// The files Fig. 6 writes.
-pub const FILES: &[&str] = &["cells.csv", "fig6.png"];
+pub(crate) const FILES: &[&str] = &["cells.csv", "fig6.png"];
 
 /// Streams of the cells' trial positions start here (one stream per cell).
 const CELL_STREAM: u64 = 1 << 41;
@@ -118,14 +118,6 @@ impl ExperimentConfig for Config {
 }
 
 impl Config {
-    /// Checks that α is one of the learning protocol's.
-    pub fn check_against(
-        &self,
-        learning: &protocol::Config,
-    ) -> std::result::Result<(), ConfigError> {
-        learning.check_alpha(self.alpha_deg)
-    }
-
     /// The cell-centre offsets, x-major.
     pub fn cells(&self) -> Vec<(f64, f64)> {
         let at = |r: [f64; 2], n: usize, i: usize| {
@@ -183,7 +175,7 @@ csv_row! {
 }
 
 /// The cells (offsets) where `policy`, shifted there, has no IK solution along its plan.
-pub fn unreachable_cells(
+pub(crate) fn unreachable_cells(
     scene: &crate::scene::Scene,
     policy: &GraspPolicy,
     cells: &[(f64, f64)],

@@ -34,7 +34,7 @@ use crate::session::LearnConfig;
 use crate::stats::spearman;
 
 /// The files Fig. 7 writes.
-pub const FILES: &[&str] = &[
+pub(crate) const FILES: &[&str] = &[
     "learning_curves.csv",
     "grasps.csv",
     "correlations.csv",

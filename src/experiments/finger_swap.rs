@@ -24,12 +24,12 @@ use crate::charts::table_chart;
 use crate::grasp::GraspPolicy;
 
 /// The files the finger swap writes.
-pub const FILES: &[&str] = &["failures.csv", "trials.csv", "finger_swap.png"];
+pub(crate) const FILES: &[&str] = &["failures.csv", "trials.csv", "finger_swap.png"];
 
 /// DMP dimension of F1's flex (the upper spread finger).
-pub const F1_DIM: usize = 7;
+pub(crate) const F1_DIM: usize = 7;
 /// DMP dimension of F2's flex (the lower spread finger).
-pub const F2_DIM: usize = 8;
+pub(crate) const F2_DIM: usize = 8;
 
 /// The stream of the test positions (the sessions' streams never reach it).
 const POSITION_STREAM: u64 = 1 << 40;
@@ -55,18 +55,8 @@ impl ExperimentConfig for Config {
     }
 }
 
-impl Config {
-    /// Checks that α is one of the learning protocol's.
-    pub fn check_against(
-        &self,
-        learning: &protocol::Config,
-    ) -> std::result::Result<(), ConfigError> {
-        learning.check_alpha(self.alpha_deg)
-    }
-}
-
 /// `policy` with DMP dimension `from`'s weights, goal and start copied onto dimension `to`.
-pub fn copy_dimension(policy: &GraspPolicy, from: usize, to: usize) -> Result<GraspPolicy> {
+pub(crate) fn copy_dimension(policy: &GraspPolicy, from: usize, to: usize) -> Result<GraspPolicy> {
     let mut p = policy.clone();
     let d = &mut p.dmp;
     let (n, nb) = (d.n_dims(), d.n_basis());
@@ -134,7 +124,7 @@ csv_row! {
 }
 
 /// The variants and the paper's failure counts out of 100.
-pub const VARIANTS: [(&str, &str, usize); 3] = [
+pub(crate) const VARIANTS: [(&str, &str, usize); 3] = [
     ("learned", "learned policy", 3),
     ("both_f1", "both spread fingers follow F1 (upper)", 10),
     ("both_f2", "both spread fingers follow F2 (lower)", 7),

@@ -70,7 +70,7 @@ pub fn plan_inputs(prepared: &[Prepared], opts: &RunOptions) -> Result<()> {
 }
 
 /// A word for a POSIX shell: as it is when it is made of safe characters, else single-quoted.
-pub fn shell_word(s: &str) -> String {
+pub(crate) fn shell_word(s: &str) -> String {
     let safe = !s.is_empty()
         && s.chars()
             .all(|c| c.is_ascii_alphanumeric() || "/._-+=:,@%".contains(c));

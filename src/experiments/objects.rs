@@ -42,7 +42,7 @@ use crate::session::LearnConfig;
 use crate::stats::holm;
 
 /// The files this experiment writes (besides `plans/`).
-pub const FILES: &[&str] = &[
+pub(crate) const FILES: &[&str] = &[
     "learning_curves.csv",
     "learning_curves.png",
     "objects.csv",
@@ -482,7 +482,7 @@ pub fn compare(
 
 /// What the benchmark's targets are judged on, from [`compare`]'s results: how many objects end at
 /// [`GOOD_END`] or more, the mean end, and the objects significantly below their start after Holm.
-pub struct Targets<'a> {
+pub(crate) struct Targets<'a> {
     /// Objects ending ≥ [`GOOD_END`].
     pub good: usize,
     /// Mean of the ends (NaN for no object).
@@ -510,13 +510,13 @@ impl<'a> Targets<'a> {
 }
 
 /// Whether the rows hold the policies the sessions handed over (`selected`, [`LearnConfig::select_draws`]).
-pub fn has_selected(results: &[ResultRow]) -> bool {
+pub(crate) fn has_selected(results: &[ResultRow]) -> bool {
     results.iter().any(|r| r.policy == "selected")
 }
 
 /// [`compare`] with `after` (`learned`, or `selected`: the policy each session handed over) in the place
 /// of the learned policy; [`ObjectResult::learned`] is then its rate.
-pub fn compare_after<'a>(
+pub(crate) fn compare_after<'a>(
     results: &[ResultRow],
     trials: &[TrialRow],
     criterion: SuccessCriterion,
@@ -637,7 +637,7 @@ fn session_diagnosis(dir: &Path, object: &str, seed: u64, pickup: bool) -> Resul
 }
 
 /// How many of `object`'s sessions handed over their initial policy (their `validation.csv` chose it).
-pub fn kept_initial(
+pub(crate) fn kept_initial(
     dir: &Path,
     object: &str,
     seeds: &[u64],
@@ -942,7 +942,7 @@ pub fn windows(
 }
 
 /// The width of window that reaches [`GOOD_END`] at the benchmark's σ along the major axis, cm.
-pub fn window_for_good_end(config: &Config) -> f64 {
+pub(crate) fn window_for_good_end(config: &Config) -> f64 {
     crate::stats::window_needed(GOOD_END, config.sigma_major_cm)
 }
 

@@ -48,7 +48,7 @@ use crate::session::LearnConfig;
 use crate::stats::paired_t_test;
 
 /// The files this experiment writes.
-pub const FILES: &[&str] = &[
+pub(crate) const FILES: &[&str] = &[
     "learning_curves.csv",
     "learning_curves.png",
     "fresh.csv",
@@ -59,7 +59,7 @@ pub const FILES: &[&str] = &[
 use super::sessions::FRESH_STREAM;
 
 /// The success rates whose first crossing by the mean curve is reported.
-pub const THRESHOLDS: [f64; 2] = [0.9, 0.95];
+pub(crate) const THRESHOLDS: [f64; 2] = [0.9, 0.95];
 
 /// One optimiser of the comparison.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

@@ -30,11 +30,11 @@ use crate::scene::Scene;
 pub const FILE: &str = "panels.png";
 
 /// Size of one frame, px.
-pub const FRAME: (usize, usize) = (320, 240);
+pub(crate) const FRAME: (usize, usize) = (320, 240);
 
 /// The camera of the panels: the scene's `grasp_closeup` when it has one, else MuJoCo's free camera
 /// looking at the object from the front right.
-pub fn panel_camera(scene: &Scene) -> Camera {
+pub(crate) fn panel_camera(scene: &Scene) -> Camera {
     match scene.model.id(ObjType::Camera, "grasp_closeup") {
         Ok(id) => Camera::Model(id),
         Err(_) => object_camera(scene),
@@ -42,7 +42,7 @@ pub fn panel_camera(scene: &Scene) -> Camera {
 }
 
 /// MuJoCo's free camera looking at the object's nominal centre from 0.8 m, front right and above.
-pub fn object_camera(scene: &Scene) -> Camera {
+pub(crate) fn object_camera(scene: &Scene) -> Camera {
     let c = scene.object_nominal.translation.vector;
     Camera::Free {
         lookat: [c.x, c.y, c.z],

@@ -20,15 +20,15 @@ use crate::planner::search::{plan_grasps_report, PlannerConfig};
 use crate::scene::objects::{load_object_scene, object_name, ObjectScene};
 
 /// The folder of an experiment that holds its plans.
-pub const PLANS_DIR: &str = "plans";
+pub(crate) const PLANS_DIR: &str = "plans";
 
 /// The record a plan folder holds last.
-pub const PLAN_RECORD: &str = "plan.toml";
+pub(crate) const PLAN_RECORD: &str = "plan.toml";
 
 /// `plan.toml`: what the plan was made from.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct PlanRecord {
+pub(crate) struct PlanRecord {
     /// The object as the experiment names it.
     pub object: String,
     /// The object's digest (its MJCF text and meshes).
@@ -40,7 +40,7 @@ pub struct PlanRecord {
 }
 
 /// The plan folder of `object` in experiment folder `dir`.
-pub fn plan_dir(dir: &Path, object: &str) -> PathBuf {
+pub(crate) fn plan_dir(dir: &Path, object: &str) -> PathBuf {
     dir.join(PLANS_DIR).join(object_name(Path::new(object)))
 }
 
@@ -75,7 +75,11 @@ fn record_of(object: &str, scene: &ObjectScene, config: &PlannerConfig, n: usize
 
 /// Plans `object` with the planner's settings `config` into its folder under `dir`, unless a plan made from
 /// the same object and settings is there; returns the grasp file. Returns whether it planned.
-pub fn ensure_plan(dir: &Path, object: &str, config: &PlannerConfig) -> Result<(PathBuf, bool)> {
+pub(crate) fn ensure_plan(
+    dir: &Path,
+    object: &str,
+    config: &PlannerConfig,
+) -> Result<(PathBuf, bool)> {
     let folder = plan_dir(dir, object);
     let scene = load_object_scene(object)
         .map_err(|e| ExperimentError::Setup(format!("object {object}: {e}")))?;
@@ -111,7 +115,7 @@ pub fn ensure_plan(dir: &Path, object: &str, config: &PlannerConfig) -> Result<(
 }
 
 /// Whether `name` is a file a plan folder holds: a plan's file, or the record.
-pub fn plan_file(name: &str) -> bool {
+pub(crate) fn plan_file(name: &str) -> bool {
     is_plan_file(name) || name == PLAN_RECORD
 }
 

@@ -134,7 +134,7 @@ pub const FAMILY: [&str; 5] = ["fig3", "fig4", "fig5", "finger_swap", "fig6"];
 
 /// The `sessions/` folders of Fig. 3's [`FAMILY`] under the output root `out`, but that of `own` (an
 /// experiment's folder).
-pub fn family_dirs(out: &Path, own: &Path) -> Vec<std::path::PathBuf> {
+pub(crate) fn family_dirs(out: &Path, own: &Path) -> Vec<std::path::PathBuf> {
     let own = own.join("sessions");
     FAMILY
         .iter()

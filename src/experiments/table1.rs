@@ -42,7 +42,7 @@ use crate::scene::Scene;
 use crate::session::LearnConfig;
 
 /// The files Table I writes.
-pub const FILES: &[&str] = &[
+pub(crate) const FILES: &[&str] = &[
     "table1.csv",
     "table1_per_seed.csv",
     "learning_curves.csv",

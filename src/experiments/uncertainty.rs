@@ -44,7 +44,7 @@ use crate::session::LearnConfig;
 use crate::stats::{mean, paired_t_test};
 
 /// The files this experiment writes.
-pub const FILES: &[&str] = &[
+pub(crate) const FILES: &[&str] = &[
     "learning_curves.csv",
     "learning_curves.png",
     "results.csv",
@@ -157,7 +157,7 @@ impl Config {
 
 /// Whether a case's object learns from a planned grasp (every object but the cylinder, whose sessions use
 /// the hand-made grasp of the paper's scene).
-pub fn plans_object(object: &str) -> bool {
+pub(crate) fn plans_object(object: &str) -> bool {
     object != "cylinder"
 }
 

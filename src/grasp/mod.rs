@@ -11,7 +11,7 @@
 //! - V. N. Christopoulos, P. R. Schrater. *Grasping objects with environmentally induced position
 //!   uncertainty.* PLoS Computational Biology 5(10), 2009 (the rotated-Gaussian protocol the paper follows).
 
-pub mod definition;
+pub(crate) mod definition;
 pub mod evaluate;
 pub mod exploration;
 pub mod export;

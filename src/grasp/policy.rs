@@ -18,9 +18,9 @@ use crate::dmp::{
 use crate::robot::HandPosture;
 
 /// Number of DMP dimensions: 3 position + 3 orientation + 4 hand.
-pub const N_DIMS: usize = 10;
+pub(crate) const N_DIMS: usize = 10;
 /// The palm goal's x and y: the goal entries on the table plane.
-pub const PALM_GOAL_XY: DimSet = DimSet::from_mask(0b11);
+pub(crate) const PALM_GOAL_XY: DimSet = DimSet::from_mask(0b11);
 /// Dimension groups for exploration noise: position, orientation, hand.
 pub const GROUPS: [std::ops::Range<usize>; 3] = [0..3, 3..6, 6..10];
 
@@ -149,7 +149,7 @@ fn shape_only() -> ParamSelection {
 }
 
 /// The `format` tag of policy files.
-pub const POLICY_FORMAT: &str = "pi2grasp-policy-v1";
+pub(crate) const POLICY_FORMAT: &str = "pi2grasp-policy-v1";
 
 /// Why a policy could not be built, changed, run or read.
 #[derive(Debug, thiserror::Error)]
@@ -464,7 +464,7 @@ impl GraspPolicy {
 
 /// The upper ends of the BarrettHand's joint ranges `[spread, f1, f2, f3]`, rad (barrett.md: spread 0…π,
 /// flex 0…140° = 2.4435 rad); every lower end is 0.
-pub const HAND_RANGE_HIGH: [f64; 4] = [std::f64::consts::PI, 2.4435, 2.4435, 2.4435];
+pub(crate) const HAND_RANGE_HIGH: [f64; 4] = [std::f64::consts::PI, 2.4435, 2.4435, 2.4435];
 
 #[cfg(test)]
 mod tests {

@@ -122,27 +122,6 @@ impl PositionDistribution for RotatedGaussian {
     }
 }
 
-/// A Gaussian position distribution plus a uniform yaw in `[-max_yaw, max_yaw]` (for objects that are not
-/// rotationally symmetric).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct WithYaw {
-    /// The position part.
-    pub position: RotatedGaussian,
-    /// Largest yaw offset, rad.
-    pub max_yaw: f64,
-}
-
-impl PositionDistribution for WithYaw {
-    fn sample(&self, rng: &mut dyn rand::RngCore) -> ObjectOffset {
-        let mut o = self.position.sample(rng);
-        if self.max_yaw > 0.0 {
-            o.yaw = rng.random_range(-self.max_yaw..=self.max_yaw);
-        }
-        o
-    }
-}
-
 /// One weighted component of a [`GaussianMixture`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct MixtureComponent {
@@ -518,9 +497,9 @@ pub fn is_sigma_cm(cm: f64) -> bool {
 }
 
 /// What [`is_alpha_deg`] accepts, in the words of a refusal.
-pub const ALPHA_DEG_EXPECTED: &str = "a finite angle in [-360, 360] degrees";
+pub(crate) const ALPHA_DEG_EXPECTED: &str = "a finite angle in [-360, 360] degrees";
 /// What [`is_sigma_cm`] accepts, in the words of a refusal.
-pub const SIGMA_CM_EXPECTED: &str = "a finite standard deviation in [0, 50] cm";
+pub(crate) const SIGMA_CM_EXPECTED: &str = "a finite standard deviation in [0, 50] cm";
 
 /// Refuses an orientation [`is_alpha_deg`] does not accept, naming it `key` (every check of an α, in a
 /// session's configuration, an experiment's file or on the command line, goes through here).

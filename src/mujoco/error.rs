@@ -17,7 +17,7 @@ use std::sync::OnceLock;
 use super::sys;
 
 /// The MuJoCo version this crate is written and tested against.
-pub const REQUIRED_VERSION: &str = "2.2.2";
+pub(crate) const REQUIRED_VERSION: &str = "2.2.2";
 
 /// Everything that can go wrong between pi2grasp and MuJoCo.
 #[derive(Debug, thiserror::Error)]

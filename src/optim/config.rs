@@ -64,7 +64,7 @@ pub enum UpdateRule {
     /// PI^BB (Stulp & Sigaud 2012): reward-weighted averaging of whole parameter vectors.
     #[serde(rename = "pibb")]
     PiBB,
-    /// CMA-ES (Hansen), through the `cmaes` crate ([`super::cmaes`]): rank-based recombination and its own
+    /// CMA-ES (Hansen), through the `cmaes` crate (`optim::cmaes`): rank-based recombination and its own
     /// step-size and covariance adaptation. `eliteness`, `ties` and `covariance` do not apply (covariance
     /// must be `constant`); no reuse, no control cost, no mirrored sampling; `K ≥ 4`.
     #[serde(rename = "cmaes")]

@@ -66,7 +66,7 @@
 //!   Journal of Behavioral Robotics 4(1):49–61, 2013. doi:10.2478/pjbr-2013-0003
 
 mod checkpoint;
-pub mod cmaes;
+pub(crate) mod cmaes;
 mod config;
 mod covariance;
 mod error;

@@ -15,7 +15,7 @@ use rand_chacha::ChaCha8Rng;
 use super::task::RolloutKind;
 
 /// The stream id of a roll-out.
-pub fn stream_id(update: usize, kind: RolloutKind, index: usize) -> u64 {
+pub(crate) fn stream_id(update: usize, kind: RolloutKind, index: usize) -> u64 {
     let k: u64 = match kind {
         RolloutKind::Exploration => 1,
         RolloutKind::Reused => 2,
@@ -32,7 +32,7 @@ pub fn rollout_rng(seed: u64, update: usize, kind: RolloutKind, index: usize) ->
 }
 
 /// The optimiser's noise stream (stream 0).
-pub fn noise_rng(seed: u64) -> ChaCha8Rng {
+pub(crate) fn noise_rng(seed: u64) -> ChaCha8Rng {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     rng.set_stream(0);
     rng

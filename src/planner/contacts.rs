@@ -38,7 +38,7 @@ use crate::scene::objects::{ObjectGeom, TABLE_HEIGHT};
 use crate::scene::Scene;
 
 /// Largest inner-link flexion of the BarrettHand (rad, 140°).
-pub const MAX_FLEX: f64 = 2.4435;
+pub(crate) const MAX_FLEX: f64 = 2.4435;
 
 /// Largest single step of the approach march (m), whatever distance MuJoCo reports.
 const MAX_ADVANCE: f64 = 0.01;

@@ -22,7 +22,7 @@ use crate::scene::objects::ObjectShape;
 const PANEL: u32 = 380;
 
 /// The 2-D convex hull (counter-clockwise) of points, by Andrew's monotone chain.
-pub fn convex_hull_2d(points: &[Point2<f64>]) -> Vec<Point2<f64>> {
+pub(crate) fn convex_hull_2d(points: &[Point2<f64>]) -> Vec<Point2<f64>> {
     let mut p: Vec<Point2<f64>> = points.to_vec();
     p.sort_by(|a, b| a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y)));
     p.dedup_by(|a, b| (a.x - b.x).abs() < 1e-12 && (a.y - b.y).abs() < 1e-12);
@@ -193,7 +193,7 @@ fn draw_panel<DB: DrawingBackend>(
 
 /// Draws the grasps (one row each: side and top view, object frame, cm) into a PNG at `path`, written
 /// atomically.
-pub fn draw_grasps(
+pub(crate) fn draw_grasps(
     path: &Path,
     title: &str,
     shape: &ObjectShape,

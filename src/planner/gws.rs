@@ -91,7 +91,7 @@ use thiserror::Error;
 pub const DEFAULT_CONE_EDGES: usize = 8;
 
 /// Default cap on the number of points of the L∞ Minkowski sum.
-pub const DEFAULT_MAX_MINKOWSKI_POINTS: usize = 20_000;
+pub(crate) const DEFAULT_MAX_MINKOWSKI_POINTS: usize = 20_000;
 
 /// Relative tolerance on singular values (relative to the largest) below which a direction of the
 /// centred wrench set counts as flat when measuring its affine rank.
@@ -99,7 +99,7 @@ pub const RANK_TOLERANCE: f64 = 1e-9;
 
 /// Relative tolerance (relative to the largest wrench coordinate) that the origin's distance to every
 /// facet must exceed for the origin to count as *strictly* inside the hull.
-pub const INTERIOR_TOLERANCE: f64 = 1e-10;
+pub(crate) const INTERIOR_TOLERANCE: f64 = 1e-10;
 
 /// 6! — the volume of a 6-simplex is |det| / 6!.
 const FACTORIAL_6: f64 = 720.0;

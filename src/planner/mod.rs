@@ -13,7 +13,7 @@
 //!   the one-call entry point. Its parts, re-exported there: the settings (`config`), the candidate poses
 //!   (`candidates`), the probe phase (`probe`), the vetting in rank order (`vet`), the robustness trials
 //!   (`robustness`), the account of rejected candidates (`report`) and the grasp files (`grasp_file`).
-//! - [`figure`]: the drawing of the ranked grasps.
+//! - `figure`: the drawing of the ranked grasps.
 //!
 //! ## References
 //! - F. Stulp, E. Theodorou, J. Buchli, S. Schaal. *Learning to grasp under uncertainty.* ICRA 2011.
@@ -27,7 +27,7 @@ mod candidates;
 pub mod capture;
 mod config;
 pub mod contacts;
-pub mod figure;
+pub(crate) mod figure;
 mod grasp_file;
 pub mod gws;
 pub mod output;

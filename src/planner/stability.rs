@@ -217,7 +217,7 @@ pub fn stability(
 
 /// [`stability`] with the object at each of `offsets` (world frame), in parallel; one result per offset,
 /// in order.
-pub fn stability_at(
+pub(crate) fn stability_at(
     scene: &Scene,
     grasp: &GraspDefinition,
     timing: Timing,

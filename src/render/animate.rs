@@ -30,7 +30,7 @@ pub const MAX_ANIMATION_PIXELS: usize = 100_000_000;
 pub const MAX_ANIMATION_BYTES: usize = 200 << 20;
 /// Estimated bytes per pixel of an animation's frames, measured on the committed cylinder animation
 /// (results/render/cylinder_initial_vs_learned.gif: 0.043) and taken ×3 for scenes that change more.
-pub const BYTES_PER_PIXEL_ESTIMATE: f64 = 0.125;
+pub(crate) const BYTES_PER_PIXEL_ESTIMATE: f64 = 0.125;
 /// How long the last frame (the verdict) stays, s, before the animation loops.
 pub const FINAL_HOLD_S: f64 = 2.0;
 
@@ -176,7 +176,7 @@ fn nearest(r: u8, g: u8, b: u8) -> u8 {
 }
 
 /// An RGB frame mapped onto the fixed palette.
-pub fn quantise(rgb: &[u8]) -> Vec<u8> {
+pub(crate) fn quantise(rgb: &[u8]) -> Vec<u8> {
     rgb.chunks_exact(3)
         .map(|p| nearest(p[0], p[1], p[2]))
         .collect()

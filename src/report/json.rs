@@ -24,9 +24,9 @@ use std::fmt;
 /// The encoding of NaN.
 pub const NAN: &str = "NaN";
 /// The encoding of +∞.
-pub const INF: &str = "inf";
+pub(crate) const INF: &str = "inf";
 /// The encoding of −∞.
-pub const NEG_INF: &str = "-inf";
+pub(crate) const NEG_INF: &str = "-inf";
 
 /// Serialises `value` as compact JSON, non-finite floats as `"NaN"`, `"inf"`, `"-inf"`.
 pub fn to_string<T: Serialize + ?Sized>(value: &T) -> serde_json::Result<String> {

@@ -4,7 +4,7 @@
 //! half-written is ever presented as a result; the temporary is removed on every error path, and
 //! [`sweep_temporaries`] removes those a killed run left behind), bounded reads of input files
 //! ([`read_text_limited`]), JSON that keeps NaN and infinity ([`json`]), the output-folder lock ([`lock`]),
-//! and the checks `plot` applies to the CSVs it reads ([`validate`]). The figures are [`crate::charts`]'
+//! and the checks `plot` applies to the CSVs it reads ([`validate`]). The figures are `charts`'
 //! and the statistics [`crate::stats`]'; both write their PNGs through [`temp_path`] and
 //! [`finish_temporary`].
 //!
@@ -20,7 +20,7 @@ use std::path::{Path, PathBuf};
 /// The size limit of a TOML or JSON input file (configurations, policies, grasps, checkpoints): 16 MiB.
 pub const TEXT_LIMIT: u64 = 16 << 20;
 /// The size limit of a CSV file read by `plot`: 64 MiB.
-pub const CSV_LIMIT: u64 = 64 << 20;
+pub(crate) const CSV_LIMIT: u64 = 64 << 20;
 /// The size limit of an MJCF model file: 64 MiB.
 pub const MODEL_LIMIT: u64 = 64 << 20;
 

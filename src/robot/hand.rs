@@ -46,7 +46,7 @@ pub struct Hand {
 }
 
 /// The names the hand's parts must have.
-pub const SERVO_NAMES: [&str; HAND_DOF] = ["bh_spread", "bh_f1", "bh_f2", "bh_f3"];
+pub(crate) const SERVO_NAMES: [&str; HAND_DOF] = ["bh_spread", "bh_f1", "bh_f2", "bh_f3"];
 const JOINT_NAMES: [&str; HAND_DOF] = ["bh_spread_f1", "bh_f1_inner", "bh_f2_inner", "bh_f3_inner"];
 
 impl Hand {

@@ -239,7 +239,7 @@ pub fn base64_encode(data: &[u8]) -> String {
 }
 
 /// Decodes [`base64_encode`]'s output (whitespace is skipped; anything else is an error).
-pub fn base64_decode(text: &str) -> Result<Vec<u8>, Base64Error> {
+pub(crate) fn base64_decode(text: &str) -> Result<Vec<u8>, Base64Error> {
     let symbols: Vec<u8> = text.bytes().filter(|b| !b.is_ascii_whitespace()).collect();
     if !symbols.len().is_multiple_of(4) {
         return Err(Base64Error::Length(symbols.len()));

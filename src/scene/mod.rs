@@ -24,9 +24,6 @@ use nalgebra::{Isometry3, Rotation3, Translation3, UnitQuaternion, Vector3};
 use crate::mujoco::{Data, JointInfo, JointKind, Model, ObjType, Result};
 use crate::robot::{Hand, Wam};
 
-/// The scene file of the paper's cylinder experiments, relative to the crate root.
-pub const DEFAULT_SCENE: &str = "models/scene_cylinder.xml";
-
 /// The shipped `models/` folder, `pi2grasp:models` (embedded in the binary, so it finds its models from any
 /// working directory and without the source tree; see [`shipped`]).
 pub fn models_dir() -> PathBuf {

@@ -54,7 +54,7 @@ fn table(folder: &str) -> Option<&'static [(&'static str, &'static [u8])]> {
 }
 
 /// Whether `path` names a shipped file or folder (starts with [`PREFIX`]).
-pub fn is_shipped(path: &Path) -> bool {
+pub(crate) fn is_shipped(path: &Path) -> bool {
     path.to_str().is_some_and(|s| s.starts_with(PREFIX))
 }
 

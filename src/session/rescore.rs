@@ -159,7 +159,7 @@ pub struct Replay {
 
 /// Success under a criterion of `criterion_mm`: no fault before the verdict, and the object closer to its
 /// planned place in the palm than the criterion (a lift fault, marked `lift:`, leaves the verdict).
-pub fn success_at(row: &rollouts::RolloutRow, criterion_mm: f64) -> bool {
+pub(crate) fn success_at(row: &rollouts::RolloutRow, criterion_mm: f64) -> bool {
     let faulted = crate::grasp::Fault::from_text(&row.fault).is_some_and(|f| !f.in_lift());
     !faulted && row.relative_error_mm < criterion_mm
 }

@@ -76,7 +76,7 @@ impl RolloutRow {
 }
 
 /// The rows of a report's exploration roll-outs (empty for update 0).
-pub fn rows_of(report: &UpdateReport<GraspOutcome>) -> Vec<RolloutRow> {
+pub(crate) fn rows_of(report: &UpdateReport<GraspOutcome>) -> Vec<RolloutRow> {
     let weights = report.update_info.as_ref().and_then(|i| i.weights.as_ref());
     report
         .exploration

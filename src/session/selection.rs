@@ -30,10 +30,10 @@ use crate::grasp::{Fault, ObjectOffset};
 pub const SELECTION_STREAM: u64 = u64::MAX - 2;
 
 /// The file of the selection's roll-outs, in the session folder.
-pub const VALIDATION_FILE: &str = "validation.csv";
+pub(crate) const VALIDATION_FILE: &str = "validation.csv";
 
 /// The policy the selection hands over, in the session folder.
-pub const SELECTED_POLICY_FILE: &str = "policy_selected.json";
+pub(crate) const SELECTED_POLICY_FILE: &str = "policy_selected.json";
 
 /// One roll-out of `validation.csv`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -106,7 +106,7 @@ pub fn read_validation(dir: &Path) -> Result<Vec<ValidationRow>, FileError> {
 }
 
 /// The choice the `validation.csv` in `dir` makes ([`choose`]).
-pub fn read_choice(dir: &Path, criterion: SuccessCriterion) -> Result<Choice, FileError> {
+pub(crate) fn read_choice(dir: &Path, criterion: SuccessCriterion) -> Result<Choice, FileError> {
     Ok(choose(&read_validation(dir)?, criterion))
 }
 

@@ -6,7 +6,7 @@ use super::*;
 
 /// A sample of directions summarised: mean direction and mean resultant length.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct CircularMean {
+pub(crate) struct CircularMean {
     /// Mean direction, rad in (−π, π] (NaN when the resultant is 0 or there are no angles).
     pub mean: f64,
     /// Mean resultant length r̄ in [0, 1].
@@ -16,7 +16,7 @@ pub struct CircularMean {
 }
 
 /// Mean direction and mean resultant length of `angles` (rad).
-pub fn circular_mean(angles: &[f64]) -> CircularMean {
+pub(crate) fn circular_mean(angles: &[f64]) -> CircularMean {
     let n = angles.len();
     let (s, c) = angles
         .iter()
@@ -35,7 +35,7 @@ pub fn circular_mean(angles: &[f64]) -> CircularMean {
 
 /// The mean axis of axial data (lines without sense, rad): the circular mean of the doubled angles,
 /// halved, in (−π/2, π/2]; `rbar` is that of the doubled angles.
-pub fn axial_mean(angles: &[f64]) -> CircularMean {
+pub(crate) fn axial_mean(angles: &[f64]) -> CircularMean {
     let doubled: Vec<f64> = angles.iter().map(|a| 2.0 * a).collect();
     let m = circular_mean(&doubled);
     CircularMean {
@@ -46,7 +46,7 @@ pub fn axial_mean(angles: &[f64]) -> CircularMean {
 
 /// A one-sample test on directions.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct CircularTest {
+pub(crate) struct CircularTest {
     /// The sample's mean direction and resultant length.
     pub sample: CircularMean,
     /// The test statistic: Rayleigh's z = n r̄², or the V-test's u.
@@ -57,7 +57,7 @@ pub struct CircularTest {
 
 /// Rayleigh's test of uniformity against a unimodal alternative: z = n r̄², p by Zar's Eq. 27.4,
 /// `p = exp(√(1 + 4n + 4(n² − R²)) − (1 + 2n))` with R = n r̄. For axial data pass doubled angles.
-pub fn rayleigh(angles: &[f64]) -> CircularTest {
+pub(crate) fn rayleigh(angles: &[f64]) -> CircularTest {
     let m = circular_mean(angles);
     let n = m.n as f64;
     if m.n < 2 {
@@ -81,7 +81,7 @@ pub fn rayleigh(angles: &[f64]) -> CircularTest {
 /// The V-test of uniformity against a unimodal alternative with mean direction `mu0` (rad):
 /// V = R cos(θ̄ − μ₀), u = V √(2/n), one-sided p = 1 − Φ(u) (Zar, Eq. 27.5–27.6, the normal
 /// approximation). For axial data pass doubled angles and a doubled `mu0`.
-pub fn v_test(angles: &[f64], mu0: f64) -> CircularTest {
+pub(crate) fn v_test(angles: &[f64], mu0: f64) -> CircularTest {
     let m = circular_mean(angles);
     let n = m.n as f64;
     if m.n < 2 {
@@ -152,7 +152,7 @@ pub fn circular_correlation_r(a: &[f64], b: &[f64]) -> f64 {
 /// spread evenly round the circle, as 2α for α ∈ {0, 45, 90, 135}°, where Jammalamadaka–SenGupta's is not).
 /// NaN when either sample is concentrated on one point (or its antipode). Test it with [`permutation_p`].
 /// For axial data pass doubled angles.
-pub fn fisher_lee(a: &[f64], b: &[f64]) -> f64 {
+pub(crate) fn fisher_lee(a: &[f64], b: &[f64]) -> f64 {
     let n = a.len().min(b.len());
     let (mut sab, mut saa, mut sbb) = (0.0, 0.0, 0.0);
     for i in 0..n {

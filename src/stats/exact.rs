@@ -99,7 +99,7 @@ pub fn within_strata_r(x: &[f64], y: &[f64], strata: &[u64]) -> f64 {
 /// Two-sided permutation p of [`within_strata_r`]: the labels `x` shuffled within each stratum only (the
 /// null of no trend inside a block), `samples` orderings from a ChaCha8 stream of `seed`,
 /// p = (1 + hits) / (1 + samples). NaN when the observed R is NaN.
-pub fn within_strata_permutation_p(
+pub(crate) fn within_strata_permutation_p(
     x: &[f64],
     y: &[f64],
     strata: &[u64],
@@ -141,7 +141,7 @@ pub fn within_strata_permutation_p(
 /// McNemar's test on paired binary outcomes, from the discordant counts `b` (first succeeds, second
 /// fails) and `c` (the reverse): the exact two-sided binomial p, `min(1, 2 P(X ≤ min(b, c)))` with
 /// X ~ Bin(b + c, ½) (exact at every count; 1 when there is no discordant pair).
-pub fn mcnemar_exact(b: u64, c: u64) -> f64 {
+pub(crate) fn mcnemar_exact(b: u64, c: u64) -> f64 {
     let n = b + c;
     if n == 0 {
         return 1.0;
@@ -155,7 +155,7 @@ pub fn mcnemar_exact(b: u64, c: u64) -> f64 {
 }
 
 /// ln C(n, k), the log of the binomial coefficient (−∞ when k > n).
-pub fn ln_choose(n: u64, k: u64) -> f64 {
+pub(crate) fn ln_choose(n: u64, k: u64) -> f64 {
     if k > n {
         return f64::NEG_INFINITY;
     }
@@ -166,7 +166,7 @@ pub fn ln_choose(n: u64, k: u64) -> f64 {
 /// sum of the hypergeometric probabilities (margins fixed) of every table no more probable than the one
 /// observed (relative tolerance 1e-7, as R's `fisher.test`). Fisher (1935); Agresti, *Categorical Data
 /// Analysis* (2002), §3.5.1. 1 when either sample is empty.
-pub fn fisher_exact(k1: u64, n1: u64, k2: u64, n2: u64) -> f64 {
+pub(crate) fn fisher_exact(k1: u64, n1: u64, k2: u64, n2: u64) -> f64 {
     assert!(k1 <= n1 && k2 <= n2, "successes exceed trials");
     if n1 == 0 || n2 == 0 {
         return 1.0;
@@ -186,7 +186,7 @@ pub fn fisher_exact(k1: u64, n1: u64, k2: u64, n2: u64) -> f64 {
 
 /// Cohen's h, the effect size of a difference of two proportions: 2 asin √p1 − 2 asin √p2 (Cohen,
 /// *Statistical Power Analysis for the Behavioral Sciences*, 1988, §6.2: 0.2 small, 0.5 medium, 0.8 large).
-pub fn cohen_h(p1: f64, p2: f64) -> f64 {
+pub(crate) fn cohen_h(p1: f64, p2: f64) -> f64 {
     2.0 * p1.clamp(0.0, 1.0).sqrt().asin() - 2.0 * p2.clamp(0.0, 1.0).sqrt().asin()
 }
 

@@ -50,7 +50,7 @@ pub use exact::*;
 pub use window::*;
 
 /// Natural log of the gamma function, x > 0 (Lanczos, relative error ≈ 1e-15).
-pub fn ln_gamma(x: f64) -> f64 {
+pub(crate) fn ln_gamma(x: f64) -> f64 {
     const G: f64 = 7.0;
     const C: [f64; 9] = [
         0.999_999_999_999_809_9,
@@ -115,7 +115,7 @@ fn beta_cf(a: f64, b: f64, x: f64) -> f64 {
 }
 
 /// The regularised incomplete beta function `I_x(a, b)`, a, b > 0, x in [0, 1] (NaN outside).
-pub fn incomplete_beta(a: f64, b: f64, x: f64) -> f64 {
+pub(crate) fn incomplete_beta(a: f64, b: f64, x: f64) -> f64 {
     if !(a > 0.0 && b > 0.0 && (0.0..=1.0).contains(&x)) {
         return f64::NAN;
     }
@@ -132,7 +132,7 @@ pub fn incomplete_beta(a: f64, b: f64, x: f64) -> f64 {
 }
 
 /// The CDF of Student's t distribution with `df` > 0 degrees of freedom (NaN for bad input).
-pub fn student_t_cdf(t: f64, df: f64) -> f64 {
+pub(crate) fn student_t_cdf(t: f64, df: f64) -> f64 {
     if df.is_nan() || df <= 0.0 || t.is_nan() {
         return f64::NAN;
     }
@@ -148,7 +148,7 @@ pub fn student_t_cdf(t: f64, df: f64) -> f64 {
 }
 
 /// The two-sided p-value of a t statistic: P(|T| ≥ |t|).
-pub fn two_sided_p(t: f64, df: f64) -> f64 {
+pub(crate) fn two_sided_p(t: f64, df: f64) -> f64 {
     if df.is_nan() || df <= 0.0 || t.is_nan() {
         return f64::NAN;
     }
@@ -164,7 +164,7 @@ pub fn two_sided_p(t: f64, df: f64) -> f64 {
 }
 
 /// The `q`-quantile of Student's t with `df` degrees of freedom, q in (0, 1) (bisection to 1e-12).
-pub fn student_t_quantile(q: f64, df: f64) -> f64 {
+pub(crate) fn student_t_quantile(q: f64, df: f64) -> f64 {
     if !(q > 0.0 && q < 1.0 && df > 0.0) {
         return f64::NAN;
     }
@@ -215,7 +215,7 @@ pub fn variance(xs: &[f64]) -> f64 {
 
 /// A mean with its two-sided t confidence interval.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct MeanInterval {
+pub(crate) struct MeanInterval {
     /// The mean.
     pub mean: f64,
     /// Lower bound (equal to the mean for one value).
@@ -227,12 +227,12 @@ pub struct MeanInterval {
 }
 
 /// Mean and 95 % t-interval (`mean ± t_{0.975, n−1} · s / √n`); one value gives a zero-width interval.
-pub fn mean_ci95(xs: &[f64]) -> MeanInterval {
+pub(crate) fn mean_ci95(xs: &[f64]) -> MeanInterval {
     mean_ci(xs, 0.95)
 }
 
 /// Mean and two-sided `level` t-interval, level in (0, 1).
-pub fn mean_ci(xs: &[f64], level: f64) -> MeanInterval {
+pub(crate) fn mean_ci(xs: &[f64], level: f64) -> MeanInterval {
     let m = mean(xs);
     let n = xs.len();
     if n < 2 {
@@ -255,7 +255,7 @@ pub fn mean_ci(xs: &[f64], level: f64) -> MeanInterval {
 
 /// The result of a two-sample test.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct TTest {
+pub(crate) struct TTest {
     /// The t statistic (a − b).
     pub t: f64,
     /// Degrees of freedom (Welch–Satterthwaite).
@@ -265,7 +265,7 @@ pub struct TTest {
 }
 
 /// Welch's unequal-variance t-test between samples `a` and `b` (each at least two values).
-pub fn welch_t_test(a: &[f64], b: &[f64]) -> TTest {
+pub(crate) fn welch_t_test(a: &[f64], b: &[f64]) -> TTest {
     let nan = TTest {
         t: f64::NAN,
         df: f64::NAN,
@@ -291,7 +291,7 @@ pub fn welch_t_test(a: &[f64], b: &[f64]) -> TTest {
 /// The paired t-test of `a` against `b` (same length, one pair per seed): `t = mean(d) / (sd(d)/√n)` on the
 /// differences `d = a − b`, `n − 1` degrees of freedom. With fewer than two pairs everything is NaN; when
 /// every difference is the same, `t` is 0 (`p` = 1) if they are all 0, else ±∞ (`p` = 0).
-pub fn paired_t_test(a: &[f64], b: &[f64]) -> TTest {
+pub(crate) fn paired_t_test(a: &[f64], b: &[f64]) -> TTest {
     let nan = TTest {
         t: f64::NAN,
         df: f64::NAN,
@@ -457,7 +457,7 @@ pub fn erfc(x: f64) -> f64 {
 }
 
 /// The standard normal CDF Φ(x).
-pub fn normal_cdf(x: f64) -> f64 {
+pub(crate) fn normal_cdf(x: f64) -> f64 {
     0.5 * erfc(-x / std::f64::consts::SQRT_2)
 }
 

@@ -103,7 +103,7 @@ pub fn window_ceiling(width: f64, sigma: f64) -> f64 {
 
 /// The width a window needs to catch `share` of `N(μ, sigma²)` (the inverse of [`window_ceiling`], by
 /// bisection), `share` in `[0, 1)`.
-pub fn window_needed(share: f64, sigma: f64) -> f64 {
+pub(crate) fn window_needed(share: f64, sigma: f64) -> f64 {
     super::invert_increasing(|w| window_ceiling(w, sigma), share, 0.0, 40.0 * sigma)
 }
 

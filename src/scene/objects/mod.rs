@@ -154,7 +154,7 @@ pub const OBJECT_LIMIT: u64 = crate::report::TEXT_LIMIT / 64;
 pub const TABLE_HEIGHT: f64 = 0.70;
 
 /// The template scene, in `models/`.
-pub const TEMPLATE_SCENE: &str = "scene_cylinder.xml";
+pub(crate) const TEMPLATE_SCENE: &str = "scene_cylinder.xml";
 
 /// The include of the template's object.
 const TEMPLATE_INCLUDE: &str = "objects/cylinder.xml";
@@ -166,8 +166,6 @@ const TEMPLATE_POSE_COUNT: usize = 4;
 const VFS_OBJECT: &str = "pi2grasp_object.xml";
 /// The fragments the template includes (directly or nested), all in `models/`.
 const ROBOT_FILES: [&str; 3] = ["wam7.xml", "bhand_body.xml", "bhand.xml"];
-/// Objects shipped in `models/objects/`.
-pub const KNOWN_OBJECTS: [&str; 3] = ["cylinder", "h-shape", "t-shape"];
 
 /// A scene built around one object.
 pub struct ObjectScene {
@@ -207,7 +205,7 @@ pub fn known_objects() -> String {
 }
 
 /// The shipped object file of a name (`models/objects/<name>.xml` in the binary), if there is one.
-pub fn shipped_object(name: &str) -> Option<PathBuf> {
+pub(crate) fn shipped_object(name: &str) -> Option<PathBuf> {
     let path = models_dir().join("objects").join(format!("{name}.xml"));
     (!name.contains(['/', '\\'])
         && !name.ends_with(".xml")
@@ -245,7 +243,7 @@ pub fn resolve_object(object: &str) -> Result<PathBuf, ObjectError> {
 
 /// The object's name: the file stem of its path (`object` where the stem is not a plain name, see
 /// [`check_object_name`]; the loader refuses such a file).
-pub fn object_name(path: &Path) -> String {
+pub(crate) fn object_name(path: &Path) -> String {
     path.file_stem()
         .and_then(|s| s.to_str())
         .filter(|s| check_object_name(s).is_ok())
