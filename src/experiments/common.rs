@@ -320,24 +320,12 @@ pub(crate) fn check_scale(scale: &Scale) -> std::result::Result<(), ConfigError>
 }
 
 impl Scale {
+    /// The session's own rule for these counts (`crate::session::check_scale`).
     fn check(&self) -> std::result::Result<(), ConfigError> {
-        require(
-            "updates",
+        crate::session::check_scale(
             self.updates,
-            (1..=10_000).contains(&self.updates),
-            "1..=10000",
-        )?;
-        require(
-            "rollouts",
             self.rollouts,
-            (2..=10_000).contains(&self.rollouts),
-            "2..=10000",
-        )?;
-        require(
-            "eval_positions",
-            self.eval_positions,
-            (1..=100_000).contains(&self.eval_positions),
-            "1..=100000",
+            ("eval_positions", self.eval_positions),
         )
     }
 

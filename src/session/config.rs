@@ -400,6 +400,27 @@ impl ValidLearnConfig {
     }
 }
 
+/// The ranges of a session's scale: its updates, its roll-outs per update (K ≥ 2) and its evaluation
+/// positions; one rule for a configuration ([`LearnConfig::check`]) and an experiment's `[scale]`, which
+/// names its evaluation positions `eval_positions` (`eval`: the key as the caller spells it).
+pub(crate) fn check_scale(
+    updates: usize,
+    rollouts: usize,
+    (eval, eval_positions): (&str, usize),
+) -> Result<(), ConfigError> {
+    let count = |key: &str, n: usize, range: std::ops::RangeInclusive<usize>, note: &str| {
+        require(
+            key,
+            n,
+            range.contains(&n),
+            &format!("an integer in {}..={}{note}", range.start(), range.end()),
+        )
+    };
+    count("updates", updates, 1..=10_000, "")?;
+    count("rollouts", rollouts, 2..=10_000, " (K >= 2)")?;
+    count(eval, eval_positions, 1..=100_000, "")
+}
+
 impl LearnConfig {
     /// Checks every setting, naming it as the configuration file spells it and its accepted range, and
     /// gives the configuration as one a session runs.
@@ -441,9 +462,11 @@ impl LearnConfig {
             self.failure_grade.is_finite() && (0.0..=1.0).contains(&self.failure_grade),
             "a number in [0, 1] (0: the paper's boolean cost)",
         )?;
-        count("updates", self.updates, 1..=10_000, "")?;
-        count("rollouts", self.rollouts, 2..=10_000, " (K >= 2)")?;
-        count("eval-positions", self.eval_positions, 1..=100_000, "")?;
+        check_scale(
+            self.updates,
+            self.rollouts,
+            ("eval-positions", self.eval_positions),
+        )?;
         count(
             "select_draws",
             self.select_draws,

@@ -57,6 +57,7 @@ pub mod selection;
 mod setup;
 
 pub use checkpoint::CHECKPOINT_FORMAT;
+pub(crate) use config::check_scale;
 pub use config::{ConfigFileError, LearnConfig, LearnConfigFile, Preshape, ValidLearnConfig};
 pub use error::SessionError;
 pub use folder::SessionFolder;
