@@ -4,7 +4,8 @@
 use super::error::FileError;
 use std::path::{Path, PathBuf};
 
-use super::rollouts;
+/// The folder of a session that holds the roll-out files (`super::rollouts` writes and reads them).
+pub const ROLLOUTS_DIR: &str = "rollouts";
 
 /// The files a session writes (anything else in its folder is someone else's).
 pub const SESSION_FILES: [&str; 9] = [
@@ -42,7 +43,7 @@ pub fn remove_session_files(dir: &Path) -> Result<Vec<PathBuf>, FileError> {
         .position(|f| *f == "evaluation.csv")
         .unwrap_or(0);
     let mut paths: Vec<(PathBuf, bool)> = order.iter().map(|f| (dir.join(f), false)).collect();
-    paths.insert(rollouts_at, (dir.join(rollouts::ROLLOUTS_DIR), true));
+    paths.insert(rollouts_at, (dir.join(ROLLOUTS_DIR), true));
     for (p, folder) in paths {
         let result = if folder {
             std::fs::remove_dir_all(&p)
@@ -60,7 +61,7 @@ pub fn remove_session_files(dir: &Path) -> Result<Vec<PathBuf>, FileError> {
 
 /// Whether `name`, an entry of a session folder, is one of a session's files (or its `rollouts/` folder).
 pub fn is_session_entry(name: &str) -> bool {
-    SESSION_FILES.contains(&name) || name == rollouts::ROLLOUTS_DIR
+    SESSION_FILES.contains(&name) || name == ROLLOUTS_DIR
 }
 
 /// Refuses an output folder holding files that are not a session's, unless `force`.

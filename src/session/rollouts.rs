@@ -23,8 +23,7 @@ use serde::{Deserialize, Serialize};
 use crate::grasp::task::GraspOutcome;
 use crate::optim::{RolloutKind, UpdateReport};
 
-/// The folder of a session that holds the roll-out files.
-pub const ROLLOUTS_DIR: &str = "rollouts";
+pub use super::output::ROLLOUTS_DIR;
 
 /// The file of update `update` (1-based) in `dir`, a session folder.
 pub fn update_file(dir: &Path, update: usize) -> PathBuf {

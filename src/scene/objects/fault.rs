@@ -17,9 +17,14 @@ const DOCS: &str = "docs/objects.md";
 pub enum ObjectFault {
     /// The name the file gives the object (its stem) is no plain name.
     Name(String),
-    /// The object takes this many bytes as the files that carry it hold it, more than
-    /// [`super::OBJECT_LIMIT`].
-    TooLarge(u64),
+    /// The object takes `len` bytes as the files that carry it hold it, more than `limit`
+    /// ([`super::OBJECT_LIMIT`]).
+    TooLarge {
+        /// Its size, bytes.
+        len: u64,
+        /// The limit, bytes.
+        limit: u64,
+    },
     /// The file is empty or only comments.
     Empty,
     /// More than one `<asset>`.
@@ -204,13 +209,13 @@ impl fmt::Display for ObjectFault {
                  name, not empty, '.' or '..', without folders or control characters (folders are named after \
                  it): rename the file, e.g. my_object.xml"
             ),
-            ObjectFault::TooLarge(len) => write!(
+            ObjectFault::TooLarge { len, limit } => write!(
                 f,
                 "the object takes {} KiB as the files that carry it hold it (its text, its meshes in base64), \
                  more than the {} KiB an object may take, so that every grasp file, policy and checkpoint that \
                  carries it stays readable (docs/guarantees.md, \"Input limits\")",
                 len.div_ceil(1024),
-                super::OBJECT_LIMIT >> 10
+                limit >> 10
             ),
             ObjectFault::Empty => write!(
                 f,
@@ -531,28 +536,3 @@ impl fmt::Display for ShapeDifference {
 }
 
 impl std::error::Error for ShapeDifference {}
-
-/// Why the template scene (`models/scene_cylinder.xml`) is not as the object loader expects.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum TemplateFault {
-    /// Not exactly one include of the template's object (the include expected).
-    #[error("{}: expected one `{include}`", super::TEMPLATE_SCENE)]
-    Include {
-        /// The include expected.
-        include: String,
-    },
-    /// The nominal pose not the expected number of times.
-    #[error(
-        "{}: expected the nominal pose `{}` {} times",
-        super::TEMPLATE_SCENE,
-        super::TEMPLATE_POSE,
-        super::TEMPLATE_POSE_COUNT
-    )]
-    Pose,
-    /// Not exactly one `<asset>`.
-    #[error("{}: expected one `<asset>`", super::TEMPLATE_SCENE)]
-    Asset,
-    /// Its object cannot be read as a shape.
-    #[error(transparent)]
-    Shape(#[from] ShapeError),
-}

@@ -9,8 +9,19 @@
 //! none of the robot's name prefixes, every mesh used; and the mesh files' own (`check_stl`): a non-empty
 //! binary STL that faces outwards.
 
-use super::fault::{ObjectFault, StlFault, TemplateFault};
-use super::{TEMPLATE_INCLUDE, TEMPLATE_POSE, TEMPLATE_POSE_COUNT, VFS_OBJECT};
+use super::fault::{ObjectFault, StlFault};
+
+/// The template scene, in `models/`.
+pub(crate) const TEMPLATE_SCENE: &str = "scene_cylinder.xml";
+
+/// The include of the template's object.
+const TEMPLATE_INCLUDE: &str = "objects/cylinder.xml";
+/// The template's nominal object pose as written in its body, site and keyframes.
+const TEMPLATE_POSE: &str = "0.70 0 0.78";
+/// How many times [`TEMPLATE_POSE`] appears (body, site `object_nominal`, keyframes `home` and `pregrasp`).
+const TEMPLATE_POSE_COUNT: usize = 4;
+/// Name of the object file inside the virtual file system.
+pub(super) const VFS_OBJECT: &str = "pi2grasp_object.xml";
 
 /// An object file split for the scene: the fragment without its `<asset>`, the `<mesh>` elements of that
 /// `<asset>` (for the scene's own `<asset>`), and the mesh files they name.
@@ -450,4 +461,29 @@ pub(super) fn check_stl(file: &str, bytes: &[u8]) -> Result<(), ObjectFault> {
         return Err(fault(StlFault::InsideOut(volume)));
     }
     Ok(())
+}
+
+/// Why the template scene (`models/scene_cylinder.xml`) is not as the object loader expects.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum TemplateFault {
+    /// Not exactly one include of the template's object (the include expected).
+    #[error("{}: expected one `{include}`", TEMPLATE_SCENE)]
+    Include {
+        /// The include expected.
+        include: String,
+    },
+    /// The nominal pose not the expected number of times.
+    #[error(
+        "{}: expected the nominal pose `{}` {} times",
+        TEMPLATE_SCENE,
+        TEMPLATE_POSE,
+        TEMPLATE_POSE_COUNT
+    )]
+    Pose,
+    /// Not exactly one `<asset>`.
+    #[error("{}: expected one `<asset>`", TEMPLATE_SCENE)]
+    Asset,
+    /// Its object cannot be read as a shape.
+    #[error(transparent)]
+    Shape(#[from] super::fault::ShapeError),
 }

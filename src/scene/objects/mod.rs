@@ -36,8 +36,9 @@ mod fault;
 mod mjcf;
 mod shape;
 
-pub use fault::{ObjectFault, ShapeDifference, ShapeError, StlFault, TemplateFault};
-use mjcf::{check_stl, scene_text, split_object};
+pub use fault::{ObjectFault, ShapeDifference, ShapeError, StlFault};
+pub use mjcf::TemplateFault;
+use mjcf::{check_stl, scene_text, split_object, TEMPLATE_SCENE, VFS_OBJECT};
 use shape::{contype_affinity, shape_difference};
 pub use shape::{ObjectGeom, ObjectShape};
 
@@ -153,17 +154,6 @@ pub const OBJECT_LIMIT: u64 = crate::report::TEXT_LIMIT / 64;
 /// Height of the table's support plane (`table_support`) in the template scene, m.
 pub const TABLE_HEIGHT: f64 = 0.70;
 
-/// The template scene, in `models/`.
-pub(crate) const TEMPLATE_SCENE: &str = "scene_cylinder.xml";
-
-/// The include of the template's object.
-const TEMPLATE_INCLUDE: &str = "objects/cylinder.xml";
-/// The template's nominal object pose as written in its body, site and keyframes.
-const TEMPLATE_POSE: &str = "0.70 0 0.78";
-/// How many times [`TEMPLATE_POSE`] appears (body, site `object_nominal`, keyframes `home` and `pregrasp`).
-const TEMPLATE_POSE_COUNT: usize = 4;
-/// Name of the object file inside the virtual file system.
-const VFS_OBJECT: &str = "pi2grasp_object.xml";
 /// The fragments the template includes (directly or nested), all in `models/`.
 const ROBOT_FILES: [&str; 3] = ["wam7.xml", "bhand_body.xml", "bhand.xml"];
 
@@ -305,7 +295,11 @@ impl ObjectSource {
                 .map_err(|e| io(e.to_string()))?;
             let len = std::fs::metadata(p).map_err(|e| io(e.to_string()))?.len();
             if len > OBJECT_LIMIT {
-                return Err(io(ObjectFault::TooLarge(len).to_string()));
+                return Err(io(ObjectFault::TooLarge {
+                    len,
+                    limit: OBJECT_LIMIT,
+                }
+                .to_string()));
             }
             Ok(())
         };
@@ -354,7 +348,10 @@ impl ObjectSource {
         if len > OBJECT_LIMIT {
             return Err(ObjectError::InvalidObject {
                 path: self.path.display().to_string(),
-                reason: Box::new(ObjectFault::TooLarge(len)),
+                reason: Box::new(ObjectFault::TooLarge {
+                    len,
+                    limit: OBJECT_LIMIT,
+                }),
             });
         }
         Ok(())
