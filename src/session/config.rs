@@ -400,6 +400,21 @@ impl ValidLearnConfig {
     }
 }
 
+/// A count `n` of the setting `key` in `range` (`note` after the range in the message).
+fn count(
+    key: &str,
+    n: usize,
+    range: std::ops::RangeInclusive<usize>,
+    note: &str,
+) -> Result<(), ConfigError> {
+    require(
+        key,
+        n,
+        range.contains(&n),
+        &format!("an integer in {}..={}{note}", range.start(), range.end()),
+    )
+}
+
 /// The ranges of a session's scale: its updates, its roll-outs per update (K ≥ 2) and its evaluation
 /// positions; one rule for a configuration ([`LearnConfig::check`]) and an experiment's `[scale]`, which
 /// names its evaluation positions `eval_positions` (`eval`: the key as the caller spells it).
@@ -408,14 +423,6 @@ pub(crate) fn check_scale(
     rollouts: usize,
     (eval, eval_positions): (&str, usize),
 ) -> Result<(), ConfigError> {
-    let count = |key: &str, n: usize, range: std::ops::RangeInclusive<usize>, note: &str| {
-        require(
-            key,
-            n,
-            range.contains(&n),
-            &format!("an integer in {}..={}{note}", range.start(), range.end()),
-        )
-    };
     count("updates", updates, 1..=10_000, "")?;
     count("rollouts", rollouts, 2..=10_000, " (K >= 2)")?;
     count(eval, eval_positions, 1..=100_000, "")
@@ -448,14 +455,6 @@ impl LearnConfig {
         self.parameters
             .check(crate::grasp::policy::N_DIMS)
             .map_err(|e| e.within("parameters"))?;
-        let count = |key: &str, n: usize, range: std::ops::RangeInclusive<usize>, note: &str| {
-            require(
-                key,
-                n,
-                range.contains(&n),
-                &format!("an integer in {}..={}{note}", range.start(), range.end()),
-            )
-        };
         require(
             "failure_grade",
             self.failure_grade,
