@@ -1,10 +1,10 @@
 #!/usr/bin/env bash
-# Sets up (see setup.sh) and runs the full test suite: format, lints, then every test against the real
-# MuJoCo simulation: the fast tier (what plain `cargo test --release` runs), the slow tier (the tests marked
-# #[ignore = "slow: ..."]: end-to-end runs, regression checks, whole-object planning), the doctests, and each
-# benchmark once as a test, the library example, and the Python package's tests (pytest). One `cargo test`
-# process, so that the tests share what they cache (the planned objects, the one `reproduce all --quick`).
-# Per-test times: cargo-nextest (docs/testing.md).
+# Sets up (see setup.sh) and runs the full test suite: format, lints (clippy, as the crates are built), then
+# every test against the real MuJoCo simulation: the fast tier (what plain `cargo test --release` runs), the
+# slow tier (the tests marked #[ignore = "slow: ..."]: end-to-end runs, regression checks, whole-object
+# planning), the doctests, and each benchmark once as a test, the library example, and the Python package's
+# tests (pytest). One `cargo test` process, so that the tests share what they cache (the planned objects, the
+# one `reproduce all --quick`). Per-test times: cargo-nextest (docs/testing.md).
 # Each step's wall time goes to stderr as "test.sh: <seconds> s <step>", and all of them at the end.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -18,7 +18,21 @@ step() { # step NAME COMMAND...: runs COMMAND and records its wall time under NA
 }
 step setup bash scripts/setup.sh --no-build # the packages; the build is cargo test's
 step fmt cargo fmt --all -- --check
-step clippy cargo clippy --release --all-targets --quiet -- -D warnings # release: its build scripts (and their outputs) are the tests'
+# Lints while building: every cargo step below compiles this workspace's crates with clippy's driver (cargo
+# clippy's own mechanism: RUSTC_WORKSPACE_WRAPPER, the lints in CLIPPY_ARGS), under `-D warnings`, so each
+# target (the library, its unit tests, the binary, the suite, the examples, the benchmarks, the Python
+# package) is linted as it is compiled, and nothing is type-checked a second time by a separate `cargo clippy
+# --all-targets` (1.5-2 min on 2 cores). The driver compiles as rustc does (the crate's results are the same
+# to the bit: docs/testing.md). It builds into target/linted, so that a plain `cargo build` (scripts/pi2grasp.sh,
+# setup.sh) and this script do not compile the crate again each for the other. Without clippy's driver, a
+# separate lint step.
+driver=$(rustup which clippy-driver 2>/dev/null || command -v clippy-driver || true)
+if [ -n "$driver" ]; then
+  export RUSTC_WORKSPACE_WRAPPER="$driver" CLIPPY_ARGS="-D__CLIPPY_HACKERY__warnings__CLIPPY_HACKERY__"
+  export CARGO_TARGET_DIR="${CARGO_TARGET_DIR:-$PWD/target/linted}"
+else
+  step clippy cargo clippy --release --all-targets --quiet -- -D warnings # release: its build scripts are the tests'
+fi
 step tests cargo test --release -- --include-ignored # unit, integration and doctests, both tiers
 step benches cargo test --release --benches          # each benchmark once (criterion's test mode)
 example=$(mktemp -d)                                 # the library from code: plan, learn, evaluate (examples/library.rs)
@@ -29,5 +43,5 @@ rm -rf "$example"
 venv=target/python-venv
 [ -x "$venv/bin/python" ] || python3 -m venv "$venv"
 step python-build "$venv/bin/python" -m pip install --quiet --disable-pip-version-check ./python pytest matplotlib
-step pytest env PI2GRASP_BIN="$PWD/target/release/pi2grasp" "$venv/bin/python" -m pytest -q python/tests
+step pytest env PI2GRASP_BIN="${CARGO_TARGET_DIR:-$PWD/target}/release/pi2grasp" "$venv/bin/python" -m pytest -q python/tests
 printf 'test.sh: %s\n' "${times[@]}" >&2

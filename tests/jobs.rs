@@ -3,6 +3,9 @@
 //! byte-identical to a plain `reproduce` of the same experiments (the suite's shared run,
 //! `common::reproduce_all_quick`).
 //!
+//! The jobs of every experiment are emitted and checked; those of four are run and analysed ([`RUN`]: Fig. 3's
+//! sessions, which Fig. 4 reads, Table I's, and the objects benchmark's, which learn from their plans), since
+//! the analysis of all eleven repeats the shared run's roll-outs and pictures (half a minute on 2 cores).
 //! What is the plain run's already is not computed twice: its plans are copied in before the jobs are
 //! emitted (a plan whose record matches is reused, as by any `reproduce`), and of the emitted sessions
 //! whose `config.resolved.toml` is byte-identical to the plain run's, the first of each experiment runs
@@ -13,6 +16,9 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
 
 use crate::common::{copy_tree, reproduce_all_quick, BIN};
+
+/// The experiments whose jobs run and whose analysis is compared, with their sessions (0: none of its own).
+const RUN: [(&str, usize); 4] = [("fig3", 4), ("fig4", 0), ("table1", 3), ("objects", 2)];
 
 fn run(cwd: &Path, args: &[&str]) -> Output {
     let o = Command::new(BIN)
@@ -49,7 +55,7 @@ fn data_files(root: &Path) -> Vec<PathBuf> {
 }
 
 #[test]
-#[ignore = "slow: runs sessions of reproduce all --quick through xargs and analyses them (~1 min on 2 cores); full suite: scripts/test.sh"]
+#[ignore = "slow: emits the jobs of reproduce all --quick, runs those of four experiments through xargs and analyses them (~30 s on 2 cores); full suite: scripts/test.sh"]
 fn emitted_jobs_run_through_xargs_give_the_files_of_a_plain_reproduce() {
     let tmp = tempfile::tempdir().unwrap();
     let w = tmp.path();
@@ -110,6 +116,9 @@ fn emitted_jobs_run_through_xargs_give_the_files_of_a_plain_reproduce() {
         );
         let rel = out.strip_prefix(&jobs_root).unwrap();
         let experiment = rel.components().next().unwrap().as_os_str().to_owned();
+        if !RUN.iter().any(|(name, _)| experiment == *name) {
+            continue;
+        }
         let config =
             |root: &Path| std::fs::read(root.join(rel).join("config.resolved.toml")).unwrap();
         if config(&jobs_root) != config(plain) || ran_of.insert(experiment) {
@@ -119,10 +128,8 @@ fn emitted_jobs_run_through_xargs_give_the_files_of_a_plain_reproduce() {
             copy_tree(&plain.join(rel), out);
         }
     }
-    assert!(
-        to_run.len() >= 6 && to_run.len() < lines.len(),
-        "{to_run:?}"
-    );
+    // The first of Fig. 3's and of Table I's, both of the objects benchmark's (they record their plans).
+    assert_eq!(to_run.len(), 4, "{to_run:?}");
     std::fs::write(w.join("run.txt"), to_run.join("\n") + "\n").unwrap();
     let status = Command::new("xargs")
         .args(["-d", "\n", "-P", "2", "-n", "1", "sh", "-c"])
@@ -133,41 +140,20 @@ fn emitted_jobs_run_through_xargs_give_the_files_of_a_plain_reproduce() {
         .status()
         .unwrap();
     assert!(status.success(), "a job failed");
-    // Everything is done: nothing more to emit.
-    run(
-        w,
-        &[
-            "reproduce",
-            "all",
-            "--quick",
-            "--out",
-            "jobs",
-            "--emit-jobs",
-            "again.txt",
-        ],
-    );
+    // Everything of those experiments is done: nothing more to emit.
+    let names: Vec<&str> = RUN.iter().map(|(name, _)| *name).collect();
+    let args = |tail: &[&'static str]| -> Vec<&str> {
+        let mut a = vec!["reproduce"];
+        a.extend(&names);
+        a.extend(["--quick", "--out", "jobs"]);
+        a.extend(tail);
+        a
+    };
+    run(w, &args(&["--emit-jobs", "again.txt"]));
     assert_eq!(std::fs::read_to_string(w.join("again.txt")).unwrap(), "");
-    run(
-        w,
-        &[
-            "reproduce",
-            "all",
-            "--quick",
-            "--out",
-            "jobs",
-            "--threads",
-            "2",
-        ],
-    );
+    run(w, &args(&["--threads", "2"]));
     // Every session-running experiment found its sessions complete.
-    for (name, n) in [
-        ("fig3", 4),
-        ("table1", 3),
-        ("fig7", 5),
-        ("optimizers", 10),
-        ("uncertainty", 6),
-        ("objects", 2),
-    ] {
+    for (name, n) in RUN.into_iter().filter(|(_, n)| *n > 0) {
         let s = std::fs::read_to_string(w.join("jobs").join(name).join("summary.md")).unwrap();
         assert!(
             s.contains(&format!(
@@ -176,9 +162,19 @@ fn emitted_jobs_run_through_xargs_give_the_files_of_a_plain_reproduce() {
             "{name}: {s}"
         );
     }
-    let files = data_files(&w.join("jobs"));
-    assert_eq!(files, data_files(plain));
-    assert!(files.len() > 40, "{files:?}");
+    let of_run = |root: &Path| -> Vec<PathBuf> {
+        names
+            .iter()
+            .flat_map(|name| {
+                data_files(&root.join(name))
+                    .into_iter()
+                    .map(|f| Path::new(name).join(f))
+            })
+            .collect()
+    };
+    let files = of_run(&w.join("jobs"));
+    assert_eq!(files, of_run(plain));
+    assert!(files.len() > 20, "{files:?}");
     for f in &files {
         // run.toml records the run's own wall time and reused sessions, which differ by design.
         if f.file_name().is_some_and(|n| n == "run.toml") {

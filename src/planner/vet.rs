@@ -4,7 +4,9 @@
 //! or hand with the table or the object, closing in simulation, and (when validating) the initial policy's
 //! nominal roll-out, the stability check and the robustness trials ([`super::robustness`]).
 
-use std::sync::Arc;
+use std::sync::{Arc, Mutex};
+
+use rayon::prelude::*;
 
 use nalgebra::{Isometry3, Translation3, Vector3};
 
@@ -195,11 +197,38 @@ struct Vetting {
     probe: HandProbe,
 }
 
-/// Phase 2, sequential in rank order: candidates that are not near-duplicates of an accepted one are vetted
+/// A candidate's verdict from [`vet`]: its planned grasp, or why it is rejected (and in what detail).
+type Vetted = Result<PlannedGrasp, (&'static str, String)>;
+
+/// At most how many candidates phase 2 vets side by side per thread of the pool (a window of them in rank
+/// order, see [`accept_in_rank_order`]). Vetting takes from under a millisecond (out of reach) to seconds
+/// (the roll-outs of a grasp that closes), so a window of several per thread keeps both cores busy; the
+/// window is no larger than the acceptance rate so far says the grasps still wanted need, since what it
+/// vets beyond the last grasp wanted is thrown away (logged at debug level: `vetted_ahead_unused`).
+const VET_WINDOW_PER_THREAD: usize = 4;
+
+/// Whether candidate `s` is a near-duplicate of a grasp accepted before it (`accepted`: palm poses and
+/// spreads): the same spread within 0.1 rad, the palm within [`PlannerConfig::min_separation`] and
+/// [`PlannerConfig::min_separation_deg`].
+fn is_duplicate(accepted: &[(Isometry3<f64>, f64)], config: &PlannerConfig, s: &Scored) -> bool {
+    accepted.iter().any(|(p, spread)| {
+        (spread - s.approach.spread).abs() < 0.1
+            && (p.translation.vector - s.palm_in_object.translation.vector).norm()
+                < config.min_separation
+            && rotation_angle_deg(p, &s.palm_in_object) < config.min_separation_deg
+    })
+}
+
+/// Phase 2, in rank order: candidates that are not near-duplicates of an accepted one are vetted
 /// ([`vet`]) until [`PlannerConfig::top`] are accepted ([`ROBUSTNESS_POOL`] × top with
 /// [`RankBy::Robustness`]); the accepted ones are then ordered with every grasp that passes its lift check
 /// before every grasp that fails it (and, with [`RankBy::Robustness`], by robustness first), keeping the
 /// quality order otherwise, and ranked 1, 2, … in that order.
+///
+/// On more than one thread the candidates are vetted a window at a time (up to [`VET_WINDOW_PER_THREAD`]
+/// per thread), side by side, and their verdicts then taken in rank order exactly as one after the other would
+/// give them: [`vet`] depends on its candidate only (the tools it uses hold no state from one candidate to
+/// the next), so the accepted grasps, their order and every rejection are those of one thread.
 pub(super) fn accept_in_rank_order(
     object: &ObjectScene,
     config: &PlannerConfig,
@@ -208,57 +237,110 @@ pub(super) fn accept_in_rank_order(
     rejections: &mut Rejections,
 ) -> Result<Vec<PlannedGrasp>, PlanError> {
     let scene = &object.scene;
-    let posture = scene.reach_posture();
-    let mut tools = Vetting {
-        posture,
-        ik: Ik::new(
-            scene.model.clone(),
-            scene.wam.clone(),
-            scene.hand.palm_site,
+    let tools = || -> Result<Vetting, PlanError> {
+        let posture = scene.reach_posture();
+        Ok(Vetting {
             posture,
-        )?,
-        check: RobotCheck::new(probe_model.model(), scene)?,
-        probe: HandProbe::new(probe_model.clone())?,
-        symmetric: symmetric_about_z(&object.shape),
+            ik: Ik::new(
+                scene.model.clone(),
+                scene.wam.clone(),
+                scene.hand.palm_site,
+                posture,
+            )?,
+            check: RobotCheck::new(probe_model.model(), scene)?,
+            probe: HandProbe::new(probe_model.clone())?,
+            symmetric: symmetric_about_z(&object.shape),
+        })
+    };
+    // Tools for the threads that vet: taken from here, made when none is free, put back after use.
+    let spare = Mutex::new(vec![tools()?]);
+    let vet_one = |s: &Scored| -> Result<Vetted, PlanError> {
+        let taken = spare.lock().unwrap_or_else(|e| e.into_inner()).pop();
+        let mut t = match taken {
+            Some(t) => t,
+            None => tools()?,
+        };
+        let vetted = vet(&mut t, object, config, s);
+        spare.lock().unwrap_or_else(|e| e.into_inner()).push(t);
+        vetted
     };
     let wanted = match config.rank_by {
         RankBy::Robustness | RankBy::Capture => config.top.saturating_mul(ROBUSTNESS_POOL),
         _ => config.top,
     };
+    let most = match rayon::current_num_threads() {
+        1 => 1,
+        n => VET_WINDOW_PER_THREAD * n,
+    };
     let mut accepted: Vec<(usize, PlannedGrasp)> = Vec::new();
     let mut accepted_poses: Vec<(Isometry3<f64>, f64)> = Vec::new();
-    for s in scored {
+    // Vetted so far (verdicts taken), and the vets made ahead that were not used.
+    let (mut taken, mut unused) = (0usize, 0usize);
+    let mut next = 0;
+    while next < scored.len() {
         if accepted.len() >= wanted {
-            rejections.add(s.index, &s.approach, NOT_EXAMINED);
-            continue;
-        }
-        let duplicate = accepted_poses.iter().any(|(p, spread)| {
-            (spread - s.approach.spread).abs() < 0.1
-                && (p.translation.vector - s.palm_in_object.translation.vector).norm()
-                    < config.min_separation
-                && rotation_angle_deg(p, &s.palm_in_object) < config.min_separation_deg
-        });
-        if duplicate {
-            rejections.add(s.index, &s.approach, "duplicate");
-            continue;
-        }
-        match vet(&mut tools, object, config, s)? {
-            Ok(g) => {
-                accepted_poses.push((s.palm_in_object, s.approach.spread));
-                accepted.push((s.index, g));
+            for s in &scored[next..] {
+                rejections.add(s.index, &s.approach, NOT_EXAMINED);
             }
-            Err((why, detail)) => rejections.add_detail(s.index, &s.approach, why, detail),
+            break;
+        }
+        // As many ahead as the acceptance rate so far says are needed for the grasps still wanted (a
+        // Laplace estimate, so the first window holds as many as are wanted), at least one, at most `most`.
+        let rate = (accepted.len() + 1) as f64 / (taken + 1) as f64;
+        let still = (wanted - accepted.len()) as f64;
+        let window = ((still / rate).ceil() as usize).clamp(1, most);
+        let chunk = &scored[next..(next + window).min(scored.len())];
+        next += chunk.len();
+        // Vetted ahead, side by side: every candidate of the window that is not already a near-duplicate
+        // of an accepted grasp (one accepted earlier in this window may still make it one: its result is
+        // then dropped below, as is that of a candidate after the last one wanted).
+        let mut ahead: Vec<Option<Result<Vetted, PlanError>>> = chunk
+            .par_iter()
+            .map(|s| (!is_duplicate(&accepted_poses, config, s)).then(|| vet_one(s)))
+            .collect();
+        // In rank order, as if vetted one after the other.
+        for (k, s) in chunk.iter().enumerate() {
+            if accepted.len() >= wanted {
+                unused += usize::from(ahead[k].is_some());
+                rejections.add(s.index, &s.approach, NOT_EXAMINED);
+                continue;
+            }
+            if is_duplicate(&accepted_poses, config, s) {
+                unused += usize::from(ahead[k].is_some());
+                rejections.add(s.index, &s.approach, "duplicate");
+                continue;
+            }
+            let vetted = ahead[k]
+                .take()
+                .expect("a candidate that is not a duplicate now was not one before the window");
+            taken += 1;
+            match vetted? {
+                Ok(g) => {
+                    accepted_poses.push((s.palm_in_object, s.approach.spread));
+                    accepted.push((s.index, g));
+                }
+                Err((why, detail)) => rejections.add_detail(s.index, &s.approach, why, detail),
+            }
         }
     }
+    tracing::debug!(
+        object = %object.name,
+        vetted = taken,
+        vetted_ahead_unused = unused,
+        accepted = accepted.len(),
+        "planner: vetting done"
+    );
     if config.rank_by == RankBy::Capture {
-        for (_, g) in accepted.iter_mut() {
+        // Each grasp's capture is its own deterministic stream: computed side by side.
+        accepted.par_iter_mut().try_for_each(|(_, g)| {
             g.capture = Some(capture(
                 scene,
                 &g.definition,
                 config.timing,
                 &config.capture,
             )?);
-        }
+            Ok::<(), PlanError>(())
+        })?;
     }
     let capture_rate = |g: &PlannedGrasp| g.capture.map_or(0.0, |c| c.rate);
     // Quality order is the order of acceptance; sort_by_key is stable.

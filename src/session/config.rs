@@ -429,6 +429,12 @@ pub(crate) fn check_scale(
 }
 
 impl LearnConfig {
+    /// Whether the session's start plans its grasp: no grasp file, and not the paper's cylinder in its
+    /// scene file (which has its hand-made grasp).
+    pub fn plans_its_grasp(&self) -> bool {
+        self.grasp.is_none() && !uses_scene_file(self)
+    }
+
     /// Checks every setting, naming it as the configuration file spells it and its accepted range, and
     /// gives the configuration as one a session runs.
     pub fn check(self) -> Result<ValidLearnConfig, ConfigError> {

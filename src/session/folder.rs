@@ -12,6 +12,7 @@ use std::path::{Path, PathBuf};
 use super::config::{LearnConfig, ValidLearnConfig};
 use super::error::SessionError;
 use super::output::{check_output_dir, remove_session_files};
+use super::setup::SessionStart;
 use crate::report::lock::OutputLock;
 
 /// A session folder, locked and prepared for a run ([`super::runner::Session::run`]).
@@ -90,6 +91,24 @@ impl SessionFolder {
             removed,
             lock,
         })
+    }
+
+    /// Whether a run in this folder starts its session anew (a new session, or a resumed one that was
+    /// stopped before its first checkpoint), and so needs its start ([`Self::start`]).
+    pub fn starts_anew(&self) -> bool {
+        !self.resume || !self.dir.join("checkpoint.json").exists()
+    }
+
+    /// The start of a session of `config` in this folder (one that [`Self::starts_anew`]), made by the
+    /// caller that asks for it, on the caller's threads (planning the grasp of an object without a grasp
+    /// file takes minutes), and then given to [`Session::starting_from`]: the scene compiled first (a scene
+    /// that does not compile leaves the folder as it was), then the configuration recorded in
+    /// `config.resolved.toml`, so that a run killed while its grasp is planned resumes by starting again
+    /// from it, then the grasp and the initial policy ([`SessionStart::of`]).
+    ///
+    /// [`Session::starting_from`]: super::Session::starting_from
+    pub fn start(&self, config: &ValidLearnConfig) -> Result<SessionStart, SessionError> {
+        super::run::start_in(&self.dir, &config.with_object_recorded()?)
     }
 
     /// The folder.

@@ -80,22 +80,12 @@ pub fn run_session(
         let binding = Binding::new(config, &json)?;
         (scene, policy, binding, None)
     } else {
-        // The scene first (a scene that does not compile leaves the folder as it was), then the
-        // configuration: a run killed while its grasp is planned (minutes for an object without --grasp)
-        // resumes by starting again from it.
-        let compiled = match start {
-            Some(start) => Ok(start),
-            None => Err(compile(config)?),
-        };
-        std::fs::create_dir_all(dir).map_err(|source| FileError::Create {
-            path: dir.to_path_buf(),
-            source,
-        })?;
-        let toml = config.to_toml()?;
-        write_file(&dir.join("config.resolved.toml"), toml.as_bytes())?;
-        let SessionStart { scene, policy } = match compiled {
-            Ok(start) => start,
-            Err(compiled) => SessionStart::from_compiled(config, compiled)?,
+        let SessionStart { scene, policy } = match start {
+            Some(start) => {
+                record_config(dir, config)?;
+                start
+            }
+            None => start_in(dir, config)?,
         };
         let optimizer = initial_optimizer(config, &policy).map_err(Setup)?;
         let policy_json = policy.to_json().map_err(|e| Setup(SetupError::Policy(e)))?;
@@ -155,6 +145,32 @@ pub fn run_session(
         dir: dir.to_path_buf(),
         selected,
     })
+}
+
+/// The start of a new session of `config` (its object recorded) in `dir` ([`super::SessionFolder::start`]):
+/// the scene compiled first (a scene that does not compile leaves the folder as it was), then the
+/// configuration recorded ([`record_config`]: a run killed while its grasp is planned, minutes for an object
+/// without a grasp file, resumes by starting again from it), then the grasp and the initial policy
+/// ([`SessionStart::of`]).
+pub(super) fn start_in(
+    dir: &Path,
+    config: &ValidLearnConfig,
+) -> Result<SessionStart, SessionError> {
+    let compiled = compile(config)?;
+    record_config(dir, config)?;
+    Ok(SessionStart::from_compiled(config, compiled)?)
+}
+
+/// Writes `config` (its object already recorded: [`ValidLearnConfig::with_object_recorded`]) as `dir`'s
+/// `config.resolved.toml`, making `dir` where it does not exist.
+fn record_config(dir: &Path, config: &ValidLearnConfig) -> Result<(), SessionError> {
+    std::fs::create_dir_all(dir).map_err(|source| FileError::Create {
+        path: dir.to_path_buf(),
+        source,
+    })?;
+    let toml = config.to_toml()?;
+    write_file(&dir.join("config.resolved.toml"), toml.as_bytes())?;
+    Ok(())
 }
 
 /// Draws `learning_curve.png` from the curve rows.
