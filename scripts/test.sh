@@ -33,7 +33,10 @@ if [ -n "$driver" ]; then
 else
   step clippy cargo clippy --release --all-targets --quiet -- -D warnings # release: its build scripts are the tests'
 fi
-step tests cargo test --release -- --include-ignored # unit, integration and doctests, both tiers
+# Unit, integration and doctests, both tiers, on three test threads for two cores: the end-to-end tests wait
+# about 2 min for the one shared `reproduce all --quick` (a child process that keeps 1.6 cores busy), and a
+# third thread runs other tests meanwhile.
+step tests cargo test --release -- --include-ignored --test-threads 3
 step benches cargo test --release --benches          # each benchmark once (criterion's test mode)
 example=$(mktemp -d)                                 # the library from code: plan, learn, evaluate (examples/library.rs)
 step example cargo run --release --quiet --example library -- "$example"

@@ -69,12 +69,18 @@ pub enum ExperimentError {
         message: String,
     },
     /// A learning session failed.
-    #[error("learning session {}: {message}", dir.display())]
+    #[error("learning session {}: {source}", dir.display())]
     Session {
         /// Its folder.
         dir: PathBuf,
         /// What happened.
-        message: String,
+        source: Box<crate::session::SessionError>,
+    },
+    /// A learning session finished, but its folder lacks a file the experiment reads.
+    #[error("learning session {}: the session finished but its files are incomplete", dir.display())]
+    Incomplete {
+        /// Its folder.
+        dir: PathBuf,
     },
     /// A result file exists but does not hold what it should.
     #[error("{}: {message}", path.display())]
@@ -92,9 +98,104 @@ pub enum ExperimentError {
         /// Which marker, and what is wrong with it.
         source: MarkerError,
     },
-    /// Something else an experiment needs failed (scene, policy, roll-out set-up).
-    #[error("{0}")]
-    Setup(String),
+    /// A session's scene could not be loaded.
+    #[error("loading the scene: {0}")]
+    Scene(#[source] crate::session::SetupError),
+    /// A scene file could not be loaded.
+    #[error("loading the scene: {0}")]
+    SceneFile(#[source] crate::mujoco::Error),
+    /// A session's initial policy could not be made.
+    #[error("the initial policy: {0}")]
+    InitialPolicy(#[source] crate::session::SetupError),
+    /// An object of the experiment could not be loaded.
+    #[error("object {object}: {source}")]
+    Object {
+        /// The object, as the experiment names it.
+        object: String,
+        /// Why.
+        source: Box<crate::scene::objects::ObjectError>,
+    },
+    /// An object could not be planned.
+    #[error("planning {object}: {source}")]
+    Plan {
+        /// The object.
+        object: String,
+        /// The planner's error.
+        source: Box<crate::planner::PlanError>,
+    },
+    /// An object's plan could not be written.
+    #[error("writing the plan of {object}: {source}")]
+    WritePlan {
+        /// The object.
+        object: String,
+        /// The planner's error.
+        source: Box<crate::planner::PlanError>,
+    },
+    /// A file an experiment reads (a policy) could not be read; the error names it.
+    #[error(transparent)]
+    Read(std::io::Error),
+    /// The simulation: a scene's state, a roll-out task, the kinematics, the arm's IK.
+    #[error(transparent)]
+    Mujoco(#[from] crate::mujoco::Error),
+    /// A scene's state could not be made.
+    #[error("scene state: {0}")]
+    SceneState(#[source] crate::mujoco::Error),
+    /// A distribution of the object's position could not be made.
+    #[error(transparent)]
+    Uncertainty(#[from] crate::grasp::uncertainty::UncertaintyError),
+    /// An `[uncertainty]` table's distribution could not be built.
+    #[error(transparent)]
+    Distribution(#[from] ConfigError),
+    /// The Gaussian matched to an `[uncertainty]` table could not be made.
+    #[error(transparent)]
+    Matched(#[from] crate::grasp::uncertainty::MatchedError),
+    /// A run's record could not be written as TOML.
+    #[error(transparent)]
+    Record(#[from] toml::ser::Error),
+    /// A DMP could not be changed as the experiment asks (the finger swap).
+    #[error(transparent)]
+    Dmp(#[from] crate::dmp::DmpError),
+    /// Two dimensions of a DMP to swap that it does not have.
+    #[error("dimensions {from}, {to}: the DMP has {n}")]
+    SwapDimensions {
+        /// The dimension swapped from.
+        from: usize,
+        /// The dimension swapped to.
+        to: usize,
+        /// The DMP's dimensions.
+        n: usize,
+    },
+    /// Two dimensions of a DMP to swap whose forcing terms scale differently.
+    #[error("dimensions {from} and {to} scale their forcing terms differently")]
+    SwapScaling {
+        /// The dimension swapped from.
+        from: usize,
+        /// The dimension swapped to.
+        to: usize,
+    },
+    /// A session that the experiment does not declare.
+    #[error("session {key} is not among the sessions this experiment declares")]
+    UndeclaredSession {
+        /// Its key.
+        key: String,
+    },
+    /// An experiment's CSV file without a column list (`csv_specs`).
+    #[error("{experiment}: no column list for {file}")]
+    NoColumns {
+        /// The experiment.
+        experiment: String,
+        /// The file.
+        file: String,
+    },
+    /// A run without seeds.
+    #[error("at least one seed is needed")]
+    NoSeeds,
+    /// An analysis of no sessions.
+    #[error("no sessions")]
+    NoSessions,
+    /// An experiment that reads Fig. 3's protocol, run before it was loaded.
+    #[error("fig3.toml's protocol was not loaded")]
+    NoProtocol,
     /// A session's configuration could not be written or used as the experiment asks.
     #[error(transparent)]
     Settings(#[from] crate::session::ConfigFileError),

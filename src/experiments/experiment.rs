@@ -220,7 +220,7 @@ impl<C: ExperimentConfig + Send + Sync + 'static> Experiment for OnFig3<C> {
 /// Fig. 3's configuration, which an experiment that [reuses its sessions](Experiment::reuses_fig3) is
 /// always given.
 pub(crate) fn protocol_of(learning: Option<&protocol::Config>) -> Result<&protocol::Config> {
-    learning.ok_or_else(|| ExperimentError::Setup("fig3.toml's protocol was not loaded".into()))
+    learning.ok_or(ExperimentError::NoProtocol)
 }
 
 /// An [`Experiment`] without its configuration type, as the registry holds it.

@@ -287,7 +287,7 @@ pub(crate) fn summary(dir: &Path) -> Result<Vec<String>> {
 /// The palm goal's x (forward, along the approach) of a policy file, m.
 fn goal_x(path: &Path) -> Result<f64> {
     let text = crate::report::read_text_limited(path, crate::report::TEXT_LIMIT)
-        .map_err(|e| ExperimentError::Setup(e.to_string()))?;
+        .map_err(ExperimentError::Read)?;
     let v: serde_json::Value =
         serde_json::from_str(&text).map_err(|e| ExperimentError::BadResult {
             path: path.to_path_buf(),

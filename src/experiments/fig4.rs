@@ -169,7 +169,7 @@ pub(crate) fn run(ctx: &Ctx, config: &Config, learning: &protocol::Config) -> Re
     ctx.progress.set_total(learning.cost(ctx.opts.seeds.len()));
     let sessions = protocol::sessions(ctx, learning, None)?;
     let scene = Scene::load(learning.learn_config(0.0, 1).model)
-        .map_err(|e| super::common::ExperimentError::Setup(format!("loading the scene: {e}")))?;
+        .map_err(super::common::ExperimentError::SceneFile)?;
     let center = scene.object_nominal.translation.vector;
     let mut paths = Vec::new();
     let mut adapt = Vec::new();

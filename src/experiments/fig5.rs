@@ -131,9 +131,7 @@ struct SpanMeter {
 
 impl SpanMeter {
     fn new(scene: Scene) -> Result<Self> {
-        let data = scene
-            .new_data()
-            .map_err(|e| ExperimentError::Setup(format!("scene state: {e}")))?;
+        let data = scene.new_data().map_err(ExperimentError::SceneState)?;
         Ok(SpanMeter { scene, data })
     }
 
@@ -142,12 +140,8 @@ impl SpanMeter {
         // What the servos are really commanded to: the DMP's output clamped to their ranges.
         let clamped: HandPosture =
             std::array::from_fn(|i| posture[i].clamp(s.hand.ranges[i][0], s.hand.ranges[i][1]));
-        s.hand
-            .set_posture(&s.model, &mut self.data, &clamped)
-            .map_err(|e| ExperimentError::Setup(e.to_string()))?;
-        self.data
-            .kinematics()
-            .map_err(|e| ExperimentError::Setup(e.to_string()))?;
+        s.hand.set_posture(&s.model, &mut self.data, &clamped)?;
+        self.data.kinematics()?;
         let tip = |i: usize| self.data.site_xpos(s.hand.tip_sites[i]);
         let thumb = tip(2);
         Ok((thumb - tip(0)).norm().max((thumb - tip(1)).norm()))
@@ -161,11 +155,8 @@ fn hand_of(policy: &GraspPolicy) -> Result<Vec<HandPosture>> {
 pub(crate) fn run(ctx: &Ctx, config: &Config, learning: &protocol::Config) -> Result<Vec<String>> {
     ctx.progress.set_total(learning.cost(ctx.opts.seeds.len()));
     let sessions = protocol::sessions(ctx, learning, None)?;
-    let first = sessions
-        .first()
-        .ok_or_else(|| ExperimentError::Setup("no sessions".into()))?;
-    let scene = Scene::load(&first.session.config.model)
-        .map_err(|e| ExperimentError::Setup(format!("loading the scene: {e}")))?;
+    let first = sessions.first().ok_or(ExperimentError::NoSessions)?;
+    let scene = Scene::load(&first.session.config.model).map_err(ExperimentError::SceneFile)?;
     let mut meter = SpanMeter::new(scene)?;
     let dt = first.session.initial.timing.plan_dt;
     let initial = hand_of(&first.session.initial)?;

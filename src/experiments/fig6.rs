@@ -180,11 +180,8 @@ pub(crate) fn unreachable_cells(
     policy: &GraspPolicy,
     cells: &[(f64, f64)],
 ) -> Result<Vec<(f64, f64)>> {
-    let mut ik = scene
-        .palm_ik()
-        .map_err(|e| ExperimentError::Setup(e.to_string()))?;
-    let dist = crate::grasp::RotatedGaussian::new(0.0, 0.0, 0.0)
-        .map_err(|e| ExperimentError::Setup(e.to_string()))?;
+    let mut ik = scene.palm_ik()?;
+    let dist = crate::grasp::RotatedGaussian::new(0.0, 0.0, 0.0)?;
     let mut out = Vec::new();
     for &(cx, cy) in cells {
         let task = task_for(scene, &shifted(policy, cx, cy)?, dist, Vec::new())?;
@@ -233,8 +230,8 @@ pub(crate) fn run(ctx: &Ctx, config: &Config, learning: &protocol::Config) -> Re
         // The grid rule (module docs), for the initial policy before anything is learned.
         let c = learning.learn_config(config.alpha_deg, 1);
         let scene = session_scene(&c)?;
-        let initial = crate::session::initial_policy(&c, &scene)
-            .map_err(|e| ExperimentError::Setup(format!("the initial policy: {e}")))?;
+        let initial =
+            crate::session::initial_policy(&c, &scene).map_err(ExperimentError::InitialPolicy)?;
         if let Some(d) = config.skip_near_start_m {
             let start = initial.dmp.y0();
             let centre = scene.object_nominal.translation.vector;

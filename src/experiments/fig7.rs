@@ -25,7 +25,7 @@ use crate::planner::search::PlannerConfig;
 use crate::config::ConfigError;
 use crate::grasp::UncertaintySpec;
 
-use super::common::{read_csv, write_csv, Ctx, ExperimentConfig, ExperimentError, Result, Scale};
+use super::common::{read_csv, write_csv, Ctx, ExperimentConfig, Result, Scale};
 use super::record::Resolved;
 use super::sessions::fresh_trials;
 use super::sessions::Declared;
@@ -274,8 +274,7 @@ pub(crate) fn run(ctx: &Ctx, config: &Config) -> Result<Vec<String>> {
         config.sigma_major_cm / 100.0,
         config.sigma_minor_cm / 100.0,
         config.alpha_deg.to_radians(),
-    )
-    .map_err(|e| ExperimentError::Setup(e.to_string()))?;
+    )?;
     let mut fresh = Vec::new();
     let mut rows = Vec::new();
     let mut grasps = Vec::new();

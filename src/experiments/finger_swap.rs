@@ -61,14 +61,10 @@ pub(crate) fn copy_dimension(policy: &GraspPolicy, from: usize, to: usize) -> Re
     let d = &mut p.dmp;
     let (n, nb) = (d.n_dims(), d.n_basis());
     if from >= n || to >= n {
-        return Err(ExperimentError::Setup(format!(
-            "dimensions {from}, {to}: the DMP has {n}"
-        )));
+        return Err(ExperimentError::SwapDimensions { from, to, n });
     }
     if d.scaling()[from] != d.scaling()[to] {
-        return Err(ExperimentError::Setup(format!(
-            "dimensions {from} and {to} scale their forcing terms differently"
-        )));
+        return Err(ExperimentError::SwapScaling { from, to });
     }
     let mut theta = d.theta().to_vec();
     theta.copy_within(from * nb..(from + 1) * nb, to * nb);
@@ -76,7 +72,7 @@ pub(crate) fn copy_dimension(policy: &GraspPolicy, from: usize, to: usize) -> Re
     goal[to] = goal[from];
     let mut y0 = d.y0().to_vec();
     y0[to] = y0[from];
-    let e = |e: crate::dmp::DmpError| ExperimentError::Setup(e.to_string());
+    let e = ExperimentError::Dmp;
     d.set_theta(&theta).map_err(e)?;
     d.set_goal(&goal).map_err(e)?;
     d.set_y0(&y0).map_err(e)?;

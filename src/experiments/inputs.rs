@@ -21,10 +21,14 @@ pub use super::registry::csv_specs;
 pub fn check_inputs(name: &str, dir: &Path) -> Result<()> {
     let specs = csv_specs(name);
     for file in files_of(name).iter().filter(|f| f.ends_with(".csv")) {
-        let spec = specs
-            .iter()
-            .find(|s| s.file == *file)
-            .ok_or_else(|| ExperimentError::Setup(format!("{name}: no column list for {file}")))?;
+        let spec =
+            specs
+                .iter()
+                .find(|s| s.file == *file)
+                .ok_or_else(|| ExperimentError::NoColumns {
+                    experiment: name.to_string(),
+                    file: file.to_string(),
+                })?;
         check_csv(dir, spec).map_err(ExperimentError::Input)?;
     }
     Ok(())

@@ -110,7 +110,7 @@ pub fn write_job_lines(jobs: &[SessionJob], bin: &Path, threads: usize) -> Resul
             crate::session::remove_session_files(&dir).map_err(|e| {
                 super::common::ExperimentError::Session {
                     dir: dir.clone(),
-                    message: e.to_string(),
+                    source: Box::new(e.into()),
                 }
             })?;
         }

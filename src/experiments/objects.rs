@@ -329,8 +329,7 @@ pub(crate) fn run(ctx: &Ctx, config: &Config) -> Result<Vec<String>> {
         config.sigma_major_cm / 100.0,
         config.sigma_minor_cm / 100.0,
         config.alpha_deg.to_radians(),
-    )
-    .map_err(|e| ExperimentError::Setup(e.to_string()))?;
+    )?;
     let (mut curves, mut results, mut trials, mut grasps) =
         (Vec::new(), Vec::new(), Vec::new(), Vec::new());
     let mut pictured = Vec::new();

@@ -81,8 +81,10 @@ pub(crate) fn ensure_plan(
     config: &PlannerConfig,
 ) -> Result<(PathBuf, bool)> {
     let folder = plan_dir(dir, object);
-    let scene = load_object_scene(object)
-        .map_err(|e| ExperimentError::Setup(format!("object {object}: {e}")))?;
+    let scene = load_object_scene(object).map_err(|e| ExperimentError::Object {
+        object: object.to_string(),
+        source: Box::new(e),
+    })?;
     let record_path = folder.join(PLAN_RECORD);
     let grasps = folder.join("grasps.json");
     if let Ok(text) = std::fs::read_to_string(&record_path) {
@@ -96,8 +98,10 @@ pub(crate) fn ensure_plan(
     if record_path.exists() {
         std::fs::remove_file(&record_path).map_err(|e| io(&record_path, e))?;
     }
-    let report = plan_grasps_report(&scene, config)
-        .map_err(|e| ExperimentError::Setup(format!("planning {object}: {e}")))?;
+    let report = plan_grasps_report(&scene, config).map_err(|e| ExperimentError::Plan {
+        object: object.to_string(),
+        source: Box::new(e),
+    })?;
     if folder.exists() {
         for e in std::fs::read_dir(&folder).map_err(|e| io(&folder, e))? {
             let e = e.map_err(|e| io(&folder, e))?;
@@ -106,8 +110,10 @@ pub(crate) fn ensure_plan(
             }
         }
     }
-    write_plan_files(&folder, &scene, config, &report)
-        .map_err(|e| ExperimentError::Setup(format!("writing the plan of {object}: {e}")))?;
+    write_plan_files(&folder, &scene, config, &report).map_err(|e| ExperimentError::WritePlan {
+        object: object.to_string(),
+        source: Box::new(e),
+    })?;
     let record = record_of(object, &scene, config, report.grasps.len());
     let text = toml::to_string(&record).map_err(|e| io(&record_path, e))?;
     super::common::write_file(&record_path, text.as_bytes())?;

@@ -42,8 +42,7 @@ impl RunRecord {
 
     /// Writes `dir/run.toml`.
     pub fn write(&self, dir: &Path) -> Result<()> {
-        let text =
-            toml::to_string_pretty(self).map_err(|e| ExperimentError::Setup(e.to_string()))?;
+        let text = toml::to_string_pretty(self)?;
         write_file(&dir.join(RUN_FILE), text.as_bytes())
     }
 }
@@ -149,7 +148,7 @@ pub(crate) fn write_resolved<T: Serialize>(
         config,
         learning,
     };
-    let text = toml::to_string_pretty(&r).map_err(|e| ExperimentError::Setup(e.to_string()))?;
+    let text = toml::to_string_pretty(&r)?;
     write_file(&ctx.dir.join("config.resolved.toml"), text.as_bytes())
 }
 

@@ -52,7 +52,7 @@ pub fn prepare(names: &[String], opts: &RunOptions) -> Result<Vec<Prepared>> {
 /// `<experiments_dir>/<name>.toml`), in the order given.
 pub fn prepare_entries(entries: &[&'static dyn Entry], opts: &RunOptions) -> Result<Vec<Prepared>> {
     if opts.seeds.is_empty() {
-        return Err(ExperimentError::Setup("at least one seed is needed".into()));
+        return Err(ExperimentError::NoSeeds);
     }
     let mut out = Vec::new();
     for &e in entries {

@@ -11,7 +11,7 @@ use std::sync::atomic::Ordering;
 use super::common::{read_csv, Ctx, ExperimentError, Result};
 use crate::grasp::GraspPolicy;
 use crate::optim::StopReason;
-use crate::session::{CurveRow, LearnConfig, Session, SessionFolder, SessionStart};
+use crate::session::{CurveRow, LearnConfig, Session, SessionFolder};
 
 /// A finished learning session: its curve and its policies.
 pub struct SessionResult {
@@ -32,7 +32,7 @@ pub struct SessionResult {
 
 fn read_policy(path: &Path) -> Result<GraspPolicy> {
     let text = crate::report::read_text_limited(path, crate::report::TEXT_LIMIT)
-        .map_err(|e| ExperimentError::Setup(e.to_string()))?;
+        .map_err(ExperimentError::Read)?;
     GraspPolicy::from_json(&text).map_err(|e| ExperimentError::BadResult {
         path: path.to_path_buf(),
         message: e.to_string(),
@@ -86,26 +86,27 @@ pub fn obtain_session(
             return Ok(s);
         }
     }
-    let session_err = |message: String| ExperimentError::Session {
+    let session_err = |e: crate::session::SessionError| ExperimentError::Session {
         dir: own.clone(),
-        message,
+        source: Box::new(e),
     };
     // The session folder is locked while it is run, so a `learn --resume` on it meanwhile is refused; an
     // unfinished session of this configuration is continued, any other session's files removed first.
-    let folder =
-        SessionFolder::continue_or_restart(&own, config).map_err(|e| session_err(e.to_string()))?;
+    let folder = SessionFolder::continue_or_restart(&own, config).map_err(session_err)?;
     ctx.progress.note(&format!("learning {key}"));
     // Checked here, once: the experiment's file was, and this session's settings derive from it.
     let mut session = Session::new(config.clone())
-        .map_err(|e| session_err(e.to_string()))?
+        .map_err(session_err)?
         .stop_flag(ctx.opts.stop.clone());
-    if !folder.resumes() {
+    if folder.starts_anew() {
         // Its start (the scene, the grasp planned where the configuration names none, the initial policy)
         // is made here, before the session's loop, which is given it.
-        let start = SessionStart::of(session.config()).map_err(|e| session_err(e.to_string()))?;
+        let start = session
+            .install(|| folder.start(session.config()))
+            .map_err(session_err)?;
         session = session
             .starting_from(start)
-            .map_err(|e| session_err(e.to_string()))?;
+            .map_err(|e| session_err(e.into()))?;
     }
     let summary = session
         .run(&folder, |row| {
@@ -116,14 +117,11 @@ pub fn obtain_session(
             };
             ctx.progress.advance(n as u64);
         })
-        .map_err(|e| session_err(e.to_string()))?;
+        .map_err(session_err)?;
     if summary.stop == StopReason::Stopped {
         return Err(ExperimentError::Interrupted);
     }
-    complete_session(&own, config).ok_or_else(|| ExperimentError::Session {
-        dir: own.clone(),
-        message: "the session finished but its files are incomplete".into(),
-    })
+    complete_session(&own, config).ok_or_else(|| ExperimentError::Incomplete { dir: own.clone() })
 }
 
 /// `(mean, low, high)` of the values, 95 % t-interval.
@@ -134,8 +132,7 @@ pub(crate) fn ci(xs: &[f64]) -> (f64, f64, f64) {
 
 /// The scene a session learned in (loaded once per session, shared by its evaluation tasks).
 pub(crate) fn session_scene(config: &LearnConfig) -> Result<crate::scene::Scene> {
-    crate::session::load_scene(config)
-        .map_err(|e| ExperimentError::Setup(format!("loading the scene: {e}")))
+    crate::session::load_scene(config).map_err(ExperimentError::Scene)
 }
 
 /// The success rate (3 mm criterion) and the lift success rate of outcomes (0 for none).
@@ -161,7 +158,7 @@ pub(crate) fn task_for<D: crate::grasp::PositionDistribution + 'static>(
         Box::new(distribution),
         offsets,
     )
-    .map_err(|e| ExperimentError::Setup(e.to_string()))
+    .map_err(ExperimentError::Mujoco)
 }
 
 /// Rolls out the task's policy (its own θ) on every evaluation position, in parallel, in order.
@@ -276,9 +273,9 @@ impl Declared {
     /// configuration the list declares for it.
     pub(crate) fn obtain(&self, ctx: &Ctx, key: &str, shared: &[PathBuf]) -> Result<SessionResult> {
         let (_, config) = self.0.iter().find(|(k, _)| k == key).ok_or_else(|| {
-            ExperimentError::Setup(format!(
-                "session {key} is not among the sessions this experiment declares"
-            ))
+            ExperimentError::UndeclaredSession {
+                key: key.to_string(),
+            }
         })?;
         obtain_session(ctx, key, config, shared)
     }

@@ -236,8 +236,7 @@ pub(crate) fn run(ctx: &Ctx, config: &Config) -> Result<Vec<String>> {
             }
             for &test in &config.sigmas_cm {
                 let tc = config.learn_config(test, seed);
-                let scene = Scene::load(&tc.model)
-                    .map_err(|e| ExperimentError::Setup(format!("loading the scene: {e}")))?;
+                let scene = Scene::load(&tc.model).map_err(ExperimentError::SceneFile)?;
                 let dist = tc.distribution()?;
                 let fresh = positions(&dist, config.fresh_positions, seed, FRESH_STREAM);
                 for &(policy, sigma_train_cm, p) in &policies {
@@ -247,8 +246,7 @@ pub(crate) fn run(ctx: &Ctx, config: &Config) -> Result<Vec<String>> {
                         Box::new(dist),
                         tc.eval_positions,
                         seed,
-                    )
-                    .map_err(|e| ExperimentError::Setup(e.to_string()))?;
+                    )?;
                     let out = evaluate(ctx, &at_eval)?;
                     if policy == "learned" {
                         per_seed.push(SeedRow {

@@ -133,10 +133,7 @@ impl Config {
             c.grasp_rank = Some(1);
         }
         if gaussian {
-            let g = case
-                .uncertainty
-                .matched_gaussian()
-                .map_err(|e| ExperimentError::Setup(e.to_string()))?;
+            let g = case.uncertainty.matched_gaussian()?;
             c.uncertainty = UncertaintySpec::gaussian(
                 g.alpha.to_degrees(),
                 g.sigma_major * 100.0,
@@ -243,10 +240,7 @@ pub(crate) fn run(ctx: &Ctx, config: &Config) -> Result<Vec<String>> {
             ctx.progress.note(&format!("planning {}", case.object));
             super::plans::ensure_plan(&ctx.dir, &case.object, &PlannerConfig::default())?;
         }
-        let built = case
-            .uncertainty
-            .build()
-            .map_err(|e| ExperimentError::Setup(e.to_string()))?;
+        let built = case.uncertainty.build()?;
         for &seed in seeds {
             let mut learned: Vec<(&str, SessionResult)> = Vec::new();
             for trained_on in ["gaussian", "true"] {
@@ -279,11 +273,7 @@ pub(crate) fn run(ctx: &Ctx, config: &Config) -> Result<Vec<String>> {
                     "{} on fresh draws, policy {name}, seed {seed}",
                     case.name
                 ));
-                let dist = case
-                    .uncertainty
-                    .build()
-                    .map_err(|e| ExperimentError::Setup(e.to_string()))?
-                    .distribution;
+                let dist = case.uncertainty.build()?.distribution;
                 let out = evaluate(ctx, &task_for(&scene, policy, dist, offsets.clone())?)?;
                 let (success_rate, lift_success_rate) = super::sessions::rates(&out);
                 results.push(ResultRow {
