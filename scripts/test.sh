@@ -33,6 +33,10 @@ if [ -n "$driver" ]; then
 else
   step clippy cargo clippy --release --all-targets --quiet -- -D warnings # release: its build scripts are the tests'
 fi
+# qhull-sys's build script writes files into its OUT_DIR that it names for rerun-if-changed, so the second
+# cargo invocation after a fresh build runs it again and recompiles everything above it (the benchmarks' step
+# then rebuilt this crate: 138 s); built twice here, alone, it is settled before the crate is compiled.
+step deps bash -c 'cargo build --release --quiet -p qhull && cargo build --release --quiet -p qhull'
 # Unit, integration and doctests, both tiers, on three test threads for two cores: the end-to-end tests wait
 # about 2 min for the one shared `reproduce all --quick` (a child process that keeps 1.6 cores busy), and a
 # third thread runs other tests meanwhile.

@@ -226,9 +226,9 @@ fn is_duplicate(accepted: &[(Isometry3<f64>, f64)], config: &PlannerConfig, s: &
 /// quality order otherwise, and ranked 1, 2, … in that order.
 ///
 /// On more than one thread the candidates are vetted a window at a time (up to [`VET_WINDOW_PER_THREAD`]
-/// per thread), side by side, and their verdicts then taken in rank order exactly as one after the other would
-/// give them: [`vet`] depends on its candidate only (the tools it uses hold no state from one candidate to
-/// the next), so the accepted grasps, their order and every rejection are those of one thread.
+/// per thread), side by side, and their verdicts then taken in rank order exactly as one after the other
+/// would give them: [`vet`] depends on its candidate only (the tools it uses hold no state from one
+/// candidate to the next), so the accepted grasps, their order and every rejection are those of one thread.
 pub(super) fn accept_in_rank_order(
     object: &ObjectScene,
     config: &PlannerConfig,
