@@ -328,28 +328,25 @@ pub fn run(a: LearnArgs) -> Result<()> {
         config.updates as u64 + 1,
         "{bar:30} update {pos}/{len} {msg} [{elapsed} < {eta}]",
     );
-    let mut session = Session::of(config.clone())
+    // The session's start (its scene, its grasp: read, or planned for an object without --grasp, and its
+    // initial policy) is made here, on the session's threads, and given to the session's loop.
+    let plans = folder.starts_anew() && config.plans_its_grasp();
+    if plans {
+        eprintln!("planning the grasp of {} ...", config.object);
+    }
+    let started = Instant::now();
+    let session = Session::of(config.clone())
         .threads(threads)?
         .stop_flag(stop.clone())
-        .checkpoint_every(CheckpointEvery(a.checkpoint_every));
-    if folder.starts_anew() {
-        // The session's start (its scene, its grasp: read, or planned for an object without --grasp, and
-        // its initial policy) is made here, on the session's threads, and given to the session's loop.
-        let plans = config.plans_its_grasp();
-        if plans {
-            eprintln!("planning the grasp of {} ...", config.object);
-        }
-        let started = Instant::now();
-        let start = session.install(|| folder.start(session.config()))?;
-        if plans {
-            eprintln!(
-                "planned the grasp of {} in {:.1} s (rank {})",
-                start.policy.grasp.object,
-                started.elapsed().as_secs_f64(),
-                start.policy.grasp.rank
-            );
-        }
-        session = session.starting_from(start)?;
+        .checkpoint_every(CheckpointEvery(a.checkpoint_every))
+        .started_in(&folder)?;
+    if plans {
+        eprintln!(
+            "planned the grasp of {} in {:.1} s (rank {})",
+            config.object,
+            started.elapsed().as_secs_f64(),
+            config.grasp_rank.unwrap_or(1)
+        );
     }
     let summary = session.run(&folder, |row| {
         bar.set_position(row.update as u64 + 1);

@@ -95,19 +95,13 @@ pub fn obtain_session(
     let folder = SessionFolder::continue_or_restart(&own, config).map_err(session_err)?;
     ctx.progress.note(&format!("learning {key}"));
     // Checked here, once: the experiment's file was, and this session's settings derive from it.
-    let mut session = Session::new(config.clone())
+    // Its start (the scene, the grasp planned where the configuration names none, the initial policy) is
+    // made here, before the session's loop, which is given it.
+    let session = Session::new(config.clone())
         .map_err(session_err)?
-        .stop_flag(ctx.opts.stop.clone());
-    if folder.starts_anew() {
-        // Its start (the scene, the grasp planned where the configuration names none, the initial policy)
-        // is made here, before the session's loop, which is given it.
-        let start = session
-            .install(|| folder.start(session.config()))
-            .map_err(session_err)?;
-        session = session
-            .starting_from(start)
-            .map_err(|e| session_err(e.into()))?;
-    }
+        .stop_flag(ctx.opts.stop.clone())
+        .started_in(&folder)
+        .map_err(session_err)?;
     let summary = session
         .run(&folder, |row| {
             let n = if row.update == 0 {

@@ -90,6 +90,18 @@ impl Session {
         Ok(self)
     }
 
+    /// The session with its start made in `folder` ([`SessionFolder::start`]: the scene, then
+    /// `config.resolved.toml`, then the grasp, planned on the session's threads for an object without one)
+    /// where the folder starts its session anew ([`SessionFolder::starts_anew`]); unchanged where it
+    /// resumes from a checkpoint.
+    pub fn started_in(self, folder: &SessionFolder) -> Result<Session, SessionError> {
+        if !folder.starts_anew() {
+            return Ok(self);
+        }
+        let start = self.install(|| folder.start(&self.config))?;
+        Ok(self.starting_from(start)?)
+    }
+
     /// The checked configuration.
     pub fn config(&self) -> &ValidLearnConfig {
         &self.config
